@@ -1,0 +1,2 @@
+# apps: thin mains over the libraries.
+add_subdirectory(bench)

@@ -1,0 +1,116 @@
+// controller/layered_controller.h: one to K networks, wired as data, with the subsumption switch.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/rng.h"
+#include "controller/connection_layer.h"
+#include "controller/genome.h"
+#include "controller/network.h"
+
+namespace controller {
+
+/// Where one input slot of a layer takes its value from.
+struct InputSource {
+    enum class Kind { External, LayerOutput };
+    Kind kind = Kind::External;
+    int index = 0;  ///< External: index into the external input vector; LayerOutput: output unit index
+    int layer = 0;  ///< LayerOutput: the (higher) layer whose output feeds this slot
+
+    bool operator==(const InputSource&) const = default;
+};
+
+/// One layer of the controller: its name, its shape and what feeds each of its inputs.
+struct LayerSpec {
+    std::string name;                 ///< e.g. "phototaxis", "avoidance", "learning"
+    LayerShape shape;
+    std::vector<InputSource> inputs;  ///< one per shape.inputs, in order
+
+    bool operator==(const LayerSpec&) const = default;
+};
+
+/// "If layer `layer`'s output `gateOutput` > threshold, its outputs 0 and 1 drive the wheels."
+/// Checked in list order; the first that fires wins. If none fires, `ControllerLayout::motorLayer` drives.
+struct Subsumption {
+    int layer = 1;
+    int gateOutput = 2;
+    double threshold = 0.5;  ///< [P] 0.5 on the tanh output (SPEC A25)
+
+    bool operator==(const Subsumption&) const = default;
+};
+
+/// The whole wiring as data. Layers are indexed bottom-up (0 = lowest); they run top-down so a higher
+/// layer's output can feed a lower layer's input in the same step.
+struct ControllerLayout {
+    int externalInputs = 9;                 ///< size of the external input vector
+    std::vector<LayerSpec> layers;
+    int motorLayer = 0;                     ///< default wheel driver: its outputs 0 and 1
+    std::vector<Subsumption> subsumptions;  ///< in priority order
+    /// Allowed connection layers (from, to) for merging; the genome holds the connections.
+    std::vector<std::pair<int, int>> connectionPairs;
+
+    bool operator==(const ControllerLayout&) const = default;
+
+    /// Throws common::Error naming the layer/slot if an index is out of range, a LayerOutput source is
+    /// not a higher layer, a motor/subsumption layer has fewer outputs than it needs, or a connection pair
+    /// does not go from a higher to a lower layer.
+    void validate() const;
+};
+
+/// A controller's genome: one LayerGenome per layout layer plus the connection layers.
+struct ControllerGenome {
+    std::vector<LayerGenome> layers;
+    std::vector<ConnectionLayer> connectionLayers;
+
+    bool operator==(const ControllerGenome&) const = default;
+};
+
+/// End-point ranges of a connection layer between two layers of a layout.
+ConnectionEndpoints connectionEndpoints(const ControllerLayout& layout, int fromLayer, int toLayer);
+
+/// The result of one controller step.
+struct ControlOutput {
+    double left = 0.0;     ///< wheel command [-1, 1]
+    double right = 0.0;
+    int drivingLayer = 0;  ///< which layer's outputs drove the wheels
+};
+
+/// A decoded controller: constant. `lesioned[i]` makes layer i output zeros (its net is not run).
+class Controller {
+public:
+    /// Validates layout and genome (gene counts per layer: "layer 'name': expected N, got M") and decodes.
+    static Controller build(const ControllerLayout& layout, const ControllerGenome& genome,
+                            const PlasticityConfig& plasticity = {}, std::vector<bool> lesioned = {});
+
+    const ControllerLayout& layout() const { return m_layout; }
+    const std::vector<Network>& networks() const { return m_networks; }
+    const std::vector<ConnectionLayer>& connectionLayers() const { return m_connections; }
+    bool lesioned(int layer) const { return !m_lesioned.empty() && m_lesioned[layer]; }
+
+private:
+    ControllerLayout m_layout;
+    std::vector<Network> m_networks;
+    std::vector<ConnectionLayer> m_connections;
+    std::vector<bool> m_lesioned;
+};
+
+/// Per-life state of every network, plus scratch for gathering inputs (allocated once).
+struct ControllerState {
+    std::vector<NetworkState> layers;
+    std::vector<double> scratch;
+};
+
+ControllerState makeState(const Controller& controller);
+
+/// Start of a life: every plastic weight re-drawn.
+void resetLife(const Controller& controller, ControllerState& state, common::Rng& rng);
+
+/// One step: layers top-down (highest first), connection layers injected into the lower layer before
+/// it runs, then the subsumption switch. `external` has layout().externalInputs entries.
+ControlOutput step(const Controller& controller, ControllerState& state, const double* external);
+
+/// The pure switch: which layer drives, given every layer's outputs.
+int selectDrivingLayer(const ControllerLayout& layout, const std::vector<const double*>& outputs);
+
+} // namespace controller

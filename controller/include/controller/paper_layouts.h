@@ -1,0 +1,40 @@
+// controller/paper_layouts.h: the paper's four controllers as layouts (SPEC sections 1 and 8).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "controller/layered_controller.h"
+
+namespace controller {
+
+/// The external input vector every paper layout reads, in this order (SPEC section 4).
+enum ExternalInput : int {
+    kLightA = 0, kLightB = 1, kIrLeft = 2, kIrCentre = 3, kIrRight = 4,
+    kContactA = 5, kContactB = 6, kFeedback = 7, kConditional = 8,
+    kExternalInputCount = 9,
+};
+
+/// Options that change the paper layouts (SPEC A2, A3, A4, A7).
+struct PaperLayoutOptions {
+    bool monoConditionalInFeedbackSlot = false;  ///< E1c/E1d/E2: slot 7 reads the conditional input (A7)
+    bool l2Bias = true;                          ///< A2
+    int l2Hidden = 0;                            ///< A3
+    SynapseKind l3Kind = SynapseKind::Hybrid;    ///< A4
+    SynapseKind monoKind = SynapseKind::Hybrid;  ///< E1
+};
+
+/// Mono-9: 9 inputs (light A, B, IR l/c/r, contact A, B, feedback or conditional) + bias / 6 / 2.
+ControllerLayout monoLayout(const PaperLayoutOptions& options = {});
+/// L1 alone: light A, light B, conditional + bias / 3 / 2, fixed.
+ControllerLayout l1Layout(const PaperLayoutOptions& options = {});
+/// L1 + L2 (IR l/c/r + bias / 0 / 3, fixed), L2's output 2 gates the wheels.
+ControllerLayout l1l2Layout(const PaperLayoutOptions& options = {});
+/// L1 + L2 + L3 (feedback, contact A, B + bias / 2 / 1, hybrid); L3's output is L1's conditional input.
+ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options = {});
+
+/// Looks a layout up by name: "mono", "L1", "L1+L2", "L1+L2+L3". Throws common::Error listing the names.
+ControllerLayout paperLayout(const std::string& name, const PaperLayoutOptions& options = {});
+std::vector<std::string> paperLayoutNames();
+
+} // namespace controller

@@ -1,0 +1,1 @@
+# evolution: the GA, the tasks (where sim and controller meet), schedules, evaluators, checkpoints.

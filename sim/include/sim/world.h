@@ -1,0 +1,58 @@
+// sim/world.h: one trial's world: arena, obstacles, lights and the robot, stepped by Box2D.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/types.h"
+#include "sim/world_config.h"
+
+namespace sim {
+
+/// The set-up of one trial besides the seed.
+struct TrialSetup {
+    LightId target = LightId::A;           ///< the light the robot should reach or touch
+    LightMode lightMode = LightMode::Static;
+};
+
+/// A fresh world per trial, built from (config, seed, setup): the same inputs give a bit-identical
+/// trajectory for the same wheel commands. Owns its Box2D world privately. Not copyable; movable.
+class World {
+public:
+    /// Builds the arena, places obstacles, lights and robot by rejection sampling from `seed`.
+    /// Throws common::Error if the config is invalid or placement fails within the attempt bound.
+    World(const WorldConfig& config, std::uint64_t seed, const TrialSetup& setup);
+    ~World();
+    World(World&&) noexcept;
+    World& operator=(World&&) noexcept;
+    World(const World&) = delete;
+    World& operator=(const World&) = delete;
+
+    /// Reads every sensor for the current state (including contact/feedback flagged by the last step).
+    Readings sense() const;
+
+    /// One control step: sets the robot's velocity from `command`, steps the physics, detects touches,
+    /// counts collisions and, in LEARN, relocates the lights after a touch.
+    StepEvents step(WheelCommand command);
+
+    Pose pose() const;                          ///< robot pose after the last step
+    double distanceToTarget() const;            ///< cm, robot centre to the target light
+    double distanceToLight(LightId id) const;   ///< cm, robot centre to a light
+    Vec2 light(LightId id) const;               ///< light position, cm
+    const std::vector<Obstacle>& obstacles() const;
+    const TrialSetup& setup() const;
+    const WorldConfig& config() const;
+    int stepCount() const;                      ///< control steps taken
+    int rightTouches() const;                   ///< LEARN: touches of the target
+    int wrongTouches() const;                   ///< LEARN: touches of the other light
+    int collisions() const;                     ///< contacts begun with obstacles or walls
+    int lightMoves() const;                     ///< LEARN: relocations so far
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace sim
