@@ -1,0 +1,88 @@
+// evolution/experiment.h: an experiment as data: GA, world, and a list of stages (the schedules).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/paper_layouts.h"
+#include "controller/plasticity.h"
+#include "evolution/ga_config.h"
+#include "evolution/task.h"
+#include "sim/world_config.h"
+
+namespace evolution {
+
+/// Where a stage's starting population comes from.
+enum class Inherit {
+    None,        ///< a fresh random population (monolithic, modularised, a layered stage 1)
+    Population,  ///< the previous stage's population carries on (incremental); the layouts must be equal
+    Best,        ///< every genome starts from the previous stage's best: layers with the same name are
+                 ///< copied, new layers are random per genome (layered); with no new layer, N clones (merging)
+};
+
+Inherit parseInherit(const std::string& text);  ///< "none" / "population" / "best"
+const char* toString(Inherit inherit);
+
+/// "Desired fitness reached": the stage ends once the best is >= threshold for `generations` in a row.
+struct StopRule {
+    double threshold = 0.0;
+    int generations = 1;
+};
+
+/// A re-test of the stage's final best genome on fresh trials, possibly with layers lesioned.
+struct Retest {
+    std::string name;                  ///< e.g. "photo-free", "without-avoidance"
+    TaskConfig task;
+    int trials = 500;
+    std::vector<std::string> lesion;   ///< layer names disabled during the re-test
+};
+
+/// One stage of an experiment.
+struct StageConfig {
+    std::string name;                       ///< e.g. "phototaxis"
+    std::string controller = "L1";          ///< a paper layout name (controller::paperLayoutNames())
+    TaskConfig task;
+    int generations = 100;                  ///< [P]
+    Inherit inherit = Inherit::None;
+    std::vector<std::string> frozen;        ///< layer names that do not mutate in this stage
+    bool connectionLayers = false;          ///< E6b: evolve the layout's connection layers (start empty)
+    std::optional<StopRule> stopRule;
+    std::vector<Retest> retests;
+};
+
+/// A whole experiment: every value a run uses, recorded in its manifest.
+struct ExperimentConfig {
+    std::string name;           ///< preset name, e.g. "layered"
+    std::string id;             ///< the SPEC's experiment ID, e.g. "E5"
+    std::string paperSection;   ///< e.g. "3.2.4"
+    std::string description;    ///< one line
+    std::uint64_t seed = 1;     ///< run r uses deriveSeed({seed, r})
+    int runs = 10;              ///< [P]
+    GaConfig ga;
+    sim::WorldConfig world;
+    controller::PlasticityConfig plasticity;
+    controller::PaperLayoutOptions layoutOptions;
+    std::vector<StageConfig> stages;
+
+    /// Throws common::Error naming the stage and field ("stages[1] 'avoidance'.frozen: no layer named
+    /// 'x' in L1+L2"), and the nested configs' errors.
+    void validate() const;
+};
+
+/// The controller layout a stage runs (with the stage's connection pairs only if connectionLayers).
+controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex);
+/// mutableLayers[i] = layer i is not frozen in the stage.
+std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex);
+/// The world and task of a stage's trials.
+TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task);
+
+/// Seeds, all derived by hashing (SPEC section 3 "RNG"): results do not depend on order or threads.
+std::uint64_t runSeed(std::uint64_t experimentSeed, int run);
+std::uint64_t trialSeed(std::uint64_t runSeed, int stage, int generation, int trial);
+std::uint64_t breedSeed(std::uint64_t runSeed, int stage, int generation);
+std::uint64_t initSeed(std::uint64_t runSeed, int stage);
+std::uint64_t retestSeed(std::uint64_t runSeed, int stage, int retest, int trial);
+
+} // namespace evolution

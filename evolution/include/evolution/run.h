@@ -1,0 +1,116 @@
+// evolution/run.h: one run of an experiment: its stages, generation by generation, resumable.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/layered_controller.h"
+#include "evolution/evaluator.h"
+#include "evolution/experiment.h"
+
+namespace evolution {
+
+/// Statistics of one evaluated generation (a row of generations.csv).
+struct GenerationStats {
+    int run = 0;
+    int stage = 0;
+    int generation = 0;
+    double best = 0.0;
+    double mean = 0.0;
+    double median = 0.0;
+    double worst = 0.0;
+    double bestMeanDistance = 0.0;   ///< the best genome's raw figures, averaged over its trials
+    double bestRightTouches = 0.0;
+    double bestWrongTouches = 0.0;
+    double bestCollisions = 0.0;
+    int nonFinite = 0;               ///< genomes whose fitness was not finite (excluded from the stats)
+    std::vector<double> meanConnections;  ///< per connection layer, mean size over the population
+    std::int64_t evaluations = 0;    ///< trials run so far in this run (cumulative)
+    double seconds = 0.0;            ///< wall time of this generation
+};
+
+/// A re-test's outcome.
+struct RetestResult {
+    std::string name;
+    double mean = 0.0;         ///< mean trial fitness over all trials
+    double worstOf5Mean = 0.0; ///< mean over consecutive groups of 5 of the group's worst
+    double meanDistance = 0.0;
+    double meanRightTouches = 0.0;
+    double meanWrongTouches = 0.0;
+    int trials = 0;
+};
+
+/// The result of a finished stage.
+struct StageResult {
+    int stage = 0;
+    controller::ControllerGenome best;       ///< rank 1 of the last generation
+    double bestFitness = 0.0;
+    double finalMean = 0.0;
+    std::vector<TrialResult> bestTrials;     ///< the best genome's trials in the last generation
+    std::vector<std::uint64_t> bestTrialSeeds;
+    int generations = 0;                     ///< generations actually run (a stop rule may end it early)
+    std::vector<RetestResult> retests;
+};
+
+/// Everything needed to continue a run exactly: the checkpoint's content.
+struct RunState {
+    int run = 0;
+    std::uint64_t seed = 0;              ///< this run's seed
+    int stage = 0;                       ///< stage in progress (== stages.size() when finished)
+    int generation = 0;                  ///< next generation to evaluate in `stage`
+    int stopStreak = 0;                  ///< generations in a row meeting the stop rule
+    std::int64_t evaluations = 0;
+    std::vector<controller::ControllerGenome> population;  ///< to be evaluated next (empty: stage not started)
+    std::optional<StageResult> current;  ///< best of the latest evaluated generation of the current stage
+    std::vector<StageResult> finished;   ///< one per finished stage
+    std::vector<GenerationStats> history;
+
+    bool done(const ExperimentConfig& experiment) const { return stage >= static_cast<int>(experiment.stages.size()); }
+};
+
+/// Observes a run; CSV logs, progress lines and checkpoints are reporters.
+class Reporter {
+public:
+    virtual ~Reporter() = default;
+    virtual void onGenerationStart(const RunState& state) { (void)state; }
+    /// After evaluation, before breeding. `evaluations` are in population order.
+    virtual void onEvaluated(const RunState& state, const std::vector<Evaluation>& evaluations)
+    {
+        (void)state; (void)evaluations;
+    }
+    /// After breeding: `state` is consistent and can be checkpointed; `stats` is the row just finished.
+    virtual void onGenerationEnd(const RunState& state, const GenerationStats& stats) { (void)state; (void)stats; }
+    virtual void onStageEnd(const RunState& state, const StageResult& result) { (void)state; (void)result; }
+};
+
+/// Fans out to several reporters in order.
+class ReporterList : public Reporter {
+public:
+    void add(Reporter* reporter) { m_reporters.push_back(reporter); }
+    void onGenerationStart(const RunState& state) override;
+    void onEvaluated(const RunState& state, const std::vector<Evaluation>& evaluations) override;
+    void onGenerationEnd(const RunState& state, const GenerationStats& stats) override;
+    void onStageEnd(const RunState& state, const StageResult& result) override;
+
+private:
+    std::vector<Reporter*> m_reporters;
+};
+
+/// A fresh run's state.
+RunState startRun(const ExperimentConfig& experiment, int run);
+
+/// Advances `state` by one generation (starting the stage, evaluating, recording, breeding, ending the
+/// stage when its generations or stop rule are reached). Returns false when the run is already done.
+bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter);
+
+/// Runs to the end from `state` (fresh or resumed).
+void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter);
+
+/// Re-tests a genome on `retest.trials` fresh trials seeded from `seedBase`.
+RetestResult runRetest(const ExperimentConfig& experiment, const controller::ControllerLayout& layout,
+                       const controller::ControllerGenome& genome, const Retest& retest, std::uint64_t runSeed,
+                       int stage, int retestIndex, Evaluator& evaluator);
+
+} // namespace evolution

@@ -1,0 +1,86 @@
+// evolution/task.h: the tasks and one trial, where sim and controller meet (SPEC sections 2 and 4.2).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "controller/layered_controller.h"
+#include "evolution/ga_config.h"
+#include "sim/types.h"
+#include "sim/world_config.h"
+
+namespace sim { class World; }
+
+namespace evolution {
+
+/// The two task families of the paper.
+enum class TaskKind {
+    Phototaxis,  ///< PHOTO: reach the light named by the conditional input; f = 1 - mean distance / diagonal
+    Learning,    ///< LEARN: touch the unnamed target; f = right touches - wrong touches
+};
+
+/// One task: its kind, length, obstacles and how the target is drawn.
+struct TaskConfig {
+    TaskKind kind = TaskKind::Phototaxis;
+    int steps = 200;                 ///< [P] 200 for PHOTO, 400 for LEARN
+    int obstacles = 10;              ///< overrides WorldConfig::obstacleCount (0: PHOTO-free)
+    double targetAProbability = 0.5; ///< [P] 0.5; 2/3 in E1b
+
+    /// Throws common::Error naming the field.
+    void validate() const;
+};
+
+TaskKind parseTaskKind(const std::string& text);  ///< "phototaxis" / "learning"
+const char* toString(TaskKind kind);
+/// The paper's defaults for a kind: PHOTO 200 steps, LEARN 400 steps.
+TaskConfig defaultTask(TaskKind kind, int obstacles);
+
+/// The outcome of one trial: the fitness and the raw figures behind it.
+struct TrialResult {
+    double fitness = 0.0;       ///< higher is better
+    double meanDistance = 0.0;  ///< cm, mean over steps 1..T of the robot-to-target distance
+    int rightTouches = 0;
+    int wrongTouches = 0;
+    int collisions = 0;
+    sim::LightId target = sim::LightId::A;
+};
+
+/// What one step looked like, for traces (replay --trace) and diagnostics.
+struct StepView {
+    int step = 0;                               ///< 1-based control step just taken
+    const sim::World* world = nullptr;          ///< after the step
+    const double* external = nullptr;           ///< the controller's external inputs this step
+    const controller::ControllerState* state = nullptr;  ///< every layer's activations and plastic weights
+    controller::ControlOutput output;           ///< wheel command and driving layer
+    sim::StepEvents events;
+};
+
+/// Receives every step of a trial; the default does nothing.
+class StepObserver {
+public:
+    virtual ~StepObserver() = default;
+    /// Called once before the first step with the fresh world.
+    virtual void onStart(const sim::World& world) { (void)world; }
+    virtual void onStep(const StepView& view) = 0;
+};
+
+/// Everything a trial needs besides the controller and the seed.
+struct TrialContext {
+    sim::WorldConfig world;
+    TaskConfig task;
+};
+
+/// Builds the controller's external input vector (controller::ExternalInput order) from the readings.
+/// PHOTO: feedback 0 and the conditional input = 1 if the target is B; LEARN: conditional 0 (not given).
+void externalInputs(const sim::Readings& readings, TaskKind kind, sim::LightId target, double* out);
+
+/// Runs one trial from `trialSeed`: the target, the world and the plastic weights all derive from it,
+/// so the result depends only on (controller, context, trialSeed).
+TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& context, std::uint64_t trialSeed,
+                     StepObserver* observer = nullptr);
+
+/// Aggregates trial fitnesses (min or mean). Non-finite values propagate as NaN.
+double aggregate(const std::vector<TrialResult>& trials, Aggregation aggregation);
+
+} // namespace evolution

@@ -1,0 +1,175 @@
+// evolution/src/experiment.cpp: stage layouts, validation and the seed hierarchy.
+#include "evolution/experiment.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "common/error.h"
+#include "common/rng.h"
+
+namespace evolution {
+
+namespace {
+
+// Seed-stream tags, so that the streams of one run never coincide.
+constexpr std::uint64_t kTrialTag = 0x7472;
+constexpr std::uint64_t kBreedTag = 0x6272;
+constexpr std::uint64_t kInitTag = 0x696e;
+constexpr std::uint64_t kRetestTag = 0x7274;
+
+std::string stageLabel(const ExperimentConfig& experiment, int stageIndex)
+{
+    std::ostringstream label;
+    label << "stages[" << stageIndex << "] '" << experiment.stages[static_cast<std::size_t>(stageIndex)].name << "'";
+    return label.str();
+}
+
+bool hasLayer(const controller::ControllerLayout& layout, const std::string& name)
+{
+    return std::any_of(layout.layers.begin(), layout.layers.end(),
+                       [&](const controller::LayerSpec& spec) { return spec.name == name; });
+}
+
+std::string layerNames(const controller::ControllerLayout& layout)
+{
+    std::string names;
+    for (const controller::LayerSpec& spec : layout.layers) names += (names.empty() ? "" : ", ") + spec.name;
+    return names;
+}
+
+} // namespace
+
+Inherit parseInherit(const std::string& text)
+{
+    if (text == "none") return Inherit::None;
+    if (text == "population") return Inherit::Population;
+    if (text == "best") return Inherit::Best;
+    throw common::Error("expected \"none\", \"population\" or \"best\", got \"" + text + "\"");
+}
+
+const char* toString(Inherit inherit)
+{
+    switch (inherit) {
+    case Inherit::None: return "none";
+    case Inherit::Population: return "population";
+    case Inherit::Best: return "best";
+    }
+    return "none";
+}
+
+controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
+{
+    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
+    controller::PaperLayoutOptions options = experiment.layoutOptions;
+    std::string name = stage.controller;
+    // SPEC A7: the conditional input takes the feedback slot of Mono-9 in the phototaxis experiments.
+    if (name == "mono-conditional") {
+        name = "mono";
+        options.monoConditionalInFeedbackSlot = true;
+    }
+    controller::ControllerLayout layout = controller::paperLayout(name, options);
+    if (!stage.connectionLayers) layout.connectionPairs.clear();
+    return layout;
+}
+
+std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex)
+{
+    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
+    const controller::ControllerLayout layout = stageLayout(experiment, stageIndex);
+    std::vector<bool> mutableLayers;
+    for (const controller::LayerSpec& spec : layout.layers) {
+        const bool frozen = std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) != stage.frozen.end();
+        mutableLayers.push_back(!frozen);
+    }
+    return mutableLayers;
+}
+
+TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task)
+{
+    TrialContext context;
+    context.world = experiment.world;
+    context.task = task;
+    return context;
+}
+
+void ExperimentConfig::validate() const
+{
+    if (runs < 1 || runs > 100000) {
+        throw common::Error("runs = " + std::to_string(runs) + ": expected 1..100000");
+    }
+    ga.validate();
+    world.validate();
+    plasticity.validate();
+    if (stages.empty()) throw common::Error("stages: expected at least one stage");
+    for (int s = 0; s < static_cast<int>(stages.size()); ++s) {
+        const StageConfig& stage = stages[static_cast<std::size_t>(s)];
+        const std::string label = stageLabel(*this, s);
+        controller::ControllerLayout layout;
+        try {
+            layout = stageLayout(*this, s);
+            stage.task.validate();
+            for (const Retest& retest : stage.retests) {
+                retest.task.validate();
+                if (retest.trials < 1 || retest.trials > 1000000)
+                    throw common::Error("retest '" + retest.name + "'.trials: expected 1..1000000");
+            }
+        } catch (const common::Error& e) {
+            throw common::Error(label + ": " + e.what());
+        }
+        if (stage.generations < 1 || stage.generations > 1000000)
+            throw common::Error(label + ".generations = " + std::to_string(stage.generations) + ": expected 1..1000000");
+        for (const std::string& name : stage.frozen) {
+            if (!hasLayer(layout, name))
+                throw common::Error(label + ".frozen: no layer named '" + name + "' in " + stage.controller +
+                                    " (layers: " + layerNames(layout) + ")");
+        }
+        for (const Retest& retest : stage.retests) {
+            for (const std::string& name : retest.lesion) {
+                if (!hasLayer(layout, name))
+                    throw common::Error(label + ".retests '" + retest.name + "'.lesion: no layer named '" + name +
+                                        "' (layers: " + layerNames(layout) + ")");
+            }
+        }
+        if (stage.connectionLayers && layout.connectionPairs.empty())
+            throw common::Error(label + ".connectionLayers: " + stage.controller + " has no connection layers");
+        if (stage.stopRule && stage.stopRule->generations < 1)
+            throw common::Error(label + ".stopRule.generations: expected >= 1");
+        if (s == 0 && stage.inherit != Inherit::None)
+            throw common::Error(label + ".inherit: the first stage has nothing to inherit; expected \"none\"");
+        if (s > 0 && stage.inherit == Inherit::Population) {
+            const controller::ControllerLayout previous = stageLayout(*this, s - 1);
+            if (previous.layers != layout.layers)
+                throw common::Error(label + ".inherit: \"population\" needs the previous stage's controller (" +
+                                    stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
+        }
+    }
+}
+
+std::uint64_t runSeed(std::uint64_t experimentSeed, int run)
+{
+    return common::deriveSeed({experimentSeed, static_cast<std::uint64_t>(run)});
+}
+
+std::uint64_t trialSeed(std::uint64_t seed, int stage, int generation, int trial)
+{
+    return common::deriveSeed({seed, kTrialTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(generation),
+                               static_cast<std::uint64_t>(trial)});
+}
+
+std::uint64_t breedSeed(std::uint64_t seed, int stage, int generation)
+{
+    return common::deriveSeed({seed, kBreedTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(generation)});
+}
+
+std::uint64_t initSeed(std::uint64_t seed, int stage)
+{
+    return common::deriveSeed({seed, kInitTag, static_cast<std::uint64_t>(stage)});
+}
+
+std::uint64_t retestSeed(std::uint64_t seed, int stage, int retest, int trial)
+{
+    return common::deriveSeed({seed, kRetestTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(retest),
+                               static_cast<std::uint64_t>(trial)});
+}
+
+} // namespace evolution

@@ -1,0 +1,277 @@
+// evolution/src/run.cpp: the generation loop of one run, as a resumable state machine.
+#include "evolution/run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "common/rng.h"
+#include "evolution/ga.h"
+#include "evolution/operators.h"
+
+namespace evolution {
+
+namespace {
+
+using controller::ControllerGenome;
+using controller::ControllerLayout;
+
+const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
+{
+    return experiment.stages[static_cast<std::size_t>(stage)];
+}
+
+// The first population of a stage, from its inheritance rule.
+std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const RunState& state)
+{
+    const int s = state.stage;
+    const StageConfig& stage = stageOf(experiment, s);
+    const ControllerLayout layout = stageLayout(experiment, s);
+    const int n = experiment.ga.population;
+    if (stage.inherit == Inherit::Population) return state.population;  // carried over by endStage
+
+    const ControllerGenome* parent = nullptr;
+    ControllerLayout parentLayout;
+    if (stage.inherit == Inherit::Best) {
+        parent = &state.finished.back().best;
+        parentLayout = stageLayout(experiment, s - 1);
+    }
+    std::vector<ControllerGenome> population(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+        common::Rng rng(common::deriveSeed({initSeed(state.seed, s), static_cast<std::uint64_t>(i)}));
+        ControllerGenome& genome = population[static_cast<std::size_t>(i)];
+        for (const controller::LayerSpec& spec : layout.layers) {
+            const controller::LayerGenome fresh = randomLayer(spec.shape, rng);  // drawn always: stable streams
+            const controller::LayerGenome* inherited = nullptr;
+            if (parent) {
+                for (std::size_t k = 0; k < parentLayout.layers.size(); ++k) {
+                    if (parentLayout.layers[k].name == spec.name && parentLayout.layers[k].shape == spec.shape)
+                        inherited = &parent->layers[k];
+                }
+            }
+            genome.layers.push_back(inherited ? *inherited : fresh);
+        }
+        for (const auto& [from, to] : layout.connectionPairs) {
+            const controller::ConnectionLayer* inherited = nullptr;
+            if (parent) {
+                for (const controller::ConnectionLayer& c : parent->connectionLayers)
+                    if (c.fromLayer == from && c.toLayer == to) inherited = &c;
+            }
+            controller::ConnectionLayer empty;
+            empty.fromLayer = from;
+            empty.toLayer = to;
+            genome.connectionLayers.push_back(inherited ? *inherited : empty);  // [P] empty at the start
+        }
+    }
+    return population;
+}
+
+double median(std::vector<double> values)
+{
+    if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::sort(values.begin(), values.end());
+    const std::size_t mid = values.size() / 2;
+    return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
+GenerationStats computeStats(const RunState& state, const std::vector<Evaluation>& evaluations,
+                             const std::vector<ControllerGenome>& population, int bestIndex)
+{
+    GenerationStats stats;
+    stats.run = state.run;
+    stats.stage = state.stage;
+    stats.generation = state.generation;
+    std::vector<double> finite;
+    for (const Evaluation& e : evaluations) {
+        if (std::isfinite(e.fitness)) finite.push_back(e.fitness);
+        else ++stats.nonFinite;
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    stats.best = finite.empty() ? nan : *std::max_element(finite.begin(), finite.end());
+    stats.worst = finite.empty() ? nan : *std::min_element(finite.begin(), finite.end());
+    double sum = 0.0;
+    for (double f : finite) sum += f;
+    stats.mean = finite.empty() ? nan : sum / static_cast<double>(finite.size());
+    stats.median = median(finite);
+    const std::vector<TrialResult>& trials = evaluations[static_cast<std::size_t>(bestIndex)].trials;
+    for (const TrialResult& t : trials) {
+        stats.bestMeanDistance += t.meanDistance;
+        stats.bestRightTouches += t.rightTouches;
+        stats.bestWrongTouches += t.wrongTouches;
+        stats.bestCollisions += t.collisions;
+    }
+    const double count = static_cast<double>(trials.size());
+    stats.bestMeanDistance /= count;
+    stats.bestRightTouches /= count;
+    stats.bestWrongTouches /= count;
+    stats.bestCollisions /= count;
+    if (!population.empty()) {
+        stats.meanConnections.assign(population.front().connectionLayers.size(), 0.0);
+        for (const ControllerGenome& genome : population) {
+            for (std::size_t c = 0; c < genome.connectionLayers.size(); ++c)
+                stats.meanConnections[c] += static_cast<double>(genome.connectionLayers[c].connections.size());
+        }
+        for (double& m : stats.meanConnections) m /= static_cast<double>(population.size());
+    }
+    return stats;
+}
+
+void endStage(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
+{
+    StageResult result = *state.current;
+    const StageConfig& stage = stageOf(experiment, state.stage);
+    const ControllerLayout layout = stageLayout(experiment, state.stage);
+    for (int r = 0; r < static_cast<int>(stage.retests.size()); ++r) {
+        result.retests.push_back(runRetest(experiment, layout, result.best, stage.retests[static_cast<std::size_t>(r)],
+                                           state.seed, state.stage, r, evaluator));
+    }
+    state.finished.push_back(result);
+    state.current.reset();
+    reporter.onStageEnd(state, result);
+    ++state.stage;
+    state.generation = 0;
+    state.stopStreak = 0;
+    // An incremental next stage carries this population on; any other starts afresh.
+    const bool carry = state.stage < static_cast<int>(experiment.stages.size()) &&
+                       stageOf(experiment, state.stage).inherit == Inherit::Population;
+    if (!carry) state.population.clear();
+}
+
+} // namespace
+
+void ReporterList::onGenerationStart(const RunState& state)
+{
+    for (Reporter* r : m_reporters) r->onGenerationStart(state);
+}
+
+void ReporterList::onEvaluated(const RunState& state, const std::vector<Evaluation>& evaluations)
+{
+    for (Reporter* r : m_reporters) r->onEvaluated(state, evaluations);
+}
+
+void ReporterList::onGenerationEnd(const RunState& state, const GenerationStats& stats)
+{
+    for (Reporter* r : m_reporters) r->onGenerationEnd(state, stats);
+}
+
+void ReporterList::onStageEnd(const RunState& state, const StageResult& result)
+{
+    for (Reporter* r : m_reporters) r->onStageEnd(state, result);
+}
+
+RunState startRun(const ExperimentConfig& experiment, int run)
+{
+    RunState state;
+    state.run = run;
+    state.seed = runSeed(experiment.seed, run);
+    return state;
+}
+
+bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
+{
+    if (state.done(experiment)) return false;
+    const auto start = std::chrono::steady_clock::now();
+    const StageConfig& stage = stageOf(experiment, state.stage);
+    const ControllerLayout layout = stageLayout(experiment, state.stage);
+    if (state.generation == 0 && (state.population.empty() || stage.inherit != Inherit::Population)) {
+        state.population = initialPopulation(experiment, state);
+    }
+    reporter.onGenerationStart(state);
+
+    EvaluationBatch batch;
+    batch.layout = &layout;
+    batch.genomes = &state.population;
+    batch.plasticity = experiment.plasticity;
+    batch.context = stageContext(experiment, stage.task);
+    batch.aggregation = experiment.ga.aggregation;
+    for (int t = 0; t < experiment.ga.trials; ++t)
+        batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, state.generation, t));
+    std::vector<Evaluation> evaluations;
+    evaluator.evaluate(batch, evaluations);
+    state.evaluations += static_cast<std::int64_t>(evaluations.size() * batch.trialSeeds.size());
+    reporter.onEvaluated(state, evaluations);
+
+    std::vector<double> fitness;
+    for (const Evaluation& e : evaluations) fitness.push_back(e.fitness);
+    const int bestIndex = rankPopulation(fitness).front();
+    GenerationStats stats = computeStats(state, evaluations, state.population, bestIndex);
+    stats.evaluations = state.evaluations;
+
+    StageResult current;
+    current.stage = state.stage;
+    current.best = state.population[static_cast<std::size_t>(bestIndex)];
+    current.bestFitness = fitness[static_cast<std::size_t>(bestIndex)];
+    current.finalMean = stats.mean;
+    current.bestTrials = evaluations[static_cast<std::size_t>(bestIndex)].trials;
+    current.bestTrialSeeds = batch.trialSeeds;
+    current.generations = state.generation + 1;
+    state.current = current;
+
+    if (stage.stopRule && stats.best >= stage.stopRule->threshold) ++state.stopStreak;
+    else state.stopStreak = 0;
+    const bool lastGeneration = state.generation + 1 >= stage.generations ||
+                                (stage.stopRule && state.stopStreak >= stage.stopRule->generations);
+
+    breed(state.population, fitness, layout, stageMutableLayers(experiment, state.stage), stage.connectionLayers,
+          experiment.ga, breedSeed(state.seed, state.stage, state.generation));
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.history.push_back(stats);
+    ++state.generation;
+    if (lastGeneration) endStage(experiment, state, evaluator, reporter);
+    reporter.onGenerationEnd(state, stats);
+    return true;
+}
+
+void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
+{
+    while (stepRun(experiment, state, evaluator, reporter)) {
+    }
+}
+
+RetestResult runRetest(const ExperimentConfig& experiment, const ControllerLayout& layout,
+                       const ControllerGenome& genome, const Retest& retest, std::uint64_t seed, int stage,
+                       int retestIndex, Evaluator& evaluator)
+{
+    std::vector<ControllerGenome> genomes{genome};
+    EvaluationBatch batch;
+    batch.layout = &layout;
+    batch.genomes = &genomes;
+    batch.plasticity = experiment.plasticity;
+    batch.context = stageContext(experiment, retest.task);
+    batch.aggregation = Aggregation::Mean;
+    batch.lesioned.assign(layout.layers.size(), false);
+    for (const std::string& name : retest.lesion) {
+        for (std::size_t k = 0; k < layout.layers.size(); ++k)
+            if (layout.layers[k].name == name) batch.lesioned[k] = true;
+    }
+    for (int t = 0; t < retest.trials; ++t) batch.trialSeeds.push_back(retestSeed(seed, stage, retestIndex, t));
+    std::vector<Evaluation> evaluations;
+    evaluator.evaluate(batch, evaluations);
+    const std::vector<TrialResult>& trials = evaluations.front().trials;
+
+    RetestResult result;
+    result.name = retest.name;
+    result.trials = retest.trials;
+    result.mean = evaluations.front().fitness;
+    int groups = 0;
+    double groupSum = 0.0;
+    for (std::size_t g = 0; g + 5 <= trials.size(); g += 5) {
+        double worst = std::numeric_limits<double>::infinity();
+        for (std::size_t k = g; k < g + 5; ++k) worst = std::min(worst, trials[k].fitness);
+        groupSum += worst;
+        ++groups;
+    }
+    result.worstOf5Mean = groups ? groupSum / groups : std::numeric_limits<double>::quiet_NaN();
+    for (const TrialResult& t : trials) {
+        result.meanDistance += t.meanDistance;
+        result.meanRightTouches += t.rightTouches;
+        result.meanWrongTouches += t.wrongTouches;
+    }
+    result.meanDistance /= static_cast<double>(trials.size());
+    result.meanRightTouches /= static_cast<double>(trials.size());
+    result.meanWrongTouches /= static_cast<double>(trials.size());
+    return result;
+}
+
+} // namespace evolution

@@ -1,0 +1,278 @@
+// Tests for evolution/run.h, evaluator.h, experiment.h and task.h: whole runs, determinism, resume.
+#include "evolution/run.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "common/error.h"
+#include "evolution/operators.h"
+
+namespace evolution {
+namespace {
+
+// A small three-stage layered experiment: the paper's schedule at a test's scale.
+ExperimentConfig tinyLayered(int generations = 3)
+{
+    ExperimentConfig experiment;
+    experiment.name = "tiny-layered";
+    experiment.seed = 42;
+    experiment.runs = 1;
+    experiment.ga.population = 10;
+    experiment.ga.elites = 2;
+    experiment.ga.trials = 3;
+    StageConfig photo;
+    photo.name = "phototaxis";
+    photo.controller = "L1";
+    photo.task = defaultTask(TaskKind::Phototaxis, 0);
+    photo.task.steps = 60;
+    photo.generations = generations;
+    StageConfig avoid = photo;
+    avoid.name = "avoidance";
+    avoid.controller = "L1+L2";
+    avoid.task.obstacles = 10;
+    avoid.inherit = Inherit::Best;
+    avoid.frozen = {"phototaxis"};
+    StageConfig learn;
+    learn.name = "learning";
+    learn.controller = "L1+L2+L3";
+    learn.task = defaultTask(TaskKind::Learning, 10);
+    learn.task.steps = 80;
+    learn.generations = generations;
+    learn.inherit = Inherit::Best;
+    learn.frozen = {"phototaxis", "avoidance"};
+    Retest retest;
+    retest.name = "learning";
+    retest.task = learn.task;
+    retest.trials = 10;
+    learn.retests.push_back(retest);
+    experiment.stages = {photo, avoid, learn};
+    return experiment;
+}
+
+class Recorder : public Reporter {
+public:
+    void onGenerationEnd(const RunState&, const GenerationStats& stats) override { rows.push_back(stats); }
+    std::vector<GenerationStats> rows;
+};
+
+RunState runWith(const ExperimentConfig& experiment, Evaluator& evaluator)
+{
+    RunState state = startRun(experiment, 0);
+    Reporter none;
+    finishRun(experiment, state, evaluator, none);
+    return state;
+}
+
+void expectSameResults(const RunState& a, const RunState& b)
+{
+    ASSERT_EQ(a.history.size(), b.history.size());
+    for (std::size_t i = 0; i < a.history.size(); ++i) {
+        // Bitwise, not approximately: the same seed must give the same numbers.
+        EXPECT_EQ(0, std::memcmp(&a.history[i].best, &b.history[i].best, sizeof(double))) << "row " << i;
+        EXPECT_EQ(0, std::memcmp(&a.history[i].mean, &b.history[i].mean, sizeof(double))) << "row " << i;
+        EXPECT_EQ(a.history[i].bestMeanDistance, b.history[i].bestMeanDistance);
+    }
+    ASSERT_EQ(a.finished.size(), b.finished.size());
+    for (std::size_t s = 0; s < a.finished.size(); ++s) {
+        EXPECT_EQ(a.finished[s].best, b.finished[s].best) << "stage " << s;
+        EXPECT_EQ(a.finished[s].bestFitness, b.finished[s].bestFitness);
+        ASSERT_EQ(a.finished[s].retests.size(), b.finished[s].retests.size());
+        for (std::size_t r = 0; r < a.finished[s].retests.size(); ++r)
+            EXPECT_EQ(a.finished[s].retests[r].mean, b.finished[s].retests[r].mean);
+    }
+    EXPECT_EQ(a.population, b.population);
+}
+
+TEST(Run, LayeredStagesFreezeInheritAndFinish)
+{
+    const ExperimentConfig experiment = tinyLayered();
+    auto evaluator = makeSerialEvaluator();
+    Recorder recorder;
+    RunState state = startRun(experiment, 0);
+    finishRun(experiment, state, *evaluator, recorder);
+    ASSERT_TRUE(state.done(experiment));
+    ASSERT_EQ(state.finished.size(), 3u);
+    EXPECT_EQ(recorder.rows.size(), 9u);
+    // Stage 2's best carries stage 1's best L1 byte for byte; stage 3 carries both.
+    EXPECT_EQ(state.finished[1].best.layers[0], state.finished[0].best.layers[0]);
+    EXPECT_EQ(state.finished[2].best.layers[0], state.finished[0].best.layers[0]);
+    EXPECT_EQ(state.finished[2].best.layers[1], state.finished[1].best.layers[1]);
+    EXPECT_EQ(state.finished[2].retests.size(), 1u);
+    EXPECT_EQ(state.finished[2].retests[0].trials, 10);
+    EXPECT_EQ(state.history.back().evaluations, 9 * 10 * 3);
+}
+
+TEST(Run, FitnessIsTheWorstTrial)
+{
+    const ExperimentConfig experiment = tinyLayered(1);
+    auto evaluator = makeSerialEvaluator();
+    const RunState state = runWith(experiment, *evaluator);
+    for (const StageResult& stage : state.finished) {
+        double worst = 1e300;
+        for (const TrialResult& t : stage.bestTrials) worst = std::min(worst, t.fitness);
+        EXPECT_EQ(stage.bestFitness, worst);
+        EXPECT_EQ(stage.bestTrials.size(), 3u);
+    }
+}
+
+TEST(Run, BitIdenticalWithOneTwoAndFourThreads)
+{
+    const ExperimentConfig experiment = tinyLayered();
+    auto serial = makeSerialEvaluator();
+    auto two = makeThreadPoolEvaluator(2);
+    auto four = makeThreadPoolEvaluator(4);
+    const RunState a = runWith(experiment, *serial);
+    const RunState b = runWith(experiment, *two);
+    const RunState c = runWith(experiment, *four);
+    expectSameResults(a, b);
+    expectSameResults(a, c);
+}
+
+TEST(Run, TenGenerationsEqualFivePlusResumePlusFive)
+{
+    ExperimentConfig experiment = tinyLayered();
+    experiment.stages.resize(1);
+    experiment.stages[0].generations = 10;
+    auto evaluator = makeSerialEvaluator();
+    const RunState straight = runWith(experiment, *evaluator);
+
+    Reporter none;
+    RunState first = startRun(experiment, 0);
+    for (int g = 0; g < 5; ++g) ASSERT_TRUE(stepRun(experiment, first, *evaluator, none));
+    RunState resumed = first;  // what a checkpoint holds (the JSON round trip is tested in json_io_test)
+    finishRun(experiment, resumed, *evaluator, none);
+    expectSameResults(straight, resumed);
+}
+
+TEST(Run, IncrementalCarriesThePopulationOn)
+{
+    ExperimentConfig experiment = tinyLayered(2);
+    experiment.stages.resize(2);
+    experiment.stages[0].controller = "mono-conditional";
+    experiment.stages[1].controller = "mono-conditional";
+    experiment.stages[1].inherit = Inherit::Population;
+    experiment.stages[1].frozen.clear();
+    auto evaluator = makeSerialEvaluator();
+    Reporter none;
+    RunState state = startRun(experiment, 0);
+    stepRun(experiment, state, *evaluator, none);
+    stepRun(experiment, state, *evaluator, none);  // ends stage 0
+    ASSERT_EQ(state.stage, 1);
+    const std::vector<controller::ControllerGenome> carried = state.population;
+    ASSERT_EQ(carried.size(), 10u);
+    Recorder recorder;
+    // The first generation of stage 1 evaluates exactly the population bred at the end of stage 0.
+    class Capture : public Reporter {
+    public:
+        void onGenerationStart(const RunState& s) override { population = s.population; }
+        std::vector<controller::ControllerGenome> population;
+    } capture;
+    stepRun(experiment, state, *evaluator, capture);
+    EXPECT_EQ(capture.population, carried);
+}
+
+TEST(Run, MergingStartsFromClonesWithEmptyConnectionLayers)
+{
+    ExperimentConfig experiment = tinyLayered(1);
+    StageConfig merge = experiment.stages[2];
+    merge.name = "merging";
+    merge.frozen.clear();
+    merge.connectionLayers = true;
+    merge.retests.clear();
+    experiment.stages.push_back(merge);
+    auto evaluator = makeSerialEvaluator();
+    Reporter none;
+    RunState state = startRun(experiment, 0);
+    for (int g = 0; g < 3; ++g) stepRun(experiment, state, *evaluator, none);
+    ASSERT_EQ(state.stage, 3);
+    class Capture : public Reporter {
+    public:
+        void onGenerationStart(const RunState& s) override { population = s.population; }
+        std::vector<controller::ControllerGenome> population;
+    } capture;
+    stepRun(experiment, state, *evaluator, capture);
+    ASSERT_EQ(capture.population.size(), 10u);
+    for (const controller::ControllerGenome& genome : capture.population) {
+        EXPECT_EQ(genome.layers, state.finished[2].best.layers);
+        ASSERT_EQ(genome.connectionLayers.size(), 2u);
+        for (const auto& layer : genome.connectionLayers) EXPECT_TRUE(layer.connections.empty());
+    }
+}
+
+TEST(ExperimentValidate, ErrorsNameTheStageAndField)
+{
+    ExperimentConfig experiment = tinyLayered();
+    experiment.stages[1].frozen = {"photo"};
+    try {
+        experiment.validate();
+        FAIL() << "expected an error";
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("stages[1] 'avoidance'.frozen"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("'photo'"), std::string::npos) << e.what();
+    }
+    experiment = tinyLayered();
+    experiment.stages[2].generations = 0;
+    EXPECT_THROW(experiment.validate(), common::Error);
+    experiment = tinyLayered();
+    experiment.stages[0].inherit = Inherit::Best;
+    try {
+        experiment.validate();
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("stages[0] 'phototaxis'.inherit"), std::string::npos) << e.what();
+    }
+    experiment = tinyLayered();
+    experiment.ga.population = 11;
+    try {
+        experiment.validate();
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("ga.population"), std::string::npos) << e.what();
+    }
+    experiment = tinyLayered();
+    experiment.stages[1].controller = "L9";
+    EXPECT_THROW(experiment.validate(), common::Error);
+}
+
+TEST(Task, PhototaxisScoresOneMinusMeanDistanceOverDiagonal)
+{
+    // A controller that does not move: the distance never changes, so f = 1 - d0 / diagonal exactly.
+    const controller::ControllerLayout layout = controller::l1Layout();
+    controller::ControllerGenome genome;
+    common::Rng rng(3);
+    genome.layers.push_back(randomLayer(layout.layers[0].shape, rng));
+    for (auto& gene : genome.layers[0].synapses) gene.weight = 0.0;
+    const controller::Controller still = controller::Controller::build(layout, genome);
+    TrialContext context;
+    context.task = defaultTask(TaskKind::Phototaxis, 0);
+    const TrialResult result = runTrial(still, context, 77);
+    EXPECT_NEAR(result.fitness, 1.0 - result.meanDistance / std::hypot(100.0, 100.0), 1e-12);
+    EXPECT_GT(result.meanDistance, 15.0);  // the robot starts >= 15 cm from both lights
+    EXPECT_EQ(result.rightTouches + result.wrongTouches, 0);
+    // Same seed, same result, bit for bit.
+    EXPECT_EQ(runTrial(still, context, 77).meanDistance, result.meanDistance);
+}
+
+TEST(Task, ExternalInputsFollowTheDocumentedOrder)
+{
+    sim::Readings readings;
+    readings.light = {0.1, 0.2};
+    readings.ir = {0.3, 0.4, 0.5};
+    readings.contact = {1.0, 0.0};
+    readings.feedback = -1.0;
+    double photo[9];
+    externalInputs(readings, TaskKind::Phototaxis, sim::LightId::B, photo);
+    EXPECT_EQ(photo[controller::kLightB], 0.2);
+    EXPECT_EQ(photo[controller::kIrRight], 0.5);
+    EXPECT_EQ(photo[controller::kFeedback], 0.0);  // PHOTO has no feedback
+    EXPECT_EQ(photo[controller::kConditional], 1.0);
+    double learn[9];
+    externalInputs(readings, TaskKind::Learning, sim::LightId::B, learn);
+    EXPECT_EQ(learn[controller::kFeedback], -1.0);
+    EXPECT_EQ(learn[controller::kConditional], 0.0);  // LEARN does not tell the target
+}
+
+} // namespace
+} // namespace evolution
