@@ -2,6 +2,7 @@
 add_library(sim
   src/world_config.cpp
   src/world.cpp
+  src/placement.cpp
 )
 add_library(sim::sim ALIAS sim)
 target_include_directories(sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

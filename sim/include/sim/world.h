@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "sim/types.h"
@@ -15,6 +16,12 @@ namespace sim {
 struct TrialSetup {
     LightId target = LightId::A;           ///< the light the robot should reach or touch
     LightMode lightMode = LightMode::Static;
+    /// Hand-made scenes (tests, replays of drawn layouts): each given part replaces its random draw and is
+    /// taken as given, not checked against the placement rule. Parts left empty are drawn as usual, in the
+    /// usual order, so they still satisfy their constraints against the given parts.
+    std::optional<std::vector<Obstacle>> obstacles;  ///< replaces the obstacleCount random rectangles
+    std::optional<std::array<Vec2, 2>> lights;       ///< positions of lights A and B, cm
+    std::optional<Pose> robotStart;                  ///< the robot's start pose
 };
 
 /// A fresh world per trial, built from (config, seed, setup): the same inputs give a bit-identical

@@ -29,7 +29,7 @@ struct WorldConfig {
     int physicsSubsteps = 1;          ///< b2World::Step calls per control step, each controlPeriod/substeps
     int velocityIterations = 8;       ///< Box2D solver iterations
     int positionIterations = 3;       ///< Box2D solver iterations
-    bool continuousPhysics = false;   ///< Box2D TOI; off: the robot moves at most 2 cm per step (see docs)
+    bool continuousPhysics = true;    ///< Box2D TOI; off, a robot at 2 cm/step sinks up to ~2 cm into a wall (measured)
     CollisionMode collisionMode = CollisionMode::Stop;
     int haltSteps = 0;                ///< after a new collision the robot cannot translate for this many steps
 

@@ -1,0 +1,121 @@
+// sim/src/placement.cpp: rejection sampling of obstacles, lights and the robot's start (SPEC section 4).
+#include "placement.h"
+
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "common/error.h"
+#include "geometry.h"
+
+namespace sim::detail {
+
+namespace {
+
+std::string num(double value)
+{
+    std::ostringstream out;
+    out << value;
+    return out.str();
+}
+
+[[noreturn]] void fail(const std::string& what, const WorldConfig& config, const std::string& advice)
+{
+    throw common::Error("world placement: could not place " + what + " within world.placementAttempts = " +
+                        std::to_string(config.placementAttempts) + " tries; " + advice);
+}
+
+const char* lightName(int index) { return index == 0 ? "light A" : "light B"; }
+
+} // namespace
+
+double distanceToObstacles(Vec2 p, const std::vector<Obstacle>& obstacles)
+{
+    double best = std::numeric_limits<double>::infinity();
+    for (const Obstacle& o : obstacles) best = std::min(best, distanceToRectangle(p, o));
+    return best;
+}
+
+std::vector<Obstacle> placeObstacles(const WorldConfig& config, common::Rng& rng)
+{
+    std::vector<Obstacle> placed;
+    placed.reserve(static_cast<std::size_t>(config.obstacleCount));
+    for (int i = 0; i < config.obstacleCount; ++i) {
+        bool ok = false;
+        for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
+            Obstacle o;
+            o.halfWidth = 0.5 * rng.uniform(config.obstacleMinSide, config.obstacleMaxSide);
+            o.halfHeight = 0.5 * rng.uniform(config.obstacleMinSide, config.obstacleMaxSide);
+            o.angle = rng.uniform(0.0, std::numbers::pi);
+            const Vec2 e = boundingHalfExtents(o);
+            // The centre range keeps the whole rotated rectangle inside the arena; the draws are made
+            // even when it is empty, so the stream does not depend on which attempts fit.
+            const double ux = rng.uniform();
+            const double uy = rng.uniform();
+            if (2.0 * e.x > config.arenaWidth || 2.0 * e.y > config.arenaHeight) continue;
+            o.centre = {e.x + ux * (config.arenaWidth - 2.0 * e.x), e.y + uy * (config.arenaHeight - 2.0 * e.y)};
+            ok = true;
+            for (const Obstacle& other : placed) {
+                if (rectanglesOverlap(o, other)) {
+                    ok = false;
+                    break;
+                }
+            }
+            if (ok) placed.push_back(o);
+        }
+        if (!ok) {
+            fail("obstacle " + std::to_string(i + 1) + " of world.obstacleCount = " +
+                     std::to_string(config.obstacleCount) + " inside the arena without overlapping the others",
+                 config, "lower world.obstacleCount or world.obstacleMaxSide, or enlarge world.arenaWidth/arenaHeight");
+        }
+    }
+    return placed;
+}
+
+std::array<Vec2, 2> placeLights(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
+                                const std::optional<Vec2>& robot, common::Rng& rng)
+{
+    std::array<Vec2, 2> lights{};
+    const double c = config.lightClearance;
+    for (int i = 0; i < 2; ++i) {
+        bool ok = false;
+        for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
+            const Vec2 p{rng.uniform(c, config.arenaWidth - c), rng.uniform(c, config.arenaHeight - c)};
+            ok = 2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight &&
+                 distanceToObstacles(p, obstacles) >= c &&
+                 (i == 0 || distance(p, lights[0]) >= config.lightSeparation) &&
+                 (!robot || distance(p, *robot) >= config.robotLightDistance);
+            if (ok) lights[static_cast<std::size_t>(i)] = p;
+        }
+        if (!ok) {
+            std::string what = std::string(lightName(i)) + " at least world.lightClearance = " + num(c) +
+                               " cm from walls and obstacles";
+            if (i == 1) what += ", world.lightSeparation = " + num(config.lightSeparation) + " cm from light A";
+            if (robot) what += " and world.robotLightDistance = " + num(config.robotLightDistance) + " cm from the robot";
+            fail(what, config,
+                 "lower world.lightClearance, world.lightSeparation, world.robotLightDistance or world.obstacleCount");
+        }
+    }
+    return lights;
+}
+
+Pose placeRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
+                const std::array<Vec2, 2>& lights, common::Rng& rng)
+{
+    const double rim = config.robotRadius + config.robotClearance;  // centre's distance from walls and obstacles
+    for (int attempt = 0; attempt < config.placementAttempts; ++attempt) {
+        const Vec2 p{rng.uniform(rim, config.arenaWidth - rim), rng.uniform(rim, config.arenaHeight - rim)};
+        const bool ok = 2.0 * rim < config.arenaWidth && 2.0 * rim < config.arenaHeight &&
+                        distanceToObstacles(p, obstacles) >= rim &&
+                        distance(p, lights[0]) >= config.robotLightDistance &&
+                        distance(p, lights[1]) >= config.robotLightDistance;
+        if (ok) return {p.x, p.y, wrapAngle(rng.uniform(0.0, 2.0 * std::numbers::pi))};
+    }
+    fail("the robot with world.robotClearance = " + num(config.robotClearance) +
+             " cm from walls and obstacles and world.robotLightDistance = " + num(config.robotLightDistance) +
+             " cm from both lights",
+         config, "lower world.robotClearance, world.robotLightDistance or world.obstacleCount");
+}
+
+} // namespace sim::detail

@@ -1,0 +1,463 @@
+// sim/world.cpp: the Box2D-backed world of one trial (SPEC sections 4 and 9). Box2D stays in this file.
+#include "sim/world.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include <box2d/box2d.h>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "geometry.h"
+#include "placement.h"
+
+namespace sim {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Thickness of the four wall boxes outside the arena, cm: far more than the robot can sink in one step.
+constexpr double kWallThickness = 10.0;
+
+/// Friction of the robot and of every obstacle and wall in mode `stop`. Box2D mixes it as
+/// sqrt(f1 * f2) = 10, enough to cancel the tangential motion of a robot that hits a surface at up to
+/// atan(10) = 84 degrees from its normal inside the time-of-impact sub-step, where our own rule (below)
+/// cannot act. Mode `slide` uses 0.
+constexpr float kStopFriction = 10.0f;
+
+/// Tolerance between Box2D's float position and our double target, cm, below which a contact-free
+/// substep counts as free motion and the exact double target is kept. Float rounding of positions up
+/// to 100 cm is below 1e-5 cm; any contact response is orders of magnitude larger.
+constexpr double kFreeMotionTolerance = 1e-4;
+
+/// A translation counts as "into" a touching surface when its component along the outward normal is
+/// below minus this, cm per substep; so driving exactly along a wall is not stopped by rounding.
+constexpr double kIntoSurfaceTolerance = 1e-9;
+
+/// Seed-stream tags for common::deriveSeed: placement, light relocation and noise draw from independent
+/// streams, so switching noise on does not move the lights, and relocations do not depend on noise.
+constexpr std::uint64_t kPlacementStream = 1;
+constexpr std::uint64_t kRelocationStream = 2;
+constexpr std::uint64_t kNoiseStream = 3;
+
+b2Vec2 toB2(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
+
+/// Counts contacts that begin touching. Every contact involves the robot: it is the only dynamic body,
+/// and Box2D makes no contacts between static bodies.
+class ContactCounter : public b2ContactListener {
+public:
+    void BeginContact(b2Contact* /*contact*/) override { ++m_begun; }
+    int begun() const { return m_begun; }
+
+private:
+    int m_begun = 0;
+};
+
+/// Closest-hit ray cast: clipping with `return fraction` leaves the nearest fixture, since Box2D does not
+/// report fixtures in order; the robot's own fixture is filtered with -1.
+class ClosestHit : public b2RayCastCallback {
+public:
+    explicit ClosestHit(const b2Fixture* ignore) : m_ignore(ignore) {}
+
+    float ReportFixture(b2Fixture* fixture, const b2Vec2& /*point*/, const b2Vec2& /*normal*/,
+                        float fraction) override
+    {
+        if (fixture == m_ignore) return -1.0f;
+        m_hit = true;
+        m_fraction = fraction;
+        return fraction;
+    }
+
+    bool hit() const { return m_hit; }
+    float fraction() const { return m_fraction; }
+
+private:
+    const b2Fixture* m_ignore;
+    bool m_hit = false;
+    float m_fraction = 1.0f;
+};
+
+/// Finds whether a point lies inside (or on) any fixture but the robot's.
+class PointInside : public b2QueryCallback {
+public:
+    PointInside(const b2Fixture* ignore, b2Vec2 point) : m_ignore(ignore), m_point(point) {}
+
+    bool ReportFixture(b2Fixture* fixture) override
+    {
+        if (fixture != m_ignore && fixture->TestPoint(m_point)) {
+            m_inside = true;
+            return false;  // one is enough
+        }
+        return true;
+    }
+
+    bool inside() const { return m_inside; }
+
+private:
+    const b2Fixture* m_ignore;
+    b2Vec2 m_point;
+    bool m_inside = false;
+};
+
+/// The pose after moving for `dt` along the differential-drive arc with speed v and turn rate w.
+/// Chord form: length v*dt*sinc(w*dt/2) along heading + w*dt/2, which is exact for any w (w = 0 gives a
+/// straight line) and has no cancellation for small w.
+Pose advanceArc(const Pose& p, double v, double w, double dt)
+{
+    const double half = 0.5 * w * dt;
+    const double sinc = std::abs(half) < 1e-6 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
+    const double chord = v * dt * sinc;
+    const double direction = p.heading + half;
+    return {p.x + chord * std::cos(direction), p.y + chord * std::sin(direction), detail::wrapAngle(p.heading + w * dt)};
+}
+
+} // namespace
+
+struct World::Impl {
+    Impl(const WorldConfig& cfg, std::uint64_t seed, const TrialSetup& trial)
+        : config(cfg),
+          setup(trial),
+          relocationRng(common::deriveSeed({seed, kRelocationStream})),
+          noiseRng(common::deriveSeed({seed, kNoiseStream})),
+          world(b2Vec2(0.0f, 0.0f))
+    {
+    }
+
+    WorldConfig config;
+    TrialSetup setup;
+    common::Rng relocationRng;
+    common::Rng noiseRng;
+    b2World world;  // owns every body; destroyed with the Impl
+    ContactCounter contacts;
+    b2Body* robot = nullptr;
+    b2Fixture* robotFixture = nullptr;
+
+    std::vector<Obstacle> obstacles;
+    std::array<Vec2, 2> lights{};
+    Pose pose;  // in double; the body holds its float copy
+
+    int steps = 0;
+    int rightTouches = 0;
+    int wrongTouches = 0;
+    int collisions = 0;
+    int lightMoves = 0;
+    int haltRemaining = 0;
+    std::array<double, 2> pendingContact{};  // LEARN: flagged by a touch, read by the next sense()
+    double pendingFeedback = 0.0;
+    Readings readings;  // cached at the end of construction and of every step (noise needs the RNG)
+
+    float friction() const { return config.collisionMode == CollisionMode::Stop ? kStopFriction : 0.0f; }
+
+    void buildBodies();
+    void refreshContacts();
+    bool pointInsideStatic(b2Vec2 p) const;
+    void computeReadings();
+    double touchReach() const { return config.robotRadius + config.touchMargin; }
+};
+
+void World::Impl::buildBodies()
+{
+    world.SetAllowSleeping(false);  // a resting robot must still see its contacts updated
+    world.SetContinuousPhysics(config.continuousPhysics);
+    world.SetContactListener(&contacts);
+
+    b2FixtureDef staticFixture;
+    staticFixture.friction = friction();
+    staticFixture.restitution = 0.0f;
+
+    // Walls: four boxes just outside [0, W] x [0, H], long enough to close the corners.
+    {
+        b2BodyDef def;  // static by default
+        b2Body* walls = world.CreateBody(&def);
+        const double w = config.arenaWidth;
+        const double h = config.arenaHeight;
+        const double t = 0.5 * kWallThickness;
+        const struct { double cx, cy, hx, hy; } boxes[4] = {
+            {-t, 0.5 * h, t, 0.5 * h + 2 * t},     // left
+            {w + t, 0.5 * h, t, 0.5 * h + 2 * t},  // right
+            {0.5 * w, -t, 0.5 * w + 2 * t, t},     // bottom
+            {0.5 * w, h + t, 0.5 * w + 2 * t, t},  // top
+        };
+        for (const auto& b : boxes) {
+            b2PolygonShape shape;
+            shape.SetAsBox(static_cast<float>(b.hx), static_cast<float>(b.hy), toB2(b.cx, b.cy), 0.0f);
+            staticFixture.shape = &shape;
+            walls->CreateFixture(&staticFixture);
+        }
+    }
+
+    for (const Obstacle& o : obstacles) {
+        b2BodyDef def;
+        b2Body* body = world.CreateBody(&def);
+        b2PolygonShape shape;
+        shape.SetAsBox(static_cast<float>(o.halfWidth), static_cast<float>(o.halfHeight),
+                       toB2(o.centre.x, o.centre.y), static_cast<float>(o.angle));
+        staticFixture.shape = &shape;
+        body->CreateFixture(&staticFixture);
+    }
+
+    b2BodyDef robotDef;
+    robotDef.type = b2_dynamicBody;
+    robotDef.position = toB2(pose.x, pose.y);
+    robotDef.fixedRotation = true;  // we integrate the heading ourselves; contacts never spin the robot
+    robotDef.allowSleep = false;
+    robot = world.CreateBody(&robotDef);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(config.robotRadius);
+    b2FixtureDef robotFixtureDef;
+    robotFixtureDef.shape = &circle;
+    robotFixtureDef.density = 1.0f;
+    robotFixtureDef.friction = friction();
+    robotFixtureDef.restitution = 0.0f;
+    robotFixture = robot->CreateFixture(&robotFixtureDef);
+}
+
+void World::Impl::refreshContacts()
+{
+    // A zero-length Step finds new proxy pairs and updates every contact's touching state (firing
+    // BeginContact) at the current positions, without solving or moving anything.
+    world.Step(0.0f, config.velocityIterations, config.positionIterations);
+}
+
+bool World::Impl::pointInsideStatic(b2Vec2 p) const
+{
+    PointInside query(robotFixture, p);
+    b2AABB box;
+    box.lowerBound = p - b2Vec2(1e-3f, 1e-3f);
+    box.upperBound = p + b2Vec2(1e-3f, 1e-3f);
+    world.QueryAABB(&query, box);
+    return query.inside();
+}
+
+void World::Impl::computeReadings()
+{
+    Readings r;
+    const double R = config.robotRadius;
+
+    // Obstacle sensors: rays from the rim. Box2D's polygon RayCast does not report a polygon that contains
+    // the ray's start (tested in box2d_facts_test.cpp), which happens when the robot is pressed against a
+    // surface within the solver's slop; the surface is then at the rim, d = 0, so the reading is 1.
+    const double irOffsets[3] = {config.irAngle, 0.0, -config.irAngle};
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double a = pose.heading + irOffsets[i];
+        const double cx = std::cos(a);
+        const double sy = std::sin(a);
+        const b2Vec2 start = toB2(pose.x + R * cx, pose.y + R * sy);
+        if (pointInsideStatic(start)) {
+            r.ir[i] = 1.0;
+            continue;
+        }
+        ClosestHit hit(robotFixture);
+        world.RayCast(&hit, start, toB2(pose.x + (R + config.irRange) * cx, pose.y + (R + config.irRange) * sy));
+        r.ir[i] = hit.hit() ? 1.0 - static_cast<double>(hit.fraction()) : 0.0;
+    }
+
+    // Light sensors: on the rim, facing heading +offset (A) and -offset (B); each sees only its own light.
+    const double offset = config.lightSensorOffsetDeg * kPi / 180.0;
+    for (std::size_t i = 0; i < 2; ++i) {
+        const double facing = pose.heading + (i == 0 ? offset : -offset);
+        const Vec2 sensor{pose.x + R * std::cos(facing), pose.y + R * std::sin(facing)};
+        const Vec2 toLight{lights[i].x - sensor.x, lights[i].y - sensor.y};
+        const double d = std::hypot(toLight.x, toLight.y);
+        const double cosTheta = d > 0.0 ? (toLight.x * std::cos(facing) + toLight.y * std::sin(facing)) / d : 1.0;
+        const double ratio = d / config.lightFalloff;
+        double s = std::max(0.0, cosTheta) / (1.0 + ratio * ratio);
+        if (s > 0.0 && config.lightOcclusion) {
+            const b2Vec2 from = toB2(sensor.x, sensor.y);
+            const b2Vec2 to = toB2(lights[i].x, lights[i].y);
+            // A sensor inside a surface (pressed against it, within the slop) is covered.
+            if (pointInsideStatic(from)) {
+                s = 0.0;
+            } else if (from != to) {
+                ClosestHit hit(robotFixture);
+                world.RayCast(&hit, from, to);
+                if (hit.hit()) s = 0.0;
+            }
+        }
+        r.light[i] = s;
+    }
+
+    if (setup.lightMode == LightMode::RelocateOnTouch) {
+        r.contact = pendingContact;
+        r.feedback = pendingFeedback;
+    } else {
+        for (std::size_t i = 0; i < 2; ++i) {
+            r.contact[i] = detail::distance({pose.x, pose.y}, lights[i]) <= touchReach() ? 1.0 : 0.0;
+        }
+        r.feedback = 0.0;
+    }
+
+    // Noise on the measured channels only: contact and feedback are event flags, not measurements.
+    if (config.sensorNoise > 0.0) {
+        const double n = config.sensorNoise;
+        for (double& v : r.ir) v = std::clamp(v + noiseRng.uniform(-n, n), 0.0, 1.0);
+        for (double& v : r.light) v = std::clamp(v + noiseRng.uniform(-n, n), 0.0, 1.0);
+    }
+    readings = r;
+}
+
+World::World(const WorldConfig& config, std::uint64_t seed, const TrialSetup& setup)
+{
+    config.validate();
+    m_impl = std::make_unique<Impl>(config, seed, setup);
+    Impl& w = *m_impl;
+
+    // Draw order from the placement stream: obstacles, then lights (A, B), then the robot (position,
+    // heading). A part given in `setup` skips its draws; the later parts are drawn against it.
+    common::Rng placement(common::deriveSeed({seed, kPlacementStream}));
+    w.obstacles = setup.obstacles ? *setup.obstacles : detail::placeObstacles(config, placement);
+    w.lights = setup.lights ? *setup.lights : detail::placeLights(config, w.obstacles, std::nullopt, placement);
+    w.pose = setup.robotStart ? *setup.robotStart : detail::placeRobot(config, w.obstacles, w.lights, placement);
+    w.pose.heading = detail::wrapAngle(w.pose.heading);
+
+    w.buildBodies();
+    w.refreshContacts();  // contacts touching at the start (hand-made scenes) are not counted as collisions
+    w.computeReadings();
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+Readings World::sense() const { return m_impl->readings; }
+
+StepEvents World::step(WheelCommand command)
+{
+    Impl& w = *m_impl;
+    const WorldConfig& c = w.config;
+    assert(!std::isnan(command.left) && !std::isnan(command.right));
+
+    double left = std::clamp(command.left, -1.0, 1.0);
+    double right = std::clamp(command.right, -1.0, 1.0);
+    if (c.motorNoise > 0.0) {
+        // Clamped again so that the speed never exceeds maxWheelSpeed (Box2D caps translation silently).
+        left = std::clamp(left + w.noiseRng.uniform(-c.motorNoise, c.motorNoise), -1.0, 1.0);
+        right = std::clamp(right + w.noiseRng.uniform(-c.motorNoise, c.motorNoise), -1.0, 1.0);
+    }
+    const double vl = left * c.maxWheelSpeed;
+    const double vr = right * c.maxWheelSpeed;
+    const double v = 0.5 * (vl + vr);
+    const double omega = (vr - vl) / c.wheelBase;
+
+    const bool halted = w.haltRemaining > 0;
+    if (halted) --w.haltRemaining;
+
+    const int begunBefore = w.contacts.begun();
+    const double h = c.controlPeriod / c.physicsSubsteps;
+    const float hf = static_cast<float>(h);
+    for (int k = 0; k < c.physicsSubsteps; ++k) {
+        Pose target = advanceArc(w.pose, v, omega, h);
+        double dx = target.x - w.pose.x;
+        double dy = target.y - w.pose.y;
+
+        // Collision rule on the contact normals (contacts are fresh: refreshed after the last move).
+        bool touching = false;
+        bool blocked = halted;
+        for (b2ContactEdge* e = w.robot->GetContactList(); e; e = e->next) {
+            b2Contact* contact = e->contact;
+            if (!contact->IsTouching() || !contact->IsEnabled()) continue;
+            touching = true;
+            if (c.collisionMode != CollisionMode::Stop) continue;
+            b2WorldManifold manifold;
+            contact->GetWorldManifold(&manifold);
+            // The manifold normal points from fixture A to fixture B; make it point out of the surface.
+            const double sign = contact->GetFixtureB() == w.robotFixture ? 1.0 : -1.0;
+            const double along = sign * (dx * manifold.normal.x + dy * manifold.normal.y);
+            if (along < -kIntoSurfaceTolerance) blocked = true;
+        }
+        // `stop`: any push into a touching surface cancels the whole translation for this substep, so the
+        // robot cannot slide along it; rotation still applies, so it can turn on the spot and leave.
+        if (blocked) {
+            dx = 0.0;
+            dy = 0.0;
+            target.x = w.pose.x;
+            target.y = w.pose.y;
+        }
+
+        w.robot->SetLinearVelocity(b2Vec2(static_cast<float>(dx / h), static_cast<float>(dy / h)));
+        w.world.Step(hf, c.velocityIterations, c.positionIterations);
+
+        const b2Vec2 p = w.robot->GetPosition();
+        const bool free = !touching && std::hypot(static_cast<double>(p.x) - target.x,
+                                                  static_cast<double>(p.y) - target.y) <= kFreeMotionTolerance;
+        if (free) {
+            // Box2D did not act: keep the exact double pose and put the body on it.
+            w.pose = target;
+            w.robot->SetTransform(toB2(target.x, target.y), 0.0f);
+        } else {
+            // The solver (or a time-of-impact event) moved the robot: its position is the truth.
+            w.pose = {static_cast<double>(p.x), static_cast<double>(p.y), target.heading};
+        }
+        w.refreshContacts();
+    }
+
+    StepEvents events;
+    for (b2ContactEdge* e = w.robot->GetContactList(); e; e = e->next) {
+        if (e->contact->IsTouching()) events.collided = true;
+    }
+    const int begun = w.contacts.begun() - begunBefore;
+    events.newCollision = begun > 0;
+    w.collisions += begun;
+    if (events.newCollision && c.haltSteps > 0) w.haltRemaining = c.haltSteps;
+
+    // Touch: the nearer light within reach counts (A on an exact tie).
+    const Vec2 centre{w.pose.x, w.pose.y};
+    const double dA = detail::distance(centre, w.lights[0]);
+    const double dB = detail::distance(centre, w.lights[1]);
+    const double reach = w.touchReach();
+    w.pendingContact = {0.0, 0.0};
+    w.pendingFeedback = 0.0;
+    if (std::min(dA, dB) <= reach) {
+        events.touched = true;
+        events.touchedLight = dA <= dB ? LightId::A : LightId::B;
+        events.correct = events.touchedLight == w.setup.target;
+        if (w.setup.lightMode == LightMode::RelocateOnTouch) {
+            if (events.correct) {
+                ++w.rightTouches;
+            } else {
+                ++w.wrongTouches;
+            }
+            w.pendingContact[static_cast<std::size_t>(events.touchedLight)] = 1.0;
+            w.pendingFeedback = events.correct ? 1.0 : -1.0;
+            w.lights = detail::placeLights(c, w.obstacles, centre, w.relocationRng);
+            ++w.lightMoves;
+        }
+    }
+
+    ++w.steps;
+    w.computeReadings();
+    return events;
+}
+
+Pose World::pose() const { return m_impl->pose; }
+
+double World::distanceToTarget() const { return distanceToLight(m_impl->setup.target); }
+
+double World::distanceToLight(LightId id) const
+{
+    return detail::distance({m_impl->pose.x, m_impl->pose.y}, light(id));
+}
+
+Vec2 World::light(LightId id) const { return m_impl->lights[static_cast<std::size_t>(id)]; }
+
+const std::vector<Obstacle>& World::obstacles() const { return m_impl->obstacles; }
+
+const TrialSetup& World::setup() const { return m_impl->setup; }
+
+const WorldConfig& World::config() const { return m_impl->config; }
+
+int World::stepCount() const { return m_impl->steps; }
+
+int World::rightTouches() const { return m_impl->rightTouches; }
+
+int World::wrongTouches() const { return m_impl->wrongTouches; }
+
+int World::collisions() const { return m_impl->collisions; }
+
+int World::lightMoves() const { return m_impl->lightMoves; }
+
+} // namespace sim

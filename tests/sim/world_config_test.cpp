@@ -1,0 +1,113 @@
+// tests/sim/world_config_test.cpp: WorldConfig::validate, parseCollisionMode, toString.
+#include "sim/world_config.h"
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+
+namespace {
+
+TEST(WorldConfig, DefaultsAreValid) { EXPECT_NO_THROW(sim::WorldConfig{}.validate()); }
+
+TEST(WorldConfig, MessageNamesFieldValueAndRange)
+{
+    sim::WorldConfig config;
+    config.robotRadius = -1.0;
+    try {
+        config.validate();
+        FAIL() << "expected common::Error";
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "world.robotRadius = -1: expected > 0");
+    }
+}
+
+struct BadField {
+    std::string field;                             // the camelCase name the message must carry
+    std::function<void(sim::WorldConfig&)> spoil;  // makes exactly that field invalid
+};
+
+class WorldConfigRejects : public ::testing::TestWithParam<BadField> {};
+
+TEST_P(WorldConfigRejects, NamesTheField)
+{
+    sim::WorldConfig config;
+    GetParam().spoil(config);
+    try {
+        config.validate();
+        FAIL() << "expected common::Error for " << GetParam().field;
+    } catch (const common::Error& e) {
+        const std::string message = e.what();
+        EXPECT_EQ(message.rfind("world." + GetParam().field + " = ", 0), 0u) << message;
+        EXPECT_NE(message.find("expected"), std::string::npos) << message;
+    }
+}
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+INSTANTIATE_TEST_SUITE_P(
+    EachField, WorldConfigRejects,
+    ::testing::Values(
+        BadField{"arenaWidth", [](sim::WorldConfig& c) { c.arenaWidth = 0.0; }},
+        BadField{"arenaHeight", [](sim::WorldConfig& c) { c.arenaHeight = kNaN; }},
+        BadField{"robotRadius", [](sim::WorldConfig& c) { c.robotRadius = -2.0; }},
+        BadField{"wheelBase", [](sim::WorldConfig& c) { c.wheelBase = 0.0; }},
+        BadField{"maxWheelSpeed", [](sim::WorldConfig& c) { c.maxWheelSpeed = -1.0; }},
+        // 25 cm/s would move 2.5 cm in one Box2D step, past b2_maxTranslation.
+        BadField{"maxWheelSpeed", [](sim::WorldConfig& c) { c.maxWheelSpeed = 25.0; }},
+        BadField{"controlPeriod", [](sim::WorldConfig& c) { c.controlPeriod = 0.0; }},
+        BadField{"physicsSubsteps", [](sim::WorldConfig& c) { c.physicsSubsteps = 0; }},
+        BadField{"velocityIterations", [](sim::WorldConfig& c) { c.velocityIterations = 0; }},
+        BadField{"positionIterations", [](sim::WorldConfig& c) { c.positionIterations = 0; }},
+        BadField{"haltSteps", [](sim::WorldConfig& c) { c.haltSteps = -1; }},
+        BadField{"obstacleCount", [](sim::WorldConfig& c) { c.obstacleCount = -3; }},
+        BadField{"obstacleMinSide", [](sim::WorldConfig& c) { c.obstacleMinSide = 0.0; }},
+        BadField{"obstacleMaxSide", [](sim::WorldConfig& c) { c.obstacleMaxSide = 1.0; }},
+        BadField{"placementAttempts", [](sim::WorldConfig& c) { c.placementAttempts = 0; }},
+        BadField{"irRange", [](sim::WorldConfig& c) { c.irRange = 0.0; }},
+        BadField{"irAngle", [](sim::WorldConfig& c) { c.irAngle = 4.0; }},
+        BadField{"lightFalloff", [](sim::WorldConfig& c) { c.lightFalloff = -100.0; }},
+        BadField{"lightSensorOffsetDeg", [](sim::WorldConfig& c) { c.lightSensorOffsetDeg = 91.0; }},
+        BadField{"lightClearance", [](sim::WorldConfig& c) { c.lightClearance = -1.0; }},
+        BadField{"lightSeparation", [](sim::WorldConfig& c) { c.lightSeparation = kNaN; }},
+        BadField{"robotClearance", [](sim::WorldConfig& c) { c.robotClearance = -0.5; }},
+        BadField{"robotLightDistance", [](sim::WorldConfig& c) { c.robotLightDistance = -1.0; }},
+        BadField{"touchMargin", [](sim::WorldConfig& c) { c.touchMargin = -0.1; }},
+        BadField{"sensorNoise", [](sim::WorldConfig& c) { c.sensorNoise = -0.1; }},
+        BadField{"motorNoise", [](sim::WorldConfig& c) { c.motorNoise = std::numeric_limits<double>::infinity(); }}),
+    [](const ::testing::TestParamInfo<BadField>& param) { return param.param.field + std::to_string(param.index); });
+
+TEST(WorldConfig, MoreSubstepsAllowFasterWheels)
+{
+    sim::WorldConfig config;
+    config.maxWheelSpeed = 40.0;
+    EXPECT_THROW(config.validate(), common::Error);
+    config.physicsSubsteps = 2;
+    EXPECT_NO_THROW(config.validate());
+}
+
+TEST(CollisionMode, ParsesAndPrintsBothModes)
+{
+    EXPECT_EQ(sim::parseCollisionMode("stop"), sim::CollisionMode::Stop);
+    EXPECT_EQ(sim::parseCollisionMode("slide"), sim::CollisionMode::Slide);
+    EXPECT_STREQ(sim::toString(sim::CollisionMode::Stop), "stop");
+    EXPECT_STREQ(sim::toString(sim::CollisionMode::Slide), "slide");
+    EXPECT_EQ(sim::parseCollisionMode(sim::toString(sim::CollisionMode::Slide)), sim::CollisionMode::Slide);
+}
+
+TEST(CollisionMode, RejectsUnknownText)
+{
+    try {
+        sim::parseCollisionMode("Stop");
+        FAIL() << "expected common::Error";
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("\"Stop\""), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("\"slide\""), std::string::npos) << e.what();
+    }
+}
+
+} // namespace
