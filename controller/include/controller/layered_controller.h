@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/rng.h"
@@ -49,6 +50,9 @@ struct ControllerLayout {
     std::vector<Subsumption> subsumptions;  ///< in priority order
     /// Allowed connection layers (from, to) for merging; the genome holds the connections.
     std::vector<std::pair<int, int>> connectionPairs;
+    /// External inputs that are signed, in [-1, 1]; read only by the Mapped activity convention, which maps
+    /// them (and every LayerOutput source, a tanh unit) by (v + 1) / 2. Default: the feedback (kFeedback = 7).
+    std::vector<int> signedExternalInputs{7};
 
     bool operator==(const ControllerLayout&) const = default;
 
@@ -76,10 +80,14 @@ struct ControlOutput {
     int drivingLayer = 0;  ///< which layer's outputs drove the wheels
 };
 
-/// A decoded controller: constant. `lesioned[i]` makes layer i output zeros (its net is not run).
+/// A decoded controller: constant. `lesioned[i]` makes layer i output zeros (its net is not run; all its
+/// units read 0 this step, also as connection-layer sources; injections into it are dropped).
 class Controller {
 public:
-    /// Validates layout and genome (gene counts per layer: "layer 'name': expected N, got M") and decodes.
+    /// Validates layout and genome (gene counts per layer: "layer 'name': expected N, got M"; one genome
+    /// layer per layout layer, shapes equal to the layout's; connection layers only on the layout's
+    /// connectionPairs, at most one per pair, end-points in range, weights in [-2, 2]) and decodes.
+    /// `lesioned` is empty or has one entry per layer.
     static Controller build(const ControllerLayout& layout, const ControllerGenome& genome,
                             const PlasticityConfig& plasticity = {}, std::vector<bool> lesioned = {});
 
@@ -87,9 +95,12 @@ public:
     const std::vector<Network>& networks() const { return m_networks; }
     const std::vector<ConnectionLayer>& connectionLayers() const { return m_connections; }
     bool lesioned(int layer) const { return !m_lesioned.empty() && m_lesioned[layer]; }
+    /// Indices into connectionLayers() of the layers whose toLayer is `layer`.
+    const std::vector<int>& incomingConnections(int layer) const { return m_incoming[layer]; }
 
 private:
     ControllerLayout m_layout;
+    std::vector<std::vector<int>> m_incoming;
     std::vector<Network> m_networks;
     std::vector<ConnectionLayer> m_connections;
     std::vector<bool> m_lesioned;
@@ -101,16 +112,18 @@ struct ControllerState {
     std::vector<double> scratch;
 };
 
+/// Allocates every layer's state and the input scratch (the largest layer's input count).
 ControllerState makeState(const Controller& controller);
 
-/// Start of a life: every plastic weight re-drawn.
+/// Start of a life: every plastic weight re-drawn, layers in index order (0 first), each as network.h says.
 void resetLife(const Controller& controller, ControllerState& state, common::Rng& rng);
 
 /// One step: layers top-down (highest first), connection layers injected into the lower layer before
 /// it runs, then the subsumption switch. `external` has layout().externalInputs entries.
 ControlOutput step(const Controller& controller, ControllerState& state, const double* external);
 
-/// The pure switch: which layer drives, given every layer's outputs.
+/// The pure switch: which layer drives, given every layer's outputs (one pointer per layout layer).
+/// The first subsumption whose gate output > threshold wins; otherwise layout.motorLayer.
 int selectDrivingLayer(const ControllerLayout& layout, const std::vector<const double*>& outputs);
 
 } // namespace controller

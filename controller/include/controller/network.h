@@ -1,6 +1,10 @@
 // controller/network.h: a decoded feed-forward tanh network (constant) and its per-life state.
 #pragma once
 
+#include <array>
+#include <cstdint>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "common/rng.h"
@@ -8,6 +12,15 @@
 #include "controller/plasticity.h"
 
 namespace controller {
+
+/// One plastic synapse in the compact update list (a derived view of the matrices below).
+struct PlasticSynapse {
+    int index = 0;         ///< column-major offset into the matrices: col * rows + row
+    int row = 0;           ///< target unit
+    int col = 0;           ///< source unit
+    double rate = 0.0;     ///< learning rate
+    double signScale = 0.0;  ///< sign * weightScale: effective weight = signScale * w
+};
 
 /// Weight-matrix view of one layer of synapses (input->hidden, hidden->output, or input->output).
 /// Rows are target units, columns source units; the masks are 0/1.
@@ -18,13 +31,22 @@ struct SynapseMatrix {
     Eigen::MatrixXd rate;          ///< learning rate, used where plastic
     std::array<Eigen::MatrixXd, 4> ruleMask;  ///< ruleMask[r](i, j) = 1 where the rule is r and plastic
     bool anyPlastic = false;
+    /// Plastic synapses with a non-zero rate, grouped by rule: rule r owns [ruleBegin[r], ruleBegin[r + 1]).
+    /// Rate-0 synapses are left out (their w never changes). Built by decode; used by step.
+    std::vector<PlasticSynapse> updates;
+    std::array<int, 5> ruleBegin{};
+    /// Every plastic synapse (any rate), in gene order: step refreshes their effective weights from w.
+    std::vector<PlasticSynapse> plastic;
 };
 
 /// A decoded network: constant after decode, shared by every life that runs it.
 class Network {
 public:
-    /// Builds the network from a validated genome. Throws common::Error via validateGenome.
-    static Network decode(const LayerGenome& genome, const PlasticityConfig& plasticity = {});
+    /// Builds the network from a genome. Throws common::Error via validateGenome / PlasticityConfig::validate.
+    /// `signedInputs` bit i: input i is signed, in [-1, 1] (the feedback, a tanh output feeding this layer);
+    /// only the Mapped convention reads it, mapping such inputs by (v + 1) / 2 (SPEC section 5).
+    static Network decode(const LayerGenome& genome, const PlasticityConfig& plasticity = {},
+                          std::uint64_t signedInputs = 0);
 
     const LayerShape& shape() const { return m_shape; }
     const PlasticityConfig& plasticity() const { return m_plasticity; }
@@ -35,8 +57,11 @@ public:
     /// Second synapse layer: hidden->output (empty with no hidden layer).
     const SynapseMatrix& second() const { return m_second; }
     bool anyPlastic() const { return m_first.anyPlastic || m_second.anyPlastic; }
+    /// Bit i set: input i is signed (see decode).
+    std::uint64_t signedInputs() const { return m_signedInputs; }
 
 private:
+    std::uint64_t m_signedInputs = 0;
     LayerShape m_shape;
     PlasticityConfig m_plasticity;
     SynapseMatrix m_first;
@@ -53,16 +78,29 @@ struct NetworkState {
     Eigen::MatrixXd secondW;  ///< ... of the second
     Eigen::VectorXd hiddenInjection;  ///< added to hidden net inputs this step (connection layers); zeroed after use
     Eigen::VectorXd outputInjection;  ///< added to output net inputs this step; zeroed after use
+    Eigen::MatrixXd firstEff;   ///< scratch: effective weights of the first layer, fixed + signScale * w
+    Eigen::MatrixXd secondEff;  ///< scratch: ... of the second
+    Eigen::VectorXd rulePre;    ///< scratch: the first layer's presynaptic activities as the rules read them
+    Eigen::VectorXd ruleMid;    ///< scratch: hidden activities as the rules read them
+    Eigen::VectorXd rulePost;   ///< scratch: output activities as the rules read them
 };
+
+/// The tanh every unit and the covariance term use: plain arithmetic (libm-independent, so results are
+/// reproducible across libm versions), within about 5e-16 relative of std::tanh, and 3-5x faster.
+double unitTanh(double z);
 
 /// Allocates a state of the right sizes (weights zero).
 NetworkState makeState(const Network& net);
 
 /// Start of a life: plastic magnitudes drawn from U[0, initialWeightMax], activations and injections zeroed.
+/// Draw order (fixed by the shape alone, so a type mutation never shifts the other synapses' draws): one
+/// draw per synapse in gene order (first layer by target then source, then the second layer); the draw
+/// is kept where the synapse is plastic and discarded (w = 0) where it is fixed.
 void resetLife(const Network& net, NetworkState& state, common::Rng& rng);
 
 /// Forward pass: y = tanh(W x + injection) layer by layer, then the plastic update of SPEC section 5
 /// (the new weights act on the next step). `inputs` has shape().inputs entries (no bias).
+/// Effective weights are refreshed from firstW / secondW at the start, so w may be set by hand.
 void step(const Network& net, NetworkState& state, const double* inputs);
 
 } // namespace controller

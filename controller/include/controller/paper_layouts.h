@@ -24,7 +24,8 @@ struct PaperLayoutOptions {
     SynapseKind monoKind = SynapseKind::Hybrid;  ///< E1
 };
 
-/// Mono-9: 9 inputs (light A, B, IR l/c/r, contact A, B, feedback or conditional) + bias / 6 / 2.
+/// Mono-9: 8 external inputs (light A, B, IR l/c/r, contact A, B, feedback or conditional) + bias = the
+/// paper's nine / 6 / 2 (A1): 9 * 6 + 6 * 2 = 66 synapses.
 ControllerLayout monoLayout(const PaperLayoutOptions& options = {});
 /// L1 alone: light A, light B, conditional + bias / 3 / 2, fixed.
 ControllerLayout l1Layout(const PaperLayoutOptions& options = {});

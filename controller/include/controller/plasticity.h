@@ -1,6 +1,8 @@
 // controller/plasticity.h: the Floreano-Mondada rules as pure functions (SPEC section 5).
 #pragma once
 
+#include <string>
+
 #include "controller/genome.h"
 
 namespace controller {
