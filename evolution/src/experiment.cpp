@@ -118,15 +118,15 @@ void ExperimentConfig::validate() const
         }
         if (stage.generations < 1 || stage.generations > 1000000)
             throw common::Error(label + ".generations = " + std::to_string(stage.generations) + ": expected 1..1000000");
-        for (const std::string& name : stage.frozen) {
-            if (!hasLayer(layout, name))
-                throw common::Error(label + ".frozen: no layer named '" + name + "' in " + stage.controller +
+        for (const std::string& layerName : stage.frozen) {
+            if (!hasLayer(layout, layerName))
+                throw common::Error(label + ".frozen: no layer named '" + layerName + "' in " + stage.controller +
                                     " (layers: " + layerNames(layout) + ")");
         }
         for (const Retest& retest : stage.retests) {
-            for (const std::string& name : retest.lesion) {
-                if (!hasLayer(layout, name))
-                    throw common::Error(label + ".retests '" + retest.name + "'.lesion: no layer named '" + name +
+            for (const std::string& layerName : retest.lesion) {
+                if (!hasLayer(layout, layerName))
+                    throw common::Error(label + ".retests '" + retest.name + "'.lesion: no layer named '" + layerName +
                                         "' (layers: " + layerNames(layout) + ")");
             }
         }
