@@ -12,3 +12,4 @@ endfunction()
 
 add_subdirectory(sim)
 add_subdirectory(controller)
+add_subdirectory(evolution)
