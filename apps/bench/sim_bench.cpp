@@ -62,6 +62,22 @@ void BM_WorldBuild(benchmark::State& state)
 }
 BENCHMARK(BM_WorldBuild);
 
+/// A whole 400-step trial, build included, as the evolution's evaluator runs it. Note: a World holds
+/// Box2D's 100 KB stack allocator inline, and glibc returns the freed block to the kernel when it ends
+/// up at the top of the heap, so builds in a tight loop can pay page faults; see the sim report.
+void BM_WorldTrial(benchmark::State& state)
+{
+    const sim::WorldConfig config;
+    const sim::TrialSetup setup{sim::LightId::A, sim::LightMode::RelocateOnTouch, {}, {}, {}};
+    std::uint64_t seed = 0;
+    for (auto _ : state) {
+        sim::World world(config, seed++, setup);
+        for (int k = 0; k < 400; ++k) world.step(wander(world.sense(), k));
+        benchmark::DoNotOptimize(world.pose());
+    }
+}
+BENCHMARK(BM_WorldTrial)->Unit(benchmark::kMicrosecond);
+
 /// Closest-hit ray cast for the floor benchmark.
 class FloorRay : public b2RayCastCallback {
 public:

@@ -46,20 +46,18 @@ inline double distanceToRectangle(Vec2 p, const Obstacle& r)
 /// axes are the two rectangles' edge normals; they are disjoint iff some axis separates their projections.
 inline bool rectanglesOverlap(const Obstacle& a, const Obstacle& b)
 {
-    const double axes[4][2] = {{std::cos(a.angle), std::sin(a.angle)},
-                               {-std::sin(a.angle), std::cos(a.angle)},
-                               {std::cos(b.angle), std::sin(b.angle)},
-                               {-std::sin(b.angle), std::cos(b.angle)}};
-    const auto radius = [](const Obstacle& r, const double* u) {
-        const double c = std::cos(r.angle);
-        const double s = std::sin(r.angle);
-        return r.halfWidth * std::abs(c * u[0] + s * u[1]) + r.halfHeight * std::abs(-s * u[0] + c * u[1]);
-    };
+    const double ca = std::cos(a.angle);
+    const double sa = std::sin(a.angle);
+    const double cb = std::cos(b.angle);
+    const double sb = std::sin(b.angle);
+    const double axes[4][2] = {{ca, sa}, {-sa, ca}, {cb, sb}, {-sb, cb}};
     const double dx = b.centre.x - a.centre.x;
     const double dy = b.centre.y - a.centre.y;
     for (const auto& u : axes) {
-        const double gap = std::abs(dx * u[0] + dy * u[1]) - radius(a, u) - radius(b, u);
-        if (gap > 0.0) return false;
+        // Projection radius of a rectangle with axes (c, s), (-s, c) onto u.
+        const double ra = a.halfWidth * std::abs(ca * u[0] + sa * u[1]) + a.halfHeight * std::abs(-sa * u[0] + ca * u[1]);
+        const double rb = b.halfWidth * std::abs(cb * u[0] + sb * u[1]) + b.halfHeight * std::abs(-sb * u[0] + cb * u[1]);
+        if (std::abs(dx * u[0] + dy * u[1]) - ra - rb > 0.0) return false;
     }
     return true;
 }

@@ -1,7 +1,8 @@
 // sim/src/placement.cpp: rejection sampling of obstacles, lights and the robot's start (SPEC section 4).
 #include "placement.h"
 
-#include <limits>
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -28,14 +29,44 @@ std::string num(double value)
 
 const char* lightName(int index) { return index == 0 ? "light A" : "light B"; }
 
-} // namespace
+/// An obstacle with its rotation precomputed, for the many distance checks of rejection sampling
+/// (placement is dominated by them: most light draws fall within 15 cm of some obstacle).
+struct PreparedRect {
+    double cx, cy, c, s, hw, hh;
+};
 
-double distanceToObstacles(Vec2 p, const std::vector<Obstacle>& obstacles)
+std::vector<PreparedRect> prepare(const std::vector<Obstacle>& obstacles)
 {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Obstacle& o : obstacles) best = std::min(best, distanceToRectangle(p, o));
-    return best;
+    std::vector<PreparedRect> out;
+    out.reserve(obstacles.size());
+    for (const Obstacle& o : obstacles) {
+        out.push_back({o.centre.x, o.centre.y, std::cos(o.angle), std::sin(o.angle), o.halfWidth, o.halfHeight});
+    }
+    return out;
 }
+
+/// True if p is at least `clearance` from every rectangle (squared distances: no square roots).
+bool clearOf(Vec2 p, const std::vector<PreparedRect>& rects, double clearance)
+{
+    const double c2 = clearance * clearance;
+    for (const PreparedRect& r : rects) {
+        const double dx = p.x - r.cx;
+        const double dy = p.y - r.cy;
+        const double ox = std::max(std::abs(r.c * dx + r.s * dy) - r.hw, 0.0);
+        const double oy = std::max(std::abs(-r.s * dx + r.c * dy) - r.hh, 0.0);
+        if (ox * ox + oy * oy < c2) return false;
+    }
+    return true;
+}
+
+bool farFrom(Vec2 p, Vec2 q, double d)
+{
+    const double dx = p.x - q.x;
+    const double dy = p.y - q.y;
+    return dx * dx + dy * dy >= d * d;
+}
+
+} // namespace
 
 std::vector<Obstacle> placeObstacles(const WorldConfig& config, common::Rng& rng)
 {
@@ -78,14 +109,14 @@ std::array<Vec2, 2> placeLights(const WorldConfig& config, const std::vector<Obs
 {
     std::array<Vec2, 2> lights{};
     const double c = config.lightClearance;
+    const std::vector<PreparedRect> rects = prepare(obstacles);
     for (int i = 0; i < 2; ++i) {
         bool ok = false;
         for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
             const Vec2 p{rng.uniform(c, config.arenaWidth - c), rng.uniform(c, config.arenaHeight - c)};
             ok = 2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight &&
-                 distanceToObstacles(p, obstacles) >= c &&
-                 (i == 0 || distance(p, lights[0]) >= config.lightSeparation) &&
-                 (!robot || distance(p, *robot) >= config.robotLightDistance);
+                 (i == 0 || farFrom(p, lights[0], config.lightSeparation)) &&
+                 (!robot || farFrom(p, *robot, config.robotLightDistance)) && clearOf(p, rects, c);
             if (ok) lights[static_cast<std::size_t>(i)] = p;
         }
         if (!ok) {
@@ -104,12 +135,12 @@ Pose placeRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacle
                 const std::array<Vec2, 2>& lights, common::Rng& rng)
 {
     const double rim = config.robotRadius + config.robotClearance;  // centre's distance from walls and obstacles
+    const std::vector<PreparedRect> rects = prepare(obstacles);
     for (int attempt = 0; attempt < config.placementAttempts; ++attempt) {
         const Vec2 p{rng.uniform(rim, config.arenaWidth - rim), rng.uniform(rim, config.arenaHeight - rim)};
         const bool ok = 2.0 * rim < config.arenaWidth && 2.0 * rim < config.arenaHeight &&
-                        distanceToObstacles(p, obstacles) >= rim &&
-                        distance(p, lights[0]) >= config.robotLightDistance &&
-                        distance(p, lights[1]) >= config.robotLightDistance;
+                        farFrom(p, lights[0], config.robotLightDistance) &&
+                        farFrom(p, lights[1], config.robotLightDistance) && clearOf(p, rects, rim);
         if (ok) return {p.x, p.y, wrapAngle(rng.uniform(0.0, 2.0 * std::numbers::pi))};
     }
     fail("the robot with world.robotClearance = " + num(config.robotClearance) +

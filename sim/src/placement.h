@@ -27,7 +27,4 @@ std::array<Vec2, 2> placeLights(const WorldConfig& config, const std::vector<Obs
 Pose placeRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
                 const std::array<Vec2, 2>& lights, common::Rng& rng);
 
-/// Distance from a point to the nearest obstacle (infinity if there are none), cm.
-double distanceToObstacles(Vec2 p, const std::vector<Obstacle>& obstacles);
-
 } // namespace sim::detail

@@ -45,11 +45,12 @@ struct Obstacle {
 
 /// What happened during one control step.
 struct StepEvents {
-    bool touched = false;       ///< a light was touched this step (LEARN: counted, lights relocated)
+    bool touched = false;       ///< a light was in reach after this step (LEARN: counted, lights relocated;
+                                ///< PHOTO: reported on every step in reach, not counted)
     LightId touchedLight = LightId::A;
     bool correct = false;       ///< the touched light was the target
     bool collided = false;      ///< the robot was in contact with an obstacle or wall after the step
-    bool newCollision = false;  ///< contact began this step (what the collision counter counts)
+    bool newCollision = false;  ///< a contact began this step (the counter adds one per contact begun)
 };
 
 } // namespace sim

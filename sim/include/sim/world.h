@@ -26,6 +26,10 @@ struct TrialSetup {
 
 /// A fresh world per trial, built from (config, seed, setup): the same inputs give a bit-identical
 /// trajectory for the same wheel commands. Owns its Box2D world privately. Not copyable; movable.
+/// Randomness: three streams derived from `seed` with common::deriveSeed: placement (obstacles, then
+/// lights A and B, then the robot's position and heading), light relocation, and noise; so turning noise
+/// on does not move obstacles or lights. The pose is kept in double: free motion is exact, and Box2D's
+/// float position is taken over only on substeps where a contact acted.
 class World {
 public:
     /// Builds the arena, places obstacles, lights and robot by rejection sampling from `seed`.
@@ -38,10 +42,13 @@ public:
     World& operator=(const World&) = delete;
 
     /// Reads every sensor for the current state (including contact/feedback flagged by the last step).
+    /// The readings (noise included) are computed at the end of construction and of every step() and
+    /// cached, so sense() is const and repeatable.
     Readings sense() const;
 
     /// One control step: sets the robot's velocity from `command`, steps the physics, detects touches,
-    /// counts collisions and, in LEARN, relocates the lights after a touch.
+    /// counts collisions and, in LEARN, relocates the lights after a touch. Commands are clamped to
+    /// [-1, 1]; NaN is a programmer error. Throws common::Error if a relocation cannot place the lights.
     StepEvents step(WheelCommand command);
 
     Pose pose() const;                          ///< robot pose after the last step
