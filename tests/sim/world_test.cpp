@@ -357,6 +357,35 @@ TEST(WorldDeterminism, SameSeedSameCommandsGiveBitIdenticalPoses)
     EXPECT_NE(other.pose().x, a.pose().x);
 }
 
+TEST(WorldNoise, MotorNoisePerturbsButNeverExceedsMaxSpeed)
+{
+    sim::WorldConfig noisy = emptyArena();
+    noisy.motorNoise = 0.3;
+    sim::World clean(emptyArena(), 6, scene({30.0, 50.0, 0.0}));
+    sim::World world(noisy, 6, scene({30.0, 50.0, 0.0}));
+    for (int k = 0; k < 10; ++k) {
+        const sim::Pose before = world.pose();
+        world.step({1.0, 1.0});
+        clean.step({1.0, 1.0});
+        EXPECT_LE(std::hypot(world.pose().x - before.x, world.pose().y - before.y), 2.0 + 1e-9);
+    }
+    EXPECT_NE(world.pose().heading, clean.pose().heading);
+    EXPECT_LT(world.pose().x, clean.pose().x);  // noise on a full command can only slow a wheel
+}
+
+TEST(WorldNoise, NoiseStreamsDoNotMoveTheLayout)
+{
+    sim::WorldConfig noisy;
+    noisy.sensorNoise = 0.1;
+    noisy.motorNoise = 0.1;
+    const sim::TrialSetup setup{sim::LightId::A, sim::LightMode::RelocateOnTouch, {}, {}, {}};
+    sim::World a(sim::WorldConfig{}, 21, setup);
+    sim::World b(noisy, 21, setup);
+    EXPECT_EQ(a.pose().x, b.pose().x);
+    EXPECT_EQ(a.light(sim::LightId::B).x, b.light(sim::LightId::B).x);
+    EXPECT_EQ(a.obstacles().back().angle, b.obstacles().back().angle);
+}
+
 TEST(WorldDeterminism, MovedWorldContinuesIdentically)
 {
     const sim::WorldConfig config;
