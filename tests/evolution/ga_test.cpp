@@ -93,18 +93,19 @@ TEST(Breed, FrozenLayersStayByteIdentical)
 
 TEST(MutateLayer, RateControlsChangedFields)
 {
-    controller::LayerShape shape{9, 6, 2, controller::SynapseKind::Hybrid, true};
+    controller::LayerShape shape{8, 6, 2, controller::SynapseKind::Hybrid, true};  // Mono-9: 8 sensors + bias
     common::Rng rng(5);
     GaConfig ga;
     ga.mutationRate = 0.05;
     long changed = 0;
-    const int repeats = 2000;
+    const int repeats = 20000;
     for (int r = 0; r < repeats; ++r) {
         controller::LayerGenome layer = randomLayer(shape, rng);
         changed += mutateLayer(layer, ga, rng);
     }
-    // 66 synapses x 5 fields x 0.05 = 16.5 expected field changes per mutation.
-    EXPECT_NEAR(static_cast<double>(changed) / repeats, 16.5, 0.4);
+    // 66 synapses x 5 fields x 0.05 = 16.5 expected field changes per mutation; the count's standard
+    // deviation is sqrt(330 * 0.05 * 0.95) = 4.0, so the mean of 20000 has a standard error of 0.03.
+    EXPECT_NEAR(static_cast<double>(changed) / repeats, 16.5, 0.15);
 }
 
 TEST(MutateLayer, WeightsStayInRangeAndDiscreteGenesRedrawToOtherValues)
