@@ -85,4 +85,9 @@ RunState loadCheckpoint(const std::string& path, const ExperimentConfig& experim
 /// FNV-1a 64-bit hash, the project's checksum.
 std::uint64_t fnv1a64(const std::string& bytes);
 
+/// Indented JSON text with every container of scalars (a synapse, a shape, a list of numbers) on one line,
+/// ending in a newline: what saveController / saveLayer write, and readable for manifests. Numbers are
+/// printed exactly as dump() prints them, so they read back bit-identically.
+std::string dumpReadable(const nlohmann::json& document);
+
 } // namespace evolution
