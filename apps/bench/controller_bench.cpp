@@ -92,13 +92,9 @@ static void BM_LayeredControllerStep(benchmark::State& bench)
     }
 }
 BENCHMARK(BM_LayeredControllerStep);
-static void BM_TmpMono9Fixed(benchmark::State& bench)
+/// Mono-9 with every synapse fixed: the forward pass alone, for comparison with the hybrid step.
+static void BM_Mono9FixedStep(benchmark::State& bench)
 {
     runNetwork(bench, controller::LayerShape{8, 6, 2, controller::SynapseKind::Fixed, true});
 }
-BENCHMARK(BM_TmpMono9Fixed);
-static void BM_TmpMono9Plastic(benchmark::State& bench)
-{
-    runNetwork(bench, controller::LayerShape{8, 6, 2, controller::SynapseKind::Plastic, true});
-}
-BENCHMARK(BM_TmpMono9Plastic);
+BENCHMARK(BM_Mono9FixedStep);

@@ -1,6 +1,7 @@
 // controller/src/network.cpp: decoding a layer genome into weight matrices, and the per-step kernel.
 #include "controller/network.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -58,15 +59,44 @@ void tanhInPlace(double* __restrict v, int n)
     for (int i = 0; i < n; ++i) v[i] = detail::tanh(v[i]);
 }
 
-/// out = tanh(eff * in + injection); the injection is zeroed after use. eff is column-major rows x cols.
-void forwardLayer(const double* eff, int rows, int cols, const double* in, double* injection, double* out)
+/// out = eff * in (no tanh) for a compile-time row count: the accumulators stay in registers. Sums run
+/// over the columns in order, exactly as in the generic loop below.
+template <int Rows>
+void matVecFixed(const double* eff, int cols, const double* in, double* out)
 {
+    double acc[Rows] = {};
+    for (int c = 0; c < cols; ++c) {
+        const double x = in[c];
+        const double* column = eff + c * Rows;
+        for (int r = 0; r < Rows; ++r) acc[r] += column[r] * x;
+    }
+    for (int r = 0; r < Rows; ++r) out[r] = acc[r];
+}
+
+/// out = eff * in, eff column-major rows x cols; small row counts use the unrolled kernels.
+void matVec(const double* eff, int rows, int cols, const double* in, double* out)
+{
+    switch (rows) {
+    case 1: matVecFixed<1>(eff, cols, in, out); return;
+    case 2: matVecFixed<2>(eff, cols, in, out); return;
+    case 3: matVecFixed<3>(eff, cols, in, out); return;
+    case 4: matVecFixed<4>(eff, cols, in, out); return;
+    case 6: matVecFixed<6>(eff, cols, in, out); return;
+    case 8: matVecFixed<8>(eff, cols, in, out); return;
+    default: break;
+    }
     for (int r = 0; r < rows; ++r) out[r] = 0.0;
     for (int c = 0; c < cols; ++c) {
         const double x = in[c];
         const double* column = eff + c * rows;
         for (int r = 0; r < rows; ++r) out[r] += column[r] * x;
     }
+}
+
+/// out = tanh(eff * in + injection); the injection is zeroed after use. eff is column-major rows x cols.
+void forwardLayer(const double* eff, int rows, int cols, const double* in, double* injection, double* out)
+{
+    matVec(eff, rows, cols, in, out);
     for (int r = 0; r < rows; ++r) {
         out[r] += injection[r];
         injection[r] = 0.0;
@@ -80,29 +110,49 @@ void refreshEffective(const SynapseMatrix& m, const double* w, double* eff)
     for (const PlasticSynapse& p : m.plastic) eff[p.index] = p.signScale * w[p.index];
 }
 
-/// w <- clamp(w + rate * Δw, 0, 1) for every plastic synapse with a non-zero rate.
-void updateLayer(const SynapseMatrix& m, double* w, const double* pre, const double* post)
+/// w <- clamp(w + rate * Δw, 0, 1) for every plastic synapse with a non-zero rate, and its effective
+/// weight eff = signScale * w for the next step. `scratch` holds at
+/// least as many entries as there are covariance synapses.
+void updateLayer(const SynapseMatrix& m, double* w, double* eff, const double* pre, const double* post,
+                 double* scratch)
 {
     const PlasticSynapse* u = m.updates.data();
     for (int i = m.ruleBegin[0]; i < m.ruleBegin[1]; ++i) {
         const PlasticSynapse& p = u[i];
         const double wi = w[p.index];
-        w[p.index] = detail::applyDelta(wi, p.rate, detail::hebbDelta(wi, pre[p.col], post[p.row]));
+        const double wn = detail::applyDelta(wi, p.rate, detail::hebbDelta(wi, pre[p.col], post[p.row]));
+        w[p.index] = wn;
+        eff[p.index] = p.signScale * wn;
     }
     for (int i = m.ruleBegin[1]; i < m.ruleBegin[2]; ++i) {
         const PlasticSynapse& p = u[i];
         const double wi = w[p.index];
-        w[p.index] = detail::applyDelta(wi, p.rate, detail::postDelta(wi, pre[p.col], post[p.row]));
+        const double wn = detail::applyDelta(wi, p.rate, detail::postDelta(wi, pre[p.col], post[p.row]));
+        w[p.index] = wn;
+        eff[p.index] = p.signScale * wn;
     }
     for (int i = m.ruleBegin[2]; i < m.ruleBegin[3]; ++i) {
         const PlasticSynapse& p = u[i];
         const double wi = w[p.index];
-        w[p.index] = detail::applyDelta(wi, p.rate, detail::preDelta(wi, pre[p.col], post[p.row]));
+        const double wn = detail::applyDelta(wi, p.rate, detail::preDelta(wi, pre[p.col], post[p.row]));
+        w[p.index] = wn;
+        eff[p.index] = p.signScale * wn;
     }
-    for (int i = m.ruleBegin[3]; i < m.ruleBegin[4]; ++i) {
-        const PlasticSynapse& p = u[i];
+    // Covariance: gather the tanh arguments, take tanh in one vectorisable pass, then apply
+    // (the same F as detail::covTerm, so the result equals plasticDelta's bit for bit).
+    const int covBegin = m.ruleBegin[3];
+    const int covCount = m.ruleBegin[4] - covBegin;
+    for (int i = 0; i < covCount; ++i) {
+        const PlasticSynapse& p = u[covBegin + i];
+        scratch[i] = detail::covArgument(pre[p.col], post[p.row]);
+    }
+    tanhInPlace(scratch, covCount);
+    for (int i = 0; i < covCount; ++i) {
+        const PlasticSynapse& p = u[covBegin + i];
         const double wi = w[p.index];
-        w[p.index] = detail::applyDelta(wi, p.rate, detail::covDelta(wi, pre[p.col], post[p.row]));
+        const double wn = detail::applyDelta(wi, p.rate, detail::covDeltaFromTerm(wi, scratch[i]));
+        w[p.index] = wn;
+        eff[p.index] = p.signScale * wn;
     }
 }
 
@@ -157,6 +207,8 @@ NetworkState makeState(const Network& net)
     st.rulePre = Eigen::VectorXd::Zero(n);
     st.ruleMid = Eigen::VectorXd::Zero(s.hidden);
     st.rulePost = Eigen::VectorXd::Zero(s.outputs);
+    const auto covCount = [](const SynapseMatrix& m) { return m.ruleBegin[4] - m.ruleBegin[3]; };
+    st.covScratch = Eigen::VectorXd::Zero(std::max(covCount(net.first()), covCount(net.second())));
     return st;
 }
 
@@ -179,6 +231,11 @@ void resetLife(const Network& net, NetworkState& state, common::Rng& rng)
     state.output.setZero();
     state.hiddenInjection.setZero();
     state.outputInjection.setZero();
+    refreshEffectiveWeights(net, state);
+}
+
+void refreshEffectiveWeights(const Network& net, NetworkState& state)
+{
     state.firstEff = net.first().fixedWeight;
     state.secondEff = net.second().fixedWeight;
     refreshEffective(net.first(), state.firstW.data(), state.firstEff.data());
@@ -193,9 +250,7 @@ void step(const Network& net, NetworkState& state, const double* inputs)
     for (int i = 0; i < s.inputs; ++i) state.input[i] = inputs[i];
     // The bias entry (last) was set to 1 by makeState / resetLife and is never overwritten.
 
-    refreshEffective(net.first(), state.firstW.data(), state.firstEff.data());
     if (s.hidden > 0) {
-        refreshEffective(net.second(), state.secondW.data(), state.secondEff.data());
         forwardLayer(state.firstEff.data(), s.hidden, n, state.input.data(), state.hiddenInjection.data(),
                      state.hidden.data());
         forwardLayer(state.secondEff.data(), s.outputs, s.hidden, state.hidden.data(),
@@ -225,10 +280,10 @@ void step(const Network& net, NetworkState& state, const double* inputs)
         post = state.rulePost.data();
     }
     if (s.hidden > 0) {
-        updateLayer(net.first(), state.firstW.data(), pre, mid);
-        updateLayer(net.second(), state.secondW.data(), mid, post);
+        updateLayer(net.first(), state.firstW.data(), state.firstEff.data(), pre, mid, state.covScratch.data());
+        updateLayer(net.second(), state.secondW.data(), state.secondEff.data(), mid, post, state.covScratch.data());
     } else {
-        updateLayer(net.first(), state.firstW.data(), pre, post);
+        updateLayer(net.first(), state.firstW.data(), state.firstEff.data(), pre, post, state.covScratch.data());
     }
 }
 

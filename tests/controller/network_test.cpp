@@ -174,7 +174,8 @@ TEST(NetworkStep, PlasticSynapseUpdatesAndActsOnTheNextStep)
     NetworkState st = makeState(net);
     common::Rng rng(3);
     resetLife(net, st, rng);
-    st.firstW(0, 1) = 0.5;  // by hand; step reads w afresh
+    st.firstW(0, 1) = 0.5;  // by hand, then re-derive the effective weights
+    refreshEffectiveWeights(net, st);
     const double in[1] = {0.6};
     step(net, st, in);
     // o1 = tanh(0.6 * 1 + (-1) * 0.5 * 1) = tanh(0.1) = 0.0996679946...
@@ -196,6 +197,7 @@ TEST(NetworkStep, MappedConventionMapsUnitsNotTheBias)
     const Network net = hebbNet(ActivityConvention::Mapped);
     NetworkState st = makeState(net);
     st.firstW(0, 1) = 0.5;
+    refreshEffectiveWeights(net, st);
     const double in[1] = {0.6};
     step(net, st, in);
     // y~ = (tanh(0.1) + 1) / 2 = 0.5498339973; x~ = bias = 1 unchanged: w = 0.5 + 0.5 * y~ = 0.7749169987
@@ -216,6 +218,7 @@ TEST(NetworkStep, MappedConventionMapsOnlySignedInputs)
         const Network net = Network::decode(g, cfg, signedMask);
         NetworkState st = makeState(net);
         st.firstW(0, 0) = 0.5;
+        refreshEffectiveWeights(net, st);
         step(net, st, in);
         EXPECT_NEAR(st.output[0], y, kTol);
         return st.firstW(0, 0);
@@ -239,6 +242,7 @@ TEST(NetworkStep, WeightScaleMultipliesThePlasticWeight)
     NetworkState st = makeState(net);
     st.firstW(0, 0) = 0.3;
     st.firstW(0, 1) = 0.1;
+    refreshEffectiveWeights(net, st);
     const double in[1] = {0.5};
     step(net, st, in);
     // o = tanh(2 * (-1) * 0.3 * 0.5 + 2 * (+1) * 0.1 * 1) = tanh(-0.1); rate 0 keeps the weights

@@ -78,11 +78,15 @@ struct NetworkState {
     Eigen::MatrixXd secondW;  ///< ... of the second
     Eigen::VectorXd hiddenInjection;  ///< added to hidden net inputs this step (connection layers); zeroed after use
     Eigen::VectorXd outputInjection;  ///< added to output net inputs this step; zeroed after use
-    Eigen::MatrixXd firstEff;   ///< scratch: effective weights of the first layer, fixed + signScale * w
-    Eigen::MatrixXd secondEff;  ///< scratch: ... of the second
+    /// Effective weights fixed + signScale * w of the first layer, kept in step with firstW by resetLife and
+    /// step (one write per update is cheaper than a refresh pass). After editing firstW / secondW by hand,
+    /// call refreshEffectiveWeights.
+    Eigen::MatrixXd firstEff;
+    Eigen::MatrixXd secondEff;  ///< ... of the second layer
     Eigen::VectorXd rulePre;    ///< scratch: the first layer's presynaptic activities as the rules read them
     Eigen::VectorXd ruleMid;    ///< scratch: hidden activities as the rules read them
     Eigen::VectorXd rulePost;   ///< scratch: output activities as the rules read them
+    Eigen::VectorXd covScratch; ///< scratch: covariance terms of one synapse layer
 };
 
 /// The tanh every unit and the covariance term use: plain arithmetic (libm-independent, so results are
@@ -98,9 +102,11 @@ NetworkState makeState(const Network& net);
 /// is kept where the synapse is plastic and discarded (w = 0) where it is fixed.
 void resetLife(const Network& net, NetworkState& state, common::Rng& rng);
 
+/// Recomputes firstEff / secondEff from firstW / secondW (after setting plastic magnitudes by hand).
+void refreshEffectiveWeights(const Network& net, NetworkState& state);
+
 /// Forward pass: y = tanh(W x + injection) layer by layer, then the plastic update of SPEC section 5
 /// (the new weights act on the next step). `inputs` has shape().inputs entries (no bias).
-/// Effective weights are refreshed from firstW / secondW at the start, so w may be set by hand.
 void step(const Network& net, NetworkState& state, const double* inputs);
 
 } // namespace controller
