@@ -1,0 +1,67 @@
+// apps/replay/trace.h: a step-by-step recording of one trial, for --trace (CSV) and --render (images).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/layered_controller.h"
+#include "controller/paper_layouts.h"
+#include "evolution/task.h"
+#include "sim/types.h"
+#include "sim/world_config.h"
+
+namespace replay {
+
+/// One control step as recorded (after the step).
+struct TraceStep {
+    int step = 0;                      ///< 1-based
+    sim::Pose pose;
+    double left = 0.0;                 ///< wheel commands, [-1, 1]
+    double right = 0.0;
+    int drivingLayer = 0;
+    std::array<double, controller::kExternalInputCount> external{};  ///< the inputs the controller read
+    std::vector<std::vector<double>> layerOutputs;                    ///< per layer, its output activations
+    std::vector<std::optional<double>> meanPlasticWeight;            ///< per layer; empty if it has no plastic synapse
+    int rightTouches = 0;
+    int wrongTouches = 0;
+    int collisions = 0;
+    std::array<sim::Vec2, 2> lights{};  ///< light A and B after the step (LEARN relocates them on a touch)
+    sim::StepEvents events;
+};
+
+/// A whole trial: the scene and every step.
+struct TraceRecording {
+    sim::WorldConfig world;
+    std::vector<sim::Obstacle> obstacles;
+    sim::LightId target = sim::LightId::A;
+    sim::Pose start;
+    std::array<sim::Vec2, 2> startLights{};
+    std::vector<std::string> layerNames;
+    std::vector<int> layerOutputCounts;
+    std::vector<TraceStep> steps;
+};
+
+/// Records a trial through runTrial's observer hook. `ctrl` must outlive the recorder; it tells which synapses
+/// are plastic (the masks of each network).
+class TraceRecorder : public evolution::StepObserver {
+public:
+    explicit TraceRecorder(const controller::Controller& ctrl);
+    void onStart(const sim::World& world) override;
+    void onStep(const evolution::StepView& view) override;
+    const TraceRecording& recording() const { return m_recording; }
+
+private:
+    const controller::Controller* m_controller;
+    TraceRecording m_recording;
+};
+
+/// The CSV header: time, x, y, heading, left, right, driving_layer, the external inputs by name, every layer's
+/// outputs (<layer>_out<k>), every layer's mean plastic weight (<layer>_mean_plastic_w), the counters and the
+/// light positions. Times in s, lengths in cm, angles in rad.
+std::vector<std::string> traceColumns(const TraceRecording& recording);
+/// Header plus one row per step; numbers with %.17g, a blank cell for a layer without plastic synapses.
+std::string traceCsv(const TraceRecording& recording);
+
+} // namespace replay

@@ -1,0 +1,62 @@
+// evolution/reference_controllers.h: hand-built controllers that give each task its chance level and ceiling
+// (SPEC section 7). They are ordinary layouts and genomes, scored by the same trial runner as evolved ones.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "controller/layered_controller.h"
+#include "evolution/task.h"
+#include "sim/types.h"
+
+namespace evolution {
+
+/// One reference controller: a paper layout, a genome of it, and whether the trial reveals the target.
+struct ReferenceController {
+    std::string name;                    ///< e.g. "follower-avoid"
+    std::string layoutName;              ///< the paper layout it uses ("L1", "L1+L2", "L1+L2+L3")
+    controller::ControllerLayout layout;
+    controller::ControllerGenome genome;
+    bool revealTarget = false;           ///< the oracle: the true target reaches every conditional input slot
+};
+
+/// "stationary", "random", "follower", "follower-avoid", "learner", "oracle".
+std::vector<std::string> referenceControllerNames();
+
+/// The reference named `name`. "random" draws a genome of `randomLayout` (a paper layout name) from an Rng
+/// seeded with `seed`; the others are fixed and ignore both. Throws common::Error listing the names.
+ReferenceController referenceController(const std::string& name, std::uint64_t seed = 1,
+                                        const std::string& randomLayout = "L1+L2");
+
+/// The paper layout a random reference uses by default for a task: L1 for PHOTO-free, L1+L2 for PHOTO-obs,
+/// L1+L2+L3 for LEARN.
+std::string defaultRandomLayout(const TaskConfig& task);
+
+/// L1 (4/3/2, fixed): the reactive light follower. Turns left on the spot while the target's sensor is dim and
+/// drives forward, curving left, when it is bright (weights and reasoning in the .cpp).
+controller::LayerGenome followerLayer();
+/// L2 (4/0/3, fixed): the IR reflex. Turns away from the nearer side and takes the wheels within ~2 cm.
+controller::LayerGenome avoidanceReflexLayer();
+/// L3 (4/2/1, hybrid): the latch of SPEC section 5. Outputs ~0 (go to A) until the first wrong touch, then ~0.9.
+controller::LayerGenome latchLayer();
+
+/// The trial's target exactly as runTrial draws it from `trialSeed` (found by a one-step run of a stationary
+/// robot, so it cannot drift from runTrial's own draw).
+sim::LightId trialTarget(const TrialContext& context, std::uint64_t trialSeed);
+
+/// `genome` with every layer input slot that reads the external input `externalIndex` held at `value`: the slot's
+/// weights times `value` are added to the layer's bias weights and the slot's weights are zeroed, so the network
+/// computes what it would with that input equal to `value`. Throws common::Error naming the layer if a slot's
+/// synapse is plastic, the layer has no bias, or a folded weight leaves [-2, 2].
+controller::ControllerGenome foldExternalInput(const controller::ControllerLayout& layout,
+                                               const controller::ControllerGenome& genome, int externalIndex,
+                                               double value);
+
+/// Runs one trial of `reference` (with `lesioned` layers off): runTrial itself, except that for the oracle the
+/// genome first has its conditional input folded to the trial's true target (0 = A, 1 = B).
+TrialResult runReferenceTrial(const ReferenceController& reference, const controller::PlasticityConfig& plasticity,
+                              const TrialContext& context, std::uint64_t trialSeed,
+                              const std::vector<bool>& lesioned = {}, StepObserver* observer = nullptr);
+
+} // namespace evolution

@@ -1,0 +1,414 @@
+// tests/replay/replay_test.cpp: the replay app run as a process: reproduction, JSON, lesions, traces, images,
+// the learner's latch, and one test per bad input.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gif_lib.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/rng.h"
+#include "controller/paper_layouts.h"
+#include "evolution/experiment.h"
+#include "evolution/json_io.h"
+#include "evolution/reference_controllers.h"
+#include "evolution/task.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status = -1;
+    std::string out;
+    std::string err;
+};
+
+/// A fresh folder per test, removed at the end.
+class ReplayTest : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        m_dir = fs::path(::testing::TempDir()) / (std::string("replay_") + info->name());
+        fs::remove_all(m_dir);
+        fs::create_directories(m_dir);
+    }
+    void TearDown() override { fs::remove_all(m_dir); }
+
+    std::string path(const std::string& name) const { return (m_dir / name).string(); }
+
+    static std::string quote(const std::string& text) { return "'" + text + "'"; }
+
+    /// Runs `binary args`, capturing stdout, stderr and the exit status.
+    Result runBinary(const std::string& binary, const std::string& args) const
+    {
+        const std::string out = path("stdout.txt");
+        const std::string err = path("stderr.txt");
+        const std::string command = quote(binary) + " " + args + " >" + quote(out) + " 2>" + quote(err);
+        const int raw = std::system(command.c_str());
+        Result result;
+        result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+        result.out = read(out);
+        result.err = read(err);
+        return result;
+    }
+    Result replay(const std::string& args) const { return runBinary(REPLAY_BINARY, args); }
+
+    static std::string read(const std::string& file)
+    {
+        std::ifstream in(file, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        return text.str();
+    }
+    static void write(const std::string& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+
+    /// The single line of a bad-input failure: exit 2, "replay: ..." naming `what`.
+    static void expectBadInput(const Result& r, const std::string& what)
+    {
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_EQ(r.err.rfind("replay: ", 0), 0u) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(what), std::string::npos) << "message should name " << what << ": " << r.err;
+    }
+
+    /// Scores a random L1+L2 genome on PHOTO-obs in a non-default world (so replay must read the experiment's
+    /// world) and saves it as evolve would. Returns the path.
+    std::string makeControllerFile(const std::string& name) const
+    {
+        evolution::ExperimentConfig experiment;
+        experiment.stages.push_back(evolution::StageConfig{});
+        experiment.stages[0].controller = "L1+L2";
+        experiment.world.arenaWidth = 120.0;
+        experiment.world.maxWheelSpeed = 15.0;
+        const evolution::ReferenceController random = evolution::referenceController("random", 11, "L1+L2");
+
+        evolution::ControllerFile file;
+        file.layout = random.layout;
+        file.layoutName = "L1+L2";
+        file.genome = random.genome;
+        file.experiment = evolution::toJson(experiment);
+        file.task = evolution::defaultTask(evolution::TaskKind::Phototaxis, 10);
+        const evolution::TrialContext context = evolution::stageContext(experiment, file.task);
+        const controller::Controller ctrl = controller::Controller::build(file.layout, file.genome, file.plasticity);
+        for (std::uint64_t t = 0; t < 5; ++t) {
+            file.trialSeeds.push_back(common::deriveSeed({42, 0, 7, t}));
+            file.trials.push_back(evolution::runTrial(ctrl, context, file.trialSeeds.back()));
+        }
+        file.fitness = evolution::aggregate(file.trials, evolution::Aggregation::Min);
+        const std::string p = path(name);
+        evolution::saveController(p, file);
+        return p;
+    }
+
+    fs::path m_dir;
+};
+
+std::vector<std::string> split(const std::string& line, char sep = ',')
+{
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream in(line);
+    while (std::getline(in, cell, sep)) cells.push_back(cell);
+    if (!line.empty() && line.back() == sep) cells.emplace_back();
+    return cells;
+}
+
+std::vector<std::string> lines(const std::string& text)
+{
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+}
+
+std::uint32_t bigEndian32(const std::string& bytes, std::size_t at)
+{
+    std::uint32_t value = 0;
+    for (std::size_t i = 0; i < 4; ++i) value = (value << 8) | static_cast<unsigned char>(bytes[at + i]);
+    return value;
+}
+
+// ---- reproduction ------------------------------------------------------------------------------
+
+TEST_F(ReplayTest, SavedControllerReproducesItsFitnessExactly)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    const Result r = replay(quote(file));
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("reproduced: yes"), std::string::npos) << r.out;
+}
+
+TEST_F(ReplayTest, ChangedRecordedFitnessIsNotReproduced)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    nlohmann::json document = nlohmann::json::parse(read(file));
+    const double recorded = document["fitness"].get<double>();
+    document["fitness"] = std::nextafter(recorded, 2.0);  // one ulp off
+    write(file, document.dump());
+    const Result r = replay(quote(file) + " --json");
+    EXPECT_EQ(r.status, 1) << r.err;
+    const nlohmann::json summary = nlohmann::json::parse(r.out);
+    EXPECT_EQ(summary["reproduced"], false);
+    EXPECT_EQ(summary["fitness"].get<double>(), recorded);
+}
+
+TEST_F(ReplayTest, EvolvedControllerReplaysExactly)
+{
+#ifdef EVOLVE_BINARY
+    // End to end: a tiny evolve run, then replay of the controller file it saved.
+    const std::string out = path("run");
+    const Result e = runBinary(EVOLVE_BINARY, "--experiment layered --runs 1 --generations 1 --population 4 --set ga.elites=1 "
+                                              "--threads 1 --quiet --no-plot --out " + quote(out));
+    if (e.status != 0) GTEST_SKIP() << "evolve did not run with these flags: " << e.err;
+    int replayed = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(out)) {
+        if (entry.path().extension() != ".json") continue;
+        const std::string text = read(entry.path().string());
+        if (text.find("\"trialSeeds\"") == std::string::npos || text.find("\"genome\"") == std::string::npos) continue;
+        const Result r = replay(quote(entry.path().string()));
+        EXPECT_EQ(r.status, 0) << entry.path() << "\n" << r.out << r.err;
+        ++replayed;
+    }
+    EXPECT_GT(replayed, 0) << "no controller file found under " << out;
+#else
+    GTEST_SKIP() << "the evolve app is not part of this build";
+#endif
+}
+
+// ---- --json ------------------------------------------------------------------------------------
+
+TEST_F(ReplayTest, JsonSummaryHasTheDocumentedFields)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    const nlohmann::json recorded = nlohmann::json::parse(read(file));
+    const Result r = replay(quote(file) + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json summary = nlohmann::json::parse(r.out);
+    EXPECT_EQ(summary["reproduced"], true);
+    EXPECT_EQ(summary["fitness"].get<double>(), recorded["fitness"].get<double>());
+    EXPECT_EQ(summary["recorded"].get<double>(), recorded["fitness"].get<double>());
+    ASSERT_EQ(summary["trials"].size(), 5u);
+    for (std::size_t t = 0; t < 5; ++t) {
+        const nlohmann::json& trial = summary["trials"][t];
+        EXPECT_EQ(trial["seed"].get<std::uint64_t>(), recorded["trialSeeds"][t].get<std::uint64_t>());
+        for (const char* key : {"fitness", "meanDistance", "rightTouches", "wrongTouches", "collisions", "target"})
+            EXPECT_TRUE(trial.contains(key)) << key;
+        EXPECT_EQ(trial["fitness"].get<double>(), recorded["trials"][t]["fitness"].get<double>());
+    }
+}
+
+TEST_F(ReplayTest, NewTrialsAreNotComparedWithTheRecord)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    const Result r = replay(quote(file) + " --task learning --trials 3 --seed 5 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json summary = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(summary["reproduced"].is_null());
+    EXPECT_EQ(summary["task"]["kind"], "learning");
+    ASSERT_EQ(summary["trials"].size(), 3u);
+    EXPECT_EQ(summary["trials"][1]["seed"].get<std::uint64_t>(), common::deriveSeed({5, 1}));
+}
+
+// ---- --lesion ----------------------------------------------------------------------------------
+
+TEST_F(ReplayTest, LesioningAvoidanceChangesTheResultInAnObstacleWorld)
+{
+    const std::string common = "--reference follower-avoid --task phototaxis --obstacles 10 --trials 10 --json";
+    const Result whole = replay(common);
+    const Result lesioned = replay(common + " --lesion avoidance");
+    ASSERT_EQ(whole.status, 0) << whole.err;
+    ASSERT_EQ(lesioned.status, 0) << lesioned.err;
+    const nlohmann::json a = nlohmann::json::parse(whole.out);
+    const nlohmann::json b = nlohmann::json::parse(lesioned.out);
+    EXPECT_EQ(b["lesion"], nlohmann::json::array({"avoidance"}));
+    int collisionsA = 0;
+    int collisionsB = 0;
+    for (std::size_t t = 0; t < 10; ++t) {
+        collisionsA += a["trials"][t]["collisions"].get<int>();
+        collisionsB += b["trials"][t]["collisions"].get<int>();
+    }
+    EXPECT_NE(a["mean"].get<double>(), b["mean"].get<double>());
+    EXPECT_GT(collisionsB, collisionsA);  // without its reflex the robot runs into things
+}
+
+// ---- --trace -----------------------------------------------------------------------------------
+
+TEST_F(ReplayTest, TraceHasOneRowPerStepAndTheDocumentedHeader)
+{
+    const std::string csv = path("trace.csv");
+    const Result r = replay("--reference learner --task learning --trials 2 --trace-trial 1 --trace " + quote(csv));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<std::string> rows = lines(read(csv));
+    ASSERT_EQ(rows.size(), 401u);  // header + 400 LEARN steps
+    const std::vector<std::string> expected{
+        "time", "x", "y", "heading", "left", "right", "driving_layer", "light_a", "light_b", "ir_left", "ir_centre",
+        "ir_right", "contact_a", "contact_b", "feedback", "conditional", "phototaxis_out0", "phototaxis_out1",
+        "avoidance_out0", "avoidance_out1", "avoidance_out2", "learning_out0", "phototaxis_mean_plastic_w",
+        "avoidance_mean_plastic_w", "learning_mean_plastic_w", "right_touches", "wrong_touches", "collisions",
+        "light_a_x", "light_a_y", "light_b_x", "light_b_y"};
+    EXPECT_EQ(split(rows[0]), expected);
+    const std::vector<std::string> first = split(rows[1]);
+    ASSERT_EQ(first.size(), expected.size());
+    EXPECT_DOUBLE_EQ(std::stod(first[0]), 0.1);
+    EXPECT_EQ(first[22], "");  // the fixed phototaxis layer has no plastic weight
+    EXPECT_FALSE(first[24].empty());
+    EXPECT_DOUBLE_EQ(std::stod(split(rows[400])[0]), 40.0);
+}
+
+TEST_F(ReplayTest, LearnerLatchesAfterItsFirstWrongTouch)
+{
+    // Seed 1, trial 35 of LEARN: the learner touches the wrong light several times (measured: 12).
+    const std::string csv = path("trace.csv");
+    const Result r = replay("--reference learner --task learning --trials 36 --trace-trial 35 --trace " + quote(csv));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<std::string> rows = lines(read(csv));
+    ASSERT_EQ(rows.size(), 401u);
+    const std::vector<std::string> header = split(rows[0]);
+    const auto column = [&](const std::string& name) {
+        return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    const std::size_t out = column("learning_out0");
+    const std::size_t wrong = column("wrong_touches");
+    int firstWrong = 0;  // the step whose touch was the first wrong one
+    for (std::size_t i = 1; i < rows.size() && firstWrong == 0; ++i)
+        if (std::stoi(split(rows[i])[wrong]) > 0) firstWrong = static_cast<int>(i);
+    ASSERT_GT(firstWrong, 0) << "no wrong touch in this trial";
+    ASSERT_LT(firstWrong, 399);
+    // The touch is sensed on the next step: until then the latch reads ~0 (go to A), from then on ~1 (go to B).
+    for (int i = 1; i <= firstWrong; ++i)
+        EXPECT_LT(std::abs(std::stod(split(rows[static_cast<std::size_t>(i)])[out])), 0.2) << "step " << i;
+    for (int i = firstWrong + 1; i <= 400; ++i)
+        EXPECT_GE(std::stod(split(rows[static_cast<std::size_t>(i)])[out]), 0.85) << "step " << i;
+}
+
+// ---- --render ----------------------------------------------------------------------------------
+
+TEST_F(ReplayTest, PngHasTheRequestedSize)
+{
+    const std::string png = path("trial.png");
+    const Result r = replay("--reference follower --trials 1 --size 321 --render " + quote(png));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string bytes = read(png);
+    ASSERT_GT(bytes.size(), 24u);
+    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_EQ(bytes.substr(12, 4), "IHDR");
+    EXPECT_EQ(bigEndian32(bytes, 16), 321u);
+    EXPECT_EQ(bigEndian32(bytes, 20), 321u);
+}
+
+TEST_F(ReplayTest, SvgHasTheRequestedSize)
+{
+    const std::string svg = path("trial.svg");
+    const Result r = replay("--reference follower-avoid --obstacles 10 --trials 1 --size 400 --render " + quote(svg));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string text = read(svg);
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+    EXPECT_NE(text.find("width=\"400px\""), std::string::npos);
+    EXPECT_NE(text.find("height=\"400px\""), std::string::npos);
+}
+
+TEST_F(ReplayTest, GifIsAnimatedAtTheRequestedSize)
+{
+    const std::string gif = path("trial.gif");
+    const Result r = replay("--reference learner --task learning --trials 1 --size 120 --render " + quote(gif));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string bytes = read(gif);
+    ASSERT_GT(bytes.size(), 10u);
+    EXPECT_EQ(bytes.substr(0, 6), "GIF89a");
+    EXPECT_EQ(static_cast<unsigned char>(bytes[6]) | (static_cast<unsigned char>(bytes[7]) << 8), 120);
+    EXPECT_EQ(static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8), 120);
+    int error = 0;
+    GifFileType* file = DGifOpenFileName(gif.c_str(), &error);
+    ASSERT_NE(file, nullptr) << GifErrorString(error);
+    ASSERT_EQ(DGifSlurp(file), GIF_OK) << GifErrorString(file->Error);
+    EXPECT_EQ(file->ImageCount, 201);  // a frame every 2nd of 400 steps, plus the start
+    DGifCloseFile(file, &error);
+}
+
+// ---- bad input: exit 2, one line naming the culprit, no partial file ---------------------------
+
+TEST_F(ReplayTest, MissingFile)
+{
+    expectBadInput(replay(quote(path("nope.json"))), "nope.json");
+}
+
+TEST_F(ReplayTest, MalformedJson)
+{
+    const std::string file = path("broken.json");
+    write(file, "{\"format\": ");
+    expectBadInput(replay(quote(file)), "broken.json");
+}
+
+TEST_F(ReplayTest, UnknownKey)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    nlohmann::json document = nlohmann::json::parse(read(file));
+    document["fitnes"] = 1.0;
+    write(file, document.dump());
+    expectBadInput(replay(quote(file)), "fitnes");
+}
+
+TEST_F(ReplayTest, WrongGeneCount)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    nlohmann::json document = nlohmann::json::parse(read(file));
+    nlohmann::json& layers = document["genome"]["layers"];
+    ASSERT_TRUE(layers.is_array());
+    nlohmann::json& synapses = layers[0]["synapses"];
+    ASSERT_TRUE(synapses.is_array());
+    synapses.erase(synapses.begin());
+    write(file, document.dump());
+    const Result r = replay(quote(file));
+    expectBadInput(r, "ctrl.json");
+    EXPECT_NE(r.err.find("expected 18 synapses, got 17"), std::string::npos) << r.err;
+}
+
+TEST_F(ReplayTest, UnknownLesionLayer)
+{
+    const Result r = replay("--reference follower --lesion wings");
+    expectBadInput(r, "--lesion wings");
+    EXPECT_NE(r.err.find("phototaxis"), std::string::npos) << r.err;  // lists the layers there are
+}
+
+TEST_F(ReplayTest, UnknownReference)
+{
+    expectBadInput(replay("--reference genius"), "genius");
+}
+
+TEST_F(ReplayTest, UnsupportedRenderExtension)
+{
+    const std::string bmp = path("trial.bmp");
+    expectBadInput(replay("--reference follower --render " + quote(bmp)), "--render");
+    EXPECT_FALSE(fs::exists(bmp));
+}
+
+TEST_F(ReplayTest, UnwritableOutput)
+{
+    const std::string csv = path("missing-folder/trace.csv");
+    expectBadInput(replay("--reference follower --trace " + quote(csv)), "missing-folder/trace.csv");
+    const std::string png = path("missing-folder/trial.png");
+    expectBadInput(replay("--reference follower --render " + quote(png)), "missing-folder/trial.png");
+    EXPECT_FALSE(fs::exists(path("missing-folder")));
+}
+
+TEST_F(ReplayTest, BadFlags)
+{
+    expectBadInput(replay("--reference follower --trials 0"), "--trials");
+    expectBadInput(replay("--reference follower --task swim"), "--task");
+    expectBadInput(replay("--reference follower --frobnicate"), "frobnicate");
+    expectBadInput(replay(""), "FILE.json");
+    expectBadInput(replay("--reference follower --trials 2 --trace-trial 2 --trace x.csv"), "--trace-trial");
+}
+
+} // namespace
