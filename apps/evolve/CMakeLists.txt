@@ -1,0 +1,21 @@
+# evolve: runs an experiment (a preset or a file) into an output folder; thin over evolution::.
+execute_process(
+  COMMAND git rev-parse HEAD
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE LE_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE
+  RESULT_VARIABLE LE_GIT_RESULT
+  ERROR_QUIET
+)
+if(NOT LE_GIT_RESULT EQUAL 0 OR LE_GIT_COMMIT STREQUAL "")
+  set(LE_GIT_COMMIT "unknown")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
+
+add_executable(evolve
+  main.cpp
+  options.cpp
+)
+target_include_directories(evolve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(evolve PRIVATE evolution::evolution Boost::program_options)
+le_set_warnings(evolve)

@@ -1,0 +1,155 @@
+// apps/evolve/options.cpp: flag parsing (Boost.Program_options) and resolving the experiment.
+#include "options.h"
+
+#include <sstream>
+#include <thread>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "evolution/atomic_file.h"
+#include "evolution/json_io.h"
+#include "evolution/presets.h"
+
+namespace evolve {
+
+namespace po = boost::program_options;
+
+namespace {
+
+template <typename T>
+void copyIfGiven(const po::variables_map& vm, const char* name, std::optional<T>& out)
+{
+    if (vm.count(name)) out = vm[name].as<T>();
+}
+
+// "key.path=value" with the value printed as JSON, for the flags that are shorthands for --set.
+std::string assignment(const std::string& path, const nlohmann::json& value) { return path + "=" + value.dump(); }
+
+} // namespace
+
+Options parseOptions(int argc, char** argv)
+{
+    Options options;
+    const unsigned cores = std::thread::hardware_concurrency();
+    po::options_description visible("evolve: evolve the paper's controllers into an output folder\n\n"
+                                    "usage: evolve --experiment NAME | --config FILE | --resume DIR | --list [flags]\n\nflags");
+    visible.add_options()
+        ("help,h", "this text")
+        ("experiment", po::value<std::string>(&options.experiment), "run a compiled-in preset (see --list)")
+        ("config", po::value<std::string>(&options.config), "run an experiment file (the presets' format)")
+        ("list", "list the presets with their paper section and description")
+        ("runs", po::value<int>(), "independent runs (default: the experiment's)")
+        ("seed", po::value<std::uint64_t>(), "experiment seed; run r uses a seed derived from (seed, r)")
+        ("threads", po::value<int>(&options.threads)->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
+         "worker threads (default: all cores)")
+        ("generations", po::value<int>(), "generations of every stage")
+        ("population", po::value<int>(), "population size (ga.population)")
+        ("trials", po::value<int>(), "trials per genome and generation (ga.trials)")
+        ("mutation-rate", po::value<double>(), "per-field mutation probability (ga.mutationRate)")
+        ("set", po::value<std::vector<std::string>>(&options.settings)->composing(),
+         "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")
+        ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->multitoken(),
+         "layer files (layer-<name>.json) that replace and freeze the layers of those names in the first stage")
+        ("out", po::value<std::string>(&options.out), "output folder (default: results/<experiment>-<UTC time>)")
+        ("resume", po::value<std::string>(&options.resume), "continue the job in DIR from its checkpoints")
+        ("force", "overwrite an existing output folder")
+        ("dry-run", "print the resolved configuration as JSON and exit")
+        ("quiet", "print only errors and the final summary")
+        ("no-plot", "do not draw the figures at the end");
+    po::options_description hidden;
+    hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations),
+                         "test hook: stop as if killed after N generations");
+    po::options_description all;
+    all.add(visible).add(hidden);
+
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+    po::notify(vm);
+    std::ostringstream usage;
+    usage << visible;
+    options.usage = usage.str();
+    for (int i = 0; i < argc; ++i) options.commandLine.emplace_back(argv[i]);
+    options.help = vm.count("help") > 0;
+    options.list = vm.count("list") > 0;
+    options.dryRun = vm.count("dry-run") > 0;
+    options.quiet = vm.count("quiet") > 0;
+    options.force = vm.count("force") > 0;
+    options.noPlot = vm.count("no-plot") > 0;
+    copyIfGiven(vm, "runs", options.runs);
+    copyIfGiven(vm, "seed", options.seed);
+    copyIfGiven(vm, "generations", options.generations);
+    copyIfGiven(vm, "population", options.population);
+    copyIfGiven(vm, "trials", options.trials);
+    copyIfGiven(vm, "mutation-rate", options.mutationRate);
+    if (options.help) return options;
+
+    const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
+    if (sources != 1)
+        throw common::Error("expected exactly one of --experiment NAME, --config FILE, --resume DIR or --list (see --help)");
+    if (options.threads < 1 || options.threads > 1024)
+        throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
+    if (vm.count("stop-after-generations") && options.stopAfterGenerations < 1)
+        throw common::Error("--stop-after-generations " + std::to_string(options.stopAfterGenerations) + ": expected >= 1");
+    if (!options.resume.empty()) {
+        // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
+        for (const auto& [name, value] : vm) {
+            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" ||
+                                 name == "stop-after-generations";
+            if (!allowed && !value.defaulted())
+                throw common::Error("--" + name + " cannot be combined with --resume: the configuration is DIR/manifest.json's "
+                                    "(only --threads, --quiet and --no-plot are allowed)");
+        }
+    }
+    return options;
+}
+
+ResolvedExperiment resolveExperiment(const Options& options)
+{
+    const bool preset = !options.experiment.empty();
+    const std::string source = preset ? "--experiment " + options.experiment : options.config;
+    std::string text;
+    try {
+        text = preset ? evolution::presetJson(options.experiment) : evolution::readFile(options.config);
+    } catch (const common::Error& e) {
+        throw common::Error((preset ? "--experiment: " : "--config: ") + std::string(e.what()));
+    }
+    evolution::parseExperiment(text, source);  // the file as given must be valid; errors name its line and key
+    nlohmann::json document = nlohmann::json::parse(text);
+
+    std::vector<std::string> settings;
+    if (options.runs) settings.push_back(assignment("runs", *options.runs));
+    if (options.seed) settings.push_back(assignment("seed", *options.seed));
+    if (options.population) settings.push_back(assignment("ga.population", *options.population));
+    if (options.trials) settings.push_back(assignment("ga.trials", *options.trials));
+    if (options.mutationRate) settings.push_back(assignment("ga.mutationRate", *options.mutationRate));
+    if (options.generations) {
+        for (std::size_t s = 0; s < document["stages"].size(); ++s)
+            settings.push_back(assignment("stages." + std::to_string(s) + ".generations", *options.generations));
+    }
+    settings.insert(settings.end(), options.settings.begin(), options.settings.end());
+    for (const std::string& setting : settings) evolution::applySetting(document, setting);
+
+    ResolvedExperiment resolved;
+    const std::string label = settings.empty() ? source : source + " with the command line's settings";
+    resolved.experiment = evolution::experimentFromJson(document, label);
+    resolved.baseLayers = evolution::loadBaseLayers(options.baseLayers);
+    resolved.experiment = evolution::withBaseLayers(resolved.experiment, resolved.baseLayers);
+    return resolved;
+}
+
+std::string presetList()
+{
+    std::string text;
+    for (const evolution::Preset& preset : evolution::presets()) {
+        const evolution::ExperimentConfig e = evolution::parseExperiment(preset.json, "preset " + preset.name);
+        char line[512];
+        std::snprintf(line, sizeof line, "%-34s %-5s section %-6s %s\n", preset.name.c_str(), e.id.c_str(),
+                      e.paperSection.c_str(), e.description.c_str());
+        text += line;
+    }
+    return text;
+}
+
+} // namespace evolve

@@ -1,0 +1,58 @@
+// apps/evolve/options.h: evolve's command line, and turning it into the configuration a job records.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "evolution/base_layers.h"
+#include "evolution/experiment.h"
+
+namespace evolve {
+
+/// The parsed flags, before anything is read from disk.
+struct Options {
+    bool help = false;
+    bool list = false;
+    bool dryRun = false;
+    bool quiet = false;
+    bool force = false;
+    bool noPlot = false;
+    std::string experiment;                   ///< --experiment NAME (a preset)
+    std::string config;                       ///< --config FILE
+    std::string out;                          ///< --out DIR
+    std::string resume;                       ///< --resume DIR
+    std::optional<int> runs;
+    std::optional<std::uint64_t> seed;
+    std::optional<int> generations;           ///< every stage
+    std::optional<int> population;
+    std::optional<int> trials;
+    std::optional<double> mutationRate;
+    std::vector<std::string> settings;        ///< --set key.path=value, in order
+    std::vector<std::string> baseLayers;      ///< --base-layers FILE...
+    int threads = 1;                          ///< --threads, default: all cores
+    int stopAfterGenerations = 0;             ///< hidden test hook: stop as if killed
+    std::vector<std::string> commandLine;     ///< argv
+    std::string usage;                        ///< the --help text
+};
+
+/// Parses argv. Throws boost::program_options errors for unknown or malformed flags and common::Error for
+/// combinations that make no sense (none or several of --experiment/--config/--list/--resume; configuration
+/// flags with --resume; --threads out of range).
+Options parseOptions(int argc, char** argv);
+
+/// The configuration a new job records, and where it came from.
+struct ResolvedExperiment {
+    evolution::ExperimentConfig experiment;      ///< flags, --set and base layers applied, validated
+    std::vector<evolution::BaseLayer> baseLayers;
+};
+
+/// Reads the preset or file, applies the flags and every --set in order (evolution::applySetting), parses
+/// strictly and validates, then loads and checks the base layers. Errors name the flag, file or key path.
+ResolvedExperiment resolveExperiment(const Options& options);
+
+/// `evolve --list`: every preset with its ID, paper section and one-line description.
+std::string presetList();
+
+} // namespace evolve

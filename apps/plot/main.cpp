@@ -1,0 +1,31 @@
+// apps/plot/main.cpp: `plot DIR` draws DIR/figures/fitness.{png,svg} from DIR/run-*/generations.csv.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+
+#include "common/error.h"
+#include "evolution/fitness_plot.h"
+
+int main(int argc, char** argv)
+{
+    if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+        std::printf("usage: plot DIR\n  draws DIR/figures/fitness.png and .svg (best and mean fitness per generation,\n"
+                    "  averaged over runs, with a min-max band across runs; one panel per stage) with gnuplot\n");
+        return 0;
+    }
+    if (argc != 2) {
+        std::fprintf(stderr, "plot: expected one argument, the output folder of an evolve job (plot DIR)\n");
+        return 2;
+    }
+    try {
+        const evolution::PlotResult result = evolution::plotFitness(argv[1]);
+        std::printf("%s\n", result.message.c_str());
+        return 0;
+    } catch (const common::Error& e) {
+        std::fprintf(stderr, "plot: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "plot: %s\n", e.what());
+        return 2;
+    }
+}

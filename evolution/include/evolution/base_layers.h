@@ -1,0 +1,47 @@
+// evolution/base_layers.h: starting a run from ready-evolved layers (evolve --base-layers FILE...).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "evolution/experiment.h"
+#include "evolution/json_io.h"
+#include "evolution/run.h"
+
+namespace evolution {
+
+/// A ready-evolved layer and the file it came from (named in errors and recorded in the manifest).
+struct BaseLayer {
+    std::string source;  ///< the file it was loaded from
+    LayerFile layer;
+};
+
+/// Loads each file with loadLayer; errors name the file.
+std::vector<BaseLayer> loadBaseLayers(const std::vector<std::string>& paths);
+
+/// Checks that every base layer fits the first stage's controller: a layer of the same name exists and
+/// has the same shape. Throws common::Error "--base-layers FILE: layer 'x': ..." naming what was expected.
+/// Two files for one layer are an error too.
+void checkBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseLayer>& layers);
+
+/// The recorded configuration: `experiment` with every base layer added to the first stage's `frozen`
+/// list (idempotent). Checks the layers first. This is what the manifest and --dry-run show.
+ExperimentConfig withBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseLayer>& layers);
+
+/// The configuration the run loop is given: `recorded` with the first stage's inherit set to Population
+/// when there are base layers, so stepRun keeps the starting population startRunWithBaseLayers built
+/// (validate() refuses that for a first stage, so this copy is never validated or saved; checkpoints are
+/// written against `recorded`). Without base layers it is `recorded` unchanged.
+ExperimentConfig runLoopConfig(const ExperimentConfig& recorded, const std::vector<BaseLayer>& layers);
+
+/// A fresh run whose first population is the one stepRun would draw (same seeds and draw order), with
+/// each base layer replacing the layer of its name in every genome. Without base layers: startRun.
+RunState startRunWithBaseLayers(const ExperimentConfig& recorded, int run, const std::vector<BaseLayer>& layers);
+
+/// [{"source": FILE, "layer": toJson(LayerFile)}, ...] for the manifest, and back (errors name `source`).
+nlohmann::json toJson(const std::vector<BaseLayer>& layers);
+std::vector<BaseLayer> baseLayersFromJson(const nlohmann::json& json, const std::string& source);
+
+} // namespace evolution

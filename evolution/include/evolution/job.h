@@ -1,0 +1,35 @@
+// evolution/job.h: all runs of an experiment in one output folder, side by side or one after another.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "evolution/base_layers.h"
+#include "evolution/experiment.h"
+#include "evolution/run.h"
+
+namespace evolution {
+
+/// How a job is run. None of it changes results: every seed is derived (SPEC section 3, "RNG").
+struct JobOptions {
+    int threads = 1;               ///< worker threads, >= 1
+    /// Test hook (evolve --stop-after-generations): stop, as if killed, once this many generations have been
+    /// run in this call, counted over all runs. 0: never.
+    int stopAfterGenerations = 0;
+    Reporter* progress = nullptr;  ///< shared by every run, called from worker threads (must be thread-safe); may be null
+};
+
+/// Each run's starting state: its checkpoint in DIR/run-<r>/checkpoint.json if there is one (validated
+/// against `recorded`), else a fresh start (with the base layers).
+std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers,
+                                      const std::string& dir);
+
+/// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
+/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With at least `threads` unfinished
+/// runs, `threads` runs go side by side, each with a serial evaluator; otherwise they go one after another on
+/// a thread-pool evaluator. Returns true if every run finished (false: stopped by stopAfterGenerations).
+/// An error in any run stops the others and is re-thrown.
+bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers, const std::string& dir,
+            std::vector<RunState>& states, const JobOptions& options);
+
+} // namespace evolution

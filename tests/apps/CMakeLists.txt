@@ -1,0 +1,11 @@
+# CLI tests: GoogleTest cases that run the built evolve and plot binaries (paths via compile definitions).
+le_add_test_suite(apps_tests LABEL fast
+  SOURCES evolve_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json
+)
+add_dependencies(apps_tests evolve plot)
+target_compile_definitions(apps_tests PRIVATE
+  EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  PLOT_BIN="$<TARGET_FILE:plot>"
+  TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+)
