@@ -1,2 +1,4 @@
 # apps: thin mains over the libraries.
 add_subdirectory(bench)
+add_subdirectory(evolve)
+add_subdirectory(plot)
