@@ -96,13 +96,16 @@ LayerGenome avoidanceReflexLayer()
     // Inputs (IR left, centre, right, bias), straight to outputs (left wheel, right wheel, subsume gate).
     // IR reads 1 - d/4 within 4 cm of the rim. The gate tanh(2 (l + c + r)) > 0.5 once l + c + r > 0.275, i.e.
     // one sensor within ~2.9 cm: late enough that L1 steers in open space and near the lights (kept 15 cm
-    // clear of obstacles), early enough to turn before contact. While it drives, the robot turns on the spot
-    // away from the nearer side (left or centre: turn right; right: turn left). A forward or backward bias
-    // scored worse over 50 PHOTO-obs trials, as did gains of 1 or a gate bias of ±0.5.
+    // clear of obstacles), early enough to turn before contact. While it drives, the robot turns left on the
+    // spot, whichever side the obstacle is on, until every sensor is clear. Left is L1's own search direction:
+    // an avoider that turned right, away from an obstacle on the left, fought L1's left turn at walls and
+    // trapped the robot along them and in corners (50 trials, seed 777: PHOTO-free 0.924 against L1 alone's
+    // 0.946; turning left gives 0.947). Forward or backward biases, gains of 1, a gate bias of +-0.5 and
+    // "away from the nearer side" all scored lower or no better over 50 PHOTO-obs trials.
     return fixedLayer(shapeOf("L1+L2", 1), {
-        2.0, 2.0, -2.0, 0.0,   // left wheel
-        -2.0, -2.0, 2.0, 0.0,  // right wheel
-        2.0, 2.0, 2.0, 0.0,    // subsume gate
+        -2.0, -2.0, -2.0, 0.0,  // left wheel: backwards near anything
+        2.0, 2.0, 2.0, 0.0,     // right wheel: forwards near anything
+        2.0, 2.0, 2.0, 0.0,     // subsume gate
     });
 }
 

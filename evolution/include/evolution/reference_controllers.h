@@ -36,7 +36,8 @@ std::string defaultRandomLayout(const TaskConfig& task);
 /// L1 (4/3/2, fixed): the reactive light follower. Turns left on the spot while the target's sensor is dim and
 /// drives forward, curving left, when it is bright (weights and reasoning in the .cpp).
 controller::LayerGenome followerLayer();
-/// L2 (4/0/3, fixed): the IR reflex. Turns away from the nearer side and takes the wheels within ~2 cm.
+/// L2 (4/0/3, fixed): the IR reflex. Takes the wheels within ~3 cm of an obstacle or wall and turns left on the
+/// spot (L1's search direction) until every IR sensor is clear.
 controller::LayerGenome avoidanceReflexLayer();
 /// L3 (4/2/1, hybrid): the latch of SPEC section 5. Outputs ~0 (go to A) until the first wrong touch, then ~0.9.
 controller::LayerGenome latchLayer();
