@@ -158,8 +158,8 @@ std::string ConsoleProgress::runLineText(int run, const RunLine& line) const
 {
     const StageConfig& stage = m_experiment.stages[static_cast<std::size_t>(line.stage)];
     char buffer[256];
-    std::snprintf(buffer, sizeof buffer, "run %3d  stage %d/%zu %-12.12s gen %4d/%-4d best %8s  mean %8s  %7s evals/s  ETA %s",
-                  run, line.stage + 1, m_experiment.stages.size(), stage.name.c_str(), line.generation, stage.generations,
+    std::snprintf(buffer, sizeof buffer, "run %3d  stage %d %-12.12s gen %4d/%-4d best %8s  mean %8s  %7s evals/s  ETA %s",
+                  run, line.stage, stage.name.c_str(), line.generation, stage.generations,
                   fixed(line.best, 4).c_str(), fixed(line.mean, 4).c_str(), fixed(line.evaluationsPerSecond, 0).c_str(),
                   duration(line.secondsPerGeneration * line.remaining).c_str());
     return buffer;

@@ -9,3 +9,9 @@ target_compile_definitions(apps_tests PRIVATE
   PLOT_BIN="$<TARGET_FILE:plot>"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
+
+# The progress reporter evolve prints with (a library plug-in, tested without the binary).
+le_add_test_suite(console_progress_tests LABEL fast
+  SOURCES console_progress_test.cpp
+  LIBS evolution::evolution
+)
