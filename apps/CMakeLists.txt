@@ -1,4 +1,5 @@
 # apps: thin mains over the libraries.
 add_subdirectory(bench)
+add_subdirectory(replay)
 add_subdirectory(evolve)
 add_subdirectory(plot)
