@@ -3,6 +3,7 @@ add_library(sim
   src/world_config.cpp
   src/world.cpp
   src/placement.cpp
+  src/allocator.cpp
 )
 add_library(sim::sim ALIAS sim)
 target_include_directories(sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

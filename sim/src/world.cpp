@@ -2,8 +2,11 @@
 #include "sim/world.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 
@@ -225,6 +228,21 @@ void World::Impl::refreshContacts()
 
 bool World::Impl::pointInsideStatic(b2Vec2 p) const
 {
+    // Fast path, with the same answer as the query below: a fixture whose TestPoint(p) is true has a fat AABB
+    // containing p. If p lies in the robot's AABB (which its fat AABB in the broad-phase contains), that
+    // fixture's fat AABB overlaps the robot's, and after refreshContacts() every such pair is a contact
+    // (FindNewContacts created it; Collide destroys only pairs whose fat AABBs no longer overlap). So
+    // testing the robot's contacts tests every candidate; with no contacts there is nothing to test. This
+    // replaces a tree query per sensor (15% of a control step, measured with callgrind).
+    const b2AABB& own = robotFixture->GetAABB(0);
+    if (own.lowerBound.x <= p.x && p.x <= own.upperBound.x && own.lowerBound.y <= p.y && p.y <= own.upperBound.y) {
+        for (const b2ContactEdge* e = robot->GetContactList(); e; e = e->next) {
+            const b2Contact* contact = e->contact;
+            const b2Fixture* other = contact->GetFixtureA() == robotFixture ? contact->GetFixtureB() : contact->GetFixtureA();
+            if (other->TestPoint(p)) return true;
+        }
+        return false;
+    }
     PointInside query(robotFixture, p);
     b2AABB box;
     box.lowerBound = p - b2Vec2(1e-3f, 1e-3f);
@@ -241,11 +259,20 @@ void World::Impl::computeReadings()
     // Obstacle sensors: rays from the rim. Box2D's polygon RayCast does not report a polygon that contains
     // the ray's start (tested in box2d_facts_test.cpp), which happens when the robot is pressed against a
     // surface within the solver's slop; the surface is then at the rim, d = 0, so the reading is 1.
+    // cos and sin of each direction are computed once per step: the centre IR ray and the light sensors
+    // (offset 0 by default) share the heading, and each light sensor uses its facing twice.
     const double irOffsets[3] = {config.irAngle, 0.0, -config.irAngle};
+    std::array<double, 3> irAngle{};
+    std::array<double, 3> irCos{};
+    std::array<double, 3> irSin{};
     for (std::size_t i = 0; i < 3; ++i) {
-        const double a = pose.heading + irOffsets[i];
-        const double cx = std::cos(a);
-        const double sy = std::sin(a);
+        irAngle[i] = pose.heading + irOffsets[i];
+        irCos[i] = std::cos(irAngle[i]);
+        irSin[i] = std::sin(irAngle[i]);
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double cx = irCos[i];
+        const double sy = irSin[i];
         const b2Vec2 start = toB2(pose.x + R * cx, pose.y + R * sy);
         if (pointInsideStatic(start)) {
             r.ir[i] = 1.0;
@@ -260,10 +287,14 @@ void World::Impl::computeReadings()
     const double offset = config.lightSensorOffsetDeg * kPi / 180.0;
     for (std::size_t i = 0; i < 2; ++i) {
         const double facing = pose.heading + (i == 0 ? offset : -offset);
-        const Vec2 sensor{pose.x + R * std::cos(facing), pose.y + R * std::sin(facing)};
+        // Reuse the centre ray's values only for the bit-identical argument (+0.0 and -0.0 differ in sin).
+        const bool sameAsCentre = std::bit_cast<std::uint64_t>(facing) == std::bit_cast<std::uint64_t>(irAngle[1]);
+        const double cf = sameAsCentre ? irCos[1] : std::cos(facing);
+        const double sf = sameAsCentre ? irSin[1] : std::sin(facing);
+        const Vec2 sensor{pose.x + R * cf, pose.y + R * sf};
         const Vec2 toLight{lights[i].x - sensor.x, lights[i].y - sensor.y};
         const double d = std::hypot(toLight.x, toLight.y);
-        const double cosTheta = d > 0.0 ? (toLight.x * std::cos(facing) + toLight.y * std::sin(facing)) / d : 1.0;
+        const double cosTheta = d > 0.0 ? (toLight.x * cf + toLight.y * sf) / d : 1.0;
         const double ratio = d / config.lightFalloff;
         double s = std::max(0.0, cosTheta) / (1.0 + ratio * ratio);
         if (s > 0.0 && config.lightOcclusion) {

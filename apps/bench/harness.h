@@ -1,0 +1,30 @@
+// apps/bench/harness.h: a small timing harness: repeated runs, medians of wall and CPU time per unit.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace bench {
+
+/// Median cost of one unit of work (a step, a trial, a generation) over the repeats.
+struct Timing {
+    double wallNs = 0.0;  ///< wall-clock ns per unit
+    double cpuNs = 0.0;   ///< process CPU ns per unit (all threads); on a shared machine the repeatable one
+    long units = 0;       ///< units timed per repeat
+    int repeats = 0;
+};
+
+/// How long and how often to measure.
+struct HarnessConfig {
+    int repeats = 7;             ///< medians over this many repeats
+    double minSecondsPerRepeat = 0.15;  ///< each repeat runs whole chunks until at least this much wall time
+};
+
+/// Runs `chunk` (which does a fixed amount of work and returns its unit count) once to warm up, then
+/// `repeats` times, each repeat calling it until minSecondsPerRepeat have passed; returns the medians.
+Timing measure(const std::function<long()>& chunk, const HarnessConfig& config);
+
+/// The 1-minute load average from /proc/loadavg, or -1 if unreadable.
+double loadAverage1();
+
+} // namespace bench

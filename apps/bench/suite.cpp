@@ -1,0 +1,502 @@
+// apps/bench/suite.cpp: the measurements of `bench` and their table / JSON output.
+#include "suite.h"
+
+#include <sys/resource.h>
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <iomanip>
+#include <memory>
+#include <stdexcept>
+#include <ostream>
+#include <thread>
+#include <vector>
+
+#include "common/rng.h"
+#include "controller/layered_controller.h"
+#include "controller/network.h"
+#include "controller/paper_layouts.h"
+#include "evolution/evaluator.h"
+#include "evolution/operators.h"
+#include "evolution/task.h"
+#include "floor.h"
+#include "sim/world.h"
+
+namespace bench {
+
+namespace {
+
+// The main study (SPEC section 2, 10 runs each, population 30, 5 trials): robot steps per task family.
+// LEARN 400 steps: E1, E1b, E4, E5.3, E6a, E6b = 6 * 30*5*400*100*10 = 360e6.
+// PHOTO-obs 200 steps: E1c, E2 (gen 100-199), E3, E5.2 = 4 * 30e6 = 120e6.
+// PHOTO-free 200 steps: E1d, E2 (gen 0-99), E5.1 = 3 * 30e6 = 90e6. Total 570e6.
+constexpr double kStudyLearnSteps = 360e6;
+constexpr double kStudyPhotoObstacleSteps = 120e6;
+constexpr double kStudyPhotoFreeSteps = 90e6;
+
+constexpr int kPopulation = 30;
+constexpr int kTrials = 5;
+
+controller::ControllerGenome randomGenome(const controller::ControllerLayout& layout, common::Rng& rng)
+{
+    controller::ControllerGenome genome;
+    for (const controller::LayerSpec& spec : layout.layers) genome.layers.push_back(evolution::randomLayer(spec.shape, rng));
+    return genome;
+}
+
+long minorFaults()
+{
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_minflt;
+}
+
+/// Records each trial's scene and wheel commands, for the floor to replay.
+class Recorder : public evolution::StepObserver {
+public:
+    explicit Recorder(std::vector<FloorTrial>& trials) : m_trials(trials) {}
+    void onStart(const sim::World& world) override
+    {
+        FloorTrial trial;
+        for (const sim::Obstacle& o : world.obstacles()) {
+            trial.obstacles.push_back({o.centre.x, o.centre.y, o.halfWidth, o.halfHeight, o.angle});
+        }
+        const sim::Vec2 a = world.light(sim::LightId::A);
+        const sim::Vec2 b = world.light(sim::LightId::B);
+        trial.lights = {a.x, a.y, b.x, b.y};
+        trial.x = world.pose().x;
+        trial.y = world.pose().y;
+        trial.heading = world.pose().heading;
+        m_trials.push_back(trial);
+    }
+    void onStep(const evolution::StepView& view) override
+    {
+        m_trials.back().commands.push_back({view.output.left, view.output.right});
+        m_contacts += view.events.collided ? 1 : 0;
+        ++m_steps;
+    }
+    double contactFraction() const { return m_steps > 0 ? static_cast<double>(m_contacts) / static_cast<double>(m_steps) : 0.0; }
+
+private:
+    std::vector<FloorTrial>& m_trials;
+    long m_contacts = 0;
+    long m_steps = 0;
+};
+
+struct Workload {
+    std::string task;
+    std::string layoutName;
+    evolution::TaskKind kind;
+    int obstacles;
+};
+
+GenerationResult measureGeneration(const Workload& w, int threads, const HarnessConfig& harness)
+{
+    const controller::ControllerLayout layout = controller::paperLayout(w.layoutName);
+    common::Rng rng(2024);
+    std::vector<controller::ControllerGenome> genomes;
+    for (int i = 0; i < kPopulation; ++i) genomes.push_back(randomGenome(layout, rng));
+    evolution::EvaluationBatch batch;
+    batch.layout = &layout;
+    batch.genomes = &genomes;
+    batch.context.task = evolution::defaultTask(w.kind, w.obstacles);
+    for (int t = 0; t < kTrials; ++t) batch.trialSeeds.push_back(common::deriveSeed({99, static_cast<std::uint64_t>(t)}));
+    const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeThreadPoolEvaluator(threads);
+    std::vector<evolution::Evaluation> out;
+
+    // A new generation draws new trial seeds; so does every chunk here, so no layout repeats.
+    std::uint64_t generation = 0;
+    long trials = 0;
+    long faults = 0;
+    const Timing timing = measure(
+        [&] {
+            for (int t = 0; t < kTrials; ++t) {
+                batch.trialSeeds[static_cast<std::size_t>(t)] = common::deriveSeed({generation, static_cast<std::uint64_t>(t)});
+            }
+            ++generation;
+            const long before = minorFaults();
+            evaluator->evaluate(batch, out);
+            faults += minorFaults() - before;
+            trials += kPopulation * kTrials;
+            return 1L;
+        },
+        harness);
+
+    GenerationResult r;
+    r.task = w.task;
+    r.layout = w.layoutName;
+    r.threads = threads;
+    r.evaluationsPerGeneration = kPopulation;
+    r.trialsPerGeneration = kPopulation * kTrials;
+    r.stepsPerGeneration = kPopulation * kTrials * batch.context.task.steps;
+    r.timing = timing;
+    r.robotStepsPerSecond = 1e9 * r.stepsPerGeneration / timing.wallNs;
+    r.robotStepsPerCpuSecond = 1e9 * r.stepsPerGeneration / timing.cpuNs;
+    r.evaluationsPerSecond = 1e9 * r.evaluationsPerGeneration / timing.wallNs;
+    r.minorFaultsPerTrial = static_cast<double>(faults) / static_cast<double>(trials);
+    return r;
+}
+
+const GenerationResult* find(const Report& report, const std::string& task, int threads)
+{
+    for (const GenerationResult& g : report.generations) {
+        if (g.task == task && g.threads == threads) return &g;
+    }
+    return nullptr;
+}
+
+
+/// (3)'s workload: LEARN with ten obstacles, Mono-9 hybrid genomes (random, as in generation 0), trials run by
+/// runTrial as the evaluators call it (world build included).
+struct ControlWorkload {
+    controller::ControllerLayout layout = controller::monoLayout();
+    std::vector<controller::Controller> controllers;
+    evolution::TrialContext context;
+    std::vector<std::uint64_t> seeds;
+    long steps() const { return static_cast<long>(controllers.size() * seeds.size()) * context.task.steps; }
+};
+
+ControlWorkload makeControlWorkload()
+{
+    ControlWorkload w;
+    common::Rng rng(7);
+    for (int i = 0; i < 8; ++i) w.controllers.push_back(controller::Controller::build(w.layout, randomGenome(w.layout, rng)));
+    w.context.task = evolution::defaultTask(evolution::TaskKind::Learning, 10);
+    for (std::uint64_t s = 0; s < 5; ++s) w.seeds.push_back(common::deriveSeed({123, s}));
+    return w;
+}
+
+// Not inlined: scripts/callgrind.sh collects inside this function only.
+[[gnu::noinline]] double runControl(const ControlWorkload& w)
+{
+    double sum = 0.0;
+    for (const controller::Controller& ctrl : w.controllers) {
+        for (std::uint64_t seed : w.seeds) sum += evolution::runTrial(ctrl, w.context, seed).fitness;
+    }
+    return sum;
+}
+
+/// Runs the workload once with a recorder; returns the trials' contact fraction.
+double recordFloorTrials(const ControlWorkload& w, std::vector<FloorTrial>& trials)
+{
+    Recorder recorder(trials);
+    for (const controller::Controller& ctrl : w.controllers) {
+        for (std::uint64_t seed : w.seeds) evolution::runTrial(ctrl, w.context, seed, &recorder);
+    }
+    return recorder.contactFraction();
+}
+
+/// The 9-6-2 hybrid network and a pool of sensor-like inputs.
+struct NetworkWorkload {
+    controller::Network net;
+    controller::NetworkState state;
+    std::vector<std::array<double, 8>> pool;
+};
+
+NetworkWorkload makeNetworkWorkload()
+{
+    common::Rng rng(12345);
+    const controller::LayerShape shape{8, 6, 2, controller::SynapseKind::Hybrid, true};
+    NetworkWorkload w{controller::Network::decode(evolution::randomLayer(shape, rng)), {}, std::vector<std::array<double, 8>>(64)};
+    w.state = controller::makeState(w.net);
+    controller::resetLife(w.net, w.state, rng);
+    for (auto& v : w.pool) {
+        for (double& x : v) x = rng.uniform();
+        v[7] = rng.bernoulli(0.1) ? (rng.bernoulli(0.5) ? 1.0 : -1.0) : 0.0;
+    }
+    return w;
+}
+
+[[gnu::noinline]] double runNetwork(NetworkWorkload& w, int steps)
+{
+    for (int i = 0; i < steps; ++i) controller::step(w.net, w.state, w.pool[static_cast<std::size_t>(i & 63)].data());
+    return w.state.output[0];
+}
+
+
+/// Hashes the bits of every step's inputs, outputs, pose and events: a change anywhere in sensing, control or
+/// physics changes it. Used to show that hot-path changes leave trials bit-identical.
+class TraceHash : public evolution::StepObserver {
+public:
+    void onStep(const evolution::StepView& view) override
+    {
+        for (int i = 0; i < controller::kExternalInputCount; ++i) mix(view.external[i]);
+        mix(view.output.left);
+        mix(view.output.right);
+        const sim::Pose p = view.world->pose();
+        mix(p.x);
+        mix(p.y);
+        mix(p.heading);
+        mix(view.events.collided ? 1.0 : 0.0);
+        mix(view.events.touched ? 1.0 : 0.0);
+    }
+    std::uint64_t value() const { return m_hash; }
+
+private:
+    void mix(double v)
+    {
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &v, sizeof bits);
+        m_hash = (m_hash ^ bits) * 0x100000001b3ULL;  // FNV-1a over 64-bit words
+    }
+    std::uint64_t m_hash = 0xcbf29ce484222325ULL;
+};
+
+} // namespace
+
+Report runSuite(const HarnessConfig& harness)
+{
+    Report report;
+    report.loadBefore = loadAverage1();
+    report.hardwareThreads = static_cast<int>(std::thread::hardware_concurrency());
+    report.harness = harness;
+
+    ControlWorkload control = makeControlWorkload();
+    const long stepsPerChunk = control.steps();
+    std::vector<FloorTrial> floorTrials;
+    report.controlContactFraction = recordFloorTrials(control, floorTrials);
+
+    double sink = 0.0;
+    report.controlStep = measure(
+        [&] {
+            sink += runControl(control);
+            return stepsPerChunk;
+        },
+        harness);
+
+    // (1) The floor: the same scenes and the same wheel commands, bare Box2D.
+    const FloorSettings floorSettings;
+    FloorStats floorStats;
+    report.floorStep = measure(
+        [&] {
+            floorStats = runFloor(floorTrials, floorSettings);
+            sink += floorStats.checksum;
+            return floorStats.steps;
+        },
+        harness);
+    report.floorContactFraction = static_cast<double>(floorStats.contactSteps) / static_cast<double>(floorStats.steps);
+    std::vector<FloorTrial> emptyTrials = floorTrials;
+    for (FloorTrial& t : emptyTrials) t.commands.clear();
+    report.floorBuild = measure(
+        [&] {
+            runFloor(emptyTrials, floorSettings);
+            return static_cast<long>(emptyTrials.size());
+        },
+        harness);
+
+    // sim::World's build alone (placement by rejection sampling, bodies, first readings).
+    const sim::WorldConfig worldConfig;
+    const sim::TrialSetup setup{sim::LightId::A, sim::LightMode::RelocateOnTouch, {}, {}, {}};
+    std::uint64_t buildSeed = 0;
+    report.worldBuild = measure(
+        [&] {
+            for (int i = 0; i < 100; ++i) {
+                const sim::World world(worldConfig, buildSeed++, setup);
+                sink += world.pose().x;
+            }
+            return 100L;
+        },
+        harness);
+
+    // (2) One step of the 9-6-2 hybrid network on sensor-like inputs.
+    NetworkWorkload network = makeNetworkWorkload();
+    report.networkStep = measure(
+        [&] {
+            sink += runNetwork(network, 10000);
+            return 10000L;
+        },
+        harness);
+
+    // (4) Generations: population 30 on 5 shared trials, random genomes, 1 and 2 threads.
+    const Workload workloads[3] = {
+        {"photo_obstacles", "L1+L2", evolution::TaskKind::Phototaxis, 10},  // E3
+        {"learning", "mono", evolution::TaskKind::Learning, 10},            // E1
+        {"photo_free", "L1", evolution::TaskKind::Phototaxis, 0},           // E5.1, for the projection
+    };
+    for (const Workload& w : workloads) {
+        for (int threads : {1, 2}) report.generations.push_back(measureGeneration(w, threads, harness));
+    }
+    report.checksum = sink;
+
+    // (5) Ratios and the projection.
+    report.ratioControlOverFloorPlusNetwork = report.controlStep.cpuNs / (report.floorStep.cpuNs + report.networkStep.cpuNs);
+    const GenerationResult* p1 = find(report, "photo_obstacles", 1);
+    const GenerationResult* p2 = find(report, "photo_obstacles", 2);
+    const GenerationResult* l1 = find(report, "learning", 1);
+    const GenerationResult* l2 = find(report, "learning", 2);
+    const GenerationResult* f2 = find(report, "photo_free", 2);
+    report.speedupPhoto = p1->timing.wallNs / p2->timing.wallNs;
+    report.speedupLearning = l1->timing.wallNs / l2->timing.wallNs;
+    report.speedupPhotoCpu = 2.0 * p1->timing.cpuNs / p2->timing.cpuNs;
+    report.speedupLearningCpu = 2.0 * l1->timing.cpuNs / l2->timing.cpuNs;
+    report.studySteps = kStudyLearnSteps + kStudyPhotoObstacleSteps + kStudyPhotoFreeSteps;
+    report.projectedStudySeconds2 = kStudyLearnSteps / l2->robotStepsPerSecond +
+                                    kStudyPhotoObstacleSteps / p2->robotStepsPerSecond +
+                                    kStudyPhotoFreeSteps / f2->robotStepsPerSecond;
+    report.projectedStudySeconds2Cpu = 0.5 * (kStudyLearnSteps / l2->robotStepsPerCpuSecond +
+                                              kStudyPhotoObstacleSteps / p2->robotStepsPerCpuSecond +
+                                              kStudyPhotoFreeSteps / f2->robotStepsPerCpuSecond);
+    report.floorStudySeconds2 = 0.5 * report.studySteps * report.floorStep.cpuNs * 1e-9;
+    report.floorPlusNetworkStudySeconds2 = 0.5 * report.studySteps * (report.floorStep.cpuNs + report.networkStep.cpuNs) * 1e-9;
+    report.studyRatio = report.projectedStudySeconds2 / report.floorStudySeconds2;
+    report.studyRatioCpu = report.projectedStudySeconds2Cpu / report.floorStudySeconds2;
+    report.loadAfter = loadAverage1();
+    return report;
+}
+
+void printTable(const Report& r, std::ostream& out)
+{
+    out << std::fixed;
+    out << "bench: " << r.hardwareThreads << " hardware threads, load average " << std::setprecision(2) << r.loadBefore
+        << " -> " << r.loadAfter << ", medians of " << r.harness.repeats << " repeats (>= "
+        << r.harness.minSecondsPerRepeat << " s each)\n";
+    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time\n\n";
+    const auto row = [&](const char* name, const Timing& t, const char* unit) {
+        out << "  " << std::left << std::setw(44) << name << std::right << std::setprecision(1) << std::setw(10) << t.cpuNs
+            << std::setw(12) << t.wallNs << "  " << unit << "\n";
+    };
+    out << "  " << std::left << std::setw(44) << "per unit" << std::right << std::setw(10) << "CPU ns" << std::setw(12)
+        << "wall ns" << "\n";
+    row("(1) floor: bare Box2D step + rays", r.floorStep, "per control step");
+    row("    floor: bare b2World build", r.floorBuild, "per trial");
+    row("(2) Mono-9 hybrid network step", r.networkStep, "per step");
+    row("(3) control step in runTrial (LEARN, Mono-9)", r.controlStep, "per control step");
+    row("    sim::World build", r.worldBuild, "per trial");
+    out << std::setprecision(3) << "  contact fraction: floor " << r.floorContactFraction << ", trials "
+        << r.controlContactFraction << "\n\n";
+
+    out << "  " << std::left << std::setw(17) << "generation" << std::setw(10) << "layout" << std::right << std::setw(8)
+        << "threads" << std::setw(14) << "steps/s" << std::setw(14) << "steps/CPU-s" << std::setw(10) << "evals/s"
+        << std::setw(12) << "faults/trial" << "\n";
+    for (const GenerationResult& g : r.generations) {
+        out << "  " << std::left << std::setw(17) << g.task << std::setw(10) << g.layout << std::right << std::setw(8)
+            << g.threads << std::setprecision(0) << std::setw(14) << g.robotStepsPerSecond << std::setw(14)
+            << g.robotStepsPerCpuSecond << std::setprecision(1) << std::setw(10) << g.evaluationsPerSecond
+            << std::setprecision(2) << std::setw(12) << g.minorFaultsPerTrial << "\n";
+    }
+    out << "\n" << std::setprecision(3);
+    out << "  (3) / ((1) + (2))                      " << r.ratioControlOverFloorPlusNetwork << "   target <= 1.15\n";
+    out << "  2-thread speed-up, photo_obstacles      " << r.speedupPhoto << " wall, " << r.speedupPhotoCpu
+        << " CPU-based   target >= 1.85\n";
+    out << "  2-thread speed-up, learning             " << r.speedupLearning << " wall, " << r.speedupLearningCpu
+        << " CPU-based   target >= 1.85\n";
+    out << std::setprecision(0) << "  main study, " << r.studySteps / 1e6 << "e6 robot steps on 2 threads:\n";
+    out << std::setprecision(1) << "    projected (wall rates)                " << r.projectedStudySeconds2 << " s\n";
+    out << "    projected (CPU time / 2)              " << r.projectedStudySeconds2Cpu << " s\n";
+    out << "    floor allows                          " << r.floorStudySeconds2 << " s (floor + network "
+        << r.floorPlusNetworkStudySeconds2 << " s)\n";
+    out << std::setprecision(3) << "    ratio                                 " << r.studyRatio << " wall, "
+        << r.studyRatioCpu << " CPU   target <= 1.2\n";
+}
+
+void printJson(const Report& r, std::ostream& out)
+{
+    out << std::setprecision(6) << std::defaultfloat;
+    out << "{\n";
+    out << "  \"hardware_threads\": " << r.hardwareThreads << ",\n";
+    out << "  \"load_average_before\": " << r.loadBefore << ",\n";
+    out << "  \"load_average_after\": " << r.loadAfter << ",\n";
+    out << "  \"repeats\": " << r.harness.repeats << ",\n";
+    out << "  \"min_seconds_per_repeat\": " << r.harness.minSecondsPerRepeat << ",\n";
+    out << "  \"floor_step_ns\": " << r.floorStep.cpuNs << ",\n";
+    out << "  \"floor_step_wall_ns\": " << r.floorStep.wallNs << ",\n";
+    out << "  \"floor_contact_fraction\": " << r.floorContactFraction << ",\n";
+    out << "  \"floor_build_ns\": " << r.floorBuild.cpuNs << ",\n";
+    out << "  \"network_step_ns\": " << r.networkStep.cpuNs << ",\n";
+    out << "  \"network_step_wall_ns\": " << r.networkStep.wallNs << ",\n";
+    out << "  \"control_step_ns\": " << r.controlStep.cpuNs << ",\n";
+    out << "  \"control_step_wall_ns\": " << r.controlStep.wallNs << ",\n";
+    out << "  \"control_contact_fraction\": " << r.controlContactFraction << ",\n";
+    out << "  \"world_build_ns\": " << r.worldBuild.cpuNs << ",\n";
+    out << "  \"ratio_control_over_floor_plus_network\": " << r.ratioControlOverFloorPlusNetwork << ",\n";
+    out << "  \"generations\": {\n";
+    for (std::size_t i = 0; i < r.generations.size(); ++i) {
+        const GenerationResult& g = r.generations[i];
+        const bool firstOfTask = i % 2 == 0;
+        if (firstOfTask) out << "    \"" << g.task << "\": {\n      \"layout\": \"" << g.layout << "\",\n";
+        out << "      \"threads_" << g.threads << "\": {\"robot_steps_per_s\": " << g.robotStepsPerSecond
+            << ", \"robot_steps_per_cpu_s\": " << g.robotStepsPerCpuSecond
+            << ", \"evaluations_per_s\": " << g.evaluationsPerSecond
+            << ", \"trials_per_s\": " << 1e9 * g.trialsPerGeneration / g.timing.wallNs
+            << ", \"generation_wall_ms\": " << g.timing.wallNs * 1e-6
+            << ", \"generation_cpu_ms\": " << g.timing.cpuNs * 1e-6
+            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial << "}";
+        if (firstOfTask) {
+            out << ",\n";
+        } else {
+            const double speedup = r.generations[i - 1].timing.wallNs / g.timing.wallNs;
+            const double speedupCpu = 2.0 * r.generations[i - 1].timing.cpuNs / g.timing.cpuNs;
+            out << ",\n      \"speedup_2_threads\": " << speedup << ",\n      \"speedup_2_threads_cpu\": " << speedupCpu
+                << "\n    }" << (i + 1 < r.generations.size() ? "," : "") << "\n";
+        }
+    }
+    out << "  },\n";
+    out << "  \"projection\": {\n";
+    out << "    \"study_robot_steps\": " << r.studySteps << ",\n";
+    out << "    \"projected_study_seconds_2_threads\": " << r.projectedStudySeconds2 << ",\n";
+    out << "    \"projected_study_seconds_2_threads_cpu\": " << r.projectedStudySeconds2Cpu << ",\n";
+    out << "    \"floor_study_seconds_2_threads\": " << r.floorStudySeconds2 << ",\n";
+    out << "    \"floor_plus_network_study_seconds_2_threads\": " << r.floorPlusNetworkStudySeconds2 << ",\n";
+    out << "    \"ratio\": " << r.studyRatio << ",\n";
+    out << "    \"ratio_cpu\": " << r.studyRatioCpu << "\n";
+    out << "  }\n";
+    out << "}\n";
+}
+
+} // namespace bench
+
+namespace bench {
+
+long profileWorkload(const std::string& which, int repeats, double& checksum)
+{
+    long steps = 0;
+    double sink = 0.0;
+    if (which == "control") {
+        const ControlWorkload control = makeControlWorkload();
+        for (int r = 0; r < repeats; ++r) {
+            sink += runControl(control);
+            steps += control.steps();
+        }
+    } else if (which == "floor") {
+        const ControlWorkload control = makeControlWorkload();
+        std::vector<FloorTrial> trials;
+        recordFloorTrials(control, trials);
+        for (int r = 0; r < repeats; ++r) {
+            const FloorStats stats = runFloor(trials, FloorSettings{});
+            sink += stats.checksum;
+            steps += stats.steps;
+        }
+    } else if (which == "network") {
+        NetworkWorkload network = makeNetworkWorkload();
+        for (int r = 0; r < repeats; ++r) {
+            sink += runNetwork(network, 16000);
+            steps += 16000;
+        }
+    } else if (which == "hash") {
+        // Every workload of the suite's trials: LEARN with Mono-9, PHOTO-obs with L1+L2, PHOTO-free with L1.
+        const ControlWorkload control = makeControlWorkload();
+        TraceHash hash;
+        for (const char* name : {"mono", "L1+L2", "L1"}) {
+            const controller::ControllerLayout layout = controller::paperLayout(name);
+            common::Rng rng(31);
+            for (int g = 0; g < 10; ++g) {
+                const controller::Controller ctrl = controller::Controller::build(layout, randomGenome(layout, rng));
+                for (std::uint64_t seed : control.seeds) {
+                    evolution::TrialContext context;
+                    context.task = std::string(name) == "mono" ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
+                                 : evolution::defaultTask(evolution::TaskKind::Phototaxis, std::string(name) == "L1" ? 0 : 10);
+                    evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g), &hash);
+                    steps += context.task.steps;
+                }
+            }
+        }
+        sink = static_cast<double>(hash.value() >> 11);  // 53 bits, printed exactly
+    } else {
+        throw std::invalid_argument("--profile: expected control, floor, network or hash, got '" + which + "'");
+    }
+    checksum = sink;
+    return steps;
+}
+
+} // namespace bench
