@@ -149,6 +149,32 @@ TEST_F(ReplayTest, SavedControllerReproducesItsFitnessExactly)
     EXPECT_NE(r.out.find("reproduced: yes"), std::string::npos) << r.out;
 }
 
+TEST_F(ReplayTest, ShippedExampleControllersReproduceExactly)
+{
+    // The controllers under assets/controllers/ were saved by real evolve runs; a format or simulation change
+    // that breaks them must fail here, not in a user's hands.
+    int checked = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(ASSETS_DIR) / "controllers")) {
+        if (entry.path().extension() != ".json") continue;
+        const Result r = replay(quote(entry.path().string()));
+        EXPECT_EQ(r.status, 0) << entry.path() << "\n" << r.out << r.err;
+        EXPECT_NE(r.out.find("reproduced: yes"), std::string::npos) << entry.path() << "\n" << r.out;
+        ++checked;
+    }
+    EXPECT_GE(checked, 1);
+}
+
+TEST_F(ReplayTest, ShippedExampleLayersLoad)
+{
+    int checked = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(ASSETS_DIR) / "layers")) {
+        if (entry.path().extension() != ".json") continue;
+        EXPECT_NO_THROW(evolution::loadLayer(entry.path().string())) << entry.path();
+        ++checked;
+    }
+    EXPECT_EQ(checked, 3);
+}
+
 TEST_F(ReplayTest, ChangedRecordedFitnessIsNotReproduced)
 {
     const std::string file = makeControllerFile("ctrl.json");
