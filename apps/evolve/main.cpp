@@ -33,7 +33,7 @@ int runJob(const evolve::Options& options, const std::string& dir, evolution::Ma
     job.threads = options.threads;
     job.stopAfterGenerations = options.stopAfterGenerations;
     job.progress = &progress;
-    const bool complete = evolution::runJob(experiment, baseLayers, dir, states, job);
+    const bool complete = evolution::runJob(experiment, dir, states, job);
     progress.finish();
     if (!complete) {
         std::fprintf(stderr, "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",

@@ -85,38 +85,20 @@ ExperimentConfig withBaseLayers(const ExperimentConfig& experiment, const std::v
     return recorded;
 }
 
-ExperimentConfig runLoopConfig(const ExperimentConfig& recorded, const std::vector<BaseLayer>& layers)
-{
-    ExperimentConfig config = recorded;
-    if (!layers.empty()) config.stages.front().inherit = Inherit::Population;
-    return config;
-}
-
 RunState startRunWithBaseLayers(const ExperimentConfig& recorded, int run, const std::vector<BaseLayer>& layers)
 {
     RunState state = startRun(recorded, run);
     if (layers.empty()) return state;
     checkBaseLayers(recorded, layers);
+    // The population the run would start from, with the base layers swapped in: the layers not replaced are
+    // exactly the ones a run without --base-layers draws. stepRun keeps a population it finds at generation 0.
+    state.population = initialPopulation(recorded, state);
     const controller::ControllerLayout layout = stageLayout(recorded, 0);
-    const int n = recorded.ga.population;
-    // The same seeds and draw order as run.cpp's fresh first population, so the layers not replaced are
-    // exactly the ones a run without --base-layers would start from.
-    for (int i = 0; i < n; ++i) {
-        common::Rng rng(common::deriveSeed({initSeed(state.seed, 0), static_cast<std::uint64_t>(i)}));
-        controller::ControllerGenome genome;
-        for (const controller::LayerSpec& spec : layout.layers) {
-            controller::LayerGenome layer = randomLayer(spec.shape, rng);
+    for (controller::ControllerGenome& genome : state.population) {
+        for (std::size_t k = 0; k < layout.layers.size(); ++k) {
             for (const BaseLayer& base : layers)
-                if (base.layer.spec.name == spec.name) layer = base.layer.genome;
-            genome.layers.push_back(std::move(layer));
+                if (base.layer.spec.name == layout.layers[k].name) genome.layers[k] = base.layer.genome;
         }
-        for (const auto& [from, to] : layout.connectionPairs) {
-            controller::ConnectionLayer empty;
-            empty.fromLayer = from;
-            empty.toLayer = to;
-            genome.connectionLayers.push_back(empty);
-        }
-        state.population.push_back(std::move(genome));
     }
     return state;
 }

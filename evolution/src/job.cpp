@@ -58,8 +58,7 @@ private:
 };
 
 // One run to its end (or until the job stops), with its own file reporters.
-void runOne(const ExperimentConfig& recorded, const ExperimentConfig& loopConfig, const std::string& dir,
-            RunState& state, Evaluator& evaluator, const JobOptions& options, JobControl& control)
+void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator, const JobOptions& options, JobControl& control)
 {
     const std::string runDir = runFolderPath(dir, state.run);
     std::error_code ec;
@@ -73,7 +72,7 @@ void runOne(const ExperimentConfig& recorded, const ExperimentConfig& loopConfig
     reporters.add(&files);
     reporters.add(&checkpoint);  // last of the files: a checkpoint never runs ahead of what it describes
     if (options.progress) reporters.add(options.progress);
-    while (!state.done(loopConfig) && control.claimGeneration()) stepRun(loopConfig, state, evaluator, reporters);
+    while (!state.done(recorded) && control.claimGeneration()) stepRun(recorded, state, evaluator, reporters);
 }
 
 } // namespace
@@ -96,13 +95,12 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
     return states;
 }
 
-bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers, const std::string& dir,
-            std::vector<RunState>& states, const JobOptions& options)
+bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vector<RunState>& states,
+            const JobOptions& options)
 {
-    const ExperimentConfig loopConfig = runLoopConfig(recorded, baseLayers);
     std::vector<RunState*> pending;
     for (RunState& state : states)
-        if (!state.done(loopConfig)) pending.push_back(&state);
+        if (!state.done(recorded)) pending.push_back(&state);
     const int threads = std::max(1, options.threads);
     JobControl control(options.stopAfterGenerations);
 
@@ -115,7 +113,7 @@ bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& base
                 const std::unique_ptr<Evaluator> evaluator = makeSerialEvaluator();
                 for (std::size_t i = next++; i < pending.size() && !control.stopped(); i = next++) {
                     try {
-                        runOne(recorded, loopConfig, dir, *pending[i], *evaluator, options, control);
+                        runOne(recorded, dir, *pending[i], *evaluator, options, control);
                     } catch (...) {
                         control.fail(std::current_exception());
                     }
@@ -128,7 +126,7 @@ bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& base
         for (RunState* state : pending) {
             if (control.stopped()) break;
             try {
-                runOne(recorded, loopConfig, dir, *state, *evaluator, options, control);
+                runOne(recorded, dir, *state, *evaluator, options, control);
             } catch (...) {
                 control.fail(std::current_exception());
             }
@@ -136,7 +134,7 @@ bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& base
     }
     control.rethrow();
     for (const RunState& state : states)
-        if (!state.done(loopConfig)) return false;
+        if (!state.done(recorded)) return false;
     return true;
 }
 

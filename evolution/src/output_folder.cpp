@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "evolution/atomic_file.h"
 #include "evolution/csv_reporter.h"
+#include "evolution/statistics.h"
 
 namespace evolution {
 
@@ -66,15 +67,6 @@ double meanOf(const std::vector<TrialResult>& trials, double (*field)(const Tria
     double sum = 0.0;
     for (const TrialResult& t : trials) sum += field(t);
     return sum / static_cast<double>(trials.size());
-}
-
-double quantile(const std::vector<double>& sorted, double q)
-{
-    const double position = q * static_cast<double>(sorted.size() - 1);
-    const std::size_t lower = static_cast<std::size_t>(std::floor(position));
-    const std::size_t upper = std::min(lower + 1, sorted.size() - 1);
-    const double fraction = position - static_cast<double>(lower);
-    return sorted[lower] + fraction * (sorted[upper] - sorted[lower]);
 }
 
 nlohmann::json number(double value)
@@ -253,26 +245,19 @@ void RunFolderReporter::onStageEnd(const RunState& state, const StageResult& res
 
 Spread spreadOf(const std::vector<double>& values)
 {
-    std::vector<double> sorted;
+    std::vector<double> finite;
     for (double v : values)
-        if (std::isfinite(v)) sorted.push_back(v);
+        if (std::isfinite(v)) finite.push_back(v);
+    const Summary summary = summarize(std::move(finite));
     Spread spread;
-    spread.count = static_cast<int>(sorted.size());
-    if (sorted.empty()) {
-        const double nan = std::numeric_limits<double>::quiet_NaN();
-        spread.mean = spread.median = spread.min = spread.max = spread.q1 = spread.q3 = spread.iqr = nan;
-        return spread;
-    }
-    std::sort(sorted.begin(), sorted.end());
-    double sum = 0.0;
-    for (double v : sorted) sum += v;
-    spread.mean = sum / static_cast<double>(sorted.size());
-    spread.median = quantile(sorted, 0.5);
-    spread.min = sorted.front();
-    spread.max = sorted.back();
-    spread.q1 = quantile(sorted, 0.25);
-    spread.q3 = quantile(sorted, 0.75);
-    spread.iqr = spread.q3 - spread.q1;
+    spread.count = summary.n;
+    spread.mean = summary.mean;
+    spread.median = summary.median;
+    spread.min = summary.min;
+    spread.max = summary.max;
+    spread.q1 = summary.q1;
+    spread.q3 = summary.q3;
+    spread.iqr = summary.q3 - summary.q1;
     return spread;
 }
 

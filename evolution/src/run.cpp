@@ -22,7 +22,8 @@ const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
     return experiment.stages[static_cast<std::size_t>(stage)];
 }
 
-// The first population of a stage, from its inheritance rule.
+} // namespace
+
 std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const RunState& state)
 {
     const int s = state.stage;
@@ -66,6 +67,8 @@ std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experime
     }
     return population;
 }
+
+namespace {
 
 double median(std::vector<double> values)
 {
@@ -174,9 +177,9 @@ bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& eva
     const auto start = std::chrono::steady_clock::now();
     const StageConfig& stage = stageOf(experiment, state.stage);
     const ControllerLayout layout = stageLayout(experiment, state.stage);
-    if (state.generation == 0 && (state.population.empty() || stage.inherit != Inherit::Population)) {
-        state.population = initialPopulation(experiment, state);
-    }
+    // A population already present at generation 0 was carried over by endStage (inherit: population) or
+    // set by the caller (a run started from ready-evolved layers); otherwise the stage draws its own.
+    if (state.generation == 0 && state.population.empty()) state.population = initialPopulation(experiment, state);
     reporter.onGenerationStart(state);
 
     EvaluationBatch batch;

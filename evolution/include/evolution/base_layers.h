@@ -30,14 +30,8 @@ void checkBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseL
 /// list (idempotent). Checks the layers first. This is what the manifest and --dry-run show.
 ExperimentConfig withBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseLayer>& layers);
 
-/// The configuration the run loop is given: `recorded` with the first stage's inherit set to Population
-/// when there are base layers, so stepRun keeps the starting population startRunWithBaseLayers built
-/// (validate() refuses that for a first stage, so this copy is never validated or saved; checkpoints are
-/// written against `recorded`). Without base layers it is `recorded` unchanged.
-ExperimentConfig runLoopConfig(const ExperimentConfig& recorded, const std::vector<BaseLayer>& layers);
-
-/// A fresh run whose first population is the one stepRun would draw (same seeds and draw order), with
-/// each base layer replacing the layer of its name in every genome. Without base layers: startRun.
+/// A fresh run whose first population is initialPopulation's, with each base layer replacing the layer of
+/// its name in every genome; the run loop is then given `recorded` itself. Without base layers: startRun.
 RunState startRunWithBaseLayers(const ExperimentConfig& recorded, int run, const std::vector<BaseLayer>& layers);
 
 /// [{"source": FILE, "layer": toJson(LayerFile)}, ...] for the manifest, and back (errors name `source`).

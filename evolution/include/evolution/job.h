@@ -29,7 +29,7 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
 /// runs, `threads` runs go side by side, each with a serial evaluator; otherwise they go one after another on
 /// a thread-pool evaluator. Returns true if every run finished (false: stopped by stopAfterGenerations).
 /// An error in any run stops the others and is re-thrown.
-bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers, const std::string& dir,
-            std::vector<RunState>& states, const JobOptions& options);
+bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vector<RunState>& states,
+            const JobOptions& options);
 
 } // namespace evolution

@@ -101,6 +101,12 @@ private:
 /// A fresh run's state.
 RunState startRun(const ExperimentConfig& experiment, int run);
 
+/// The population a stage starts from, by its inheritance rule: none draws every genome from
+/// deriveSeed({initSeed(seed, stage), i}); best copies the previous stage's best layers by name (new layers
+/// drawn); population returns state.population. stepRun calls it at generation 0 when state.population is
+/// empty, so a caller may set a starting population of its own (evolve --base-layers does).
+std::vector<controller::ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const RunState& state);
+
 /// Advances `state` by one generation (starting the stage, evaluating, recording, breeding, ending the
 /// stage when its generations or stop rule are reached). Returns false when the run is already done.
 bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter);
