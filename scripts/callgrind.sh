@@ -2,10 +2,10 @@
 # scripts/callgrind.sh: instructions per control step from valgrind's callgrind (repeatable on a noisy machine).
 # Runs `bench --profile W` for W in control, floor, network, collecting only inside the function that runs the
 # workload (set-up excluded), and prints instructions per step plus the top functions of the control step.
-# Usage: scripts/callgrind.sh [BENCH_BINARY] [REPEATS]   (default build/h-bench/apps/bench/bench, 1 repeat
+# Usage: scripts/callgrind.sh [BENCH_BINARY] [REPEATS]   (default build/release/apps/bench/bench, 1 repeat
 # = 16000 control steps: 40 LEARN trials of 400 steps).
 set -euo pipefail
-bench=${1:-build/h-bench/apps/bench/bench}
+bench=${1:-build/release/apps/bench/bench}
 repeats=${2:-1}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -230,6 +230,11 @@ public:
         mix(p.heading);
         mix(view.events.collided ? 1.0 : 0.0);
         mix(view.events.touched ? 1.0 : 0.0);
+        mix(view.events.newCollision ? 1.0 : 0.0);
+        mix(view.events.correct ? 1.0 : 0.0);
+        mix(static_cast<double>(view.events.touchedLight));
+        mix(static_cast<double>(view.world->collisions()));
+        mix(static_cast<double>(view.world->rightTouches() - 7 * view.world->wrongTouches()));
     }
     std::uint64_t value() const { return m_hash; }
 
@@ -474,20 +479,31 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
             steps += 16000;
         }
     } else if (which == "hash") {
-        // Every workload of the suite's trials: LEARN with Mono-9, PHOTO-obs with L1+L2, PHOTO-free with L1.
+        // Every workload of the suite's trials (LEARN with Mono-9, PHOTO-obs with L1+L2, PHOTO-free with L1), in
+        // the default world and in worlds that take the other collision paths: `halt` steps, `slide`, two
+        // physics substeps, sensor and motor noise.
         const ControlWorkload control = makeControlWorkload();
+        std::vector<sim::WorldConfig> worlds(5);
+        worlds[1].haltSteps = 3;
+        worlds[2].collisionMode = sim::CollisionMode::Slide;
+        worlds[3].physicsSubsteps = 2;
+        worlds[4].sensorNoise = 0.05;
+        worlds[4].motorNoise = 0.1;
         TraceHash hash;
-        for (const char* name : {"mono", "L1+L2", "L1"}) {
-            const controller::ControllerLayout layout = controller::paperLayout(name);
-            common::Rng rng(31);
-            for (int g = 0; g < 10; ++g) {
-                const controller::Controller ctrl = controller::Controller::build(layout, randomGenome(layout, rng));
-                for (std::uint64_t seed : control.seeds) {
-                    evolution::TrialContext context;
-                    context.task = std::string(name) == "mono" ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
-                                 : evolution::defaultTask(evolution::TaskKind::Phototaxis, std::string(name) == "L1" ? 0 : 10);
-                    evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g), &hash);
-                    steps += context.task.steps;
+        for (std::size_t v = 0; v < worlds.size(); ++v) {
+            for (const char* name : {"mono", "L1+L2", "L1"}) {
+                const controller::ControllerLayout layout = controller::paperLayout(name);
+                common::Rng rng(31);
+                for (int g = 0; g < 10; ++g) {
+                    const controller::Controller ctrl = controller::Controller::build(layout, randomGenome(layout, rng));
+                    for (std::uint64_t seed : control.seeds) {
+                        evolution::TrialContext context;
+                        context.world = worlds[v];
+                        context.task = std::string(name) == "mono" ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
+                                     : evolution::defaultTask(evolution::TaskKind::Phototaxis, std::string(name) == "L1" ? 0 : 10);
+                        evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g) + 1000 * v, &hash);
+                        steps += context.task.steps;
+                    }
                 }
             }
         }

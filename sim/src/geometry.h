@@ -12,6 +12,8 @@ namespace sim::detail {
 /// Wraps an angle into (-pi, pi], the range Pose::heading is kept in.
 inline double wrapAngle(double angle)
 {
+    // Already in range: std::remainder would return it unchanged (the exact quotient is below 1/2 in size).
+    if (-std::numbers::pi < angle && angle <= std::numbers::pi) return angle;
     double a = std::remainder(angle, 2.0 * std::numbers::pi);  // in [-pi, pi]
     if (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
     return a;
@@ -19,6 +21,14 @@ inline double wrapAngle(double angle)
 
 /// Euclidean distance between two points, cm.
 inline double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+/// Whether std::hypot(dx, dy) > limit (limit >= 0) is certain from the squared length alone, which is within
+/// a few ulps of the true square as hypot is within one ulp of the true length: a factor of 2 is a wide
+/// margin. False means "not certain: compute the distance"; so a caller's result is what hypot would give.
+inline bool certainlyLonger(double dx, double dy, double limit) { return dx * dx + dy * dy > 2.0 * (limit * limit); }
+
+/// Whether std::hypot(dx, dy) <= limit is certain from the squared length alone (see certainlyLonger).
+inline bool certainlyShorter(double dx, double dy, double limit) { return dx * dx + dy * dy < 0.5 * (limit * limit); }
 
 /// Half extents of the axis-aligned box that bounds a rotated rectangle.
 inline Vec2 boundingHalfExtents(const Obstacle& r)

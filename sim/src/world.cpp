@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -40,6 +41,17 @@ constexpr double kFreeMotionTolerance = 1e-4;
 /// A translation counts as "into" a touching surface when its component along the outward normal is
 /// below minus this, cm per substep; so driving exactly along a wall is not stopped by rounding.
 constexpr double kIntoSurfaceTolerance = 1e-9;
+
+/// Margin, cm, around the robot's disc within which a static fixture's AABB makes it "near" (a candidate for
+/// touching the robot or containing a sensor point on its rim). A touching shape or a fixture containing a rim
+/// point has an AABB within the solver's skin (0.01 cm) of the disc; float rounding is ~1e-5 cm and the double
+/// pose sits within kFreeMotionTolerance of the body, so 0.5 cm only widens the candidate list, never changes
+/// an answer.
+constexpr double kNearMargin = 0.5;
+
+/// How far, cm per axis, the robot may move before the list of static fixtures around it is rebuilt: the list
+/// holds those within kNearMargin + this, so it contains every near one until then (a few control steps).
+constexpr double kAroundReach = 4.0;
 
 /// Seed-stream tags for common::deriveSeed: placement, light relocation and noise draw from independent
 /// streams, so switching noise on does not move the lights, and relocations do not depend on noise.
@@ -139,9 +151,32 @@ struct World::Impl {
     b2Body* robot = nullptr;
     b2Fixture* robotFixture = nullptr;
 
+    /// A wall or obstacle fixture with its AABB (static bodies never move, so both are constant).
+    struct StaticFixture {
+        const b2Fixture* fixture = nullptr;
+        const b2PolygonShape* shape = nullptr;
+        const b2Transform* transform = nullptr;  // its body's
+        b2AABB box;
+    };
+    /// A touching static fixture at the robot's current transform, with the outward surface normal, as
+    /// Box2D's contact would report it after a refresh.
+    struct Touch {
+        const b2Fixture* fixture = nullptr;
+        b2Vec2 normal;  // b2WorldManifold normal, from the polygon (fixture A) to the robot (fixture B)
+    };
+    std::vector<StaticFixture> statics;   // every wall and obstacle fixture, in creation order
+    std::vector<const StaticFixture*> around;  // those within kNearMargin + kAroundReach of aroundCentre
+    b2Vec2 aroundCentre{0.0f, 0.0f};
+    bool aroundValid = false;
+    std::vector<const StaticFixture*> near;  // those within kNearMargin of the robot (see viewContacts)
+    std::vector<Touch> touches;              // those touching the robot
+    b2AABB nearBox;                          // the robot's disc grown by kNearMargin
+    int unseenBegins = 0;  // BeginContact events Box2D will fire at its next Collide (see viewContacts)
+
     std::vector<Obstacle> obstacles;
     std::array<Vec2, 2> lights{};
     Pose pose;  // in double; the body holds its float copy
+    double distanceToTarget = 0.0;  // from pose to the target light, kept up to date with both
 
     int steps = 0;
     int rightTouches = 0;
@@ -157,6 +192,7 @@ struct World::Impl {
 
     void buildBodies();
     void refreshContacts();
+    void viewContacts();
     bool pointInsideStatic(b2Vec2 p) const;
     void computeReadings();
     double touchReach() const { return config.robotRadius + config.touchMargin; }
@@ -217,29 +253,102 @@ void World::Impl::buildBodies()
     robotFixtureDef.friction = friction();
     robotFixtureDef.restitution = 0.0f;
     robotFixture = robot->CreateFixture(&robotFixtureDef);
+
+    for (b2Body* b = world.GetBodyList(); b; b = b->GetNext()) {
+        if (b->GetType() != b2_staticBody) continue;
+        for (b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext()) {
+            assert(f->GetType() == b2Shape::e_polygon);
+            statics.push_back({f, static_cast<const b2PolygonShape*>(f->GetShape()), &b->GetTransform(), f->GetAABB(0)});
+        }
+    }
+    around.reserve(statics.size());
+    near.reserve(statics.size());
+    touches.reserve(statics.size());
 }
 
 void World::Impl::refreshContacts()
 {
     // A zero-length Step finds new proxy pairs and updates every contact's touching state (firing
-    // BeginContact) at the current positions, without solving or moving anything.
+    // BeginContact) at the current positions, without solving or moving anything. Used once, at the build;
+    // after each substep viewContacts() computes the same answers without it.
     world.Step(0.0f, config.velocityIterations, config.positionIterations);
+    unseenBegins = 0;
+    viewContacts();
+}
+
+void World::Impl::viewContacts()
+{
+    // What Box2D's contacts would say after a zero-length Step here, without running one (it cost a sixth of
+    // a control step: its FindNewContacts, Collide and four profiling-timer reads). The skipped Step changes
+    // nothing Box2D keeps: the next Step(h) starts with the same FindNewContacts (SetTransform flags it) and
+    // the same Collide, and a second Collide at unchanged positions is a no-op (same manifolds, impulses
+    // copied by id, no touching transitions). So only the answers are needed, and these are computed with
+    // Box2D's own functions on the same inputs:
+    // - touching: b2PolygonAndCircleContact::Evaluate is b2CollidePolygonAndCircle(polygon A, xfA, circle B,
+    //   xfB) with the bodies' transforms; touching means pointCount > 0, and the normal is
+    //   b2Contact::GetWorldManifold's. Every touching pair has a contact after a refresh (touching shapes
+    //   have overlapping fat AABBs), so testing the near fixtures tests every contact that could touch.
+    // - BeginContact: the next Collide fires it for each touching fixture whose contact is absent or not
+    //   flagged touching now; those are counted here (unseenBegins) and subtracted when Box2D fires them.
+    const b2Vec2 c = robot->GetPosition();
+    const float reach = static_cast<float>(config.robotRadius + kNearMargin);
+    nearBox.lowerBound = b2Vec2(c.x - reach, c.y - reach);
+    nearBox.upperBound = b2Vec2(c.x + reach, c.y + reach);
+    if (!aroundValid || std::abs(static_cast<double>(c.x) - static_cast<double>(aroundCentre.x)) > kAroundReach ||
+        std::abs(static_cast<double>(c.y) - static_cast<double>(aroundCentre.y)) > kAroundReach) {
+        // 0.01 cm beyond the bound absorbs the float rounding of both boxes' corners (~1e-5 cm).
+        const float wide = static_cast<float>(config.robotRadius + kNearMargin + kAroundReach + 0.01);
+        b2AABB box;
+        box.lowerBound = b2Vec2(c.x - wide, c.y - wide);
+        box.upperBound = b2Vec2(c.x + wide, c.y + wide);
+        around.clear();
+        for (const StaticFixture& s : statics) {
+            if (b2TestOverlap(s.box, box)) around.push_back(&s);
+        }
+        aroundCentre = c;
+        aroundValid = true;
+    }
+    near.clear();
+    touches.clear();
+    unseenBegins = 0;
+    const b2Transform& xfRobot = robot->GetTransform();
+    const auto* circle = static_cast<const b2CircleShape*>(robotFixture->GetShape());
+    for (const StaticFixture* s : around) {
+        if (!b2TestOverlap(s->box, nearBox)) continue;
+        near.push_back(s);
+        b2Manifold manifold;
+        b2CollidePolygonAndCircle(&manifold, s->shape, *s->transform, circle, xfRobot);
+        if (manifold.pointCount == 0) continue;
+        b2WorldManifold worldManifold;
+        worldManifold.Initialize(&manifold, *s->transform, s->shape->m_radius, xfRobot, circle->m_radius);
+        touches.push_back({s->fixture, worldManifold.normal});
+        bool flagged = false;
+        for (const b2ContactEdge* e = robot->GetContactList(); e; e = e->next) {
+            const b2Contact* contact = e->contact;
+            if (contact->GetFixtureA() == s->fixture || contact->GetFixtureB() == s->fixture) {
+                flagged = contact->IsTouching();
+                break;
+            }
+        }
+        unseenBegins += flagged ? 0 : 1;
+    }
 }
 
 bool World::Impl::pointInsideStatic(b2Vec2 p) const
 {
-    // Fast path, with the same answer as the query below: a fixture whose TestPoint(p) is true has a fat AABB
-    // containing p. If p lies in the robot's AABB (which its fat AABB in the broad-phase contains), that
-    // fixture's fat AABB overlaps the robot's, and after refreshContacts() every such pair is a contact
-    // (FindNewContacts created it; Collide destroys only pairs whose fat AABBs no longer overlap). So
-    // testing the robot's contacts tests every candidate; with no contacts there is nothing to test. This
-    // replaces a tree query per sensor (15% of a control step, measured with callgrind).
-    const b2AABB& own = robotFixture->GetAABB(0);
-    if (own.lowerBound.x <= p.x && p.x <= own.upperBound.x && own.lowerBound.y <= p.y && p.y <= own.upperBound.y) {
-        for (const b2ContactEdge* e = robot->GetContactList(); e; e = e->next) {
-            const b2Contact* contact = e->contact;
-            const b2Fixture* other = contact->GetFixtureA() == robotFixture ? contact->GetFixtureB() : contact->GetFixtureA();
-            if (other->TestPoint(p)) return true;
+    // A fixture whose TestPoint(p) is true contains p, so its AABB does; for p in nearBox (every sensor point
+    // on the rim is) such a fixture is in `near`, which viewContacts() filled at the current position. This
+    // gives the answer of the broad-phase query below, which replaced a tree query per sensor (15% of a
+    // control step, measured with callgrind).
+    if (nearBox.lowerBound.x <= p.x && p.x <= nearBox.upperBound.x && nearBox.lowerBound.y <= p.y &&
+        p.y <= nearBox.upperBound.y) {
+        for (const StaticFixture* s : near) {
+            // TestPoint is true only inside the polygon, hence inside its AABB: test that first.
+            const b2AABB& b = s->box;
+            if (b.lowerBound.x <= p.x && p.x <= b.upperBound.x && b.lowerBound.y <= p.y && p.y <= b.upperBound.y &&
+                s->fixture->TestPoint(p)) {
+                return true;
+            }
         }
         return false;
     }
@@ -293,8 +402,14 @@ void World::Impl::computeReadings()
         const double sf = sameAsCentre ? irSin[1] : std::sin(facing);
         const Vec2 sensor{pose.x + R * cf, pose.y + R * sf};
         const Vec2 toLight{lights[i].x - sensor.x, lights[i].y - sensor.y};
+        const double facingDot = toLight.x * cf + toLight.y * sf;
+        if (facingDot <= 0.0 && (toLight.x != 0.0 || toLight.y != 0.0)) {
+            // Behind or beside the sensor: cos(theta) <= 0, so s below would be exactly +0 (no ray either).
+            r.light[i] = 0.0;
+            continue;
+        }
         const double d = std::hypot(toLight.x, toLight.y);
-        const double cosTheta = d > 0.0 ? (toLight.x * cf + toLight.y * sf) / d : 1.0;
+        const double cosTheta = d > 0.0 ? facingDot / d : 1.0;
         const double ratio = d / config.lightFalloff;
         double s = std::max(0.0, cosTheta) / (1.0 + ratio * ratio);
         if (s > 0.0 && config.lightOcclusion) {
@@ -317,7 +432,8 @@ void World::Impl::computeReadings()
         r.feedback = pendingFeedback;
     } else {
         for (std::size_t i = 0; i < 2; ++i) {
-            r.contact[i] = detail::distance({pose.x, pose.y}, lights[i]) <= touchReach() ? 1.0 : 0.0;
+            const bool far = detail::certainlyLonger(pose.x - lights[i].x, pose.y - lights[i].y, touchReach());
+            r.contact[i] = !far && detail::distance({pose.x, pose.y}, lights[i]) <= touchReach() ? 1.0 : 0.0;
         }
         r.feedback = 0.0;
     }
@@ -347,6 +463,7 @@ World::World(const WorldConfig& config, std::uint64_t seed, const TrialSetup& se
 
     w.buildBodies();
     w.refreshContacts();  // contacts touching at the start (hand-made scenes) are not counted as collisions
+    w.distanceToTarget = detail::distance({w.pose.x, w.pose.y}, w.lights[static_cast<std::size_t>(setup.target)]);
     w.computeReadings();
 }
 
@@ -378,6 +495,7 @@ StepEvents World::step(WheelCommand command)
     if (halted) --w.haltRemaining;
 
     const int begunBefore = w.contacts.begun();
+    const int unseenBefore = w.unseenBegins;
     const double h = c.controlPeriod / c.physicsSubsteps;
     const float hf = static_cast<float>(h);
     for (int k = 0; k < c.physicsSubsteps; ++k) {
@@ -385,20 +503,15 @@ StepEvents World::step(WheelCommand command)
         double dx = target.x - w.pose.x;
         double dy = target.y - w.pose.y;
 
-        // Collision rule on the contact normals (contacts are fresh: refreshed after the last move).
-        bool touching = false;
+        // Collision rule on the contact normals (as of the last viewContacts(), at the current position).
+        const bool touching = !w.touches.empty();
         bool blocked = halted;
-        for (b2ContactEdge* e = w.robot->GetContactList(); e; e = e->next) {
-            b2Contact* contact = e->contact;
-            if (!contact->IsTouching() || !contact->IsEnabled()) continue;
-            touching = true;
-            if (c.collisionMode != CollisionMode::Stop) continue;
-            b2WorldManifold manifold;
-            contact->GetWorldManifold(&manifold);
-            // The manifold normal points from fixture A to fixture B; make it point out of the surface.
-            const double sign = contact->GetFixtureB() == w.robotFixture ? 1.0 : -1.0;
-            const double along = sign * (dx * manifold.normal.x + dy * manifold.normal.y);
-            if (along < -kIntoSurfaceTolerance) blocked = true;
+        if (c.collisionMode == CollisionMode::Stop) {
+            for (const Impl::Touch& t : w.touches) {
+                // The normal points from the surface (fixture A) to the robot (fixture B): out of the surface.
+                const double along = dx * t.normal.x + dy * t.normal.y;
+                if (along < -kIntoSurfaceTolerance) blocked = true;
+            }
         }
         // `stop`: any push into a touching surface cancels the whole translation for this substep, so the
         // robot cannot slide along it; rotation still applies, so it can turn on the spot and leave.
@@ -413,8 +526,12 @@ StepEvents World::step(WheelCommand command)
         w.world.Step(hf, c.velocityIterations, c.positionIterations);
 
         const b2Vec2 p = w.robot->GetPosition();
-        const bool free = !touching && std::hypot(static_cast<double>(p.x) - target.x,
-                                                  static_cast<double>(p.y) - target.y) <= kFreeMotionTolerance;
+        // (hypot only when the squared distance cannot decide: it almost always can.)
+        const double ex = static_cast<double>(p.x) - target.x;
+        const double ey = static_cast<double>(p.y) - target.y;
+        const bool free = !touching && (detail::certainlyShorter(ex, ey, kFreeMotionTolerance) ||
+                                        (!detail::certainlyLonger(ex, ey, kFreeMotionTolerance) &&
+                                         std::hypot(ex, ey) <= kFreeMotionTolerance));
         if (free) {
             // Box2D did not act: keep the exact double pose and put the body on it.
             w.pose = target;
@@ -423,23 +540,29 @@ StepEvents World::step(WheelCommand command)
             // The solver (or a time-of-impact event) moved the robot: its position is the truth.
             w.pose = {static_cast<double>(p.x), static_cast<double>(p.y), target.heading};
         }
-        w.refreshContacts();
+        w.viewContacts();
     }
 
     StepEvents events;
-    for (b2ContactEdge* e = w.robot->GetContactList(); e; e = e->next) {
-        if (e->contact->IsTouching()) events.collided = true;
-    }
-    const int begun = w.contacts.begun() - begunBefore;
+    events.collided = !w.touches.empty();
+    // Box2D fired last step's unseen BeginContacts in this step's first Collide; this step's are unseen yet.
+    const int begun = w.contacts.begun() - begunBefore - unseenBefore + w.unseenBegins;
     events.newCollision = begun > 0;
     w.collisions += begun;
     if (events.newCollision && c.haltSteps > 0) w.haltRemaining = c.haltSteps;
 
     // Touch: the nearer light within reach counts (A on an exact tie).
     const Vec2 centre{w.pose.x, w.pose.y};
-    const double dA = detail::distance(centre, w.lights[0]);
-    const double dB = detail::distance(centre, w.lights[1]);
     const double reach = w.touchReach();
+    const std::size_t target = static_cast<std::size_t>(w.setup.target);
+    const std::size_t other = 1 - target;
+    // The target's distance is kept for distanceToTarget(); the other light's is computed only when it might be
+    // within reach (otherwise it is certainly beyond the target's too, and +inf gives the same comparisons).
+    w.distanceToTarget = detail::distance(centre, w.lights[target]);
+    const bool otherFar = detail::certainlyLonger(centre.x - w.lights[other].x, centre.y - w.lights[other].y, reach);
+    const double dOther = otherFar ? std::numeric_limits<double>::infinity() : detail::distance(centre, w.lights[other]);
+    const double dA = target == 0 ? w.distanceToTarget : dOther;
+    const double dB = target == 0 ? dOther : w.distanceToTarget;
     w.pendingContact = {0.0, 0.0};
     w.pendingFeedback = 0.0;
     if (std::min(dA, dB) <= reach) {
@@ -456,6 +579,7 @@ StepEvents World::step(WheelCommand command)
             w.pendingFeedback = events.correct ? 1.0 : -1.0;
             w.lights = detail::placeLights(c, w.obstacles, centre, w.relocationRng);
             ++w.lightMoves;
+            w.distanceToTarget = detail::distance(centre, w.lights[target]);
         }
     }
 
@@ -466,7 +590,7 @@ StepEvents World::step(WheelCommand command)
 
 Pose World::pose() const { return m_impl->pose; }
 
-double World::distanceToTarget() const { return distanceToLight(m_impl->setup.target); }
+double World::distanceToTarget() const { return m_impl->distanceToTarget; }
 
 double World::distanceToLight(LightId id) const
 {
