@@ -52,7 +52,7 @@ Timing measure(const std::function<long()>& chunk, const HarnessConfig& config)
         cpu.push_back(1e9 * (c1 - c0) / static_cast<double>(units));
         unitsPerRepeat = units;
     }
-    return {median(wall), median(cpu), unitsPerRepeat, config.repeats};
+    return {median(wall), median(cpu), unitsPerRepeat, config.repeats, loadAverage1()};
 }
 
 double loadAverage1()

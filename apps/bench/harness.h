@@ -12,6 +12,7 @@ struct Timing {
     double cpuNs = 0.0;   ///< process CPU ns per unit (all threads); on a shared machine the repeatable one
     long units = 0;       ///< units timed per repeat
     int repeats = 0;
+    double load = -1.0;   ///< 1-minute load average right after the measurement
 };
 
 /// How long and how often to measure.

@@ -4,12 +4,14 @@
 #include <sys/resource.h>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
 #include <memory>
 #include <stdexcept>
 #include <ostream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -187,7 +189,9 @@ double recordFloorTrials(const ControlWorkload& w, std::vector<FloorTrial>& tria
     return recorder.contactFraction();
 }
 
-/// The 9-6-2 hybrid network and a pool of sensor-like inputs.
+/// The 9-6-2 hybrid network (Mono-9: 8 external inputs + the bias, 6 hidden, 2 outputs, 66 synapses, each
+/// fixed or plastic by its type gene) exactly as the control step runs it: decoded by Controller::build from
+/// the Mono-9 layout (so the feedback input is flagged signed), on a pool of sensor-like inputs.
 struct NetworkWorkload {
     controller::Network net;
     controller::NetworkState state;
@@ -197,13 +201,18 @@ struct NetworkWorkload {
 NetworkWorkload makeNetworkWorkload()
 {
     common::Rng rng(12345);
-    const controller::LayerShape shape{8, 6, 2, controller::SynapseKind::Hybrid, true};
-    NetworkWorkload w{controller::Network::decode(evolution::randomLayer(shape, rng)), {}, std::vector<std::array<double, 8>>(64)};
+    const controller::ControllerLayout layout = controller::monoLayout();
+    const controller::Controller mono = controller::Controller::build(layout, randomGenome(layout, rng));
+    NetworkWorkload w{mono.networks().front(), {}, std::vector<std::array<double, 8>>(64)};
+    if (w.net.shape().inputs != 8 || w.net.shape().hidden != 6 || w.net.shape().outputs != 2 || !w.net.shape().bias ||
+        w.net.shape().kind != controller::SynapseKind::Hybrid) {
+        throw std::logic_error("bench: the Mono-9 layout is no longer the 9-6-2 hybrid network");
+    }
     w.state = controller::makeState(w.net);
     controller::resetLife(w.net, w.state, rng);
     for (auto& v : w.pool) {
         for (double& x : v) x = rng.uniform();
-        v[7] = rng.bernoulli(0.1) ? (rng.bernoulli(0.5) ? 1.0 : -1.0) : 0.0;
+        v[7] = rng.bernoulli(0.1) ? (rng.bernoulli(0.5) ? 1.0 : -1.0) : 0.0;  // feedback: mostly 0, sometimes +-1
     }
     return w;
 }
@@ -253,6 +262,7 @@ private:
 Report runSuite(const HarnessConfig& harness)
 {
     Report report;
+    const auto start = std::chrono::steady_clock::now();
     report.loadBefore = loadAverage1();
     report.hardwareThreads = static_cast<int>(std::thread::hardware_concurrency());
     report.harness = harness;
@@ -326,6 +336,8 @@ Report runSuite(const HarnessConfig& harness)
 
     // (5) Ratios and the projection.
     report.ratioControlOverFloorPlusNetwork = report.controlStep.cpuNs / (report.floorStep.cpuNs + report.networkStep.cpuNs);
+    report.ratioControlOverFloorPlusNetworkWall =
+        report.controlStep.wallNs / (report.floorStep.wallNs + report.networkStep.wallNs);
     const GenerationResult* p1 = find(report, "photo_obstacles", 1);
     const GenerationResult* p2 = find(report, "photo_obstacles", 2);
     const GenerationResult* l1 = find(report, "learning", 1);
@@ -347,6 +359,7 @@ Report runSuite(const HarnessConfig& harness)
     report.studyRatio = report.projectedStudySeconds2 / report.floorStudySeconds2;
     report.studyRatioCpu = report.projectedStudySeconds2Cpu / report.floorStudySeconds2;
     report.loadAfter = loadAverage1();
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }
 
@@ -356,16 +369,17 @@ void printTable(const Report& r, std::ostream& out)
     out << "bench: " << r.hardwareThreads << " hardware threads, load average " << std::setprecision(2) << r.loadBefore
         << " -> " << r.loadAfter << ", medians of " << r.harness.repeats << " repeats (>= "
         << r.harness.minSecondsPerRepeat << " s each)\n";
-    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time\n\n";
+    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time; load = 1-min load\n"
+           "average after each measurement (above 2 on this 2-core machine, wall figures include waiting)\n\n";
     const auto row = [&](const char* name, const Timing& t, const char* unit) {
         out << "  " << std::left << std::setw(44) << name << std::right << std::setprecision(1) << std::setw(10) << t.cpuNs
-            << std::setw(12) << t.wallNs << "  " << unit << "\n";
+            << std::setw(12) << t.wallNs << std::setprecision(2) << std::setw(7) << t.load << "  " << unit << "\n";
     };
     out << "  " << std::left << std::setw(44) << "per unit" << std::right << std::setw(10) << "CPU ns" << std::setw(12)
-        << "wall ns" << "\n";
+        << "wall ns" << std::setw(7) << "load" << "\n";
     row("(1) floor: bare Box2D step + rays", r.floorStep, "per control step");
     row("    floor: bare b2World build", r.floorBuild, "per trial");
-    row("(2) Mono-9 hybrid network step", r.networkStep, "per step");
+    row("(2) 9-6-2 hybrid network step (Mono-9)", r.networkStep, "forward pass + plastic update");
     row("(3) control step in runTrial (LEARN, Mono-9)", r.controlStep, "per control step");
     row("    sim::World build", r.worldBuild, "per trial");
     out << std::setprecision(3) << "  contact fraction: floor " << r.floorContactFraction << ", trials "
@@ -373,15 +387,16 @@ void printTable(const Report& r, std::ostream& out)
 
     out << "  " << std::left << std::setw(17) << "generation" << std::setw(10) << "layout" << std::right << std::setw(8)
         << "threads" << std::setw(14) << "steps/s" << std::setw(14) << "steps/CPU-s" << std::setw(10) << "evals/s"
-        << std::setw(12) << "faults/trial" << "\n";
+        << std::setw(14) << "faults/trial" << std::setw(7) << "load" << "\n";
     for (const GenerationResult& g : r.generations) {
         out << "  " << std::left << std::setw(17) << g.task << std::setw(10) << g.layout << std::right << std::setw(8)
             << g.threads << std::setprecision(0) << std::setw(14) << g.robotStepsPerSecond << std::setw(14)
             << g.robotStepsPerCpuSecond << std::setprecision(1) << std::setw(10) << g.evaluationsPerSecond
-            << std::setprecision(2) << std::setw(12) << g.minorFaultsPerTrial << "\n";
+            << std::setprecision(2) << std::setw(14) << g.minorFaultsPerTrial << std::setw(7) << g.timing.load << "\n";
     }
     out << "\n" << std::setprecision(3);
-    out << "  (3) / ((1) + (2))                      " << r.ratioControlOverFloorPlusNetwork << "   target <= 1.15\n";
+    out << "  (3) / ((1) + (2))                      " << r.ratioControlOverFloorPlusNetwork << " CPU, "
+        << r.ratioControlOverFloorPlusNetworkWall << " wall   target <= 1.15\n";
     out << "  2-thread speed-up, photo_obstacles      " << r.speedupPhoto << " wall, " << r.speedupPhotoCpu
         << " CPU-based   target >= 1.85\n";
     out << "  2-thread speed-up, learning             " << r.speedupLearning << " wall, " << r.speedupLearningCpu
@@ -393,28 +408,33 @@ void printTable(const Report& r, std::ostream& out)
         << r.floorPlusNetworkStudySeconds2 << " s)\n";
     out << std::setprecision(3) << "    ratio                                 " << r.studyRatio << " wall, "
         << r.studyRatioCpu << " CPU   target <= 1.2\n";
+    out << std::setprecision(1) << "  (bench took " << r.seconds << " s)\n";
 }
 
 void printJson(const Report& r, std::ostream& out)
 {
     out << std::setprecision(6) << std::defaultfloat;
+    const auto timing = [&](const char* name, const Timing& t, const char* unit, const char* extra = "") {
+        out << "  \"" << name << "\": {\"cpu_ns\": " << t.cpuNs << ", \"wall_ns\": " << t.wallNs << ", \"unit\": \"" << unit
+            << "\", \"units_per_repeat\": " << t.units << ", \"load_average\": " << t.load << extra << "},\n";
+    };
     out << "{\n";
     out << "  \"hardware_threads\": " << r.hardwareThreads << ",\n";
     out << "  \"load_average_before\": " << r.loadBefore << ",\n";
     out << "  \"load_average_after\": " << r.loadAfter << ",\n";
     out << "  \"repeats\": " << r.harness.repeats << ",\n";
     out << "  \"min_seconds_per_repeat\": " << r.harness.minSecondsPerRepeat << ",\n";
-    out << "  \"floor_step_ns\": " << r.floorStep.cpuNs << ",\n";
-    out << "  \"floor_step_wall_ns\": " << r.floorStep.wallNs << ",\n";
-    out << "  \"floor_contact_fraction\": " << r.floorContactFraction << ",\n";
-    out << "  \"floor_build_ns\": " << r.floorBuild.cpuNs << ",\n";
-    out << "  \"network_step_ns\": " << r.networkStep.cpuNs << ",\n";
-    out << "  \"network_step_wall_ns\": " << r.networkStep.wallNs << ",\n";
-    out << "  \"control_step_ns\": " << r.controlStep.cpuNs << ",\n";
-    out << "  \"control_step_wall_ns\": " << r.controlStep.wallNs << ",\n";
-    out << "  \"control_contact_fraction\": " << r.controlContactFraction << ",\n";
-    out << "  \"world_build_ns\": " << r.worldBuild.cpuNs << ",\n";
+    std::ostringstream floorExtra;
+    floorExtra << std::setprecision(6) << ", \"contact_fraction\": " << r.floorContactFraction;
+    timing("floor_step", r.floorStep, "control step", floorExtra.str().c_str());
+    timing("floor_build", r.floorBuild, "trial");
+    timing("network_step", r.networkStep, "9-6-2 hybrid network step (forward pass + plastic update)");
+    std::ostringstream controlExtra;
+    controlExtra << std::setprecision(6) << ", \"contact_fraction\": " << r.controlContactFraction;
+    timing("control_step", r.controlStep, "control step (runTrial, LEARN, Mono-9)", controlExtra.str().c_str());
+    timing("world_build", r.worldBuild, "trial");
     out << "  \"ratio_control_over_floor_plus_network\": " << r.ratioControlOverFloorPlusNetwork << ",\n";
+    out << "  \"ratio_control_over_floor_plus_network_wall\": " << r.ratioControlOverFloorPlusNetworkWall << ",\n";
     out << "  \"generations\": {\n";
     for (std::size_t i = 0; i < r.generations.size(); ++i) {
         const GenerationResult& g = r.generations[i];
@@ -426,7 +446,8 @@ void printJson(const Report& r, std::ostream& out)
             << ", \"trials_per_s\": " << 1e9 * g.trialsPerGeneration / g.timing.wallNs
             << ", \"generation_wall_ms\": " << g.timing.wallNs * 1e-6
             << ", \"generation_cpu_ms\": " << g.timing.cpuNs * 1e-6
-            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial << "}";
+            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial
+            << ", \"load_average\": " << g.timing.load << "}";
         if (firstOfTask) {
             out << ",\n";
         } else {
@@ -445,7 +466,9 @@ void printJson(const Report& r, std::ostream& out)
     out << "    \"floor_plus_network_study_seconds_2_threads\": " << r.floorPlusNetworkStudySeconds2 << ",\n";
     out << "    \"ratio\": " << r.studyRatio << ",\n";
     out << "    \"ratio_cpu\": " << r.studyRatioCpu << "\n";
-    out << "  }\n";
+    out << "  },\n";
+    out << "  \"targets\": {\"control_ratio_max\": 1.15, \"speedup_2_threads_min\": 1.85, \"study_ratio_max\": 1.2},\n";
+    out << "  \"seconds\": " << r.seconds << "\n";
     out << "}\n";
 }
 

@@ -43,6 +43,7 @@ struct Report {
 
     // (5) and the projection, derived.
     double ratioControlOverFloorPlusNetwork = 0.0;  ///< CPU-time medians
+    double ratioControlOverFloorPlusNetworkWall = 0.0;  ///< wall-time medians
     double speedupPhoto = 0.0;                      ///< wall time, 1 thread / 2 threads
     double speedupLearning = 0.0;
     double speedupPhotoCpu = 0.0;      ///< 2 * (CPU per generation, 1 thread) / (CPU per generation, 2 threads)
@@ -55,6 +56,7 @@ struct Report {
     double studyRatio = 0.0;                    ///< projected (wall) / floor
     double studyRatioCpu = 0.0;                 ///< projected (CPU) / floor
     double checksum = 0.0;                      ///< sum of results, so no measured work is optimised away
+    double seconds = 0.0;                       ///< wall time of the whole run
 };
 
 /// Runs every measurement with the given repeats.
