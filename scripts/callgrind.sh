@@ -20,7 +20,7 @@ for w in control floor network; do
   steps=$(valgrind --tool=callgrind --callgrind-out-file="$out/$w.out" --collect-atstart=no \
             --toggle-collect="${toggle[$w]}" "$bench" --profile "$w" --repeats "$repeats" 2>"$out/$w.log" \
           | awk '/^steps/ {print $2}')
-  total=$(callgrind_annotate "$out/$w.out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1; exit}')
+  total=$(callgrind_annotate "$out/$w.out" 2>/dev/null | awk '/PROGRAM TOTALS/ && !done {gsub(",", "", $1); print $1; done = 1}')
   perStep[$w]=$(awk -v t="$total" -v s="$steps" 'BEGIN {printf "%.0f", t / s}')
   printf '%-8s %12s instructions over %6s steps = %6s per step\n' "$w" "$total" "$steps" "${perStep[$w]}"
 done

@@ -50,8 +50,39 @@ constexpr double kIntoSurfaceTolerance = 1e-9;
 constexpr double kNearMargin = 0.5;
 
 /// How far, cm per axis, the robot may move before the list of static fixtures around it is rebuilt: the list
-/// holds those within kNearMargin + this, so it contains every near one until then (a few control steps).
+/// holds those within the IR sensors' reach + kNearMargin + this, so until then it contains every fixture that
+/// is near the robot or that an IR ray could hit (a few control steps).
 constexpr double kAroundReach = 4.0;
+
+/// Margin, cm, around a fixture's AABB for the test that a ray misses it. Box2D reports a polygon hit only
+/// where the ray enters the polygon (its core, 0.01 cm inside the AABB), up to float rounding (~1e-5 cm); so
+/// a ray that misses the AABB grown by this cannot hit the fixture.
+constexpr double kRayMargin = 0.01;
+
+/// Whether the segment from a to b certainly misses `box` grown by kRayMargin (slab test in double).
+bool segmentMisses(b2Vec2 a, b2Vec2 b, const b2AABB& box)
+{
+    const double p[2] = {static_cast<double>(a.x), static_cast<double>(a.y)};
+    const double d[2] = {static_cast<double>(b.x) - p[0], static_cast<double>(b.y) - p[1]};
+    const double lo[2] = {static_cast<double>(box.lowerBound.x) - kRayMargin, static_cast<double>(box.lowerBound.y) - kRayMargin};
+    const double hi[2] = {static_cast<double>(box.upperBound.x) + kRayMargin, static_cast<double>(box.upperBound.y) + kRayMargin};
+    // The segment's own box first: most misses end here, without a division.
+    for (int k = 0; k < 2; ++k) {
+        if (std::max(p[k], p[k] + d[k]) < lo[k] || std::min(p[k], p[k] + d[k]) > hi[k]) return true;
+    }
+    double t0 = 0.0;
+    double t1 = 1.0;
+    for (int k = 0; k < 2; ++k) {
+        if (d[k] == 0.0) continue;  // inside the slab (checked above)
+        double ta = (lo[k] - p[k]) / d[k];
+        double tb = (hi[k] - p[k]) / d[k];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+    }
+    // Touching the grown box counts as a possible hit; a margin on t absorbs the rounding of the divisions.
+    return t0 > t1 + 1e-9;
+}
 
 /// Seed-stream tags for common::deriveSeed: placement, light relocation and noise draw from independent
 /// streams, so switching noise on does not move the lights, and relocations do not depend on noise.
@@ -165,7 +196,7 @@ struct World::Impl {
         b2Vec2 normal;  // b2WorldManifold normal, from the polygon (fixture A) to the robot (fixture B)
     };
     std::vector<StaticFixture> statics;   // every wall and obstacle fixture, in creation order
-    std::vector<const StaticFixture*> around;  // those within kNearMargin + kAroundReach of aroundCentre
+    std::vector<const StaticFixture*> around;  // those within IR reach + kNearMargin + kAroundReach of aroundCentre
     b2Vec2 aroundCentre{0.0f, 0.0f};
     bool aroundValid = false;
     std::vector<const StaticFixture*> near;  // those within kNearMargin of the robot (see viewContacts)
@@ -194,6 +225,7 @@ struct World::Impl {
     void refreshContacts();
     void viewContacts();
     bool pointInsideStatic(b2Vec2 p) const;
+    bool rayMayHit(b2Vec2 from, b2Vec2 to, bool local) const;
     void computeReadings();
     double touchReach() const { return config.robotRadius + config.touchMargin; }
 };
@@ -297,7 +329,7 @@ void World::Impl::viewContacts()
     if (!aroundValid || std::abs(static_cast<double>(c.x) - static_cast<double>(aroundCentre.x)) > kAroundReach ||
         std::abs(static_cast<double>(c.y) - static_cast<double>(aroundCentre.y)) > kAroundReach) {
         // 0.01 cm beyond the bound absorbs the float rounding of both boxes' corners (~1e-5 cm).
-        const float wide = static_cast<float>(config.robotRadius + kNearMargin + kAroundReach + 0.01);
+        const float wide = static_cast<float>(config.robotRadius + config.irRange + kNearMargin + kAroundReach + 0.01);
         b2AABB box;
         box.lowerBound = b2Vec2(c.x - wide, c.y - wide);
         box.upperBound = b2Vec2(c.x + wide, c.y + wide);
@@ -360,6 +392,23 @@ bool World::Impl::pointInsideStatic(b2Vec2 p) const
     return query.inside();
 }
 
+bool World::Impl::rayMayHit(b2Vec2 from, b2Vec2 to, bool local) const
+{
+    // False only if the segment misses every static fixture's grown AABB, so Box2D's RayCast would report
+    // nothing but the robot (which ClosestHit filters): the cast is skipped with the same answer. `local`: the
+    // segment lies within the IR reach of the robot, so `around` holds every fixture it could hit.
+    if (local) {
+        for (const StaticFixture* s : around) {
+            if (!segmentMisses(from, to, s->box)) return true;
+        }
+        return false;
+    }
+    for (const StaticFixture& s : statics) {
+        if (!segmentMisses(from, to, s.box)) return true;
+    }
+    return false;
+}
+
 void World::Impl::computeReadings()
 {
     Readings r;
@@ -387,8 +436,13 @@ void World::Impl::computeReadings()
             r.ir[i] = 1.0;
             continue;
         }
+        const b2Vec2 end = toB2(pose.x + (R + config.irRange) * cx, pose.y + (R + config.irRange) * sy);
+        if (!rayMayHit(start, end, true)) {
+            r.ir[i] = 0.0;  // nothing within reach: what the cast below would give
+            continue;
+        }
         ClosestHit hit(robotFixture);
-        world.RayCast(&hit, start, toB2(pose.x + (R + config.irRange) * cx, pose.y + (R + config.irRange) * sy));
+        world.RayCast(&hit, start, end);
         r.ir[i] = hit.hit() ? 1.0 - static_cast<double>(hit.fraction()) : 0.0;
     }
 
@@ -418,7 +472,7 @@ void World::Impl::computeReadings()
             // A sensor inside a surface (pressed against it, within the slop) is covered.
             if (pointInsideStatic(from)) {
                 s = 0.0;
-            } else if (from != to) {
+            } else if (from != to && rayMayHit(from, to, false)) {
                 ClosestHit hit(robotFixture);
                 world.RayCast(&hit, from, to);
                 if (hit.hit()) s = 0.0;
