@@ -60,7 +60,7 @@ constexpr double kAroundReach = 4.0;
 constexpr double kRayMargin = 0.01;
 
 /// Whether the segment from a to b certainly misses `box` grown by kRayMargin (slab test in double).
-bool segmentMisses(b2Vec2 a, b2Vec2 b, const b2AABB& box)
+[[gnu::always_inline]] inline bool segmentMisses(b2Vec2 a, b2Vec2 b, const b2AABB& box)
 {
     const double p[2] = {static_cast<double>(a.x), static_cast<double>(a.y)};
     const double d[2] = {static_cast<double>(b.x) - p[0], static_cast<double>(b.y) - p[1]};
