@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace bench {
 
@@ -13,6 +14,8 @@ struct Timing {
     long units = 0;       ///< units timed per repeat
     int repeats = 0;
     double load = -1.0;   ///< 1-minute load average right after the measurement
+    std::vector<double> cpuSamples;   ///< CPU ns per unit of each repeat, in order
+    std::vector<double> wallSamples;  ///< wall ns per unit of each repeat, in order
 };
 
 /// How long and how often to measure.
@@ -24,6 +27,13 @@ struct HarnessConfig {
 /// Runs `chunk` (which does a fixed amount of work and returns its unit count) once to warm up, then
 /// `repeats` times, each repeat calling it until minSecondsPerRepeat have passed; returns the medians.
 Timing measure(const std::function<long()>& chunk, const HarnessConfig& config);
+
+/// As measure, for several workloads at once, interleaved: each repeat runs every chunk in turn, so all of
+/// them see the same machine load, and ratios between them can be taken repeat by repeat.
+std::vector<Timing> measureInterleaved(const std::vector<std::function<long()>>& chunks, const HarnessConfig& config);
+
+/// Median over repeats of numerator sample / denominator sample (same repeat), CPU or wall.
+double medianRatio(const Timing& numerator, const std::vector<const Timing*>& denominatorSum, bool cpu);
 
 /// The 1-minute load average from /proc/loadavg, or -1 if unreadable.
 double loadAverage1();

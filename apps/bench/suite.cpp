@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
@@ -93,51 +94,62 @@ struct Workload {
     int obstacles;
 };
 
-GenerationResult measureGeneration(const Workload& w, int threads, const HarnessConfig& harness)
+/// One task's generation on 1 and on 2 threads, interleaved repeat by repeat (the same load for both), each
+/// chunk a generation with new trial seeds (the same sequence of seeds for both thread counts).
+std::array<GenerationResult, 2> measureGenerations(const Workload& w, const HarnessConfig& harness)
 {
     const controller::ControllerLayout layout = controller::paperLayout(w.layoutName);
     common::Rng rng(2024);
     std::vector<controller::ControllerGenome> genomes;
     for (int i = 0; i < kPopulation; ++i) genomes.push_back(randomGenome(layout, rng));
-    evolution::EvaluationBatch batch;
-    batch.layout = &layout;
-    batch.genomes = &genomes;
-    batch.context.task = evolution::defaultTask(w.kind, w.obstacles);
-    for (int t = 0; t < kTrials; ++t) batch.trialSeeds.push_back(common::deriveSeed({99, static_cast<std::uint64_t>(t)}));
-    const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeThreadPoolEvaluator(threads);
-    std::vector<evolution::Evaluation> out;
-
-    // A new generation draws new trial seeds; so does every chunk here, so no layout repeats.
-    std::uint64_t generation = 0;
-    long trials = 0;
-    long faults = 0;
-    const Timing timing = measure(
-        [&] {
+    struct PerThreads {
+        evolution::EvaluationBatch batch;
+        std::unique_ptr<evolution::Evaluator> evaluator;
+        std::vector<evolution::Evaluation> out;
+        std::uint64_t generation = 0;
+        long trials = 0;
+        long faults = 0;
+    };
+    std::array<PerThreads, 2> runs;
+    std::vector<std::function<long()>> chunks;
+    for (std::size_t k = 0; k < 2; ++k) {
+        PerThreads& p = runs[k];
+        p.batch.layout = &layout;
+        p.batch.genomes = &genomes;
+        p.batch.context.task = evolution::defaultTask(w.kind, w.obstacles);
+        p.batch.trialSeeds.resize(kTrials);
+        p.evaluator = evolution::makeThreadPoolEvaluator(static_cast<int>(k) + 1);
+        chunks.push_back([&p] {
             for (int t = 0; t < kTrials; ++t) {
-                batch.trialSeeds[static_cast<std::size_t>(t)] = common::deriveSeed({generation, static_cast<std::uint64_t>(t)});
+                p.batch.trialSeeds[static_cast<std::size_t>(t)] = common::deriveSeed({p.generation, static_cast<std::uint64_t>(t)});
             }
-            ++generation;
+            ++p.generation;
             const long before = minorFaults();
-            evaluator->evaluate(batch, out);
-            faults += minorFaults() - before;
-            trials += kPopulation * kTrials;
+            p.evaluator->evaluate(p.batch, p.out);
+            p.faults += minorFaults() - before;
+            p.trials += kPopulation * kTrials;
             return 1L;
-        },
-        harness);
+        });
+    }
+    const std::vector<Timing> timings = measureInterleaved(chunks, harness);
 
-    GenerationResult r;
-    r.task = w.task;
-    r.layout = w.layoutName;
-    r.threads = threads;
-    r.evaluationsPerGeneration = kPopulation;
-    r.trialsPerGeneration = kPopulation * kTrials;
-    r.stepsPerGeneration = kPopulation * kTrials * batch.context.task.steps;
-    r.timing = timing;
-    r.robotStepsPerSecond = 1e9 * r.stepsPerGeneration / timing.wallNs;
-    r.robotStepsPerCpuSecond = 1e9 * r.stepsPerGeneration / timing.cpuNs;
-    r.evaluationsPerSecond = 1e9 * r.evaluationsPerGeneration / timing.wallNs;
-    r.minorFaultsPerTrial = static_cast<double>(faults) / static_cast<double>(trials);
-    return r;
+    std::array<GenerationResult, 2> results;
+    for (std::size_t k = 0; k < 2; ++k) {
+        GenerationResult& r = results[k];
+        const Timing& timing = timings[k];
+        r.task = w.task;
+        r.layout = w.layoutName;
+        r.threads = static_cast<int>(k) + 1;
+        r.evaluationsPerGeneration = kPopulation;
+        r.trialsPerGeneration = kPopulation * kTrials;
+        r.stepsPerGeneration = kPopulation * kTrials * runs[k].batch.context.task.steps;
+        r.timing = timing;
+        r.robotStepsPerSecond = 1e9 * r.stepsPerGeneration / timing.wallNs;
+        r.robotStepsPerCpuSecond = 1e9 * r.stepsPerGeneration / timing.cpuNs;
+        r.evaluationsPerSecond = 1e9 * r.evaluationsPerGeneration / timing.wallNs;
+        r.minorFaultsPerTrial = static_cast<double>(runs[k].faults) / static_cast<double>(runs[k].trials);
+    }
+    return results;
 }
 
 const GenerationResult* find(const Report& report, const std::string& task, int threads)
@@ -272,24 +284,30 @@ Report runSuite(const HarnessConfig& harness)
     std::vector<FloorTrial> floorTrials;
     report.controlContactFraction = recordFloorTrials(control, floorTrials);
 
+    // (3) the control step, (1) the floor (the same scenes and wheel commands, bare Box2D) and (2) the network
+    // step, interleaved repeat by repeat so that all three see the same load; (5) is taken repeat by repeat.
     double sink = 0.0;
-    report.controlStep = measure(
-        [&] {
-            sink += runControl(control);
-            return stepsPerChunk;
-        },
-        harness);
-
-    // (1) The floor: the same scenes and the same wheel commands, bare Box2D.
     const FloorSettings floorSettings;
     FloorStats floorStats;
-    report.floorStep = measure(
-        [&] {
-            floorStats = runFloor(floorTrials, floorSettings);
-            sink += floorStats.checksum;
-            return floorStats.steps;
-        },
+    NetworkWorkload network = makeNetworkWorkload();
+    const std::vector<Timing> steps = measureInterleaved(
+        {[&] {
+             sink += runControl(control);
+             return stepsPerChunk;
+         },
+         [&] {
+             floorStats = runFloor(floorTrials, floorSettings);
+             sink += floorStats.checksum;
+             return floorStats.steps;
+         },
+         [&] {
+             sink += runNetwork(network, 10000);
+             return 10000L;
+         }},
         harness);
+    report.controlStep = steps[0];
+    report.floorStep = steps[1];
+    report.networkStep = steps[2];
     report.floorContactFraction = static_cast<double>(floorStats.contactSteps) / static_cast<double>(floorStats.steps);
     std::vector<FloorTrial> emptyTrials = floorTrials;
     for (FloorTrial& t : emptyTrials) t.commands.clear();
@@ -314,14 +332,6 @@ Report runSuite(const HarnessConfig& harness)
         },
         harness);
 
-    // (2) One step of the 9-6-2 hybrid network on sensor-like inputs.
-    NetworkWorkload network = makeNetworkWorkload();
-    report.networkStep = measure(
-        [&] {
-            sink += runNetwork(network, 10000);
-            return 10000L;
-        },
-        harness);
 
     // (4) Generations: population 30 on 5 shared trials, random genomes, 1 and 2 threads.
     const Workload workloads[3] = {
@@ -330,21 +340,21 @@ Report runSuite(const HarnessConfig& harness)
         {"photo_free", "L1", evolution::TaskKind::Phototaxis, 0},           // E5.1, for the projection
     };
     for (const Workload& w : workloads) {
-        for (int threads : {1, 2}) report.generations.push_back(measureGeneration(w, threads, harness));
+        for (const GenerationResult& g : measureGenerations(w, harness)) report.generations.push_back(g);
     }
     report.checksum = sink;
 
     // (5) Ratios and the projection.
-    report.ratioControlOverFloorPlusNetwork = report.controlStep.cpuNs / (report.floorStep.cpuNs + report.networkStep.cpuNs);
+    report.ratioControlOverFloorPlusNetwork = medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, true);
     report.ratioControlOverFloorPlusNetworkWall =
-        report.controlStep.wallNs / (report.floorStep.wallNs + report.networkStep.wallNs);
+        medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, false);
     const GenerationResult* p1 = find(report, "photo_obstacles", 1);
     const GenerationResult* p2 = find(report, "photo_obstacles", 2);
     const GenerationResult* l1 = find(report, "learning", 1);
     const GenerationResult* l2 = find(report, "learning", 2);
     const GenerationResult* f2 = find(report, "photo_free", 2);
-    report.speedupPhoto = p1->timing.wallNs / p2->timing.wallNs;
-    report.speedupLearning = l1->timing.wallNs / l2->timing.wallNs;
+    report.speedupPhoto = medianRatio(p1->timing, {&p2->timing}, false);
+    report.speedupLearning = medianRatio(l1->timing, {&l2->timing}, false);
     report.speedupPhotoCpu = 2.0 * p1->timing.cpuNs / p2->timing.cpuNs;
     report.speedupLearningCpu = 2.0 * l1->timing.cpuNs / l2->timing.cpuNs;
     report.studySteps = kStudyLearnSteps + kStudyPhotoObstacleSteps + kStudyPhotoFreeSteps;
@@ -451,7 +461,7 @@ void printJson(const Report& r, std::ostream& out)
         if (firstOfTask) {
             out << ",\n";
         } else {
-            const double speedup = r.generations[i - 1].timing.wallNs / g.timing.wallNs;
+            const double speedup = medianRatio(r.generations[i - 1].timing, {&g.timing}, false);
             const double speedupCpu = 2.0 * r.generations[i - 1].timing.cpuNs / g.timing.cpuNs;
             out << ",\n      \"speedup_2_threads\": " << speedup << ",\n      \"speedup_2_threads_cpu\": " << speedupCpu
                 << "\n    }" << (i + 1 < r.generations.size() ? "," : "") << "\n";
