@@ -304,8 +304,14 @@ void World::Impl::refreshContacts()
     // BeginContact) at the current positions, without solving or moving anything. Used once, at the build;
     // after each substep viewContacts() computes the same answers without it.
     world.Step(0.0f, config.velocityIterations, config.positionIterations);
-    unseenBegins = 0;
     viewContacts();
+#ifndef NDEBUG
+    // Right after a real refresh the computed view must agree with Box2D's contacts.
+    assert(unseenBegins == 0);
+    std::size_t touching = 0;
+    for (const b2ContactEdge* e = robot->GetContactList(); e; e = e->next) touching += e->contact->IsTouching() ? 1 : 0;
+    assert(touching == touches.size());
+#endif
 }
 
 void World::Impl::viewContacts()
