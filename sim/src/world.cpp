@@ -617,7 +617,8 @@ StepEvents World::step(WheelCommand command)
     const std::size_t target = static_cast<std::size_t>(w.setup.target);
     const std::size_t other = 1 - target;
     // The target's distance is kept for distanceToTarget(); the other light's is computed only when it might be
-    // within reach (otherwise it is certainly beyond the target's too, and +inf gives the same comparisons).
+    // within reach. Otherwise it is certainly beyond reach, and +inf gives the same decisions below: that light
+    // is not touched, and a target within reach wins the comparison.
     w.distanceToTarget = detail::distance(centre, w.lights[target]);
     const bool otherFar = detail::certainlyLonger(centre.x - w.lights[other].x, centre.y - w.lights[other].y, reach);
     const double dOther = otherFar ? std::numeric_limits<double>::infinity() : detail::distance(centre, w.lights[other]);
