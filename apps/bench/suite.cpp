@@ -4,12 +4,15 @@
 #include <sys/resource.h>
 
 #include <array>
+#include <chrono>
+#include <functional>
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
 #include <memory>
 #include <stdexcept>
 #include <ostream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -91,51 +94,62 @@ struct Workload {
     int obstacles;
 };
 
-GenerationResult measureGeneration(const Workload& w, int threads, const HarnessConfig& harness)
+/// One task's generation on 1 and on 2 threads, interleaved repeat by repeat (the same load for both), each
+/// chunk a generation with new trial seeds (the same sequence of seeds for both thread counts).
+std::array<GenerationResult, 2> measureGenerations(const Workload& w, const HarnessConfig& harness)
 {
     const controller::ControllerLayout layout = controller::paperLayout(w.layoutName);
     common::Rng rng(2024);
     std::vector<controller::ControllerGenome> genomes;
     for (int i = 0; i < kPopulation; ++i) genomes.push_back(randomGenome(layout, rng));
-    evolution::EvaluationBatch batch;
-    batch.layout = &layout;
-    batch.genomes = &genomes;
-    batch.context.task = evolution::defaultTask(w.kind, w.obstacles);
-    for (int t = 0; t < kTrials; ++t) batch.trialSeeds.push_back(common::deriveSeed({99, static_cast<std::uint64_t>(t)}));
-    const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeThreadPoolEvaluator(threads);
-    std::vector<evolution::Evaluation> out;
-
-    // A new generation draws new trial seeds; so does every chunk here, so no layout repeats.
-    std::uint64_t generation = 0;
-    long trials = 0;
-    long faults = 0;
-    const Timing timing = measure(
-        [&] {
+    struct PerThreads {
+        evolution::EvaluationBatch batch;
+        std::unique_ptr<evolution::Evaluator> evaluator;
+        std::vector<evolution::Evaluation> out;
+        std::uint64_t generation = 0;
+        long trials = 0;
+        long faults = 0;
+    };
+    std::array<PerThreads, 2> runs;
+    std::vector<std::function<long()>> chunks;
+    for (std::size_t k = 0; k < 2; ++k) {
+        PerThreads& p = runs[k];
+        p.batch.layout = &layout;
+        p.batch.genomes = &genomes;
+        p.batch.context.task = evolution::defaultTask(w.kind, w.obstacles);
+        p.batch.trialSeeds.resize(kTrials);
+        p.evaluator = evolution::makeThreadPoolEvaluator(static_cast<int>(k) + 1);
+        chunks.push_back([&p] {
             for (int t = 0; t < kTrials; ++t) {
-                batch.trialSeeds[static_cast<std::size_t>(t)] = common::deriveSeed({generation, static_cast<std::uint64_t>(t)});
+                p.batch.trialSeeds[static_cast<std::size_t>(t)] = common::deriveSeed({p.generation, static_cast<std::uint64_t>(t)});
             }
-            ++generation;
+            ++p.generation;
             const long before = minorFaults();
-            evaluator->evaluate(batch, out);
-            faults += minorFaults() - before;
-            trials += kPopulation * kTrials;
+            p.evaluator->evaluate(p.batch, p.out);
+            p.faults += minorFaults() - before;
+            p.trials += kPopulation * kTrials;
             return 1L;
-        },
-        harness);
+        });
+    }
+    const std::vector<Timing> timings = measureInterleaved(chunks, harness);
 
-    GenerationResult r;
-    r.task = w.task;
-    r.layout = w.layoutName;
-    r.threads = threads;
-    r.evaluationsPerGeneration = kPopulation;
-    r.trialsPerGeneration = kPopulation * kTrials;
-    r.stepsPerGeneration = kPopulation * kTrials * batch.context.task.steps;
-    r.timing = timing;
-    r.robotStepsPerSecond = 1e9 * r.stepsPerGeneration / timing.wallNs;
-    r.robotStepsPerCpuSecond = 1e9 * r.stepsPerGeneration / timing.cpuNs;
-    r.evaluationsPerSecond = 1e9 * r.evaluationsPerGeneration / timing.wallNs;
-    r.minorFaultsPerTrial = static_cast<double>(faults) / static_cast<double>(trials);
-    return r;
+    std::array<GenerationResult, 2> results;
+    for (std::size_t k = 0; k < 2; ++k) {
+        GenerationResult& r = results[k];
+        const Timing& timing = timings[k];
+        r.task = w.task;
+        r.layout = w.layoutName;
+        r.threads = static_cast<int>(k) + 1;
+        r.evaluationsPerGeneration = kPopulation;
+        r.trialsPerGeneration = kPopulation * kTrials;
+        r.stepsPerGeneration = kPopulation * kTrials * runs[k].batch.context.task.steps;
+        r.timing = timing;
+        r.robotStepsPerSecond = 1e9 * r.stepsPerGeneration / timing.wallNs;
+        r.robotStepsPerCpuSecond = 1e9 * r.stepsPerGeneration / timing.cpuNs;
+        r.evaluationsPerSecond = 1e9 * r.evaluationsPerGeneration / timing.wallNs;
+        r.minorFaultsPerTrial = static_cast<double>(runs[k].faults) / static_cast<double>(runs[k].trials);
+    }
+    return results;
 }
 
 const GenerationResult* find(const Report& report, const std::string& task, int threads)
@@ -187,7 +201,9 @@ double recordFloorTrials(const ControlWorkload& w, std::vector<FloorTrial>& tria
     return recorder.contactFraction();
 }
 
-/// The 9-6-2 hybrid network and a pool of sensor-like inputs.
+/// The 9-6-2 hybrid network (Mono-9: 8 external inputs + the bias, 6 hidden, 2 outputs, 66 synapses, each
+/// fixed or plastic by its type gene) exactly as the control step runs it: decoded by Controller::build from
+/// the Mono-9 layout (so the feedback input is flagged signed), on a pool of sensor-like inputs.
 struct NetworkWorkload {
     controller::Network net;
     controller::NetworkState state;
@@ -197,13 +213,18 @@ struct NetworkWorkload {
 NetworkWorkload makeNetworkWorkload()
 {
     common::Rng rng(12345);
-    const controller::LayerShape shape{8, 6, 2, controller::SynapseKind::Hybrid, true};
-    NetworkWorkload w{controller::Network::decode(evolution::randomLayer(shape, rng)), {}, std::vector<std::array<double, 8>>(64)};
+    const controller::ControllerLayout layout = controller::monoLayout();
+    const controller::Controller mono = controller::Controller::build(layout, randomGenome(layout, rng));
+    NetworkWorkload w{mono.networks().front(), {}, std::vector<std::array<double, 8>>(64)};
+    if (w.net.shape().inputs != 8 || w.net.shape().hidden != 6 || w.net.shape().outputs != 2 || !w.net.shape().bias ||
+        w.net.shape().kind != controller::SynapseKind::Hybrid) {
+        throw std::logic_error("bench: the Mono-9 layout is no longer the 9-6-2 hybrid network");
+    }
     w.state = controller::makeState(w.net);
     controller::resetLife(w.net, w.state, rng);
     for (auto& v : w.pool) {
         for (double& x : v) x = rng.uniform();
-        v[7] = rng.bernoulli(0.1) ? (rng.bernoulli(0.5) ? 1.0 : -1.0) : 0.0;
+        v[7] = rng.bernoulli(0.1) ? (rng.bernoulli(0.5) ? 1.0 : -1.0) : 0.0;  // feedback: mostly 0, sometimes +-1
     }
     return w;
 }
@@ -230,6 +251,11 @@ public:
         mix(p.heading);
         mix(view.events.collided ? 1.0 : 0.0);
         mix(view.events.touched ? 1.0 : 0.0);
+        mix(view.events.newCollision ? 1.0 : 0.0);
+        mix(view.events.correct ? 1.0 : 0.0);
+        mix(static_cast<double>(view.events.touchedLight));
+        mix(static_cast<double>(view.world->collisions()));
+        mix(static_cast<double>(view.world->rightTouches() - 7 * view.world->wrongTouches()));
     }
     std::uint64_t value() const { return m_hash; }
 
@@ -248,6 +274,7 @@ private:
 Report runSuite(const HarnessConfig& harness)
 {
     Report report;
+    const auto start = std::chrono::steady_clock::now();
     report.loadBefore = loadAverage1();
     report.hardwareThreads = static_cast<int>(std::thread::hardware_concurrency());
     report.harness = harness;
@@ -257,24 +284,30 @@ Report runSuite(const HarnessConfig& harness)
     std::vector<FloorTrial> floorTrials;
     report.controlContactFraction = recordFloorTrials(control, floorTrials);
 
+    // (3) the control step, (1) the floor (the same scenes and wheel commands, bare Box2D) and (2) the network
+    // step, interleaved repeat by repeat so that all three see the same load; (5) is taken repeat by repeat.
     double sink = 0.0;
-    report.controlStep = measure(
-        [&] {
-            sink += runControl(control);
-            return stepsPerChunk;
-        },
-        harness);
-
-    // (1) The floor: the same scenes and the same wheel commands, bare Box2D.
     const FloorSettings floorSettings;
     FloorStats floorStats;
-    report.floorStep = measure(
-        [&] {
-            floorStats = runFloor(floorTrials, floorSettings);
-            sink += floorStats.checksum;
-            return floorStats.steps;
-        },
+    NetworkWorkload network = makeNetworkWorkload();
+    const std::vector<Timing> steps = measureInterleaved(
+        {[&] {
+             sink += runControl(control);
+             return stepsPerChunk;
+         },
+         [&] {
+             floorStats = runFloor(floorTrials, floorSettings);
+             sink += floorStats.checksum;
+             return floorStats.steps;
+         },
+         [&] {
+             sink += runNetwork(network, 10000);
+             return 10000L;
+         }},
         harness);
+    report.controlStep = steps[0];
+    report.floorStep = steps[1];
+    report.networkStep = steps[2];
     report.floorContactFraction = static_cast<double>(floorStats.contactSteps) / static_cast<double>(floorStats.steps);
     std::vector<FloorTrial> emptyTrials = floorTrials;
     for (FloorTrial& t : emptyTrials) t.commands.clear();
@@ -299,14 +332,6 @@ Report runSuite(const HarnessConfig& harness)
         },
         harness);
 
-    // (2) One step of the 9-6-2 hybrid network on sensor-like inputs.
-    NetworkWorkload network = makeNetworkWorkload();
-    report.networkStep = measure(
-        [&] {
-            sink += runNetwork(network, 10000);
-            return 10000L;
-        },
-        harness);
 
     // (4) Generations: population 30 on 5 shared trials, random genomes, 1 and 2 threads.
     const Workload workloads[3] = {
@@ -315,19 +340,21 @@ Report runSuite(const HarnessConfig& harness)
         {"photo_free", "L1", evolution::TaskKind::Phototaxis, 0},           // E5.1, for the projection
     };
     for (const Workload& w : workloads) {
-        for (int threads : {1, 2}) report.generations.push_back(measureGeneration(w, threads, harness));
+        for (const GenerationResult& g : measureGenerations(w, harness)) report.generations.push_back(g);
     }
     report.checksum = sink;
 
     // (5) Ratios and the projection.
-    report.ratioControlOverFloorPlusNetwork = report.controlStep.cpuNs / (report.floorStep.cpuNs + report.networkStep.cpuNs);
+    report.ratioControlOverFloorPlusNetwork = medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, true);
+    report.ratioControlOverFloorPlusNetworkWall =
+        medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, false);
     const GenerationResult* p1 = find(report, "photo_obstacles", 1);
     const GenerationResult* p2 = find(report, "photo_obstacles", 2);
     const GenerationResult* l1 = find(report, "learning", 1);
     const GenerationResult* l2 = find(report, "learning", 2);
     const GenerationResult* f2 = find(report, "photo_free", 2);
-    report.speedupPhoto = p1->timing.wallNs / p2->timing.wallNs;
-    report.speedupLearning = l1->timing.wallNs / l2->timing.wallNs;
+    report.speedupPhoto = medianRatio(p1->timing, {&p2->timing}, false);
+    report.speedupLearning = medianRatio(l1->timing, {&l2->timing}, false);
     report.speedupPhotoCpu = 2.0 * p1->timing.cpuNs / p2->timing.cpuNs;
     report.speedupLearningCpu = 2.0 * l1->timing.cpuNs / l2->timing.cpuNs;
     report.studySteps = kStudyLearnSteps + kStudyPhotoObstacleSteps + kStudyPhotoFreeSteps;
@@ -342,6 +369,7 @@ Report runSuite(const HarnessConfig& harness)
     report.studyRatio = report.projectedStudySeconds2 / report.floorStudySeconds2;
     report.studyRatioCpu = report.projectedStudySeconds2Cpu / report.floorStudySeconds2;
     report.loadAfter = loadAverage1();
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }
 
@@ -351,16 +379,17 @@ void printTable(const Report& r, std::ostream& out)
     out << "bench: " << r.hardwareThreads << " hardware threads, load average " << std::setprecision(2) << r.loadBefore
         << " -> " << r.loadAfter << ", medians of " << r.harness.repeats << " repeats (>= "
         << r.harness.minSecondsPerRepeat << " s each)\n";
-    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time\n\n";
+    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time; load = 1-min load\n"
+           "average after each measurement (above 2 on this 2-core machine, wall figures include waiting)\n\n";
     const auto row = [&](const char* name, const Timing& t, const char* unit) {
         out << "  " << std::left << std::setw(44) << name << std::right << std::setprecision(1) << std::setw(10) << t.cpuNs
-            << std::setw(12) << t.wallNs << "  " << unit << "\n";
+            << std::setw(12) << t.wallNs << std::setprecision(2) << std::setw(7) << t.load << "  " << unit << "\n";
     };
     out << "  " << std::left << std::setw(44) << "per unit" << std::right << std::setw(10) << "CPU ns" << std::setw(12)
-        << "wall ns" << "\n";
+        << "wall ns" << std::setw(7) << "load" << "\n";
     row("(1) floor: bare Box2D step + rays", r.floorStep, "per control step");
     row("    floor: bare b2World build", r.floorBuild, "per trial");
-    row("(2) Mono-9 hybrid network step", r.networkStep, "per step");
+    row("(2) 9-6-2 hybrid network step (Mono-9)", r.networkStep, "forward pass + plastic update");
     row("(3) control step in runTrial (LEARN, Mono-9)", r.controlStep, "per control step");
     row("    sim::World build", r.worldBuild, "per trial");
     out << std::setprecision(3) << "  contact fraction: floor " << r.floorContactFraction << ", trials "
@@ -368,15 +397,16 @@ void printTable(const Report& r, std::ostream& out)
 
     out << "  " << std::left << std::setw(17) << "generation" << std::setw(10) << "layout" << std::right << std::setw(8)
         << "threads" << std::setw(14) << "steps/s" << std::setw(14) << "steps/CPU-s" << std::setw(10) << "evals/s"
-        << std::setw(12) << "faults/trial" << "\n";
+        << std::setw(14) << "faults/trial" << std::setw(7) << "load" << "\n";
     for (const GenerationResult& g : r.generations) {
         out << "  " << std::left << std::setw(17) << g.task << std::setw(10) << g.layout << std::right << std::setw(8)
             << g.threads << std::setprecision(0) << std::setw(14) << g.robotStepsPerSecond << std::setw(14)
             << g.robotStepsPerCpuSecond << std::setprecision(1) << std::setw(10) << g.evaluationsPerSecond
-            << std::setprecision(2) << std::setw(12) << g.minorFaultsPerTrial << "\n";
+            << std::setprecision(2) << std::setw(14) << g.minorFaultsPerTrial << std::setw(7) << g.timing.load << "\n";
     }
     out << "\n" << std::setprecision(3);
-    out << "  (3) / ((1) + (2))                      " << r.ratioControlOverFloorPlusNetwork << "   target <= 1.15\n";
+    out << "  (3) / ((1) + (2))                      " << r.ratioControlOverFloorPlusNetwork << " CPU, "
+        << r.ratioControlOverFloorPlusNetworkWall << " wall   target <= 1.15\n";
     out << "  2-thread speed-up, photo_obstacles      " << r.speedupPhoto << " wall, " << r.speedupPhotoCpu
         << " CPU-based   target >= 1.85\n";
     out << "  2-thread speed-up, learning             " << r.speedupLearning << " wall, " << r.speedupLearningCpu
@@ -388,28 +418,33 @@ void printTable(const Report& r, std::ostream& out)
         << r.floorPlusNetworkStudySeconds2 << " s)\n";
     out << std::setprecision(3) << "    ratio                                 " << r.studyRatio << " wall, "
         << r.studyRatioCpu << " CPU   target <= 1.2\n";
+    out << std::setprecision(1) << "  (bench took " << r.seconds << " s)\n";
 }
 
 void printJson(const Report& r, std::ostream& out)
 {
     out << std::setprecision(6) << std::defaultfloat;
+    const auto timing = [&](const char* name, const Timing& t, const char* unit, const char* extra = "") {
+        out << "  \"" << name << "\": {\"cpu_ns\": " << t.cpuNs << ", \"wall_ns\": " << t.wallNs << ", \"unit\": \"" << unit
+            << "\", \"units_per_repeat\": " << t.units << ", \"load_average\": " << t.load << extra << "},\n";
+    };
     out << "{\n";
     out << "  \"hardware_threads\": " << r.hardwareThreads << ",\n";
     out << "  \"load_average_before\": " << r.loadBefore << ",\n";
     out << "  \"load_average_after\": " << r.loadAfter << ",\n";
     out << "  \"repeats\": " << r.harness.repeats << ",\n";
     out << "  \"min_seconds_per_repeat\": " << r.harness.minSecondsPerRepeat << ",\n";
-    out << "  \"floor_step_ns\": " << r.floorStep.cpuNs << ",\n";
-    out << "  \"floor_step_wall_ns\": " << r.floorStep.wallNs << ",\n";
-    out << "  \"floor_contact_fraction\": " << r.floorContactFraction << ",\n";
-    out << "  \"floor_build_ns\": " << r.floorBuild.cpuNs << ",\n";
-    out << "  \"network_step_ns\": " << r.networkStep.cpuNs << ",\n";
-    out << "  \"network_step_wall_ns\": " << r.networkStep.wallNs << ",\n";
-    out << "  \"control_step_ns\": " << r.controlStep.cpuNs << ",\n";
-    out << "  \"control_step_wall_ns\": " << r.controlStep.wallNs << ",\n";
-    out << "  \"control_contact_fraction\": " << r.controlContactFraction << ",\n";
-    out << "  \"world_build_ns\": " << r.worldBuild.cpuNs << ",\n";
+    std::ostringstream floorExtra;
+    floorExtra << std::setprecision(6) << ", \"contact_fraction\": " << r.floorContactFraction;
+    timing("floor_step", r.floorStep, "control step", floorExtra.str().c_str());
+    timing("floor_build", r.floorBuild, "trial");
+    timing("network_step", r.networkStep, "9-6-2 hybrid network step (forward pass + plastic update)");
+    std::ostringstream controlExtra;
+    controlExtra << std::setprecision(6) << ", \"contact_fraction\": " << r.controlContactFraction;
+    timing("control_step", r.controlStep, "control step (runTrial, LEARN, Mono-9)", controlExtra.str().c_str());
+    timing("world_build", r.worldBuild, "trial");
     out << "  \"ratio_control_over_floor_plus_network\": " << r.ratioControlOverFloorPlusNetwork << ",\n";
+    out << "  \"ratio_control_over_floor_plus_network_wall\": " << r.ratioControlOverFloorPlusNetworkWall << ",\n";
     out << "  \"generations\": {\n";
     for (std::size_t i = 0; i < r.generations.size(); ++i) {
         const GenerationResult& g = r.generations[i];
@@ -421,11 +456,12 @@ void printJson(const Report& r, std::ostream& out)
             << ", \"trials_per_s\": " << 1e9 * g.trialsPerGeneration / g.timing.wallNs
             << ", \"generation_wall_ms\": " << g.timing.wallNs * 1e-6
             << ", \"generation_cpu_ms\": " << g.timing.cpuNs * 1e-6
-            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial << "}";
+            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial
+            << ", \"load_average\": " << g.timing.load << "}";
         if (firstOfTask) {
             out << ",\n";
         } else {
-            const double speedup = r.generations[i - 1].timing.wallNs / g.timing.wallNs;
+            const double speedup = medianRatio(r.generations[i - 1].timing, {&g.timing}, false);
             const double speedupCpu = 2.0 * r.generations[i - 1].timing.cpuNs / g.timing.cpuNs;
             out << ",\n      \"speedup_2_threads\": " << speedup << ",\n      \"speedup_2_threads_cpu\": " << speedupCpu
                 << "\n    }" << (i + 1 < r.generations.size() ? "," : "") << "\n";
@@ -440,7 +476,9 @@ void printJson(const Report& r, std::ostream& out)
     out << "    \"floor_plus_network_study_seconds_2_threads\": " << r.floorPlusNetworkStudySeconds2 << ",\n";
     out << "    \"ratio\": " << r.studyRatio << ",\n";
     out << "    \"ratio_cpu\": " << r.studyRatioCpu << "\n";
-    out << "  }\n";
+    out << "  },\n";
+    out << "  \"targets\": {\"control_ratio_max\": 1.15, \"speedup_2_threads_min\": 1.85, \"study_ratio_max\": 1.2},\n";
+    out << "  \"seconds\": " << r.seconds << "\n";
     out << "}\n";
 }
 
@@ -474,20 +512,31 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
             steps += 16000;
         }
     } else if (which == "hash") {
-        // Every workload of the suite's trials: LEARN with Mono-9, PHOTO-obs with L1+L2, PHOTO-free with L1.
+        // Every workload of the suite's trials (LEARN with Mono-9, PHOTO-obs with L1+L2, PHOTO-free with L1), in
+        // the default world and in worlds that take the other collision paths: `halt` steps, `slide`, two
+        // physics substeps, sensor and motor noise.
         const ControlWorkload control = makeControlWorkload();
+        std::vector<sim::WorldConfig> worlds(5);
+        worlds[1].haltSteps = 3;
+        worlds[2].collisionMode = sim::CollisionMode::Slide;
+        worlds[3].physicsSubsteps = 2;
+        worlds[4].sensorNoise = 0.05;
+        worlds[4].motorNoise = 0.1;
         TraceHash hash;
-        for (const char* name : {"mono", "L1+L2", "L1"}) {
-            const controller::ControllerLayout layout = controller::paperLayout(name);
-            common::Rng rng(31);
-            for (int g = 0; g < 10; ++g) {
-                const controller::Controller ctrl = controller::Controller::build(layout, randomGenome(layout, rng));
-                for (std::uint64_t seed : control.seeds) {
-                    evolution::TrialContext context;
-                    context.task = std::string(name) == "mono" ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
-                                 : evolution::defaultTask(evolution::TaskKind::Phototaxis, std::string(name) == "L1" ? 0 : 10);
-                    evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g), &hash);
-                    steps += context.task.steps;
+        for (std::size_t v = 0; v < worlds.size(); ++v) {
+            for (const char* name : {"mono", "L1+L2", "L1"}) {
+                const controller::ControllerLayout layout = controller::paperLayout(name);
+                common::Rng rng(31);
+                for (int g = 0; g < 10; ++g) {
+                    const controller::Controller ctrl = controller::Controller::build(layout, randomGenome(layout, rng));
+                    for (std::uint64_t seed : control.seeds) {
+                        evolution::TrialContext context;
+                        context.world = worlds[v];
+                        context.task = std::string(name) == "mono" ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
+                                     : evolution::defaultTask(evolution::TaskKind::Phototaxis, std::string(name) == "L1" ? 0 : 10);
+                        evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g) + 1000 * v, &hash);
+                        steps += context.task.steps;
+                    }
                 }
             }
         }
