@@ -85,6 +85,8 @@ int resumeJob(const evolve::Options& options)
     const std::string& dir = options.resume;
     if (!std::filesystem::is_directory(dir)) throw common::Error("--resume " + dir + ": no such folder");
     evolution::Manifest manifest = evolution::loadManifest(dir);
+    // A job killed mid-write leaves its temporary behind; the file it was replacing is intact.
+    evolution::removeStaleTemporaries(dir);
     const std::string source = (std::filesystem::path(dir) / "manifest.json").string() + ": experiment";
     const evolution::ExperimentConfig experiment = evolution::experimentFromJson(manifest.experiment, source);
     evolution::checkBaseLayers(experiment, manifest.baseLayers);

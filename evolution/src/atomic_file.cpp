@@ -71,7 +71,7 @@ void writeFileAtomic(const std::string& path, const std::string& content)
     }
 }
 
-std::string readFile(const std::string& path)
+std::string readFile(const std::string& path, std::size_t maxBytes)
 {
     std::FILE* file = std::fopen(path.c_str(), "rb");
     if (file == nullptr) throw common::Error("cannot read " + path + ": " + std::strerror(errno));
@@ -79,6 +79,11 @@ std::string readFile(const std::string& path)
     char buffer[65536];
     for (;;) {
         const std::size_t got = std::fread(buffer, 1, sizeof buffer, file);
+        if (got > maxBytes - content.size()) {
+            std::fclose(file);
+            throw common::Error("cannot read " + path + ": larger than " + std::to_string(maxBytes) +
+                                " bytes (no file of this project is)");
+        }
         content.append(buffer, got);
         if (got < sizeof buffer) break;
     }

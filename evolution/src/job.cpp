@@ -88,6 +88,10 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
         if (fs::exists(path, ec)) {
             RunState state = loadCheckpoint(path, recorded);
             if (state.run != r) throw common::Error(path + ": holds run " + std::to_string(state.run) + ", expected " + std::to_string(r));
+            // With base layers the first stage starts from a population built before its first generation.
+            if (!baseLayers.empty() && state.stage == 0 && state.population.empty())
+                throw common::Error(path + ": state.population: expected " + std::to_string(recorded.ga.population) +
+                                    " genomes (the job has base layers), got none");
             states.push_back(std::move(state));
         } else {
             states.push_back(startRunWithBaseLayers(recorded, r, baseLayers));

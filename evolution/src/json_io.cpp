@@ -65,6 +65,9 @@ std::string describe(const json& j)
     if (j.is_object()) return "an object";
     if (j.is_array()) return "a list";
     if (j.is_null()) return "null";
+    // Only a document built in code can hold these (the parser refuses 1e999); dump() would print null.
+    if (j.is_number_float() && std::isnan(j.get<double>())) return "NaN";
+    if (j.is_number_float() && std::isinf(j.get<double>())) return j.get<double>() > 0 ? "infinity" : "-infinity";
     std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
     if (text.size() > 60) text = text.substr(0, 57) + "...";
     return text;
@@ -583,7 +586,8 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
 }
 
 /// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest names line and column.
-std::string parseErrorText(const json::parse_error& e)
+/// A number beyond a double's range ("1e999") is reported as out_of_range.406, not as a parse_error.
+std::string parseErrorText(const json::exception& e)
 {
     std::string text = e.what();
     const std::size_t close = text.find("] ");
@@ -1025,7 +1029,66 @@ void checkFitsStage(const Reader& r, const controller::ControllerGenome& genome,
                     int stage, const std::string& path)
 {
     if (stage < 0 || stage >= static_cast<int>(experiment.stages.size())) return;
-    checkGenomeFitsLayout(r, genome, stageLayout(experiment, stage), path, false);
+    const controller::ControllerLayout layout = stageLayout(experiment, stage);
+    checkGenomeFitsLayout(r, genome, layout, path, true);
+    // What the run will do with it: the controller must build (connection layers at most one per pair,
+    // end-points in range), or the failure would come later, from a worker, without the file's name.
+    try {
+        controller::Controller::build(layout, genome, experiment.plasticity);
+    } catch (const common::Error& e) {
+        r.fail(path, e.what());
+    }
+}
+
+/// The run loop continues from a state as it stands, so everything it will index must be there: one
+/// finished result per earlier stage, in order; within a stage, a population of ga.population genomes
+/// (or none before the stage's first generation, unless the stage carries the previous one on), and the
+/// latest generation's result once a generation has run.
+void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& experiment)
+{
+    const int stages = static_cast<int>(experiment.stages.size());
+    if (s.finished.size() != static_cast<std::size_t>(s.stage)) {
+        r.fail("state.finished", "expected " + std::to_string(s.stage) + " entries (one per stage before state.stage " +
+                                     std::to_string(s.stage) + "), got " + std::to_string(s.finished.size()));
+    }
+    for (std::size_t i = 0; i < s.finished.size(); ++i) {
+        if (s.finished[i].stage != static_cast<int>(i)) {
+            r.fail(item("state.finished", i) + ".stage",
+                   "expected " + std::to_string(i) + ", got " + std::to_string(s.finished[i].stage));
+        }
+    }
+    if (s.stage == stages) {
+        if (s.generation != 0 || s.current || !s.population.empty()) {
+            r.fail("state", "a finished run (stage " + std::to_string(stages) +
+                                ") has generation 0, no current result and no population");
+        }
+        return;
+    }
+    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(s.stage)];
+    if (s.generation >= stage.generations) {
+        r.fail("state.generation", "expected 0.." + std::to_string(stage.generations - 1) + " (stage " +
+                                       std::to_string(s.stage) + " has " + std::to_string(stage.generations) +
+                                       " generations), got " + std::to_string(s.generation));
+    }
+    const std::size_t population = static_cast<std::size_t>(experiment.ga.population);
+    const bool carried = stage.inherit == Inherit::Population;
+    if (s.population.size() != population && !(s.population.empty() && s.generation == 0 && !carried)) {
+        r.fail("state.population", "expected " + std::to_string(population) + " genomes (ga.population)" +
+                                       (s.generation == 0 && !carried ? " or none" : "") + ", got " +
+                                       std::to_string(s.population.size()));
+    }
+    if (s.current.has_value() != (s.generation > 0)) {
+        r.fail("state.current", s.generation > 0 ? "missing after generation " + std::to_string(s.generation - 1)
+                                                 : "expected null before the stage's first generation");
+    }
+    if (s.current && s.current->stage != s.stage) {
+        r.fail("state.current.stage", "expected " + std::to_string(s.stage) + " (state.stage), got " +
+                                          std::to_string(s.current->stage));
+    }
+    if (stage.stopRule && s.stopStreak > s.generation) {
+        r.fail("state.stopStreak", "expected at most " + std::to_string(s.generation) + " (the generations run), got " +
+                                       std::to_string(s.stopStreak));
+    }
 }
 
 StageResult readStageResult(const Reader& r, const json& j, const std::string& path, const ExperimentConfig& experiment)
@@ -1101,6 +1164,7 @@ RunState readState(const Reader& r, const json& j, const ExperimentConfig& exper
     const json& history = asList(r, o.require("history"), o.path("history"), std::numeric_limits<std::size_t>::max());
     s.history.reserve(history.size());
     for (std::size_t i = 0; i < history.size(); ++i) s.history.push_back(readStats(r, history[i], item(o.path("history"), i)));
+    checkResumable(r, s, experiment);
     return s;
 }
 
@@ -1111,14 +1175,43 @@ std::string hex64(std::uint64_t value)
     return text;
 }
 
+/// Refuses text nested deeper than kMaxJsonDepth, scanning brackets outside strings without parsing. The
+/// parser itself is iterative, but copying, comparing and dumping a document recurse once per level, so
+/// "[[[[...]]]]" of a few hundred kilobytes would otherwise overflow the stack after the parse.
+void checkNesting(const std::string& text, const std::string& source)
+{
+    int depth = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (c == '\\') ++i;
+            else if (c == '"') inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth) {
+                throw common::Error(source + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                    " levels of lists and objects at byte " + std::to_string(i + 1) +
+                                    " (no file of this project is)");
+            }
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+}
+
 /// Parses a whole file's text; a syntax error names the byte, as a truncated or corrupted file would show.
 json parseFileText(const std::string& text, const std::string& source)
 {
+    checkNesting(text, source);
     try {
         return json::parse(text);
     } catch (const json::parse_error& e) {
         throw common::Error(source + ": not valid JSON (truncated or corrupted?) at byte " + std::to_string(e.byte) +
                             ": " + parseErrorText(e));
+    } catch (const json::exception& e) {
+        throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
     }
 }
 
@@ -1205,10 +1298,11 @@ ExperimentConfig experimentFromJson(const json& document, const std::string& sou
 
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
 {
+    checkNesting(text, source);
     json document;
     try {
         document = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
         throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
     }
     return experimentFromJson(document, source);
@@ -1271,6 +1365,7 @@ void applySetting(json& document, const std::string& assignment)
         walked = walked.empty() ? segment : walked + "." + segment;
     }
 
+    checkNesting(text, where);
     json value = json::parse(text, nullptr, false);
     // A string setting stays a string even if it looks like a number or a literal ("name=2").
     if (value.is_discarded() || (reference->is_string() && !value.is_string())) value = text;
@@ -1346,6 +1441,12 @@ ControllerFile controllerFromJson(const json& document, const std::string& sourc
     } catch (const common::Error& e) {
         r.fail("plasticity", e.what());
     }
+    // Whatever loads a controller runs it, so it must build (at most one connection layer per pair).
+    try {
+        controller::Controller::build(file.layout, file.genome, file.plasticity);
+    } catch (const common::Error& e) {
+        r.fail("genome", e.what());
+    }
     if (const json* e = o.find("experiment")) file.experiment = *e;
     read(o, "stage", file.stage, 0);
     if (const json* t = o.find("task")) file.task = readTask(r, *t, "task");
@@ -1359,10 +1460,12 @@ ControllerFile controllerFromJson(const json& document, const std::string& sourc
     return file;
 }
 
-ControllerFile loadController(const std::string& path)
+ControllerFile parseController(const std::string& text, const std::string& source)
 {
-    return controllerFromJson(parseFileText(readFile(path), path), path);
+    return controllerFromJson(parseFileText(text, source), source);
 }
+
+ControllerFile loadController(const std::string& path) { return parseController(readFile(path), path); }
 
 void saveController(const std::string& path, const ControllerFile& file)
 {
@@ -1394,7 +1497,12 @@ LayerFile layerFromJson(const json& document, const std::string& source)
     return file;
 }
 
-LayerFile loadLayer(const std::string& path) { return layerFromJson(parseFileText(readFile(path), path), path); }
+LayerFile parseLayer(const std::string& text, const std::string& source)
+{
+    return layerFromJson(parseFileText(text, source), source);
+}
+
+LayerFile loadLayer(const std::string& path) { return parseLayer(readFile(path), path); }
 
 void saveLayer(const std::string& path, const LayerFile& file) { writeFileAtomic(path, dumpReadable(toJson(file))); }
 
@@ -1433,10 +1541,17 @@ void saveCheckpoint(const std::string& path, const RunState& state, const Experi
     writeFileAtomic(path, checkpointToJson(state, experiment).dump() + "\n");
 }
 
+RunState parseCheckpoint(const std::string& text, const ExperimentConfig& experiment, const std::string& source)
+{
+    return checkpointFromJson(parseFileText(text, source), experiment, source);
+}
+
 RunState loadCheckpoint(const std::string& path, const ExperimentConfig& experiment)
 {
-    return checkpointFromJson(parseFileText(readFile(path), path), experiment, path);
+    return parseCheckpoint(readFile(path), experiment, path);
 }
+
+json parseJsonText(const std::string& text, const std::string& source) { return parseFileText(text, source); }
 
 // ---- public: helpers -----------------------------------------------------------------------------
 

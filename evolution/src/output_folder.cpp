@@ -9,7 +9,9 @@
 #include <limits>
 #include <sstream>
 #include <system_error>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "common/error.h"
 #include "evolution/atomic_file.h"
@@ -36,15 +38,37 @@ std::tm utcParts(std::chrono::system_clock::time_point time)
     return parts;
 }
 
+/// The JSON types a manifest value of C++ type T may have: integers only for integers, since get<int>()
+/// of a float would cast without a range check (undefined for 1e300).
+template <typename T>
+bool fits(const nlohmann::json& value)
+{
+    if constexpr (std::is_same_v<T, int>) {
+        return value.is_number_integer() && value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+               value.get<std::int64_t>() <= std::numeric_limits<int>::max() &&
+               !(value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max()));
+    } else if constexpr (std::is_same_v<T, std::vector<std::uint64_t>>) {
+        if (!value.is_array()) return false;
+        for (const nlohmann::json& entry : value)
+            if (!entry.is_number_unsigned() && !(entry.is_number_integer() && entry.get<std::int64_t>() >= 0)) return false;
+        return true;
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+        if (!value.is_array()) return false;
+        for (const nlohmann::json& entry : value)
+            if (!entry.is_string()) return false;
+        return true;
+    } else {
+        static_assert(std::is_same_v<T, std::string>);
+        return value.is_string();
+    }
+}
+
 template <typename T>
 T required(const nlohmann::json& json, const char* key, const std::string& source)
 {
     if (!json.contains(key)) throw common::Error(source + ": " + key + ": missing");
-    try {
-        return json.at(key).get<T>();
-    } catch (const nlohmann::json::exception&) {
-        throw common::Error(source + ": " + key + ": wrong type (" + json.at(key).type_name() + ")");
-    }
+    if (!fits<T>(json.at(key))) throw common::Error(source + ": " + key + ": wrong type (" + json.at(key).type_name() + ")");
+    return json.at(key).get<T>();
 }
 
 const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
@@ -113,22 +137,24 @@ nlohmann::json toJson(const Manifest& manifest)
 Manifest manifestFromJson(const nlohmann::json& json, const std::string& source)
 {
     if (!json.is_object()) throw common::Error(source + ": expected a JSON object");
-    if (json.value("format", std::string()) != "evolve-manifest")
+    if (!json.contains("format") || json.at("format") != "evolve-manifest")
         throw common::Error(source + ": format: expected \"evolve-manifest\"");
     if (required<int>(json, "formatVersion", source) != kManifestFormatVersion)
         throw common::Error(source + ": formatVersion: expected " + std::to_string(kManifestFormatVersion));
     Manifest manifest;
     if (!json.contains("experiment") || !json["experiment"].is_object())
         throw common::Error(source + ": experiment: expected an object");
-    manifest.experiment = json["experiment"];
-    manifest.baseLayers = baseLayersFromJson(json.value("baseLayers", nlohmann::json::array()), source);
+    manifest.experiment = json.at("experiment");
+    manifest.baseLayers = baseLayersFromJson(json.contains("baseLayers") ? json.at("baseLayers") : nlohmann::json(), source);
     manifest.runSeeds = required<std::vector<std::uint64_t>>(json, "runSeeds", source);
     manifest.version = required<std::string>(json, "programVersion", source);
     manifest.gitCommit = required<std::string>(json, "gitCommit", source);
     manifest.startTime = required<std::string>(json, "startTime", source);
-    if (json.contains("endTime") && json["endTime"].is_string()) manifest.endTime = json["endTime"].get<std::string>();
+    if (json.contains("endTime") && json.at("endTime").is_string()) manifest.endTime = json.at("endTime").get<std::string>();
     manifest.threads = required<int>(json, "threads", source);
     manifest.commandLine = required<std::vector<std::string>>(json, "commandLine", source);
+    if (json.contains("resumes") && !json.at("resumes").is_array())
+        throw common::Error(source + ": resumes: expected a list, got " + json.at("resumes").type_name());
     manifest.resumes = json.value("resumes", nlohmann::json::array());
     return manifest;
 }
@@ -141,14 +167,7 @@ void saveManifest(const std::string& dir, const Manifest& manifest)
 Manifest loadManifest(const std::string& dir)
 {
     const std::string path = (fs::path(dir) / "manifest.json").string();
-    const std::string text = readFile(path);
-    nlohmann::json json;
-    try {
-        json = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw common::Error(path + ": not valid JSON (" + e.what() + ")");
-    }
-    return manifestFromJson(json, path);
+    return manifestFromJson(parseJsonText(readFile(path), path), path);
 }
 
 std::string utcTimestamp(std::chrono::system_clock::time_point time)
@@ -176,6 +195,7 @@ void prepareOutputFolder(const std::string& dir, bool force)
                 throw common::Error("--out " + dir +
                                     ": folder exists and is not empty; use --resume DIR to continue it or --force to overwrite");
             // Only what a job writes is removed, so a mistaken --force never empties an unrelated folder.
+            removeStaleTemporaries(dir);
             for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
                 const std::string name = entry.path().filename().string();
                 const bool ours = name == "manifest.json" || name == "summary.json" || name == "summary.csv" ||
@@ -195,6 +215,33 @@ void prepareOutputFolder(const std::string& dir, bool force)
         if (created) fs::remove(path, ec);
         throw common::Error("--out " + dir + ": folder is not writable (" + e.what() + ")");
     }
+}
+
+int removeStaleTemporaries(const std::string& dir)
+{
+    const auto isTemporary = [](const std::string& name) {
+        const std::size_t tmp = name.rfind(".tmp.");
+        if (tmp == std::string::npos || tmp == 0 || tmp + 5 == name.size()) return false;
+        return name.find_first_not_of("0123456789", tmp + 5) == std::string::npos;
+    };
+    std::vector<fs::path> folders{fs::path(dir)};
+    std::error_code ec;
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if ((name.rfind("run-", 0) == 0 || name == "figures") && entry.is_directory(ec)) folders.push_back(entry.path());
+    }
+    if (ec) throw common::Error("cannot list " + dir + ": " + ec.message());
+    int removed = 0;
+    for (const fs::path& folder : folders) {
+        for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+            if (!isTemporary(entry.path().filename().string()) || !entry.is_regular_file(ec)) continue;
+            if (!fs::remove(entry.path(), ec) || ec)
+                throw common::Error("cannot remove the stale temporary " + entry.path().string() + ": " + ec.message());
+            ++removed;
+        }
+        if (ec) throw common::Error("cannot list " + folder.string() + ": " + ec.message());
+    }
+    return removed;
 }
 
 std::string runFolderPath(const std::string& dir, int run)

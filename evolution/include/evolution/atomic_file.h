@@ -1,6 +1,7 @@
 // evolution/atomic_file.h: files are written to a temporary name, flushed to disk, then renamed.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace evolution {
@@ -11,7 +12,12 @@ namespace evolution {
 /// the temporary and leaves the old file in place.
 void writeFileAtomic(const std::string& path, const std::string& content);
 
-/// Reads a whole file; throws common::Error "cannot read PATH: reason".
-std::string readFile(const std::string& path);
+/// The largest file readFile reads by default (1 GiB): far above any file of the project, and a bound on
+/// what `--config /dev/zero` or a mistaken path to a disk image can make a tool allocate.
+inline constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;
+
+/// Reads a whole file; throws common::Error "cannot read PATH: reason", or "PATH: larger than N bytes"
+/// once more than `maxBytes` have been read (so endless devices and huge files end with a message).
+std::string readFile(const std::string& path, std::size_t maxBytes = kMaxReadBytes);
 
 } // namespace evolution

@@ -51,6 +51,8 @@ struct ControllerFile {
 
 nlohmann::json toJson(const ControllerFile& file);
 ControllerFile controllerFromJson(const nlohmann::json& json, const std::string& source);
+/// A controller file's text (what loadController reads); errors name SOURCE.
+ControllerFile parseController(const std::string& text, const std::string& source);
 ControllerFile loadController(const std::string& path);
 void saveController(const std::string& path, const ControllerFile& file);
 
@@ -63,6 +65,8 @@ struct LayerFile {
 
 nlohmann::json toJson(const LayerFile& file);
 LayerFile layerFromJson(const nlohmann::json& json, const std::string& source);
+/// A layer file's text (what loadLayer reads); errors name SOURCE.
+LayerFile parseLayer(const std::string& text, const std::string& source);
 LayerFile loadLayer(const std::string& path);
 void saveLayer(const std::string& path, const LayerFile& file);
 
@@ -78,9 +82,22 @@ controller::ControllerGenome genomeFromJson(const nlohmann::json& json, const st
 nlohmann::json checkpointToJson(const RunState& state, const ExperimentConfig& experiment);
 /// Throws common::Error naming the file if the JSON is truncated or corrupted, the checksum does not match,
 /// the format version is unknown, or the checkpoint belongs to another experiment config.
+/// The state must also be one the run loop can continue: population empty or of ga.population genomes
+/// fitting the stage, one finished result per earlier stage, a current result of the current stage.
 RunState checkpointFromJson(const nlohmann::json& json, const ExperimentConfig& experiment, const std::string& source);
+/// A checkpoint file's text (what loadCheckpoint reads); errors name SOURCE.
+RunState parseCheckpoint(const std::string& text, const ExperimentConfig& experiment, const std::string& source);
 void saveCheckpoint(const std::string& path, const RunState& state, const ExperimentConfig& experiment);
 RunState loadCheckpoint(const std::string& path, const ExperimentConfig& experiment);
+
+/// Deepest nesting of lists and objects any file of the project may have (the deepest real one, a
+/// controller file's embedded experiment, has 7): deeper text is refused before it is parsed, since the
+/// JSON library's copy, comparison and dump recurse once per level.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses JSON text strictly (one document, nesting at most kMaxJsonDepth); a syntax error names SOURCE,
+/// the byte and line, as a truncated or corrupted file would show.
+nlohmann::json parseJsonText(const std::string& text, const std::string& source);
 
 /// FNV-1a 64-bit hash, the project's checksum.
 std::uint64_t fnv1a64(const std::string& bytes);

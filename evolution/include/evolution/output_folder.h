@@ -50,6 +50,11 @@ std::string defaultOutputFolder(const std::string& experimentName, std::chrono::
 /// folder and checks it is writable; errors name the flag and the OS reason.
 void prepareOutputFolder(const std::string& dir, bool force);
 
+/// Removes the temporaries a killed writer leaves (`<file>.tmp.<pid>`, see writeFileAtomic) from `dir`, its
+/// run-*/ and figures/ folders; nothing else is touched. The finished files never depend on them: each was
+/// either renamed into place or never was. Returns how many were removed; errors name the file.
+int removeStaleTemporaries(const std::string& dir);
+
 /// DIR/run-000, DIR/run-001, ...
 std::string runFolderPath(const std::string& dir, int run);
 /// The files of a run folder.

@@ -1,0 +1,35 @@
+// tests/fuzz/fuzz_layer.cpp: libFuzzer target for layer files (layer-<name>.json, evolve --base-layers).
+// Property: parseLayer accepts or throws common::Error; an accepted layer decodes, steps with outputs in
+// [-1, 1], and reads back unchanged from what it writes.
+#include <cmath>
+#include <vector>
+
+#include "common/rng.h"
+#include "controller/network.h"
+#include "evolution/json_io.h"
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+    evolution::LayerFile file;
+    if (!fuzz::accepts([&] { file = evolution::parseLayer(fuzz::text(data, size), "fuzz.json"); })) return 0;
+
+    controller::Network net;
+    fuzz::require(fuzz::accepts([&] { net = controller::Network::decode(file.genome); }), "an accepted layer does not decode");
+    controller::NetworkState state = controller::makeState(net);
+    common::Rng rng(size);
+    controller::resetLife(net, state, rng);
+    std::vector<double> inputs(static_cast<std::size_t>(file.genome.shape.inputs), 0.5);
+    for (int t = 0; t < 3; ++t) {
+        controller::step(net, state, inputs.data());
+        for (Eigen::Index k = 0; k < state.output.size(); ++k)
+            fuzz::require(std::fabs(state.output[k]) <= 1.0, "a layer output outside [-1, 1]");
+    }
+
+    const nlohmann::json written = evolution::toJson(file);
+    evolution::LayerFile again;
+    fuzz::require(fuzz::accepts([&] { again = evolution::layerFromJson(written, "written"); }),
+                  "an accepted layer does not read back");
+    fuzz::require(evolution::toJson(again) == written, "an accepted layer changes on a round trip");
+    return 0;
+}

@@ -1,0 +1,30 @@
+// tests/fuzz/fuzz_setting.cpp: libFuzzer target for --set KEY.PATH=VALUE, applied to a preset document.
+// The first byte picks the preset; the rest, split at newlines, are up to four settings applied in turn.
+// Property: applySetting and the parse that follows accept or throw common::Error.
+#include <string>
+#include <vector>
+
+#include "evolution/json_io.h"
+#include "evolution/presets.h"
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+    if (size == 0) return 0;
+    const auto& presets = evolution::presets();
+    const evolution::Preset& preset = presets[data[0] % presets.size()];
+    nlohmann::json document = nlohmann::json::parse(preset.json);
+    const std::string input = fuzz::text(data + 1, size - 1);
+    std::vector<std::string> settings;
+    for (std::size_t start = 0; start <= input.size() && settings.size() < 4;) {
+        const std::size_t end = input.find('\n', start);
+        settings.push_back(input.substr(start, end == std::string::npos ? std::string::npos : end - start));
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    for (const std::string& setting : settings) {
+        if (!fuzz::accepts([&] { evolution::applySetting(document, setting); })) return 0;
+    }
+    fuzz::accepts([&] { evolution::experimentFromJson(document, "--set"); });
+    return 0;
+}
