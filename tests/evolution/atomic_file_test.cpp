@@ -129,6 +129,35 @@ TEST(WriteFileAtomic, UnwritableFolderThrowsAndKeepsTheOldFile)
     EXPECT_EQ(folder.entries(), std::vector<std::string>{"state.json"});
 }
 
+TEST(WriteFileAtomic, AFileWhereTheFolderShouldBeThrowsNamingThePath)
+{
+    // Works for root too, unlike permissions: the path's folder is a regular file (ENOTDIR).
+    const TempFolder folder;
+    evolution::writeFileAtomic(folder.file("run-000"), "a file, not a folder");
+    const std::string path = folder.file("run-000/checkpoint.json");
+    EXPECT_EQ(errorOf(path, "new"), "cannot write " + path + ": Not a directory");
+    EXPECT_EQ(evolution::readFile(folder.file("run-000")), "a file, not a folder");
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"run-000"});
+}
+
+TEST(ReadFile, AnEndlessDeviceStopsAtTheSizeLimitNamingThePath)
+{
+    try {
+        evolution::readFile("/dev/zero", 1000000);
+        FAIL() << "no error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read /dev/zero: larger than 1000000 bytes (no file of this project is)");
+    }
+}
+
+TEST(ReadFile, AFileOfExactlyTheLimitIsRead)
+{
+    const TempFolder folder;
+    evolution::writeFileAtomic(folder.file("limit"), std::string(70000, 'y'));
+    EXPECT_EQ(evolution::readFile(folder.file("limit"), 70000).size(), 70000u);
+    EXPECT_THROW(evolution::readFile(folder.file("limit"), 69999), common::Error);
+}
+
 TEST(ReadFile, MissingFileNamesIt)
 {
     const TempFolder folder;

@@ -363,9 +363,9 @@ TEST(ExperimentJson, WrongTypesNameThePathAndWhatWasExpected)
     EXPECT_EQ(parseWith("/world/lightOcclusion", "yes"), "x.json: world.lightOcclusion: expected true or false, got \"yes\"");
     EXPECT_EQ(parseWith("/world/irRange", "4"), "x.json: world.irRange: expected a number, got \"4\"");
     EXPECT_EQ(parseWith("/ga/mutationRate", std::numeric_limits<double>::quiet_NaN()),
-              "x.json: ga.mutationRate: expected a finite number, got null");
+              "x.json: ga.mutationRate: expected a finite number, got NaN");
     EXPECT_EQ(parseWith("/ga/mutationRate", std::numeric_limits<double>::infinity()),
-              "x.json: ga.mutationRate: expected a finite number, got null");
+              "x.json: ga.mutationRate: expected a finite number, got infinity");
     EXPECT_EQ(parseWith("/stages/1/frozen", "phototaxis"), "x.json: stages[1].frozen: expected a list, got \"phototaxis\"");
     EXPECT_EQ(parseWith("/stages/1/frozen/0", 3), "x.json: stages[1].frozen[0]: expected a string, got 3");
     EXPECT_EQ(parseWith("/seed", -1), "x.json: seed: expected an unsigned 64-bit integer, got -1");
@@ -873,6 +873,154 @@ TEST_F(CheckpointJson, HeaderHoldsHexHashes)
     EXPECT_EQ(j["checksum"], std::string(expected));
     EXPECT_EQ(j["format"], "layered-evolution-checkpoint");
     EXPECT_EQ(j["version"], evolution::kCheckpointFormatVersion);
+}
+
+// ---- hostile input ---------------------------------------------------------------------------------
+
+TEST(HostileInput, AbsurdSizesAreRefusedNamingTheFieldAndTheRange)
+{
+    json doc = presetDocument("layered");
+    doc["ga"]["population"] = 1000000000;
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }),
+              "x.json: ga.population = 1e+09: expected an even number in 2..100000");
+    doc = presetDocument("layered");
+    doc["ga"]["trials"] = 1000000000;
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }),
+              "x.json: ga.trials = 1e+09: expected 1..100000");
+    doc = presetDocument("layered");
+    doc["stages"][2]["generations"] = 2000000000;
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }),
+              "x.json: stages[2] 'learning'.generations = 2000000000: expected 1..1000000");
+    doc = presetDocument("layered");
+    doc["stages"][0]["retests"][0]["trials"] = 1000000000;
+    EXPECT_NE(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }).find("'photo-free'.trials: expected 1..1000000"),
+              std::string::npos);
+    doc = presetDocument("layered");
+    doc["stages"][0]["task"]["steps"] = 1e12;
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }).rfind("x.json: stages[0].task.steps: expected an integer", 0), 0u);
+}
+
+TEST(HostileInput, AMillionLayersAreRefusedBeforeAnyIsRead)
+{
+    common::Rng rng(3);
+    evolution::ControllerFile file;
+    file.layout = controller::paperLayout("L1", {});
+    file.genome = randomGenome(file.layout, rng);
+    json j = evolution::toJson(file);
+    j["genome"]["layers"] = json::array();
+    for (int i = 0; i < 1000000; ++i) j["genome"]["layers"].push_back(nullptr);  // not one valid layer
+    EXPECT_EQ(errorOf([&] { evolution::controllerFromJson(j, "c.json"); }),
+              "c.json: genome.layers: expected at most 1000 entries, got 1000000");
+}
+
+TEST(HostileInput, NonFiniteNumbersAreRefusedAndNamedAsSuch)
+{
+    // JSON has no literal for infinity or NaN; a number beyond a double's range is a syntax error.
+    EXPECT_EQ(errorOf([] { evolution::parseExperiment(R"({"ga": {"mutationRate": 1e999}, "stages": [{}]})", "x.json"); }),
+              "x.json: not valid JSON: number overflow parsing '1e999'");
+    EXPECT_EQ(errorOf([] { evolution::parseController(R"({"format": -1e400})", "c.json"); }),
+              "c.json: not valid JSON: number overflow parsing '-1e400'");
+    EXPECT_NE(errorOf([] { evolution::parseExperiment(R"({"ga": {"mutationRate": NaN}, "stages": [{}]})", "x.json"); })
+                  .find("x.json: not valid JSON"),
+              std::string::npos);
+    // As a --set value it is not JSON, so it is the string "1e999", which is not a number.
+    json doc = presetDocument("layered");
+    EXPECT_EQ(errorOf([&] {
+                  evolution::applySetting(doc, "ga.weightSigma=1e999");
+                  evolution::experimentFromJson(doc, "--set");
+              }),
+              "--set: ga.weightSigma: expected a number, got \"1e999\"");
+    // A document built in code can hold them; they are named, not printed as null.
+    doc = presetDocument("layered");
+    doc["ga"]["mutationRate"] = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }),
+              "x.json: ga.mutationRate: expected a finite number, got infinity");
+    doc["ga"]["mutationRate"] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }),
+              "x.json: ga.mutationRate: expected a finite number, got NaN");
+    doc = presetDocument("layered");
+    doc["runs"] = -std::numeric_limits<double>::infinity();
+    EXPECT_EQ(errorOf([&] { evolution::experimentFromJson(doc, "x.json"); }),
+              "x.json: runs: expected an integer in 1..100000, got -infinity");
+}
+
+TEST(HostileInput, DeepNestingIsRefusedBeforeParsing)
+{
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    EXPECT_EQ(errorOf([&] { evolution::parseExperiment(deep, "deep.json"); }),
+              "deep.json: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
+    EXPECT_EQ(errorOf([&] { evolution::parseController(deep, "deep.json"); }),
+              "deep.json: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
+    json doc = presetDocument("layered");
+    EXPECT_EQ(errorOf([&] { evolution::applySetting(doc, "description=" + deep); }),
+              "--set description: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
+    // Brackets inside strings do not count; 64 levels do.
+    const std::string quoted = "{\"stages\": [{\"name\": \"" + std::string(1000, '[') + "\\\"\"}]}";
+    EXPECT_EQ(evolution::parseExperiment(quoted, "q.json").stages[0].name, std::string(1000, '[') + "\"");
+    const std::string sixtyFour = std::string(64, '[') + std::string(64, ']');
+    EXPECT_NO_THROW(evolution::parseJsonText(sixtyFour, "ok.json"));
+    EXPECT_THROW(evolution::parseJsonText("[" + sixtyFour + "]", "deep.json"), common::Error);
+}
+
+class ResumableCheckpoint : public ::testing::Test {
+protected:
+    std::string errorFor(const evolution::RunState& state) const
+    {
+        return errorOf([&] { evolution::checkpointFromJson(evolution::checkpointToJson(state, m_experiment), m_experiment, "ck.json"); });
+    }
+
+    ExperimentConfig m_experiment =
+        evolution::parseExperiment(evolution::presetJson("merging-connections"), "merging-connections");
+    common::Rng m_rng{5};
+};
+
+TEST_F(ResumableCheckpoint, AConsistentStateIsAccepted)
+{
+    EXPECT_EQ(errorFor(randomState(m_experiment, m_rng)), "");
+}
+
+TEST_F(ResumableCheckpoint, FinishedStagesMustBeTheEarlierOnesInOrder)
+{
+    evolution::RunState state = randomState(m_experiment, m_rng);
+    state.finished.pop_back();
+    EXPECT_EQ(errorFor(state), "ck.json: state.finished: expected 3 entries (one per stage before state.stage 3), got 2");
+    state = randomState(m_experiment, m_rng);
+    state.stage = 1;  // the population is still stage 3's: the stage's layout is checked first
+    state.finished.resize(1);
+    state.current.reset();
+    state.population.clear();
+    state.generation = 0;
+    EXPECT_EQ(errorFor(state), "");
+    state.finished[0] = randomState(m_experiment, m_rng).finished[1];
+    EXPECT_EQ(errorFor(state), "ck.json: state.finished[0].stage: expected 0, got 1");
+}
+
+TEST_F(ResumableCheckpoint, APopulationOfTheWrongSizeIsRefused)
+{
+    evolution::RunState state = randomState(m_experiment, m_rng);
+    state.population.pop_back();
+    EXPECT_EQ(errorFor(state), "ck.json: state.population: expected 30 genomes (ga.population), got 29");
+    state.population.clear();
+    EXPECT_EQ(errorFor(state), "ck.json: state.population: expected 30 genomes (ga.population), got 0");
+}
+
+TEST_F(ResumableCheckpoint, CurrentAndGenerationMustAgree)
+{
+    evolution::RunState state = randomState(m_experiment, m_rng);
+    state.current.reset();
+    EXPECT_EQ(errorFor(state), "ck.json: state.current: missing after generation 41");
+    state = randomState(m_experiment, m_rng);
+    state.generation = 100;
+    EXPECT_EQ(errorFor(state), "ck.json: state.generation: expected 0..99 (stage 3 has 100 generations), got 100");
+}
+
+TEST_F(ResumableCheckpoint, AGenomeThatCannotBuildIsRefusedNamingIt)
+{
+    evolution::RunState state = randomState(m_experiment, m_rng);
+    ASSERT_FALSE(state.population[4].connectionLayers.empty());
+    state.population[4].connectionLayers.push_back(state.population[4].connectionLayers.front());
+    const std::string error = errorFor(state);
+    EXPECT_EQ(error.rfind("ck.json: state.population[4]: ", 0), 0u) << error;
 }
 
 TEST(Fnv1a64, KnownValues)

@@ -1,0 +1,472 @@
+// tests/apps/evolve_crash_test.cpp: evolve survives being killed, a full disk and broken checkpoints.
+// SIGKILL at random points (from a fixed seed) and --resume each time must end in the same files as an
+// uninterrupted job, byte for byte apart from times; a write that fails keeps the last good checkpoint.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <linux/fs.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "evolution/json_io.h"
+#include "evolution/output_folder.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void spit(const fs::path& path, const std::string& text)
+{
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << text;
+}
+
+fs::path scratch(const std::string& name)
+{
+    const fs::path dir = fs::path(TEST_SCRATCH) / "crash" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+// A small two-stage experiment (L1 phototaxis, then L2 avoidance over the frozen L1, inherit best): 2 runs
+// side by side on 2 threads, 12 generations a stage of 6 genomes x 2 trials of 40 steps, small re-tests.
+const char* const kExperiment = R"({
+  "name": "crash-test", "id": "T", "seed": 7, "runs": 2,
+  "ga": {"population": 6, "elites": 2, "trials": 2},
+  "stages": [
+    {"name": "phototaxis", "controller": "L1", "task": {"kind": "phototaxis", "obstacles": 0, "steps": 40},
+     "generations": 12, "retests": [{"name": "photo", "task": {"kind": "phototaxis", "obstacles": 0, "steps": 40}, "trials": 5}]},
+    {"name": "avoidance", "controller": "L1+L2", "task": {"kind": "phototaxis", "obstacles": 4, "steps": 40},
+     "generations": 12, "inherit": "best", "frozen": ["phototaxis"],
+     "retests": [{"name": "photo-obstacles", "task": {"kind": "phototaxis", "obstacles": 4, "steps": 40}, "trials": 5}]}
+  ]
+})";
+
+struct Outcome {
+    bool killed = false;  // ended by our SIGKILL
+    int status = -1;      // exit status otherwise
+    std::string err;
+};
+
+// When to kill: once `ready()` holds (polled every millisecond; none: at once), `delay` later.
+struct KillPlan {
+    std::function<bool()> ready;
+    std::chrono::microseconds delay{0};
+};
+
+// Runs evolve with `args` in `cwd`, killed with SIGKILL as `kill` says if it is given; `fileSizeLimit` > 0
+// caps the size of any file the process writes (RLIMIT_FSIZE: writes beyond fail with EFBIG, as on a full
+// disk, and work the same for root).
+Outcome runEvolve(const fs::path& cwd, const std::vector<std::string>& args, const std::optional<KillPlan>& plan = {},
+                  rlim_t fileSizeLimit = 0)
+{
+    const fs::path errPath = cwd / ".stderr";
+    const pid_t pid = fork();
+    if (pid == 0) {
+        if (chdir(cwd.c_str()) != 0) _exit(120);
+        const int err = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int null = open("/dev/null", O_WRONLY);
+        if (err < 0 || null < 0) _exit(121);
+        dup2(null, 1);
+        dup2(err, 2);
+        if (fileSizeLimit > 0) {
+            signal(SIGXFSZ, SIG_IGN);  // survives exec: the write fails with EFBIG instead of killing evolve
+            const rlimit limit{fileSizeLimit, fileSizeLimit};
+            if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(122);
+        }
+        std::vector<char*> argv;
+        static std::string evolve = EVOLVE_BIN;
+        argv.push_back(evolve.data());
+        std::vector<std::string> copies = args;
+        for (std::string& a : copies) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        _exit(123);
+    }
+    if (plan) {
+        int early = 0;
+        bool exited = false;
+        while (plan->ready && !plan->ready()) {
+            if (waitpid(pid, &early, WNOHANG) == pid) {
+                exited = true;
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        if (exited) {
+            Outcome outcome;
+            outcome.status = WIFEXITED(early) ? WEXITSTATUS(early) : -1;
+            outcome.err = slurp(errPath);
+            return outcome;
+        }
+        std::this_thread::sleep_for(plan->delay);
+        kill(pid, SIGKILL);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    Outcome outcome;
+    outcome.killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.err = slurp(errPath);
+    return outcome;
+}
+
+// The job of a test: its experiment file and the command lines of a new job and of a resume. The same
+// relative paths in every test folder, so the manifests' command lines agree.
+const std::vector<std::string> kStart{"--config", "experiment.json", "--out", "job", "--threads", "2",
+                                      "--quiet",  "--no-plot",       "--force"};
+const std::vector<std::string> kResume{"--resume", "job", "--threads", "2", "--quiet", "--no-plot"};
+
+fs::path prepare(const std::string& name)
+{
+    const fs::path dir = scratch(name);
+    spit(dir / "experiment.json", kExperiment);
+    return dir;
+}
+
+std::vector<std::string> lines(const std::string& text)
+{
+    std::vector<std::string> result;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) result.push_back(line);
+    return result;
+}
+
+// Every file of a job folder, relative, sorted.
+std::vector<std::string> listing(const fs::path& job)
+{
+    std::vector<std::string> files;
+    for (const fs::directory_entry& entry : fs::recursive_directory_iterator(job))
+        files.push_back(fs::relative(entry.path(), job).string());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+// A file's content with its times masked: the manifest's start/end times, resume records and command line, the
+// checkpoint's per-generation seconds (and so its checksum), generations.csv's seconds column.
+std::string masked(const fs::path& file)
+{
+    const std::string name = file.filename().string();
+    if (name == "manifest.json") {
+        nlohmann::json manifest = nlohmann::json::parse(slurp(file));
+        // The command line differs only where a test stopped the job with --stop-after-generations.
+        for (const char* key : {"startTime", "endTime", "resumes", "commandLine"}) manifest.erase(key);
+        return manifest.dump(1);
+    }
+    if (name == "checkpoint.json") {
+        nlohmann::json checkpoint = nlohmann::json::parse(slurp(file));
+        checkpoint.erase("checksum");
+        for (nlohmann::json& row : checkpoint["state"]["history"]) row.erase("seconds");
+        return checkpoint.dump(1);
+    }
+    if (name == "generations.csv") {
+        std::string result;
+        for (const std::string& line : lines(slurp(file))) result += line.substr(0, line.rfind(',')) + "\n";
+        return result;
+    }
+    return slurp(file);
+}
+
+// The two job folders hold the same files with the same content (times masked), and every checkpoint
+// loads (its checksum holds).
+void expectSameOutputs(const fs::path& reference, const fs::path& job)
+{
+    const std::vector<std::string> files = listing(reference);
+    ASSERT_EQ(files, listing(job));
+    ASSERT_GT(files.size(), 10u);
+    for (const std::string& file : files) {
+        if (fs::is_directory(reference / file)) continue;
+        EXPECT_EQ(masked(reference / file), masked(job / file)) << file;
+    }
+    const evolution::ExperimentConfig experiment = evolution::experimentFromJson(
+        nlohmann::json::parse(slurp(job / "manifest.json"))["experiment"], "manifest");
+    for (const char* run : {"run-000", "run-001"})
+        EXPECT_NO_THROW(evolution::loadCheckpoint((job / run / "checkpoint.json").string(), experiment)) << run;
+}
+
+// An uninterrupted job and how long it took. One per test (ctest runs tests in parallel processes).
+struct Reference {
+    fs::path job;
+    std::chrono::microseconds duration{0};
+};
+
+Reference reference()
+{
+    const fs::path dir = prepare(std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "-reference");
+    const auto start = std::chrono::steady_clock::now();
+    const Outcome outcome = runEvolve(dir, kStart);
+    Reference r;
+    r.duration = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+    EXPECT_EQ(outcome.status, 0) << outcome.err;
+    r.job = dir / "job";
+    return r;
+}
+
+// Generations finished so far by all runs of the job in `dir` (rows of the generations.csv files).
+int finishedGenerations(const fs::path& job)
+{
+    int rows = 0;
+    for (const char* run : {"run-000", "run-001"})
+        rows += std::max(0, static_cast<int>(lines(slurp(job / run / "generations.csv")).size()) - 1);
+    return rows;
+}
+
+TEST(EvolveCrash, KilledAtRandomPointsAndResumedEndsLikeAnUninterruptedJob)
+{
+    const Reference ref = reference();
+    ASSERT_TRUE(fs::exists(ref.job / "summary.json"));
+    const int total = finishedGenerations(ref.job);
+    ASSERT_EQ(total, 48);  // 2 runs x 2 stages x 12 generations
+    const fs::path dir = prepare("killed");
+    std::mt19937_64 rng(20261215);
+    // The first kill at a random time in the first 5% of a job (maybe before there is anything to resume);
+    // then six kills, each once the job has passed a random generation (in increasing order) plus a random
+    // part of one generation's time, so they land anywhere in a generation: evaluating, breeding, writing.
+    const auto generationTime = ref.duration / total;
+    std::vector<int> targets;
+    std::uniform_int_distribution<int> generation(1, total - 4);
+    while (targets.size() < 6) {
+        const int g = generation(rng);
+        if (std::find(targets.begin(), targets.end(), g) == targets.end()) targets.push_back(g);
+    }
+    std::sort(targets.begin(), targets.end());
+    std::uniform_real_distribution<double> part(0.0, 1.0);
+    std::vector<KillPlan> plans;
+    plans.push_back({nullptr, std::chrono::microseconds(static_cast<long long>(
+                                   part(rng) * 0.05 * static_cast<double>(ref.duration.count())))});
+    for (const int target : targets) {
+        const fs::path job = dir / "job";
+        plans.push_back({[job, target] { return finishedGenerations(job) >= target; },
+                         std::chrono::microseconds(static_cast<long long>(
+                             part(rng) * static_cast<double>(generationTime.count())))});
+    }
+    int kills = 0, resumes = 0;
+    for (std::size_t attempt = 0; attempt < plans.size(); ++attempt) {
+        // Until the manifest exists there is nothing to resume: the job is started again, as a user would.
+        const bool resume = fs::exists(dir / "job" / "manifest.json");
+        const Outcome outcome = runEvolve(dir, resume ? kResume : kStart, plans[attempt]);
+        resumes += resume ? 1 : 0;
+        if (!outcome.killed) {
+            ASSERT_EQ(outcome.status, 0) << "attempt " << attempt << ": " << outcome.err;
+            break;  // it finished before the kill came
+        }
+        ++kills;
+    }
+    if (!fs::exists(dir / "job" / "summary.json")) {
+        const bool resume = fs::exists(dir / "job" / "manifest.json");
+        const Outcome last = runEvolve(dir, resume ? kResume : kStart);
+        resumes += resume ? 1 : 0;
+        ASSERT_EQ(last.status, 0) << last.err;
+    }
+    std::printf("killed %d times, resumed %d times (an uninterrupted job takes %.2f s)\n", kills, resumes,
+                static_cast<double>(ref.duration.count()) / 1e6);
+    EXPECT_GE(kills, 6) << "too few kills landed before the job finished: the test proved little";
+    expectSameOutputs(ref.job, dir / "job");
+    const nlohmann::json manifest = nlohmann::json::parse(slurp(dir / "job" / "manifest.json"));
+    // A resume killed before it rewrote the manifest left no record.
+    EXPECT_GE(manifest["resumes"].size(), 1u);
+    EXPECT_LE(manifest["resumes"].size(), static_cast<std::size_t>(resumes));
+    EXPECT_EQ(manifest["commandLine"], nlohmann::json::parse(slurp(ref.job / "manifest.json"))["commandLine"]);
+}
+
+// A stopped job (exit 3 after `generations` generations) and its checkpoints' bytes.
+std::vector<std::string> stoppedJob(const fs::path& dir, int generations)
+{
+    std::vector<std::string> args = kStart;
+    args.push_back("--stop-after-generations");
+    args.push_back(std::to_string(generations));
+    const Outcome outcome = runEvolve(dir, args);
+    EXPECT_EQ(outcome.status, 3) << outcome.err;
+    // Both runs go side by side, so each has done at least one generation by then.
+    for (const char* run : {"run-000", "run-001"})
+        EXPECT_TRUE(fs::exists(dir / "job" / run / "checkpoint.json")) << run;
+    return {slurp(dir / "job" / "run-000" / "checkpoint.json"), slurp(dir / "job" / "run-001" / "checkpoint.json")};
+}
+
+TEST(EvolveCrash, ACorruptedCheckpointIsRefusedNamingTheFileAndLeftAsItWas)
+{
+    const fs::path dir = prepare("corrupted");
+    const std::string good = stoppedJob(dir, 5)[0];
+    const fs::path checkpoint = dir / "job" / "run-000" / "checkpoint.json";
+    std::string bad = good;
+    const std::size_t digit = bad.find_first_of("123456789", bad.find("\"weight\""));
+    ASSERT_NE(digit, std::string::npos);
+    bad[digit] = bad[digit] == '9' ? '8' : static_cast<char>(bad[digit] + 1);
+    spit(checkpoint, bad);
+    const Outcome outcome = runEvolve(dir, kResume);
+    EXPECT_EQ(outcome.status, 2);
+    EXPECT_NE(outcome.err.find("job/run-000/checkpoint.json: checksum mismatch: the checkpoint is corrupted"),
+              std::string::npos)
+        << outcome.err;
+    EXPECT_EQ(slurp(checkpoint), bad);  // never overwritten, so nothing is lost if it can be repaired
+}
+
+TEST(EvolveCrash, ATruncatedCheckpointIsRefusedNamingTheFile)
+{
+    const fs::path dir = prepare("truncated");
+    const std::string good = stoppedJob(dir, 5)[1];
+    const fs::path checkpoint = dir / "job" / "run-001" / "checkpoint.json";
+    spit(checkpoint, good.substr(0, good.size() / 2));
+    const Outcome outcome = runEvolve(dir, kResume);
+    EXPECT_EQ(outcome.status, 2);
+    EXPECT_NE(outcome.err.find("job/run-001/checkpoint.json: not valid JSON (truncated or corrupted?) at byte "),
+              std::string::npos)
+        << outcome.err;
+    EXPECT_EQ(slurp(checkpoint), good.substr(0, good.size() / 2));
+}
+
+TEST(EvolveCrash, ABrokenManifestIsRefusedNamingTheFile)
+{
+    const fs::path dir = prepare("manifest");
+    stoppedJob(dir, 2);
+    const std::string good = slurp(dir / "job" / "manifest.json");
+    spit(dir / "job" / "manifest.json", good.substr(0, good.size() - 20));
+    Outcome outcome = runEvolve(dir, kResume);
+    EXPECT_EQ(outcome.status, 2);
+    EXPECT_NE(outcome.err.find("job/manifest.json: not valid JSON (truncated or corrupted?) at byte "), std::string::npos)
+        << outcome.err;
+    nlohmann::json manifest = nlohmann::json::parse(good);
+    manifest["threads"] = 1e300;  // get<int>() would cast it without a range check
+    spit(dir / "job" / "manifest.json", manifest.dump());
+    outcome = runEvolve(dir, kResume);
+    EXPECT_EQ(outcome.status, 2);
+    EXPECT_EQ(outcome.err, "evolve: job/manifest.json: threads: wrong type (number)\n");
+}
+
+TEST(EvolveCrash, AFullDiskStopsWithAClearErrorAndKeepsTheLastGoodCheckpoint)
+{
+    const fs::path dir = prepare("full-disk");
+    const std::vector<std::string> before = stoppedJob(dir, 4);
+    // Every next checkpoint is larger (one more history row), the other files of a generation are smaller.
+    const rlim_t limit = std::min(before[0].size(), before[1].size());
+    const Outcome full = runEvolve(dir, kResume, std::nullopt, limit);
+    EXPECT_EQ(full.status, 2) << full.err;
+    EXPECT_NE(full.err.find("checkpoint.json: File too large"), std::string::npos) << full.err;
+    EXPECT_EQ(full.err.find('\n'), full.err.size() - 1) << "one line: " << full.err;
+    EXPECT_EQ(slurp(dir / "job" / "run-000" / "checkpoint.json"), before[0]);
+    EXPECT_EQ(slurp(dir / "job" / "run-001" / "checkpoint.json"), before[1]);
+    for (const std::string& file : listing(dir / "job"))
+        EXPECT_EQ(file.find(".tmp."), std::string::npos) << "a temporary was left: " << file;
+    // Once there is room again the job finishes as if nothing had happened.
+    const Outcome resumed = runEvolve(dir, kResume);
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    expectSameOutputs(reference().job, dir / "job");
+}
+
+// Makes a folder unwritable for the test process: chmod 0555, which root ignores, so as root the
+// immutable attribute (chattr +i) instead. Undone on destruction.
+class UnwritableFolder {
+public:
+    explicit UnwritableFolder(const fs::path& folder) : m_folder(folder)
+    {
+        if (geteuid() != 0) {
+            fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec, fs::perm_options::replace);
+            m_done = true;
+            return;
+        }
+        m_done = setImmutable(true);
+    }
+    ~UnwritableFolder()
+    {
+        if (!m_done) return;
+        if (geteuid() != 0) fs::permissions(m_folder, fs::perms::owner_all, fs::perm_options::replace);
+        else setImmutable(false);
+    }
+    UnwritableFolder(const UnwritableFolder&) = delete;
+    UnwritableFolder& operator=(const UnwritableFolder&) = delete;
+
+    /// False when neither way works here (root on a file system without the attribute).
+    bool done() const { return m_done; }
+
+private:
+    bool setImmutable(bool on) const
+    {
+        const int fd = open(m_folder.c_str(), O_RDONLY | O_DIRECTORY);
+        if (fd < 0) return false;
+        int flags = 0;
+        bool ok = ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
+        flags = on ? (flags | FS_IMMUTABLE_FL) : (flags & ~FS_IMMUTABLE_FL);
+        ok = ok && ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
+        close(fd);
+        return ok;
+    }
+
+    fs::path m_folder;
+    bool m_done = false;
+};
+
+TEST(EvolveCrash, AnUnwritableRunFolderStopsWithAClearErrorAndKeepsTheLastGoodCheckpoint)
+{
+    const fs::path dir = prepare("unwritable");
+    const std::vector<std::string> before = stoppedJob(dir, 4);
+    Outcome outcome;
+    {
+        const UnwritableFolder guard(dir / "job" / "run-001");
+        if (!guard.done()) GTEST_SKIP() << "cannot make a folder unwritable here (root without chattr +i support)";
+        outcome = runEvolve(dir, kResume);
+    }
+    EXPECT_EQ(outcome.status, 2) << outcome.err;
+    EXPECT_NE(outcome.err.find("cannot write job/run-001/"), std::string::npos) << outcome.err;
+    EXPECT_TRUE(outcome.err.find("Permission denied") != std::string::npos ||
+                outcome.err.find("Operation not permitted") != std::string::npos)
+        << outcome.err;
+    EXPECT_EQ(slurp(dir / "job" / "run-001" / "checkpoint.json"), before[1]);
+    const Outcome resumed = runEvolve(dir, kResume);
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    expectSameOutputs(reference().job, dir / "job");
+}
+
+TEST(EvolveCrash, AFileWhereTheOutputFolderShouldBeIsRefused)
+{
+    const fs::path dir = prepare("file-for-folder");
+    spit(dir / "job", "not a folder\n");
+    const Outcome outcome = runEvolve(dir, kStart);
+    EXPECT_EQ(outcome.status, 2);
+    EXPECT_NE(outcome.err.find("--out job: exists and is not a folder"), std::string::npos) << outcome.err;
+    EXPECT_EQ(slurp(dir / "job"), "not a folder\n");
+}
+
+TEST(EvolveCrash, ResumeRemovesTheTemporariesAKilledWriterLeft)
+{
+    const fs::path dir = prepare("temporaries");
+    stoppedJob(dir, 3);
+    spit(dir / "job" / "manifest.json.tmp.99999", "{\"half");
+    spit(dir / "job" / "run-000" / "checkpoint.json.tmp.12345", "{\"format\": \"layered-evo");
+    spit(dir / "job" / "run-000" / "notes.tmp.txt", "mine");  // not a temporary of ours: kept
+    const Outcome outcome = runEvolve(dir, kResume);
+    ASSERT_EQ(outcome.status, 0) << outcome.err;
+    EXPECT_FALSE(fs::exists(dir / "job" / "manifest.json.tmp.99999"));
+    EXPECT_FALSE(fs::exists(dir / "job" / "run-000" / "checkpoint.json.tmp.12345"));
+    EXPECT_TRUE(fs::exists(dir / "job" / "run-000" / "notes.tmp.txt"));
+}
+
+} // namespace
