@@ -12,6 +12,8 @@ packages=(
   libcairo2-dev           # replay --render (PNG, SVG)
   libgif-dev              # replay --render (animated GIF)
   gnuplot-nox             # fitness figures
+  clang                   # scripts/fuzz.sh: the libFuzzer targets (the `fuzz` preset)
+  libclang-rt-14-dev      # scripts/fuzz.sh: libclang_rt.fuzzer and the sanitizer runtimes for clang 14
 )
 missing=()
 for p in "${packages[@]}"; do
