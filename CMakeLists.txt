@@ -35,10 +35,29 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
+# MPI (Open MPI from Debian: libopenmpi-dev, openmpi-bin) for `mpirun evolve`: on by default when found.
+# The C API from C++: the deprecated C++ bindings' header is skipped.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(LE_WITH_MPI "Build the MPI distribution of evolve (cluster/); default: on when MPI is found" ${MPI_CXX_FOUND})
+if(LE_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "LE_WITH_MPI=ON but no MPI was found: install libopenmpi-dev and openmpi-bin "
+                        "(scripts/install-deps.sh) or configure with -DLE_WITH_MPI=OFF")
+  endif()
+  message(STATUS "MPI: on (MPI ${MPI_CXX_VERSION}, launcher ${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "MPI: off (evolve runs in one process only)")
+endif()
+
 add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(controller)
 add_subdirectory(evolution)
+if(LE_WITH_MPI)
+  add_subdirectory(cluster)
+endif()
 add_subdirectory(apps)
 
 if(LE_BUILD_TESTS)

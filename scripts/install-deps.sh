@@ -12,6 +12,7 @@ packages=(
   libcairo2-dev           # replay --render (PNG, SVG)
   libgif-dev              # replay --render (animated GIF)
   gnuplot-nox             # fitness figures
+  libopenmpi-dev openmpi-bin  # mpirun evolve (cluster/, CMake option LE_WITH_MPI)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,8 +14,15 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${CMAKE_CURRENT_BINARY_D
 
 add_executable(evolve
   main.cpp
+  commands.cpp
   options.cpp
 )
 target_include_directories(evolve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(evolve PRIVATE evolution::evolution Boost::program_options)
+if(LE_WITH_MPI)
+  # Under mpirun/srun, the job over the ranks (cluster/); a plain `evolve` never initialises MPI.
+  target_sources(evolve PRIVATE mpi_main.cpp)
+  target_compile_definitions(evolve PRIVATE LE_WITH_MPI)
+  target_link_libraries(evolve PRIVATE cluster::cluster)
+endif()
 le_set_warnings(evolve)

@@ -1,6 +1,7 @@
 // apps/evolve/options.cpp: flag parsing (Boost.Program_options) and resolving the experiment.
 #include "options.h"
 
+#include <cstdio>
 #include <sstream>
 #include <thread>
 
@@ -43,7 +44,10 @@ Options parseOptions(int argc, char** argv)
         ("runs", po::value<int>(), "independent runs (default: the experiment's)")
         ("seed", po::value<std::uint64_t>(), "experiment seed; run r uses a seed derived from (seed, r)")
         ("threads", po::value<int>(&options.threads)->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
-         "worker threads (default: all cores)")
+         "worker threads (default: all cores; under MPI per rank, default the node's cores shared by its ranks)")
+        ("distribute", po::value<std::string>(&options.distribute)->default_value("auto"),
+         "under mpirun/srun: runs (whole runs per rank), genomes (each generation over all ranks) or auto "
+         "(runs if there are at least as many unfinished runs as ranks)")
         ("generations", po::value<int>(), "generations of every stage")
         ("population", po::value<int>(), "population size (ga.population)")
         ("trials", po::value<int>(), "trials per genome and generation (ga.trials)")
@@ -59,8 +63,11 @@ Options parseOptions(int argc, char** argv)
         ("quiet", "print only errors and the final summary")
         ("no-plot", "do not draw the figures at the end");
     po::options_description hidden;
+    std::string kill;
     hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations),
-                         "test hook: stop as if killed after N generations");
+                         "test hook: stop as if killed after N generations")
+        ("kill-rank-after-batches", po::value<std::string>(&kill),
+         "test hook under MPI: RANK:N, rank RANK (> 0) kills itself after receiving N batches");
     po::options_description all;
     all.add(visible).add(hidden);
 
@@ -90,16 +97,30 @@ Options parseOptions(int argc, char** argv)
         throw common::Error("expected exactly one of --experiment NAME, --config FILE, --resume DIR or --list (see --help)");
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
+    options.threadsGiven = !vm["threads"].defaulted();
+    {  // the MPI flags, checked even without MPI so a script fails the same everywhere
+        if (options.distribute != "auto" && options.distribute != "runs" && options.distribute != "genomes")
+            throw common::Error("--distribute " + options.distribute + ": expected auto, runs or genomes");
+        if (vm.count("kill-rank-after-batches")) {
+            int rank = 0, batches = 0;
+            char extra = 0;
+            if (std::sscanf(kill.c_str(), "%d:%d%c", &rank, &batches, &extra) != 2 || rank < 1 || batches < 1)
+                throw common::Error("--kill-rank-after-batches " + kill + ": expected RANK:N with RANK >= 1 and N >= 1");
+            options.killRank = rank;
+            options.killAfterBatches = batches;
+        }
+    }
     if (vm.count("stop-after-generations") && options.stopAfterGenerations < 1)
         throw common::Error("--stop-after-generations " + std::to_string(options.stopAfterGenerations) + ": expected >= 1");
     if (!options.resume.empty()) {
         // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
         for (const auto& [name, value] : vm) {
             const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" ||
-                                 name == "stop-after-generations";
+                                 name == "stop-after-generations" || name == "distribute" ||
+                                 name == "kill-rank-after-batches";
             if (!allowed && !value.defaulted())
                 throw common::Error("--" + name + " cannot be combined with --resume: the configuration is DIR/manifest.json's "
-                                    "(only --threads, --quiet and --no-plot are allowed)");
+                                    "(only --threads, --distribute, --quiet and --no-plot are allowed)");
         }
     }
     return options;

@@ -32,6 +32,11 @@ struct Options {
     std::vector<std::string> settings;        ///< --set key.path=value, in order
     std::vector<std::string> baseLayers;      ///< --base-layers FILE...
     int threads = 1;                          ///< --threads, default: all cores
+    bool threadsGiven = false;                ///< --threads was on the command line (under MPI the default is
+                                              ///< the node's cores shared by its ranks)
+    std::string distribute = "auto";          ///< --distribute auto|runs|genomes (under MPI)
+    int killRank = -1;                        ///< hidden test hook --kill-rank-after-batches RANK:N
+    int killAfterBatches = 0;
     int stopAfterGenerations = 0;             ///< hidden test hook: stop as if killed
     std::vector<std::string> commandLine;     ///< argv
     std::string usage;                        ///< the --help text

@@ -106,7 +106,16 @@ bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& base
     const int threads = std::max(1, options.threads);
     JobControl control(options.stopAfterGenerations);
 
-    if (threads > 1 && static_cast<int>(pending.size()) >= threads) {
+    if (options.evaluator) {
+        for (RunState* state : pending) {
+            if (control.stopped()) break;
+            try {
+                runOne(recorded, loopConfig, dir, *state, *options.evaluator, options, control);
+            } catch (...) {
+                control.fail(std::current_exception());
+            }
+        }
+    } else if (threads > 1 && static_cast<int>(pending.size()) >= threads) {
         // Side by side: each worker takes the next pending run and evaluates it serially.
         std::atomic<std::size_t> next{0};
         std::vector<std::thread> workers;

@@ -25,6 +25,7 @@ using nlohmann::json;
 constexpr const char* kControllerFormat = "layered-evolution-controller";
 constexpr const char* kLayerFormat = "layered-evolution-layer";
 constexpr const char* kCheckpointFormat = "layered-evolution-checkpoint";
+constexpr const char* kBatchFormat = "layered-evolution-batch";
 
 // Bounds checked before anything is sized from a file, so an absurd value fails with a message, not
 // with an allocation failure or a run that never ends. The configs' own validate() is finer.
@@ -1456,6 +1457,38 @@ std::string dumpReadable(const json& document)
     writeReadable(document, 0, out);
     out += "\n";
     return out;
+}
+
+// ---- evaluation batches ------------------------------------------------------------------------
+
+nlohmann::json batchSettingsToJson(const EvaluationBatch& batch)
+{
+    json lesioned = json::array();
+    for (bool l : batch.lesioned) lesioned.push_back(l);
+    return {{"format", kBatchFormat},
+            {"layout", layoutJson(*batch.layout)},
+            {"plasticity", plasticityJson(batch.plasticity)},
+            {"world", worldJson(batch.context.world)},
+            {"task", taskJson(batch.context.task)},
+            {"aggregation", nameOf(batch.aggregation, kAggregations)},
+            {"lesioned", lesioned}};
+}
+
+BatchSettings batchSettingsFromJson(const nlohmann::json& document, const std::string& source)
+{
+    const Reader r(source);
+    const Object o(r, document, "", {"format", "layout", "plasticity", "world", "task", "aggregation", "lesioned"});
+    if (asString(r, o.require("format"), "format") != kBatchFormat)
+        r.fail("format", std::string("expected \"") + kBatchFormat + "\"");
+    BatchSettings settings;
+    settings.layout = readLayout(r, o.require("layout"), "layout");
+    settings.plasticity = readPlasticity(r, o.require("plasticity"), "plasticity");
+    settings.context.world = readWorld(r, o.require("world"), "world");
+    settings.context.task = readTask(r, o.require("task"), "task");
+    settings.aggregation = asEnum(r, o.require("aggregation"), "aggregation", kAggregations);
+    const json& lesioned = asList(r, o.require("lesioned"), "lesioned", kMaxListEntries);
+    for (std::size_t i = 0; i < lesioned.size(); ++i) settings.lesioned.push_back(asBool(r, lesioned[i], item("lesioned", i)));
+    return settings;
 }
 
 } // namespace evolution

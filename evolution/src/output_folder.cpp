@@ -102,6 +102,7 @@ nlohmann::json toJson(const Manifest& manifest)
     json["startTime"] = manifest.startTime;
     json["endTime"] = manifest.endTime.empty() ? nlohmann::json(nullptr) : nlohmann::json(manifest.endTime);
     json["threads"] = manifest.threads;
+    json["ranks"] = manifest.ranks;
     json["commandLine"] = manifest.commandLine;
     json["resumes"] = manifest.resumes;
     json["runSeeds"] = manifest.runSeeds;
@@ -128,6 +129,7 @@ Manifest manifestFromJson(const nlohmann::json& json, const std::string& source)
     manifest.startTime = required<std::string>(json, "startTime", source);
     if (json.contains("endTime") && json["endTime"].is_string()) manifest.endTime = json["endTime"].get<std::string>();
     manifest.threads = required<int>(json, "threads", source);
+    manifest.ranks = json.contains("ranks") ? required<int>(json, "ranks", source) : 1;
     manifest.commandLine = required<std::vector<std::string>>(json, "commandLine", source);
     manifest.resumes = json.value("resumes", nlohmann::json::array());
     return manifest;

@@ -17,6 +17,10 @@ struct JobOptions {
     /// run in this call, counted over all runs. 0: never.
     int stopAfterGenerations = 0;
     Reporter* progress = nullptr;  ///< shared by every run, called from worker threads (must be thread-safe); may be null
+    /// If set, every run goes one after another on the calling thread with this evaluator (e.g.
+    /// cluster::MpiEvaluator, which must be called from the thread that initialised MPI); `threads` is then
+    /// the evaluator's business. Not owned; may be null.
+    Evaluator* evaluator = nullptr;
 };
 
 /// Each run's starting state: its checkpoint in DIR/run-<r>/checkpoint.json if there is one (validated
@@ -25,9 +29,10 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
                                       const std::string& dir);
 
 /// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
-/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With at least `threads` unfinished
-/// runs, `threads` runs go side by side, each with a serial evaluator; otherwise they go one after another on
-/// a thread-pool evaluator. Returns true if every run finished (false: stopped by stopAfterGenerations).
+/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With `options.evaluator` set, runs
+/// go one after another on it. Otherwise, with at least `threads` unfinished runs, `threads` runs go side by
+/// side, each with a serial evaluator; with fewer they go one after another on a thread-pool evaluator.
+/// Returns true if every run finished (false: stopped by stopAfterGenerations).
 /// An error in any run stops the others and is re-thrown.
 bool runJob(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers, const std::string& dir,
             std::vector<RunState>& states, const JobOptions& options);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "controller/layered_controller.h"
+#include "evolution/evaluator.h"
 #include "evolution/experiment.h"
 #include "evolution/run.h"
 
@@ -70,6 +71,23 @@ nlohmann::json toJson(const controller::ControllerLayout& layout);
 controller::ControllerLayout layoutFromJson(const nlohmann::json& json, const std::string& path);
 nlohmann::json toJson(const controller::ControllerGenome& genome);
 controller::ControllerGenome genomeFromJson(const nlohmann::json& json, const std::string& path);
+
+// ---- evaluation batches (what cluster::MpiEvaluator ships to other processes) --------------------
+
+/// An EvaluationBatch without its genomes and trial seeds: what a process needs to score genomes the way
+/// the batch does. Owns its layout (the batch only points to one).
+struct BatchSettings {
+    controller::ControllerLayout layout;
+    controller::PlasticityConfig plasticity;
+    TrialContext context;
+    Aggregation aggregation = Aggregation::Min;
+    std::vector<bool> lesioned;  ///< per layer, usually empty
+};
+
+/// Layout, plasticity, world, task, aggregation and lesions of `batch`; doubles round-trip bit-exactly.
+nlohmann::json batchSettingsToJson(const EvaluationBatch& batch);
+/// Strict parse of batchSettingsToJson's output; errors name `source` and the key path.
+BatchSettings batchSettingsFromJson(const nlohmann::json& json, const std::string& source);
 
 // ---- checkpoints -------------------------------------------------------------------------------
 

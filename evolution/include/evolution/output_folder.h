@@ -27,9 +27,10 @@ struct Manifest {
     std::string gitCommit;                  ///< configure-time `git rev-parse HEAD`, or "unknown"
     std::string startTime;                  ///< UTC, ISO 8601 ("2026-12-13T04:15:00Z")
     std::string endTime;                    ///< UTC, ISO 8601; empty until the job has finished
-    int threads = 1;                        ///< worker threads of the first start
+    int threads = 1;                        ///< worker threads of the first start (per rank under MPI)
+    int ranks = 1;                          ///< MPI ranks of the first start (1: one process; absent in older manifests)
     std::vector<std::string> commandLine;   ///< argv of the first start
-    nlohmann::json resumes = nlohmann::json::array();  ///< one {"time", "threads", "commandLine"} per --resume
+    nlohmann::json resumes = nlohmann::json::array();  ///< one {"time", "threads", "ranks", "commandLine"} per --resume
 };
 
 nlohmann::json toJson(const Manifest& manifest);

@@ -1,0 +1,114 @@
+// apps/evolve/commands.cpp: preparing and finishing a job (see commands.h).
+#include "commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <boost/program_options/errors.hpp>
+
+#include "common/error.h"
+#include "evolution/fitness_plot.h"
+#include "evolution/json_io.h"
+#include "version.h"
+
+namespace evolve {
+
+namespace {
+
+std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, int ranks)
+{
+    const ResolvedExperiment resolved = resolveExperiment(options);
+    if (options.dryRun) {
+        std::printf("%s", evolution::dumpReadable(evolution::toJson(resolved.experiment)).c_str());
+        return std::nullopt;
+    }
+    const auto now = std::chrono::system_clock::now();
+    PreparedJob job;
+    job.dir = options.out.empty() ? evolution::defaultOutputFolder(resolved.experiment.name, now) : options.out;
+    evolution::prepareOutputFolder(job.dir, options.force);
+    if (options.out.empty() && !options.quiet) std::fprintf(stderr, "evolve: writing to %s\n", job.dir.c_str());
+
+    evolution::Manifest& manifest = job.manifest;
+    manifest.experiment = evolution::toJson(resolved.experiment);
+    manifest.baseLayers = resolved.baseLayers;
+    for (int r = 0; r < resolved.experiment.runs; ++r) manifest.runSeeds.push_back(evolution::runSeed(resolved.experiment.seed, r));
+    manifest.version = build_info::kProgramVersion;
+    manifest.gitCommit = build_info::kGitCommit;
+    manifest.startTime = evolution::utcTimestamp(now);
+    manifest.threads = threads;
+    manifest.ranks = ranks;
+    manifest.commandLine = options.commandLine;
+    evolution::saveManifest(job.dir, manifest);
+    job.experiment = resolved.experiment;
+    job.baseLayers = resolved.baseLayers;
+    return job;
+}
+
+PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
+{
+    PreparedJob job;
+    job.dir = options.resume;
+    if (!std::filesystem::is_directory(job.dir)) throw common::Error("--resume " + job.dir + ": no such folder");
+    job.manifest = evolution::loadManifest(job.dir);
+    const std::string source = (std::filesystem::path(job.dir) / "manifest.json").string() + ": experiment";
+    job.experiment = evolution::experimentFromJson(job.manifest.experiment, source);
+    evolution::checkBaseLayers(job.experiment, job.manifest.baseLayers);
+    job.baseLayers = job.manifest.baseLayers;
+    nlohmann::json resume{{"time", evolution::utcTimestamp(std::chrono::system_clock::now())},
+                          {"threads", threads},
+                          {"commandLine", options.commandLine}};
+    if (ranks > 1) resume["ranks"] = ranks;
+    job.manifest.resumes.push_back(resume);
+    evolution::saveManifest(job.dir, job.manifest);
+    return job;
+}
+
+} // namespace
+
+std::optional<PreparedJob> prepareJob(const Options& options, int threads, int ranks)
+{
+    return options.resume.empty() ? prepareNewJob(options, threads, ranks) : prepareResumedJob(options, threads, ranks);
+}
+
+evolution::ProgressMode progressMode(const Options& options)
+{
+    return options.quiet              ? evolution::ProgressMode::Quiet
+           : isatty(fileno(stderr)) ? evolution::ProgressMode::Terminal
+                                      : evolution::ProgressMode::Lines;
+}
+
+int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
+              const evolution::ConsoleProgress& progress)
+{
+    if (!complete) {
+        std::fprintf(stderr, "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",
+                     options.stopAfterGenerations, job.dir.c_str());
+        return 3;
+    }
+    evolution::writeSummary(job.dir, job.experiment, states);
+    job.manifest.endTime = evolution::utcTimestamp(std::chrono::system_clock::now());
+    evolution::saveManifest(job.dir, job.manifest);
+    std::printf("%s", evolution::summaryText(job.experiment, states).c_str());
+    if (progress.nonFiniteCount() > 0)
+        std::printf("warning: %d non-finite fitness values (see the warnings above and the non_finite column)\n",
+                    progress.nonFiniteCount());
+    if (!options.noPlot) {
+        const evolution::PlotResult plot = evolution::plotFitness(job.dir);
+        std::printf("%s\n", plot.message.c_str());
+    }
+    std::printf("results: %s\n", job.dir.c_str());
+    return 0;
+}
+
+void printError(const std::exception& error)
+{
+    if (dynamic_cast<const boost::program_options::error*>(&error))
+        std::fprintf(stderr, "evolve: %s (see --help)\n", error.what());
+    else
+        std::fprintf(stderr, "evolve: %s\n", error.what());
+}
+
+} // namespace evolve

@@ -1,0 +1,75 @@
+// cluster/wire.h: genomes and trial results as bytes for MPI messages (no MPI here, so it is testable alone).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "controller/layered_controller.h"
+#include "evolution/task.h"
+
+namespace cluster {
+
+/// Appends fixed-size values to a byte buffer. Values are copied bit for bit (memcpy), so a double arrives
+/// exactly as it left; both ends must share byte order and type sizes (checked by cluster::checkPeers).
+class ByteWriter {
+public:
+    template <typename T>
+    void put(const T& value);
+    void putBytes(const void* data, std::size_t size);
+    std::vector<char>& bytes() { return m_bytes; }
+    const std::vector<char>& bytes() const { return m_bytes; }
+
+private:
+    std::vector<char> m_bytes;
+};
+
+/// Reads what a ByteWriter wrote, in order. Reading past the end throws common::Error naming `what`.
+class ByteReader {
+public:
+    ByteReader(const char* data, std::size_t size, std::string what) : m_data(data), m_size(size), m_what(std::move(what)) {}
+    template <typename T>
+    T get();
+    bool atEnd() const { return m_offset == m_size; }
+    std::size_t remaining() const { return m_size - m_offset; }
+
+private:
+    const char* m_data;
+    std::size_t m_size;
+    std::size_t m_offset = 0;
+    std::string m_what;
+};
+
+/// Bytes per synapse on the wire: its weight as a double plus the plastic flag, sign, rule and rate index
+/// as one byte each (lossless for any value the fields can hold).
+inline constexpr std::size_t kSynapseBytes = sizeof(double) + 4;
+/// Bytes per trial result: fitness and mean distance (doubles), three touch/collision counts (int32), target.
+inline constexpr std::size_t kTrialResultBytes = 2 * sizeof(double) + 3 * sizeof(std::int32_t) + 1;
+
+/// Appends genomes [begin, end) of `genomes`. Layer shapes are not sent: they are the layout's (the receiver
+/// knows it), and a genome whose shapes differ from `layout`'s throws (Controller::build would refuse it too).
+/// Per genome: per layer the synapse count (uint32) and kSynapseBytes per synapse; then per connection layer
+/// from, to (int32), the connection count (uint32) and per connection source, target (int32) and weight.
+void putGenomes(ByteWriter& out, const controller::ControllerLayout& layout,
+                const std::vector<controller::ControllerGenome>& genomes, std::size_t begin, std::size_t end);
+/// Reads `count` genomes written by putGenomes against the same layout. Throws common::Error on a
+/// truncated or inconsistent message.
+std::vector<controller::ControllerGenome> getGenomes(ByteReader& in, const controller::ControllerLayout& layout,
+                                                     std::size_t count);
+
+void putTrialResult(ByteWriter& out, const evolution::TrialResult& result);
+evolution::TrialResult getTrialResult(ByteReader& in);
+
+// ---- inline definitions ---------------------------------------------------------------------------
+
+template <typename T>
+void ByteWriter::put(const T& value)
+{
+    static_assert(std::is_trivially_copyable_v<T>);
+    putBytes(&value, sizeof(T));
+}
+
+} // namespace cluster
