@@ -29,6 +29,9 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
             return 0;
         }
         std::vector<evolution::RunState> states = evolution::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
+        cluster::sayOnTermination("\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
+                                  "evolve: every run's checkpoint is its last finished generation: continue with\n"
+                                  "evolve:   mpirun ... evolve --resume " + job->dir + "\n");
         const std::vector<int> own = coordinator.plan(job->experiment, job->baseLayers, job->dir, states);
         std::vector<evolution::RunState> shown;  // the progress block shows the runs rank 0 takes part in
         for (int i : own) shown.push_back(states[static_cast<std::size_t>(i)]);

@@ -1,6 +1,10 @@
 // cluster/src/mpi_session.cpp: MPI initialisation, launcher detection and build agreement.
 #include "cluster/mpi_session.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +15,30 @@
 #include "evolution/task.h"
 
 namespace cluster {
+
+namespace {
+
+// Written by sayOnTermination before the handler is installed, read only by the handler.
+char g_terminationMessage[4096];
+std::size_t g_terminationLength = 0;
+
+extern "C" void onTermination(int signal)
+{
+    // Async-signal-safe only: write, signal, raise.
+    [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, g_terminationMessage, g_terminationLength);
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+}
+
+} // namespace
+
+void sayOnTermination(const std::string& message)
+{
+    std::signal(SIGTERM, SIG_DFL);
+    g_terminationLength = std::min(message.size(), sizeof g_terminationMessage);
+    std::memcpy(g_terminationMessage, message.data(), g_terminationLength);
+    std::signal(SIGTERM, onTermination);
+}
 
 bool launchedByMpi()
 {

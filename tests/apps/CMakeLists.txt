@@ -15,3 +15,15 @@ le_add_test_suite(console_progress_tests LABEL fast
   SOURCES console_progress_test.cpp
   LIBS evolution::evolution
 )
+
+# evolve under mpirun: 2- and 3-rank jobs against the one-process run. Label "mpi", not "fast": Open MPI's
+# runtime does not run cleanly under AddressSanitizer (LeakSanitizer reports its allocations at exit).
+if(LE_WITH_MPI)
+  le_add_test_suite(mpi_cli_tests LABEL mpi SOURCES mpi_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(mpi_cli_tests evolve)
+  target_compile_definitions(mpi_cli_tests PRIVATE
+    EVOLVE_BIN="$<TARGET_FILE:evolve>"
+    MPIEXEC_BIN="${MPIEXEC_EXECUTABLE}"
+    TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+  )
+endif()

@@ -292,7 +292,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unwritable-out", "--experiment layered --generations 1 --population 6 --trials 1 --out /dev/null/out",
                  "/dev/null/out"},
         BadInput{"resume-with-flags", "--resume . --runs 3", "--runs"},
-        BadInput{"resume-missing", "--resume nofolder", "nofolder"}),
+        BadInput{"resume-missing", "--resume nofolder", "nofolder"},
+        BadInput{"unknown-distribution", "--experiment layered --distribute ranks" + kSmall,
+                 "--distribute ranks: expected auto, runs or genomes"},
+        BadInput{"malformed-kill-hook", "--experiment layered --kill-rank-after-batches 0:2" + kSmall,
+                 "--kill-rank-after-batches 0:2: expected RANK:N"}),
     [](const ::testing::TestParamInfo<BadInput>& param) {
         std::string name = param.param.name;
         std::replace(name.begin(), name.end(), '-', '_');

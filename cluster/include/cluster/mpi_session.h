@@ -42,6 +42,11 @@ private:
 /// order and the sizes of the types that travel as raw bytes.
 std::string buildFingerprint(const std::string& build);
 
+/// From now on SIGTERM (what the MPI launcher sends the surviving ranks when one dies, and what a cancelled
+/// Slurm job gets) first writes `message` to stderr, then ends the process as SIGTERM would. Call again to
+/// change the message. The only process-wide state of the project: a signal handler can reach no other.
+void sayOnTermination(const std::string& message);
+
 /// Collective helpers on the session's communicator, from rank 0 (`root`) to all.
 void broadcast(const MpiSession& session, std::string& text);
 void broadcast(const MpiSession& session, long long& value);
