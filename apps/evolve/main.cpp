@@ -1,9 +1,12 @@
 // apps/evolve/main.cpp: `evolve` parses flags, resolves the experiment, and runs the job into its folder.
 // Started by mpirun/srun (and built with LE_WITH_MPI) it runs the job over the MPI ranks (mpi_main.cpp).
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
 #include "commands.h"
+#include "common/error.h"
 #include "evolution/console_progress.h"
 #include "evolution/job.h"
 #include "options.h"
@@ -14,6 +17,21 @@
 #endif
 
 namespace {
+
+// `srun -n N evolve` without an MPI plugin starts N independent jobs that would all write one folder.
+void refuseUnconnectedTasks()
+{
+    const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
+    if (tasks == nullptr || std::atoi(tasks) <= 1) return;
+#ifdef LE_WITH_MPI
+    if (cluster::launchedByMpi()) return;
+    throw common::Error(std::string("started by srun as one of ") + tasks +
+                        " tasks without MPI: use srun --mpi=pmix (see srun --mpi=list), or one task");
+#else
+    throw common::Error(std::string("started by srun as one of ") + tasks +
+                        " tasks, but this evolve was built without MPI (LE_WITH_MPI=OFF): use one task");
+#endif
+}
 
 // One process: runs (or continues) every run of the job, then the summary. Returns the exit status.
 int runHere(const evolve::Options& options)
@@ -39,6 +57,7 @@ int main(int argc, char** argv)
     if (cluster::launchedByMpi()) return evolve::mpiMain(argc, argv);
 #endif
     try {
+        refuseUnconnectedTasks();
         const evolve::Options options = evolve::parseOptions(argc, argv);
         if (options.help) {
             std::printf("%s", options.usage.c_str());
