@@ -17,10 +17,12 @@ namespace cluster {
 /// exactly as it left; both ends must share byte order and type sizes (checked by cluster::checkPeers).
 class ByteWriter {
 public:
+    /// Appends the sizeof(T) bytes of a trivially copyable value.
     template <typename T>
     void put(const T& value);
+    /// Appends `size` bytes from `data`.
     void putBytes(const void* data, std::size_t size);
-    std::vector<char>& bytes() { return m_bytes; }
+    /// Everything written so far.
     const std::vector<char>& bytes() const { return m_bytes; }
 
 private:
@@ -30,11 +32,13 @@ private:
 /// Reads what a ByteWriter wrote, in order. Reading past the end throws common::Error naming `what`.
 class ByteReader {
 public:
+    /// Reads `size` bytes at `data` (not owned); `what` names the message in errors ("genomes from rank 0").
     ByteReader(const char* data, std::size_t size, std::string what) : m_data(data), m_size(size), m_what(std::move(what)) {}
+    /// The next sizeof(T) bytes as a T (instantiated for the fixed-width integers and double).
     template <typename T>
     T get();
-    bool atEnd() const { return m_offset == m_size; }
-    std::size_t remaining() const { return m_size - m_offset; }
+    bool atEnd() const { return m_offset == m_size; }       ///< everything has been read
+    std::size_t remaining() const { return m_size - m_offset; }  ///< bytes not read yet
 
 private:
     const char* m_data;
@@ -60,7 +64,9 @@ void putGenomes(ByteWriter& out, const controller::ControllerLayout& layout,
 std::vector<controller::ControllerGenome> getGenomes(ByteReader& in, const controller::ControllerLayout& layout,
                                                      std::size_t count);
 
+/// Appends one trial result (kTrialResultBytes).
 void putTrialResult(ByteWriter& out, const evolution::TrialResult& result);
+/// Reads one trial result written by putTrialResult.
 evolution::TrialResult getTrialResult(ByteReader& in);
 
 // ---- inline definitions ---------------------------------------------------------------------------
