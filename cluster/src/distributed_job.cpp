@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -120,7 +121,7 @@ std::vector<int> Coordinator::plan(const evolution::ExperimentConfig& recorded,
     if (m_distribution == Distribution::Runs) {
         announcement["experiment"] = evolution::toJson(recorded);
         announcement["baseLayers"] = evolution::toJson(baseLayers);
-        announcement["dir"] = dir;
+        announcement["dir"] = std::filesystem::absolute(dir).string();  // another node may start elsewhere
     }
     std::string text = announcement.dump();
     broadcast(m_session, text);
