@@ -62,10 +62,11 @@ Result run(const fs::path& cwd, const std::string& command)
 const std::string kEvolve = EVOLVE_BIN;
 
 // `mpirun -n RANKS` with more ranks than cores allowed, as root too (CI runs as root); `timeout` so a hang
-// fails the test instead of blocking the suite.
+// fails the test instead of blocking the suite. Shared-memory messages are copied through the shared segment
+// rather than by cross-memory attach, which containers without ptrace rights refuse.
 std::string mpirun(int ranks)
 {
-    std::string line = "timeout 120 " + std::string(MPIEXEC_BIN) + " --oversubscribe";
+    std::string line = "timeout 120 " + std::string(MPIEXEC_BIN) + " --oversubscribe --mca btl_vader_single_copy_mechanism none";
     if (geteuid() == 0) line += " --allow-run-as-root";
     return line + " -n " + std::to_string(ranks) + " ";
 }
