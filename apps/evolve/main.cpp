@@ -18,19 +18,23 @@
 
 namespace {
 
-// `srun -n N evolve` without an MPI plugin starts N independent jobs that would all write one folder.
+// Several tasks of one launch that cannot talk to each other would be independent jobs writing one folder:
+// `srun -n N evolve` without an MPI plugin, or `mpirun evolve` built without MPI.
 void refuseUnconnectedTasks()
 {
-    const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
-    if (tasks == nullptr || std::atoi(tasks) <= 1) return;
 #ifdef LE_WITH_MPI
     if (cluster::launchedByMpi()) return;
-    throw common::Error(std::string("started by srun as one of ") + tasks +
-                        " tasks without MPI: use srun --mpi=pmix (see srun --mpi=list), or one task");
+    const char* const variables[] = {"SLURM_STEP_NUM_TASKS"};
+    const char* const advice = "without MPI: use srun --mpi=pmix (see srun --mpi=list), or one task";
 #else
-    throw common::Error(std::string("started by srun as one of ") + tasks +
-                        " tasks, but this evolve was built without MPI (LE_WITH_MPI=OFF): use one task");
+    const char* const variables[] = {"SLURM_STEP_NUM_TASKS", "OMPI_COMM_WORLD_SIZE", "PMI_SIZE"};
+    const char* const advice = "but this evolve was built without MPI (LE_WITH_MPI=OFF): use one task";
 #endif
+    for (const char* variable : variables) {
+        const char* tasks = std::getenv(variable);
+        if (tasks != nullptr && std::atoi(tasks) > 1)
+            throw common::Error(std::string("started as one of ") + tasks + " tasks (" + variable + ") " + advice);
+    }
 }
 
 // One process: runs (or continues) every run of the job, then the summary. Returns the exit status.

@@ -329,7 +329,7 @@ TEST(EvolveCli, SeveralSrunTasksWithoutMpiAreRefusedRatherThanWritingOneFolderNT
     const fs::path dir = scratch("srun-tasks");
     const Result r = run(dir, "SLURM_STEP_NUM_TASKS=4 " + kEvolve + kTiny + " --runs 1 --out out");
     EXPECT_EQ(r.status, 2);
-    EXPECT_EQ(r.err.rfind("evolve: started by srun as one of 4 tasks", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.rfind("evolve: started as one of 4 tasks (SLURM_STEP_NUM_TASKS)", 0), 0u) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out"));
     const Result one = run(dir, "SLURM_STEP_NUM_TASKS=1 " + kEvolve + kTiny + " --runs 1 --out out --quiet");
     EXPECT_EQ(one.status, 0) << one.err;
