@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox             # fitness figures
   clang                   # scripts/fuzz.sh: the libFuzzer targets (the `fuzz` preset)
   libclang-rt-14-dev      # scripts/fuzz.sh: libclang_rt.fuzzer and the sanitizer runtimes for clang 14
+  libopenmpi-dev openmpi-bin  # mpirun evolve (cluster/, CMake option LE_WITH_MPI)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -118,6 +118,7 @@ nlohmann::json toJson(const Manifest& manifest)
     json["startTime"] = manifest.startTime;
     json["endTime"] = manifest.endTime.empty() ? nlohmann::json(nullptr) : nlohmann::json(manifest.endTime);
     json["threads"] = manifest.threads;
+    json["ranks"] = manifest.ranks;
     json["commandLine"] = manifest.commandLine;
     json["resumes"] = manifest.resumes;
     json["runSeeds"] = manifest.runSeeds;
@@ -144,6 +145,7 @@ Manifest manifestFromJson(const nlohmann::json& json, const std::string& source)
     manifest.startTime = required<std::string>(json, "startTime", source);
     if (json.contains("endTime") && json.at("endTime").is_string()) manifest.endTime = json.at("endTime").get<std::string>();
     manifest.threads = required<int>(json, "threads", source);
+    manifest.ranks = json.contains("ranks") ? required<int>(json, "ranks", source) : 1;
     manifest.commandLine = required<std::vector<std::string>>(json, "commandLine", source);
     if (json.contains("resumes") && !json.at("resumes").is_array())
         throw common::Error(source + ": resumes: expected a list, got " + json.at("resumes").type_name());

@@ -292,7 +292,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unwritable-out", "--experiment layered --generations 1 --population 6 --trials 1 --out /dev/null/out",
                  "/dev/null/out"},
         BadInput{"resume-with-flags", "--resume . --runs 3", "--runs"},
-        BadInput{"resume-missing", "--resume nofolder", "nofolder"}),
+        BadInput{"resume-missing", "--resume nofolder", "nofolder"},
+        BadInput{"unknown-distribution", "--experiment layered --distribute ranks" + kSmall,
+                 "--distribute ranks: expected auto, runs or genomes"},
+        BadInput{"malformed-kill-hook", "--experiment layered --kill-rank-after-batches 0:2" + kSmall,
+                 "--kill-rank-after-batches 0:2: expected RANK:N"}),
     [](const ::testing::TestParamInfo<BadInput>& param) {
         std::string name = param.param.name;
         std::replace(name.begin(), name.end(), '-', '_');
@@ -318,6 +322,17 @@ TEST(EvolveCli, LayerFilesThatDoNotFitTheControllerAreRefusedNamingFileAndLayer)
     EXPECT_NE(misfit.err.find("renamed.json"), std::string::npos) << misfit.err;
     EXPECT_NE(misfit.err.find("shape"), std::string::npos) << misfit.err;
     EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(EvolveCli, SeveralSrunTasksWithoutMpiAreRefusedRatherThanWritingOneFolderNTimes)
+{
+    const fs::path dir = scratch("srun-tasks");
+    const Result r = run(dir, "SLURM_STEP_NUM_TASKS=4 " + kEvolve + kTiny + " --runs 1 --out out");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.err.rfind("evolve: started as one of 4 tasks (SLURM_STEP_NUM_TASKS)", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    const Result one = run(dir, "SLURM_STEP_NUM_TASKS=1 " + kEvolve + kTiny + " --runs 1 --out out --quiet");
+    EXPECT_EQ(one.status, 0) << one.err;
 }
 
 TEST(EvolveCli, ANonEmptyOutputFolderIsRefusedUnlessForced)
