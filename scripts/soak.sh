@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Soak run: one long evolve job of a small configuration with its memory sampled along the way.
 # usage: scripts/soak.sh [GENERATIONS [EVOLVE_BINARY]]   (default: 2000, build/release/apps/evolve/evolve)
-# Prints generation, resident memory (VmRSS) and the checkpoint's size every ~5% of the run, then the
-# growth from the first sample after generation 100 to the end. Writes to build/soak/ (replaced each time).
+# Samples resident memory (VmRSS), the generation reached and the checkpoint's size every 0.5 s into
+# build/soak/memory.tsv and prints a table per 10% of the run. Writes to build/soak/ (replaced each time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 generations="${1:-2000}"
@@ -28,17 +28,17 @@ while kill -0 "$pid" 2>/dev/null; do
   sleep 0.5
 done
 wait "$pid" || { echo "soak: evolve failed:"; cat "$out/stderr"; exit 1; }
+# Per 10% of the run: the lowest and highest sample (the highest catch the checkpoint being built and
+# written, which grows with the run's history), then the lows of the first and last tenth compared.
 awk -v total="$generations" 'NR == 1 { next }
-  { g[NR] = $2; line[NR] = $0; rss[NR] = $3; n = NR }
+  { w = int($2 * 10 / total); if (w > 9) w = 9
+    if (!(w in lo) || $3 < lo[w]) lo[w] = $3; if ($3 > hi[w]) hi[w] = $3
+    ck[w] = $4; n[w]++; last = w }
   END {
-    step = total / 20; next_g = 0
-    printf "%8s %10s %10s %16s\n", "seconds", "generation", "rss_MB", "checkpoint_MB"
-    for (i = 2; i <= n; i++) if (g[i] >= next_g || i == n) {
-      split(line[i], f, "\t"); printf "%8s %10d %10.1f %16.2f\n", f[1], f[2], f[3] / 1024, f[4] / 1048576
-      next_g = g[i] + step
-    }
-    for (i = 2; i <= n; i++) if (g[i] >= 100) { first = i; break }
-    if (first) printf "soak: rss %.1f MB at generation %d, %.1f MB at generation %d (%+.1f MB)\n",
-      rss[first] / 1024, g[first], rss[n] / 1024, g[n], (rss[n] - rss[first]) / 1024
+    printf "%-13s %8s %12s %12s %16s\n", "generations", "samples", "rss_min_MB", "rss_max_MB", "checkpoint_MB"
+    for (w = 0; w <= last; w++) if (n[w])
+      printf "%5d-%-7d %8d %12.1f %12.1f %16.2f\n", w * total / 10, (w + 1) * total / 10, n[w], lo[w] / 1024, hi[w] / 1024, ck[w] / 1048576
+    printf "soak: lowest rss %.1f MB in the first tenth, %.1f MB in the last (%+.1f MB); highest %.1f and %.1f MB\n",
+      lo[0] / 1024, lo[last] / 1024, (lo[last] - lo[0]) / 1024, hi[0] / 1024, hi[last] / 1024
   }' "$samples"
 echo "soak: samples in $samples; the job in $out/job"

@@ -920,6 +920,15 @@ TEST(HostileInput, NonFiniteNumbersAreRefusedAndNamedAsSuch)
               "x.json: not valid JSON: number overflow parsing '1e999'");
     EXPECT_EQ(errorOf([] { evolution::parseController(R"({"format": -1e400})", "c.json"); }),
               "c.json: not valid JSON: number overflow parsing '-1e400'");
+    // The fuzzer's first finding: nlohmann reports this as out_of_range, which escaped every file reader.
+    EXPECT_EQ(errorOf([] { evolution::parseLayer(R"({"synapses": [{"weight": 3e308e1}]})", "l.json"); }).rfind(
+                  "l.json: not valid JSON", 0),
+              0u);
+    EXPECT_EQ(errorOf([] { evolution::parseLayer(R"({"synapses": [{"weight": 1e309}]})", "l.json"); }),
+              "l.json: not valid JSON: number overflow parsing '1e309'");
+    const ExperimentConfig tiny = evolution::parseExperiment(evolution::presetJson("monolithic"), "monolithic");
+    EXPECT_EQ(errorOf([&] { evolution::parseCheckpoint(R"({"state": {"seed": 1e999}})", tiny, "ck.json"); }),
+              "ck.json: not valid JSON: number overflow parsing '1e999'");
     EXPECT_NE(errorOf([] { evolution::parseExperiment(R"({"ga": {"mutationRate": NaN}, "stages": [{}]})", "x.json"); })
                   .find("x.json: not valid JSON"),
               std::string::npos);
