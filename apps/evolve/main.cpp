@@ -48,7 +48,7 @@ int runHere(const evolve::Options& options)
     run.threads = options.threads;
     run.stopAfterGenerations = options.stopAfterGenerations;
     run.progress = &progress;
-    const bool complete = evolution::runJob(job->experiment, job->baseLayers, job->dir, states, run);
+    const bool complete = evolution::runJob(job->experiment, job->dir, states, run);
     progress.finish();
     return evolve::finishJob(options, *job, states, complete, progress);
 }

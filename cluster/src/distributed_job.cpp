@@ -1,7 +1,7 @@
 // cluster/src/distributed_job.cpp: the job-level protocol: announcement, run hand-out, results, exit status.
 //
 //   1. Bcast  the announcement (JSON text): {"status": S} when there is no job, else the distribution and,
-//             in Runs mode, the recorded experiment, base layers and output folder
+//             in Runs mode, the recorded experiment and the output folder (base layers are in the states)
 //   2. Runs:  rank 0 sends each rank its runs' states (checkpoint JSON); every rank runs its runs with
 //             evolution::runJob into DIR/run-<r>/; each sends back {"complete", "states"}
 //      Genomes: every rank enters the MpiEvaluator protocol until rank 0 stops it
@@ -104,23 +104,19 @@ void Coordinator::cancel(int status)
     m_phase = Phase::Ended;
 }
 
-std::vector<int> Coordinator::plan(const evolution::ExperimentConfig& recorded,
-                                   const std::vector<evolution::BaseLayer>& baseLayers, const std::string& dir,
+std::vector<int> Coordinator::plan(const evolution::ExperimentConfig& recorded, const std::string& dir,
                                    const std::vector<evolution::RunState>& states)
 {
     m_recorded = &recorded;
-    m_baseLayers = &baseLayers;
     m_dir = dir;
-    const evolution::ExperimentConfig loopConfig = evolution::runLoopConfig(recorded, baseLayers);
     std::vector<int> pending;
     for (std::size_t i = 0; i < states.size(); ++i)
-        if (!states[i].done(loopConfig)) pending.push_back(static_cast<int>(i));
+        if (!states[i].done(recorded)) pending.push_back(static_cast<int>(i));
     m_distribution = chooseDistribution(m_requested, static_cast<int>(pending.size()), m_session.size());
 
     nlohmann::json announcement{{"status", -1}, {"distribution", toString(m_distribution)}};
     if (m_distribution == Distribution::Runs) {
         announcement["experiment"] = evolution::toJson(recorded);
-        announcement["baseLayers"] = evolution::toJson(baseLayers);
         announcement["dir"] = std::filesystem::absolute(dir).string();  // another node may start elsewhere
     }
     std::string text = announcement.dump();
@@ -149,7 +145,7 @@ bool Coordinator::run(std::vector<evolution::RunState>& states, evolution::Repor
     job.progress = progress;
     if (m_distribution == Distribution::Genomes) {
         job.evaluator = m_evaluator.get();
-        const bool complete = evolution::runJob(*m_recorded, *m_baseLayers, m_dir, states, job);
+        const bool complete = evolution::runJob(*m_recorded, m_dir, states, job);
         m_evaluator->stop();
         m_traffic = m_evaluator->traffic();
         m_evaluator.reset();
@@ -157,7 +153,7 @@ bool Coordinator::run(std::vector<evolution::RunState>& states, evolution::Repor
     }
     std::vector<evolution::RunState> mine;
     for (int i : m_own) mine.push_back(states[static_cast<std::size_t>(i)]);
-    bool complete = evolution::runJob(*m_recorded, *m_baseLayers, m_dir, mine, job);
+    bool complete = evolution::runJob(*m_recorded, m_dir, mine, job);
     for (evolution::RunState& state : mine) states[static_cast<std::size_t>(state.run)] = std::move(state);
     for (int r = 1; r < m_session.size(); ++r) {
         const std::string source = "the states sent back by rank " + std::to_string(r);
@@ -216,14 +212,13 @@ int serveJob(const MpiSession& session, const RankOptions& options)
         } else {
             const std::string source = "the job announced by rank 0";
             const evolution::ExperimentConfig recorded = evolution::experimentFromJson(announcement.at("experiment"), source);
-            const std::vector<evolution::BaseLayer> baseLayers = evolution::baseLayersFromJson(announcement.at("baseLayers"), source);
             const std::string dir = announcement.at("dir").get<std::string>();
             std::vector<evolution::RunState> states =
                 statesFromJson(nlohmann::json::parse(receiveText(session, 0, kStatesTag)), recorded, "the states sent by rank 0");
             evolution::JobOptions job;
             job.threads = options.threads;
             job.stopAfterGenerations = options.stopAfterGenerations;
-            const bool complete = evolution::runJob(recorded, baseLayers, dir, states, job);
+            const bool complete = evolution::runJob(recorded, dir, states, job);
             const nlohmann::json result{{"complete", complete}, {"states", statesJson(states, recorded)}};
             sendText(session, result.dump(), 0, kResultsTag);
         }

@@ -8,7 +8,6 @@
 #include "cluster/mpi_evaluator.h"
 #include "cluster/mpi_session.h"
 #include "cluster/partition.h"
-#include "evolution/base_layers.h"
 #include "evolution/experiment.h"
 #include "evolution/run.h"
 
@@ -33,8 +32,8 @@ public:
     /// Decides the distribution (chooseDistribution over the unfinished runs) and tells every rank its part;
     /// in Runs mode each rank receives its runs' states. Returns the indices into `states` rank 0 runs (all
     /// of them in Genomes mode), e.g. for a progress reporter.
-    std::vector<int> plan(const evolution::ExperimentConfig& recorded, const std::vector<evolution::BaseLayer>& baseLayers,
-                          const std::string& dir, const std::vector<evolution::RunState>& states);
+    std::vector<int> plan(const evolution::ExperimentConfig& recorded, const std::string& dir,
+                          const std::vector<evolution::RunState>& states);
     Distribution distribution() const { return m_distribution; }
 
     /// Runs the job planned for `states` (the vector given to plan). Runs mode: rank 0 runs its runs, then
@@ -57,7 +56,6 @@ private:
     Distribution m_distribution = Distribution::Auto;
     enum class Phase { Start, Planned, Ended } m_phase = Phase::Start;
     const evolution::ExperimentConfig* m_recorded = nullptr;
-    const std::vector<evolution::BaseLayer>* m_baseLayers = nullptr;
     std::string m_dir;
     std::vector<int> m_own;
     std::unique_ptr<MpiEvaluator> m_evaluator;
