@@ -1,7 +1,7 @@
 // cluster/src/distributed_job.cpp: the job-level protocol: announcement, run hand-out, results, exit status.
 //
 //   1. Bcast  the announcement (JSON text): {"status": S} when there is no job, else the distribution and,
-//             in Runs mode, the recorded experiment, base layers and output folder
+//             in Runs mode, the recorded experiment and the output folder (base layers are in the states)
 //   2. Runs:  rank 0 sends each rank its runs' states (checkpoint JSON); every rank runs its runs with
 //             evolution::runJob into DIR/run-<r>/; each sends back {"complete", "states"}
 //      Genomes: every rank enters the MpiEvaluator protocol until rank 0 stops it

@@ -8,7 +8,6 @@
 #include "cluster/mpi_evaluator.h"
 #include "cluster/mpi_session.h"
 #include "cluster/partition.h"
-#include "evolution/base_layers.h"
 #include "evolution/experiment.h"
 #include "evolution/run.h"
 
