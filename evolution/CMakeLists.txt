@@ -61,3 +61,5 @@ target_sources(evolution PRIVATE
 
 # Rank tests and summaries for the reproduction.
 target_sources(evolution PRIVATE src/statistics.cpp)
+# The reproduction's analysis (issue 6): run folders read back, references, comparisons, report (apps/analyze).
+target_sources(evolution PRIVATE src/study_folder.cpp src/reproduction.cpp src/reproduction_report.cpp)

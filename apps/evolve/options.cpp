@@ -48,6 +48,7 @@ Options parseOptions(int argc, char** argv)
         ("population", po::value<int>(), "population size (ga.population)")
         ("trials", po::value<int>(), "trials per genome and generation (ga.trials)")
         ("mutation-rate", po::value<double>(), "per-field mutation probability (ga.mutationRate)")
+        ("retest-trials", po::value<int>(), "trials of every stage's re-tests (retests.N.trials)")
         ("set", po::value<std::vector<std::string>>(&options.settings)->composing(),
          "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")
         ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->multitoken(),
@@ -83,6 +84,7 @@ Options parseOptions(int argc, char** argv)
     copyIfGiven(vm, "population", options.population);
     copyIfGiven(vm, "trials", options.trials);
     copyIfGiven(vm, "mutation-rate", options.mutationRate);
+    copyIfGiven(vm, "retest-trials", options.retestTrials);
     if (options.help) return options;
 
     const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
@@ -127,6 +129,15 @@ ResolvedExperiment resolveExperiment(const Options& options)
     if (options.generations) {
         for (std::size_t s = 0; s < document["stages"].size(); ++s)
             settings.push_back(assignment("stages." + std::to_string(s) + ".generations", *options.generations));
+    }
+    if (options.retestTrials) {
+        for (std::size_t s = 0; s < document["stages"].size(); ++s) {
+            const nlohmann::json& stage = document["stages"][s];
+            const std::size_t count = stage.contains("retests") ? stage["retests"].size() : 0;
+            for (std::size_t k = 0; k < count; ++k)
+                settings.push_back(assignment("stages." + std::to_string(s) + ".retests." + std::to_string(k) + ".trials",
+                                              *options.retestTrials));
+        }
     }
     settings.insert(settings.end(), options.settings.begin(), options.settings.end());
     for (const std::string& setting : settings) evolution::applySetting(document, setting);

@@ -56,7 +56,7 @@ ReferenceController make(const std::string& name, const std::string& layoutName,
 
 std::vector<std::string> referenceControllerNames()
 {
-    return {"stationary", "random", "follower", "follower-avoid", "learner", "oracle"};
+    return {"stationary", "random", "follower", "follower-avoid", "learner", "ideal-learner", "oracle"};
 }
 
 std::string defaultRandomLayout(const TaskConfig& task)
@@ -146,6 +146,13 @@ ReferenceController referenceController(const std::string& name, std::uint64_t s
     if (name == "follower") return make(name, "L1", {followerLayer()});
     if (name == "follower-avoid") return make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()});
     if (name == "learner") return make(name, "L1+L2+L3", {followerLayer(), avoidanceReflexLayer(), latchLayer()});
+    if (name == "ideal-learner") {
+        // SPEC section 7's ideal learner in front of the follower and the reflex: no layer 3; the conditional
+        // input is set by the last-touch rule, exactly 0 or 1 (the latch only reaches ~0.05 / ~0.9).
+        ReferenceController reference = make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()});
+        reference.idealLearner = true;
+        return reference;
+    }
     if (name == "oracle") return make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()}, true);
     std::ostringstream message;
     message << "reference controller '" << name << "': expected one of";
@@ -197,6 +204,26 @@ controller::ControllerGenome foldExternalInput(const controller::ControllerLayou
     return folded;
 }
 
+ReferenceController withIdealLearner(const std::string& name, const controller::ControllerLayout& layout,
+                                     const controller::ControllerGenome& genome)
+{
+    bool reads = false;
+    for (const controller::LayerSpec& spec : layout.layers)
+        for (const controller::InputSource& source : spec.inputs)
+            reads = reads || (source.kind == controller::InputSource::Kind::External &&
+                              source.index == controller::kConditional);
+    if (!reads)
+        throw common::Error(name + ": no layer reads the external conditional input, so an ideal learner in front "
+                            "of it changes nothing (expected a layout like L1 or L1+L2)");
+    ReferenceController reference;
+    reference.name = name;
+    reference.layoutName = "custom";
+    reference.layout = layout;
+    reference.genome = genome;
+    reference.idealLearner = true;
+    return reference;
+}
+
 TrialResult runReferenceTrial(const ReferenceController& reference, const controller::PlasticityConfig& plasticity,
                               const TrialContext& context, std::uint64_t trialSeed,
                               const std::vector<bool>& lesioned, StepObserver* observer)
@@ -209,7 +236,10 @@ TrialResult runReferenceTrial(const ReferenceController& reference, const contro
         genome = foldExternalInput(reference.layout, genome, controller::kConditional, value);
     }
     const controller::Controller ctrl = controller::Controller::build(reference.layout, genome, plasticity, lesioned);
-    return runTrial(ctrl, context, trialSeed, observer);
+    if (!reference.idealLearner) return runTrial(ctrl, context, trialSeed, observer);
+    TrialContext learning = context;
+    learning.conditional = ConditionalSource::LastTouch;
+    return runTrial(ctrl, learning, trialSeed, observer);
 }
 
 } // namespace evolution

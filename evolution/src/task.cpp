@@ -73,6 +73,17 @@ void externalInputs(const sim::Readings& readings, TaskKind kind, sim::LightId t
     out[kConditional] = (kind == TaskKind::Phototaxis && target == sim::LightId::B) ? 1.0 : 0.0;
 }
 
+double lastTouchConditional(const double* external, double held)
+{
+    using namespace controller;
+    const double feedback = external[kFeedback];
+    if (feedback == 0.0) return held;  // no touch this step (a touch always comes with feedback +1 or -1)
+    const bool right = feedback > 0.0;
+    if (external[kContactA] > 0.5) return right ? 0.0 : 1.0;  // touched A: A if right, else B
+    if (external[kContactB] > 0.5) return right ? 1.0 : 0.0;  // touched B: B if right, else A
+    return held;
+}
+
 TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& context, std::uint64_t trialSeed,
                      StepObserver* observer)
 {
@@ -95,8 +106,13 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
     std::array<double, controller::kExternalInputCount> external{};
     if (observer) observer->onStart(world);
     double distanceSum = 0.0;
+    double held = 0.0;  // ConditionalSource::LastTouch: light A until the first touch says otherwise
     for (int t = 1; t <= task.steps; ++t) {
         externalInputs(world.sense(), task.kind, result.target, external.data());
+        if (context.conditional == ConditionalSource::LastTouch) {
+            held = lastTouchConditional(external.data(), held);
+            external[controller::kConditional] = held;
+        }
         const controller::ControlOutput output = controller::step(ctrl, state, external.data());
         const sim::StepEvents events = world.step({output.left, output.right});
         distanceSum += world.distanceToTarget();

@@ -1,6 +1,8 @@
 // tests/replay/reference_controllers_test.cpp: the hand-built reference controllers (evolution/reference_controllers.h).
 #include "evolution/reference_controllers.h"
 
+#include <array>
+
 #include <gtest/gtest.h>
 
 #include "common/error.h"
@@ -72,6 +74,49 @@ TEST(ReferenceControllers, OracleIsAtLeastAsGoodAsTheLearnerOnLearn)
     EXPECT_EQ(stationary, 0.0);
     EXPECT_GT(learner, 1.0);  // measured ~4.4
     EXPECT_GE(oracle, learner);
+}
+
+TEST(ReferenceControllers, LastTouchRuleFollowsTouchAndFeedback)
+{
+    std::array<double, controller::kExternalInputCount> in{};
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 0.0);  // no touch: held
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 1.0), 1.0);
+    in[controller::kContactA] = 1.0;
+    in[controller::kFeedback] = 1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 1.0), 0.0);  // right touch of A: A
+    in[controller::kFeedback] = -1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 1.0);  // wrong touch of A: B
+    in[controller::kContactA] = 0.0;
+    in[controller::kContactB] = 1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 1.0), 0.0);  // wrong touch of B: A
+    in[controller::kFeedback] = 1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 1.0);  // right touch of B: B
+}
+
+TEST(ReferenceControllers, IdealLearnerMakesAtMostOneWrongTouchAndBeatsTheLatch)
+{
+    const evolution::TaskConfig learn = evolution::defaultTask(evolution::TaskKind::Learning, 10);
+    const ReferenceController ideal = evolution::referenceController("ideal-learner");
+    EXPECT_TRUE(ideal.idealLearner);
+    EXPECT_FALSE(ideal.revealTarget);
+    evolution::TrialContext context;
+    context.task = learn;
+    for (std::uint64_t t = 0; t < 20; ++t) {
+        const TrialResult r = evolution::runReferenceTrial(ideal, {}, context, common::deriveSeed({6, t}));
+        // The first touch tells the target for good; the reflex may still brush the other light by accident.
+        EXPECT_LE(r.wrongTouches, 1 + r.rightTouches / 4) << "trial " << t;
+    }
+    EXPECT_GT(meanFitness(ideal, learn, 50), meanFitness(evolution::referenceController("learner"), learn, 50));
+}
+
+TEST(ReferenceControllers, IdealLearnerInFrontOfAnEvolvedPairNeedsAConditionalInput)
+{
+    const ReferenceController pair = evolution::referenceController("follower-avoid");
+    const ReferenceController ideal = evolution::withIdealLearner("run 0", pair.layout, pair.genome);
+    EXPECT_TRUE(ideal.idealLearner);
+    const ReferenceController latch = evolution::referenceController("learner");
+    // L1+L2+L3: L1's conditional comes from L3, so no layer reads the external slot.
+    EXPECT_THROW(evolution::withIdealLearner("run 0", latch.layout, latch.genome), common::Error);
 }
 
 TEST(ReferenceControllers, TrialTargetMatchesTheTrialsOwnDraw)

@@ -19,9 +19,11 @@ struct ReferenceController {
     controller::ControllerLayout layout;
     controller::ControllerGenome genome;
     bool revealTarget = false;           ///< the oracle: the true target reaches every conditional input slot
+    bool idealLearner = false;           ///< the ideal learner: the conditional input follows the last touch
+                                         ///< and its feedback (ConditionalSource::LastTouch)
 };
 
-/// "stationary", "random", "follower", "follower-avoid", "learner", "oracle".
+/// "stationary", "random", "follower", "follower-avoid", "learner" (the latch), "ideal-learner", "oracle".
 std::vector<std::string> referenceControllerNames();
 
 /// The reference named `name`. "random" draws a genome of `randomLayout` (a paper layout name) from an Rng
@@ -54,8 +56,14 @@ controller::ControllerGenome foldExternalInput(const controller::ControllerLayou
                                                const controller::ControllerGenome& genome, int externalIndex,
                                                double value);
 
+/// `layout` and `genome` (e.g. an evolved L1+L2) with the ideal learner in front: the conditional input follows
+/// the last touch and its feedback. Throws common::Error if no layer reads the external conditional input.
+ReferenceController withIdealLearner(const std::string& name, const controller::ControllerLayout& layout,
+                                     const controller::ControllerGenome& genome);
+
 /// Runs one trial of `reference` (with `lesioned` layers off): runTrial itself, except that for the oracle the
-/// genome first has its conditional input folded to the trial's true target (0 = A, 1 = B).
+/// genome first has its conditional input folded to the trial's true target (0 = A, 1 = B), and for an ideal
+/// learner the trial's conditional source is ConditionalSource::LastTouch.
 TrialResult runReferenceTrial(const ReferenceController& reference, const controller::PlasticityConfig& plasticity,
                               const TrialContext& context, std::uint64_t trialSeed,
                               const std::vector<bool>& lesioned = {}, StepObserver* observer = nullptr);

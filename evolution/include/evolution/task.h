@@ -65,11 +65,23 @@ public:
     virtual void onStep(const StepView& view) = 0;
 };
 
+/// Where the controller's external conditional input (controller::kConditional) comes from.
+enum class ConditionalSource {
+    Task,       ///< the task's rule (externalInputs): PHOTO gives the target, LEARN gives 0
+    LastTouch,  ///< SPEC section 7's ideal learner: 0 (light A) until a touch, then the target that touch and
+                ///< its feedback imply (touched light if +1, the other if -1), held until the next touch
+};
+
 /// Everything a trial needs besides the controller and the seed.
 struct TrialContext {
     sim::WorldConfig world;
     TaskConfig task;
+    ConditionalSource conditional = ConditionalSource::Task;  ///< LastTouch only for reference controllers
 };
+
+/// The last-touch rule of ConditionalSource::LastTouch, one step: given this step's external inputs (contact
+/// and feedback pulses) and the conditional held so far (0 = A, 1 = B), the conditional to use from now on.
+double lastTouchConditional(const double* external, double held);
 
 /// Builds the controller's external input vector (controller::ExternalInput order) from the readings.
 /// PHOTO: feedback 0 and the conditional input = 1 if the target is B; LEARN: conditional 0 (not given).

@@ -1,0 +1,86 @@
+// apps/analyze/main.cpp: the reproduction's analysis: `analyze report`, `analyze complete DIR`,
+// `analyze best-learner DIR`. All logic is in evolution/reproduction.h; this parses flags and prints.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "common/error.h"
+#include "evolution/reproduction.h"
+#include "evolution/study_folder.h"
+
+namespace {
+
+namespace po = boost::program_options;
+
+const char* kUsage =
+    "usage: analyze report --study DIR --docs DIR [--traces DIR --learner FILE] [--trials N] [--random-genomes N]\n"
+    "                      [--diagnostic-trials N] [--seed S] [--threads N] [--wall-seconds X]\n"
+    "       analyze complete DIR      exit 0 if the evolve output folder DIR has finished, else 1\n"
+    "       analyze best-learner DIR  print the stage-2-best.json of the layered run with the best LEARN re-test\n";
+
+int report(int argc, const char* const* argv)
+{
+    evolution::ReportOptions options;
+    po::options_description flags("analyze report");
+    flags.add_options()
+        ("help,h", "this text")
+        ("study", po::value<std::string>(&options.study)->required(), "scripts/reproduce.sh's --out folder")
+        ("docs", po::value<std::string>(&options.docs)->required(), "where results.md, results.json, data/, figures/ go")
+        ("traces", po::value<std::string>(&options.traces), "folder of replay --trace CSVs of --learner")
+        ("learner", po::value<std::string>(&options.learner), "the traced controller file")
+        ("trials", po::value<int>(&options.trials), "fresh trials per reference controller (default 500)")
+        ("random-genomes", po::value<int>(&options.randomGenomes), "random genomes per chance level (default 20)")
+        ("diagnostic-trials", po::value<int>(&options.diagnosticTrials), "trials of the ideal-learner diagnostic (default 500)")
+        ("seed", po::value<std::uint64_t>(&options.seed), "seed of the reference trials (default 2026)")
+        ("threads", po::value<int>(&options.threads), "worker threads (default 1)")
+        ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        if (vm.count("help")) {
+            std::printf("%s", kUsage);
+            return 0;
+        }
+        po::notify(vm);
+    } catch (const po::error& e) {
+        throw common::Error(std::string("report: ") + e.what());
+    }
+    if (options.threads < 1 || options.threads > 1024)
+        throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
+    if (options.traces.empty() != options.learner.empty())
+        throw common::Error("--traces and --learner go together (the traces are of the learner)");
+    std::printf("%s\n", evolution::writeReproductionReport(options).c_str());
+    return 0;
+}
+
+int run(int argc, char** argv)
+{
+    const std::string command = argc > 1 ? argv[1] : "";
+    if (command == "-h" || command == "--help") {
+        std::printf("%s", kUsage);
+        return 0;
+    }
+    if (command == "report") return report(argc - 1, argv + 1);
+    if (command == "complete" || command == "best-learner") {
+        if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
+        if (command == "complete") return evolution::studyFolderComplete(argv[2]) ? 0 : 1;
+        std::printf("%s\n", evolution::bestLearnerFile(argv[2]).c_str());
+        return 0;
+    }
+    throw common::Error(command.empty() ? "expected a command: report, complete or best-learner (see --help)"
+                                        : "unknown command '" + command + "': expected report, complete or best-learner");
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "analyze: %s\n", e.what());
+    }
+    return 2;
+}
