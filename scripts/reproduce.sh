@@ -84,12 +84,14 @@ evolve_one() {
     return
   fi
   local t0; t0=$(date +%s)
+  local log="$out/logs/$(echo "${dir#"$out"/}" | tr / _).log"
+  mkdir -p "$out/logs"
   if [ -f "$dir/manifest.json" ]; then
-    echo "== $dir: resuming"
-    "$evolve" --resume "$dir" --threads "$threads" --quiet --no-plot
+    echo "== $dir: resuming (log $log)"
+    "$evolve" --resume "$dir" --threads "$threads" --quiet --no-plot >> "$log"
   else
-    echo "== $dir: evolve $*"
-    "$evolve" "$@" --out "$dir" --threads "$threads" --quiet --no-plot --force
+    echo "== $dir: evolve $* (log $log)"
+    "$evolve" "$@" --out "$dir" --threads "$threads" --quiet --no-plot --force > "$log"
   fi
   echo "   $dir: $(( $(date +%s) - t0 )) s"
 }
