@@ -107,28 +107,41 @@ std::vector<Obstacle> placeObstacles(const WorldConfig& config, common::Rng& rng
 std::array<Vec2, 2> placeLights(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
                                 const std::optional<Vec2>& robot, common::Rng& rng)
 {
+    // Light A is drawn first and B around it. The region 15 cm clear of every obstacle can be a few small
+    // patches, so an A can leave no spot for B 30 cm away (and 15 cm from the robot): then every try of B fails
+    // although the pair can be placed. Such a pair is redrawn, A too, up to kPairRounds rounds. The first
+    // round's draws are exactly those of a single round, so every layout that placed before is unchanged;
+    // only what used to be an error (seen once in 10 runs of E1, in a relocation) now places.
+    constexpr int kPairRounds = 100;
     std::array<Vec2, 2> lights{};
     const double c = config.lightClearance;
     const std::vector<PreparedRect> rects = prepare(obstacles);
-    for (int i = 0; i < 2; ++i) {
-        bool ok = false;
-        for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
-            const Vec2 p{rng.uniform(c, config.arenaWidth - c), rng.uniform(c, config.arenaHeight - c)};
-            ok = 2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight &&
-                 (i == 0 || farFrom(p, lights[0], config.lightSeparation)) &&
-                 (!robot || farFrom(p, *robot, config.robotLightDistance)) && clearOf(p, rects, c);
-            if (ok) lights[static_cast<std::size_t>(i)] = p;
-        }
-        if (!ok) {
+    for (int round = 0;; ++round) {
+        bool placed = true;
+        for (int i = 0; i < 2 && placed; ++i) {
+            bool ok = false;
+            for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
+                const Vec2 p{rng.uniform(c, config.arenaWidth - c), rng.uniform(c, config.arenaHeight - c)};
+                ok = 2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight &&
+                     (i == 0 || farFrom(p, lights[0], config.lightSeparation)) &&
+                     (!robot || farFrom(p, *robot, config.robotLightDistance)) && clearOf(p, rects, c);
+                if (ok) lights[static_cast<std::size_t>(i)] = p;
+            }
+            if (ok) continue;
+            if (i == 1 && round + 1 < kPairRounds) {
+                placed = false;  // B found no spot around this A: redraw the pair
+                continue;
+            }
             std::string what = std::string(lightName(i)) + " at least world.lightClearance = " + num(c) +
                                " cm from walls and obstacles";
             if (i == 1) what += ", world.lightSeparation = " + num(config.lightSeparation) + " cm from light A";
             if (robot) what += " and world.robotLightDistance = " + num(config.robotLightDistance) + " cm from the robot";
+            if (i == 1) what += " (light A redrawn " + std::to_string(kPairRounds) + " times)";
             fail(what, config,
                  "lower world.lightClearance, world.lightSeparation, world.robotLightDistance or world.obstacleCount");
         }
+        if (placed) return lights;
     }
-    return lights;
 }
 
 Pose placeRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacles,

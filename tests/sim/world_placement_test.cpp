@@ -166,6 +166,21 @@ TEST(WorldPlacement, UnsatisfiableLightSeparationFailsClearly)
     EXPECT_NE(message.find("world.lightSeparation = 200"), std::string::npos) << message;
 }
 
+TEST(WorldPlacement, ALightAThatLeavesNoRoomForBIsRedrawn)
+{
+    // With 60 cm between the lights, an A in the middle of the 70 x 70 cm region 15 cm from the walls leaves no
+    // spot for B; a single round of draws failed for many seeds (an error that also hit E1, in a relocation).
+    sim::WorldConfig c;
+    c.obstacleCount = 0;
+    c.lightSeparation = 60.0;
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+        sim::World world(c, seed, {});
+        const sim::Vec2 a = world.light(sim::LightId::A);
+        const sim::Vec2 b = world.light(sim::LightId::B);
+        EXPECT_GE(std::hypot(a.x - b.x, a.y - b.y), 60.0) << "seed " << seed;
+    }
+}
+
 TEST(WorldPlacement, UnsatisfiableRobotDistanceFailsClearly)
 {
     sim::WorldConfig c;
