@@ -98,13 +98,15 @@ evolve_one() {
 
 # 1. The main study: every experiment of SPEC section 2 with its preset (SPEC defaults, seed 1, 10 runs).
 #    E5 (preset layered) is not run on its own: the merging presets run the same three stages from the same seeds
-#    before their merging stage, so E5 is read from main/merging's stages 0-2 (analyze checks them bit for bit
-#    against main/merging-connections'). That saves 120 million robot steps.
+#    before their merging stage, so E5 is read from main/merging's stages 0-2, and E6b's job takes those three
+#    stages over from E6a's (evolve --fork-from: bit for bit what running them again gives, tested). That saves
+#    240 million robot steps.
 experiments=(monolithic monolithic-biased monolithic-phototaxis-obstacles monolithic-phototaxis incremental
-             modularised modularised-learning merging merging-connections)
+             modularised modularised-learning merging)
 for name in "${experiments[@]}"; do
   evolve_one "$out/main/$name" --experiment "$name" "${scale[@]}"
 done
+evolve_one "$out/main/merging-connections" --experiment merging-connections --fork-from "$out/main/merging" "${scale[@]}"
 
 # 2. Sensitivity studies on E1 and E5, one choice at a time (labelled; SPEC section 3 and 7).
 variants=(  # most informative first: with too little time, the last ones are the ones missing

@@ -1,6 +1,7 @@
 // apps/evolve/main.cpp: `evolve` parses flags, resolves the experiment, and runs the job into its folder.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -77,6 +78,17 @@ int newJob(const evolve::Options& options)
     manifest.threads = options.threads;
     manifest.commandLine = options.commandLine;
     evolution::saveManifest(dir, manifest);
+    if (!options.forkFrom.empty()) {
+        // The source job's runs, after the stages the two experiments share, become this job's checkpoints.
+        const evolution::Manifest source = evolution::loadManifest(options.forkFrom);
+        const evolution::ExperimentConfig sourceExperiment = evolution::experimentFromJson(
+            source.experiment, (std::filesystem::path(options.forkFrom) / "manifest.json").string() + ": experiment");
+        if (source.endTime.empty()) throw common::Error("--fork-from " + options.forkFrom + ": the job has not finished");
+        const int shared = evolution::sharedStages(sourceExperiment, resolved.experiment);
+        const int stages = options.forkStages.value_or(
+            std::min(shared, static_cast<int>(resolved.experiment.stages.size()) - 1));
+        evolution::forkRuns(sourceExperiment, options.forkFrom, resolved.experiment, stages, dir);
+    }
     return runJob(options, dir, manifest, resolved.experiment, resolved.baseLayers);
 }
 

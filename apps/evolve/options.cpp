@@ -55,6 +55,10 @@ Options parseOptions(int argc, char** argv)
          "layer files (layer-<name>.json) that replace and freeze the layers of those names in the first stage")
         ("out", po::value<std::string>(&options.out), "output folder (default: results/<experiment>-<UTC time>)")
         ("resume", po::value<std::string>(&options.resume), "continue the job in DIR from its checkpoints")
+        ("fork-from", po::value<std::string>(&options.forkFrom),
+         "start each run from the finished job DIR's run after the stages both experiments share (bit for bit what "
+         "a run from scratch gives, without recomputing them)")
+        ("fork-stages", po::value<int>(), "with --fork-from: take over this many stages (default: all shared but the last)")
         ("force", "overwrite an existing output folder")
         ("dry-run", "print the resolved configuration as JSON and exit")
         ("quiet", "print only errors and the final summary")
@@ -85,6 +89,7 @@ Options parseOptions(int argc, char** argv)
     copyIfGiven(vm, "trials", options.trials);
     copyIfGiven(vm, "mutation-rate", options.mutationRate);
     copyIfGiven(vm, "retest-trials", options.retestTrials);
+    copyIfGiven(vm, "fork-stages", options.forkStages);
     if (options.help) return options;
 
     const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
@@ -94,6 +99,9 @@ Options parseOptions(int argc, char** argv)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
     if (vm.count("stop-after-generations") && options.stopAfterGenerations < 1)
         throw common::Error("--stop-after-generations " + std::to_string(options.stopAfterGenerations) + ": expected >= 1");
+    if (options.forkStages && options.forkFrom.empty()) throw common::Error("--fork-stages needs --fork-from DIR");
+    if (!options.forkFrom.empty() && (!options.resume.empty() || !options.baseLayers.empty()))
+        throw common::Error("--fork-from cannot be combined with --resume or --base-layers");
     if (!options.resume.empty()) {
         // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
         for (const auto& [name, value] : vm) {

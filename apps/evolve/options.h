@@ -23,6 +23,8 @@ struct Options {
     std::string config;                       ///< --config FILE
     std::string out;                          ///< --out DIR
     std::string resume;                       ///< --resume DIR
+    std::string forkFrom;                     ///< --fork-from DIR: take over DIR's finished leading stages
+    std::optional<int> forkStages;            ///< --fork-stages K (default: every shared stage but the last)
     std::optional<int> runs;
     std::optional<std::uint64_t> seed;
     std::optional<int> generations;           ///< every stage

@@ -1,6 +1,7 @@
 // evolution/src/job.cpp: scheduling the runs of a job over threads; each run's files come from reporters.
 #include "evolution/job.h"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <filesystem>
@@ -92,6 +93,61 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
         } else {
             states.push_back(startRunWithBaseLayers(recorded, r, baseLayers));
         }
+    }
+    return states;
+}
+
+int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target)
+{
+    const nlohmann::json a = toJson(source);
+    const nlohmann::json b = toJson(target);
+    for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+        if (a.value(key, nlohmann::json()) != b.value(key, nlohmann::json())) return 0;
+    int shared = 0;
+    while (shared < static_cast<int>(a["stages"].size()) && shared < static_cast<int>(b["stages"].size()) &&
+           a["stages"][static_cast<std::size_t>(shared)] == b["stages"][static_cast<std::size_t>(shared)])
+        ++shared;
+    return shared;
+}
+
+std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string& sourceDir,
+                               const ExperimentConfig& target, int stages, const std::string& dir)
+{
+    const int shared = sharedStages(source, target);
+    const int limit = std::min(shared, static_cast<int>(target.stages.size()) - 1);
+    if (stages < 1 || stages > limit)
+        throw common::Error("--fork-from " + sourceDir + ": can take over " + std::to_string(limit) +
+                            " stage(s) (the experiments share " + std::to_string(shared) + "), asked for " +
+                            std::to_string(stages));
+    std::vector<RunState> states;
+    for (int r = 0; r < target.runs; ++r) {
+        const std::string path = checkpointPath(runFolderPath(sourceDir, r));
+        const RunState finished = loadCheckpoint(path, source);
+        if (finished.run != r || static_cast<int>(finished.finished.size()) < stages)
+            throw common::Error(path + ": run " + std::to_string(finished.run) + " has finished " +
+                                std::to_string(finished.finished.size()) + " stage(s), expected run " +
+                                std::to_string(r) + " with at least " + std::to_string(stages));
+        RunState state;
+        state.run = r;
+        state.seed = finished.seed;
+        state.stage = stages;
+        state.generation = 0;
+        state.finished.assign(finished.finished.begin(), finished.finished.begin() + stages);
+        for (const GenerationStats& row : finished.history) {
+            if (row.stage >= stages) continue;
+            state.history.push_back(row);
+            state.evaluations = row.evaluations;
+        }
+        // The files the taken-over stages would have written.
+        const std::string runDir = runFolderPath(dir, r);
+        std::error_code ec;
+        fs::create_directories(runDir, ec);
+        if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
+        for (const StageResult& result : state.finished)
+            saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));
+        CsvReporter(target, generationsCsvPath(runDir)).write(state);
+        saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
+        states.push_back(std::move(state));
     }
     return states;
 }

@@ -24,6 +24,18 @@ struct JobOptions {
 std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers,
                                       const std::string& dir);
 
+/// How many leading stages `source` and `target` share, run for run: 0 unless seed, runs, GA, world, plasticity
+/// and layout options are equal; then the count of leading stages whose configurations are equal.
+int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target);
+
+/// A new job forked from a finished one (evolve --fork-from): each run's state is SRC's run after its first
+/// `stages` stages (results, best genomes, history), about to start stage `stages` of `target`. Since every seed is
+/// derived, the forked runs end bit for bit where `target` run from scratch would. Writes each run's
+/// stage-<k>-best.json (k < stages), generations.csv and checkpoint.json into DIR. Throws common::Error naming the folder or the
+/// checkpoint if SRC is not finished, or if `stages` is not in 1..min(sharedStages, target stages - 1).
+std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string& sourceDir,
+                               const ExperimentConfig& target, int stages, const std::string& dir);
+
 /// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
 /// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With at least `threads` unfinished
 /// runs, `threads` runs go side by side, each with a serial evaluator; otherwise they go one after another on
