@@ -247,6 +247,8 @@ ReferenceScores scoreReferences(const Study& study, const ReportOptions& options
     for (const char* key : {"photo-free", "photo-obstacles", "learning", "learning-biased"}) {
         const TaskConfig task = taskOf(key);
         for (const std::string& name : referenceNames()) {
+            // The learners replace the conditional input, so in PHOTO (no feedback) they ignore the task's target.
+            if (task.kind == TaskKind::Phototaxis && (name == "learner" || name == "ideal-learner")) continue;
             const ReferenceController reference = referenceController(name);
             scores.byTask[key][name] = scoreReference(reference, base.plasticity, stageContext(base, task), options.trials,
                                                       common::deriveSeed({options.seed, 1}), options.threads);
@@ -477,9 +479,13 @@ std::string referenceTable(const ReferenceScores& refs, json& out)
     for (const auto& [task, byName] : refs.byTask) {
         md << "| " << task << " | ";
         for (const std::string& name : referenceNames()) {
-            const TrialScore& s = byName.at(name);
-            md << fmt(s.mean) << " / " << fmt(s.worstOf5Mean) << " | ";
-            out[task][name] = scoreJson(s);
+            const auto found = byName.find(name);
+            if (found == byName.end()) {
+                md << "n/a | ";
+                continue;
+            }
+            md << fmt(found->second.mean) << " / " << fmt(found->second.worstOf5Mean) << " | ";
+            out[task][name] = scoreJson(found->second);
         }
         md << "\n";
     }
@@ -829,7 +835,9 @@ std::string writeReproductionReport(const ReportOptions& options)
     md << "\n## Reference controllers (chance levels and ceilings)\n\n"
        << options.trials << " fresh trials each, mean / worst-of-5 mean; seed " << options.seed
        << ". `learner` is SPEC section 5's latch (flips on any wrong touch), `ideal-learner` the last-touch rule "
-          "in front of the follower and the reflex, `oracle` is told the target.\n\n"
+          "in front of the follower and the reflex, `oracle` is told the target; on LEARN, `follower` and "
+          "`follower-avoid` always seek light A (their conditional input is 0). The learners are n/a on PHOTO: they "
+          "replace the conditional input that carries the target there.\n\n"
        << referenceTable(refs, refJson);
     results["references"] = refJson;
     json chanceJson;
@@ -853,17 +861,18 @@ std::string writeReproductionReport(const ReportOptions& options)
     md << "\n## The learning layer of one evolved controller (paper 3.2.4)\n\n" << learningLayerSection(options, learning);
     results["learningLayer"] = learning;
 
-    // Determinism across presets: both merging presets run E5's three stages from the same seeds first; E5 is
-    // read from the merging job, so its stages must equal the merging-connections job's.
+    // E5 is read from the merging job's stages 0-2, and the merging-connections job took them over from it
+    // (evolve --fork-from, tested bit for bit against a run from scratch): both E6 conditions start from the
+    // same E5.3 bests. Checked here on the files.
     md << "\n## Consistency: E5 = stages 0-2 of the merging jobs\n\n";
     bool identical = true;
     for (int s = 0; s < 3; ++s)
-        for (const char* metric : {"best_fitness", "final_mean", "retest.learning.mean"})
-            if (s == 2 || std::string(metric) != "retest.learning.mean")
-                identical = identical && folderOf(study, "merging-connections").metric(s, metric) == e5.metric(s, metric);
-    md << (identical ? "Identical: every run's stage 0-2 best fitness, final mean and (stage 2) re-test in E6a's and "
-                       "E6b's jobs are equal bit for bit; E5 is read from the merging job's stages 0-2, and E6a and "
-                       "E6b start from the same E5.3 bests.\n"
+        for (const char* metric : {"best_fitness", "final_mean"})
+            identical = identical && folderOf(study, "merging-connections").metric(s, metric) == e5.metric(s, metric);
+    md << (identical ? "E5 is read from the E6a job's stages 0-2 (the layered preset's three stages, same seeds); the "
+                       "E6b job took these stages over (`evolve --fork-from`, bit for bit what running them again gives: "
+                       "test JobFork.ForkedRunsEndBitForBitWhereARunFromScratchEnds). Every run's stage 0-2 best and "
+                       "final mean are equal in both jobs, so E6a and E6b start from the same E5.3 bests.\n"
                      : "**Not identical**: the two merging jobs' first three stages differ.\n");
     results["e6StartsFromE5"] = identical;
 

@@ -97,8 +97,11 @@ TEST(Reproduction, ComparisonsRunTheRightTest)
     EXPECT_TRUE(mw.agrees);
     EXPECT_EQ(mw.result.statistic, 100.0);  // every pair a_i > b_j
     EXPECT_LT(mw.result.pValue, 0.001);
-    const Comparison paired = evolution::comparePaired("a vs b", "a > b", "x", high, low, Expectation::Greater);
+    std::vector<double> shifted = low;
+    for (std::size_t i = 0; i < shifted.size(); ++i) shifted[i] += static_cast<double>(i) + 1.0;  // distinct gains
+    const Comparison paired = evolution::comparePaired("a vs b", "a > b", "x", shifted, low, Expectation::Greater);
     EXPECT_TRUE(paired.agrees);
+    EXPECT_TRUE(paired.result.exact);
     EXPECT_NEAR(paired.result.pValue, 2.0 / 1024.0, 1e-12);  // all ten differences positive, exact
     const Comparison zero = evolution::compareToValue("a vs 0", "= 0", "x", low, 4.5, Expectation::NotDifferent);
     EXPECT_TRUE(zero.agrees);

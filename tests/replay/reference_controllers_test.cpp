@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
+#include "sim/world.h"
 
 namespace {
 
@@ -93,19 +94,44 @@ TEST(ReferenceControllers, LastTouchRuleFollowsTouchAndFeedback)
     EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 1.0);  // right touch of B: B
 }
 
-TEST(ReferenceControllers, IdealLearnerMakesAtMostOneWrongTouchAndBeatsTheLatch)
+TEST(ReferenceControllers, IdealLearnerKnowsTheTargetFromTheFirstTouchOnAndBeatsTheLatch)
 {
+    // The target is fixed within a trial, so from the step that senses the first touch on, the conditional
+    // input the ideal learner feeds L1 is the true target: 0 for A, 1 for B (and 0, light A, before).
+    class Check : public evolution::StepObserver {
+    public:
+        void onStep(const evolution::StepView& view) override
+        {
+            const double c = view.external[controller::kConditional];
+            if (touched) {
+                ++checked;
+                mismatches += c != (target == sim::LightId::B ? 1.0 : 0.0);
+            } else {
+                mismatches += c != 0.0;
+            }
+            touched = touched || view.world->rightTouches() + view.world->wrongTouches() > 0;
+        }
+        sim::LightId target = sim::LightId::A;
+        bool touched = false;
+        int checked = 0;
+        int mismatches = 0;
+    };
     const evolution::TaskConfig learn = evolution::defaultTask(evolution::TaskKind::Learning, 10);
     const ReferenceController ideal = evolution::referenceController("ideal-learner");
     EXPECT_TRUE(ideal.idealLearner);
     EXPECT_FALSE(ideal.revealTarget);
     evolution::TrialContext context;
     context.task = learn;
+    int checked = 0;
     for (std::uint64_t t = 0; t < 20; ++t) {
-        const TrialResult r = evolution::runReferenceTrial(ideal, {}, context, common::deriveSeed({6, t}));
-        // The first touch tells the target for good; the reflex may still brush the other light by accident.
-        EXPECT_LE(r.wrongTouches, 1 + r.rightTouches / 4) << "trial " << t;
+        const std::uint64_t seed = common::deriveSeed({6, t});
+        Check check;
+        check.target = evolution::trialTarget(context, seed);
+        evolution::runReferenceTrial(ideal, {}, context, seed, {}, &check);
+        EXPECT_EQ(check.mismatches, 0) << "trial " << t;
+        checked += check.checked;
     }
+    EXPECT_GT(checked, 1000);  // most of the 20 x 400 steps come after a touch
     EXPECT_GT(meanFitness(ideal, learn, 50), meanFitness(evolution::referenceController("learner"), learn, 50));
 }
 
