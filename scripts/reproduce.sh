@@ -3,12 +3,14 @@
 # the sensitivity studies, the re-tests, reference controllers, statistics, figures and generated tables.
 #
 #   scripts/reproduce.sh [--tiny] [--fresh] [--out DIR] [--docs DIR] [--threads N] [--sensitivity-runs N]
-#                        [--no-sensitivity] [--bin DIR] [--no-build]
+#                        [--no-sensitivity] [--analysis-only] [--bin DIR] [--no-build]
 #
 # The shell only orchestrates: evolution is `evolve`, figures are `plot`, traces are `replay --trace`, and every
 # number of the tables comes from `analyze` (apps/analyze over evolution/reproduction.h).
 # An output folder that is already complete is kept (so an interrupted regeneration continues where it stopped);
 # one that exists but is unfinished is resumed from its checkpoints. --fresh deletes --out first (from scratch).
+# --analysis-only starts no evolve job: figures, traces and tables from the complete folders in --out (sensitivity
+# variants whose folders are missing or unfinished are left out of the tables).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -20,6 +22,7 @@ docs=""
 threads=2
 sens_runs=5
 sensitivity=1
+evolve_jobs=1
 bin=""
 build=1
 usage() { sed -n '4,6p' "$0" | sed 's/^# \{0,3\}//'; }
@@ -32,6 +35,7 @@ while [ $# -gt 0 ]; do
     --threads) threads="${2:?--threads needs a number}"; shift ;;
     --sensitivity-runs) sens_runs="${2:?--sensitivity-runs needs a number}"; shift ;;
     --no-sensitivity) sensitivity=0 ;;
+    --analysis-only) evolve_jobs=0 ;;
     --bin) bin="${2:?--bin needs a folder}"; shift ;;
     --no-build) build=0 ;;
     -h|--help) usage; exit 0 ;;
@@ -83,6 +87,10 @@ evolve_one() {
     echo "== $dir: complete, kept"
     return
   fi
+  if [ "$evolve_jobs" = 0 ]; then
+    echo "== $dir: not complete, skipped (--analysis-only)"
+    return
+  fi
   local t0; t0=$(date +%s)
   local log="$out/logs/$(echo "${dir#"$out"/}" | tr / _).log"
   mkdir -p "$out/logs"
@@ -131,6 +139,7 @@ fi
 # 3. Figures, drawn by the project's own plot command from each folder's generations.csv.
 for dir in "$out"/main/* "$out"/sensitivity/*; do
   [ -d "$dir" ] || continue
+  "$analyze" complete "$dir" || continue
   "$plot" "$dir" >/dev/null
 done
 

@@ -209,6 +209,8 @@ std::vector<double> neutralConnectionDrift(const ExperimentConfig& experiment, i
 
 namespace {
 
+constexpr int kSwitchWindow = 10;  // steps after the first wrong touch in which a switch must show
+
 void addTo(OutputPhase& phase, double value)
 {
     if (phase.steps == 0) {
@@ -263,7 +265,8 @@ LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvT
         int wrong = 0;
         double atWrong = 0.0;       // the output in the row of the first wrong touch (not yet sensed)
         bool firstWrongSeen = false;
-        int switchCheckIn = 0;      // rows until the switch is checked (the latch settles within two steps)
+        int switchCheckIn = 0;      // rows left in the window after the first wrong touch
+        double windowMax = -std::numeric_limits<double>::infinity();
         int lineNumber = 1;
         while (std::getline(in, line)) {
             ++lineNumber;
@@ -282,7 +285,10 @@ LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvT
             } catch (const std::exception&) {
                 throw common::Error(source + ":" + std::to_string(lineNumber) + ": expected numbers");
             }
-            if (switchCheckIn > 0 && --switchCheckIn == 0) analysis.switched += (atWrong < 0.5 && output > 0.5) ? 1 : 0;
+            if (switchCheckIn > 0) {
+                windowMax = std::max(windowMax, output);
+                if (--switchCheckIn == 0) analysis.switched += (atWrong < 0.5 && windowMax > 0.5) ? 1 : 0;
+            }
             switch (phase) {
             case Phase::Default: addTo(analysis.beforeFirstTouch, output); break;
             case Phase::AfterWrong: addTo(analysis.afterWrongTouch, output); break;
@@ -293,7 +299,7 @@ LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvT
                 if (!firstWrongSeen) {
                     firstWrongSeen = true;
                     atWrong = output;
-                    switchCheckIn = 2;
+                    switchCheckIn = kSwitchWindow;
                     ++analysis.trialsWithWrongTouch;
                 }
             } else if (rowRight > right) {
@@ -302,6 +308,7 @@ LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvT
             right = rowRight;
             wrong = rowWrong;
         }
+        if (switchCheckIn > 0) analysis.switched += (atWrong < 0.5 && windowMax > 0.5) ? 1 : 0;  // trace ended first
         analysis.rightTouches += right;
         analysis.wrongTouches += wrong;
         ++analysis.trials;

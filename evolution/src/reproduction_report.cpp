@@ -584,7 +584,7 @@ std::string learningLayerSection(const ReportOptions& options, json& out)
     phase("after a wrong touch (until the next touch)", a.afterWrongTouch);
     phase("after a right touch (until the next touch)", a.afterRightTouch);
     md << "\nTrials with a wrong touch: " << a.trialsWithWrongTouch << " of " << a.trials
-       << "; in " << a.switched << " of them the output went from below 0.5 to above 0.5 within two steps of the "
+       << "; in " << a.switched << " of them the output went from below 0.5 to above 0.5 within 10 steps of the "
        << "first wrong touch. Touches: " << a.rightTouches << " right, " << a.wrongTouches << " wrong.\n\n";
     // The layer's genome: which synapses are plastic, with which rule.
     const controller::LayerGenome& layer = file.genome.layers[static_cast<std::size_t>(l3)];

@@ -131,7 +131,8 @@ TEST(Reproduction, NeutralDriftOfTheRealOperatorApproachesFive)
 
 TEST(Reproduction, LearningTraceAnalysisSplitsThePhasesAtTouches)
 {
-    // Output 0 until the wrong touch counted in row 3 is sensed (row 4 on), then ~0.9; a right touch in row 6.
+    // Output 0 until the wrong touch counted in row 3 is sensed (row 4 on), then ~0.9; a right touch in row 6;
+    // the trace ends within the 10-step switch window, so the switch is counted from the rows there are.
     const std::string trace =
         "time,learning_out0,right_touches,wrong_touches\n"
         "0.1,0.01,0,0\n0.2,0.02,0,0\n0.3,0.03,0,1\n0.4,0.8,0,1\n0.5,0.9,0,1\n0.6,0.9,1,1\n0.7,0.95,1,1\n";

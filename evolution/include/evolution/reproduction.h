@@ -99,7 +99,7 @@ struct OutputPhase {
 struct LearningTraceAnalysis {
     int trials = 0;
     int trialsWithWrongTouch = 0;
-    int switched = 0;                 ///< trials whose output was < 0.5 at the first wrong touch and > 0.5 two steps on
+    int switched = 0;                 ///< trials whose output was < 0.5 at the first wrong touch and > 0.5 within 10 steps
     int rightTouches = 0;
     int wrongTouches = 0;
     OutputPhase beforeFirstTouch;     ///< the default output (steps up to and including the first touch)
