@@ -126,6 +126,8 @@ variants=(  # most informative first: with too little time, the last ones are th
   "mutation-0.1|--mutation-rate 0.1"
   "mutation-0.02|--mutation-rate 0.02"
 )
+# The tiny configuration runs two variants: enough to exercise the path, quick enough for ctest.
+if [ "$tiny" = 1 ]; then variants=("${variants[@]:0:2}"); fi
 if [ "$sensitivity" = 1 ]; then
   for variant in "${variants[@]}"; do
     label="${variant%%|*}"
