@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include "common/error.h"
 #include "evolution/fitness_plot.h"
+#include "evolution/job.h"
 #include "evolution/json_io.h"
 #include "version.h"
 
@@ -42,6 +44,17 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     manifest.ranks = ranks;
     manifest.commandLine = options.commandLine;
     evolution::saveManifest(job.dir, manifest);
+    if (!options.forkFrom.empty()) {
+        // The source job's runs, after the stages the two experiments share, become this job's checkpoints.
+        const evolution::Manifest source = evolution::loadManifest(options.forkFrom);
+        const evolution::ExperimentConfig sourceExperiment = evolution::experimentFromJson(
+            source.experiment, (std::filesystem::path(options.forkFrom) / "manifest.json").string() + ": experiment");
+        if (source.endTime.empty()) throw common::Error("--fork-from " + options.forkFrom + ": the job has not finished");
+        const int shared = evolution::sharedStages(sourceExperiment, resolved.experiment);
+        const int stages = options.forkStages.value_or(
+            std::min(shared, static_cast<int>(resolved.experiment.stages.size()) - 1));
+        evolution::forkRuns(sourceExperiment, options.forkFrom, resolved.experiment, stages, job.dir);
+    }
     job.experiment = resolved.experiment;
     job.baseLayers = resolved.baseLayers;
     return job;

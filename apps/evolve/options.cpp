@@ -52,12 +52,17 @@ Options parseOptions(int argc, char** argv)
         ("population", po::value<int>(), "population size (ga.population)")
         ("trials", po::value<int>(), "trials per genome and generation (ga.trials)")
         ("mutation-rate", po::value<double>(), "per-field mutation probability (ga.mutationRate)")
+        ("retest-trials", po::value<int>(), "trials of every stage's re-tests (retests.N.trials)")
         ("set", po::value<std::vector<std::string>>(&options.settings)->composing(),
          "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")
         ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->multitoken(),
          "layer files (layer-<name>.json) that replace and freeze the layers of those names in the first stage")
         ("out", po::value<std::string>(&options.out), "output folder (default: results/<experiment>-<UTC time>)")
         ("resume", po::value<std::string>(&options.resume), "continue the job in DIR from its checkpoints")
+        ("fork-from", po::value<std::string>(&options.forkFrom),
+         "start each run from the finished job DIR's run after the stages both experiments share (bit for bit what "
+         "a run from scratch gives, without recomputing them)")
+        ("fork-stages", po::value<int>(), "with --fork-from: take over this many stages (default: all shared but the last)")
         ("force", "overwrite an existing output folder")
         ("dry-run", "print the resolved configuration as JSON and exit")
         ("quiet", "print only errors and the final summary")
@@ -90,6 +95,8 @@ Options parseOptions(int argc, char** argv)
     copyIfGiven(vm, "population", options.population);
     copyIfGiven(vm, "trials", options.trials);
     copyIfGiven(vm, "mutation-rate", options.mutationRate);
+    copyIfGiven(vm, "retest-trials", options.retestTrials);
+    copyIfGiven(vm, "fork-stages", options.forkStages);
     if (options.help) return options;
 
     const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
@@ -112,6 +119,9 @@ Options parseOptions(int argc, char** argv)
     }
     if (vm.count("stop-after-generations") && options.stopAfterGenerations < 1)
         throw common::Error("--stop-after-generations " + std::to_string(options.stopAfterGenerations) + ": expected >= 1");
+    if (options.forkStages && options.forkFrom.empty()) throw common::Error("--fork-stages needs --fork-from DIR");
+    if (!options.forkFrom.empty() && (!options.resume.empty() || !options.baseLayers.empty()))
+        throw common::Error("--fork-from cannot be combined with --resume or --base-layers");
     if (!options.resume.empty()) {
         // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
         for (const auto& [name, value] : vm) {
@@ -148,6 +158,15 @@ ResolvedExperiment resolveExperiment(const Options& options)
     if (options.generations) {
         for (std::size_t s = 0; s < document["stages"].size(); ++s)
             settings.push_back(assignment("stages." + std::to_string(s) + ".generations", *options.generations));
+    }
+    if (options.retestTrials) {
+        for (std::size_t s = 0; s < document["stages"].size(); ++s) {
+            const nlohmann::json& stage = document["stages"][s];
+            const std::size_t count = stage.contains("retests") ? stage["retests"].size() : 0;
+            for (std::size_t k = 0; k < count; ++k)
+                settings.push_back(assignment("stages." + std::to_string(s) + ".retests." + std::to_string(k) + ".trials",
+                                              *options.retestTrials));
+        }
     }
     settings.insert(settings.end(), options.settings.begin(), options.settings.end());
     for (const std::string& setting : settings) evolution::applySetting(document, setting);

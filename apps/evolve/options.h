@@ -23,12 +23,15 @@ struct Options {
     std::string config;                       ///< --config FILE
     std::string out;                          ///< --out DIR
     std::string resume;                       ///< --resume DIR
+    std::string forkFrom;                     ///< --fork-from DIR: take over DIR's finished leading stages
+    std::optional<int> forkStages;            ///< --fork-stages K (default: every shared stage but the last)
     std::optional<int> runs;
     std::optional<std::uint64_t> seed;
     std::optional<int> generations;           ///< every stage
     std::optional<int> population;
     std::optional<int> trials;
     std::optional<double> mutationRate;
+    std::optional<int> retestTrials;          ///< every retest of every stage
     std::vector<std::string> settings;        ///< --set key.path=value, in order
     std::vector<std::string> baseLayers;      ///< --base-layers FILE...
     int threads = 1;                          ///< --threads, default: all cores

@@ -1,11 +1,14 @@
 // tests/replay/reference_controllers_test.cpp: the hand-built reference controllers (evolution/reference_controllers.h).
 #include "evolution/reference_controllers.h"
 
+#include <array>
+
 #include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
+#include "sim/world.h"
 
 namespace {
 
@@ -72,6 +75,74 @@ TEST(ReferenceControllers, OracleIsAtLeastAsGoodAsTheLearnerOnLearn)
     EXPECT_EQ(stationary, 0.0);
     EXPECT_GT(learner, 1.0);  // measured ~4.4
     EXPECT_GE(oracle, learner);
+}
+
+TEST(ReferenceControllers, LastTouchRuleFollowsTouchAndFeedback)
+{
+    std::array<double, controller::kExternalInputCount> in{};
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 0.0);  // no touch: held
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 1.0), 1.0);
+    in[controller::kContactA] = 1.0;
+    in[controller::kFeedback] = 1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 1.0), 0.0);  // right touch of A: A
+    in[controller::kFeedback] = -1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 1.0);  // wrong touch of A: B
+    in[controller::kContactA] = 0.0;
+    in[controller::kContactB] = 1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 1.0), 0.0);  // wrong touch of B: A
+    in[controller::kFeedback] = 1.0;
+    EXPECT_EQ(evolution::lastTouchConditional(in.data(), 0.0), 1.0);  // right touch of B: B
+}
+
+TEST(ReferenceControllers, IdealLearnerKnowsTheTargetFromTheFirstTouchOnAndBeatsTheLatch)
+{
+    // The target is fixed within a trial, so from the step that senses the first touch on, the conditional
+    // input the ideal learner feeds L1 is the true target: 0 for A, 1 for B (and 0, light A, before).
+    class Check : public evolution::StepObserver {
+    public:
+        void onStep(const evolution::StepView& view) override
+        {
+            const double c = view.external[controller::kConditional];
+            if (touched) {
+                ++checked;
+                mismatches += c != (target == sim::LightId::B ? 1.0 : 0.0);
+            } else {
+                mismatches += c != 0.0;
+            }
+            touched = touched || view.world->rightTouches() + view.world->wrongTouches() > 0;
+        }
+        sim::LightId target = sim::LightId::A;
+        bool touched = false;
+        int checked = 0;
+        int mismatches = 0;
+    };
+    const evolution::TaskConfig learn = evolution::defaultTask(evolution::TaskKind::Learning, 10);
+    const ReferenceController ideal = evolution::referenceController("ideal-learner");
+    EXPECT_TRUE(ideal.idealLearner);
+    EXPECT_FALSE(ideal.revealTarget);
+    evolution::TrialContext context;
+    context.task = learn;
+    int checked = 0;
+    for (std::uint64_t t = 0; t < 20; ++t) {
+        const std::uint64_t seed = common::deriveSeed({6, t});
+        Check check;
+        check.target = evolution::trialTarget(context, seed);
+        evolution::runReferenceTrial(ideal, {}, context, seed, {}, &check);
+        EXPECT_EQ(check.mismatches, 0) << "trial " << t;
+        checked += check.checked;
+    }
+    EXPECT_GT(checked, 1000);  // most of the 20 x 400 steps come after a touch
+    EXPECT_GT(meanFitness(ideal, learn, 50), meanFitness(evolution::referenceController("learner"), learn, 50));
+}
+
+TEST(ReferenceControllers, IdealLearnerInFrontOfAnEvolvedPairNeedsAConditionalInput)
+{
+    const ReferenceController pair = evolution::referenceController("follower-avoid");
+    const ReferenceController ideal = evolution::withIdealLearner("run 0", pair.layout, pair.genome);
+    EXPECT_TRUE(ideal.idealLearner);
+    const ReferenceController latch = evolution::referenceController("learner");
+    // L1+L2+L3: L1's conditional comes from L3, so no layer reads the external slot.
+    EXPECT_THROW(evolution::withIdealLearner("run 0", latch.layout, latch.genome), common::Error);
 }
 
 TEST(ReferenceControllers, TrialTargetMatchesTheTrialsOwnDraw)
