@@ -68,7 +68,7 @@ fs::path scratch(const std::string& name)
 std::vector<RunState> runFresh(const ExperimentConfig& experiment, const fs::path& dir)
 {
     std::vector<RunState> states = loadOrStartRuns(experiment, {}, dir.string());
-    EXPECT_TRUE(runJob(experiment, {}, dir.string(), states, JobOptions{}));
+    EXPECT_TRUE(runJob(experiment, dir.string(), states, JobOptions{}));
     return states;
 }
 
@@ -96,7 +96,7 @@ TEST(JobFork, ForkedRunsEndBitForBitWhereARunFromScratchEnds)
     EXPECT_TRUE(fs::exists(forkedDir / "run-001" / "stage-2-best.json"));
     // runJob picks the forked checkpoints up, as evolve does.
     std::vector<RunState> loaded = loadOrStartRuns(e6b, {}, forkedDir.string());
-    ASSERT_TRUE(runJob(e6b, {}, forkedDir.string(), loaded, JobOptions{}));
+    ASSERT_TRUE(runJob(e6b, forkedDir.string(), loaded, JobOptions{}));
     for (std::size_t r = 0; r < loaded.size(); ++r) {
         const RunState& x = loaded[r];
         const RunState& y = fromScratch[r];
