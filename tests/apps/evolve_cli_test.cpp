@@ -2,59 +2,30 @@
 // determinism across thread counts, and one test per bad-input case (exit 2, one line, no files).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "support/process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string slurp(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
+using testing_support::lines;
+using testing_support::slurp;
+using testing_support::withoutSeconds;
+using Result = testing_support::ProcessResult;
 
 // A fresh folder per test, under the build tree.
-fs::path scratch(const std::string& name)
-{
-    const fs::path dir = fs::path(TEST_SCRATCH) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return testing_support::freshFolder(TEST_SCRATCH, name); }
 
-// Runs `command` in `cwd` (a shell line), capturing stdout, stderr and the exit status.
-Result run(const fs::path& cwd, const std::string& command)
-{
-    const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-    const std::string line = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int raw = std::system(line.c_str());
-    Result result;
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    result.out = slurp(out);
-    result.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return result;
-}
+Result run(const fs::path& cwd, const std::string& command) { return testing_support::runShell(cwd, command); }
 
 const std::string kEvolve = EVOLVE_BIN;
 const std::string kPlot = PLOT_BIN;
@@ -67,22 +38,6 @@ const std::string kTiny =
 nlohmann::json readJson(const fs::path& path)
 {
     return nlohmann::json::parse(slurp(path));  // throws (and fails the test) if malformed
-}
-
-std::vector<std::string> lines(const std::string& text)
-{
-    std::vector<std::string> result;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) result.push_back(line);
-    return result;
-}
-
-// generations.csv without its last column (seconds, the only one that depends on the machine's speed).
-std::string withoutSeconds(const fs::path& csv)
-{
-    std::string result;
-    for (const std::string& line : lines(slurp(csv))) result += line.substr(0, line.rfind(',')) + "\n";
-    return result;
 }
 
 int count(const std::string& text, char c) { return static_cast<int>(std::count(text.begin(), text.end(), c)); }

@@ -17,11 +17,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -30,32 +28,18 @@
 
 #include "evolution/json_io.h"
 #include "evolution/output_folder.h"
+#include "support/process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
+using testing_support::lines;
+using testing_support::slurp;
+using testing_support::spit;
+using testing_support::withoutSeconds;
 
-void spit(const fs::path& path, const std::string& text)
-{
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << text;
-}
-
-fs::path scratch(const std::string& name)
-{
-    const fs::path dir = fs::path(TEST_SCRATCH) / "crash" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "crash", name); }
 
 // A small two-stage experiment (L1 phototaxis, then L2 avoidance over the frozen L1, inherit best): 2 runs
 // side by side on 2 threads, 12 generations a stage of 6 genomes x 2 trials of 40 steps, small re-tests.
@@ -153,14 +137,6 @@ fs::path prepare(const std::string& name)
     return dir;
 }
 
-std::vector<std::string> lines(const std::string& text)
-{
-    std::vector<std::string> result;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) result.push_back(line);
-    return result;
-}
-
 // Every file of a job folder, relative, sorted.
 std::vector<std::string> listing(const fs::path& job)
 {
@@ -188,11 +164,7 @@ std::string masked(const fs::path& file)
         for (nlohmann::json& row : checkpoint["state"]["history"]) row.erase("seconds");
         return checkpoint.dump(1);
     }
-    if (name == "generations.csv") {
-        std::string result;
-        for (const std::string& line : lines(slurp(file))) result += line.substr(0, line.rfind(',')) + "\n";
-        return result;
-    }
+    if (name == "generations.csv") return withoutSeconds(file);
     return slurp(file);
 }
 

@@ -2,62 +2,28 @@
 // one-process run bit for bit, in both distributions; a dead rank fails the job fast and --resume finishes it.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "support/process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;
-    std::string err;
-    double seconds = 0.0;
-};
+using testing_support::lines;
+using testing_support::slurp;
+using testing_support::withoutSeconds;
+using Result = testing_support::ProcessResult;
 
-std::string slurp(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
+fs::path scratch(const std::string& name) { return testing_support::freshFolder(TEST_SCRATCH, "mpi-" + name); }
 
-fs::path scratch(const std::string& name)
-{
-    const fs::path dir = fs::path(TEST_SCRATCH) / ("mpi-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-Result run(const fs::path& cwd, const std::string& command)
-{
-    const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-    const std::string line = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const auto start = std::chrono::steady_clock::now();
-    const int raw = std::system(line.c_str());
-    Result result;
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    result.out = slurp(out);
-    result.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return result;
-}
+Result run(const fs::path& cwd, const std::string& command) { return testing_support::runShell(cwd, command); }
 
 const std::string kEvolve = EVOLVE_BIN;
 
@@ -76,21 +42,6 @@ const std::string kTiny =
     " --experiment layered --generations 2 --population 6 --trials 2 --set stages.0.task.steps=40"
     " --set stages.1.task.steps=40 --set stages.2.task.steps=40 --set stages.0.retests.0.trials=5"
     " --set stages.1.retests.0.trials=5 --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5 --no-plot";
-
-std::vector<std::string> lines(const std::string& text)
-{
-    std::vector<std::string> result;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) result.push_back(line);
-    return result;
-}
-
-std::string withoutSeconds(const fs::path& csv)
-{
-    std::string result;
-    for (const std::string& line : lines(slurp(csv))) result += line.substr(0, line.rfind(',')) + "\n";
-    return result;
-}
 
 int occurrences(const std::string& text, const std::string& what)
 {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "support/tiny_layered.h"
 
 namespace evolution {
 namespace {
@@ -17,43 +18,15 @@ namespace fs = std::filesystem;
 // A small layered experiment with a merging stage (E6a's shape); `connections` makes it E6b's.
 ExperimentConfig tinyMerging(bool connections)
 {
-    ExperimentConfig experiment;
-    experiment.name = connections ? "tiny-merging-connections" : "tiny-merging";
-    experiment.seed = 7;
-    experiment.runs = 2;
-    experiment.ga.population = 8;
-    experiment.ga.elites = 2;
-    experiment.ga.trials = 2;
-    StageConfig photo;
-    photo.name = "phototaxis";
-    photo.controller = "L1";
-    photo.task = defaultTask(TaskKind::Phototaxis, 0);
-    photo.task.steps = 30;
-    photo.generations = 2;
-    StageConfig avoid = photo;
-    avoid.name = "avoidance";
-    avoid.controller = "L1+L2";
-    avoid.task.obstacles = 10;
-    avoid.inherit = Inherit::Best;
-    avoid.frozen = {"phototaxis"};
-    StageConfig learn;
-    learn.name = "learning";
-    learn.controller = "L1+L2+L3";
-    learn.task = defaultTask(TaskKind::Learning, 10);
-    learn.task.steps = 40;
-    learn.generations = 2;
-    learn.inherit = Inherit::Best;
-    learn.frozen = {"phototaxis", "avoidance"};
-    Retest retest;
-    retest.name = "learning";
-    retest.task = learn.task;
-    retest.trials = 5;
-    learn.retests.push_back(retest);
-    StageConfig merge = learn;
+    ExperimentConfig experiment = testing_support::tinyLayered(
+        connections ? "tiny-merging-connections" : "tiny-merging",
+        {.seed = 7, .runs = 2, .population = 8, .trials = 2, .generations = 2, .steps = 30, .learningSteps = 40,
+         .retestTrials = 5});
+    StageConfig merge = experiment.stages.back();
     merge.name = "merging";
     merge.frozen.clear();
     merge.connectionLayers = connections;
-    experiment.stages = {photo, avoid, learn, merge};
+    experiment.stages.push_back(merge);
     return experiment;
 }
 

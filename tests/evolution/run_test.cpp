@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "evolution/operators.h"
+#include "support/tiny_layered.h"
 
 namespace evolution {
 namespace {
@@ -15,40 +16,9 @@ namespace {
 // A small three-stage layered experiment: the paper's schedule at a test's scale.
 ExperimentConfig tinyLayered(int generations = 3)
 {
-    ExperimentConfig experiment;
-    experiment.name = "tiny-layered";
-    experiment.seed = 42;
-    experiment.runs = 1;
-    experiment.ga.population = 10;
-    experiment.ga.elites = 2;
-    experiment.ga.trials = 3;
-    StageConfig photo;
-    photo.name = "phototaxis";
-    photo.controller = "L1";
-    photo.task = defaultTask(TaskKind::Phototaxis, 0);
-    photo.task.steps = 60;
-    photo.generations = generations;
-    StageConfig avoid = photo;
-    avoid.name = "avoidance";
-    avoid.controller = "L1+L2";
-    avoid.task.obstacles = 10;
-    avoid.inherit = Inherit::Best;
-    avoid.frozen = {"phototaxis"};
-    StageConfig learn;
-    learn.name = "learning";
-    learn.controller = "L1+L2+L3";
-    learn.task = defaultTask(TaskKind::Learning, 10);
-    learn.task.steps = 80;
-    learn.generations = generations;
-    learn.inherit = Inherit::Best;
-    learn.frozen = {"phototaxis", "avoidance"};
-    Retest retest;
-    retest.name = "learning";
-    retest.task = learn.task;
-    retest.trials = 10;
-    learn.retests.push_back(retest);
-    experiment.stages = {photo, avoid, learn};
-    return experiment;
+    return testing_support::tinyLayered("tiny-layered", {.seed = 42, .runs = 1, .population = 10, .trials = 3,
+                                                         .generations = generations, .steps = 60, .learningSteps = 80,
+                                                         .retestTrials = 10});
 }
 
 class Recorder : public Reporter {

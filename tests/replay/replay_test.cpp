@@ -1,13 +1,8 @@
 // tests/replay/replay_test.cpp: the replay app run as a process: reproduction, JSON, lesions, traces, images,
 // the learner's latch, and one test per bad input.
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,16 +17,13 @@
 #include "evolution/json_io.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/task.h"
+#include "support/process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;
-    std::string err;
-};
+using Result = testing_support::ProcessResult;
 
 /// A fresh folder per test, removed at the end.
 class ReplayTest : public ::testing::Test {
@@ -49,29 +41,15 @@ protected:
 
     static std::string quote(const std::string& text) { return "'" + text + "'"; }
 
-    /// Runs `binary args`, capturing stdout, stderr and the exit status.
+    /// Runs `binary args` in the test's folder, capturing stdout, stderr and the exit status.
     Result runBinary(const std::string& binary, const std::string& args) const
     {
-        const std::string out = path("stdout.txt");
-        const std::string err = path("stderr.txt");
-        const std::string command = quote(binary) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-        const int raw = std::system(command.c_str());
-        Result result;
-        result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-        result.out = read(out);
-        result.err = read(err);
-        return result;
+        return testing_support::runShell(m_dir, quote(binary) + " " + args);
     }
     Result replay(const std::string& args) const { return runBinary(REPLAY_BINARY, args); }
 
-    static std::string read(const std::string& file)
-    {
-        std::ifstream in(file, std::ios::binary);
-        std::ostringstream text;
-        text << in.rdbuf();
-        return text.str();
-    }
-    static void write(const std::string& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+    static std::string read(const std::string& file) { return testing_support::slurp(file); }
+    static void write(const std::string& file, const std::string& text) { testing_support::spit(file, text); }
 
     /// The single line of a bad-input failure: exit 2, "replay: ..." naming `what`.
     static void expectBadInput(const Result& r, const std::string& what)
@@ -196,7 +174,7 @@ TEST_F(ReplayTest, EvolvedControllerReplaysExactly)
     const std::string out = path("run");
     const Result e = runBinary(EVOLVE_BINARY, "--experiment layered --runs 1 --generations 1 --population 4 --set ga.elites=1 "
                                               "--threads 1 --quiet --no-plot --out " + quote(out));
-    if (e.status != 0) GTEST_SKIP() << "evolve did not run with these flags: " << e.err;
+    ASSERT_EQ(e.status, 0) << e.err;
     int replayed = 0;
     for (const auto& entry : fs::recursive_directory_iterator(out)) {
         if (entry.path().extension() != ".json") continue;

@@ -1,0 +1,79 @@
+// tests/support/process.h: what the tests that run the built apps as processes share: reading files, running
+// a shell line with its output captured, and comparing run folders without their wall-clock column.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace testing_support {
+
+struct ProcessResult {
+    int status = -1;  // exit status; -1 if the process did not exit normally (a signal)
+    std::string out;
+    std::string err;
+    double seconds = 0.0;
+};
+
+inline std::string slurp(const std::filesystem::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+inline void spit(const std::filesystem::path& path, const std::string& text)
+{
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+
+// An empty folder `root/name`, made afresh.
+inline std::filesystem::path freshFolder(const std::filesystem::path& root, const std::string& name)
+{
+    const std::filesystem::path dir = root / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+// Runs the shell line `command` in `cwd`, capturing stdout and stderr through files in `cwd` (removed after).
+inline ProcessResult runShell(const std::filesystem::path& cwd, const std::string& command)
+{
+    const std::filesystem::path out = cwd / ".stdout", err = cwd / ".stderr";
+    const std::string line = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const auto start = std::chrono::steady_clock::now();
+    const int raw = std::system(line.c_str());
+    ProcessResult result;
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    result.out = slurp(out);
+    result.err = slurp(err);
+    std::filesystem::remove(out);
+    std::filesystem::remove(err);
+    return result;
+}
+
+inline std::vector<std::string> lines(const std::string& text)
+{
+    std::vector<std::string> result;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) result.push_back(line);
+    return result;
+}
+
+// A generations.csv without its last column (seconds, the only one that depends on the machine's speed).
+inline std::string withoutSeconds(const std::filesystem::path& csv)
+{
+    std::string result;
+    for (const std::string& line : lines(slurp(csv))) result += line.substr(0, line.rfind(',')) + "\n";
+    return result;
+}
+
+}  // namespace testing_support
