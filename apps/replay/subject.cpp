@@ -151,18 +151,7 @@ Outcome runSubject(const Subject& subject, int observedTrial, evolution::StepObs
     }
     outcome.fitness = evolution::aggregate(outcome.trials, subject.aggregation);
     outcome.mean = evolution::aggregate(outcome.trials, evolution::Aggregation::Mean);
-    // Worst of each consecutive group of 5 (the last group may be shorter), averaged: the paper's min-of-5
-    // fitness as an expectation.
-    double groups = 0.0;
-    double sum = 0.0;
-    for (std::size_t begin = 0; begin < outcome.trials.size(); begin += 5) {
-        const std::size_t end = std::min(begin + 5, outcome.trials.size());
-        const std::vector<evolution::TrialResult> group(outcome.trials.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                        outcome.trials.begin() + static_cast<std::ptrdiff_t>(end));
-        sum += evolution::aggregate(group, evolution::Aggregation::Min);
-        groups += 1.0;
-    }
-    outcome.worstOf5Mean = sum / groups;
+    outcome.worstOf5Mean = evolution::worstOf5Mean(outcome.trials, /*fullGroupsOnly=*/false);
     if (subject.recorded) {
         const double recorded = *subject.recorded;
         outcome.reproduced = (std::isnan(recorded) && std::isnan(outcome.fitness)) ||

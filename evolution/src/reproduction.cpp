@@ -24,14 +24,6 @@ TrialScore scoreOf(const std::vector<TrialResult>& trials)
         score.mean = score.worstOf5Mean = score.meanDistance = score.meanRight = score.meanWrong = nan;
         return score;
     }
-    double groups = 0.0;
-    double worstSum = 0.0;
-    for (std::size_t begin = 0; begin < trials.size(); begin += 5) {
-        double worst = std::numeric_limits<double>::infinity();
-        for (std::size_t t = begin; t < std::min(begin + 5, trials.size()); ++t) worst = std::min(worst, trials[t].fitness);
-        worstSum += worst;
-        groups += 1.0;
-    }
     for (const TrialResult& t : trials) {
         score.mean += t.fitness;
         score.meanDistance += t.meanDistance;
@@ -43,7 +35,7 @@ TrialScore scoreOf(const std::vector<TrialResult>& trials)
     score.meanDistance /= n;
     score.meanRight /= n;
     score.meanWrong /= n;
-    score.worstOf5Mean = worstSum / groups;
+    score.worstOf5Mean = worstOf5Mean(trials, /*fullGroupsOnly=*/false);
     return score;
 }
 

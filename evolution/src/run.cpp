@@ -257,15 +257,7 @@ RetestResult runRetest(const ExperimentConfig& experiment, const ControllerLayou
     result.name = retest.name;
     result.trials = retest.trials;
     result.mean = evaluations.front().fitness;
-    int groups = 0;
-    double groupSum = 0.0;
-    for (std::size_t g = 0; g + 5 <= trials.size(); g += 5) {
-        double worst = std::numeric_limits<double>::infinity();
-        for (std::size_t k = g; k < g + 5; ++k) worst = std::min(worst, trials[k].fitness);
-        groupSum += worst;
-        ++groups;
-    }
-    result.worstOf5Mean = groups ? groupSum / groups : std::numeric_limits<double>::quiet_NaN();
+    result.worstOf5Mean = worstOf5Mean(trials, /*fullGroupsOnly=*/true);
     for (const TrialResult& t : trials) {
         result.meanDistance += t.meanDistance;
         result.meanRightTouches += t.rightTouches;

@@ -2,6 +2,7 @@
 #include "evolution/reproduction.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -58,6 +59,20 @@ TEST(Reproduction, ScoreOfTakesTheWorstOfEachGroupOfFive)
     const evolution::TrialScore s = evolution::scoreOf(trials);
     EXPECT_DOUBLE_EQ(s.mean, 25.0 / 7.0);
     EXPECT_DOUBLE_EQ(s.worstOf5Mean, (1.0 + 2.0) / 2.0);  // groups {3,1,4,1,5} and {9,2}
+}
+
+TEST(Reproduction, WorstOf5MeanCountsOrDropsAShortLastGroup)
+{
+    std::vector<TrialResult> trials(7);
+    const double fitness[] = {3, 1, 4, 1, 5, 9, 2};
+    for (std::size_t i = 0; i < trials.size(); ++i) trials[i].fitness = fitness[i];
+    EXPECT_DOUBLE_EQ(evolution::worstOf5Mean(trials, false), (1.0 + 2.0) / 2.0);
+    EXPECT_DOUBLE_EQ(evolution::worstOf5Mean(trials, true), 1.0);  // {9,2} is not a group of 5
+    trials.resize(3);
+    EXPECT_DOUBLE_EQ(evolution::worstOf5Mean(trials, false), 1.0);
+    EXPECT_TRUE(std::isnan(evolution::worstOf5Mean(trials, true)));  // no full group
+    trials[0].fitness = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(std::isnan(evolution::worstOf5Mean(trials, false)));
 }
 
 TEST(Reproduction, ScoreReferenceDoesNotDependOnThreads)
