@@ -7,8 +7,8 @@
 #include <boost/program_options.hpp>
 
 #include "common/error.h"
-#include "evolution/reproduction.h"
-#include "evolution/study_folder.h"
+#include "study/reproduction.h"
+#include "study/study_folder.h"
 
 namespace {
 
@@ -22,7 +22,7 @@ const char* kUsage =
 
 int report(int argc, const char* const* argv)
 {
-    evolution::ReportOptions options;
+    study::ReportOptions options;
     po::options_description flags("analyze report");
     flags.add_options()
         ("help,h", "this text")
@@ -51,7 +51,7 @@ int report(int argc, const char* const* argv)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
     if (options.traces.empty() != options.learner.empty())
         throw common::Error("--traces and --learner go together (the traces are of the learner)");
-    std::printf("%s\n", evolution::writeReproductionReport(options).c_str());
+    std::printf("%s\n", study::writeReproductionReport(options).c_str());
     return 0;
 }
 
@@ -65,8 +65,8 @@ int run(int argc, char** argv)
     if (command == "report") return report(argc - 1, argv + 1);
     if (command == "complete" || command == "best-learner") {
         if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
-        if (command == "complete") return evolution::studyFolderComplete(argv[2]) ? 0 : 1;
-        std::printf("%s\n", evolution::bestLearnerFile(argv[2]).c_str());
+        if (command == "complete") return study::studyFolderComplete(argv[2]) ? 0 : 1;
+        std::printf("%s\n", study::bestLearnerFile(argv[2]).c_str());
         return 0;
     }
     throw common::Error(command.empty() ? "expected a command: report, complete or best-learner (see --help)"

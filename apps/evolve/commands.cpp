@@ -11,9 +11,9 @@
 #include <boost/program_options/errors.hpp>
 
 #include "common/error.h"
-#include "evolution/fitness_plot.h"
-#include "evolution/job.h"
-#include "evolution/json_io.h"
+#include "study/fitness_plot.h"
+#include "storage/job.h"
+#include "storage/json_io.h"
 #include "version.h"
 
 namespace evolve {
@@ -24,36 +24,36 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
 {
     const ResolvedExperiment resolved = resolveExperiment(options);
     if (options.dryRun) {
-        std::printf("%s", evolution::dumpReadable(evolution::toJson(resolved.experiment)).c_str());
+        std::printf("%s", storage::dumpReadable(storage::toJson(resolved.experiment)).c_str());
         return std::nullopt;
     }
     const auto now = std::chrono::system_clock::now();
     PreparedJob job;
-    job.dir = options.out.empty() ? evolution::defaultOutputFolder(resolved.experiment.name, now) : options.out;
-    evolution::prepareOutputFolder(job.dir, options.force);
+    job.dir = options.out.empty() ? storage::defaultOutputFolder(resolved.experiment.name, now) : options.out;
+    storage::prepareOutputFolder(job.dir, options.force);
     if (options.out.empty() && !options.quiet) std::fprintf(stderr, "evolve: writing to %s\n", job.dir.c_str());
 
-    evolution::Manifest& manifest = job.manifest;
-    manifest.experiment = evolution::toJson(resolved.experiment);
+    storage::Manifest& manifest = job.manifest;
+    manifest.experiment = storage::toJson(resolved.experiment);
     manifest.baseLayers = resolved.baseLayers;
     for (int r = 0; r < resolved.experiment.runs; ++r) manifest.runSeeds.push_back(evolution::runSeed(resolved.experiment.seed, r));
     manifest.version = build_info::kProgramVersion;
     manifest.gitCommit = build_info::kGitCommit;
-    manifest.startTime = evolution::utcTimestamp(now);
+    manifest.startTime = storage::utcTimestamp(now);
     manifest.threads = threads;
     manifest.ranks = ranks;
     manifest.commandLine = options.commandLine;
-    evolution::saveManifest(job.dir, manifest);
+    storage::saveManifest(job.dir, manifest);
     if (!options.forkFrom.empty()) {
         // The source job's runs, after the stages the two experiments share, become this job's checkpoints.
-        const evolution::Manifest source = evolution::loadManifest(options.forkFrom);
-        const evolution::ExperimentConfig sourceExperiment = evolution::experimentFromJson(
+        const storage::Manifest source = storage::loadManifest(options.forkFrom);
+        const evolution::ExperimentConfig sourceExperiment = storage::experimentFromJson(
             source.experiment, (std::filesystem::path(options.forkFrom) / "manifest.json").string() + ": experiment");
         if (source.endTime.empty()) throw common::Error("--fork-from " + options.forkFrom + ": the job has not finished");
-        const int shared = evolution::sharedStages(sourceExperiment, resolved.experiment);
+        const int shared = storage::sharedStages(sourceExperiment, resolved.experiment);
         const int stages = options.forkStages.value_or(
             std::min(shared, static_cast<int>(resolved.experiment.stages.size()) - 1));
-        evolution::forkRuns(sourceExperiment, options.forkFrom, resolved.experiment, stages, job.dir);
+        storage::forkRuns(sourceExperiment, options.forkFrom, resolved.experiment, stages, job.dir);
     }
     job.experiment = resolved.experiment;
     job.baseLayers = resolved.baseLayers;
@@ -65,19 +65,19 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     PreparedJob job;
     job.dir = options.resume;
     if (!std::filesystem::is_directory(job.dir)) throw common::Error("--resume " + job.dir + ": no such folder");
-    job.manifest = evolution::loadManifest(job.dir);
+    job.manifest = storage::loadManifest(job.dir);
     // A job killed mid-write leaves its temporary behind; the file it was replacing is intact.
-    evolution::removeStaleTemporaries(job.dir);
+    storage::removeStaleTemporaries(job.dir);
     const std::string source = (std::filesystem::path(job.dir) / "manifest.json").string() + ": experiment";
-    job.experiment = evolution::experimentFromJson(job.manifest.experiment, source);
-    evolution::checkBaseLayers(job.experiment, job.manifest.baseLayers);
+    job.experiment = storage::experimentFromJson(job.manifest.experiment, source);
+    storage::checkBaseLayers(job.experiment, job.manifest.baseLayers);
     job.baseLayers = job.manifest.baseLayers;
-    nlohmann::json resume{{"time", evolution::utcTimestamp(std::chrono::system_clock::now())},
+    nlohmann::json resume{{"time", storage::utcTimestamp(std::chrono::system_clock::now())},
                           {"threads", threads},
                           {"commandLine", options.commandLine}};
     if (ranks > 1) resume["ranks"] = ranks;
     job.manifest.resumes.push_back(resume);
-    evolution::saveManifest(job.dir, job.manifest);
+    storage::saveManifest(job.dir, job.manifest);
     return job;
 }
 
@@ -88,30 +88,30 @@ std::optional<PreparedJob> prepareJob(const Options& options, int threads, int r
     return options.resume.empty() ? prepareNewJob(options, threads, ranks) : prepareResumedJob(options, threads, ranks);
 }
 
-evolution::ProgressMode progressMode(const Options& options)
+ProgressMode progressMode(const Options& options)
 {
-    return options.quiet              ? evolution::ProgressMode::Quiet
-           : isatty(fileno(stderr)) ? evolution::ProgressMode::Terminal
-                                      : evolution::ProgressMode::Lines;
+    return options.quiet              ? ProgressMode::Quiet
+           : isatty(fileno(stderr)) ? ProgressMode::Terminal
+                                      : ProgressMode::Lines;
 }
 
 int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
-              const evolution::ConsoleProgress& progress)
+              const ConsoleProgress& progress)
 {
     if (!complete) {
         std::fprintf(stderr, "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",
                      options.stopAfterGenerations, job.dir.c_str());
         return 3;
     }
-    evolution::writeSummary(job.dir, job.experiment, states);
-    job.manifest.endTime = evolution::utcTimestamp(std::chrono::system_clock::now());
-    evolution::saveManifest(job.dir, job.manifest);
-    std::printf("%s", evolution::summaryText(job.experiment, states).c_str());
+    storage::writeSummary(job.dir, job.experiment, states);
+    job.manifest.endTime = storage::utcTimestamp(std::chrono::system_clock::now());
+    storage::saveManifest(job.dir, job.manifest);
+    std::printf("%s", storage::summaryText(job.experiment, states).c_str());
     if (progress.nonFiniteCount() > 0)
         std::printf("warning: %d non-finite fitness values (see the warnings above and the non_finite column)\n",
                     progress.nonFiniteCount());
     if (!options.noPlot) {
-        const evolution::PlotResult plot = evolution::plotFitness(job.dir);
+        const study::PlotResult plot = study::plotFitness(job.dir);
         std::printf("%s\n", plot.message.c_str());
     }
     std::printf("results: %s\n", job.dir.c_str());

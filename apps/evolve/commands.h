@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "evolution/base_layers.h"
-#include "evolution/console_progress.h"
+#include "storage/base_layers.h"
+#include "console_progress.h"
 #include "evolution/experiment.h"
-#include "evolution/output_folder.h"
+#include "storage/output_folder.h"
 #include "evolution/run.h"
 #include "options.h"
 
@@ -18,9 +18,9 @@ namespace evolve {
 /// A job ready to run: its folder, its manifest (already saved), the recorded experiment and base layers.
 struct PreparedJob {
     std::string dir;
-    evolution::Manifest manifest;
+    storage::Manifest manifest;
     evolution::ExperimentConfig experiment;
-    std::vector<evolution::BaseLayer> baseLayers;
+    std::vector<storage::BaseLayer> baseLayers;
 };
 
 /// A new job (resolve, prepare the folder, save the manifest) or a resumed one (load the manifest, record the
@@ -29,12 +29,12 @@ struct PreparedJob {
 std::optional<PreparedJob> prepareJob(const Options& options, int threads, int ranks);
 
 /// Terminal, plain lines or quiet, from --quiet and whether stderr is a terminal.
-evolution::ProgressMode progressMode(const Options& options);
+ProgressMode progressMode(const Options& options);
 
 /// After the runs: the --stop-after-generations message (status 3), or the summary, the manifest's end time,
 /// the figures and the closing lines (status 0). Returns the exit status.
 int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
-              const evolution::ConsoleProgress& progress);
+              const ConsoleProgress& progress);
 
 /// Prints "evolve: <what>" for an error main caught (boost::program_options errors with "(see --help)").
 void printError(const std::exception& error);

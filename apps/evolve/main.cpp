@@ -7,8 +7,8 @@
 
 #include "commands.h"
 #include "common/error.h"
-#include "evolution/console_progress.h"
-#include "evolution/job.h"
+#include "console_progress.h"
+#include "storage/job.h"
 #include "options.h"
 
 #ifdef LE_WITH_MPI
@@ -42,13 +42,13 @@ int runHere(const evolve::Options& options)
 {
     std::optional<evolve::PreparedJob> job = evolve::prepareJob(options, options.threads, 1);
     if (!job) return 0;
-    std::vector<evolution::RunState> states = evolution::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
-    evolution::ConsoleProgress progress(job->experiment, states, evolve::progressMode(options), stderr);
-    evolution::JobOptions run;
+    std::vector<evolution::RunState> states = storage::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
+    evolve::ConsoleProgress progress(job->experiment, states, evolve::progressMode(options), stderr);
+    storage::JobOptions run;
     run.threads = options.threads;
     run.stopAfterGenerations = options.stopAfterGenerations;
     run.progress = &progress;
-    const bool complete = evolution::runJob(job->experiment, job->dir, states, run);
+    const bool complete = storage::runJob(job->experiment, job->dir, states, run);
     progress.finish();
     return evolve::finishJob(options, *job, states, complete, progress);
 }

@@ -9,8 +9,8 @@
 #include "cluster/distributed_job.h"
 #include "cluster/mpi_session.h"
 #include "commands.h"
-#include "evolution/console_progress.h"
-#include "evolution/job.h"
+#include "console_progress.h"
+#include "storage/job.h"
 #include "options.h"
 #include "version.h"
 
@@ -28,7 +28,7 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
             coordinator.cancel(0);
             return 0;
         }
-        std::vector<evolution::RunState> states = evolution::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
+        std::vector<evolution::RunState> states = storage::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
         cluster::sayOnTermination("\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
                                   "evolve: every run's checkpoint is its last finished generation: continue with\n"
                                   "evolve:   mpirun ... evolve --resume " + job->dir + "\n");
@@ -41,7 +41,7 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
                          runs ? "whole runs per rank (--distribute runs)" : "each generation over all ranks (--distribute genomes)",
                          runs ? "; progress of rank 0's runs" : "");
         }
-        evolution::ConsoleProgress progress(job->experiment, shown, progressMode(options), stderr);
+        ConsoleProgress progress(job->experiment, shown, progressMode(options), stderr);
         const bool complete = coordinator.run(states, &progress);
         progress.finish();
         const int status = finishJob(options, *job, states, complete, progress);

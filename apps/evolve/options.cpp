@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
-#include "evolution/atomic_file.h"
-#include "evolution/json_io.h"
-#include "evolution/presets.h"
+#include "storage/atomic_file.h"
+#include "storage/json_io.h"
+#include "storage/presets.h"
 
 namespace evolve {
 
@@ -142,11 +142,11 @@ ResolvedExperiment resolveExperiment(const Options& options)
     const std::string source = preset ? "--experiment " + options.experiment : options.config;
     std::string text;
     try {
-        text = preset ? evolution::presetJson(options.experiment) : evolution::readFile(options.config);
+        text = preset ? storage::presetJson(options.experiment) : storage::readFile(options.config);
     } catch (const common::Error& e) {
         throw common::Error((preset ? "--experiment: " : "--config: ") + std::string(e.what()));
     }
-    evolution::parseExperiment(text, source);  // the file as given must be valid; errors name its line and key
+    storage::parseExperiment(text, source);  // the file as given must be valid; errors name its line and key
     nlohmann::json document = nlohmann::json::parse(text);
 
     std::vector<std::string> settings;
@@ -169,21 +169,21 @@ ResolvedExperiment resolveExperiment(const Options& options)
         }
     }
     settings.insert(settings.end(), options.settings.begin(), options.settings.end());
-    for (const std::string& setting : settings) evolution::applySetting(document, setting);
+    for (const std::string& setting : settings) storage::applySetting(document, setting);
 
     ResolvedExperiment resolved;
     const std::string label = settings.empty() ? source : source + " with the command line's settings";
-    resolved.experiment = evolution::experimentFromJson(document, label);
-    resolved.baseLayers = evolution::loadBaseLayers(options.baseLayers);
-    resolved.experiment = evolution::withBaseLayers(resolved.experiment, resolved.baseLayers);
+    resolved.experiment = storage::experimentFromJson(document, label);
+    resolved.baseLayers = storage::loadBaseLayers(options.baseLayers);
+    resolved.experiment = storage::withBaseLayers(resolved.experiment, resolved.baseLayers);
     return resolved;
 }
 
 std::string presetList()
 {
     std::string text;
-    for (const evolution::Preset& preset : evolution::presets()) {
-        const evolution::ExperimentConfig e = evolution::parseExperiment(preset.json, "preset " + preset.name);
+    for (const storage::Preset& preset : storage::presets()) {
+        const evolution::ExperimentConfig e = storage::parseExperiment(preset.json, "preset " + preset.name);
         char line[512];
         std::snprintf(line, sizeof line, "%-34s %-5s section %-6s %s\n", preset.name.c_str(), e.id.c_str(),
                       e.paperSection.c_str(), e.description.c_str());

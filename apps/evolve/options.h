@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "evolution/base_layers.h"
+#include "storage/base_layers.h"
 #include "evolution/experiment.h"
 
 namespace evolve {
@@ -53,10 +53,10 @@ Options parseOptions(int argc, char** argv);
 /// The configuration a new job records, and where it came from.
 struct ResolvedExperiment {
     evolution::ExperimentConfig experiment;      ///< flags, --set and base layers applied, validated
-    std::vector<evolution::BaseLayer> baseLayers;
+    std::vector<storage::BaseLayer> baseLayers;
 };
 
-/// Reads the preset or file, applies the flags and every --set in order (evolution::applySetting), parses
+/// Reads the preset or file, applies the flags and every --set in order (storage::applySetting), parses
 /// strictly and validates, then loads and checks the base layers. Errors name the flag, file or key path.
 ResolvedExperiment resolveExperiment(const Options& options);
 

@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "common/error.h"
-#include "evolution/fitness_plot.h"
+#include "study/fitness_plot.h"
 
 int main(int argc, char** argv)
 {
@@ -18,7 +18,7 @@ int main(int argc, char** argv)
         return 2;
     }
     try {
-        const evolution::PlotResult result = evolution::plotFitness(argv[1]);
+        const study::PlotResult result = study::plotFitness(argv[1]);
         std::printf("%s\n", result.message.c_str());
         return 0;
     } catch (const common::Error& e) {

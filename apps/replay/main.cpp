@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/error.h"
-#include "evolution/atomic_file.h"
+#include "storage/atomic_file.h"
 #include "options.h"
 #include "render.h"
 #include "subject.h"
@@ -45,7 +45,7 @@ int run(int argc, const char* const* argv)
 
     if (!options.tracePath.empty()) {
         try {
-            evolution::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()));
+            storage::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()));
         } catch (const std::exception& e) {
             common::rethrowWithContext("--trace", e);
         }

@@ -13,7 +13,7 @@
 #include <gif_lib.h>
 
 #include "common/error.h"
-#include "evolution/atomic_file.h"
+#include "storage/atomic_file.h"
 
 namespace replay {
 
@@ -433,7 +433,7 @@ void renderTrial(const TraceRecording& recording, const RenderSettings& settings
     case RenderFormat::Svg: bytes = renderSvg(recording, settings, path); break;
     case RenderFormat::Gif: bytes = renderGif(recording, settings, path); break;
     }
-    evolution::writeFileAtomic(path, bytes);
+    storage::writeFileAtomic(path, bytes);
 }
 
 } // namespace replay

@@ -17,7 +17,7 @@ struct RenderSettings {
 
 /// Draws the arena, obstacles, lights (A red, B green, the target ringed), the trajectory coloured by the
 /// driving layer, touches and light moves, a legend and the title. A GIF animates the trial (robot disc, heading
-/// and trail). The image is encoded in memory and written with evolution::writeFileAtomic, so a failure
+/// and trail). The image is encoded in memory and written with storage::writeFileAtomic, so a failure
 /// (common::Error naming the path) leaves no partial file.
 void renderTrial(const TraceRecording& recording, const RenderSettings& settings, RenderFormat format,
                  const std::string& path);

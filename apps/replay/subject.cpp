@@ -11,7 +11,7 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
-#include "evolution/json_io.h"
+#include "storage/json_io.h"
 
 namespace replay {
 
@@ -26,7 +26,7 @@ std::string layerNames(const controller::ControllerLayout& layout)
 
 Subject fromFile(const std::string& path)
 {
-    const evolution::ControllerFile file = evolution::loadController(path);
+    const storage::ControllerFile file = storage::loadController(path);
     Subject subject;
     subject.source = path;
     subject.controller.name = path;
@@ -39,7 +39,7 @@ Subject fromFile(const std::string& path)
     // by its mean) replays only in that world (or with that aggregation).
     if (!file.experiment.is_null()) {
         const evolution::ExperimentConfig experiment =
-            evolution::experimentFromJson(file.experiment, path + ": experiment");
+            storage::experimentFromJson(file.experiment, path + ": experiment");
         subject.context = evolution::stageContext(experiment, file.task);
         subject.aggregation = experiment.ga.aggregation;
     }

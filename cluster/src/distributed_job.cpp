@@ -3,7 +3,7 @@
 //   1. Bcast  the announcement (JSON text): {"status": S} when there is no job, else the distribution and,
 //             in Runs mode, the recorded experiment and the output folder (base layers are in the states)
 //   2. Runs:  rank 0 sends each rank its runs' states (checkpoint JSON); every rank runs its runs with
-//             evolution::runJob into DIR/run-<r>/; each sends back {"complete", "states"}
+//             storage::runJob into DIR/run-<r>/; each sends back {"complete", "states"}
 //      Genomes: every rank enters the MpiEvaluator protocol until rank 0 stops it
 //   3. Bcast  the exit status
 #include "cluster/distributed_job.h"
@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
-#include "evolution/job.h"
-#include "evolution/json_io.h"
+#include "storage/job.h"
+#include "storage/json_io.h"
 
 namespace cluster {
 
@@ -65,7 +65,7 @@ std::string receiveText(const MpiSession& session, int from, int tag)
 nlohmann::json statesJson(const std::vector<evolution::RunState>& states, const evolution::ExperimentConfig& recorded)
 {
     nlohmann::json list = nlohmann::json::array();
-    for (const evolution::RunState& state : states) list.push_back(evolution::checkpointToJson(state, recorded));
+    for (const evolution::RunState& state : states) list.push_back(storage::checkpointToJson(state, recorded));
     return list;
 }
 
@@ -73,7 +73,7 @@ std::vector<evolution::RunState> statesFromJson(const nlohmann::json& list, cons
                                                 const std::string& source)
 {
     std::vector<evolution::RunState> states;
-    for (const nlohmann::json& state : list) states.push_back(evolution::checkpointFromJson(state, recorded, source));
+    for (const nlohmann::json& state : list) states.push_back(storage::checkpointFromJson(state, recorded, source));
     return states;
 }
 
@@ -116,7 +116,7 @@ std::vector<int> Coordinator::plan(const evolution::ExperimentConfig& recorded, 
 
     nlohmann::json announcement{{"status", -1}, {"distribution", toString(m_distribution)}};
     if (m_distribution == Distribution::Runs) {
-        announcement["experiment"] = evolution::toJson(recorded);
+        announcement["experiment"] = storage::toJson(recorded);
         announcement["dir"] = std::filesystem::absolute(dir).string();  // another node may start elsewhere
     }
     std::string text = announcement.dump();
@@ -139,13 +139,13 @@ std::vector<int> Coordinator::plan(const evolution::ExperimentConfig& recorded, 
 
 bool Coordinator::run(std::vector<evolution::RunState>& states, evolution::Reporter* progress)
 {
-    evolution::JobOptions job;
+    storage::JobOptions job;
     job.threads = m_options.threads;
     job.stopAfterGenerations = m_options.stopAfterGenerations;
     job.progress = progress;
     if (m_distribution == Distribution::Genomes) {
         job.evaluator = m_evaluator.get();
-        const bool complete = evolution::runJob(*m_recorded, m_dir, states, job);
+        const bool complete = storage::runJob(*m_recorded, m_dir, states, job);
         m_evaluator->stop();
         m_traffic = m_evaluator->traffic();
         m_evaluator.reset();
@@ -153,7 +153,7 @@ bool Coordinator::run(std::vector<evolution::RunState>& states, evolution::Repor
     }
     std::vector<evolution::RunState> mine;
     for (int i : m_own) mine.push_back(states[static_cast<std::size_t>(i)]);
-    bool complete = evolution::runJob(*m_recorded, m_dir, mine, job);
+    bool complete = storage::runJob(*m_recorded, m_dir, mine, job);
     for (evolution::RunState& state : mine) states[static_cast<std::size_t>(state.run)] = std::move(state);
     for (int r = 1; r < m_session.size(); ++r) {
         const std::string source = "the states sent back by rank " + std::to_string(r);
@@ -211,14 +211,14 @@ int serveJob(const MpiSession& session, const RankOptions& options)
             serveEvaluations(session, options.threads, options.killRank == session.rank() ? options.killAfterBatches : 0);
         } else {
             const std::string source = "the job announced by rank 0";
-            const evolution::ExperimentConfig recorded = evolution::experimentFromJson(announcement.at("experiment"), source);
+            const evolution::ExperimentConfig recorded = storage::experimentFromJson(announcement.at("experiment"), source);
             const std::string dir = announcement.at("dir").get<std::string>();
             std::vector<evolution::RunState> states =
                 statesFromJson(nlohmann::json::parse(receiveText(session, 0, kStatesTag)), recorded, "the states sent by rank 0");
-            evolution::JobOptions job;
+            storage::JobOptions job;
             job.threads = options.threads;
             job.stopAfterGenerations = options.stopAfterGenerations;
-            const bool complete = evolution::runJob(recorded, dir, states, job);
+            const bool complete = storage::runJob(recorded, dir, states, job);
             const nlohmann::json result{{"complete", complete}, {"states", statesJson(states, recorded)}};
             sendText(session, result.dump(), 0, kResultsTag);
         }

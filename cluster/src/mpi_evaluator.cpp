@@ -2,7 +2,7 @@
 //
 // Per batch, all collectives on the session's communicator, in this order:
 //   1. Bcast   header: command (batch / stop), genomes G, trials T, settings bytes (0: as last batch)
-//   2. Bcast   settings JSON (evolution::batchSettingsToJson), only when they changed
+//   2. Bcast   settings JSON (storage::batchSettingsToJson), only when they changed
 //   3. Bcast   the T trial seeds
 //   4. Scatter each rank's genome byte count, then Scatterv the genomes of its block (cluster::wire)
 //   5. every rank scores its block (cluster::blockOf) on its own thread pool
@@ -22,7 +22,7 @@
 #include "cluster/partition.h"
 #include "cluster/wire.h"
 #include "common/error.h"
-#include "evolution/json_io.h"
+#include "storage/json_io.h"
 
 namespace cluster {
 
@@ -119,7 +119,7 @@ void MpiEvaluator::evaluate(const evolution::EvaluationBatch& batch, std::vector
     traffic.trials = trials;
 
     // Everything that can fail on rank 0 before the first collective: settings and genome packing.
-    std::string settings = evolution::batchSettingsToJson(batch).dump();
+    std::string settings = storage::batchSettingsToJson(batch).dump();
     const bool newSettings = settings != m_lastSettings;
     std::vector<int> counts(static_cast<std::size_t>(ranks), 0), displacements(static_cast<std::size_t>(ranks), 0);
     ByteWriter packed;
@@ -217,7 +217,7 @@ void serveEvaluations(const MpiSession& session, int threads, int killAfterBatch
     int mine = threads;
     MPI_Reduce(&mine, nullptr, 1, MPI_INT, MPI_SUM, 0, comm);
     const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeThreadPoolEvaluator(threads);
-    evolution::BatchSettings settings;
+    storage::BatchSettings settings;
     std::string settingsError = "no settings received";
     for (int batches = 1;; ++batches) {
         Header header;
@@ -227,7 +227,7 @@ void serveEvaluations(const MpiSession& session, int threads, int killAfterBatch
             std::string text(static_cast<std::size_t>(header.settingsBytes()), '\0');
             MPI_Bcast(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, comm);
             try {
-                settings = evolution::batchSettingsFromJson(nlohmann::json::parse(text), "batch settings from rank 0");
+                settings = storage::batchSettingsFromJson(nlohmann::json::parse(text), "batch settings from rank 0");
                 settingsError.clear();
             } catch (const std::exception& e) {
                 settingsError = e.what();

@@ -10,17 +10,17 @@ target_compile_definitions(apps_tests PRIVATE
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
 
-# The progress reporter evolve prints with (a library plug-in, tested without the binary).
+# The progress reporter evolve prints with (a reporter plug-in of apps/evolve, tested without the binary).
 le_add_test_suite(console_progress_tests LABEL fast
   SOURCES console_progress_test.cpp
-  LIBS evolution::evolution
+  LIBS evolve_lib
 )
 
 # Crash safety: evolve killed (SIGKILL) at random points and resumed, a full disk (RLIMIT_FSIZE), an
 # unwritable run folder, corrupted and truncated checkpoints. Runs the built evolve; about 10-20 s.
 le_add_test_suite(apps_crash_tests LABEL fast
   SOURCES evolve_crash_test.cpp
-  LIBS evolution::evolution
+  LIBS storage::storage
 )
 add_dependencies(apps_crash_tests evolve)
 target_compile_definitions(apps_crash_tests PRIVATE

@@ -1,5 +1,5 @@
 // tests/apps/console_progress_test.cpp: evolve's progress reporter: plain lines and non-finite warnings.
-#include "evolution/console_progress.h"
+#include "console_progress.h"
 
 #include <gtest/gtest.h>
 
@@ -40,7 +40,7 @@ TEST(ConsoleProgress, NamesRunStageGenerationGenomeAndTrialOfANonFiniteFitness)
     state.generation = 2;
     std::FILE* out = std::tmpfile();
     ASSERT_NE(out, nullptr);
-    evolution::ConsoleProgress progress(experiment, {state}, evolution::ProgressMode::Lines, out);
+    evolve::ConsoleProgress progress(experiment, {state}, evolve::ProgressMode::Lines, out);
     std::vector<evolution::Evaluation> evaluations(3);
     for (evolution::Evaluation& e : evaluations) e.trials.resize(2);
     evaluations[1].fitness = std::nan("");
@@ -60,10 +60,10 @@ TEST(ConsoleProgress, PrintsOnePlainLinePerGenerationAndNothingWhenQuiet)
     stats.best = 0.5;
     stats.mean = 0.25;
     stats.seconds = 0.1;
-    for (const evolution::ProgressMode mode : {evolution::ProgressMode::Lines, evolution::ProgressMode::Quiet}) {
+    for (const evolve::ProgressMode mode : {evolve::ProgressMode::Lines, evolve::ProgressMode::Quiet}) {
         std::FILE* out = std::tmpfile();
         ASSERT_NE(out, nullptr);
-        evolution::ConsoleProgress progress(experiment, {state}, mode, out);
+        evolve::ConsoleProgress progress(experiment, {state}, mode, out);
         for (int g = 0; g < 3; ++g) {
             stats.generation = g;
             state.generation = g + 1;
@@ -71,7 +71,7 @@ TEST(ConsoleProgress, PrintsOnePlainLinePerGenerationAndNothingWhenQuiet)
         }
         const std::string text = readAll(out);
         std::fclose(out);
-        if (mode == evolution::ProgressMode::Quiet) {
+        if (mode == evolve::ProgressMode::Quiet) {
             EXPECT_EQ(text, "");
             continue;
         }

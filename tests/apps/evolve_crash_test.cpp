@@ -26,8 +26,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "evolution/json_io.h"
-#include "evolution/output_folder.h"
+#include "storage/json_io.h"
+#include "storage/output_folder.h"
 #include "support/process.h"
 
 namespace {
@@ -179,10 +179,10 @@ void expectSameOutputs(const fs::path& reference, const fs::path& job)
         if (fs::is_directory(reference / file)) continue;
         EXPECT_EQ(masked(reference / file), masked(job / file)) << file;
     }
-    const evolution::ExperimentConfig experiment = evolution::experimentFromJson(
+    const evolution::ExperimentConfig experiment = storage::experimentFromJson(
         nlohmann::json::parse(slurp(job / "manifest.json"))["experiment"], "manifest");
     for (const char* run : {"run-000", "run-001"})
-        EXPECT_NO_THROW(evolution::loadCheckpoint((job / run / "checkpoint.json").string(), experiment)) << run;
+        EXPECT_NO_THROW(storage::loadCheckpoint((job / run / "checkpoint.json").string(), experiment)) << run;
 }
 
 // An uninterrupted job and how long it took. One per test (ctest runs tests in parallel processes).

@@ -14,16 +14,16 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
-#include "evolution/json_io.h"
+#include "storage/json_io.h"
 #include "evolution/operators.h"
-#include "evolution/presets.h"
+#include "storage/presets.h"
 
 namespace {
 
 // The merging stage: three layers (fixed, plastic and hybrid synapses) and connection layers.
 controller::ControllerLayout mergingLayout()
 {
-    const evolution::ExperimentConfig e = evolution::parseExperiment(evolution::presetJson("merging-connections"), "preset");
+    const evolution::ExperimentConfig e = storage::parseExperiment(storage::presetJson("merging-connections"), "preset");
     return evolution::stageLayout(e, 3);
 }
 

@@ -2,10 +2,10 @@
 # The libraries are built with -fsanitize=fuzzer-no-link,address,undefined (top-level CMakeLists.txt);
 # each target links libFuzzer's main. Seed corpora: tests/fuzz/corpus/<target>/.
 
-# le_add_fuzz_target(name source): a fuzzer linked against the evolution library.
+# le_add_fuzz_target(name source): a fuzzer linked against the storage library (the parsers).
 function(le_add_fuzz_target name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE evolution::evolution)
+  target_link_libraries(${name} PRIVATE storage::storage)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   le_set_warnings(${name})

@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "evolution/evaluator.h"
-#include "evolution/json_io.h"
-#include "evolution/presets.h"
+#include "storage/json_io.h"
+#include "storage/presets.h"
 #include "evolution/run.h"
 #include "fuzz_common.h"
 
@@ -28,9 +28,9 @@ constexpr const char* kSettings[] = {
 const evolution::ExperimentConfig& experiment()
 {
     static const evolution::ExperimentConfig config = [] {
-        nlohmann::json document = nlohmann::json::parse(evolution::presetJson("merging-connections"));
-        for (const char* setting : kSettings) evolution::applySetting(document, setting);
-        return evolution::experimentFromJson(document, "the fuzz experiment");
+        nlohmann::json document = nlohmann::json::parse(storage::presetJson("merging-connections"));
+        for (const char* setting : kSettings) storage::applySetting(document, setting);
+        return storage::experimentFromJson(document, "the fuzz experiment");
     }();
     return config;
 }
@@ -57,16 +57,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 {
     const std::string text = fuzz::text(data, size);
     evolution::RunState state;
-    if (fuzz::accepts([&] { state = evolution::parseCheckpoint(text, experiment(), "checkpoint.json"); })) {
+    if (fuzz::accepts([&] { state = storage::parseCheckpoint(text, experiment(), "checkpoint.json"); })) {
         continueRun(state);
         return 0;
     }
     nlohmann::json document;
-    if (!fuzz::accepts([&] { document = evolution::parseJsonText(text, "checkpoint.json"); })) return 0;
+    if (!fuzz::accepts([&] { document = storage::parseJsonText(text, "checkpoint.json"); })) return 0;
     if (!document.is_object() || !document.contains("state")) return 0;
-    document["checksum"] = hex64(evolution::fnv1a64(document["state"].dump()));
-    document["experimentHash"] = hex64(evolution::fnv1a64(evolution::toJson(experiment()).dump()));
-    if (!fuzz::accepts([&] { state = evolution::checkpointFromJson(document, experiment(), "checkpoint.json"); })) return 0;
+    document["checksum"] = hex64(storage::fnv1a64(document["state"].dump()));
+    document["experimentHash"] = hex64(storage::fnv1a64(storage::toJson(experiment()).dump()));
+    if (!fuzz::accepts([&] { state = storage::checkpointFromJson(document, experiment(), "checkpoint.json"); })) return 0;
     continueRun(state);
     return 0;
 }

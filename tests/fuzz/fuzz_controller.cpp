@@ -6,13 +6,13 @@
 
 #include "controller/layered_controller.h"
 #include "common/rng.h"
-#include "evolution/json_io.h"
+#include "storage/json_io.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
-    evolution::ControllerFile file;
-    if (!fuzz::accepts([&] { file = evolution::parseController(fuzz::text(data, size), "fuzz.json"); })) return 0;
+    storage::ControllerFile file;
+    if (!fuzz::accepts([&] { file = storage::parseController(fuzz::text(data, size), "fuzz.json"); })) return 0;
 
     controller::Controller ctrl;
     fuzz::require(fuzz::accepts([&] { ctrl = controller::Controller::build(file.layout, file.genome, file.plasticity); }),
@@ -29,10 +29,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                       "the driving layer is not a layer");
     }
 
-    const nlohmann::json written = evolution::toJson(file);
-    evolution::ControllerFile again;
-    fuzz::require(fuzz::accepts([&] { again = evolution::controllerFromJson(written, "written"); }),
+    const nlohmann::json written = storage::toJson(file);
+    storage::ControllerFile again;
+    fuzz::require(fuzz::accepts([&] { again = storage::controllerFromJson(written, "written"); }),
                   "an accepted controller does not read back");
-    fuzz::require(evolution::toJson(again) == written, "an accepted controller changes on a round trip");
+    fuzz::require(storage::toJson(again) == written, "an accepted controller changes on a round trip");
     return 0;
 }

@@ -6,13 +6,13 @@
 
 #include "common/rng.h"
 #include "controller/network.h"
-#include "evolution/json_io.h"
+#include "storage/json_io.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
-    evolution::LayerFile file;
-    if (!fuzz::accepts([&] { file = evolution::parseLayer(fuzz::text(data, size), "fuzz.json"); })) return 0;
+    storage::LayerFile file;
+    if (!fuzz::accepts([&] { file = storage::parseLayer(fuzz::text(data, size), "fuzz.json"); })) return 0;
 
     controller::Network net;
     fuzz::require(fuzz::accepts([&] { net = controller::Network::decode(file.genome); }), "an accepted layer does not decode");
@@ -26,10 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             fuzz::require(std::fabs(state.output[k]) <= 1.0, "a layer output outside [-1, 1]");
     }
 
-    const nlohmann::json written = evolution::toJson(file);
-    evolution::LayerFile again;
-    fuzz::require(fuzz::accepts([&] { again = evolution::layerFromJson(written, "written"); }),
+    const nlohmann::json written = storage::toJson(file);
+    storage::LayerFile again;
+    fuzz::require(fuzz::accepts([&] { again = storage::layerFromJson(written, "written"); }),
                   "an accepted layer does not read back");
-    fuzz::require(evolution::toJson(again) == written, "an accepted layer changes on a round trip");
+    fuzz::require(storage::toJson(again) == written, "an accepted layer changes on a round trip");
     return 0;
 }

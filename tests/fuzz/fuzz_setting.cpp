@@ -4,15 +4,15 @@
 #include <string>
 #include <vector>
 
-#include "evolution/json_io.h"
-#include "evolution/presets.h"
+#include "storage/json_io.h"
+#include "storage/presets.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
     if (size == 0) return 0;
-    const auto& presets = evolution::presets();
-    const evolution::Preset& preset = presets[data[0] % presets.size()];
+    const auto& presets = storage::presets();
+    const storage::Preset& preset = presets[data[0] % presets.size()];
     nlohmann::json document = nlohmann::json::parse(preset.json);
     const std::string input = fuzz::text(data + 1, size - 1);
     std::vector<std::string> settings;
@@ -23,8 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         start = end + 1;
     }
     for (const std::string& setting : settings) {
-        if (!fuzz::accepts([&] { evolution::applySetting(document, setting); })) return 0;
+        if (!fuzz::accepts([&] { storage::applySetting(document, setting); })) return 0;
     }
-    fuzz::accepts([&] { evolution::experimentFromJson(document, "--set"); });
+    fuzz::accepts([&] { storage::experimentFromJson(document, "--set"); });
     return 0;
 }

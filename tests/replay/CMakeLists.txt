@@ -1,8 +1,8 @@
-# tests/replay: the replay app end to end (run as a process) and the reference controllers it offers.
+# tests/replay: the replay app end to end (run as a process).
 find_library(LE_TEST_GIF_LIBRARY gif REQUIRED)
 le_add_test_suite(replay_tests LABEL fast
-  SOURCES replay_test.cpp reference_controllers_test.cpp
-  LIBS evolution::evolution ${LE_TEST_GIF_LIBRARY})
+  SOURCES replay_test.cpp
+  LIBS storage::storage ${LE_TEST_GIF_LIBRARY})
 add_dependencies(replay_tests replay)
 target_compile_definitions(replay_tests PRIVATE REPLAY_BINARY="$<TARGET_FILE:replay>" ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # The end-to-end evolve -> replay test runs only when the evolve app is part of the build.

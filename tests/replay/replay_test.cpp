@@ -14,7 +14,7 @@
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
 #include "evolution/experiment.h"
-#include "evolution/json_io.h"
+#include "storage/json_io.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/task.h"
 #include "support/process.h"
@@ -71,11 +71,11 @@ protected:
         experiment.world.maxWheelSpeed = 15.0;
         const evolution::ReferenceController random = evolution::referenceController("random", 11, "L1+L2");
 
-        evolution::ControllerFile file;
+        storage::ControllerFile file;
         file.layout = random.layout;
         file.layoutName = "L1+L2";
         file.genome = random.genome;
-        file.experiment = evolution::toJson(experiment);
+        file.experiment = storage::toJson(experiment);
         file.task = evolution::defaultTask(evolution::TaskKind::Phototaxis, 10);
         const evolution::TrialContext context = evolution::stageContext(experiment, file.task);
         const controller::Controller ctrl = controller::Controller::build(file.layout, file.genome, file.plasticity);
@@ -85,7 +85,7 @@ protected:
         }
         file.fitness = evolution::aggregate(file.trials, evolution::Aggregation::Min);
         const std::string p = path(name);
-        evolution::saveController(p, file);
+        storage::saveController(p, file);
         return p;
     }
 
@@ -147,7 +147,7 @@ TEST_F(ReplayTest, ShippedExampleLayersLoad)
     int checked = 0;
     for (const auto& entry : fs::directory_iterator(fs::path(ASSETS_DIR) / "layers")) {
         if (entry.path().extension() != ".json") continue;
-        EXPECT_NO_THROW(evolution::loadLayer(entry.path().string())) << entry.path();
+        EXPECT_NO_THROW(storage::loadLayer(entry.path().string())) << entry.path();
         ++checked;
     }
     EXPECT_EQ(checked, 3);

@@ -1,0 +1,46 @@
+# storage: every file a job reads and writes: experiment, controller and layer, checkpoint, batch settings,
+# manifest and summary files (nlohmann-json, one strict reader), generations.csv, atomic writes, the embedded
+# presets, base layers, the output folder, the file reporters and the job runner that writes a folder.
+
+# The experiment presets, embedded into the library at build time so `evolve` works from any directory.
+# Listed explicitly: a new preset file is added here too.
+set(LE_PRESET_FILES
+  ${PROJECT_SOURCE_DIR}/assets/experiments/incremental.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/layered.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/merging-connections.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/merging.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/modularised-learning.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/modularised.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic-biased.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic-phototaxis-obstacles.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic-phototaxis.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic.json
+)
+set(LE_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/presets_data.cpp)
+add_custom_command(
+  OUTPUT ${LE_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LE_PRESETS_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake
+          ${LE_PRESET_FILES}
+  DEPENDS ${LE_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake
+  COMMENT "Embedding the experiment presets (assets/experiments/*.json)"
+  VERBATIM
+)
+
+add_library(storage
+  src/atomic_file.cpp
+  src/json_io.cpp
+  src/presets.cpp
+  ${LE_PRESETS_CPP}
+  src/base_layers.cpp
+  src/output_folder.cpp
+  src/csv_reporter.cpp
+  src/checkpoint_reporter.cpp
+  src/job.cpp
+)
+add_library(storage::storage ALIAS storage)
+target_include_directories(storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(storage
+  PUBLIC evolution::evolution nlohmann_json::nlohmann_json
+  PRIVATE Threads::Threads
+)
+le_set_warnings(storage)

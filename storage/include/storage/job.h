@@ -1,0 +1,52 @@
+// storage/job.h: all runs of an experiment in one output folder, side by side or one after another.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "storage/base_layers.h"
+#include "evolution/experiment.h"
+#include "evolution/run.h"
+
+namespace storage {
+
+/// How a job is run. None of it changes results: every seed is derived (SPEC section 3, "RNG").
+struct JobOptions {
+    int threads = 1;               ///< worker threads, >= 1
+    /// Test hook (evolve --stop-after-generations): stop, as if killed, once this many generations have been
+    /// run in this call, counted over all runs. 0: never.
+    int stopAfterGenerations = 0;
+    evolution::Reporter* progress = nullptr;  ///< shared by every run, called from worker threads (must be thread-safe); may be null
+    /// If set, every run goes one after another on the calling thread with this evaluator (e.g.
+    /// cluster::MpiEvaluator, which must be called from the thread that initialised MPI); `threads` is then
+    /// the evaluator's business. Not owned; may be null.
+    evolution::Evaluator* evaluator = nullptr;
+};
+
+/// Each run's starting state: its checkpoint in DIR/run-<r>/checkpoint.json if there is one (validated
+/// against `recorded`), else a fresh start (with the base layers).
+std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers,
+                                      const std::string& dir);
+
+/// How many leading stages `source` and `target` share, run for run: 0 unless seed, runs, GA, world, plasticity
+/// and layout options are equal; then the count of leading stages whose configurations are equal.
+int sharedStages(const evolution::ExperimentConfig& source, const evolution::ExperimentConfig& target);
+
+/// A new job forked from a finished one (evolve --fork-from): each run's state is SRC's run after its first
+/// `stages` stages (results, best genomes, history), about to start stage `stages` of `target`. Since every seed is
+/// derived, the forked runs end bit for bit where `target` run from scratch would. Writes each run's
+/// stage-<k>-best.json (k < stages), generations.csv and checkpoint.json into DIR. Throws common::Error naming the folder or the
+/// checkpoint if SRC is not finished, or if `stages` is not in 1..min(sharedStages, target stages - 1).
+std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& source, const std::string& sourceDir,
+                               const evolution::ExperimentConfig& target, int stages, const std::string& dir);
+
+/// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
+/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With `options.evaluator` set, runs
+/// go one after another on it. Otherwise, with at least `threads` unfinished runs, `threads` runs go side by
+/// side, each with a serial evaluator; with fewer they go one after another on a thread-pool evaluator.
+/// Returns true if every run finished (false: stopped by stopAfterGenerations).
+/// An error in any run stops the others and is re-thrown.
+bool runJob(const evolution::ExperimentConfig& recorded, const std::string& dir, std::vector<evolution::RunState>& states,
+            const JobOptions& options);
+
+} // namespace storage

@@ -1,0 +1,118 @@
+// storage/output_folder.h: the output folder of an evolve job (a contract scripts rely on): manifest,
+// run folders with their controller files, and the summary across runs.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "storage/base_layers.h"
+#include "evolution/experiment.h"
+#include "storage/json_io.h"
+#include "evolution/run.h"
+
+namespace storage {
+
+inline constexpr int kManifestFormatVersion = 1;
+
+/// manifest.json: everything needed to know (and resume) what a job ran.
+struct Manifest {
+    nlohmann::json experiment;              ///< toJson(ExperimentConfig): the recorded, fully resolved configuration
+    std::vector<BaseLayer> baseLayers;      ///< --base-layers, with their content (so resume needs no other file)
+    std::vector<std::uint64_t> runSeeds;    ///< runSeed(experiment.seed, r) per run
+    std::string version;                    ///< the program's PROJECT_VERSION
+    std::string gitCommit;                  ///< configure-time `git rev-parse HEAD`, or "unknown"
+    std::string startTime;                  ///< UTC, ISO 8601 ("2026-12-13T04:15:00Z")
+    std::string endTime;                    ///< UTC, ISO 8601; empty until the job has finished
+    int threads = 1;                        ///< worker threads of the first start (per rank under MPI)
+    int ranks = 1;                          ///< MPI ranks of the first start (1: one process; absent in older manifests)
+    std::vector<std::string> commandLine;   ///< argv of the first start
+    nlohmann::json resumes = nlohmann::json::array();  ///< one {"time", "threads", "ranks", "commandLine"} per --resume
+};
+
+nlohmann::json toJson(const Manifest& manifest);
+/// Strict: a missing or mistyped key names `source` and the key.
+Manifest manifestFromJson(const nlohmann::json& json, const std::string& source);
+/// DIR/manifest.json, written atomically / read (errors name the file).
+void saveManifest(const std::string& dir, const Manifest& manifest);
+Manifest loadManifest(const std::string& dir);
+
+/// "2026-12-13T04:15:00Z".
+std::string utcTimestamp(std::chrono::system_clock::time_point time);
+/// "results/<name>-20261213-041500": a new folder per job, named by experiment and UTC time.
+std::string defaultOutputFolder(const std::string& experimentName, std::chrono::system_clock::time_point time);
+
+/// Makes `dir` ready for a new job. A folder that exists and is not empty is refused ("--out DIR: folder
+/// exists and is not empty; use --resume DIR to continue it or --force to overwrite") unless `force`, which
+/// removes the contract's files (manifest, summaries, run-*/ and figures/) and nothing else. Creates the
+/// folder and checks it is writable; errors name the flag and the OS reason.
+void prepareOutputFolder(const std::string& dir, bool force);
+
+/// Removes the temporaries a killed writer leaves (`<file>.tmp.<pid>`, see writeFileAtomic) from `dir`, its
+/// run-*/ and figures/ folders; nothing else is touched. The finished files never depend on them: each was
+/// either renamed into place or never was. Returns how many were removed; errors name the file.
+int removeStaleTemporaries(const std::string& dir);
+
+/// DIR/run-000, DIR/run-001, ...
+std::string runFolderPath(const std::string& dir, int run);
+/// The files of a run folder.
+std::string checkpointPath(const std::string& runDir);
+std::string generationsCsvPath(const std::string& runDir);
+std::string stageBestPath(const std::string& runDir, int stage);  ///< stage-<k>-best.json
+
+/// The self-describing file of a finished stage's best genome: layout, genome, frozen layers, plasticity,
+/// the recorded experiment JSON, the stage's task, its fitness, trial seeds and trial results.
+ControllerFile stageControllerFile(const evolution::ExperimentConfig& experiment, const evolution::StageResult& result);
+
+/// Writes stage-<k>-best.json at the end of each stage and, at the end of the last, best.json and one
+/// layer-<name>.json (LayerFile) per layer of the final controller. All atomically.
+class RunFolderReporter : public evolution::Reporter {
+public:
+    /// `experiment` is the recorded configuration; it must outlive the reporter.
+    RunFolderReporter(const evolution::ExperimentConfig& experiment, std::string runDir);
+    void onStageEnd(const evolution::RunState& state, const evolution::StageResult& result) override;
+
+private:
+    const evolution::ExperimentConfig& m_experiment;
+    std::string m_runDir;
+};
+
+/// Mean, median, min, max and quartiles (linear interpolation between order statistics) of the finite values;
+/// every field NaN if there are none.
+struct Spread {
+    int count = 0;
+    double mean = 0.0;
+    double median = 0.0;
+    double min = 0.0;
+    double max = 0.0;
+    double q1 = 0.0;
+    double q3 = 0.0;
+    double iqr = 0.0;  ///< q3 - q1
+};
+Spread spreadOf(const std::vector<double>& values);
+
+/// One figure of a stage, per run ("best_fitness", "final_mean", "best_mean_distance", ...,
+/// "retest.<name>.mean", ...).
+struct SummaryMetric {
+    std::string name;
+    std::vector<double> perRun;  ///< one per run, in run order
+};
+
+/// Every metric of every stage: stages[k] lists stage k's metrics.
+std::vector<std::vector<SummaryMetric>> summaryMetrics(const evolution::ExperimentConfig& experiment,
+                                                       const std::vector<evolution::RunState>& states);
+
+/// summary.json: per stage, per metric, the per-run values and their Spread; plus each run's seed and stages.
+nlohmann::json summaryJson(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
+/// summary.csv: one row per stage and metric: stage, stage_name, metric, n, mean, median, min, max, q1, q3,
+/// iqr, run_000, run_001, ...
+std::string summaryCsv(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
+/// Writes DIR/summary.json and DIR/summary.csv atomically.
+void writeSummary(const std::string& dir, const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
+/// A few human lines: per stage, the final best and mean fitness across runs.
+std::string summaryText(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
+
+} // namespace storage

@@ -1,0 +1,130 @@
+// storage/src/base_layers.cpp: ready-evolved layers replacing (and freezing) layers of the first stage.
+#include "storage/base_layers.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "evolution/operators.h"
+
+namespace storage {
+
+using namespace evolution;
+
+namespace {
+
+std::string describeShape(const controller::LayerShape& shape)
+{
+    std::ostringstream text;
+    text << shape.inputs << "/" << shape.hidden << "/" << shape.outputs << " " << controller::toString(shape.kind)
+         << (shape.bias ? " with bias" : " without bias");
+    return text.str();
+}
+
+std::string layerNames(const controller::ControllerLayout& layout)
+{
+    std::string names;
+    for (const controller::LayerSpec& spec : layout.layers) names += (names.empty() ? "" : ", ") + spec.name;
+    return names;
+}
+
+} // namespace
+
+std::vector<BaseLayer> loadBaseLayers(const std::vector<std::string>& paths)
+{
+    std::vector<BaseLayer> layers;
+    for (const std::string& path : paths) {
+        try {
+            layers.push_back(BaseLayer{path, loadLayer(path)});
+        } catch (const common::Error& e) {
+            const std::string message = e.what();
+            // loadLayer's messages already name the file; add the flag so the user knows where it came from.
+            throw common::Error("--base-layers " + (message.find(path) == std::string::npos ? path + ": " : "") + message);
+        }
+    }
+    return layers;
+}
+
+void checkBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseLayer>& layers)
+{
+    if (layers.empty()) return;
+    const controller::ControllerLayout layout = stageLayout(experiment, 0);
+    const std::string& controllerName = experiment.stages.front().controller;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const BaseLayer& base = layers[i];
+        const std::string prefix = "--base-layers " + base.source + ": layer '" + base.layer.spec.name + "': ";
+        const auto it = std::find_if(layout.layers.begin(), layout.layers.end(), [&](const controller::LayerSpec& spec) {
+            return spec.name == base.layer.spec.name;
+        });
+        if (it == layout.layers.end())
+            throw common::Error(prefix + "no layer of that name in the first stage's controller " + controllerName +
+                                " (layers: " + layerNames(layout) + ")");
+        if (!(it->shape == base.layer.genome.shape) || !(it->shape == base.layer.spec.shape))
+            throw common::Error(prefix + "shape " + describeShape(base.layer.genome.shape) + " does not fit " +
+                                controllerName + ", which expects " + describeShape(it->shape));
+        for (std::size_t j = 0; j < i; ++j) {
+            if (layers[j].layer.spec.name == base.layer.spec.name)
+                throw common::Error(prefix + "given twice (also in " + layers[j].source + ")");
+        }
+        try {
+            controller::validateGenome(base.layer.genome);
+        } catch (const common::Error& e) {
+            throw common::Error(prefix + e.what());
+        }
+    }
+}
+
+ExperimentConfig withBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseLayer>& layers)
+{
+    checkBaseLayers(experiment, layers);
+    ExperimentConfig recorded = experiment;
+    std::vector<std::string>& frozen = recorded.stages.front().frozen;
+    for (const BaseLayer& base : layers) {
+        if (std::find(frozen.begin(), frozen.end(), base.layer.spec.name) == frozen.end())
+            frozen.push_back(base.layer.spec.name);
+    }
+    return recorded;
+}
+
+RunState startRunWithBaseLayers(const ExperimentConfig& recorded, int run, const std::vector<BaseLayer>& layers)
+{
+    RunState state = startRun(recorded, run);
+    if (layers.empty()) return state;
+    checkBaseLayers(recorded, layers);
+    // The population the run would start from, with the base layers swapped in: the layers not replaced are
+    // exactly the ones a run without --base-layers draws. stepRun keeps a population it finds at generation 0.
+    state.population = initialPopulation(recorded, state);
+    const controller::ControllerLayout layout = stageLayout(recorded, 0);
+    for (controller::ControllerGenome& genome : state.population) {
+        for (std::size_t k = 0; k < layout.layers.size(); ++k) {
+            for (const BaseLayer& base : layers)
+                if (base.layer.spec.name == layout.layers[k].name) genome.layers[k] = base.layer.genome;
+        }
+    }
+    return state;
+}
+
+nlohmann::json toJson(const std::vector<BaseLayer>& layers)
+{
+    nlohmann::json json = nlohmann::json::array();
+    for (const BaseLayer& base : layers) json.push_back({{"source", base.source}, {"layer", toJson(base.layer)}});
+    return json;
+}
+
+std::vector<BaseLayer> baseLayersFromJson(const nlohmann::json& json, const std::string& source)
+{
+    std::vector<BaseLayer> layers;
+    if (json.is_null()) return layers;
+    if (!json.is_array()) throw common::Error(source + ": baseLayers: expected an array");
+    for (std::size_t i = 0; i < json.size(); ++i) {
+        const nlohmann::json& entry = json[i];
+        const std::string path = source + ": baseLayers[" + std::to_string(i) + "]";
+        if (!entry.is_object() || !entry.contains("source") || !entry["source"].is_string() || !entry.contains("layer"))
+            throw common::Error(path + ": expected {\"source\": FILE, \"layer\": {...}}");
+        layers.push_back(BaseLayer{entry["source"].get<std::string>(), layerFromJson(entry["layer"], path + ".layer")});
+    }
+    return layers;
+}
+
+} // namespace storage

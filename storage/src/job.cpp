@@ -1,0 +1,212 @@
+// storage/src/job.cpp: scheduling the runs of a job over threads; each run's files come from reporters.
+#include "storage/job.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "common/error.h"
+#include "storage/checkpoint_reporter.h"
+#include "storage/csv_reporter.h"
+#include "storage/json_io.h"
+#include "storage/output_folder.h"
+
+namespace storage {
+
+using namespace evolution;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// What the workers share: the stop hook's counter, the first error, and the stop flag it raises.
+class JobControl {
+public:
+    explicit JobControl(int stopAfter) : m_stopAfter(stopAfter) {}
+
+    /// Claims one generation; false once the job must stop.
+    bool claimGeneration()
+    {
+        if (m_stopped.load()) return false;
+        if (m_stopAfter > 0 && m_claimed.fetch_add(1) >= m_stopAfter) {
+            m_stopped = true;
+            return false;
+        }
+        return true;
+    }
+
+    void fail(std::exception_ptr error)
+    {
+        std::lock_guard<std::mutex> lock(m_mutex);
+        if (!m_error) m_error = error;
+        m_stopped = true;
+    }
+
+    void rethrow()
+    {
+        if (m_error) std::rethrow_exception(m_error);
+    }
+
+    bool stopped() const { return m_stopped.load(); }
+
+private:
+    int m_stopAfter = 0;
+    std::atomic<int> m_claimed{0};
+    std::atomic<bool> m_stopped{false};
+    std::mutex m_mutex;
+    std::exception_ptr m_error;
+};
+
+// One run to its end (or until the job stops), with its own file reporters.
+void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator, const JobOptions& options, JobControl& control)
+{
+    const std::string runDir = runFolderPath(dir, state.run);
+    std::error_code ec;
+    fs::create_directories(runDir, ec);
+    if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
+    CsvReporter csv(recorded, generationsCsvPath(runDir));
+    RunFolderReporter files(recorded, runDir);
+    CheckpointReporter checkpoint(recorded, checkpointPath(runDir));
+    ReporterList reporters;
+    reporters.add(&csv);
+    reporters.add(&files);
+    reporters.add(&checkpoint);  // last of the files: a checkpoint never runs ahead of what it describes
+    if (options.progress) reporters.add(options.progress);
+    while (!state.done(recorded) && control.claimGeneration()) stepRun(recorded, state, evaluator, reporters);
+}
+
+} // namespace
+
+std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers,
+                                      const std::string& dir)
+{
+    std::vector<RunState> states;
+    for (int r = 0; r < recorded.runs; ++r) {
+        const std::string path = checkpointPath(runFolderPath(dir, r));
+        std::error_code ec;
+        if (fs::exists(path, ec)) {
+            RunState state = loadCheckpoint(path, recorded);
+            if (state.run != r) throw common::Error(path + ": holds run " + std::to_string(state.run) + ", expected " + std::to_string(r));
+            // With base layers the first stage starts from a population built before its first generation.
+            if (!baseLayers.empty() && state.stage == 0 && state.population.empty())
+                throw common::Error(path + ": state.population: expected " + std::to_string(recorded.ga.population) +
+                                    " genomes (the job has base layers), got none");
+            states.push_back(std::move(state));
+        } else {
+            states.push_back(startRunWithBaseLayers(recorded, r, baseLayers));
+        }
+    }
+    return states;
+}
+
+int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target)
+{
+    const nlohmann::json a = toJson(source);
+    const nlohmann::json b = toJson(target);
+    for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+        if (a.value(key, nlohmann::json()) != b.value(key, nlohmann::json())) return 0;
+    int shared = 0;
+    while (shared < static_cast<int>(a["stages"].size()) && shared < static_cast<int>(b["stages"].size()) &&
+           a["stages"][static_cast<std::size_t>(shared)] == b["stages"][static_cast<std::size_t>(shared)])
+        ++shared;
+    return shared;
+}
+
+std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string& sourceDir,
+                               const ExperimentConfig& target, int stages, const std::string& dir)
+{
+    const int shared = sharedStages(source, target);
+    const int limit = std::min(shared, static_cast<int>(target.stages.size()) - 1);
+    if (stages < 1 || stages > limit)
+        throw common::Error("--fork-from " + sourceDir + ": can take over " + std::to_string(limit) +
+                            " stage(s) (the experiments share " + std::to_string(shared) + "), asked for " +
+                            std::to_string(stages));
+    std::vector<RunState> states;
+    for (int r = 0; r < target.runs; ++r) {
+        const std::string path = checkpointPath(runFolderPath(sourceDir, r));
+        const RunState finished = loadCheckpoint(path, source);
+        if (finished.run != r || static_cast<int>(finished.finished.size()) < stages)
+            throw common::Error(path + ": run " + std::to_string(finished.run) + " has finished " +
+                                std::to_string(finished.finished.size()) + " stage(s), expected run " +
+                                std::to_string(r) + " with at least " + std::to_string(stages));
+        RunState state;
+        state.run = r;
+        state.seed = finished.seed;
+        state.stage = stages;
+        state.generation = 0;
+        state.finished.assign(finished.finished.begin(), finished.finished.begin() + stages);
+        for (const GenerationStats& row : finished.history) {
+            if (row.stage >= stages) continue;
+            state.history.push_back(row);
+            state.evaluations = row.evaluations;
+        }
+        // The files the taken-over stages would have written.
+        const std::string runDir = runFolderPath(dir, r);
+        std::error_code ec;
+        fs::create_directories(runDir, ec);
+        if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
+        for (const StageResult& result : state.finished)
+            saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));
+        CsvReporter(target, generationsCsvPath(runDir)).write(state);
+        saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
+        states.push_back(std::move(state));
+    }
+    return states;
+}
+
+bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vector<RunState>& states,
+            const JobOptions& options)
+{
+    std::vector<RunState*> pending;
+    for (RunState& state : states)
+        if (!state.done(recorded)) pending.push_back(&state);
+    const int threads = std::max(1, options.threads);
+    JobControl control(options.stopAfterGenerations);
+
+    if (options.evaluator) {
+        for (RunState* state : pending) {
+            if (control.stopped()) break;
+            try {
+                runOne(recorded, dir, *state, *options.evaluator, options, control);
+            } catch (...) {
+                control.fail(std::current_exception());
+            }
+        }
+    } else if (threads > 1 && static_cast<int>(pending.size()) >= threads) {
+        // Side by side: each worker takes the next pending run and evaluates it serially.
+        std::atomic<std::size_t> next{0};
+        std::vector<std::thread> workers;
+        for (int w = 0; w < threads; ++w) {
+            workers.emplace_back([&] {
+                const std::unique_ptr<Evaluator> evaluator = makeSerialEvaluator();
+                for (std::size_t i = next++; i < pending.size() && !control.stopped(); i = next++) {
+                    try {
+                        runOne(recorded, dir, *pending[i], *evaluator, options, control);
+                    } catch (...) {
+                        control.fail(std::current_exception());
+                    }
+                }
+            });
+        }
+        for (std::thread& worker : workers) worker.join();
+    } else {
+        const std::unique_ptr<Evaluator> evaluator = threads > 1 ? makeThreadPoolEvaluator(threads) : makeSerialEvaluator();
+        for (RunState* state : pending) {
+            if (control.stopped()) break;
+            try {
+                runOne(recorded, dir, *state, *evaluator, options, control);
+            } catch (...) {
+                control.fail(std::current_exception());
+            }
+        }
+    }
+    control.rethrow();
+    for (const RunState& state : states)
+        if (!state.done(recorded)) return false;
+    return true;
+}
+
+} // namespace storage

@@ -1,0 +1,13 @@
+// storage/src/presets_data.h: the embedded preset texts, defined in the generated presets_data.cpp.
+#pragma once
+
+#include <vector>
+
+#include "storage/presets.h"
+
+namespace storage::detail {
+
+/// Every assets/experiments/*.json file as (file stem, text), in the order CMake lists them.
+std::vector<Preset> embeddedPresets();
+
+} // namespace storage::detail

@@ -1,0 +1,13 @@
+# study: the analysis across finished run folders: reading them back, rank tests, the paper's comparisons,
+# reference scores, the neutral-drift control, learning-trace analysis, fitness figures and the report.
+add_library(study
+  src/study_folder.cpp
+  src/rank_tests.cpp
+  src/reproduction.cpp
+  src/report.cpp
+  src/fitness_plot.cpp
+)
+add_library(study::study ALIAS study)
+target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(study PUBLIC storage::storage evolution::evolution PRIVATE nlohmann_json::nlohmann_json)
+le_set_warnings(study)

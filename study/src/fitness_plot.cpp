@@ -1,0 +1,223 @@
+// study/src/fitness_plot.cpp: averaging generations.csv over runs and scripting gnuplot.
+#include "study/fitness_plot.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "storage/atomic_file.h"
+#include "storage/csv_reporter.h"
+#include "storage/output_folder.h"
+
+namespace study {
+
+using namespace evolution;
+using namespace storage;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> splitLine(const std::string& line)
+{
+    std::vector<std::string> fields;
+    std::string field;
+    std::istringstream stream(line);
+    while (std::getline(stream, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    return fields;
+}
+
+double parseNumber(const std::string& text, const std::string& where)
+{
+    if (text == "nan") return std::nan("");
+    try {
+        std::size_t used = 0;
+        const double value = std::stod(text, &used);
+        if (used == text.size()) return value;
+    } catch (const std::exception&) {
+    }
+    throw common::Error(where + ": expected a number, got \"" + text + "\"");
+}
+
+// Per stage, per generation, per run: (best, mean).
+struct StageSeries {
+    std::string name;
+    std::map<int, std::vector<std::pair<double, double>>> byGeneration;
+};
+
+void readGenerations(const std::string& path, std::map<int, StageSeries>& stages)
+{
+    std::istringstream text(readFile(path));
+    std::string line;
+    if (!std::getline(text, line)) throw common::Error(path + ": empty, expected a header line");
+    const std::vector<std::string> header = splitLine(line);
+    const auto column = [&](const std::string& name) {
+        const auto it = std::find(header.begin(), header.end(), name);
+        if (it == header.end()) throw common::Error(path + ": header: no column '" + name + "'");
+        return static_cast<std::size_t>(it - header.begin());
+    };
+    const std::size_t stageColumn = column("stage"), nameColumn = column("stage_name"), generationColumn = column("generation"),
+                      bestColumn = column("best"), meanColumn = column("mean");
+    int lineNumber = 1;
+    while (std::getline(text, line)) {
+        ++lineNumber;
+        if (line.empty()) continue;
+        const std::vector<std::string> fields = splitLine(line);
+        const std::string where = path + ":" + std::to_string(lineNumber);
+        if (fields.size() != header.size())
+            throw common::Error(where + ": expected " + std::to_string(header.size()) + " fields, got " +
+                                std::to_string(fields.size()));
+        const int stage = static_cast<int>(parseNumber(fields[stageColumn], where + " stage"));
+        const int generation = static_cast<int>(parseNumber(fields[generationColumn], where + " generation"));
+        StageSeries& series = stages[stage];
+        series.name = fields[nameColumn];
+        series.byGeneration[generation].emplace_back(parseNumber(fields[bestColumn], where + " best"),
+                                                     parseNumber(fields[meanColumn], where + " mean"));
+    }
+}
+
+std::string quoteForShell(const std::string& text)
+{
+    std::string quoted = "'";
+    for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return quoted + "'";
+}
+
+std::string quoteForGnuplot(const std::string& text)
+{
+    std::string quoted = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') quoted += '\\';
+        quoted += c;
+    }
+    return quoted + "\"";
+}
+
+// The plot commands of all panels (emitted once per terminal).
+std::string panels(const std::map<int, StageSeries>& stages, int runs)
+{
+    std::string text;
+    for (const auto& [stage, series] : stages) {
+        const std::string data = quoteForGnuplot("fitness-stage-" + std::to_string(stage) + ".dat");
+        const std::string band = "min-max over " + std::to_string(runs) + " run" + (runs == 1 ? "" : "s");
+        const int generations = series.byGeneration.empty() ? 1 : series.byGeneration.rbegin()->first + 1;
+        text += "set xtics " + std::to_string(std::max(1, generations / 5)) + "\n";
+        text += "set title " + quoteForGnuplot("stage " + std::to_string(stage) + ": " + series.name) + "\n";
+        text += "plot " + data + " using 1:4:5 with filledcurves fc rgb '#1f4e9c' fs transparent solid 0.18 noborder title " +
+                quoteForGnuplot("best, " + band) + ", \\\n";
+        text += "     " + data + " using 1:7:8 with filledcurves fc rgb '#c0392b' fs transparent solid 0.18 noborder title " +
+                quoteForGnuplot("mean, " + band) + ", \\\n";
+        text += "     " + data + " using 1:3 with lines lw 2 lc rgb '#1f4e9c' title 'best (averaged over runs)', \\\n";
+        text += "     " + data + " using 1:6 with lines lw 2 lc rgb '#c0392b' title 'population mean (averaged over runs)'\n";
+    }
+    return text;
+}
+
+} // namespace
+
+PlotResult plotFitness(const std::string& dir)
+{
+    std::vector<std::string> csvFiles;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw common::Error("plot " + dir + ": not a folder");
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_directory() && name.rfind("run-", 0) == 0 && fs::exists(entry.path() / "generations.csv"))
+            csvFiles.push_back((entry.path() / "generations.csv").string());
+    }
+    std::sort(csvFiles.begin(), csvFiles.end());
+    if (csvFiles.empty()) throw common::Error("plot " + dir + ": no run-*/generations.csv");
+
+    std::map<int, StageSeries> stages;
+    for (const std::string& path : csvFiles) readGenerations(path, stages);
+    std::string title = fs::path(dir).filename().string();
+    try {
+        const Manifest manifest = loadManifest(dir);
+        const std::string name = manifest.experiment.value("name", std::string());
+        const std::string id = manifest.experiment.value("id", std::string());
+        const std::string section = manifest.experiment.value("paperSection", std::string());
+        if (!name.empty()) title = name + (id.empty() ? "" : " (" + id + (section.empty() ? "" : ", paper section " + section) + ")");
+    } catch (const common::Error&) {
+        // A folder without a manifest still plots; only the title is poorer.
+    }
+    const int runs = static_cast<int>(csvFiles.size());
+
+    PlotResult result;
+    const fs::path figures = fs::path(dir) / "figures";
+    fs::create_directories(figures, ec);
+    if (ec) throw common::Error("plot: cannot create " + figures.string() + ": " + ec.message());
+    for (const auto& [stage, series] : stages) {
+        std::string data = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
+        for (const auto& [generation, values] : series.byGeneration) {
+            std::vector<double> best, mean;
+            for (const auto& [b, m] : values) {
+                best.push_back(b);
+                mean.push_back(m);
+            }
+            const Spread sb = spreadOf(best), sm = spreadOf(mean);
+            data += std::to_string(generation) + " " + std::to_string(values.size());
+            for (double v : {sb.mean, sb.min, sb.max, sm.mean, sm.min, sm.max, sb.q1, sb.q3, sm.q1, sm.q3}) {
+                data += ' ';
+                data += formatNumber(v);
+            }
+            data += "\n";
+        }
+        const std::string path = (figures / ("fitness-stage-" + std::to_string(stage) + ".dat")).string();
+        writeFileAtomic(path, data);
+        result.files.push_back(path);
+    }
+
+    const int count = static_cast<int>(stages.size());
+    const int width = 480 * std::min(count, 3), height = 360 * ((count + 2) / 3);
+    const std::string layout = "set multiplot layout " + std::to_string((count + 2) / 3) + "," + std::to_string(std::min(count, 3)) +
+                               " title " + quoteForGnuplot(title) + "\n";
+    std::string script = "# fitness.gp: written by evolve/plot; run in this folder with `gnuplot fitness.gp`.\n"
+                         "set datafile missing 'nan'\nset key bottom right font ',8'\nset grid\n"
+                         "set xlabel 'generation'\nset ylabel 'fitness'\n";
+    script += "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) + " font 'Sans,10'\n";
+    script += "set output 'fitness.png.tmp'\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
+    script += "set terminal svg size " + std::to_string(width) + "," + std::to_string(height) + " font 'Sans,10'\n";
+    script += "set output 'fitness.svg.tmp'\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
+    const std::string scriptPath = (figures / "fitness.gp").string();
+    writeFileAtomic(scriptPath, script);
+    result.files.push_back(scriptPath);
+
+    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+        result.message = "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " + figures.string() + ")";
+        return result;
+    }
+    // gnuplot writes to temporary names, renamed below, so a figure is never seen half-written.
+    const std::string command = "cd " + quoteForShell(figures.string()) + " && gnuplot fitness.gp 2>&1";
+    std::string output;
+    if (std::FILE* pipe = popen(command.c_str(), "r")) {
+        char buffer[512];
+        while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+        const int status = pclose(pipe);
+        if (status != 0) {
+            const std::string first = output.substr(0, output.find('\n'));
+            result.message = "gnuplot failed (" + first + "): figures skipped";
+            return result;
+        }
+    }
+    for (const char* name : {"fitness.png", "fitness.svg"}) {
+        const fs::path target = figures / name;
+        fs::rename(figures / (std::string(name) + ".tmp"), target, ec);
+        if (ec) {
+            result.message = "gnuplot wrote no " + target.string() + ": figures skipped";
+            return result;
+        }
+        result.files.push_back(target.string());
+    }
+    result.plotted = true;
+    result.message = "figures: " + (figures / "fitness.png").string() + " and " + (figures / "fitness.svg").string();
+    return result;
+}
+
+} // namespace study

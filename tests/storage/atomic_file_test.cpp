@@ -1,0 +1,188 @@
+// tests/storage/atomic_file_test.cpp: atomic writes leave the old file or the new one, never a temporary.
+#include "storage/atomic_file.h"
+
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "common/error.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder under the system's temporary folder, removed at the end of the test.
+class TempFolder {
+public:
+    TempFolder()
+    {
+        std::string pattern = (fs::temp_directory_path() / "le-atomic-XXXXXX").string();
+        if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+        m_path = pattern;
+    }
+    ~TempFolder()
+    {
+        std::error_code ignored;
+        fs::permissions(m_path, fs::perms::owner_all, fs::perm_options::add, ignored);
+        fs::remove_all(m_path, ignored);
+    }
+    TempFolder(const TempFolder&) = delete;
+    TempFolder& operator=(const TempFolder&) = delete;
+
+    std::string file(const std::string& name) const { return (m_path / name).string(); }
+    const fs::path& path() const { return m_path; }
+
+    /// Every entry's name, to show that no temporary was left behind.
+    std::vector<std::string> entries() const
+    {
+        std::vector<std::string> names;
+        for (const auto& entry : fs::directory_iterator(m_path)) names.push_back(entry.path().filename().string());
+        return names;
+    }
+
+private:
+    fs::path m_path;
+};
+
+std::string errorOf(const std::string& path, const std::string& content)
+{
+    try {
+        storage::writeFileAtomic(path, content);
+    } catch (const common::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(WriteFileAtomic, WritesThenReplacesWithoutLeavingTemporaries)
+{
+    const TempFolder folder;
+    const std::string path = folder.file("state.json");
+    storage::writeFileAtomic(path, "first");
+    EXPECT_EQ(storage::readFile(path), "first");
+    storage::writeFileAtomic(path, "second, longer");
+    EXPECT_EQ(storage::readFile(path), "second, longer");
+    storage::writeFileAtomic(path, "");
+    EXPECT_EQ(storage::readFile(path), "");
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"state.json"});
+}
+
+TEST(WriteFileAtomic, MissingFolderThrowsNamingThePath)
+{
+    const TempFolder folder;
+    const std::string path = folder.file("missing/state.json");
+    EXPECT_EQ(errorOf(path, "x"), "cannot write " + path + ": No such file or directory");
+    EXPECT_TRUE(folder.entries().empty());
+}
+
+TEST(WriteFileAtomic, FailedRenameRemovesTheTemporaryAndKeepsTheOld)
+{
+    // The target is a non-empty folder: the temporary is written, then rename() fails.
+    const TempFolder folder;
+    const std::string path = folder.file("taken");
+    fs::create_directory(path);
+    storage::writeFileAtomic(folder.file("taken/inside"), "old");
+    const std::string error = errorOf(path, "new");
+    EXPECT_EQ(error.rfind("cannot write " + path + ": ", 0), 0u) << error;
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"taken"});
+    EXPECT_EQ(storage::readFile(folder.file("taken/inside")), "old");
+}
+
+TEST(WriteFileAtomic, FailedWriteKeepsTheOldFile)
+{
+    // A file-size limit makes the write itself fail (EFBIG), even for root.
+    const TempFolder folder;
+    const std::string path = folder.file("state.json");
+    storage::writeFileAtomic(path, "old content");
+
+    rlimit saved{};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+    const auto previousHandler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = saved;
+    small.rlim_cur = 64;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    const std::string error = errorOf(path, std::string(100000, 'x'));
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, previousHandler);
+
+    EXPECT_EQ(error, "cannot write " + path + ": File too large");
+    EXPECT_EQ(storage::readFile(path), "old content");
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"state.json"});
+}
+
+TEST(WriteFileAtomic, UnwritableFolderThrowsAndKeepsTheOldFile)
+{
+    if (::geteuid() == 0) GTEST_SKIP() << "root ignores folder permissions (FailedWriteKeepsTheOldFile covers it)";
+    const TempFolder folder;
+    const std::string path = folder.file("state.json");
+    storage::writeFileAtomic(path, "old");
+    fs::permissions(folder.path(), fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_EQ(errorOf(path, "new"), "cannot write " + path + ": Permission denied");
+    fs::permissions(folder.path(), fs::perms::owner_all);
+    EXPECT_EQ(storage::readFile(path), "old");
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"state.json"});
+}
+
+TEST(WriteFileAtomic, AFileWhereTheFolderShouldBeThrowsNamingThePath)
+{
+    // Works for root too, unlike permissions: the path's folder is a regular file (ENOTDIR).
+    const TempFolder folder;
+    storage::writeFileAtomic(folder.file("run-000"), "a file, not a folder");
+    const std::string path = folder.file("run-000/checkpoint.json");
+    EXPECT_EQ(errorOf(path, "new"), "cannot write " + path + ": Not a directory");
+    EXPECT_EQ(storage::readFile(folder.file("run-000")), "a file, not a folder");
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"run-000"});
+}
+
+TEST(ReadFile, AnEndlessDeviceStopsAtTheSizeLimitNamingThePath)
+{
+    try {
+        storage::readFile("/dev/zero", 1000000);
+        FAIL() << "no error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read /dev/zero: larger than 1000000 bytes (no file of this project is)");
+    }
+}
+
+TEST(ReadFile, AFileOfExactlyTheLimitIsRead)
+{
+    const TempFolder folder;
+    storage::writeFileAtomic(folder.file("limit"), std::string(70000, 'y'));
+    EXPECT_EQ(storage::readFile(folder.file("limit"), 70000).size(), 70000u);
+    EXPECT_THROW(storage::readFile(folder.file("limit"), 69999), common::Error);
+}
+
+TEST(ReadFile, MissingFileNamesIt)
+{
+    const TempFolder folder;
+    const std::string path = folder.file("nothing.json");
+    try {
+        storage::readFile(path);
+        FAIL() << "no error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read " + path + ": No such file or directory");
+    }
+}
+
+TEST(ReadFile, FolderIsAnError)
+{
+    const TempFolder folder;
+    EXPECT_THROW(storage::readFile(folder.path().string()), common::Error);
+}
+
+TEST(ReadFile, ReadsLargeBinaryContentExactly)
+{
+    const TempFolder folder;
+    std::string content;
+    for (int i = 0; i < 200000; ++i) content.push_back(static_cast<char>((i * 7919) % 256));
+    storage::writeFileAtomic(folder.file("blob"), content);
+    EXPECT_EQ(storage::readFile(folder.file("blob")), content);
+}
+
+} // namespace
