@@ -10,6 +10,7 @@ add_library(evolution
   src/evaluator.cpp
   src/run.cpp
   src/reference_controllers.cpp
+  src/reference_layers.cpp
   src/summary.cpp
 )
 add_library(evolution::evolution ALIAS evolution)

@@ -30,6 +30,7 @@ add_library(storage
   src/atomic_file.cpp
   src/json_io.cpp
   src/presets.cpp
+  src/experiment_source.cpp
   ${LE_PRESETS_CPP}
   src/base_layers.cpp
   src/output_folder.cpp

@@ -6,6 +6,8 @@ add_library(study
   src/reproduction.cpp
   src/report.cpp
   src/fitness_plot.cpp
+  src/task_check.cpp
+  src/reference_search.cpp
 )
 add_library(study::study ALIAS study)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

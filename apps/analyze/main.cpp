@@ -1,5 +1,6 @@
 // apps/analyze/main.cpp: the reproduction's analysis: `analyze report`, `analyze complete DIR`,
-// `analyze best-learner DIR`. All logic is in evolution/reproduction.h; this parses flags and prints.
+// `analyze best-learner DIR`, and the task check `analyze task` (task_command.cpp). All logic is in study/;
+// this parses flags and prints.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -9,6 +10,7 @@
 #include "common/error.h"
 #include "study/reproduction.h"
 #include "study/study_folder.h"
+#include "task_command.h"
 
 namespace {
 
@@ -18,7 +20,11 @@ const char* kUsage =
     "usage: analyze report --study DIR --docs DIR [--traces DIR --learner FILE] [--trials N] [--random-genomes N]\n"
     "                      [--diagnostic-trials N] [--seed S] [--threads N] [--wall-seconds X]\n"
     "       analyze complete DIR      exit 0 if the evolve output folder DIR has finished, else 1\n"
-    "       analyze best-learner DIR  print the stage-2-best.json of the layered run with the best LEARN re-test\n";
+    "       analyze best-learner DIR  print the stage-2-best.json of the layered run with the best LEARN re-test\n"
+    "       analyze task --experiment NAME | --config FILE [--set K=V ...] [--evolved FILE] [--json] ...\n"
+    "                                 is the task well-posed? (analyze task --help)\n"
+    "       analyze reference-search --experiment NAME [--set K=V ...] [--trials N] [--seed S]\n"
+    "                                 the search behind the searching and skirting references\n";
 
 int report(int argc, const char* const* argv)
 {
@@ -63,14 +69,16 @@ int run(int argc, char** argv)
         return 0;
     }
     if (command == "report") return report(argc - 1, argv + 1);
+    if (command == "task") return analyze::taskCommand(argc - 1, argv + 1);
+    if (command == "reference-search") return analyze::referenceSearchCommand(argc - 1, argv + 1);
     if (command == "complete" || command == "best-learner") {
         if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
         if (command == "complete") return study::studyFolderComplete(argv[2]) ? 0 : 1;
         std::printf("%s\n", study::bestLearnerFile(argv[2]).c_str());
         return 0;
     }
-    throw common::Error(command.empty() ? "expected a command: report, complete or best-learner (see --help)"
-                                        : "unknown command '" + command + "': expected report, complete or best-learner");
+    throw common::Error(command.empty() ? "expected a command: report, task, reference-search, complete or best-learner (see --help)"
+                                        : "unknown command '" + command + "': expected report, task, reference-search, complete or best-learner");
 }
 
 } // namespace

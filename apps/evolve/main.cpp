@@ -1,5 +1,6 @@
 // apps/evolve/main.cpp: `evolve` parses flags, resolves the experiment, and runs the job into its folder.
 // Started by mpirun/srun (and built with LE_WITH_MPI) it runs the job over the MPI ranks (mpi_main.cpp).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -10,6 +11,7 @@
 #include "console_progress.h"
 #include "storage/job.h"
 #include "options.h"
+#include "study/task_check.h"
 
 #ifdef LE_WITH_MPI
 #include "cluster/mpi_session.h"
@@ -40,6 +42,22 @@ void refuseUnconnectedTasks()
 // One process: runs (or continues) every run of the job, then the summary. Returns the exit status.
 int runHere(const evolve::Options& options)
 {
+    if (options.check) {
+        // [C] The check informs, it does not gate: a world that fails the criteria is still a valid (labelled)
+        // experiment, so only --check-only stops; it prints to stdout before anything is written.
+        study::TaskCheckInput input;
+        input.experiment = evolve::resolveExperiment(options).experiment;
+        study::TaskCheckOptions check;
+        check.trials = options.checkTrials;
+        // The samples that are prefixes of the trials shrink with them (defaults at 500 trials).
+        check.randomGenomeTrials = std::min(check.randomGenomeTrials, check.trials);
+        check.evolvabilityTrials = std::min(check.evolvabilityTrials, check.trials);
+        check.threads = options.threads;
+        const study::TaskCheck result = study::runTaskCheck(input, check);
+        std::printf("%s", study::formatTaskCheck(result).c_str());
+        std::fflush(stdout);
+        if (options.checkOnly) return study::criteriaPass(result.criteria) ? 0 : 1;
+    }
     std::optional<evolve::PreparedJob> job = evolve::prepareJob(options, options.threads, 1);
     if (!job) return 0;
     std::vector<evolution::RunState> states = storage::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);

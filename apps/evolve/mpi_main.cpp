@@ -74,6 +74,11 @@ int mpiMain(int argc, char** argv)
         if (root) std::printf("%s", options.help ? options.usage.c_str() : presetList().c_str());
         return 0;
     }
+    if (options.check) {
+        // The task check runs on one process; under MPI it would be run once per rank.
+        if (root) std::fprintf(stderr, "evolve: --check and --check-only run without mpirun/srun (or use analyze task)\n");
+        return 2;
+    }
     const std::string mismatch = session.disagreement(
         cluster::buildFingerprint(std::string("evolve ") + build_info::kProgramVersion + " " + build_info::kGitCommit));
     if (!mismatch.empty()) {

@@ -66,7 +66,12 @@ Options parseOptions(int argc, char** argv)
         ("force", "overwrite an existing output folder")
         ("dry-run", "print the resolved configuration as JSON and exit")
         ("quiet", "print only errors and the final summary")
-        ("no-plot", "do not draw the figures at the end");
+        ("no-plot", "do not draw the figures at the end")
+        ("check", "first run the task check of `analyze task` on the resolved experiment (seed 2026), print it and the "
+                  "criteria, then run the job whatever it found")
+        ("check-only", "run the task check, print it and exit: 0 if every applicable criterion passes, 1 if not")
+        ("check-trials", po::value<int>(&options.checkTrials)->default_value(500),
+         "trials per hand-built controller of --check / --check-only");
     po::options_description hidden;
     std::string kill;
     hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations),
@@ -89,6 +94,12 @@ Options parseOptions(int argc, char** argv)
     options.quiet = vm.count("quiet") > 0;
     options.force = vm.count("force") > 0;
     options.noPlot = vm.count("no-plot") > 0;
+    options.checkOnly = vm.count("check-only") > 0;
+    options.check = vm.count("check") > 0 || options.checkOnly;
+    if (!vm["check-trials"].defaulted() && !options.check)
+        throw common::Error("--check-trials needs --check or --check-only");
+    if (options.checkTrials < 5 || options.checkTrials > 1000000)
+        throw common::Error("--check-trials " + std::to_string(options.checkTrials) + ": expected 5..1000000");
     copyIfGiven(vm, "runs", options.runs);
     copyIfGiven(vm, "seed", options.seed);
     copyIfGiven(vm, "generations", options.generations);

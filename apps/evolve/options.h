@@ -19,6 +19,9 @@ struct Options {
     bool quiet = false;
     bool force = false;
     bool noPlot = false;
+    bool check = false;                       ///< --check: run the task check (analyze task) before the job
+    bool checkOnly = false;                   ///< --check-only: run it and exit (0 pass, 1 fail)
+    int checkTrials = 500;                    ///< --check-trials N: trials per hand-built controller of the check
     std::string experiment;                   ///< --experiment NAME (a preset)
     std::string config;                       ///< --config FILE
     std::string out;                          ///< --out DIR

@@ -54,7 +54,7 @@ Options parseOptions(int argc, const char* const* argv)
     visible.add_options()
         ("help,h", "show this help")
         ("reference", po::value<std::string>(&options.reference),
-         "a reference controller instead of FILE.json: stationary, random, follower, follower-avoid, learner (the latch), ideal-learner, oracle")
+         "a reference controller instead of FILE.json: stationary, random, follower, follower-avoid, learner (the latch), ideal-learner, oracle, follower-skirt, searcher, searcher-avoid, searcher-skirt")
         ("task", po::value<std::string>(&task), "new trials of this task: phototaxis or learning")
         ("obstacles", po::value<int>(&obstacles), "obstacles in the new trials (default: 0 for phototaxis, 10 for learning)")
         ("trials", po::value<int>(&trials), "number of new trials (default 5)")

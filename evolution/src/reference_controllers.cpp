@@ -56,7 +56,8 @@ ReferenceController make(const std::string& name, const std::string& layoutName,
 
 std::vector<std::string> referenceControllerNames()
 {
-    return {"stationary", "random", "follower", "follower-avoid", "learner", "ideal-learner", "oracle"};
+    return {"stationary", "random", "follower", "follower-avoid", "learner", "ideal-learner", "oracle",
+            "follower-skirt", "searcher", "searcher-avoid", "searcher-skirt"};
 }
 
 std::string defaultRandomLayout(const TaskConfig& task)
@@ -154,6 +155,10 @@ ReferenceController referenceController(const std::string& name, std::uint64_t s
         return reference;
     }
     if (name == "oracle") return make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()}, true);
+    if (name == "follower-skirt") return make(name, "L1+L2", {followerLayer(), skirtingLayer()});
+    if (name == "searcher") return make(name, "L1", {searchingFollowerLayer()});
+    if (name == "searcher-avoid") return make(name, "L1+L2", {searchingFollowerLayer(), avoidanceReflexLayer()});
+    if (name == "searcher-skirt") return make(name, "L1+L2", {searchingFollowerLayer(), skirtingLayer()});
     std::ostringstream message;
     message << "reference controller '" << name << "': expected one of";
     const std::vector<std::string> names = referenceControllerNames();

@@ -47,3 +47,12 @@ add_test(NAME ReproduceTiny.PipelineRunsEndToEnd
           --out ${CMAKE_CURRENT_BINARY_DIR}/scratch/reproduce-tiny --threads 2)
 set_tests_properties(ReproduceTiny.PipelineRunsEndToEnd PROPERTIES LABELS slow TIMEOUT 180
   PASS_REGULAR_EXPRESSION "reproduce.sh: done in")
+
+# `analyze task` and `evolve --check-only` with few, short trials (seconds).
+le_add_test_suite(analyze_task_cli_tests LABEL fast SOURCES analyze_task_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(analyze_task_cli_tests analyze evolve)
+target_compile_definitions(analyze_task_cli_tests PRIVATE
+  ANALYZE_BIN="$<TARGET_FILE:analyze>"
+  EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+)

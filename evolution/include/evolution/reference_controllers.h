@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller/layered_controller.h"
+#include "evolution/reference_layers.h"
 #include "evolution/task.h"
 #include "sim/types.h"
 
@@ -23,7 +24,9 @@ struct ReferenceController {
                                          ///< and its feedback (ConditionalSource::LastTouch)
 };
 
-/// "stationary", "random", "follower", "follower-avoid", "learner" (the latch), "ideal-learner", "oracle".
+/// "stationary", "random", "follower", "follower-avoid", "learner" (the latch), "ideal-learner", "oracle", and the
+/// searching and skirting variants of reference_layers.h: "follower-skirt", "searcher", "searcher-avoid",
+/// "searcher-skirt".
 std::vector<std::string> referenceControllerNames();
 
 /// The reference named `name`. "random" draws a genome of `randomLayout` (a paper layout name) from an Rng

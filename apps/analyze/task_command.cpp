@@ -1,0 +1,142 @@
+// apps/analyze/task_command.cpp: `analyze task` (is the task well-posed?) and `analyze reference-search`.
+#include "task_command.h"
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <boost/program_options.hpp>
+
+#include "common/error.h"
+#include "storage/experiment_source.h"
+#include "storage/json_io.h"
+#include "study/reference_search.h"
+#include "study/task_check.h"
+
+namespace analyze {
+
+namespace po = boost::program_options;
+
+namespace {
+
+const char* kTaskUsage =
+    "usage: analyze task --experiment NAME | --config FILE [--set KEY.PATH=VALUE ...] [--evolved FILE] [--json]\n"
+    "                    [--trials N] [--seed S] [--threads N] [further sizes below]\n"
+    "Per stage: the chance level, the hand-built ceilings, the room the stage leaves its new layer, evolvability;\n"
+    "then placement failures and the criteria (a)-(d) of SPEC 4.4, each PASS or FAIL.\n"
+    "Exit status: 0 every applicable criterion passes, 1 some fail, 2 bad input.\n";
+
+void parse(po::options_description& flags, int argc, const char* const* argv, po::variables_map& vm, const char* what)
+{
+    try {
+        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        if (!vm.count("help")) po::notify(vm);
+    } catch (const po::error& e) {
+        throw common::Error(std::string(what) + ": " + e.what());
+    }
+}
+
+} // namespace
+
+int taskCommand(int argc, const char* const* argv)
+{
+    storage::ExperimentSource source;
+    study::TaskCheckOptions options;
+    std::string evolved;
+    po::options_description flags("analyze task");
+    flags.add_options()
+        ("help,h", "this text")
+        ("experiment", po::value<std::string>(&source.preset), "a compiled-in preset (evolve --list)")
+        ("config", po::value<std::string>(&source.file), "an experiment file (the presets' format)")
+        ("set", po::value<std::vector<std::string>>(&source.settings)->composing(),
+         "KEY.PATH=VALUE as in evolve, e.g. world.haltSteps=50 (repeatable)")
+        ("evolved", po::value<std::string>(&evolved),
+         "a controller file (e.g. run-000/stage-1-best.json): the share of its single mutations that improve it")
+        ("json", "print the check as JSON instead of tables")
+        ("trials", po::value<int>(&options.trials), "trials per hand-built controller (default 500)")
+        ("seed", po::value<std::uint64_t>(&options.seed), "seed of every trial and draw (default 2026)")
+        ("threads", po::value<int>(&options.threads), "worker threads (default 1); results do not depend on it")
+        ("random-genomes", po::value<int>(&options.randomGenomes), "chance level: random genomes (default 20)")
+        ("random-genome-trials", po::value<int>(&options.randomGenomeTrials), "trials of each (default 100)")
+        ("evolvability-genomes", po::value<int>(&options.evolvabilityGenomes), "random new layers (default 50)")
+        ("evolvability-trials", po::value<int>(&options.evolvabilityTrials), "trials of each (default 50)")
+        ("layouts", po::value<int>(&options.placementLayouts), "placement check: layouts, each with one relocation (default 100000)")
+        ("mutants", po::value<int>(&options.mutants), "single mutations of the --evolved layer (default 50)")
+        ("mutant-trials", po::value<int>(&options.mutantTrials), "re-test trials of each mutant (default 100)")
+        ("photo-margin", po::value<double>(&options.photoMargin), "PHOTO: beats = better by more than this (default 0.005)")
+        ("learn-margin", po::value<double>(&options.learnMargin), "LEARN: beats = better by more than this (default 0.1)");
+    po::variables_map vm;
+    parse(flags, argc, argv, vm, "task");
+    if (vm.count("help")) {
+        std::printf("%s\n", kTaskUsage);
+        std::printf("%s", [&] { std::ostringstream o; o << flags; return o.str(); }().c_str());
+        return 0;
+    }
+    options.validate();
+    study::TaskCheckInput input;
+    input.experiment = storage::resolveExperiment(source);
+    if (!evolved.empty()) {
+        try {
+            input.evolved = storage::loadController(evolved);
+        } catch (const common::Error& e) {
+            throw common::Error("--evolved: " + std::string(e.what()));
+        }
+        input.evolvedSource = evolved;
+    }
+    const study::TaskCheck check = study::runTaskCheck(input, options);
+    if (vm.count("json"))
+        std::printf("%s\n", study::toJson(check).dump(2).c_str());
+    else
+        std::printf("%s", study::formatTaskCheck(check).c_str());
+    return study::criteriaPass(check.criteria) ? 0 : 1;
+}
+
+} // namespace analyze
+
+namespace analyze {
+
+int referenceSearchCommand(int argc, const char* const* argv)
+{
+    storage::ExperimentSource source;
+    int obstacles = 10;
+    int trials = 100;
+    std::uint64_t seed = 777;
+    int threads = 1;
+    std::string writeLayers;
+    po::options_description flags("analyze reference-search");
+    flags.add_options()
+        ("help,h", "this text")
+        ("experiment", po::value<std::string>(&source.preset), "a compiled-in preset whose world is used")
+        ("config", po::value<std::string>(&source.file), "an experiment file")
+        ("set", po::value<std::vector<std::string>>(&source.settings)->composing(), "KEY.PATH=VALUE (repeatable)")
+        ("obstacles", po::value<int>(&obstacles), "obstacles of the PHOTO task (default 10)")
+        ("trials", po::value<int>(&trials), "trials per candidate (default 100)")
+        ("seed", po::value<std::uint64_t>(&seed), "seed of the trials (default 777, kept apart from 2026)")
+        ("threads", po::value<int>(&threads), "worker threads (default 1)")
+        ("write-layers", po::value<std::string>(&writeLayers),
+         "instead of searching, write the reference layers as layer files into DIR (assets/layers/reference-*.json)");
+    po::variables_map vm;
+    parse(flags, argc, argv, vm, "reference-search");
+    if (!writeLayers.empty()) {
+        for (const auto& [name, layer] : study::referenceLayerFiles()) {
+            storage::saveLayer(writeLayers + "/" + name, layer);
+            std::printf("%s/%s\n", writeLayers.c_str(), name.c_str());
+        }
+        return 0;
+    }
+    if (vm.count("help")) {
+        std::ostringstream o;
+        o << flags;
+        std::printf("%s", o.str().c_str());
+        return 0;
+    }
+    if (trials < 5 || trials > 1000000) throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
+    if (obstacles < 0 || obstacles > 1000) throw common::Error("--obstacles " + std::to_string(obstacles) + ": expected 0..1000");
+    if (threads < 1 || threads > 1024) throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
+    const evolution::ExperimentConfig experiment = storage::resolveExperiment(source);
+    std::printf("%s", study::referenceSearch(experiment, obstacles, trials, seed, threads).c_str());
+    return 0;
+}
+
+} // namespace analyze

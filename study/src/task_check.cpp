@@ -1,0 +1,813 @@
+// study/src/task_check.cpp: `analyze task`: chance levels, hand-built ceilings, room, evolvability, criteria.
+#include "study/task_check.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "controller/paper_layouts.h"
+#include "evolution/operators.h"
+#include "study/reproduction.h"
+
+namespace study {
+
+using evolution::ReferenceController;
+using evolution::TaskConfig;
+using evolution::TaskKind;
+using evolution::TrialContext;
+using evolution::TrialResult;
+
+namespace {
+
+// Seed-stream tags (beside trial t = deriveSeed({seed, t})), so adding one part never moves another's draws.
+constexpr std::uint64_t kRandomGenomeStream = 0x5241;   // chance level genomes
+constexpr std::uint64_t kNewLayerStream = 0x4e4c;       // evolvability: random new layers
+constexpr std::uint64_t kMutantStream = 0x4d55;         // evolvability: single mutations
+constexpr std::uint64_t kPlacementStream = 0x504c;      // criterion (d)
+constexpr int kPlacementRequired = 100000;              // criterion (d): at least 10^5 layouts and relocations
+
+/// One trial with the figures an observer adds.
+struct TrialStats {
+    TrialResult result;
+    int blindCollisions = 0;  // collisions begun with all IR readings 0 on the step's inputs
+    int firstTouch = -1;      // LEARN: light of the first touch (0 = A, 1 = B), -1 if none
+};
+
+class StatsObserver : public evolution::StepObserver {
+public:
+    explicit StatsObserver(bool learn) : m_learn(learn) {}
+    void onStep(const evolution::StepView& view) override
+    {
+        const double* in = view.external;
+        if (view.events.newCollision && in[controller::kIrLeft] == 0.0 && in[controller::kIrCentre] == 0.0 &&
+            in[controller::kIrRight] == 0.0)
+            ++blind;
+        // PHOTO reports every step within reach as a touch; only LEARN's counted touches matter here.
+        if (m_learn && firstTouch < 0 && view.events.touched) firstTouch = static_cast<int>(view.events.touchedLight);
+    }
+    int blind = 0;
+    int firstTouch = -1;
+
+private:
+    bool m_learn;
+};
+
+/// Runs jobs 0..n-1 over `threads` threads; job i writes only its own slot, so the split does not matter.
+void parallelFor(int n, int threads, const std::function<void(int)>& job)
+{
+    const int workers = std::clamp(threads, 1, std::max(n, 1));
+    const auto work = [&](int first) {
+        for (int i = first; i < n; i += workers) job(i);
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+    work(0);
+    for (std::thread& thread : pool) thread.join();
+}
+
+TrialStats runStats(const ReferenceController& reference, const controller::PlasticityConfig& plasticity,
+                    const TrialContext& context, std::uint64_t trialSeed)
+{
+    StatsObserver observer(context.task.kind == TaskKind::Learning);
+    TrialStats stats;
+    stats.result = evolution::runReferenceTrial(reference, plasticity, context, trialSeed, {}, &observer);
+    stats.blindCollisions = observer.blind;
+    stats.firstTouch = observer.firstTouch;
+    return stats;
+}
+
+/// Each controller on trials 0..trials-1 (seeds deriveSeed({seed, t})), all (controller, trial) pairs in parallel.
+std::vector<std::vector<TrialStats>> runAll(const std::vector<const ReferenceController*>& controllers,
+                                            const controller::PlasticityConfig& plasticity,
+                                            const TrialContext& context, int trials, std::uint64_t seed, int threads)
+{
+    std::vector<std::vector<TrialStats>> out(controllers.size(), std::vector<TrialStats>(static_cast<std::size_t>(trials)));
+    const int n = static_cast<int>(controllers.size()) * trials;
+    parallelFor(n, threads, [&](int i) {
+        const int c = i / trials;
+        const int t = i % trials;
+        out[static_cast<std::size_t>(c)][static_cast<std::size_t>(t)] = runStats(
+            *controllers[static_cast<std::size_t>(c)], plasticity, context,
+            common::deriveSeed({seed, static_cast<std::uint64_t>(t)}));
+    });
+    return out;
+}
+
+std::vector<TrialResult> resultsOf(const std::vector<TrialStats>& stats, int count = -1)
+{
+    const std::size_t n = count < 0 ? stats.size() : std::min(stats.size(), static_cast<std::size_t>(count));
+    std::vector<TrialResult> out;
+    out.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) out.push_back(stats[i].result);
+    return out;
+}
+
+double sd(const std::vector<double>& values)
+{
+    if (values.size() < 2) return 0.0;
+    double mean = 0.0;
+    for (double v : values) mean += v;
+    mean /= static_cast<double>(values.size());
+    double sum = 0.0;
+    for (double v : values) sum += (v - mean) * (v - mean);
+    return std::sqrt(sum / static_cast<double>(values.size() - 1));
+}
+
+ControllerScore scoreStats(const std::string& name, const std::string& role, const std::vector<TrialStats>& stats)
+{
+    ControllerScore score;
+    score.name = name;
+    score.role = role;
+    score.trials = static_cast<int>(stats.size());
+    if (stats.empty()) return score;
+    const std::vector<TrialResult> results = resultsOf(stats);
+    int targetA = 0;
+    int flipped = 0;
+    for (const TrialStats& s : stats) {
+        score.mean += s.result.fitness;
+        score.collisions += s.result.collisions;
+        score.blindCollisions += s.blindCollisions;
+        score.rightTouches += s.result.rightTouches;
+        score.wrongTouches += s.result.wrongTouches;
+        if (s.result.rightTouches + s.result.wrongTouches == 0) score.noTouchShare += 1.0;
+        if (s.result.target == sim::LightId::A) {
+            ++targetA;
+            if (s.firstTouch == 1) ++flipped;
+        }
+    }
+    const double n = static_cast<double>(stats.size());
+    score.mean /= n;
+    score.collisions /= n;
+    score.blindCollisions /= n;
+    score.rightTouches /= n;
+    score.wrongTouches /= n;
+    score.noTouchShare /= n;
+    score.flippedShare = targetA ? static_cast<double>(flipped) / targetA : 0.0;
+    score.worstOf5 = evolution::worstOf5Mean(results, /*fullGroupsOnly=*/false);
+    std::vector<double> worsts, means;
+    for (std::size_t begin = 0; begin + 5 <= results.size(); begin += 5) {
+        const std::vector<TrialResult> group(results.begin() + static_cast<std::ptrdiff_t>(begin),
+                                             results.begin() + static_cast<std::ptrdiff_t>(begin + 5));
+        worsts.push_back(evolution::aggregate(group, evolution::Aggregation::Min));
+        means.push_back(evolution::aggregate(group, evolution::Aggregation::Mean));
+    }
+    score.noiseWorstOf5 = sd(worsts);
+    score.noiseMean = sd(means);
+    return score;
+}
+
+/// The selection rule's expectation over trials (groups of 5): the worst-of-5 mean for "min", else the mean.
+double selected(const std::vector<TrialResult>& trials, evolution::Aggregation aggregation)
+{
+    return aggregation == evolution::Aggregation::Min ? evolution::worstOf5Mean(trials, /*fullGroupsOnly=*/false)
+                                                      : evolution::aggregate(trials, evolution::Aggregation::Mean);
+}
+double selected(const ControllerScore& score, evolution::Aggregation aggregation)
+{
+    return aggregation == evolution::Aggregation::Min ? score.worstOf5 : score.mean;
+}
+double noiseOf(const ControllerScore& score, evolution::Aggregation aggregation)
+{
+    return aggregation == evolution::Aggregation::Min ? score.noiseWorstOf5 : score.noiseMean;
+}
+
+ReferenceController composed(const std::string& name, const std::string& layoutName,
+                             std::vector<controller::LayerGenome> layers)
+{
+    ReferenceController reference;
+    reference.name = name;
+    reference.layoutName = layoutName;
+    reference.layout = controller::paperLayout(layoutName);
+    reference.genome.layers = std::move(layers);
+    return reference;
+}
+
+std::string taskKey(const TaskConfig& task)
+{
+    std::ostringstream key;
+    key << evolution::toString(task.kind) << '/' << task.steps << '/' << task.obstacles << '/' << task.targetAProbability;
+    return key.str();
+}
+
+/// Runs and caches hand-built controllers per task, so a stage never repeats another's trials.
+class Bench {
+public:
+    Bench(const evolution::ExperimentConfig& experiment, const TaskCheckOptions& options)
+        : m_experiment(experiment), m_options(options)
+    {
+    }
+
+    /// Scores of `controllers` on `task` (cached by controller name and task).
+    std::vector<ControllerScore> scores(const std::vector<std::pair<ReferenceController, std::string>>& controllers,
+                                        const TaskConfig& task)
+    {
+        std::vector<const ReferenceController*> missing;
+        for (const auto& [reference, role] : controllers)
+            if (!m_cache.count(reference.name + "|" + taskKey(task))) missing.push_back(&reference);
+        const std::vector<std::vector<TrialStats>> ran =
+            runAll(missing, m_experiment.plasticity, evolution::stageContext(m_experiment, task), m_options.trials,
+                   m_options.seed, m_options.threads);
+        for (std::size_t i = 0; i < missing.size(); ++i) m_cache[missing[i]->name + "|" + taskKey(task)] = ran[i];
+        std::vector<ControllerScore> out;
+        for (const auto& [reference, role] : controllers)
+            out.push_back(scoreStats(reference.name, role, m_cache.at(reference.name + "|" + taskKey(task))));
+        return out;
+    }
+
+    const std::vector<TrialStats>& stats(const std::string& name, const TaskConfig& task) const
+    {
+        return m_cache.at(name + "|" + taskKey(task));
+    }
+
+private:
+    const evolution::ExperimentConfig& m_experiment;
+    const TaskCheckOptions& m_options;
+    std::map<std::string, std::vector<TrialStats>> m_cache;
+};
+
+const ControllerScore& bestBy(const std::vector<const ControllerScore*>& scores, bool byWorst)
+{
+    const ControllerScore* best = scores.front();
+    for (const ControllerScore* s : scores)
+        if ((byWorst ? s->worstOf5 : s->mean) > (byWorst ? best->worstOf5 : best->mean)) best = s;
+    return *best;
+}
+
+std::vector<std::pair<ReferenceController, std::string>> l1References()
+{
+    return {{evolution::referenceController("follower"), "L1"}, {evolution::referenceController("searcher"), "L1"}};
+}
+
+std::vector<std::pair<ReferenceController, std::string>> l1l2References()
+{
+    std::vector<std::pair<ReferenceController, std::string>> out;
+    for (const char* name : {"follower-avoid", "follower-skirt", "searcher-avoid", "searcher-skirt"})
+        out.push_back({evolution::referenceController(name), "L1+L2"});
+    return out;
+}
+
+ReferenceController referenceNamed(const std::string& name)
+{
+    return evolution::referenceController(name);
+}
+
+LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<bool>& mutableLayers, std::string& layer)
+{
+    int count = 0;
+    int index = -1;
+    for (std::size_t i = 0; i < mutableLayers.size(); ++i)
+        if (mutableLayers[i]) {
+            ++count;
+            index = static_cast<int>(i);
+        }
+    layer.clear();
+    if (count != 1 || layout.layers.size() < 1) return LayerRole::Whole;
+    const std::string& name = layout.layers[static_cast<std::size_t>(index)].name;
+    // The paper layouts name their layers; a single mutable layer of another name is treated as the whole.
+    const std::size_t n = layout.layers.size();
+    if (name == "phototaxis" && n == 1) {
+        layer = name;
+        return LayerRole::Phototaxis;
+    }
+    if (name == "avoidance" && n == 2 && index == 1) {
+        layer = name;
+        return LayerRole::Avoidance;
+    }
+    if (name == "learning" && n == 3 && index == 2) {
+        layer = name;
+        return LayerRole::Learning;
+    }
+    return LayerRole::Whole;
+}
+
+} // namespace
+
+void TaskCheckOptions::validate() const
+{
+    const auto range = [](const char* flag, long long value, long long lo, long long hi) {
+        if (value < lo || value > hi)
+            throw common::Error(std::string(flag) + " " + std::to_string(value) + ": expected " + std::to_string(lo) +
+                                ".." + std::to_string(hi));
+    };
+    range("--trials", trials, 5, 1000000);
+    range("--threads", threads, 1, 1024);
+    range("--random-genomes", randomGenomes, 1, 100000);
+    range("--random-genome-trials", randomGenomeTrials, 5, 1000000);
+    range("--evolvability-genomes", evolvabilityGenomes, 1, 100000);
+    range("--evolvability-trials", evolvabilityTrials, 5, trials);
+    range("--layouts", placementLayouts, 0, 100000000);
+    range("--mutants", mutants, 1, 100000);
+    range("--mutant-trials", mutantTrials, 5, 1000000);
+    if (!(photoMargin >= 0.0 && photoMargin < 1.0))
+        throw common::Error("--photo-margin " + std::to_string(photoMargin) + ": expected [0, 1)");
+    if (!(learnMargin >= 0.0 && learnMargin < 100.0))
+        throw common::Error("--learn-margin " + std::to_string(learnMargin) + ": expected [0, 100)");
+}
+
+const char* toString(LayerRole role)
+{
+    switch (role) {
+    case LayerRole::Phototaxis: return "phototaxis";
+    case LayerRole::Avoidance: return "avoidance";
+    case LayerRole::Learning: return "learning";
+    case LayerRole::Whole: return "whole";
+    }
+    return "?";
+}
+
+Room roomOf(const std::vector<ControllerScore>& with, const std::vector<ControllerScore>& without)
+{
+    if (with.empty() || without.empty()) throw common::Error("room: expected controllers with and without the layer");
+    std::vector<const ControllerScore*> w, wo;
+    for (const ControllerScore& s : with) w.push_back(&s);
+    for (const ControllerScore& s : without) wo.push_back(&s);
+    Room room;
+    const ControllerScore& withMean = bestBy(w, false);
+    const ControllerScore& withoutMean = bestBy(wo, false);
+    const ControllerScore& withWorst = bestBy(w, true);
+    const ControllerScore& withoutWorst = bestBy(wo, true);
+    room.mean = withMean.mean - withoutMean.mean;
+    room.worstOf5 = withWorst.worstOf5 - withoutWorst.worstOf5;
+    room.bestWithMean = withMean.name;
+    room.bestWithoutMean = withoutMean.name;
+    room.bestWithWorstOf5 = withWorst.name;
+    room.bestWithoutWorstOf5 = withoutWorst.name;
+    return room;
+}
+
+std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, const sim::PlacementCheck& placement)
+{
+    std::vector<Criterion> out;
+    const auto add = [&out](std::string id, std::string text, double measured, double threshold, bool applicable,
+                            bool pass) {
+        out.push_back({std::move(id), std::move(text), measured, threshold, applicable, applicable && pass});
+    };
+    const auto ofRole = [](const StageCheck& stage, const std::string& role) {
+        std::vector<ControllerScore> picked;
+        for (const ControllerScore& s : stage.ceilings)
+            if (s.role == role) picked.push_back(s);
+        return picked;
+    };
+    const StageCheck* photoObstacles = nullptr;
+    const StageCheck* learning = nullptr;
+    std::vector<const StageCheck*> photo;
+    for (const StageCheck& stage : stages) {
+        if (stage.task.kind == TaskKind::Phototaxis) {
+            photo.push_back(&stage);
+            if (!photoObstacles && stage.task.obstacles > 0 && !ofRole(stage, "L1+L2").empty()) photoObstacles = &stage;
+        } else if (!learning) {
+            learning = &stage;
+        }
+    }
+    // (a) room for avoidance: the best hand-built L1+L2 minus the best L1 alone, on PHOTO with obstacles.
+    Room avoidance;
+    if (photoObstacles) avoidance = roomOf(ofRole(*photoObstacles, "L1+L2"), ofRole(*photoObstacles, "L1"));
+    add("a1", "room for avoidance on PHOTO with obstacles (best L1+L2 - best L1), mean >= 0.04", avoidance.mean, 0.04,
+        photoObstacles != nullptr, avoidance.mean >= 0.04);
+    add("a2", "room for avoidance on PHOTO with obstacles, worst-of-5 >= 0.10", avoidance.worstOf5, 0.10,
+        photoObstacles != nullptr, avoidance.worstOf5 >= 0.10);
+    // (b) the learning task: latch and ideal learner in front of the best L1+L2, stationary, seek-one.
+    double latch = 0.0, ideal = 0.0, stationary = 0.0, seekOne = -std::numeric_limits<double>::infinity();
+    if (learning) {
+        for (const ControllerScore& s : learning->ceilings) {
+            if (s.role == "latch") latch = s.worstOf5;
+            if (s.role == "ideal-learner") ideal = s.worstOf5;
+            if (s.role == "seek-one") seekOne = std::max(seekOne, s.worstOf5);
+        }
+        stationary = learning->stationary.worstOf5;
+    }
+    add("b1", "latch in front of the best L1+L2, LEARN worst-of-5 >= 2.5", latch, 2.5, learning != nullptr, latch >= 2.5);
+    add("b2", "ideal learner above the latch, LEARN worst-of-5 difference > 0", ideal - latch, 0.0, learning != nullptr,
+        ideal > latch);
+    add("b3", "stationary robot, LEARN worst-of-5 = 0", stationary, 0.0, learning != nullptr, stationary == 0.0);
+    add("b4", "always seeking one light (that L1+L2 on LEARN), worst-of-5 <= -5", seekOne, -5.0,
+        learning != nullptr, seekOne <= -5.0);
+    // (c) on every PHOTO stage, the stationary robot and random genomes at least 0.2 below the follower (best L1).
+    double gapStationary = std::numeric_limits<double>::infinity();
+    double gapRandom = std::numeric_limits<double>::infinity();
+    for (const StageCheck* stage : photo) {
+        const std::vector<ControllerScore> l1 = ofRole(*stage, "L1");
+        if (l1.empty()) continue;
+        double best = -std::numeric_limits<double>::infinity();
+        for (const ControllerScore& s : l1) best = std::max(best, s.mean);
+        gapStationary = std::min(gapStationary, best - stage->stationary.mean);
+        gapRandom = std::min(gapRandom, best - stage->random.mean);
+    }
+    const bool photoApplicable = std::isfinite(gapStationary);
+    if (!photoApplicable) gapStationary = gapRandom = 0.0;
+    add("c1", "PHOTO: best L1 mean - stationary mean >= 0.2 (smallest over PHOTO stages)", gapStationary, 0.2,
+        photoApplicable, gapStationary >= 0.2);
+    add("c2", "PHOTO: best L1 mean - random genomes' mean >= 0.2 (smallest over PHOTO stages)", gapRandom, 0.2,
+        photoApplicable, gapRandom >= 0.2);
+    // (d) placement.
+    const int failures = placement.layoutFailures + placement.relocationFailures;
+    add("d1", "no placement failure in >= 10^5 layouts and >= 10^5 relocations", failures, 0.0, true,
+        failures == 0 && placement.layouts >= kPlacementRequired && placement.relocations >= kPlacementRequired);
+    return out;
+}
+
+bool criteriaPass(const std::vector<Criterion>& criteria)
+{
+    for (const Criterion& c : criteria)
+        if (c.applicable && !c.pass) return false;
+    return true;
+}
+
+TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options)
+{
+    options.validate();
+    const auto start = std::chrono::steady_clock::now();
+    const evolution::ExperimentConfig& experiment = input.experiment;
+    experiment.validate();
+    const evolution::Aggregation aggregation = experiment.ga.aggregation;
+    TaskCheck check;
+    check.experiment = experiment.name;
+    check.options = options;
+    Bench bench(experiment, options);
+
+    int evolvedStage = -1;
+    if (input.evolved) {
+        const storage::ControllerFile& file = *input.evolved;
+        const int n = static_cast<int>(experiment.stages.size());
+        if (file.stage >= 0 && file.stage < n && experiment.stages[static_cast<std::size_t>(file.stage)].controller == file.layoutName)
+            evolvedStage = file.stage;
+        for (int s = n - 1; s >= 0 && evolvedStage < 0; --s)
+            if (experiment.stages[static_cast<std::size_t>(s)].controller == file.layoutName) evolvedStage = s;
+        if (evolvedStage < 0)
+            throw common::Error("--evolved " + input.evolvedSource + ": its layout '" + file.layoutName +
+                                "' is no stage's controller in experiment '" + experiment.name + "'");
+    }
+
+    for (std::size_t s = 0; s < experiment.stages.size(); ++s) {
+        const evolution::StageConfig& config = experiment.stages[s];
+        const int stageIndex = static_cast<int>(s);
+        StageCheck stage;
+        stage.index = stageIndex;
+        stage.name = config.name;
+        stage.layout = config.controller;
+        stage.task = config.task;
+        const controller::ControllerLayout layout = evolution::stageLayout(experiment, stageIndex);
+        const std::vector<bool> mutableLayers = evolution::stageMutableLayers(experiment, stageIndex);
+        stage.role = roleOf(layout, mutableLayers, stage.newLayer);
+        const TaskConfig& task = config.task;
+        const bool learn = task.kind == TaskKind::Learning;
+        const TrialContext context = evolution::stageContext(experiment, task);
+
+        // Chance: the stationary robot on the stage's trials and random genomes of the stage's layout.
+        stage.stationary = bench.scores({{referenceNamed("stationary"), "stationary"}}, task).front();
+        {
+            std::vector<ReferenceController> randoms;
+            for (int g = 0; g < options.randomGenomes; ++g)
+                randoms.push_back(randomReference(layout, common::deriveSeed({options.seed, kRandomGenomeStream,
+                                                                              static_cast<std::uint64_t>(s),
+                                                                              static_cast<std::uint64_t>(g)})));
+            std::vector<const ReferenceController*> pointers;
+            for (const ReferenceController& r : randoms) pointers.push_back(&r);
+            const auto ran = runAll(pointers, experiment.plasticity, context, options.randomGenomeTrials, options.seed,
+                                    options.threads);
+            ControllerScore sum;
+            sum.name = "random (" + std::to_string(options.randomGenomes) + " genomes x " +
+                       std::to_string(options.randomGenomeTrials) + " trials)";
+            sum.role = "random";
+            stage.randomBestMean = -std::numeric_limits<double>::infinity();
+            for (const auto& stats : ran) {
+                const ControllerScore one = scoreStats("random", "random", stats);
+                stage.randomBestMean = std::max(stage.randomBestMean, one.mean);
+                sum.trials += one.trials;
+                sum.mean += one.mean;
+                sum.worstOf5 += one.worstOf5;
+                sum.noiseWorstOf5 += one.noiseWorstOf5;
+                sum.noiseMean += one.noiseMean;
+                sum.collisions += one.collisions;
+                sum.blindCollisions += one.blindCollisions;
+                sum.rightTouches += one.rightTouches;
+                sum.wrongTouches += one.wrongTouches;
+                sum.noTouchShare += one.noTouchShare;
+                sum.flippedShare += one.flippedShare;
+            }
+            const double g = static_cast<double>(ran.size());
+            for (double* v : {&sum.mean, &sum.worstOf5, &sum.noiseWorstOf5, &sum.noiseMean, &sum.collisions,
+                              &sum.blindCollisions, &sum.rightTouches, &sum.wrongTouches, &sum.noTouchShare,
+                              &sum.flippedShare})
+                *v /= g;
+            stage.random = sum;
+        }
+
+        // Ceilings: the hand-built controllers of the task.
+        std::vector<ControllerScore> with, without;
+        ReferenceController baseline = referenceNamed("stationary");  // the controller without the new layer
+        std::vector<controller::LayerGenome> below;                     // its layers, under a random new layer
+        if (!learn) {
+            const std::vector<ControllerScore> l1 = bench.scores(l1References(), task);
+            std::vector<ControllerScore> l1l2;
+            if (task.obstacles > 0 || stage.role == LayerRole::Avoidance) l1l2 = bench.scores(l1l2References(), task);
+            stage.ceilings = l1;
+            stage.ceilings.insert(stage.ceilings.end(), l1l2.begin(), l1l2.end());
+            switch (stage.role) {
+            case LayerRole::Avoidance: {
+                with = l1l2;
+                without = l1;
+                std::vector<const ControllerScore*> p;
+                for (const ControllerScore& c : l1) p.push_back(&c);
+                const std::string bestL1 = bestBy(p, aggregation == evolution::Aggregation::Min).name;
+                baseline = referenceNamed(bestL1);
+                below = baseline.genome.layers;
+                break;
+            }
+            case LayerRole::Phototaxis: with = l1; without = {stage.stationary}; break;
+            default: with = stage.ceilings; without = {stage.stationary}; break;
+            }
+        } else {
+            // The best hand-built L1+L2 by its PHOTO-with-obstacles mean, on this task's obstacles.
+            TaskConfig photo = evolution::defaultTask(TaskKind::Phototaxis, task.obstacles);
+            const std::vector<std::pair<ReferenceController, std::string>> candidates = l1l2References();
+            const std::vector<ControllerScore> photoScores = bench.scores(candidates, photo);
+            std::size_t best = 0;
+            for (std::size_t i = 1; i < photoScores.size(); ++i)
+                if (photoScores[i].mean > photoScores[best].mean) best = i;
+            const ReferenceController& l1l2 = candidates[best].first;
+            ReferenceController latch = composed("latch on " + l1l2.name, "L1+L2+L3",
+                                                 {l1l2.genome.layers[0], l1l2.genome.layers[1], evolution::latchLayer()});
+            ReferenceController ideal = evolution::withIdealLearner("ideal learner on " + l1l2.name, l1l2.layout, l1l2.genome);
+            ReferenceController oracle = l1l2;
+            oracle.name = "oracle on " + l1l2.name;
+            oracle.revealTarget = true;
+            // The L1s alone also seek light A only; "seek-one" is the L1+L2 the learners sit in front of.
+            std::vector<std::pair<ReferenceController, std::string>> list = l1References();
+            list.push_back({l1l2, "seek-one"});
+            list.push_back({latch, "latch"});
+            list.push_back({ideal, "ideal-learner"});
+            list.push_back({oracle, "oracle"});
+            stage.ceilings = bench.scores(list, task);
+            for (const ControllerScore& c : stage.ceilings) {
+                if (c.role == "seek-one" || c.role == "L1") without.push_back(c);
+                if (c.role == "latch" || c.role == "ideal-learner") with.push_back(c);
+            }
+            without.push_back(stage.stationary);
+            if (stage.role == LayerRole::Learning) {
+                baseline = l1l2;
+                below = l1l2.genome.layers;
+            } else {
+                with = stage.ceilings;  // Whole: everything hand-built but the oracle, against not moving
+                with.erase(std::remove_if(with.begin(), with.end(), [](const ControllerScore& c) { return c.role == "oracle"; }),
+                           with.end());
+                without = {stage.stationary};
+            }
+        }
+        stage.room = roomOf(with, without);
+
+        // Evolvability: random new layers over the layers below, against the controller without the new layer.
+        Evolvability& ev = stage.evolvability;
+        ev.aggregation = evolution::toString(aggregation);
+        ev.margin = learn ? options.learnMargin : options.photoMargin;
+        ev.baseline = baseline.name;
+        ev.randomGenomes = options.evolvabilityGenomes;
+        ev.randomTrials = options.evolvabilityTrials;
+        ev.handBuiltGain = aggregation == evolution::Aggregation::Min ? stage.room.worstOf5 : stage.room.mean;
+        {
+            std::vector<const ControllerScore*> p;
+            for (const ControllerScore& c : with) p.push_back(&c);
+            ev.selectionNoise = noiseOf(bestBy(p, aggregation == evolution::Aggregation::Min), aggregation);
+        }
+        const std::vector<TrialStats>& baseStats = baseline.name == "stationary" ? bench.stats("stationary", task)
+                                                                                 : bench.stats(baseline.name, task);
+        const double baseScore = selected(resultsOf(baseStats, options.evolvabilityTrials), aggregation);
+        {
+            std::vector<ReferenceController> layers;
+            const controller::ControllerLayout newLayout =
+                stage.role == LayerRole::Avoidance ? controller::paperLayout("L1+L2")
+                : stage.role == LayerRole::Learning ? controller::paperLayout("L1+L2+L3") : layout;
+            for (int g = 0; g < options.evolvabilityGenomes; ++g) {
+                const std::uint64_t seed = common::deriveSeed({options.seed, kNewLayerStream, static_cast<std::uint64_t>(s),
+                                                               static_cast<std::uint64_t>(g)});
+                if (below.empty()) {
+                    layers.push_back(randomReference(newLayout, seed));
+                } else {
+                    ReferenceController r;
+                    r.name = "random " + stage.newLayer;
+                    r.layoutName = "custom";
+                    r.layout = newLayout;
+                    r.genome.layers = below;
+                    common::Rng rng(seed);
+                    r.genome.layers.push_back(evolution::randomLayer(newLayout.layers.back().shape, rng));
+                    layers.push_back(r);
+                }
+            }
+            std::vector<const ReferenceController*> pointers;
+            for (const ReferenceController& r : layers) pointers.push_back(&r);
+            const auto ran = runAll(pointers, experiment.plasticity, context, options.evolvabilityTrials, options.seed,
+                                    options.threads);
+            int beat = 0;
+            ev.randomBestGain = -std::numeric_limits<double>::infinity();
+            for (const auto& stats : ran) {
+                const double gain = selected(resultsOf(stats), aggregation) - baseScore;
+                if (gain > ev.margin) ++beat;
+                ev.randomBestGain = std::max(ev.randomBestGain, gain);
+            }
+            ev.randomBeatShare = static_cast<double>(beat) / static_cast<double>(ran.size());
+        }
+        if (evolvedStage == stageIndex) {
+            const storage::ControllerFile& file = *input.evolved;
+            ReferenceController original;
+            original.name = "evolved";
+            original.layoutName = "custom";
+            original.layout = file.layout;
+            original.genome = file.genome;
+            std::vector<ReferenceController> all{original};
+            std::vector<bool> mutableInFile;
+            for (const controller::LayerSpec& spec : file.layout.layers)
+                mutableInFile.push_back(std::find(config.frozen.begin(), config.frozen.end(), spec.name) == config.frozen.end());
+            for (int m = 0; m < options.mutants; ++m) {
+                ReferenceController mutant = original;
+                mutant.name = "mutant";
+                common::Rng rng(common::deriveSeed({options.seed, kMutantStream, static_cast<std::uint64_t>(m)}));
+                // One breeding mutation as the GA applies it, redrawn until it changes something (p_m is per field,
+                // so a draw can change nothing).
+                for (int attempt = 0; attempt < 1000 && mutant.genome == original.genome; ++attempt)
+                    evolution::mutateGenome(mutant.genome, mutant.layout, mutableInFile, config.connectionLayers,
+                                            experiment.ga, rng);
+                all.push_back(mutant);
+            }
+            std::vector<const ReferenceController*> pointers;
+            for (const ReferenceController& r : all) pointers.push_back(&r);
+            const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials, options.seed, options.threads);
+            const ControllerScore evolvedScore = scoreStats("evolved", "evolved", ran.front());
+            ev.evolved = true;
+            ev.evolvedRetest = selected(evolvedScore, aggregation);
+            ev.evolvedNoise = noiseOf(evolvedScore, aggregation);
+            ev.mutants = options.mutants;
+            int better = 0, worse = 0;
+            for (std::size_t m = 1; m < ran.size(); ++m) {
+                const double diff = selected(resultsOf(ran[m]), aggregation) - ev.evolvedRetest;
+                if (diff > ev.margin) ++better;
+                if (diff < -ev.margin) ++worse;
+            }
+            ev.mutantImproveShare = static_cast<double>(better) / options.mutants;
+            ev.mutantWorseShare = static_cast<double>(worse) / options.mutants;
+        }
+        check.stages.push_back(stage);
+    }
+
+    sim::WorldConfig world = experiment.world;
+    world.obstacleCount = 0;
+    for (const evolution::StageConfig& stage : experiment.stages) world.obstacleCount = std::max(world.obstacleCount, stage.task.obstacles);
+    check.placement = sim::checkPlacement(world, common::deriveSeed({options.seed, kPlacementStream}),
+                                          options.placementLayouts, 1);
+    check.criteria = evaluateCriteria(check.stages, check.placement);
+    check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return check;
+}
+
+namespace {
+
+nlohmann::json scoreJson(const ControllerScore& s)
+{
+    return {{"name", s.name}, {"role", s.role}, {"trials", s.trials}, {"mean", s.mean}, {"worstOf5", s.worstOf5},
+            {"noiseWorstOf5", s.noiseWorstOf5}, {"noiseMean", s.noiseMean}, {"collisions", s.collisions},
+            {"blindCollisions", s.blindCollisions}, {"rightTouches", s.rightTouches}, {"wrongTouches", s.wrongTouches},
+            {"noTouchShare", s.noTouchShare}, {"flippedShare", s.flippedShare}};
+}
+
+// NaN and infinities have no JSON form; they become null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+} // namespace
+
+nlohmann::json toJson(const TaskCheck& check)
+{
+    const TaskCheckOptions& o = check.options;
+    nlohmann::json out;
+    out["format"] = "layered-evolution-task-check";
+    out["version"] = 1;
+    out["experiment"] = check.experiment;
+    out["options"] = {{"trials", o.trials}, {"seed", o.seed}, {"trialSeeds", "deriveSeed({seed, t}), t = 0..trials-1"},
+                      {"randomGenomes", o.randomGenomes}, {"randomGenomeTrials", o.randomGenomeTrials},
+                      {"evolvabilityGenomes", o.evolvabilityGenomes}, {"evolvabilityTrials", o.evolvabilityTrials},
+                      {"layouts", o.placementLayouts}, {"mutants", o.mutants}, {"mutantTrials", o.mutantTrials},
+                      {"photoMargin", o.photoMargin}, {"learnMargin", o.learnMargin}};
+    out["stages"] = nlohmann::json::array();
+    for (const StageCheck& s : check.stages) {
+        nlohmann::json stage;
+        stage["index"] = s.index;
+        stage["name"] = s.name;
+        stage["layout"] = s.layout;
+        stage["task"] = {{"kind", evolution::toString(s.task.kind)}, {"steps", s.task.steps},
+                         {"obstacles", s.task.obstacles}, {"targetAProbability", s.task.targetAProbability}};
+        stage["role"] = toString(s.role);
+        stage["newLayer"] = s.newLayer;
+        stage["stationary"] = scoreJson(s.stationary);
+        stage["random"] = scoreJson(s.random);
+        stage["random"]["bestMean"] = number(s.randomBestMean);
+        stage["ceilings"] = nlohmann::json::array();
+        for (const ControllerScore& c : s.ceilings) stage["ceilings"].push_back(scoreJson(c));
+        stage["room"] = {{"mean", s.room.mean}, {"worstOf5", s.room.worstOf5},
+                         {"bestWithMean", s.room.bestWithMean}, {"bestWithoutMean", s.room.bestWithoutMean},
+                         {"bestWithWorstOf5", s.room.bestWithWorstOf5}, {"bestWithoutWorstOf5", s.room.bestWithoutWorstOf5}};
+        const Evolvability& e = s.evolvability;
+        stage["evolvability"] = {{"aggregation", e.aggregation}, {"margin", e.margin}, {"baseline", e.baseline},
+                                 {"randomGenomes", e.randomGenomes}, {"randomTrials", e.randomTrials},
+                                 {"randomBeatShare", e.randomBeatShare}, {"randomBestGain", number(e.randomBestGain)},
+                                 {"handBuiltGain", e.handBuiltGain}, {"selectionNoise", e.selectionNoise}};
+        if (e.evolved)
+            stage["evolvability"]["evolved"] = {{"retest", e.evolvedRetest}, {"noise", e.evolvedNoise},
+                                                {"mutants", e.mutants}, {"improveShare", e.mutantImproveShare},
+                                                {"worseShare", e.mutantWorseShare}};
+        out["stages"].push_back(stage);
+    }
+    const sim::PlacementCheck& p = check.placement;
+    out["placement"] = {{"layouts", p.layouts}, {"layoutFailures", p.layoutFailures}, {"relocations", p.relocations},
+                        {"relocationFailures", p.relocationFailures}, {"firstFailure", p.firstFailure}};
+    out["criteria"] = nlohmann::json::array();
+    for (const Criterion& c : check.criteria)
+        out["criteria"].push_back({{"id", c.id}, {"text", c.text}, {"measured", number(c.measured)},
+                                   {"threshold", c.threshold}, {"applicable", c.applicable}, {"pass", c.pass}});
+    out["pass"] = criteriaPass(check.criteria);
+    out["seconds"] = check.seconds;
+    return out;
+}
+
+std::string formatTaskCheck(const TaskCheck& check)
+{
+    const TaskCheckOptions& o = check.options;
+    std::ostringstream out;
+    char line[512];
+    out << "task check of experiment '" << check.experiment << "': " << o.trials
+        << " trials per hand-built controller, trial t from deriveSeed({" << o.seed << ", t}) (seed " << o.seed
+        << "), the same trials for every controller of a stage\n";
+    for (const StageCheck& s : check.stages) {
+        const bool learn = s.task.kind == TaskKind::Learning;
+        out << "\nstage " << s.index << " '" << s.name << "': " << s.layout << " on " << evolution::toString(s.task.kind)
+            << ", " << s.task.steps << " steps, " << s.task.obstacles << " obstacles; new layer: "
+            << (s.newLayer.empty() ? std::string("the whole controller") : "'" + s.newLayer + "'") << "\n";
+        std::snprintf(line, sizeof line, "  %-42s %8s %8s %7s %7s %7s", "controller", "mean", "worst5", "sd(w5)",
+                      "coll", "blind");
+        out << line;
+        if (learn) {
+            std::snprintf(line, sizeof line, " %6s %6s %7s %7s", "right", "wrong", "no-tch", "flipA");
+            out << line;
+        }
+        out << "\n";
+        const auto row = [&](const ControllerScore& c) {
+            std::snprintf(line, sizeof line, "  %-42s %8.3f %8.3f %7.3f %7.3f %7.3f", c.name.c_str(), c.mean, c.worstOf5,
+                          c.noiseWorstOf5, c.collisions, c.blindCollisions);
+            out << line;
+            if (learn) {
+                std::snprintf(line, sizeof line, " %6.2f %6.2f %6.1f%% %6.1f%%", c.rightTouches, c.wrongTouches,
+                              100.0 * c.noTouchShare, 100.0 * c.flippedShare);
+                out << line;
+            }
+            out << "\n";
+        };
+        row(s.stationary);
+        row(s.random);
+        for (const ControllerScore& c : s.ceilings) row(c);
+        std::snprintf(line, sizeof line, "  room for %s: mean %+.3f (%s - %s), worst-of-5 %+.3f (%s - %s)\n",
+                      s.newLayer.empty() ? "the controller" : ("'" + s.newLayer + "'").c_str(), s.room.mean,
+                      s.room.bestWithMean.c_str(), s.room.bestWithoutMean.c_str(), s.room.worstOf5,
+                      s.room.bestWithWorstOf5.c_str(), s.room.bestWithoutWorstOf5.c_str());
+        out << line;
+        const Evolvability& e = s.evolvability;
+        std::snprintf(line, sizeof line,
+                      "  evolvability (selection by %s of 5, margin %g): %.0f%% of %d random new layers beat '%s' on the "
+                      "same %d trials (best %+.3f); hand-built gain %+.3f vs selection noise %.3f\n",
+                      e.aggregation == "min" ? "the worst" : "the mean", e.margin, 100.0 * e.randomBeatShare,
+                      e.randomGenomes, e.baseline.c_str(), e.randomTrials, e.randomBestGain, e.handBuiltGain,
+                      e.selectionNoise);
+        out << line;
+        if (e.evolved) {
+            std::snprintf(line, sizeof line,
+                          "  evolved layer: re-test %.3f over %d trials (noise %.3f); of %d single mutations %.0f%% "
+                          "improve it by more than %g, %.0f%% are worse\n",
+                          e.evolvedRetest, o.mutantTrials, e.evolvedNoise, e.mutants, 100.0 * e.mutantImproveShare,
+                          e.margin, 100.0 * e.mutantWorseShare);
+            out << line;
+        }
+    }
+    out << "\n(worst5: the mean over groups of 5 trials of the group's worst; sd(w5): its spread over the groups, the "
+           "selection noise; coll: collisions per trial; blind: of those, begun with all three IR readings 0; right, "
+           "wrong: touches per trial; no-tch: trials without a touch; flipA: target-A trials whose first touch is B)\n";
+    const sim::PlacementCheck& p = check.placement;
+    out << "\nplacement: " << p.layoutFailures << " of " << p.layouts << " layouts and " << p.relocationFailures << " of "
+        << p.relocations << " relocations failed" << (p.firstFailure.empty() ? "" : " (first: " + p.firstFailure + ")")
+        << "\n";
+    out << "\ncriteria of SPEC 4.4 (this is one seed; the criteria ask for three seeds of 500 trials):\n";
+    for (const Criterion& c : check.criteria) {
+        std::snprintf(line, sizeof line, "  %-4s (%s) %s: measured %+.3f\n",
+                      !c.applicable ? "n/a" : c.pass ? "PASS" : "FAIL", c.id.c_str(), c.text.c_str(), c.measured);
+        out << line;
+    }
+    std::snprintf(line, sizeof line, "%s; %.1f s\n", criteriaPass(check.criteria) ? "all applicable criteria pass"
+                                                                               : "some criteria fail", check.seconds);
+    out << line;
+    return out.str();
+}
+
+} // namespace study
