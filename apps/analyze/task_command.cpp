@@ -9,6 +9,7 @@
 #include <boost/program_options.hpp>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 #include "storage/experiment_source.h"
 #include "storage/json_io.h"
 #include "study/reference_search.h"
@@ -21,7 +22,7 @@ namespace po = boost::program_options;
 namespace {
 
 const char* kTaskUsage =
-    "usage: analyze task --experiment NAME | --config FILE [--set KEY.PATH=VALUE ...] [--evolved FILE] [--json]\n"
+    "usage: analyze task --experiment NAME | --config FILE [--set KEY.PATH=VALUE ...] [--evolved FILE ...] [--json]\n"
     "                    [--trials N] [--seed S] [--threads N] [further sizes below]\n"
     "Per stage: the chance level, the hand-built ceilings, the room the stage leaves its new layer, evolvability;\n"
     "then placement failures and the criteria (a)-(d) of SPEC 4.4, each PASS or FAIL.\n"
@@ -43,7 +44,8 @@ int taskCommand(int argc, const char* const* argv)
 {
     storage::ExperimentSource source;
     study::TaskCheckOptions options;
-    std::string evolved;
+    std::vector<std::string> evolved;
+    std::string writeJson;
     po::options_description flags("analyze task");
     flags.add_options()
         ("help,h", "this text")
@@ -51,9 +53,11 @@ int taskCommand(int argc, const char* const* argv)
         ("config", po::value<std::string>(&source.file), "an experiment file (the presets' format)")
         ("set", po::value<std::vector<std::string>>(&source.settings)->composing(),
          "KEY.PATH=VALUE as in evolve, e.g. world.haltSteps=50 (repeatable)")
-        ("evolved", po::value<std::string>(&evolved),
-         "a controller file (e.g. run-000/stage-1-best.json): the share of its single mutations that improve it")
+        ("evolved", po::value<std::vector<std::string>>(&evolved)->composing(),
+         "a controller file (e.g. run-000/stage-1-best.json): the share of its single mutations that improve it "
+         "(repeatable, one per stage)")
         ("json", "print the check as JSON instead of tables")
+        ("write-json", po::value<std::string>(&writeJson), "also write the check as JSON to FILE")
         ("trials", po::value<int>(&options.trials), "trials per hand-built controller (default 500)")
         ("seed", po::value<std::uint64_t>(&options.seed), "seed of every trial and draw (default 2026)")
         ("threads", po::value<int>(&options.threads), "worker threads (default 1); results do not depend on it")
@@ -76,15 +80,15 @@ int taskCommand(int argc, const char* const* argv)
     options.validate();
     study::TaskCheckInput input;
     input.experiment = storage::resolveExperiment(source);
-    if (!evolved.empty()) {
+    for (const std::string& path : evolved) {
         try {
-            input.evolved = storage::loadController(evolved);
+            input.evolved.push_back({storage::loadController(path), path});
         } catch (const common::Error& e) {
             throw common::Error("--evolved: " + std::string(e.what()));
         }
-        input.evolvedSource = evolved;
     }
     const study::TaskCheck check = study::runTaskCheck(input, options);
+    if (!writeJson.empty()) storage::writeFileAtomic(writeJson, study::toJson(check).dump(2) + "\n");
     if (vm.count("json"))
         std::printf("%s\n", study::toJson(check).dump(2).c_str());
     else

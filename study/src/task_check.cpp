@@ -34,6 +34,17 @@ constexpr std::uint64_t kMutantStream = 0x4d55;         // evolvability: single 
 constexpr std::uint64_t kPlacementStream = 0x504c;      // criterion (d)
 constexpr int kPlacementRequired = 100000;              // criterion (d): at least 10^5 layouts and relocations
 
+} // namespace
+
+std::uint64_t taskCheckTrialBase(std::uint64_t seed)
+{
+    // analyze report's reference scores run trial t from deriveSeed({deriveSeed({seed, 1}), t}) (report.cpp), so
+    // with seed 2026 every hand-built score here is REPRODUCTION.md's to the last bit.
+    return common::deriveSeed({seed, 1});
+}
+
+namespace {
+
 /// One trial with the figures an observer adds.
 struct TrialStats {
     TrialResult result;
@@ -214,7 +225,7 @@ public:
             if (!m_cache.count(reference.name + "|" + taskKey(task))) missing.push_back(&reference);
         const std::vector<std::vector<TrialStats>> ran =
             runAll(missing, m_experiment.plasticity, evolution::stageContext(m_experiment, task), m_options.trials,
-                   m_options.seed, m_options.threads);
+                   taskCheckTrialBase(m_options.seed), m_options.threads);
         for (std::size_t i = 0; i < missing.size(); ++i) m_cache[missing[i]->name + "|" + taskKey(task)] = ran[i];
         std::vector<ControllerScore> out;
         for (const auto& [reference, role] : controllers)
@@ -433,17 +444,24 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
     check.options = options;
     Bench bench(experiment, options);
 
-    int evolvedStage = -1;
-    if (input.evolved) {
-        const storage::ControllerFile& file = *input.evolved;
+    // Each evolved controller goes with the stage that produced it (its `stage`, if that stage has its layout),
+    // else with the last stage of its layout.
+    std::map<int, std::size_t> evolvedOf;
+    for (std::size_t e = 0; e < input.evolved.size(); ++e) {
+        const storage::ControllerFile& file = input.evolved[e].file;
         const int n = static_cast<int>(experiment.stages.size());
+        int stage = -1;
         if (file.stage >= 0 && file.stage < n && experiment.stages[static_cast<std::size_t>(file.stage)].controller == file.layoutName)
-            evolvedStage = file.stage;
-        for (int s = n - 1; s >= 0 && evolvedStage < 0; --s)
-            if (experiment.stages[static_cast<std::size_t>(s)].controller == file.layoutName) evolvedStage = s;
-        if (evolvedStage < 0)
-            throw common::Error("--evolved " + input.evolvedSource + ": its layout '" + file.layoutName +
+            stage = file.stage;
+        for (int s = n - 1; s >= 0 && stage < 0; --s)
+            if (experiment.stages[static_cast<std::size_t>(s)].controller == file.layoutName) stage = s;
+        if (stage < 0)
+            throw common::Error("--evolved " + input.evolved[e].source + ": its layout '" + file.layoutName +
                                 "' is no stage's controller in experiment '" + experiment.name + "'");
+        if (evolvedOf.count(stage))
+            throw common::Error("--evolved " + input.evolved[e].source + ": stage " + std::to_string(stage) +
+                                " already has an evolved controller (" + input.evolved[evolvedOf[stage]].source + ")");
+        evolvedOf[stage] = e;
     }
 
     for (std::size_t s = 0; s < experiment.stages.size(); ++s) {
@@ -471,8 +489,8 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
                                                                               static_cast<std::uint64_t>(g)})));
             std::vector<const ReferenceController*> pointers;
             for (const ReferenceController& r : randoms) pointers.push_back(&r);
-            const auto ran = runAll(pointers, experiment.plasticity, context, options.randomGenomeTrials, options.seed,
-                                    options.threads);
+            const auto ran = runAll(pointers, experiment.plasticity, context, options.randomGenomeTrials,
+                                    taskCheckTrialBase(options.seed), options.threads);
             ControllerScore sum;
             sum.name = "random (" + std::to_string(options.randomGenomes) + " genomes x " +
                        std::to_string(options.randomGenomeTrials) + " trials)";
@@ -603,8 +621,8 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
             }
             std::vector<const ReferenceController*> pointers;
             for (const ReferenceController& r : layers) pointers.push_back(&r);
-            const auto ran = runAll(pointers, experiment.plasticity, context, options.evolvabilityTrials, options.seed,
-                                    options.threads);
+            const auto ran = runAll(pointers, experiment.plasticity, context, options.evolvabilityTrials,
+                                    taskCheckTrialBase(options.seed), options.threads);
             int beat = 0;
             ev.randomBestGain = -std::numeric_limits<double>::infinity();
             for (const auto& stats : ran) {
@@ -614,8 +632,9 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
             }
             ev.randomBeatShare = static_cast<double>(beat) / static_cast<double>(ran.size());
         }
-        if (evolvedStage == stageIndex) {
-            const storage::ControllerFile& file = *input.evolved;
+        if (evolvedOf.count(stageIndex)) {
+            const storage::ControllerFile& file = input.evolved[evolvedOf.at(stageIndex)].file;
+            ev.evolvedSource = input.evolved[evolvedOf.at(stageIndex)].source;
             ReferenceController original;
             original.name = "evolved";
             original.layoutName = "custom";
@@ -638,7 +657,8 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
             }
             std::vector<const ReferenceController*> pointers;
             for (const ReferenceController& r : all) pointers.push_back(&r);
-            const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials, options.seed, options.threads);
+            const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials,
+                                    taskCheckTrialBase(options.seed), options.threads);
             const ControllerScore evolvedScore = scoreStats("evolved", "evolved", ran.front());
             ev.evolved = true;
             ev.evolvedRetest = selected(evolvedScore, aggregation);
@@ -688,7 +708,8 @@ nlohmann::json toJson(const TaskCheck& check)
     out["format"] = "layered-evolution-task-check";
     out["version"] = 1;
     out["experiment"] = check.experiment;
-    out["options"] = {{"trials", o.trials}, {"seed", o.seed}, {"trialSeeds", "deriveSeed({seed, t}), t = 0..trials-1"},
+    out["options"] = {{"trials", o.trials}, {"seed", o.seed},
+                      {"trialSeeds", "deriveSeed({deriveSeed({seed, 1}), t}), t = 0..trials-1"},
                       {"randomGenomes", o.randomGenomes}, {"randomGenomeTrials", o.randomGenomeTrials},
                       {"evolvabilityGenomes", o.evolvabilityGenomes}, {"evolvabilityTrials", o.evolvabilityTrials},
                       {"layouts", o.placementLayouts}, {"mutants", o.mutants}, {"mutantTrials", o.mutantTrials},
@@ -717,7 +738,7 @@ nlohmann::json toJson(const TaskCheck& check)
                                  {"randomBeatShare", e.randomBeatShare}, {"randomBestGain", number(e.randomBestGain)},
                                  {"handBuiltGain", e.handBuiltGain}, {"selectionNoise", e.selectionNoise}};
         if (e.evolved)
-            stage["evolvability"]["evolved"] = {{"retest", e.evolvedRetest}, {"noise", e.evolvedNoise},
+            stage["evolvability"]["evolved"] = {{"file", e.evolvedSource}, {"retest", e.evolvedRetest}, {"noise", e.evolvedNoise},
                                                 {"mutants", e.mutants}, {"improveShare", e.mutantImproveShare},
                                                 {"worseShare", e.mutantWorseShare}};
         out["stages"].push_back(stage);
@@ -740,8 +761,9 @@ std::string formatTaskCheck(const TaskCheck& check)
     std::ostringstream out;
     char line[512];
     out << "task check of experiment '" << check.experiment << "': " << o.trials
-        << " trials per hand-built controller, trial t from deriveSeed({" << o.seed << ", t}) (seed " << o.seed
-        << "), the same trials for every controller of a stage\n";
+        << " trials per hand-built controller, trial t from deriveSeed({deriveSeed({" << o.seed
+        << ", 1}), t}) (seed " << o.seed << ", as analyze report's reference scores), the same trials for every "
+           "controller of a stage\n";
     for (const StageCheck& s : check.stages) {
         const bool learn = s.task.kind == TaskKind::Learning;
         out << "\nstage " << s.index << " '" << s.name << "': " << s.layout << " on " << evolution::toString(s.task.kind)
@@ -784,9 +806,9 @@ std::string formatTaskCheck(const TaskCheck& check)
         out << line;
         if (e.evolved) {
             std::snprintf(line, sizeof line,
-                          "  evolved layer: re-test %.3f over %d trials (noise %.3f); of %d single mutations %.0f%% "
+                          "  evolved (%s): re-test %.3f over %d trials (noise %.3f); of %d single mutations %.0f%% "
                           "improve it by more than %g, %.0f%% are worse\n",
-                          e.evolvedRetest, o.mutantTrials, e.evolvedNoise, e.mutants, 100.0 * e.mutantImproveShare,
+                          e.evolvedSource.c_str(), e.evolvedRetest, o.mutantTrials, e.evolvedNoise, e.mutants, 100.0 * e.mutantImproveShare,
                           e.margin, 100.0 * e.mutantWorseShare);
             out << line;
         }

@@ -54,5 +54,6 @@ add_dependencies(analyze_task_cli_tests analyze evolve)
 target_compile_definitions(analyze_task_cli_tests PRIVATE
   ANALYZE_BIN="$<TARGET_FILE:analyze>"
   EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  LE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )

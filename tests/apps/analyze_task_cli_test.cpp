@@ -54,10 +54,28 @@ TEST(AnalyzeTaskCli, TableDoesNotDependOnThreadsAndNamesTheSeed)
     EXPECT_EQ(a, b);
     const Result table = run(dir, kAnalyze + " task" + kShort + kSmall + " --seed 5");
     EXPECT_EQ(table.status, 1) << table.err;
-    EXPECT_NE(table.out.find("deriveSeed({5, t})"), std::string::npos) << table.out;
+    EXPECT_NE(table.out.find("deriveSeed({deriveSeed({5, 1}), t})"), std::string::npos) << table.out;
     EXPECT_NE(table.out.find("room for 'avoidance'"), std::string::npos) << table.out;
     EXPECT_NE(table.out.find("FAIL (d1)"), std::string::npos) << table.out;
     EXPECT_NE(table.out.find("latch on "), std::string::npos) << table.out;
+}
+
+TEST(AnalyzeTaskCli, EvolvedControllerGetsItsMutationTestAndTheJsonFile)
+{
+    const fs::path dir = scratch("task-evolved");
+    const std::string shipped = std::string(LE_ASSETS_DIR) + "/controllers/layered-seed1-run0.json";
+    const Result r = run(dir, kAnalyze + " task" + kShort + kSmall + " --mutants 4 --mutant-trials 5 --evolved " +
+                                  shipped + " --write-json check.json");
+    ASSERT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.out.find("evolved (" + shipped + ")"), std::string::npos) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(testing_support::slurp(dir / "check.json"));
+    EXPECT_FALSE(j["stages"][1]["evolvability"].contains("evolved"));
+    const nlohmann::json& evolved = j["stages"][2]["evolvability"]["evolved"];  // the shipped file is stage 2's
+    EXPECT_EQ(evolved["mutants"], 4);
+    EXPECT_EQ(evolved["file"], shipped);
+    const Result twice = run(dir, kAnalyze + " task --experiment layered --evolved " + shipped + " --evolved " + shipped);
+    EXPECT_EQ(twice.status, 2);
+    EXPECT_NE(twice.err.find("already has an evolved controller"), std::string::npos) << twice.err;
 }
 
 TEST(AnalyzeTaskCli, BadInputGetsOneLineAndExitTwo)

@@ -16,8 +16,12 @@
 
 namespace study {
 
-/// What a task check runs. Trial t of every controller on a stage's task runs from deriveSeed({seed, t}), so all
-/// controllers of a stage meet the same trials (and reference scores match `analyze report`'s for seed 2026).
+/// The base of the trial seeds: trial t of every controller on a stage's task runs from
+/// deriveSeed({taskCheckTrialBase(seed), t}) = deriveSeed({deriveSeed({seed, 1}), t}), as `analyze report`'s reference
+/// scores, so all controllers of a stage meet the same trials and seed 2026 gives REPRODUCTION.md's figures.
+std::uint64_t taskCheckTrialBase(std::uint64_t seed);
+
+/// What a task check runs (see taskCheckTrialBase for the trials).
 struct TaskCheckOptions {
     int trials = 500;                  ///< fresh trials per hand-built controller (groups of 5 for worst-of-5)
     std::uint64_t seed = 2026;         ///< every trial, random genome and mutation derives from it
@@ -90,6 +94,7 @@ struct Evolvability {
     double selectionNoise = 0.0;       ///< spread (sd) of the best hand-built controller's fitness over fresh sets of 5
     // With an evolved controller (TaskCheckInput::evolved) whose layout is this stage's:
     bool evolved = false;
+    std::string evolvedSource;         ///< its file
     double evolvedRetest = 0.0;        ///< its re-test under the selection rule, mutantTrials trials
     double evolvedNoise = 0.0;         ///< its selection noise
     int mutants = 0;
@@ -136,14 +141,19 @@ struct TaskCheck {
     double seconds = 0.0;              ///< wall time
 };
 
-/// What to check: the resolved experiment, and optionally an evolved controller for the mutation test.
-struct TaskCheckInput {
-    evolution::ExperimentConfig experiment;
-    std::optional<storage::ControllerFile> evolved;
-    std::string evolvedSource;         ///< its file name, for messages
+/// An evolved controller for the mutation test, and its file name for messages.
+struct EvolvedController {
+    storage::ControllerFile file;
+    std::string source;
 };
 
-/// Runs the check. Throws common::Error if the evolved controller's layout matches no stage.
+/// What to check: the resolved experiment, and evolved controllers (at most one per stage) for the mutation test.
+struct TaskCheckInput {
+    evolution::ExperimentConfig experiment;
+    std::vector<EvolvedController> evolved;
+};
+
+/// Runs the check. Throws common::Error if an evolved controller's layout matches no stage, or two match one.
 TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options);
 
 /// The check as JSON (analyze task --json): {experiment, options, stages[], placement, criteria[], seconds}.
