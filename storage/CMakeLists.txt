@@ -28,7 +28,14 @@ add_custom_command(
 
 add_library(storage
   src/atomic_file.cpp
-  src/json_io.cpp
+  src/json_reader.cpp
+  src/json_text.cpp
+  src/world_file.cpp
+  src/experiment_file.cpp
+  src/controller_file.cpp
+  src/checkpoint_file.cpp
+  src/batch_settings.cpp
+  src/manifest.cpp
   src/presets.cpp
   ${LE_PRESETS_CPP}
   src/base_layers.cpp

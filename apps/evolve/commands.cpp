@@ -13,7 +13,9 @@
 #include "common/error.h"
 #include "study/fitness_plot.h"
 #include "storage/job.h"
-#include "storage/json_io.h"
+#include "storage/json_text.h"
+#include "storage/experiment_file.h"
+#include "storage/manifest.h"
 #include "version.h"
 
 namespace evolve {

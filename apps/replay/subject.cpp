@@ -11,7 +11,8 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
+#include "storage/controller_file.h"
 
 namespace replay {
 

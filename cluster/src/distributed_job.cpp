@@ -18,7 +18,8 @@
 
 #include "common/error.h"
 #include "storage/job.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
+#include "storage/checkpoint_file.h"
 
 namespace cluster {
 

@@ -22,7 +22,7 @@
 #include "cluster/partition.h"
 #include "cluster/wire.h"
 #include "common/error.h"
-#include "storage/json_io.h"
+#include "storage/batch_settings.h"
 
 namespace cluster {
 

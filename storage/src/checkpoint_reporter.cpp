@@ -3,7 +3,7 @@
 
 #include <utility>
 
-#include "storage/json_io.h"
+#include "storage/checkpoint_file.h"
 
 namespace storage {
 

@@ -11,7 +11,9 @@
 #include "common/error.h"
 #include "storage/checkpoint_reporter.h"
 #include "storage/csv_reporter.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
+#include "storage/controller_file.h"
+#include "storage/checkpoint_file.h"
 #include "storage/output_folder.h"
 
 namespace storage {

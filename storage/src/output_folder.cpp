@@ -9,13 +9,14 @@
 #include <limits>
 #include <sstream>
 #include <system_error>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/csv_reporter.h"
+#include "storage/experiment_file.h"
+#include "storage/json_text.h"
 #include "evolution/summary.h"
 
 namespace storage {
@@ -41,39 +42,6 @@ std::tm utcParts(std::chrono::system_clock::time_point time)
     return parts;
 }
 
-/// The JSON types a manifest value of C++ type T may have: integers only for integers, since get<int>()
-/// of a float would cast without a range check (undefined for 1e300).
-template <typename T>
-bool fits(const nlohmann::json& value)
-{
-    if constexpr (std::is_same_v<T, int>) {
-        return value.is_number_integer() && value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
-               value.get<std::int64_t>() <= std::numeric_limits<int>::max() &&
-               !(value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max()));
-    } else if constexpr (std::is_same_v<T, std::vector<std::uint64_t>>) {
-        if (!value.is_array()) return false;
-        for (const nlohmann::json& entry : value)
-            if (!entry.is_number_unsigned() && !(entry.is_number_integer() && entry.get<std::int64_t>() >= 0)) return false;
-        return true;
-    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
-        if (!value.is_array()) return false;
-        for (const nlohmann::json& entry : value)
-            if (!entry.is_string()) return false;
-        return true;
-    } else {
-        static_assert(std::is_same_v<T, std::string>);
-        return value.is_string();
-    }
-}
-
-template <typename T>
-T required(const nlohmann::json& json, const char* key, const std::string& source)
-{
-    if (!json.contains(key)) throw common::Error(source + ": " + key + ": missing");
-    if (!fits<T>(json.at(key))) throw common::Error(source + ": " + key + ": wrong type (" + json.at(key).type_name() + ")");
-    return json.at(key).get<T>();
-}
-
 const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
 {
     return experiment.stages[static_cast<std::size_t>(stage)];
@@ -95,11 +63,8 @@ double meanOf(const std::vector<TrialResult>& trials, double (*field)(const Tria
     return sum / static_cast<double>(trials.size());
 }
 
-nlohmann::json number(double value)
-{
-    // JSON has no NaN; a missing value reads as null.
-    return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
+// The project's one finite-or-null rule, under the short name this file's writers use.
+nlohmann::json number(double value) { return finiteOrNull(value); }
 
 nlohmann::json spreadJson(const Spread& spread)
 {
@@ -109,62 +74,6 @@ nlohmann::json spreadJson(const Spread& spread)
 }
 
 } // namespace
-
-nlohmann::json toJson(const Manifest& manifest)
-{
-    nlohmann::json json;
-    json["format"] = "evolve-manifest";
-    json["formatVersion"] = kManifestFormatVersion;
-    json["programVersion"] = manifest.version;
-    json["gitCommit"] = manifest.gitCommit;
-    json["startTime"] = manifest.startTime;
-    json["endTime"] = manifest.endTime.empty() ? nlohmann::json(nullptr) : nlohmann::json(manifest.endTime);
-    json["threads"] = manifest.threads;
-    json["ranks"] = manifest.ranks;
-    json["commandLine"] = manifest.commandLine;
-    json["resumes"] = manifest.resumes;
-    json["runSeeds"] = manifest.runSeeds;
-    json["baseLayers"] = toJson(manifest.baseLayers);
-    json["experiment"] = manifest.experiment;
-    return json;
-}
-
-Manifest manifestFromJson(const nlohmann::json& json, const std::string& source)
-{
-    if (!json.is_object()) throw common::Error(source + ": expected a JSON object");
-    if (!json.contains("format") || json.at("format") != "evolve-manifest")
-        throw common::Error(source + ": format: expected \"evolve-manifest\"");
-    if (required<int>(json, "formatVersion", source) != kManifestFormatVersion)
-        throw common::Error(source + ": formatVersion: expected " + std::to_string(kManifestFormatVersion));
-    Manifest manifest;
-    if (!json.contains("experiment") || !json["experiment"].is_object())
-        throw common::Error(source + ": experiment: expected an object");
-    manifest.experiment = json.at("experiment");
-    manifest.baseLayers = baseLayersFromJson(json.contains("baseLayers") ? json.at("baseLayers") : nlohmann::json(), source);
-    manifest.runSeeds = required<std::vector<std::uint64_t>>(json, "runSeeds", source);
-    manifest.version = required<std::string>(json, "programVersion", source);
-    manifest.gitCommit = required<std::string>(json, "gitCommit", source);
-    manifest.startTime = required<std::string>(json, "startTime", source);
-    if (json.contains("endTime") && json.at("endTime").is_string()) manifest.endTime = json.at("endTime").get<std::string>();
-    manifest.threads = required<int>(json, "threads", source);
-    manifest.ranks = json.contains("ranks") ? required<int>(json, "ranks", source) : 1;
-    manifest.commandLine = required<std::vector<std::string>>(json, "commandLine", source);
-    if (json.contains("resumes") && !json.at("resumes").is_array())
-        throw common::Error(source + ": resumes: expected a list, got " + json.at("resumes").type_name());
-    manifest.resumes = json.value("resumes", nlohmann::json::array());
-    return manifest;
-}
-
-void saveManifest(const std::string& dir, const Manifest& manifest)
-{
-    writeFileAtomic((fs::path(dir) / "manifest.json").string(), toJson(manifest).dump(2) + "\n");
-}
-
-Manifest loadManifest(const std::string& dir)
-{
-    const std::string path = (fs::path(dir) / "manifest.json").string();
-    return manifestFromJson(parseJsonText(readFile(path), path), path);
-}
 
 std::string utcTimestamp(std::chrono::system_clock::time_point time)
 {

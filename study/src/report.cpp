@@ -13,7 +13,8 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "storage/atomic_file.h"
-#include "storage/json_io.h"
+#include "storage/controller_file.h"
+#include "storage/json_text.h"
 #include "study/reproduction.h"
 
 namespace study {
@@ -56,7 +57,8 @@ std::string medianIqr(const Summary& s, int digits = 3)
     return fmt(s.median, digits) + " [" + fmt(s.q1, digits) + ", " + fmt(s.q3, digits) + "]";
 }
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+// The project's one finite-or-null rule, under the short name this file's writers use.
+json number(double v) { return storage::finiteOrNull(v); }
 
 json summaryJson(const Summary& s)
 {

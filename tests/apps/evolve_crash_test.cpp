@@ -26,7 +26,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
+#include "storage/checkpoint_file.h"
 #include "storage/output_folder.h"
 #include "support/process.h"
 

@@ -14,7 +14,7 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
 #include "evolution/operators.h"
 #include "storage/presets.h"
 

@@ -8,7 +8,9 @@
 #include <memory>
 
 #include "evolution/evaluator.h"
-#include "storage/json_io.h"
+#include "storage/json_text.h"
+#include "storage/experiment_file.h"
+#include "storage/checkpoint_file.h"
 #include "storage/presets.h"
 #include "evolution/run.h"
 #include "fuzz_common.h"

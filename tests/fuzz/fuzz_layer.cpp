@@ -6,7 +6,8 @@
 
 #include "common/rng.h"
 #include "controller/network.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
+#include "storage/controller_file.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)

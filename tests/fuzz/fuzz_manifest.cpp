@@ -2,7 +2,9 @@
 // Property: reading it the way resume does (manifest, its experiment, its base layers) accepts or throws
 // common::Error.
 #include "storage/base_layers.h"
-#include "storage/json_io.h"
+#include "storage/json_text.h"
+#include "storage/experiment_file.h"
+#include "storage/manifest.h"
 #include "storage/output_folder.h"
 #include "fuzz_common.h"
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
 #include "storage/presets.h"
 #include "fuzz_common.h"
 

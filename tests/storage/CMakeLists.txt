@@ -1,7 +1,10 @@
-# tests/storage: the file formats (experiments, presets, controllers, layers, checkpoints), atomic writes,
-# the output folder and the job runner.
+# tests/storage: the file formats (experiments, presets, worlds, controllers, layers, checkpoints, batch
+# settings, manifests), JSON text, atomic writes, the output folder and the job runner.
 le_add_test_suite(storage_tests LABEL fast
-  SOURCES json_io_test.cpp atomic_file_test.cpp presets_test.cpp job_test.cpp
+  SOURCES json_text_test.cpp experiment_file_test.cpp world_file_test.cpp controller_file_test.cpp
+          checkpoint_file_test.cpp batch_settings_test.cpp manifest_test.cpp
+          atomic_file_test.cpp presets_test.cpp job_test.cpp
   LIBS storage::storage)
-# The presets test compares the embedded texts with the files in assets/experiments.
+# The presets test compares the embedded texts with the files in assets/experiments; the manifest test
+# loads every manifest committed under docs/reproduction/data.
 target_compile_definitions(storage_tests PRIVATE LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,7 +10,7 @@
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
 
 namespace {
 

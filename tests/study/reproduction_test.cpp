@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
 #include "storage/presets.h"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evolution/experiment.h"
-#include "storage/json_io.h"
+#include "storage/controller_file.h"
 #include "evolution/run.h"
 
 namespace storage {

@@ -1,0 +1,27 @@
+// storage/experiment_file.h: experiment files (assets/experiments/*.json, --set overrides), written with
+// every default and parsed strictly: unknown keys are errors (to catch typos); a bad value names the file,
+// the key path and what was expected.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "evolution/experiment.h"
+
+namespace storage {
+
+/// Every value of the experiment, defaults included (what manifest.json and --dry-run show).
+nlohmann::json toJson(const evolution::ExperimentConfig& experiment);
+/// Strict parse: missing keys take the defaults, unknown keys and bad values throw common::Error
+/// "SOURCE: stages[1].task.kind: expected \"phototaxis\" or \"learning\", got \"foo\"". Validates.
+evolution::ExperimentConfig experimentFromJson(const nlohmann::json& json, const std::string& source);
+/// Parses text (a file's content) as JSON first; a syntax error names SOURCE, line and column.
+evolution::ExperimentConfig parseExperiment(const std::string& text, const std::string& source);
+/// Applies "key.path=value" (e.g. "ga.mutationRate=0.02", "stages.1.generations=50",
+/// "world.collisionMode=slide") to a JSON document before it is parsed. The value is read as JSON if it
+/// parses (numbers, true/false, quoted strings, arrays), else as a string. The path must exist in the
+/// fully-defaulted document (toJson of the defaults), so a typo is an error naming the path.
+void applySetting(nlohmann::json& document, const std::string& assignment);
+
+} // namespace storage

@@ -1,0 +1,24 @@
+// storage/world_file.h: a world configuration as JSON: the experiment's "world" section, or a file of its
+// own. Read by one strict reader: unknown keys are errors, missing keys take sim::WorldConfig's defaults.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/world_config.h"
+
+namespace storage {
+
+/// Every field of the world, defaults included (the experiment's "world" section).
+nlohmann::json toJson(const sim::WorldConfig& world);
+/// Strict parse of a world object (the rules of the experiment's "world" section): missing keys take the
+/// defaults; unknown keys and bad values throw common::Error "SOURCE: irRange: expected a number, got ...".
+/// Validates (sim::WorldConfig::validate), errors naming SOURCE.
+sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source);
+/// A world file's text; a syntax error names SOURCE.
+sim::WorldConfig parseWorld(const std::string& text, const std::string& source);
+/// Reads the file at `path`; errors name it.
+sim::WorldConfig loadWorld(const std::string& path);
+
+} // namespace storage

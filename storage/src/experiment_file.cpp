@@ -1,0 +1,254 @@
+// storage/src/experiment_file.cpp: experiments written with every default and parsed strictly; --set.
+#include "storage/experiment_file.h"
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/error.h"
+#include "json_reader.h"
+
+namespace storage {
+
+using namespace evolution;
+using namespace detail;
+
+namespace {
+
+/// The controller names a stage may ask for.
+constexpr std::array<const char*, 5> kStageControllers{"mono", "mono-conditional", "L1", "L1+L2", "L1+L2+L3"};
+
+json gaJson(const GaConfig& ga)
+{
+    return {{"population", ga.population},     {"elites", ga.elites},
+            {"trials", ga.trials},             {"aggregation", toString(ga.aggregation)},
+            {"mutationRate", ga.mutationRate}, {"weightSigma", ga.weightSigma},
+            {"connectionAddFactor", ga.connectionAddFactor}};
+}
+
+GaConfig readGa(const Reader& r, const json& j, const std::string& path)
+{
+    const Object o(r, j, path,
+                   {"population", "elites", "trials", "aggregation", "mutationRate", "weightSigma", "connectionAddFactor"});
+    GaConfig ga;
+    read(o, "population", ga.population);
+    read(o, "elites", ga.elites);
+    read(o, "trials", ga.trials);
+    readEnum(o, "aggregation", ga.aggregation, kAggregations);
+    read(o, "mutationRate", ga.mutationRate);
+    read(o, "weightSigma", ga.weightSigma);
+    read(o, "connectionAddFactor", ga.connectionAddFactor);
+    return ga;
+}
+
+json retestJson(const Retest& t)
+{
+    return {{"name", t.name}, {"task", taskJson(t.task)}, {"trials", t.trials}, {"lesion", t.lesion}};
+}
+
+Retest readRetest(const Reader& r, const json& j, const std::string& path)
+{
+    const Object o(r, j, path, {"name", "task", "trials", "lesion"});
+    Retest t;
+    read(o, "name", t.name);
+    if (const json* task = o.find("task")) t.task = readTask(r, *task, o.path("task"));
+    read(o, "trials", t.trials);
+    read(o, "lesion", t.lesion);
+    return t;
+}
+
+json stageJson(const StageConfig& s)
+{
+    json retests = json::array();
+    for (const Retest& t : s.retests) retests.push_back(retestJson(t));
+    json stopRule = nullptr;
+    if (s.stopRule) stopRule = {{"threshold", s.stopRule->threshold}, {"generations", s.stopRule->generations}};
+    return {{"name", s.name},
+            {"controller", s.controller},
+            {"task", taskJson(s.task)},
+            {"generations", s.generations},
+            {"inherit", toString(s.inherit)},
+            {"frozen", s.frozen},
+            {"connectionLayers", s.connectionLayers},
+            {"stopRule", stopRule},
+            {"retests", retests}};
+}
+
+StageConfig readStage(const Reader& r, const json& j, const std::string& path)
+{
+    const Object o(r, j, path,
+                   {"name", "controller", "task", "generations", "inherit", "frozen", "connectionLayers", "stopRule",
+                    "retests"});
+    StageConfig s;
+    read(o, "name", s.name);
+    read(o, "controller", s.controller);
+    bool knownController = false;
+    for (const char* name : kStageControllers) knownController = knownController || s.controller == name;
+    if (!knownController) {
+        r.fail(o.path("controller"), "expected " + quotedChoices(kStageControllers.data(), kStageControllers.size()) +
+                                         ", got \"" + s.controller + "\"");
+    }
+    if (const json* task = o.find("task")) s.task = readTask(r, *task, o.path("task"));
+    read(o, "generations", s.generations);
+    readEnum(o, "inherit", s.inherit, kInherits);
+    read(o, "frozen", s.frozen);
+    read(o, "connectionLayers", s.connectionLayers);
+    if (const json* rule = o.find("stopRule"); rule != nullptr && !rule->is_null()) {
+        const Object ro(r, *rule, o.path("stopRule"), {"threshold", "generations"});
+        StopRule stop;
+        read(ro, "threshold", stop.threshold);
+        read(ro, "generations", stop.generations);
+        s.stopRule = stop;
+    }
+    if (const json* retests = o.find("retests")) {
+        const json& list = asList(r, *retests, o.path("retests"), kMaxListEntries);
+        for (std::size_t i = 0; i < list.size(); ++i) s.retests.push_back(readRetest(r, list[i], item(o.path("retests"), i)));
+    }
+    return s;
+}
+
+/// The parse without ExperimentConfig::validate(): what applySetting expands a document with.
+ExperimentConfig readExperiment(const Reader& r, const json& j)
+{
+    const Object o(r, j, "",
+                   {"name", "id", "paperSection", "description", "seed", "runs", "ga", "world", "plasticity",
+                    "layoutOptions", "stages"});
+    ExperimentConfig e;
+    read(o, "name", e.name);
+    read(o, "id", e.id);
+    read(o, "paperSection", e.paperSection);
+    read(o, "description", e.description);
+    read(o, "seed", e.seed);
+    read(o, "runs", e.runs, 1, static_cast<int>(kMaxRuns));
+    if (const json* ga = o.find("ga")) e.ga = readGa(r, *ga, "ga");
+    if (const json* world = o.find("world")) e.world = readWorld(r, *world, "world");
+    if (const json* p = o.find("plasticity")) e.plasticity = readPlasticity(r, *p, "plasticity");
+    if (const json* l = o.find("layoutOptions")) e.layoutOptions = readLayoutOptions(r, *l, "layoutOptions");
+    const json& stages = o.require("stages");
+    asList(r, stages, "stages", kMaxStages);
+    if (stages.empty()) r.fail("stages", "expected at least one stage, got an empty list");
+    for (std::size_t i = 0; i < stages.size(); ++i) e.stages.push_back(readStage(r, stages[i], item("stages", i)));
+    return e;
+}
+
+} // namespace
+
+json toJson(const ExperimentConfig& experiment)
+{
+    json stages = json::array();
+    for (const auto& s : experiment.stages) stages.push_back(stageJson(s));
+    return {{"name", experiment.name},
+            {"id", experiment.id},
+            {"paperSection", experiment.paperSection},
+            {"description", experiment.description},
+            {"seed", experiment.seed},
+            {"runs", experiment.runs},
+            {"ga", gaJson(experiment.ga)},
+            {"world", worldJson(experiment.world)},
+            {"plasticity", plasticityJson(experiment.plasticity)},
+            {"layoutOptions", layoutOptionsJson(experiment.layoutOptions)},
+            {"stages", stages}};
+}
+
+ExperimentConfig experimentFromJson(const json& document, const std::string& source)
+{
+    const Reader reader(source);
+    ExperimentConfig experiment = readExperiment(reader, document);
+    try {
+        experiment.validate();
+    } catch (const common::Error& e) {
+        common::rethrowWithContext(source, e);
+    }
+    return experiment;
+}
+
+ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
+{
+    checkNesting(text, source);
+    json document;
+    try {
+        document = json::parse(text);
+    } catch (const json::exception& e) {
+        throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
+    }
+    return experimentFromJson(document, source);
+}
+
+void applySetting(json& document, const std::string& assignment)
+{
+    const std::size_t equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0) {
+        throw common::Error("--set " + assignment + ": expected KEY=VALUE, e.g. ga.mutationRate=0.02");
+    }
+    const std::string keyPath = assignment.substr(0, equals);
+    const std::string text = assignment.substr(equals + 1);
+    const std::string where = "--set " + keyPath;
+    if (!document.is_object()) throw common::Error(where + ": the document is not a JSON object");
+
+    // The path must exist in the fully defaulted document, but the value goes into the user's own document
+    // (creating objects on the way), so defaults that depend on other keys (a task's steps) stay defaults.
+    json full;
+    try {
+        full = toJson(readExperiment(Reader("the document"), document));
+    } catch (const common::Error& e) {
+        throw common::Error(where + ": cannot apply to an invalid document: " + e.what());
+    }
+
+    std::vector<std::string> segments;
+    for (std::size_t start = 0;;) {
+        const std::size_t dot = keyPath.find('.', start);
+        segments.push_back(keyPath.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+
+    // First pass: the path must exist in the defaulted document. Nothing is changed before it is known to.
+    const json* reference = &full;
+    std::string walked;
+    for (const std::string& segment : segments) {
+        const std::string here = walked.empty() ? "the top level" : walked;
+        if (segment.empty()) throw common::Error(where + ": empty key segment");
+        if (reference->is_object()) {
+            if (!reference->contains(segment)) {
+                std::string keys;
+                for (auto it = reference->begin(); it != reference->end(); ++it) {
+                    keys += (keys.empty() ? "" : ", ") + it.key();
+                }
+                throw common::Error(where + ": no such key (" + here + " has keys " + keys + ")");
+            }
+            reference = &(*reference)[segment];
+        } else if (reference->is_array()) {
+            const bool numeric = segment.find_first_not_of("0123456789") == std::string::npos && segment.size() < 10;
+            const std::size_t index = numeric ? std::stoul(segment) : 0;
+            if (!numeric || index >= reference->size()) {
+                throw common::Error(where + ": no such key (" + here + " has " + std::to_string(reference->size()) +
+                                    " entries)");
+            }
+            reference = &(*reference)[index];
+        } else {
+            throw common::Error(where + ": no such key (" + here + " is " + describe(*reference) + ")");
+        }
+        walked = walked.empty() ? segment : walked + "." + segment;
+    }
+
+    checkNesting(text, where);
+    json value = json::parse(text, nullptr, false);
+    // A string setting stays a string even if it looks like a number or a literal ("name=2").
+    if (value.is_discarded() || (reference->is_string() && !value.is_string())) value = text;
+
+    // Second pass: walk the user's document, creating the objects it left to the defaults. Lists only
+    // ever come from the user's document (the defaults' lists are empty), so an index always exists.
+    json* target = &document;
+    for (const std::string& segment : segments) {
+        if (target->is_array()) {
+            target = &(*target)[std::stoul(segment)];
+        } else {
+            if (!target->is_object()) *target = json::object();
+            target = &(*target)[segment];
+        }
+    }
+    *target = std::move(value);
+}
+
+} // namespace storage

@@ -1,0 +1,215 @@
+// storage/src/json_reader.h: the one strict reader every file format is parsed with (private to storage),
+// and the pieces several formats share (world, task, plasticity, layout options, shapes, genomes, layouts,
+// trial results). Errors read "SOURCE: key.path: what was expected, got what".
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "controller/genome.h"
+#include "controller/layered_controller.h"
+#include "controller/paper_layouts.h"
+#include "controller/plasticity.h"
+#include "evolution/experiment.h"
+#include "evolution/ga_config.h"
+#include "evolution/task.h"
+#include "sim/types.h"
+#include "sim/world_config.h"
+
+namespace storage::detail {
+
+using json = nlohmann::json;
+
+// Bounds checked before anything is sized from a file, so an absurd value fails with a message, not
+// with an allocation failure or a run that never ends. The configs' own validate() is finer.
+inline constexpr long long kMaxRuns = 100000;
+inline constexpr std::size_t kMaxStages = 1000;
+inline constexpr std::size_t kMaxListEntries = 1000;      // retests per stage, frozen or lesioned names, layers
+inline constexpr std::size_t kMaxPopulation = 100000;     // genomes in a checkpoint
+inline constexpr std::size_t kMaxSynapses = 64 * 65 * 2;  // more than any shape validateShape accepts can need
+inline constexpr std::size_t kMaxConnections = 100000;    // per connection layer
+
+// ---- reading with context ------------------------------------------------------------------------
+
+/// The source being read (a file name, "--set ...") and the error format "SOURCE: path: what".
+class Reader {
+public:
+    explicit Reader(std::string source) : m_source(std::move(source)) {}
+
+    /// Throws common::Error "SOURCE: path: what" (no path part when `path` is empty).
+    [[noreturn]] void fail(const std::string& path, const std::string& what) const;
+
+    const std::string& source() const { return m_source; }
+
+private:
+    std::string m_source;
+};
+
+/// "path.key", or "key" at the top level.
+std::string child(const std::string& path, const std::string& key);
+/// "path[index]".
+std::string item(const std::string& path, std::size_t index);
+/// A short rendering of what was found, for "expected X, got Y".
+std::string describe(const json& j);
+
+/// An object whose keys were checked against the allowed list on construction (an unknown key fails,
+/// naming the key path and the allowed keys).
+class Object {
+public:
+    Object(const Reader& reader, const json& j, std::string path, std::initializer_list<const char*> keys);
+
+    /// The value at `key`, or nullptr when absent.
+    const json* find(const char* key) const;
+    /// The value at `key`; fails with "missing key" when absent.
+    const json& require(const char* key) const;
+
+    std::string path(const char* key) const { return child(m_path, key); }
+    const std::string& path() const { return m_path; }
+    const Reader& reader() const { return m_reader; }
+
+private:
+    const Reader& m_reader;
+    const json& m_json;
+    std::string m_path;
+};
+
+/// Typed values: a wrong type or a value out of range fails naming the path and what was expected.
+std::int64_t asInt64(const Reader& r, const json& j, const std::string& path, std::int64_t lo, std::int64_t hi);
+int asInt(const Reader& r, const json& j, const std::string& path, int lo = std::numeric_limits<int>::min(),
+          int hi = std::numeric_limits<int>::max());
+std::uint64_t asUint64(const Reader& r, const json& j, const std::string& path);
+/// A finite number.
+double asDouble(const Reader& r, const json& j, const std::string& path);
+/// JSON has no NaN: a non-finite result is written as null and read back as NaN.
+double asNullableDouble(const Reader& r, const json& j, const std::string& path);
+bool asBool(const Reader& r, const json& j, const std::string& path);
+std::string asString(const Reader& r, const json& j, const std::string& path);
+/// A list of at most `maxEntries` entries.
+const json& asList(const Reader& r, const json& j, const std::string& path, std::size_t maxEntries);
+std::vector<std::string> asStringList(const Reader& r, const json& j, const std::string& path);
+std::vector<std::uint64_t> asUint64List(const Reader& r, const json& j, const std::string& path);
+
+// Optional fields: an absent key leaves the default in place.
+void read(const Object& o, const char* key, int& out, int lo = std::numeric_limits<int>::min(),
+          int hi = std::numeric_limits<int>::max());
+void read(const Object& o, const char* key, std::int64_t& out);
+void read(const Object& o, const char* key, std::uint64_t& out);
+void read(const Object& o, const char* key, double& out);
+void readNullable(const Object& o, const char* key, double& out);
+void read(const Object& o, const char* key, bool& out);
+void read(const Object& o, const char* key, std::string& out);
+void read(const Object& o, const char* key, std::vector<std::string>& out);
+
+/// Checks the "format" and "version" keys of a self-describing file.
+void checkFormat(const Object& o, const char* format, int version);
+
+// ---- enums as strings ----------------------------------------------------------------------------
+// A spelling lives in the enum's library (its toString); here only the list of values, in the order the
+// error message names them.
+
+inline constexpr std::array kTaskKinds{evolution::TaskKind::Phototaxis, evolution::TaskKind::Learning};
+inline constexpr std::array kAggregations{evolution::Aggregation::Min, evolution::Aggregation::Mean};
+inline constexpr std::array kInherits{evolution::Inherit::None, evolution::Inherit::Population, evolution::Inherit::Best};
+inline constexpr std::array kCollisionModes{sim::CollisionMode::Stop, sim::CollisionMode::Slide};
+inline constexpr std::array kActivities{controller::ActivityConvention::Raw, controller::ActivityConvention::Mapped};
+inline constexpr std::array kSynapseKinds{controller::SynapseKind::Fixed, controller::SynapseKind::Plastic,
+                                          controller::SynapseKind::Hybrid};
+inline constexpr std::array kRules{controller::PlasticRule::Hebb, controller::PlasticRule::Postsynaptic,
+                                   controller::PlasticRule::Presynaptic, controller::PlasticRule::Covariance};
+inline constexpr std::array kInputKinds{controller::InputSource::Kind::External, controller::InputSource::Kind::LayerOutput};
+inline constexpr std::array kLights{sim::LightId::A, sim::LightId::B};
+
+/// The file spellings of the two enums whose libraries have none ("external"/"layer", "A"/"B"); the others
+/// come from their library's toString, found by argument-dependent lookup.
+const char* toString(controller::InputSource::Kind kind);
+const char* toString(sim::LightId light);
+
+/// "\"a\" or \"b\"", or "one of \"a\", \"b\", \"c\"".
+std::string quotedChoices(const char* const* names, std::size_t count);
+
+/// The value of `values` whose toString is the string `j`; anything else fails with "expected \"a\" or \"b\"".
+template <typename E, std::size_t N>
+E asEnum(const Reader& r, const json& j, const std::string& path, const std::array<E, N>& values)
+{
+    std::array<const char*, N> names{};
+    for (std::size_t i = 0; i < N; ++i) names[i] = toString(values[i]);
+    if (j.is_string()) {
+        const auto& text = j.get_ref<const std::string&>();
+        for (std::size_t i = 0; i < N; ++i) {
+            if (text == names[i]) return values[i];
+        }
+    }
+    r.fail(path, "expected " + quotedChoices(names.data(), N) + ", got " + describe(j));
+}
+
+/// An optional enum field.
+template <typename E, std::size_t N>
+void readEnum(const Object& o, const char* key, E& out, const std::array<E, N>& values)
+{
+    if (const json* j = o.find(key)) out = asEnum(o.reader(), *j, o.path(key), values);
+}
+
+// ---- text ----------------------------------------------------------------------------------------
+
+/// Refuses text nested deeper than kMaxJsonDepth before it is parsed (errors name `source` and the byte).
+void checkNesting(const std::string& text, const std::string& source);
+/// A JSON library message without its "[json.exception...] " prefix.
+std::string parseErrorText(const json::exception& e);
+
+// ---- sections several formats share (each writer's output is what its reader reads) ---------------
+
+json worldJson(const sim::WorldConfig& world);
+/// Missing keys take the struct's defaults; not validated (the caller validates).
+sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path);
+json plasticityJson(const controller::PlasticityConfig& plasticity);
+controller::PlasticityConfig readPlasticity(const Reader& r, const json& j, const std::string& path);
+json layoutOptionsJson(const controller::PaperLayoutOptions& options);
+controller::PaperLayoutOptions readLayoutOptions(const Reader& r, const json& j, const std::string& path);
+json taskJson(const evolution::TaskConfig& task);
+/// A missing "steps" takes the kind's default (200 PHOTO, 400 LEARN), the other keys the struct's.
+evolution::TaskConfig readTask(const Reader& r, const json& j, const std::string& path);
+
+json shapeJson(const controller::LayerShape& shape);
+/// A shape validateShape accepts.
+controller::LayerShape readShape(const Reader& r, const json& j, const std::string& path);
+json inputsJson(const std::vector<controller::InputSource>& inputs);
+/// One input per shape input.
+std::vector<controller::InputSource> readInputs(const Reader& r, const json& j, const std::string& path,
+                                                const controller::LayerShape& shape);
+/// name, shape and inputs of a layer (a layout's entry, or a layer file's top level).
+void readLayerSpecFields(const Object& o, controller::LayerSpec& spec);
+json synapseJson(const controller::SynapseGene& gene);
+/// Every gene field is required: a gene that silently took a default would change the controller.
+controller::SynapseGene readSynapse(const Reader& r, const json& j, const std::string& path);
+json layerGenomeJson(const controller::LayerGenome& layer);
+/// Synapses of a layer of shape `shape`; the count is checked (failing at `countPath`) before any gene is read.
+std::vector<controller::SynapseGene> readSynapses(const Reader& r, const json& j, const std::string& path,
+                                                  const controller::LayerShape& shape, const std::string& countPath);
+/// controller::validateGenome, failing at `path`.
+void validateLayerGenome(const Reader& r, const controller::LayerGenome& layer, const std::string& path);
+controller::LayerGenome readLayerGenome(const Reader& r, const json& j, const std::string& path);
+json genomeJson(const controller::ControllerGenome& genome);
+/// A genome on its own: every layer is valid, and connection end-points lie in the ranges the two layers'
+/// shapes give.
+controller::ControllerGenome readGenome(const Reader& r, const json& j, const std::string& path);
+json layoutJson(const controller::ControllerLayout& layout);
+/// A layout that validates.
+controller::ControllerLayout readLayout(const Reader& r, const json& j, const std::string& path);
+/// The genome has the layout's layers, shape for shape, and (if `checkPairs`) only the layout's connection pairs.
+void checkGenomeFitsLayout(const Reader& r, const controller::ControllerGenome& genome,
+                           const controller::ControllerLayout& layout, const std::string& path, bool checkPairs);
+
+json trialJson(const evolution::TrialResult& trial);
+evolution::TrialResult readTrial(const Reader& r, const json& j, const std::string& path);
+json trialsJson(const std::vector<evolution::TrialResult>& trials);
+std::vector<evolution::TrialResult> readTrials(const Reader& r, const json& j, const std::string& path);
+
+} // namespace storage::detail

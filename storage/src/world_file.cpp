@@ -1,0 +1,33 @@
+// storage/src/world_file.cpp: a world configuration on its own, read by the experiment's "world" reader.
+#include "storage/world_file.h"
+
+#include <string>
+
+#include "common/error.h"
+#include "json_reader.h"
+#include "storage/atomic_file.h"
+#include "storage/json_text.h"
+
+namespace storage {
+
+nlohmann::json toJson(const sim::WorldConfig& world) { return detail::worldJson(world); }
+
+sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source)
+{
+    sim::WorldConfig world = detail::readWorld(detail::Reader(source), json, "");
+    try {
+        world.validate();
+    } catch (const common::Error& e) {
+        common::rethrowWithContext(source, e);
+    }
+    return world;
+}
+
+sim::WorldConfig parseWorld(const std::string& text, const std::string& source)
+{
+    return worldFromJson(parseJsonText(text, source), source);
+}
+
+sim::WorldConfig loadWorld(const std::string& path) { return parseWorld(readFile(path), path); }
+
+} // namespace storage

@@ -1,0 +1,227 @@
+// tests/storage/experiment_file_test.cpp: experiments and --set: round trips, defaults, strict errors.
+#include "storage/experiment_file.h"
+
+#include <gtest/gtest.h>
+
+#include "file_test_support.h"
+
+namespace {
+
+using namespace storage_test;
+
+// ---- experiments ---------------------------------------------------------------------------------
+
+TEST(ExperimentJson, EveryPresetRoundTrips)
+{
+    for (const auto& preset : storage::presets()) {
+        SCOPED_TRACE(preset.name);
+        const ExperimentConfig first = storage::parseExperiment(preset.json, preset.name);
+        const json written = storage::toJson(first);
+        const ExperimentConfig second = storage::experimentFromJson(written, "written");
+        expectSameExperiment(first, second);
+        EXPECT_EQ(storage::toJson(second), written);
+        EXPECT_EQ(storage::toJson(second).dump(), written.dump());
+    }
+}
+
+TEST(ExperimentJson, EveryFieldRoundTrips)
+{
+    const ExperimentConfig e = unusualExperiment();
+    const std::string text = storage::toJson(e).dump();
+    const ExperimentConfig back = storage::parseExperiment(text, "unusual.json");
+    expectSameExperiment(e, back);
+    // Nothing still has its default: a field toJson forgot would have come back as the default.
+    expectSameExperiment(back, storage::experimentFromJson(json::parse(storage::dumpReadable(storage::toJson(back))),
+                                                              "readable"));
+}
+
+TEST(ExperimentJson, WritesEveryFieldWithDefaults)
+{
+    const json j = storage::toJson(storage::parseExperiment(R"({"stages": [{"name": "s"}]})", "min.json"));
+    EXPECT_EQ(j["world"].size(), 28u);
+    EXPECT_EQ(j["ga"].size(), 7u);
+    EXPECT_EQ(j["world"]["collisionMode"], "stop");
+    EXPECT_EQ(j["ga"]["aggregation"], "min");
+    EXPECT_TRUE(j["stages"][0]["stopRule"].is_null());
+    EXPECT_EQ(j["stages"][0]["controller"], "L1");
+    EXPECT_EQ(j["stages"][0]["inherit"], "none");
+    EXPECT_EQ(j["runs"], 10);
+}
+
+TEST(ExperimentJson, MissingStepsTakeTheKindsDefault)
+{
+    const ExperimentConfig e = storage::parseExperiment(R"({"stages": [
+        {"name": "a", "controller": "L1+L2+L3", "task": {"kind": "learning"},
+         "retests": [{"name": "r", "task": {"kind": "phototaxis", "obstacles": 0}}]},
+        {"name": "b", "controller": "L1+L2+L3", "inherit": "best", "task": {"kind": "learning", "steps": 50}}]})",
+                                                          "steps.json");
+    EXPECT_EQ(e.stages[0].task.steps, 400);
+    EXPECT_EQ(e.stages[0].task.obstacles, 10);
+    EXPECT_EQ(e.stages[0].retests[0].task.steps, 200);
+    EXPECT_EQ(e.stages[0].retests[0].task.obstacles, 0);
+    EXPECT_EQ(e.stages[0].retests[0].trials, 500);
+    EXPECT_EQ(e.stages[1].task.steps, 50);
+}
+
+TEST(ExperimentJson, StopRuleIsOptional)
+{
+    json doc = presetDocument("layered");
+    doc["stages"][2]["stopRule"] = {{"threshold", 2.5}};
+    const ExperimentConfig e = storage::experimentFromJson(doc, "stop.json");
+    EXPECT_FALSE(e.stages[0].stopRule.has_value());
+    ASSERT_TRUE(e.stages[2].stopRule.has_value());
+    EXPECT_EQ(e.stages[2].stopRule->threshold, 2.5);
+    EXPECT_EQ(e.stages[2].stopRule->generations, 1);
+}
+
+TEST(ExperimentJson, UnknownKeyNamesThePath)
+{
+    json doc = presetDocument("layered");
+    doc["stages"][1]["task"]["kindd"] = "learning";
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "layered.json"); }),
+              "layered.json: stages[1].task.kindd: unknown key; expected one of kind, steps, obstacles, targetAProbability");
+    doc = presetDocument("layered");
+    doc["gaa"] = json::object();
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "layered.json"); }).rfind(
+                  "layered.json: gaa: unknown key; expected one of name, id, ", 0),
+              0u);
+}
+
+TEST(ExperimentJson, WrongTypesNameThePathAndWhatWasExpected)
+{
+    const auto parseWith = [](const char* path, json value) {
+        json doc = presetDocument("layered");
+        doc[json::json_pointer(path)] = std::move(value);
+        return errorOf([&] { storage::experimentFromJson(doc, "x.json"); });
+    };
+    EXPECT_EQ(parseWith("/ga/population", "thirty"),
+              "x.json: ga.population: expected an integer in -2147483648..2147483647, got \"thirty\"");
+    EXPECT_EQ(parseWith("/ga/population", 1.5),
+              "x.json: ga.population: expected an integer in -2147483648..2147483647, got 1.5");
+    EXPECT_EQ(parseWith("/stages/2/generations", 3e9),
+              "x.json: stages[2].generations: expected an integer in -2147483648..2147483647, got 3000000000.0");
+    EXPECT_EQ(parseWith("/stages/0/task/kind", "foo"),
+              "x.json: stages[0].task.kind: expected \"phototaxis\" or \"learning\", got \"foo\"");
+    EXPECT_EQ(parseWith("/stages/1/inherit", 1),
+              "x.json: stages[1].inherit: expected one of \"none\", \"population\", \"best\", got 1");
+    EXPECT_EQ(parseWith("/world/lightOcclusion", "yes"), "x.json: world.lightOcclusion: expected true or false, got \"yes\"");
+    EXPECT_EQ(parseWith("/world/irRange", "4"), "x.json: world.irRange: expected a number, got \"4\"");
+    EXPECT_EQ(parseWith("/ga/mutationRate", std::numeric_limits<double>::quiet_NaN()),
+              "x.json: ga.mutationRate: expected a finite number, got NaN");
+    EXPECT_EQ(parseWith("/ga/mutationRate", std::numeric_limits<double>::infinity()),
+              "x.json: ga.mutationRate: expected a finite number, got infinity");
+    EXPECT_EQ(parseWith("/stages/1/frozen", "phototaxis"), "x.json: stages[1].frozen: expected a list, got \"phototaxis\"");
+    EXPECT_EQ(parseWith("/stages/1/frozen/0", 3), "x.json: stages[1].frozen[0]: expected a string, got 3");
+    EXPECT_EQ(parseWith("/seed", -1), "x.json: seed: expected an unsigned 64-bit integer, got -1");
+    EXPECT_EQ(parseWith("/stages/0/controller", "L2"),
+              "x.json: stages[0].controller: expected one of \"mono\", \"mono-conditional\", \"L1\", \"L1+L2\", "
+              "\"L1+L2+L3\", got \"L2\"");
+    EXPECT_EQ(parseWith("/stages/0/retests/0", "r"), "x.json: stages[0].retests[0]: expected an object, got \"r\"");
+}
+
+TEST(ExperimentJson, OutOfRangeValuesNameThePath)
+{
+    json doc = presetDocument("layered");
+    doc["runs"] = 200000;
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }),
+              "x.json: runs: expected an integer in 1..100000, got 200000");
+    doc["runs"] = 0;
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }),
+              "x.json: runs: expected an integer in 1..100000, got 0");
+
+    doc = presetDocument("layered");
+    doc["stages"] = json::array();
+    for (int i = 0; i < 1001; ++i) doc["stages"].push_back(json::object());
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }),
+              "x.json: stages: expected at most 1000 entries, got 1001");
+    doc["stages"] = json::array();
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }),
+              "x.json: stages: expected at least one stage, got an empty list");
+}
+
+TEST(ExperimentJson, ValidationErrorsNameTheSource)
+{
+    json doc = presetDocument("layered");
+    doc["ga"]["population"] = 31;
+    const std::string error = errorOf([&] { storage::experimentFromJson(doc, "odd.json"); });
+    EXPECT_EQ(error.rfind("odd.json: ", 0), 0u) << error;
+    EXPECT_NE(error.find("ga.population"), std::string::npos) << error;
+
+    doc = presetDocument("layered");
+    doc["stages"][1]["frozen"] = {"phototaxiss"};
+    const std::string frozen = errorOf([&] { storage::experimentFromJson(doc, "typo.json"); });
+    EXPECT_EQ(frozen.rfind("typo.json: ", 0), 0u) << frozen;
+    EXPECT_NE(frozen.find("phototaxiss"), std::string::npos) << frozen;
+}
+
+TEST(ExperimentJson, SyntaxErrorNamesTheSourceAndLine)
+{
+    const std::string error = errorOf([] { storage::parseExperiment("{\n  \"runs\": 3,\n  \"ga\": {,}\n}", "bad.json"); });
+    EXPECT_EQ(error.rfind("bad.json: not valid JSON: ", 0), 0u) << error;
+    EXPECT_NE(error.find("line 3"), std::string::npos) << error;
+}
+
+TEST(ExperimentJson, SeedKeepsAllSixtyFourBits)
+{
+    json doc = presetDocument("layered");
+    doc["seed"] = std::uint64_t{18446744073709551557ULL};
+    const ExperimentConfig e = storage::experimentFromJson(json::parse(doc.dump()), "seed.json");
+    EXPECT_EQ(e.seed, 18446744073709551557ULL);
+    EXPECT_EQ(storage::toJson(e)["seed"].get<std::uint64_t>(), 18446744073709551557ULL);
+}
+
+// ---- settings ------------------------------------------------------------------------------------
+
+TEST(ApplySetting, NestedAndArrayPaths)
+{
+    json doc = presetDocument("layered");
+    storage::applySetting(doc, "ga.mutationRate=0.02");
+    storage::applySetting(doc, "stages.1.generations=50");
+    storage::applySetting(doc, "world.collisionMode=slide");
+    storage::applySetting(doc, "stages.0.retests.0.trials=20");
+    storage::applySetting(doc, "stages.2.frozen=[\"phototaxis\"]");
+    storage::applySetting(doc, "name=2");
+    storage::applySetting(doc, "description=with = sign");
+    const ExperimentConfig e = storage::experimentFromJson(doc, "layered");
+    EXPECT_EQ(e.ga.mutationRate, 0.02);
+    EXPECT_EQ(e.stages[0].generations, 100);
+    EXPECT_EQ(e.stages[1].generations, 50);
+    EXPECT_EQ(e.stages[2].generations, 100);
+    EXPECT_EQ(e.world.collisionMode, sim::CollisionMode::Slide);
+    EXPECT_EQ(e.stages[0].retests[0].trials, 20);
+    EXPECT_EQ(e.stages[2].frozen, std::vector<std::string>{"phototaxis"});
+    EXPECT_EQ(e.name, "2");
+    EXPECT_EQ(e.description, "with = sign");
+}
+
+TEST(ApplySetting, DefaultsThatDependOnOtherKeysStayDefaults)
+{
+    // The task has no "steps": changing its kind must change the default steps with it.
+    json doc = json::parse(R"({"stages": [{"name": "s", "controller": "L1+L2+L3", "task": {"kind": "phototaxis"}}]})");
+    storage::applySetting(doc, "stages.0.task.kind=learning");
+    EXPECT_FALSE(doc["stages"][0]["task"].contains("steps"));
+    EXPECT_EQ(storage::experimentFromJson(doc, "d").stages[0].task.steps, 400);
+    storage::applySetting(doc, "stages.0.stopRule={\"threshold\": 3, \"generations\": 2}");
+    EXPECT_EQ(storage::experimentFromJson(doc, "d").stages[0].stopRule->generations, 2);
+}
+
+TEST(ApplySetting, UnknownPathsAreErrors)
+{
+    json doc = presetDocument("layered");
+    const json before = doc;
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "stages.7.generations=50"); }),
+              "--set stages.7.generations: no such key (stages has 3 entries)");
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "ga.mutationrate=0.1"); }),
+              "--set ga.mutationrate: no such key (ga has keys aggregation, connectionAddFactor, elites, mutationRate, "
+              "population, trials, weightSigma)");
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "stages.x.generations=1"); }),
+              "--set stages.x.generations: no such key (stages has 3 entries)");
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "runs.3=1"); }), "--set runs.3: no such key (runs is 10)");
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "stages.0.stopRule.threshold=1"); }),
+              "--set stages.0.stopRule.threshold: no such key (stages.0.stopRule is null)");
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "runs"); }),
+              "--set runs: expected KEY=VALUE, e.g. ga.mutationRate=0.02");
+    EXPECT_EQ(doc, before);
+}
+
+} // namespace
