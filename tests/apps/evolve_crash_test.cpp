@@ -332,7 +332,7 @@ TEST(EvolveCrash, ABrokenManifestIsRefusedNamingTheFile)
     spit(dir / "job" / "manifest.json", manifest.dump());
     outcome = runEvolve(dir, kResume);
     EXPECT_EQ(outcome.status, 2);
-    EXPECT_EQ(outcome.err, "evolve: job/manifest.json: threads: wrong type (number)\n");
+    EXPECT_EQ(outcome.err, "evolve: job/manifest.json: threads: expected an integer in 1..2147483647, got 1e+300\n");
 }
 
 TEST(EvolveCrash, AFullDiskStopsWithAClearErrorAndKeepsTheLastGoodCheckpoint)

@@ -111,7 +111,7 @@ TEST(Run, TenGenerationsEqualFivePlusResumePlusFive)
     Reporter none;
     RunState first = startRun(experiment, 0);
     for (int g = 0; g < 5; ++g) ASSERT_TRUE(stepRun(experiment, first, *evaluator, none));
-    RunState resumed = first;  // what a checkpoint holds (the JSON round trip is tested in json_io_test)
+    RunState resumed = first;  // what a checkpoint holds (the JSON round trip is tested in checkpoint_file_test)
     finishRun(experiment, resumed, *evaluator, none);
     expectSameResults(straight, resumed);
 }

@@ -22,6 +22,7 @@
 #include "storage/presets.h"
 
 #include "storage/experiment_file.h"
+#include "storage/json_text.h"
 
 namespace storage_test {
 

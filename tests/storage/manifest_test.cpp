@@ -114,8 +114,14 @@ TEST(Manifest, EveryCommittedManifestLoadsAndRewritesByteForByte)
         storage::Manifest manifest;
         ASSERT_NO_THROW(manifest = storage::manifestFromJson(storage::parseJsonText(text, path.string()), path.string()));
         EXPECT_NO_THROW(storage::experimentFromJson(manifest.experiment, path.string() + ": experiment"));
-        // Rewriting what was read gives back the same document.
-        EXPECT_EQ(storage::toJson(manifest), json::parse(text));
+        // Rewriting what was read gives back the same document (plus "ranks": 1 where an older one had none).
+        const json original = json::parse(text);
+        json rewritten = storage::toJson(manifest);
+        if (!original.contains("ranks")) {
+            EXPECT_EQ(rewritten["ranks"], 1);
+            rewritten.erase("ranks");
+        }
+        EXPECT_EQ(rewritten, original);
     }
 }
 
