@@ -9,5 +9,5 @@ add_library(cluster
 )
 add_library(cluster::cluster ALIAS cluster)
 target_include_directories(cluster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cluster PUBLIC storage::storage evolution::evolution MPI::MPI_CXX)
+target_link_libraries(cluster PUBLIC storage::storage evolution::evolution controller::controller common::common MPI::MPI_CXX)
 le_set_warnings(cluster)

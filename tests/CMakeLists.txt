@@ -21,3 +21,12 @@ if(LE_WITH_MPI)
 endif()
 add_subdirectory(apps)
 add_subdirectory(replay)
+
+# The dependency direction (apps -> study -> storage -> evolution -> {controller, sim} -> common), checked on
+# the sources: each library includes only the libraries below it and links exactly those it includes. The
+# second test runs the check on a small bad tree, so the check itself is seen to fail.
+add_test(NAME Layering.LibrariesIncludeAndLinkOnlyDownwards COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh)
+set_tests_properties(Layering.LibrariesIncludeAndLinkOnlyDownwards PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "layering: ok")
+add_test(NAME Layering.AnUpwardIncludeIsFound
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR}/tests/data/layering-bad)
+set_tests_properties(Layering.AnUpwardIncludeIsFound PROPERTIES LABELS fast WILL_FAIL TRUE)

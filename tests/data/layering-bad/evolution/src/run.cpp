@@ -1,0 +1,2 @@
+#include "evolution/run.h"
+#include "storage/checkpoint_file.h"

@@ -1,0 +1,2 @@
+#include "storage/job.h"
+#include "evolution/run.h"
