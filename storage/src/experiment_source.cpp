@@ -5,8 +5,9 @@
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
 #include "storage/presets.h"
+#include "storage/world_file.h"
 
 namespace storage {
 
@@ -24,6 +25,13 @@ evolution::ExperimentConfig resolveExperiment(const ExperimentSource& source)
     }
     parseExperiment(text, label);  // the file as given must be valid; errors name its line and key
     nlohmann::json document = nlohmann::json::parse(text);
+    if (!source.world.empty()) {
+        try {
+            document["world"] = toJson(loadWorld(source.world));
+        } catch (const common::Error& e) {
+            throw common::Error("--world: " + std::string(e.what()));
+        }
+    }
     for (const std::string& setting : source.settings) applySetting(document, setting);
     evolution::ExperimentConfig experiment =
         experimentFromJson(document, source.settings.empty() ? label : label + " with the command line's settings");

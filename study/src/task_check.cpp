@@ -15,6 +15,7 @@
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
 #include "evolution/operators.h"
+#include "storage/world_file.h"
 #include "study/reproduction.h"
 
 namespace study {
@@ -441,6 +442,7 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
     const evolution::Aggregation aggregation = experiment.ga.aggregation;
     TaskCheck check;
     check.experiment = experiment.name;
+    check.world = experiment.world;
     check.options = options;
     Bench bench(experiment, options);
 
@@ -708,6 +710,7 @@ nlohmann::json toJson(const TaskCheck& check)
     out["format"] = "layered-evolution-task-check";
     out["version"] = 1;
     out["experiment"] = check.experiment;
+    out["world"] = storage::toJson(check.world);
     out["options"] = {{"trials", o.trials}, {"seed", o.seed},
                       {"trialSeeds", "deriveSeed({deriveSeed({seed, 1}), t}), t = 0..trials-1"},
                       {"randomGenomes", o.randomGenomes}, {"randomGenomeTrials", o.randomGenomeTrials},

@@ -2,6 +2,7 @@
 // short trials (seconds): the JSON and the table, determinism across thread counts, and bad input (exit 2).
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -76,6 +77,23 @@ TEST(AnalyzeTaskCli, EvolvedControllerGetsItsMutationTestAndTheJsonFile)
     const Result twice = run(dir, kAnalyze + " task --experiment layered --evolved " + shipped + " --evolved " + shipped);
     EXPECT_EQ(twice.status, 2);
     EXPECT_NE(twice.err.find("already has an evolved controller"), std::string::npos) << twice.err;
+}
+
+TEST(AnalyzeTaskCli, WorldFileReplacesTheWorldBeforeTheSettings)
+{
+    const fs::path dir = scratch("task-world");
+    {
+        std::ofstream out(dir / "world.json");
+        out << "{\"haltSteps\": 50, \"irRange\": 8}\n";
+    }
+    const Result r = run(dir, kAnalyze + " task" + kShort + kSmall + " --world world.json --set world.irRange=6 --json");
+    ASSERT_EQ(r.status, 1) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["world"]["haltSteps"], 50);
+    EXPECT_EQ(j["world"]["irRange"], 6.0);
+    const Result bad = run(dir, kAnalyze + " task --experiment layered --world missing.json");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.err.find("--world"), std::string::npos) << bad.err;
 }
 
 TEST(AnalyzeTaskCli, BadInputGetsOneLineAndExitTwo)

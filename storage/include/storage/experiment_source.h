@@ -9,10 +9,12 @@
 
 namespace storage {
 
-/// Where an experiment comes from: exactly one of `preset` and `file`, then `settings` applied in order.
+/// Where an experiment comes from: exactly one of `preset` and `file`, then the world file if given (it replaces
+/// the experiment's "world" section), then `settings` applied in order.
 struct ExperimentSource {
     std::string preset;                 ///< --experiment NAME (a compiled-in preset)
     std::string file;                   ///< --config FILE
+    std::string world;                  ///< --world FILE (storage/world_file.h), or empty
     std::vector<std::string> settings;  ///< --set KEY.PATH=VALUE, in order (storage::applySetting)
 };
 

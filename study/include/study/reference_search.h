@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "evolution/experiment.h"
-#include "storage/json_io.h"
+#include "storage/controller_file.h"
 
 namespace study {
 

@@ -12,7 +12,7 @@
 #include "evolution/experiment.h"
 #include "evolution/reference_controllers.h"
 #include "sim/placement_check.h"
-#include "storage/json_io.h"
+#include "storage/controller_file.h"
 
 namespace study {
 
@@ -134,6 +134,7 @@ std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, c
 /// Everything a task check found.
 struct TaskCheck {
     std::string experiment;            ///< its name
+    sim::WorldConfig world;            ///< the experiment's world (each stage sets the obstacle count)
     TaskCheckOptions options;
     std::vector<StageCheck> stages;
     sim::PlacementCheck placement;
@@ -156,7 +157,8 @@ struct TaskCheckInput {
 /// Runs the check. Throws common::Error if an evolved controller's layout matches no stage, or two match one.
 TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options);
 
-/// The check as JSON (analyze task --json): {experiment, options, stages[], placement, criteria[], seconds}.
+/// The check as JSON (analyze task --json): {format, version, experiment, world, options, stages[], placement,
+/// criteria[], pass, seconds}.
 nlohmann::json toJson(const TaskCheck& check);
 /// The check as terminal tables, with the seeds and the criteria marked PASS / FAIL.
 std::string formatTaskCheck(const TaskCheck& check);
