@@ -33,6 +33,9 @@ add_library(storage
   ${LE_PRESETS_CPP}
   src/base_layers.cpp
   src/output_folder.cpp
+  src/summary_file.cpp
+  src/csv.cpp
+  src/generations_csv.cpp
   src/csv_reporter.cpp
   src/checkpoint_reporter.cpp
   src/job.cpp

@@ -14,6 +14,7 @@
 #include "study/fitness_plot.h"
 #include "storage/job.h"
 #include "storage/json_io.h"
+#include "storage/summary_file.h"
 #include "version.h"
 
 namespace evolve {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "storage/csv_reporter.h"
+#include "storage/csv.h"
 
 namespace evolve {
 

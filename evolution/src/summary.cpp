@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace evolution {
 
@@ -33,5 +34,15 @@ Summary summarize(std::vector<double> values)
     summary.max = values.back();
     return summary;
 }
+
+Summary summarizeFinite(const std::vector<double>& values)
+{
+    std::vector<double> finite;
+    for (double v : values)
+        if (std::isfinite(v)) finite.push_back(v);
+    return summarize(std::move(finite));
+}
+
+double iqr(const Summary& summary) { return summary.q3 - summary.q1; }
 
 } // namespace evolution

@@ -5,14 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "evolution/summary.h"
 #include "storage/atomic_file.h"
-#include "storage/csv_reporter.h"
+#include "storage/csv.h"
+#include "storage/generations_csv.h"
 #include "storage/output_folder.h"
 
 namespace study {
@@ -24,28 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> splitLine(const std::string& line)
-{
-    std::vector<std::string> fields;
-    std::string field;
-    std::istringstream stream(line);
-    while (std::getline(stream, field, ',')) fields.push_back(field);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    return fields;
-}
-
-double parseNumber(const std::string& text, const std::string& where)
-{
-    if (text == "nan") return std::nan("");
-    try {
-        std::size_t used = 0;
-        const double value = std::stod(text, &used);
-        if (used == text.size()) return value;
-    } catch (const std::exception&) {
-    }
-    throw common::Error(where + ": expected a number, got \"" + text + "\"");
-}
-
 // Per stage, per generation, per run: (best, mean).
 struct StageSeries {
     std::string name;
@@ -54,32 +33,10 @@ struct StageSeries {
 
 void readGenerations(const std::string& path, std::map<int, StageSeries>& stages)
 {
-    std::istringstream text(readFile(path));
-    std::string line;
-    if (!std::getline(text, line)) throw common::Error(path + ": empty, expected a header line");
-    const std::vector<std::string> header = splitLine(line);
-    const auto column = [&](const std::string& name) {
-        const auto it = std::find(header.begin(), header.end(), name);
-        if (it == header.end()) throw common::Error(path + ": header: no column '" + name + "'");
-        return static_cast<std::size_t>(it - header.begin());
-    };
-    const std::size_t stageColumn = column("stage"), nameColumn = column("stage_name"), generationColumn = column("generation"),
-                      bestColumn = column("best"), meanColumn = column("mean");
-    int lineNumber = 1;
-    while (std::getline(text, line)) {
-        ++lineNumber;
-        if (line.empty()) continue;
-        const std::vector<std::string> fields = splitLine(line);
-        const std::string where = path + ":" + std::to_string(lineNumber);
-        if (fields.size() != header.size())
-            throw common::Error(where + ": expected " + std::to_string(header.size()) + " fields, got " +
-                                std::to_string(fields.size()));
-        const int stage = static_cast<int>(parseNumber(fields[stageColumn], where + " stage"));
-        const int generation = static_cast<int>(parseNumber(fields[generationColumn], where + " generation"));
-        StageSeries& series = stages[stage];
-        series.name = fields[nameColumn];
-        series.byGeneration[generation].emplace_back(parseNumber(fields[bestColumn], where + " best"),
-                                                     parseNumber(fields[meanColumn], where + " mean"));
+    for (const GenerationRow& row : parseGenerationsCsv(readFile(path), path)) {
+        StageSeries& series = stages[row.stage];
+        series.name = row.stageName;
+        series.byGeneration[row.generation].emplace_back(row.best, row.mean);
     }
 }
 
@@ -161,7 +118,7 @@ PlotResult plotFitness(const std::string& dir)
                 best.push_back(b);
                 mean.push_back(m);
             }
-            const Spread sb = spreadOf(best), sm = spreadOf(mean);
+            const Summary sb = summarizeFinite(best), sm = summarizeFinite(mean);
             data += std::to_string(generation) + " " + std::to_string(values.size());
             for (double v : {sb.mean, sb.min, sb.max, sm.mean, sm.min, sm.max, sb.q1, sb.q3, sm.q1, sm.q3}) {
                 data += ' ';

@@ -1,12 +1,9 @@
 // study/src/study_folder.cpp: reading an evolve output folder back (manifest, summary.json, generations.csv).
 #include "study/study_folder.h"
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
-#include <sstream>
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
@@ -20,37 +17,6 @@ using namespace storage;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string> splitOn(const std::string& text, char separator)
-{
-    std::vector<std::string> fields;
-    std::string field;
-    std::istringstream in(text);
-    while (std::getline(in, field, separator)) fields.push_back(field);
-    if (!text.empty() && text.back() == separator) fields.emplace_back();
-    return fields;
-}
-
-double parseNumber(const std::string& text, const std::string& where)
-{
-    if (text == "nan") return std::numeric_limits<double>::quiet_NaN();
-    if (text == "inf") return std::numeric_limits<double>::infinity();
-    if (text == "-inf") return -std::numeric_limits<double>::infinity();
-    try {
-        std::size_t used = 0;
-        const double value = std::stod(text, &used);
-        if (used == text.size()) return value;
-    } catch (const std::exception&) {
-    }
-    throw common::Error(where + ": expected a number, got '" + text + "'");
-}
-
-int parseInt(const std::string& text, const std::string& where)
-{
-    const double value = parseNumber(text, where);
-    if (!(value == std::floor(value)) || std::fabs(value) > 1e9) throw common::Error(where + ": expected an integer, got '" + text + "'");
-    return static_cast<int>(value);
-}
 
 double jsonNumber(const nlohmann::json& value)
 {
@@ -79,42 +45,6 @@ double epochSeconds(const std::string& stamp)
 }
 
 } // namespace
-
-std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source)
-{
-    std::istringstream in(text);
-    std::string line;
-    if (!std::getline(in, line)) throw common::Error(source + ": empty file, expected a generations.csv header");
-    const std::vector<std::string> header = splitOn(line, ',');
-    std::map<std::string, std::size_t> column;
-    for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-    for (const char* name : {"run", "stage", "generation", "best", "mean", "worst", "mean_connections"})
-        if (!column.count(name)) throw common::Error(source + ": header has no column '" + name + "'");
-    std::vector<GenerationRow> rows;
-    int lineNumber = 1;
-    while (std::getline(in, line)) {
-        ++lineNumber;
-        if (line.empty()) continue;
-        const std::string where = source + ":" + std::to_string(lineNumber);
-        const std::vector<std::string> cells = splitOn(line, ',');
-        if (cells.size() != header.size())
-            throw common::Error(where + ": expected " + std::to_string(header.size()) + " fields, got " +
-                                std::to_string(cells.size()));
-        GenerationRow row;
-        row.run = parseInt(cells[column["run"]], where + " run");
-        row.stage = parseInt(cells[column["stage"]], where + " stage");
-        row.generation = parseInt(cells[column["generation"]], where + " generation");
-        row.best = parseNumber(cells[column["best"]], where + " best");
-        row.mean = parseNumber(cells[column["mean"]], where + " mean");
-        row.worst = parseNumber(cells[column["worst"]], where + " worst");
-        const std::string& connections = cells[column["mean_connections"]];
-        if (!connections.empty())
-            for (const std::string& c : splitOn(connections, ';'))
-                row.meanConnections.push_back(parseNumber(c, where + " mean_connections"));
-        rows.push_back(std::move(row));
-    }
-    return rows;
-}
 
 const std::vector<double>& StudyFolder::metric(int stage, const std::string& name) const
 {

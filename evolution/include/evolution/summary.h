@@ -19,4 +19,11 @@ struct Summary {
 /// Mean, median, quartiles, min and max; NaN fields for an empty sample.
 Summary summarize(std::vector<double> values);
 
+/// summarize() of the finite values only (NaN and infinities dropped; n counts what is left), as the
+/// summary files and figures report a metric some runs have no value for.
+Summary summarizeFinite(const std::vector<double>& values);
+
+/// The interquartile range q3 - q1 (NaN for an empty sample).
+double iqr(const Summary& summary);
+
 } // namespace evolution

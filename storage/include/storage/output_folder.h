@@ -1,5 +1,5 @@
-// storage/output_folder.h: the output folder of an evolve job (a contract scripts rely on): manifest,
-// run folders with their controller files, and the summary across runs.
+// storage/output_folder.h: the output folder of an evolve job (a contract scripts rely on): manifest and
+// run folders with their controller files (the summary across runs is summary_file.h).
 #pragma once
 
 #include <chrono>
@@ -79,40 +79,5 @@ private:
     const evolution::ExperimentConfig& m_experiment;
     std::string m_runDir;
 };
-
-/// Mean, median, min, max and quartiles (linear interpolation between order statistics) of the finite values;
-/// every field NaN if there are none.
-struct Spread {
-    int count = 0;
-    double mean = 0.0;
-    double median = 0.0;
-    double min = 0.0;
-    double max = 0.0;
-    double q1 = 0.0;
-    double q3 = 0.0;
-    double iqr = 0.0;  ///< q3 - q1
-};
-Spread spreadOf(const std::vector<double>& values);
-
-/// One figure of a stage, per run ("best_fitness", "final_mean", "best_mean_distance", ...,
-/// "retest.<name>.mean", ...).
-struct SummaryMetric {
-    std::string name;
-    std::vector<double> perRun;  ///< one per run, in run order
-};
-
-/// Every metric of every stage: stages[k] lists stage k's metrics.
-std::vector<std::vector<SummaryMetric>> summaryMetrics(const evolution::ExperimentConfig& experiment,
-                                                       const std::vector<evolution::RunState>& states);
-
-/// summary.json: per stage, per metric, the per-run values and their Spread; plus each run's seed and stages.
-nlohmann::json summaryJson(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
-/// summary.csv: one row per stage and metric: stage, stage_name, metric, n, mean, median, min, max, q1, q3,
-/// iqr, run_000, run_001, ...
-std::string summaryCsv(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
-/// Writes DIR/summary.json and DIR/summary.csv atomically.
-void writeSummary(const std::string& dir, const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
-/// A few human lines: per stage, the final best and mean fitness across runs.
-std::string summaryText(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
 
 } // namespace storage

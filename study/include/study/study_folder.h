@@ -6,23 +6,15 @@
 #include <vector>
 
 #include "evolution/experiment.h"
+#include "storage/generations_csv.h"
 #include "storage/output_folder.h"
+#include "storage/summary_file.h"
 
 namespace study {
 
-/// One row of generations.csv, the columns the analysis uses.
-struct GenerationRow {
-    int run = 0;
-    int stage = 0;
-    int generation = 0;
-    double best = 0.0;
-    double mean = 0.0;
-    double worst = 0.0;
-    std::vector<double> meanConnections;  ///< per connection layer (empty outside E6b)
-};
-
-/// Parses generations.csv text (csv_reporter.h's header). Throws common::Error naming `source` and the line.
-std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source);
+// generations.csv's reader lives with its writer in storage; these names keep study's callers unchanged.
+using storage::GenerationRow;
+using storage::parseGenerationsCsv;
 
 /// A finished evolve output folder.
 struct StudyFolder {

@@ -1,0 +1,218 @@
+// storage/src/summary_file.cpp: summary.json and summary.csv of a job.
+#include "storage/summary_file.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "evolution/summary.h"
+#include "storage/atomic_file.h"
+#include "storage/csv.h"
+
+namespace storage {
+
+using namespace evolution;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
+{
+    return experiment.stages[static_cast<std::size_t>(stage)];
+}
+
+// A stage's result in a run, or null if the run has not finished it.
+const StageResult* stageResult(const RunState& state, int stage)
+{
+    for (const StageResult& result : state.finished)
+        if (result.stage == stage) return &result;
+    return nullptr;
+}
+
+double meanOf(const std::vector<TrialResult>& trials, double (*field)(const TrialResult&))
+{
+    if (trials.empty()) return std::numeric_limits<double>::quiet_NaN();
+    double sum = 0.0;
+    for (const TrialResult& t : trials) sum += field(t);
+    return sum / static_cast<double>(trials.size());
+}
+
+nlohmann::json number(double value)
+{
+    // JSON has no NaN; a missing value reads as null.
+    return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+// The key order is nlohmann's (sorted), so the order of this list does not reach the file.
+nlohmann::json summaryEntry(const Summary& summary)
+{
+    return {{"n", summary.n},           {"mean", number(summary.mean)}, {"median", number(summary.median)},
+            {"min", number(summary.min)}, {"max", number(summary.max)}, {"q1", number(summary.q1)},
+            {"q3", number(summary.q3)},   {"iqr", number(iqr(summary))}};
+}
+
+} // namespace
+
+std::vector<std::vector<SummaryMetric>> summaryMetrics(const ExperimentConfig& experiment,
+                                                       const std::vector<RunState>& states)
+{
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::vector<SummaryMetric>> stages;
+    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) {
+        const StageConfig& stage = stageOf(experiment, s);
+        std::vector<SummaryMetric> metrics;
+        const auto add = [&](const std::string& name, auto&& value) {
+            SummaryMetric metric{name, {}};
+            for (const RunState& state : states) {
+                const StageResult* result = stageResult(state, s);
+                metric.perRun.push_back(result ? value(*result) : nan);
+            }
+            metrics.push_back(std::move(metric));
+        };
+        add("best_fitness", [](const StageResult& r) { return r.bestFitness; });
+        add("final_mean", [](const StageResult& r) { return r.finalMean; });
+        add("generations", [](const StageResult& r) { return static_cast<double>(r.generations); });
+        add("best_mean_distance",
+            [](const StageResult& r) { return meanOf(r.bestTrials, [](const TrialResult& t) { return t.meanDistance; }); });
+        add("best_right_touches", [](const StageResult& r) {
+            return meanOf(r.bestTrials, [](const TrialResult& t) { return static_cast<double>(t.rightTouches); });
+        });
+        add("best_wrong_touches", [](const StageResult& r) {
+            return meanOf(r.bestTrials, [](const TrialResult& t) { return static_cast<double>(t.wrongTouches); });
+        });
+        add("best_collisions", [](const StageResult& r) {
+            return meanOf(r.bestTrials, [](const TrialResult& t) { return static_cast<double>(t.collisions); });
+        });
+        for (std::size_t k = 0; k < stage.retests.size(); ++k) {
+            const std::string prefix = "retest." + stage.retests[k].name + ".";
+            const auto retest = [k](const StageResult& r) -> const RetestResult* {
+                return k < r.retests.size() ? &r.retests[k] : nullptr;
+            };
+            add(prefix + "mean", [&](const StageResult& r) { return retest(r) ? retest(r)->mean : nan; });
+            add(prefix + "worst_of_5_mean", [&](const StageResult& r) { return retest(r) ? retest(r)->worstOf5Mean : nan; });
+            add(prefix + "mean_distance", [&](const StageResult& r) { return retest(r) ? retest(r)->meanDistance : nan; });
+            add(prefix + "mean_right_touches",
+                [&](const StageResult& r) { return retest(r) ? retest(r)->meanRightTouches : nan; });
+            add(prefix + "mean_wrong_touches",
+                [&](const StageResult& r) { return retest(r) ? retest(r)->meanWrongTouches : nan; });
+            add(prefix + "trials", [&](const StageResult& r) { return retest(r) ? static_cast<double>(retest(r)->trials) : nan; });
+        }
+        stages.push_back(std::move(metrics));
+    }
+    return stages;
+}
+
+nlohmann::json summaryJson(const ExperimentConfig& experiment, const std::vector<RunState>& states)
+{
+    const std::vector<std::vector<SummaryMetric>> metrics = summaryMetrics(experiment, states);
+    nlohmann::json json;
+    json["experiment"] = experiment.name;
+    json["id"] = experiment.id;
+    json["runs"] = static_cast<int>(states.size());
+    json["stages"] = nlohmann::json::array();
+    for (std::size_t s = 0; s < metrics.size(); ++s) {
+        nlohmann::json stage;
+        stage["stage"] = static_cast<int>(s);
+        stage["name"] = experiment.stages[s].name;
+        stage["metrics"] = nlohmann::json::object();
+        for (const SummaryMetric& metric : metrics[s]) {
+            nlohmann::json entry = summaryEntry(summarizeFinite(metric.perRun));
+            entry["runs"] = nlohmann::json::array();
+            for (double v : metric.perRun) entry["runs"].push_back(number(v));
+            stage["metrics"][metric.name] = entry;
+        }
+        json["stages"].push_back(stage);
+    }
+    json["perRun"] = nlohmann::json::array();
+    for (const RunState& state : states) {
+        nlohmann::json run{{"run", state.run}, {"seed", state.seed}, {"finished", state.done(experiment)}};
+        run["stages"] = nlohmann::json::array();
+        for (const StageResult& result : state.finished) {
+            nlohmann::json stage{{"stage", result.stage},
+                                 {"bestFitness", number(result.bestFitness)},
+                                 {"finalMean", number(result.finalMean)},
+                                 {"generations", result.generations}};
+            stage["bestTrials"] = nlohmann::json::array();
+            for (const TrialResult& t : result.bestTrials)
+                stage["bestTrials"].push_back({{"fitness", number(t.fitness)},
+                                               {"meanDistance", number(t.meanDistance)},
+                                               {"rightTouches", t.rightTouches},
+                                               {"wrongTouches", t.wrongTouches},
+                                               {"collisions", t.collisions},
+                                               {"target", t.target == sim::LightId::A ? "A" : "B"}});
+            stage["retests"] = nlohmann::json::array();
+            for (const RetestResult& r : result.retests)
+                stage["retests"].push_back({{"name", r.name},
+                                            {"mean", number(r.mean)},
+                                            {"worstOf5Mean", number(r.worstOf5Mean)},
+                                            {"meanDistance", number(r.meanDistance)},
+                                            {"meanRightTouches", number(r.meanRightTouches)},
+                                            {"meanWrongTouches", number(r.meanWrongTouches)},
+                                            {"trials", r.trials}});
+            run["stages"].push_back(stage);
+        }
+        json["perRun"].push_back(run);
+    }
+    return json;
+}
+
+std::string summaryCsv(const ExperimentConfig& experiment, const std::vector<RunState>& states)
+{
+    const std::vector<std::vector<SummaryMetric>> metrics = summaryMetrics(experiment, states);
+    std::string text = "stage,stage_name,metric,n,mean,median,min,max,q1,q3,iqr";
+    for (const RunState& state : states) {
+        char column[32];
+        std::snprintf(column, sizeof column, ",run_%03d", state.run);
+        text += column;
+    }
+    text += "\n";
+    for (std::size_t s = 0; s < metrics.size(); ++s) {
+        for (const SummaryMetric& metric : metrics[s]) {
+            const Summary spread = summarizeFinite(metric.perRun);
+            text += std::to_string(s) + "," + csvField(experiment.stages[s].name) + "," + csvField(metric.name) + "," +
+                    std::to_string(spread.n);
+            for (double v : {spread.mean, spread.median, spread.min, spread.max, spread.q1, spread.q3, iqr(spread)})
+                (text += ',') += formatNumber(v);
+            for (double v : metric.perRun) (text += ',') += formatNumber(v);
+            text += "\n";
+        }
+    }
+    return text;
+}
+
+void writeSummary(const std::string& dir, const ExperimentConfig& experiment, const std::vector<RunState>& states)
+{
+    writeFileAtomic((fs::path(dir) / "summary.json").string(), summaryJson(experiment, states).dump(2) + "\n");
+    writeFileAtomic((fs::path(dir) / "summary.csv").string(), summaryCsv(experiment, states));
+}
+
+std::string summaryText(const ExperimentConfig& experiment, const std::vector<RunState>& states)
+{
+    const std::vector<std::vector<SummaryMetric>> metrics = summaryMetrics(experiment, states);
+    std::ostringstream text;
+    text << experiment.name << " (" << experiment.id << ", paper section " << experiment.paperSection << "), "
+         << states.size() << " run" << (states.size() == 1 ? "" : "s") << ":\n";
+    for (std::size_t s = 0; s < metrics.size(); ++s) {
+        text << "  stage " << s << " '" << experiment.stages[s].name << "':";
+        for (const SummaryMetric& metric : metrics[s]) {
+            if (metric.name != "best_fitness" && metric.name != "final_mean" && metric.name.rfind("retest.", 0) != 0) continue;
+            if (metric.name.rfind("retest.", 0) == 0 && !metric.name.ends_with(".mean")) continue;
+            const Summary sp = summarizeFinite(metric.perRun);
+            const auto four = [](double v) {
+                char buffer[64];
+                std::snprintf(buffer, sizeof buffer, "%.4f", v);
+                return std::isfinite(v) ? std::string(buffer) : formatNumber(v);
+            };
+            text << "\n    " << metric.name << ": mean " << four(sp.mean) << ", median " << four(sp.median) << ", min "
+                 << four(sp.min) << ", max " << four(sp.max) << ", IQR " << four(iqr(sp)) << " (n = " << sp.n << ")";
+        }
+        text << "\n";
+    }
+    return text.str();
+}
+
+} // namespace storage

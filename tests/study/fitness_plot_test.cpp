@@ -1,0 +1,148 @@
+// tests/study/fitness_plot_test.cpp: the fitness figure's data and script from a tiny job's folder
+// (study/fitness_plot.h), with gnuplot hidden from PATH and, where installed, with it.
+#include "study/fitness_plot.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "storage/atomic_file.h"
+#include "storage/csv.h"
+#include "storage/job.h"
+#include "storage/output_folder.h"
+#include "support/tiny_layered.h"
+
+namespace study {
+namespace {
+
+using namespace evolution;
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name)
+{
+    const fs::path dir = fs::temp_directory_path() / ("le-fitness-plot-test-" + std::to_string(getpid())) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+// A finished two-run job of the layered schedule; returns the runs' states (with their histories).
+std::vector<RunState> tinyJob(const fs::path& dir)
+{
+    const ExperimentConfig experiment = testing_support::tinyLayered(
+        "tiny-plot", {.seed = 5, .runs = 2, .population = 6, .trials = 2, .generations = 3, .steps = 30, .learningSteps = 40,
+                      .retestTrials = 5});
+    std::vector<RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
+    EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, storage::JobOptions{}));
+    return states;
+}
+
+// The .dat a stage should get, from the runs' histories: per generation, the run count and the mean, min,
+// max, q1 and q3 (interpolated) of best and mean over the two runs.
+std::string expectedDat(const std::vector<RunState>& states, int stage)
+{
+    std::map<int, std::vector<const GenerationStats*>> byGeneration;
+    for (const RunState& state : states)
+        for (const GenerationStats& stats : state.history)
+            if (stats.stage == stage) byGeneration[stats.generation].push_back(&stats);
+    std::string text = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
+    for (const auto& [generation, rows] : byGeneration) {
+        EXPECT_EQ(rows.size(), 2u);
+        const auto spread = [&](double GenerationStats::*field) {
+            const double a = rows[0]->*field, b = rows[1]->*field;
+            const double lo = std::min(a, b), hi = std::max(a, b);
+            struct { double mean, min, max, q1, q3; } s{(lo + hi) / 2, lo, hi, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo)};
+            return s;
+        };
+        const auto best = spread(&GenerationStats::best), mean = spread(&GenerationStats::mean);
+        text += std::to_string(generation) + " 2";
+        for (double v : {best.mean, best.min, best.max, mean.mean, mean.min, mean.max, best.q1, best.q3, mean.q1, mean.q3})
+            text += " " + storage::formatNumber(v);
+        text += "\n";
+    }
+    return text;
+}
+
+// Sets PATH for the test's scope and restores it.
+class ScopedPath {
+public:
+    explicit ScopedPath(const std::string& value) : m_old(std::getenv("PATH") ? std::getenv("PATH") : "")
+    {
+        setenv("PATH", value.c_str(), 1);
+    }
+    ~ScopedPath() { setenv("PATH", m_old.c_str(), 1); }
+
+private:
+    std::string m_old;
+};
+
+TEST(PlotFitness, WithoutGnuplotTheDataAndScriptAreStillWritten)
+{
+    const fs::path dir = scratch("no-gnuplot");
+    const std::vector<RunState> states = tinyJob(dir);
+    PlotResult result;
+    {
+        const ScopedPath path("/nonexistent-le-test");
+        result = plotFitness(dir.string());
+    }
+    EXPECT_FALSE(result.plotted);
+    EXPECT_EQ(result.message, "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " +
+                                  (dir / "figures").string() + ")");
+    const fs::path figures = dir / "figures";
+    EXPECT_EQ(result.files, (std::vector<std::string>{(figures / "fitness-stage-0.dat").string(),
+                                                      (figures / "fitness-stage-1.dat").string(),
+                                                      (figures / "fitness-stage-2.dat").string(),
+                                                      (figures / "fitness.gp").string()}));
+    for (int stage = 0; stage < 3; ++stage)
+        EXPECT_EQ(storage::readFile((figures / ("fitness-stage-" + std::to_string(stage) + ".dat")).string()),
+                  expectedDat(states, stage))
+            << "stage " << stage;
+    const std::string script = storage::readFile((figures / "fitness.gp").string());
+    EXPECT_NE(script.find("set multiplot layout 1,3 title \"no-gnuplot\"\n"), std::string::npos) << script;
+    for (const char* title : {"stage 0: phototaxis", "stage 1: avoidance", "stage 2: learning"})
+        EXPECT_NE(script.find(title), std::string::npos) << title;
+    EXPECT_NE(script.find("min-max over 2 runs"), std::string::npos);
+    EXPECT_FALSE(fs::exists(figures / "fitness.png"));
+}
+
+TEST(PlotFitness, WithGnuplotTheFiguresAreWrittenAndTheDataIsTheSame)
+{
+    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+    const fs::path dir = scratch("gnuplot");
+    const std::vector<RunState> states = tinyJob(dir);
+    const PlotResult result = plotFitness(dir.string());
+    const fs::path figures = dir / "figures";
+    ASSERT_TRUE(result.plotted) << result.message;
+    EXPECT_EQ(result.message, "figures: " + (figures / "fitness.png").string() + " and " + (figures / "fitness.svg").string());
+    EXPECT_EQ(result.files.size(), 6u);
+    EXPECT_GT(fs::file_size(figures / "fitness.png"), 0u);
+    EXPECT_NE(storage::readFile((figures / "fitness.svg").string()).find("<svg"), std::string::npos);
+    EXPECT_FALSE(fs::exists(figures / "fitness.png.tmp"));
+    EXPECT_EQ(storage::readFile((figures / "fitness-stage-2.dat").string()), expectedDat(states, 2));
+}
+
+TEST(PlotFitness, AFolderWithoutRunsOrWithABadCsvIsAnError)
+{
+    const fs::path empty = scratch("empty");
+    EXPECT_THROW(plotFitness(empty.string()), common::Error);
+    EXPECT_THROW(plotFitness((empty / "missing").string()), common::Error);
+    const fs::path bad = scratch("bad");
+    fs::create_directories(bad / "run-000");
+    storage::writeFileAtomic((bad / "run-000" / "generations.csv").string(),
+                             "run,stage,stage_name,generation,best,mean,worst,mean_connections\n0,0,p,0,x,1,1,\n");
+    try {
+        plotFitness(bad.string());
+        FAIL() << "expected common::Error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()), (bad / "run-000" / "generations.csv").string() + ":2 best: expected a number, got 'x'");
+    }
+}
+
+} // namespace
+} // namespace study
