@@ -44,7 +44,7 @@ std::vector<RunState> tinyJob(const fs::path& dir)
 }
 
 // The .dat a stage should get, from the runs' histories: per generation, the run count and the mean, min,
-// max, q1 and q3 (interpolated) of best and mean over the two runs.
+// max, q1 and q3 (interpolated) of best and mean over the two runs, computed here by hand.
 std::string expectedDat(const std::vector<RunState>& states, int stage)
 {
     std::map<int, std::vector<const GenerationStats*>> byGeneration;
@@ -55,7 +55,8 @@ std::string expectedDat(const std::vector<RunState>& states, int stage)
     for (const auto& [generation, rows] : byGeneration) {
         EXPECT_EQ(rows.size(), 2u);
         const auto spread = [&](double GenerationStats::*field) {
-            const double a = rows[0]->*field, b = rows[1]->*field;
+            // The plot averages the file's values, which are the history's rounded to "%.12g".
+            const double a = std::stod(storage::formatNumber(rows[0]->*field)), b = std::stod(storage::formatNumber(rows[1]->*field));
             const double lo = std::min(a, b), hi = std::max(a, b);
             struct { double mean, min, max, q1, q3; } s{(lo + hi) / 2, lo, hi, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo)};
             return s;
