@@ -16,6 +16,7 @@
 #include "storage/json_text.h"
 #include "storage/experiment_file.h"
 #include "storage/manifest.h"
+#include "storage/summary_file.h"
 #include "version.h"
 
 namespace evolve {
