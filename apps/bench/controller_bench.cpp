@@ -49,7 +49,7 @@ void runNetwork(benchmark::State& bench, const controller::LayerShape& shape)
     const auto pool = inputPool(rng);
     std::size_t t = 0;
     for (auto _ : bench) {
-        controller::step(net, state, pool[t++ & 63].data());
+        controller::step(net, state, std::span<const double>(pool[t++ & 63].data(), static_cast<std::size_t>(shape.inputs)));
         benchmark::DoNotOptimize(state.output.data());
         benchmark::ClobberMemory();
     }
@@ -86,7 +86,7 @@ static void BM_LayeredControllerStep(benchmark::State& bench)
     const auto pool = inputPool(rng);
     std::size_t t = 0;
     for (auto _ : bench) {
-        const controller::ControlOutput out = controller::step(ctrl, state, pool[t++ & 63].data());
+        const controller::ControlOutput out = controller::step(ctrl, state, pool[t++ & 63]);
         benchmark::DoNotOptimize(out);
         benchmark::ClobberMemory();
     }

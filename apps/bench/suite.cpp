@@ -231,7 +231,7 @@ NetworkWorkload makeNetworkWorkload()
 
 [[gnu::noinline]] double runNetwork(NetworkWorkload& w, int steps)
 {
-    for (int i = 0; i < steps; ++i) controller::step(w.net, w.state, w.pool[static_cast<std::size_t>(i & 63)].data());
+    for (int i = 0; i < steps; ++i) controller::step(w.net, w.state, w.pool[static_cast<std::size_t>(i & 63)]);
     return w.state.output[0];
 }
 

@@ -17,7 +17,7 @@ namespace replay {
 /// A controller, the trials it runs on and how their fitnesses aggregate.
 struct Subject {
     std::string source;                         ///< the controller file's path, or "reference NAME"
-    evolution::ReferenceController controller;  ///< layout and genome (revealTarget only for the oracle)
+    evolution::ReferenceController controller;  ///< layout and genome (and its conditional source)
     controller::PlasticityConfig plasticity;
     evolution::TrialContext context;            ///< world (the file's experiment "world") and task
     std::vector<std::uint64_t> trialSeeds;

@@ -13,18 +13,6 @@ namespace {
 constexpr std::array<const char*, controller::kExternalInputCount> kExternalNames{
     "light_a", "light_b", "ir_left", "ir_centre", "ir_right", "contact_a", "contact_b", "feedback", "conditional"};
 
-/// Sum and count of the plastic magnitudes w of one synapse matrix (where the mask is 1).
-void addPlastic(const controller::SynapseMatrix& matrix, const Eigen::MatrixXd& w, double& sum, int& count)
-{
-    if (!matrix.anyPlastic) return;
-    for (Eigen::Index i = 0; i < matrix.plasticMask.size(); ++i) {
-        if (matrix.plasticMask(i) != 0.0) {
-            sum += w(i);
-            ++count;
-        }
-    }
-}
-
 std::string number(double value)
 {
     char text[40];
@@ -66,11 +54,7 @@ void TraceRecorder::onStep(const evolution::StepView& view)
     for (std::size_t k = 0; k < networks.size(); ++k) {
         const controller::NetworkState& state = view.state->layers[k];
         step.layerOutputs.emplace_back(state.output.data(), state.output.data() + state.output.size());
-        double sum = 0.0;
-        int count = 0;
-        addPlastic(networks[k].first(), state.firstW, sum, count);
-        addPlastic(networks[k].second(), state.secondW, sum, count);
-        step.meanPlasticWeight.push_back(count > 0 ? std::optional<double>(sum / count) : std::nullopt);
+        step.meanPlasticWeight.push_back(controller::meanPlasticWeight(networks[k], state));
     }
     step.rightTouches = world.rightTouches();
     step.wrongTouches = world.wrongTouches();

@@ -224,8 +224,9 @@ void resetLife(const Controller& controller, ControllerState& state, common::Rng
     std::fill(state.scratch.begin(), state.scratch.end(), 0.0);
 }
 
-ControlOutput step(const Controller& controller, ControllerState& state, const double* external)
+ControlOutput step(const Controller& controller, ControllerState& state, std::span<const double> external)
 {
+    assert(external.size() == static_cast<std::size_t>(controller.layout().externalInputs));
     const ControllerLayout& layout = controller.layout();
     const int count = layerCount(layout);
     assert(static_cast<int>(state.layers.size()) == count);
@@ -261,7 +262,7 @@ ControlOutput step(const Controller& controller, ControllerState& state, const d
                                    ? external[src.index]
                                    : state.layers[static_cast<std::size_t>(src.layer)].output[src.index];
         }
-        step(net, ns, state.scratch.data());
+        step(net, ns, std::span<const double>(state.scratch.data(), sources.size()));
     }
     ControlOutput out;
     out.drivingLayer =

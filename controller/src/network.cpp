@@ -12,6 +12,9 @@ namespace controller {
 
 namespace {
 
+using detail::PlasticSynapse;
+using detail::SynapseMatrix;
+
 /// Fills one synapse matrix (rows = targets, cols = sources) from genes [offset, offset + rows * cols),
 /// which are ordered row-major by target unit, then source unit (genome.h).
 SynapseMatrix decodeMatrix(const LayerGenome& genome, int offset, int rows, int cols, double weightScale)
@@ -19,9 +22,6 @@ SynapseMatrix decodeMatrix(const LayerGenome& genome, int offset, int rows, int 
     SynapseMatrix m;
     m.fixedWeight = Eigen::MatrixXd::Zero(rows, cols);
     m.plasticMask = Eigen::MatrixXd::Zero(rows, cols);
-    m.sign = Eigen::MatrixXd::Zero(rows, cols);
-    m.rate = Eigen::MatrixXd::Zero(rows, cols);
-    for (Eigen::MatrixXd& mask : m.ruleMask) mask = Eigen::MatrixXd::Zero(rows, cols);
 
     std::array<std::vector<PlasticSynapse>, 4> byRule;
     for (int r = 0; r < rows; ++r) {
@@ -29,14 +29,11 @@ SynapseMatrix decodeMatrix(const LayerGenome& genome, int offset, int rows, int 
             const SynapseGene& g = genome.synapses[static_cast<std::size_t>(offset + r * cols + c)];
             const double signScale = static_cast<double>(g.sign) * weightScale;
             const double rate = kLearningRates[g.rateIndex];
-            m.sign(r, c) = signScale;
-            m.rate(r, c) = rate;
             if (!g.plastic) {
                 m.fixedWeight(r, c) = g.weight;
                 continue;
             }
             m.plasticMask(r, c) = 1.0;
-            m.ruleMask[static_cast<std::size_t>(g.rule)](r, c) = 1.0;
             m.anyPlastic = true;
             const PlasticSynapse p{c * rows + r, r, c, rate, signScale};
             m.plastic.push_back(p);
@@ -197,18 +194,18 @@ NetworkState makeState(const Network& net)
     if (s.bias) st.input[n - 1] = 1.0;
     st.hidden = Eigen::VectorXd::Zero(s.hidden);
     st.output = Eigen::VectorXd::Zero(s.outputs);
-    st.firstW = Eigen::MatrixXd::Zero(net.first().fixedWeight.rows(), net.first().fixedWeight.cols());
-    st.secondW = Eigen::MatrixXd::Zero(net.second().fixedWeight.rows(), net.second().fixedWeight.cols());
+    st.firstW = Eigen::MatrixXd::Zero(net.m_first.fixedWeight.rows(), net.m_first.fixedWeight.cols());
+    st.secondW = Eigen::MatrixXd::Zero(net.m_second.fixedWeight.rows(), net.m_second.fixedWeight.cols());
     st.hiddenInjection = Eigen::VectorXd::Zero(s.hidden);
     st.outputInjection = Eigen::VectorXd::Zero(s.outputs);
     // Plastic entries of fixedWeight are 0, so this is fixed + signScale * w for w = 0.
-    st.firstEff = net.first().fixedWeight;
-    st.secondEff = net.second().fixedWeight;
+    st.firstEff = net.m_first.fixedWeight;
+    st.secondEff = net.m_second.fixedWeight;
     st.rulePre = Eigen::VectorXd::Zero(n);
     st.ruleMid = Eigen::VectorXd::Zero(s.hidden);
     st.rulePost = Eigen::VectorXd::Zero(s.outputs);
     const auto covCount = [](const SynapseMatrix& m) { return m.ruleBegin[4] - m.ruleBegin[3]; };
-    st.covScratch = Eigen::VectorXd::Zero(std::max(covCount(net.first()), covCount(net.second())));
+    st.covScratch = Eigen::VectorXd::Zero(std::max(covCount(net.m_first), covCount(net.m_second)));
     return st;
 }
 
@@ -223,8 +220,8 @@ void resetLife(const Network& net, NetworkState& state, common::Rng& rng)
             }
         }
     };
-    draw(net.first(), state.firstW);
-    draw(net.second(), state.secondW);
+    draw(net.m_first, state.firstW);
+    draw(net.m_second, state.secondW);
     state.input.setZero();
     if (net.shape().bias) state.input[state.input.size() - 1] = 1.0;
     state.hidden.setZero();
@@ -236,17 +233,18 @@ void resetLife(const Network& net, NetworkState& state, common::Rng& rng)
 
 void refreshEffectiveWeights(const Network& net, NetworkState& state)
 {
-    state.firstEff = net.first().fixedWeight;
-    state.secondEff = net.second().fixedWeight;
-    refreshEffective(net.first(), state.firstW.data(), state.firstEff.data());
-    refreshEffective(net.second(), state.secondW.data(), state.secondEff.data());
+    state.firstEff = net.m_first.fixedWeight;
+    state.secondEff = net.m_second.fixedWeight;
+    refreshEffective(net.m_first, state.firstW.data(), state.firstEff.data());
+    refreshEffective(net.m_second, state.secondW.data(), state.secondEff.data());
 }
 
-void step(const Network& net, NetworkState& state, const double* inputs)
+void step(const Network& net, NetworkState& state, std::span<const double> inputs)
 {
     const LayerShape& s = net.shape();
     const int n = net.inputSize();
     assert(state.input.size() == n);
+    assert(static_cast<int>(inputs.size()) == s.inputs);
     for (int i = 0; i < s.inputs; ++i) state.input[i] = inputs[i];
     // The bias entry (last) was set to 1 by makeState / resetLife and is never overwritten.
 
@@ -280,11 +278,32 @@ void step(const Network& net, NetworkState& state, const double* inputs)
         post = state.rulePost.data();
     }
     if (s.hidden > 0) {
-        updateLayer(net.first(), state.firstW.data(), state.firstEff.data(), pre, mid, state.covScratch.data());
-        updateLayer(net.second(), state.secondW.data(), state.secondEff.data(), mid, post, state.covScratch.data());
+        updateLayer(net.m_first, state.firstW.data(), state.firstEff.data(), pre, mid, state.covScratch.data());
+        updateLayer(net.m_second, state.secondW.data(), state.secondEff.data(), mid, post, state.covScratch.data());
     } else {
-        updateLayer(net.first(), state.firstW.data(), state.firstEff.data(), pre, post, state.covScratch.data());
+        updateLayer(net.m_first, state.firstW.data(), state.firstEff.data(), pre, post, state.covScratch.data());
     }
+}
+
+std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& state)
+{
+    // Column-major over each matrix, first layer then second: the summation order replay's traces were
+    // written with.
+    double sum = 0.0;
+    int count = 0;
+    const auto add = [&](const SynapseMatrix& m, const Eigen::MatrixXd& w) {
+        if (!m.anyPlastic) return;
+        for (Eigen::Index i = 0; i < m.plasticMask.size(); ++i) {
+            if (m.plasticMask(i) != 0.0) {
+                sum += w(i);
+                ++count;
+            }
+        }
+    };
+    add(net.m_first, state.firstW);
+    add(net.m_second, state.secondW);
+    if (count == 0) return std::nullopt;
+    return sum / count;
 }
 
 } // namespace controller

@@ -1,7 +1,6 @@
 // evolution/src/reference_controllers.cpp: the hand-built reference controllers of SPEC section 7.
 #include "evolution/reference_controllers.h"
 
-#include <cmath>
 #include <sstream>
 
 #include "common/error.h"
@@ -41,14 +40,14 @@ LayerShape shapeOf(const std::string& layoutName, int index)
 }
 
 ReferenceController make(const std::string& name, const std::string& layoutName,
-                         std::vector<LayerGenome> layers, bool revealTarget = false)
+                         std::vector<LayerGenome> layers, ConditionalSource conditional = ConditionalSource::Task)
 {
     ReferenceController reference;
     reference.name = name;
     reference.layoutName = layoutName;
     reference.layout = controller::paperLayout(layoutName);
     reference.genome.layers = std::move(layers);
-    reference.revealTarget = revealTarget;
+    reference.conditional = conditional;
     return reference;
 }
 
@@ -149,59 +148,17 @@ ReferenceController referenceController(const std::string& name, std::uint64_t s
     if (name == "ideal-learner") {
         // SPEC section 7's ideal learner in front of the follower and the reflex: no layer 3; the conditional
         // input is set by the last-touch rule, exactly 0 or 1 (the latch only reaches ~0.05 / ~0.9).
-        ReferenceController reference = make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()});
-        reference.idealLearner = true;
-        return reference;
+        return make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()}, ConditionalSource::LastTouch);
     }
-    if (name == "oracle") return make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()}, true);
+    // [C] SPEC section 7's oracle: told the target through the conditional input, also in LEARN where the task
+    // gives 0.
+    if (name == "oracle")
+        return make(name, "L1+L2", {followerLayer(), avoidanceReflexLayer()}, ConditionalSource::TrueTarget);
     std::ostringstream message;
     message << "reference controller '" << name << "': expected one of";
     const std::vector<std::string> names = referenceControllerNames();
     for (std::size_t i = 0; i < names.size(); ++i) message << (i == 0 ? " " : ", ") << names[i];
     throw common::Error(message.str());
-}
-
-sim::LightId trialTarget(const TrialContext& context, std::uint64_t trialSeed)
-{
-    // runTrial draws the target from the seed before anything else and independently of the task length, so a
-    // one-step trial of any controller reports the same target as the full trial.
-    const ReferenceController stationary = referenceController("stationary");
-    TrialContext probe = context;
-    probe.task.steps = 1;
-    const controller::Controller ctrl = controller::Controller::build(stationary.layout, stationary.genome);
-    return runTrial(ctrl, probe, trialSeed).target;
-}
-
-controller::ControllerGenome foldExternalInput(const controller::ControllerLayout& layout,
-                                               const controller::ControllerGenome& genome, int externalIndex,
-                                               double value)
-{
-    controller::ControllerGenome folded = genome;
-    for (std::size_t l = 0; l < layout.layers.size() && l < folded.layers.size(); ++l) {
-        const controller::LayerSpec& spec = layout.layers[l];
-        LayerGenome& layer = folded.layers[l];
-        const int n = spec.shape.inputs + (spec.shape.bias ? 1 : 0);
-        // The first synapse layer feeds hidden units, or the outputs when there is no hidden layer (genome.h).
-        const int rows = spec.shape.hidden > 0 ? spec.shape.hidden : spec.shape.outputs;
-        for (int slot = 0; slot < spec.shape.inputs; ++slot) {
-            const controller::InputSource& source = spec.inputs[static_cast<std::size_t>(slot)];
-            if (source.kind != controller::InputSource::Kind::External || source.index != externalIndex) continue;
-            const std::string where = "layer '" + spec.name + "' input " + std::to_string(slot);
-            if (!spec.shape.bias) throw common::Error(where + ": cannot fold an input into a layer without a bias");
-            for (int row = 0; row < rows; ++row) {
-                SynapseGene& in = layer.synapses[static_cast<std::size_t>(row * n + slot)];
-                SynapseGene& bias = layer.synapses[static_cast<std::size_t>(row * n + spec.shape.inputs)];
-                if (in.plastic || bias.plastic)
-                    throw common::Error(where + ": cannot fold an input whose synapse or bias synapse is plastic");
-                bias.weight += value * in.weight;
-                in.weight = 0.0;
-                if (!(std::abs(bias.weight) <= controller::kMaxWeight))
-                    throw common::Error(where + ": folded bias weight " + std::to_string(bias.weight) +
-                                        " outside [-2, 2]");
-            }
-        }
-    }
-    return folded;
 }
 
 ReferenceController withIdealLearner(const std::string& name, const controller::ControllerLayout& layout,
@@ -220,7 +177,7 @@ ReferenceController withIdealLearner(const std::string& name, const controller::
     reference.layoutName = "custom";
     reference.layout = layout;
     reference.genome = genome;
-    reference.idealLearner = true;
+    reference.conditional = ConditionalSource::LastTouch;
     return reference;
 }
 
@@ -228,18 +185,11 @@ TrialResult runReferenceTrial(const ReferenceController& reference, const contro
                               const TrialContext& context, std::uint64_t trialSeed,
                               const std::vector<bool>& lesioned, StepObserver* observer)
 {
-    controller::ControllerGenome genome = reference.genome;
-    if (reference.revealTarget) {
-        // [C] SPEC section 7's oracle: told the target through the conditional input, also in LEARN where
-        // runTrial gives 0. The true value is folded into the bias, so runTrial itself runs unchanged.
-        const double value = trialTarget(context, trialSeed) == sim::LightId::B ? 1.0 : 0.0;
-        genome = foldExternalInput(reference.layout, genome, controller::kConditional, value);
-    }
-    const controller::Controller ctrl = controller::Controller::build(reference.layout, genome, plasticity, lesioned);
-    if (!reference.idealLearner) return runTrial(ctrl, context, trialSeed, observer);
-    TrialContext learning = context;
-    learning.conditional = ConditionalSource::LastTouch;
-    return runTrial(ctrl, learning, trialSeed, observer);
+    const controller::Controller ctrl =
+        controller::Controller::build(reference.layout, reference.genome, plasticity, lesioned);
+    TrialContext withSource = context;
+    withSource.conditional = reference.conditional;
+    return runTrial(ctrl, withSource, trialSeed, observer);
 }
 
 } // namespace evolution

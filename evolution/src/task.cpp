@@ -112,8 +112,10 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
         if (context.conditional == ConditionalSource::LastTouch) {
             held = lastTouchConditional(external.data(), held);
             external[controller::kConditional] = held;
+        } else if (context.conditional == ConditionalSource::TrueTarget) {
+            external[controller::kConditional] = result.target == sim::LightId::B ? 1.0 : 0.0;
         }
-        const controller::ControlOutput output = controller::step(ctrl, state, external.data());
+        const controller::ControlOutput output = controller::step(ctrl, state, external);
         const sim::StepEvents events = world.step({output.left, output.right});
         distanceSum += world.distanceToTarget();
         if (observer) {

@@ -50,25 +50,24 @@ TEST(NetworkDecode, GenesLandAtTheDocumentedPositions)
     cfg.weightScale = 2.0;
     const Network net = Network::decode(g, cfg);
     ASSERT_EQ(net.inputSize(), 3);
-    ASSERT_EQ(net.first().fixedWeight.rows(), 3);
-    ASSERT_EQ(net.first().fixedWeight.cols(), 3);
-    ASSERT_EQ(net.second().fixedWeight.rows(), 2);
-    ASSERT_EQ(net.second().fixedWeight.cols(), 3);
-    auto check = [&](const SynapseMatrix& m, int row, int col, int gene) {
+    // Seen through a fresh life: a plastic synapse draws w > 0 (a fixed one keeps 0) and its effective weight
+    // is sign * weightScale * w; a fixed synapse's is its gene weight. Rules and rates: PlasticUpdate* below.
+    NetworkState st = makeState(net);
+    common::Rng rng(7);
+    resetLife(net, st, rng);
+    ASSERT_EQ(st.firstW.rows(), 3);
+    ASSERT_EQ(st.firstW.cols(), 3);
+    ASSERT_EQ(st.secondW.rows(), 2);
+    ASSERT_EQ(st.secondW.cols(), 3);
+    auto check = [&](const Eigen::MatrixXd& w, const Eigen::MatrixXd& eff, int row, int col, int gene) {
         const SynapseGene& s = g.synapses[static_cast<std::size_t>(gene)];
-        EXPECT_EQ(m.fixedWeight(row, col), s.plastic ? 0.0 : s.weight) << "gene " << gene;
-        EXPECT_EQ(m.plasticMask(row, col), s.plastic ? 1.0 : 0.0) << "gene " << gene;
-        EXPECT_EQ(m.sign(row, col), 2.0 * s.sign) << "gene " << gene;
-        EXPECT_EQ(m.rate(row, col), kLearningRates[s.rateIndex]) << "gene " << gene;
-        for (int r = 0; r < 4; ++r) {
-            const bool on = s.plastic && static_cast<int>(s.rule) == r;
-            EXPECT_EQ(m.ruleMask[static_cast<std::size_t>(r)](row, col), on ? 1.0 : 0.0) << "gene " << gene;
-        }
+        EXPECT_EQ(w(row, col) > 0.0, s.plastic) << "gene " << gene;
+        EXPECT_EQ(eff(row, col), s.plastic ? 2.0 * s.sign * w(row, col) : s.weight) << "gene " << gene;
     };
     for (int h = 0; h < 3; ++h)
-        for (int i = 0; i < 3; ++i) check(net.first(), h, i, h * 3 + i);
+        for (int i = 0; i < 3; ++i) check(st.firstW, st.firstEff, h, i, h * 3 + i);
     for (int o = 0; o < 2; ++o)
-        for (int h = 0; h < 3; ++h) check(net.second(), o, h, 9 + o * 3 + h);
+        for (int h = 0; h < 3; ++h) check(st.secondW, st.secondEff, o, h, 9 + o * 3 + h);
     EXPECT_TRUE(net.anyPlastic());
 }
 
@@ -79,11 +78,33 @@ TEST(NetworkDecode, NoHiddenLayerIsInputToOutputByOutputUnit)
     for (int i = 0; i < 12; ++i) g.synapses.push_back(fixedGene(0.1 * i - 0.6));
     const Network net = Network::decode(g);
     EXPECT_FALSE(net.hasHidden());
-    ASSERT_EQ(net.first().fixedWeight.rows(), 3);
-    ASSERT_EQ(net.first().fixedWeight.cols(), 4);
-    EXPECT_EQ(net.second().fixedWeight.size(), 0);
+    NetworkState st = makeState(net);
+    ASSERT_EQ(st.firstEff.rows(), 3);
+    ASSERT_EQ(st.firstEff.cols(), 4);
+    EXPECT_EQ(st.secondEff.size(), 0);
     for (int o = 0; o < 3; ++o)
-        for (int i = 0; i < 4; ++i) EXPECT_EQ(net.first().fixedWeight(o, i), g.synapses[std::size_t(o * 4 + i)].weight);
+        for (int i = 0; i < 4; ++i) EXPECT_EQ(st.firstEff(o, i), g.synapses[std::size_t(o * 4 + i)].weight);
+    // And the forward pass reads them so: input 1 alone (plus the bias) gives tanh(w(o, 1) + w(o, 3)).
+    const double in[3] = {0.0, 1.0, 0.0};
+    step(net, st, in);
+    for (int o = 0; o < 3; ++o)
+        EXPECT_NEAR(st.output[o], std::tanh(g.synapses[std::size_t(o * 4 + 1)].weight + g.synapses[std::size_t(o * 4 + 3)].weight), kTol);
+}
+
+TEST(NetworkState, MeanPlasticWeightAveragesThePlasticMagnitudes)
+{
+    LayerGenome g;
+    g.shape = LayerShape{1, 0, 2, SynapseKind::Hybrid, true};
+    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 0), fixedGene(0.5), fixedGene(-0.5), plasticGene(PlasticRule::Hebb, -1, 0)};
+    const Network net = Network::decode(g);
+    NetworkState st = makeState(net);
+    st.firstW(0, 0) = 0.25;
+    st.firstW(1, 1) = 0.75;
+    ASSERT_TRUE(meanPlasticWeight(net, st).has_value());
+    EXPECT_EQ(*meanPlasticWeight(net, st), 0.5);
+    g.synapses = {fixedGene(0.1), fixedGene(0.2), fixedGene(0.3), fixedGene(0.4)};
+    const Network fixedNet = Network::decode(g);
+    EXPECT_FALSE(meanPlasticWeight(fixedNet, makeState(fixedNet)).has_value());
 }
 
 TEST(NetworkDecode, WrongLengthRejected)

@@ -35,8 +35,8 @@ TEST(ReferenceControllers, EveryNameBuildsAValidController)
         EXPECT_EQ(reference.name, name);
         EXPECT_NO_THROW(controller::Controller::build(reference.layout, reference.genome)) << name;
     }
-    EXPECT_TRUE(evolution::referenceController("oracle").revealTarget);
-    EXPECT_FALSE(evolution::referenceController("learner").revealTarget);
+    EXPECT_EQ(evolution::referenceController("oracle").conditional, evolution::ConditionalSource::TrueTarget);
+    EXPECT_EQ(evolution::referenceController("learner").conditional, evolution::ConditionalSource::Task);
 }
 
 TEST(ReferenceControllers, UnknownNameListsTheNames)
@@ -100,6 +100,7 @@ TEST(ReferenceControllers, IdealLearnerKnowsTheTargetFromTheFirstTouchOnAndBeats
     // input the ideal learner feeds L1 is the true target: 0 for A, 1 for B (and 0, light A, before).
     class Check : public evolution::StepObserver {
     public:
+        void onStart(const sim::World& world) override { target = world.setup().target; }
         void onStep(const evolution::StepView& view) override
         {
             const double c = view.external[controller::kConditional];
@@ -118,15 +119,13 @@ TEST(ReferenceControllers, IdealLearnerKnowsTheTargetFromTheFirstTouchOnAndBeats
     };
     const evolution::TaskConfig learn = evolution::defaultTask(evolution::TaskKind::Learning, 10);
     const ReferenceController ideal = evolution::referenceController("ideal-learner");
-    EXPECT_TRUE(ideal.idealLearner);
-    EXPECT_FALSE(ideal.revealTarget);
+    EXPECT_EQ(ideal.conditional, evolution::ConditionalSource::LastTouch);
     evolution::TrialContext context;
     context.task = learn;
     int checked = 0;
     for (std::uint64_t t = 0; t < 20; ++t) {
         const std::uint64_t seed = common::deriveSeed({6, t});
         Check check;
-        check.target = evolution::trialTarget(context, seed);
         evolution::runReferenceTrial(ideal, {}, context, seed, {}, &check);
         EXPECT_EQ(check.mismatches, 0) << "trial " << t;
         checked += check.checked;
@@ -139,50 +138,54 @@ TEST(ReferenceControllers, IdealLearnerInFrontOfAnEvolvedPairNeedsAConditionalIn
 {
     const ReferenceController pair = evolution::referenceController("follower-avoid");
     const ReferenceController ideal = evolution::withIdealLearner("run 0", pair.layout, pair.genome);
-    EXPECT_TRUE(ideal.idealLearner);
+    EXPECT_EQ(ideal.conditional, evolution::ConditionalSource::LastTouch);
     const ReferenceController latch = evolution::referenceController("learner");
     // L1+L2+L3: L1's conditional comes from L3, so no layer reads the external slot.
     EXPECT_THROW(evolution::withIdealLearner("run 0", latch.layout, latch.genome), common::Error);
 }
 
-TEST(ReferenceControllers, TrialTargetMatchesTheTrialsOwnDraw)
+TEST(ReferenceControllers, OracleIsToldTheTrueTargetOnEveryStep)
 {
+    class Check : public evolution::StepObserver {
+    public:
+        void onStart(const sim::World& world) override { target = world.setup().target; }
+        void onStep(const evolution::StepView& view) override
+        {
+            mismatches += view.external[controller::kConditional] != (target == sim::LightId::B ? 1.0 : 0.0);
+            ++steps;
+        }
+        sim::LightId target = sim::LightId::A;
+        int steps = 0;
+        int mismatches = 0;
+    };
+    const ReferenceController oracle = evolution::referenceController("oracle");
     evolution::TrialContext context;
-    context.task = evolution::defaultTask(evolution::TaskKind::Learning, 10);
-    const ReferenceController stationary = evolution::referenceController("stationary");
-    const controller::Controller ctrl = controller::Controller::build(stationary.layout, stationary.genome);
+    context.task = evolution::defaultTask(evolution::TaskKind::Learning, 10);  // LEARN: the task itself gives 0
     int targetsB = 0;
-    for (std::uint64_t t = 0; t < 20; ++t) {
-        const std::uint64_t seed = common::deriveSeed({3, t});
-        const sim::LightId target = evolution::trialTarget(context, seed);
-        EXPECT_EQ(target, evolution::runTrial(ctrl, context, seed).target);
-        targetsB += target == sim::LightId::B;
+    for (std::uint64_t t = 0; t < 10; ++t) {
+        Check check;
+        const TrialResult result = evolution::runReferenceTrial(oracle, {}, context, common::deriveSeed({4, t}), {}, &check);
+        EXPECT_EQ(check.mismatches, 0) << "trial " << t;
+        EXPECT_EQ(check.steps, context.task.steps);
+        EXPECT_EQ(check.target, result.target);
+        targetsB += result.target == sim::LightId::B;
     }
     EXPECT_GT(targetsB, 0);
-    EXPECT_LT(targetsB, 20);
+    EXPECT_LT(targetsB, 10);
 }
 
-TEST(ReferenceControllers, FoldingTheConditionalEqualsFeedingIt)
+TEST(ReferenceControllers, OracleEqualsFollowerAvoidInPhototaxis)
 {
-    // In PHOTO the conditional input carries the truth, so the oracle and the plain follower-avoid run the same
-    // trials: folding c into the bias computes what feeding c does (up to rounding of the sum).
+    // In PHOTO the task's conditional input already carries the truth, so the oracle is the follower-avoid.
     evolution::TrialContext context;
     context.task = evolution::defaultTask(evolution::TaskKind::Phototaxis, 10);
     const ReferenceController oracle = evolution::referenceController("oracle");
     const ReferenceController plain = evolution::referenceController("follower-avoid");
     for (std::uint64_t t = 0; t < 5; ++t) {
         const std::uint64_t seed = common::deriveSeed({4, t});
-        const TrialResult a = evolution::runReferenceTrial(oracle, {}, context, seed);
-        const TrialResult b = evolution::runReferenceTrial(plain, {}, context, seed);
-        EXPECT_NEAR(a.fitness, b.fitness, 0.02) << "trial " << t;
+        EXPECT_EQ(evolution::runReferenceTrial(oracle, {}, context, seed).fitness,
+                  evolution::runReferenceTrial(plain, {}, context, seed).fitness) << "trial " << t;
     }
-}
-
-TEST(ReferenceControllers, FoldRefusesAPlasticSlot)
-{
-    // The learner's L3 reads the feedback through a fixed synapse but its bias synapse is plastic.
-    const ReferenceController learner = evolution::referenceController("learner");
-    EXPECT_THROW(evolution::foldExternalInput(learner.layout, learner.genome, controller::kFeedback, 1.0), common::Error);
 }
 
 } // namespace

@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<double> external(static_cast<std::size_t>(file.layout.externalInputs), 0.0);
     for (int t = 0; t < 4; ++t) {
         for (std::size_t i = 0; i < external.size(); ++i) external[i] = static_cast<double>((t + i) % 3) * 0.5;
-        const controller::ControlOutput out = controller::step(ctrl, state, external.data());
+        const controller::ControlOutput out = controller::step(ctrl, state, external);
         fuzz::require(std::fabs(out.left) <= 1.0 && std::fabs(out.right) <= 1.0, "a wheel command outside [-1, 1]");
         fuzz::require(out.drivingLayer >= 0 && out.drivingLayer < static_cast<int>(file.layout.layers.size()),
                       "the driving layer is not a layer");

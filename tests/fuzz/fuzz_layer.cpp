@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     controller::resetLife(net, state, rng);
     std::vector<double> inputs(static_cast<std::size_t>(file.genome.shape.inputs), 0.5);
     for (int t = 0; t < 3; ++t) {
-        controller::step(net, state, inputs.data());
+        controller::step(net, state, inputs);
         for (Eigen::Index k = 0; k < state.output.size(); ++k)
             fuzz::require(std::fabs(state.output[k]) <= 1.0, "a layer output outside [-1, 1]");
     }

@@ -14,7 +14,8 @@
 namespace cluster {
 
 /// Appends fixed-size values to a byte buffer. Values are copied bit for bit (memcpy), so a double arrives
-/// exactly as it left; both ends must share byte order and type sizes (checked by cluster::checkPeers).
+/// exactly as it left; both ends must share byte order and type sizes (checked at start-up: cluster::buildFingerprint compared by
+/// MpiSession::disagreement).
 class ByteWriter {
 public:
     /// Appends the sizeof(T) bytes of a trivially copyable value.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -120,7 +121,7 @@ void resetLife(const Controller& controller, ControllerState& state, common::Rng
 
 /// One step: layers top-down (highest first), connection layers injected into the lower layer before
 /// it runs, then the subsumption switch. `external` has layout().externalInputs entries.
-ControlOutput step(const Controller& controller, ControllerState& state, const double* external);
+ControlOutput step(const Controller& controller, ControllerState& state, std::span<const double> external);
 
 /// The pure switch: which layer drives, given every layer's outputs (one pointer per layout layer).
 /// The first subsumption whose gate output > threshold wins; otherwise layout.motorLayer.

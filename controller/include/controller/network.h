@@ -3,6 +3,8 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -13,23 +15,22 @@
 
 namespace controller {
 
+namespace detail {
+
 /// One plastic synapse in the compact update list (a derived view of the matrices below).
 struct PlasticSynapse {
-    int index = 0;         ///< column-major offset into the matrices: col * rows + row
-    int row = 0;           ///< target unit
-    int col = 0;           ///< source unit
-    double rate = 0.0;     ///< learning rate
+    int index = 0;           ///< column-major offset into the matrices: col * rows + row
+    int row = 0;             ///< target unit
+    int col = 0;             ///< source unit
+    double rate = 0.0;       ///< learning rate
     double signScale = 0.0;  ///< sign * weightScale: effective weight = signScale * w
 };
 
-/// Weight-matrix view of one layer of synapses (input->hidden, hidden->output, or input->output).
-/// Rows are target units, columns source units; the masks are 0/1.
+/// The kernel's view of one layer of synapses (input->hidden, hidden->output, or input->output): internal to
+/// network.cpp, reached only through the free functions below. Rows are target units, columns source units.
 struct SynapseMatrix {
-    Eigen::MatrixXd fixedWeight;   ///< fixed weights (0 where plastic)
-    Eigen::MatrixXd plasticMask;   ///< 1 where the synapse is plastic
-    Eigen::MatrixXd sign;          ///< ±1 (times weightScale), used where plastic
-    Eigen::MatrixXd rate;          ///< learning rate, used where plastic
-    std::array<Eigen::MatrixXd, 4> ruleMask;  ///< ruleMask[r](i, j) = 1 where the rule is r and plastic
+    Eigen::MatrixXd fixedWeight;  ///< fixed weights (0 where plastic)
+    Eigen::MatrixXd plasticMask;  ///< 1 where the synapse is plastic, else 0
     bool anyPlastic = false;
     /// Plastic synapses with a non-zero rate, grouped by rule: rule r owns [ruleBegin[r], ruleBegin[r + 1]).
     /// Rate-0 synapses are left out (their w never changes). Built by decode; used by step.
@@ -38,6 +39,10 @@ struct SynapseMatrix {
     /// Every plastic synapse (any rate), in gene order: step refreshes their effective weights from w.
     std::vector<PlasticSynapse> plastic;
 };
+
+} // namespace detail
+
+struct NetworkState;
 
 /// A decoded network: constant after decode, shared by every life that runs it.
 class Network {
@@ -52,20 +57,23 @@ public:
     const PlasticityConfig& plasticity() const { return m_plasticity; }
     int inputSize() const;   ///< inputs + bias
     bool hasHidden() const { return m_shape.hidden > 0; }
-    /// First synapse layer: input->hidden, or input->output with no hidden layer.
-    const SynapseMatrix& first() const { return m_first; }
-    /// Second synapse layer: hidden->output (empty with no hidden layer).
-    const SynapseMatrix& second() const { return m_second; }
     bool anyPlastic() const { return m_first.anyPlastic || m_second.anyPlastic; }
     /// Bit i set: input i is signed (see decode).
     std::uint64_t signedInputs() const { return m_signedInputs; }
 
 private:
+    // The kernel (network.cpp) reads the matrices; everyone else goes through these functions.
+    friend NetworkState makeState(const Network& net);
+    friend void resetLife(const Network& net, NetworkState& state, common::Rng& rng);
+    friend void refreshEffectiveWeights(const Network& net, NetworkState& state);
+    friend void step(const Network& net, NetworkState& state, std::span<const double> inputs);
+    friend std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& state);
+
     std::uint64_t m_signedInputs = 0;
     LayerShape m_shape;
     PlasticityConfig m_plasticity;
-    SynapseMatrix m_first;
-    SynapseMatrix m_second;
+    detail::SynapseMatrix m_first;   ///< input->hidden, or input->output with no hidden layer
+    detail::SynapseMatrix m_second;  ///< hidden->output (empty with no hidden layer)
 };
 
 /// A network's mutable state for one life: activations and plastic weight magnitudes. Allocated once
@@ -106,7 +114,11 @@ void resetLife(const Network& net, NetworkState& state, common::Rng& rng);
 void refreshEffectiveWeights(const Network& net, NetworkState& state);
 
 /// Forward pass: y = tanh(W x + injection) layer by layer, then the plastic update of SPEC section 5
-/// (the new weights act on the next step). `inputs` has shape().inputs entries (no bias).
-void step(const Network& net, NetworkState& state, const double* inputs);
+/// (the new weights act on the next step). `inputs` has exactly shape().inputs entries (no bias).
+void step(const Network& net, NetworkState& state, std::span<const double> inputs);
+
+/// The mean plastic magnitude w over every plastic synapse (first layer, then second, each column-major), or
+/// nullopt if the network has none: replay's per-layer trace of what was learned.
+std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& state);
 
 } // namespace controller

@@ -12,15 +12,14 @@
 
 namespace evolution {
 
-/// One reference controller: a paper layout, a genome of it, and whether the trial reveals the target.
+/// One reference controller: a paper layout, a genome of it, and where its conditional input comes from.
 struct ReferenceController {
     std::string name;                    ///< e.g. "follower-avoid"
     std::string layoutName;              ///< the paper layout it uses ("L1", "L1+L2", "L1+L2+L3")
     controller::ControllerLayout layout;
     controller::ControllerGenome genome;
-    bool revealTarget = false;           ///< the oracle: the true target reaches every conditional input slot
-    bool idealLearner = false;           ///< the ideal learner: the conditional input follows the last touch
-                                         ///< and its feedback (ConditionalSource::LastTouch)
+    /// Task for most; LastTouch for the ideal learner; TrueTarget for the oracle (told the target, also in LEARN).
+    ConditionalSource conditional = ConditionalSource::Task;
 };
 
 /// "stationary", "random", "follower", "follower-avoid", "learner" (the latch), "ideal-learner", "oracle".
@@ -44,26 +43,13 @@ controller::LayerGenome avoidanceReflexLayer();
 /// L3 (4/2/1, hybrid): the latch of SPEC section 5. Outputs ~0 (go to A) until the first wrong touch, then ~0.9.
 controller::LayerGenome latchLayer();
 
-/// The trial's target exactly as runTrial draws it from `trialSeed` (found by a one-step run of a stationary
-/// robot, so it cannot drift from runTrial's own draw).
-sim::LightId trialTarget(const TrialContext& context, std::uint64_t trialSeed);
-
-/// `genome` with every layer input slot that reads the external input `externalIndex` held at `value`: the slot's
-/// weights times `value` are added to the layer's bias weights and the slot's weights are zeroed, so the network
-/// computes what it would with that input equal to `value`. Throws common::Error naming the layer if a slot's
-/// synapse is plastic, the layer has no bias, or a folded weight leaves [-2, 2].
-controller::ControllerGenome foldExternalInput(const controller::ControllerLayout& layout,
-                                               const controller::ControllerGenome& genome, int externalIndex,
-                                               double value);
-
 /// `layout` and `genome` (e.g. an evolved L1+L2) with the ideal learner in front: the conditional input follows
 /// the last touch and its feedback. Throws common::Error if no layer reads the external conditional input.
 ReferenceController withIdealLearner(const std::string& name, const controller::ControllerLayout& layout,
                                      const controller::ControllerGenome& genome);
 
-/// Runs one trial of `reference` (with `lesioned` layers off): runTrial itself, except that for the oracle the
-/// genome first has its conditional input folded to the trial's true target (0 = A, 1 = B), and for an ideal
-/// learner the trial's conditional source is ConditionalSource::LastTouch.
+/// Runs one trial of `reference` (with `lesioned` layers off): runTrial itself, with the reference's conditional
+/// source.
 TrialResult runReferenceTrial(const ReferenceController& reference, const controller::PlasticityConfig& plasticity,
                               const TrialContext& context, std::uint64_t trialSeed,
                               const std::vector<bool>& lesioned = {}, StepObserver* observer = nullptr);

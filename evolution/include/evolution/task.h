@@ -70,13 +70,14 @@ enum class ConditionalSource {
     Task,       ///< the task's rule (externalInputs): PHOTO gives the target, LEARN gives 0
     LastTouch,  ///< SPEC section 7's ideal learner: 0 (light A) until a touch, then the target that touch and
                 ///< its feedback imply (touched light if +1, the other if -1), held until the next touch
+    TrueTarget, ///< SPEC section 7's oracle: the trial's target (0 = A, 1 = B) on every step, also in LEARN
 };
 
 /// Everything a trial needs besides the controller and the seed.
 struct TrialContext {
     sim::WorldConfig world;
     TaskConfig task;
-    ConditionalSource conditional = ConditionalSource::Task;  ///< LastTouch only for reference controllers
+    ConditionalSource conditional = ConditionalSource::Task;  ///< others only for reference controllers
 };
 
 /// The last-touch rule of ConditionalSource::LastTouch, one step: given this step's external inputs (contact

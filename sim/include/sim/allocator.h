@@ -1,4 +1,4 @@
-// sim/allocator.h: one process-wide setting that keeps World builds cheap; every app's main calls it.
+// sim/allocator.h: one process-wide setting that keeps World builds cheap; only apps/bench calls it (not --no-tune).
 #pragma once
 
 namespace sim {
