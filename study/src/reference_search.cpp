@@ -91,7 +91,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     std::vector<SearchRow> searchRows;
     const auto oracleOf = [&](controller::LayerGenome l1) {
         evolution::ReferenceController oracle = custom("L1+L2", {std::move(l1), skirt});
-        oracle.revealTarget = true;
+        oracle.conditional = evolution::ConditionalSource::TrueTarget;
         const TrialScore s = scoreReference(oracle, experiment.plasticity, learn, trials, seed, threads);
         return std::make_pair(s.mean, s.worstOf5Mean);
     };

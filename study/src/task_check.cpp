@@ -559,7 +559,7 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
             ReferenceController ideal = evolution::withIdealLearner("ideal learner on " + l1l2.name, l1l2.layout, l1l2.genome);
             ReferenceController oracle = l1l2;
             oracle.name = "oracle on " + l1l2.name;
-            oracle.revealTarget = true;
+            oracle.conditional = evolution::ConditionalSource::TrueTarget;
             // The L1s alone also seek light A only; "seek-one" is the L1+L2 the learners sit in front of.
             std::vector<std::pair<ReferenceController, std::string>> list = l1References();
             list.push_back({l1l2, "seek-one"});
