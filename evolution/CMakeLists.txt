@@ -11,6 +11,7 @@ add_library(evolution
   src/run.cpp
   src/reference_controllers.cpp
   src/summary.cpp
+  src/trial_score.cpp
 )
 add_library(evolution::evolution ALIAS evolution)
 target_include_directories(evolution PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

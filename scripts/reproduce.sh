@@ -3,10 +3,12 @@
 # the sensitivity studies, the re-tests, reference controllers, statistics, figures and generated tables.
 #
 #   scripts/reproduce.sh [--tiny] [--fresh] [--out DIR] [--docs DIR] [--threads N] [--sensitivity-runs N]
-#                        [--no-sensitivity] [--analysis-only] [--bin DIR] [--no-build]
+#                        [--no-sensitivity] [--analysis-only] [--bin DIR] [--no-build] [--plan FILE]
 #
 # The shell only orchestrates: evolution is `evolve`, figures are `plot`, traces are `replay --trace`, and every
-# number of the tables comes from `analyze` (apps/analyze over evolution/reproduction.h).
+# number of the tables comes from `analyze` (apps/analyze over study/). The jobs, the sensitivity variants and the
+# seeds are the study plan's (--plan, default assets/studies/reproduction.json), listed by `analyze study-plan`
+# and read by `analyze report`: the shell has no list of its own.
 # An output folder that is already complete is kept (so an interrupted regeneration continues where it stopped);
 # one that exists but is unfinished is resumed from its checkpoints. --fresh deletes --out first (from scratch).
 # --analysis-only starts no evolve job: figures, traces and tables from the complete folders in --out (sensitivity
@@ -25,6 +27,7 @@ sensitivity=1
 evolve_jobs=1
 bin=""
 build=1
+plan=assets/studies/reproduction.json
 usage() { sed -n '4,6p' "$0" | sed 's/^# \{0,3\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -38,6 +41,7 @@ while [ $# -gt 0 ]; do
     --analysis-only) evolve_jobs=0 ;;
     --bin) bin="${2:?--bin needs a folder}"; shift ;;
     --no-build) build=0 ;;
+    --plan) plan="${2:?--plan needs a file}"; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "reproduce.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -77,8 +81,16 @@ analyze="$bin/analyze/analyze"
 for tool in "$evolve" "$replay" "$plot" "$analyze"; do
   [ -x "$tool" ] || { echo "reproduce.sh: $tool: not found or not executable (build first, or give --bin)" >&2; exit 2; }
 done
+[ -f "$plan" ] || { echo "reproduce.sh: --plan $plan: no such file" >&2; exit 2; }
 if [ "$fresh" = 1 ]; then rm -rf "$out"; fi
 mkdir -p "$out"
+
+# The plan's lines (study/study_plan.h): main / sensitivity jobs in run order, then the traces.
+plan_flags=(--out "$out")
+if [ "$tiny" = 1 ]; then plan_flags+=(--tiny); fi  # the tiny configuration runs the plan's first two variants
+if [ "$sensitivity" = 0 ]; then plan_flags+=(--no-sensitivity); fi
+plan_text="$("$analyze" study-plan "$plan" "${plan_flags[@]}")"
+mapfile -t plan_lines <<< "$plan_text"
 
 # evolve_one DIR ARGS...: run one job into DIR, keep it if complete, resume it if unfinished.
 evolve_one() {
@@ -109,34 +121,24 @@ evolve_one() {
 #    before their merging stage, so E5 is read from main/merging's stages 0-2, and E6b's job takes those three
 #    stages over from E6a's (evolve --fork-from: bit for bit what running them again gives, tested). That saves
 #    240 million robot steps.
-experiments=(monolithic monolithic-biased monolithic-phototaxis-obstacles monolithic-phototaxis incremental
-             modularised modularised-learning merging)
-for name in "${experiments[@]}"; do
-  evolve_one "$out/main/$name" --experiment "$name" "${scale[@]}"
+# 2. Sensitivity studies on E1 and E5, one choice at a time (labelled; SPEC section 3 and 7), most informative
+#    first: with too little time, the last ones are the ones missing.
+trace_seed=""
+trace_trials=""
+for line in "${plan_lines[@]}"; do
+  IFS=$'\t' read -r -a fields <<< "$line"
+  case "${fields[0]}" in
+    main)
+      args=(--experiment "${fields[2]}")
+      if [ "${#fields[@]}" -gt 3 ]; then args+=(--fork-from "${fields[3]}"); fi
+      evolve_one "${fields[1]}" "${args[@]}" "${scale[@]}" ;;
+    sensitivity)
+      evolve_one "${fields[1]}" --experiment "${fields[2]}" "${sens_scale[@]}" "${fields[@]:3}" ;;
+    trace) trace_seed="${fields[1]}"; trace_trials="${fields[2]}" ;;
+    *) echo "reproduce.sh: analyze study-plan: unexpected line '$line'" >&2; exit 2 ;;
+  esac
 done
-evolve_one "$out/main/merging-connections" --experiment merging-connections --fork-from "$out/main/merging" "${scale[@]}"
-
-# 2. Sensitivity studies on E1 and E5, one choice at a time (labelled; SPEC section 3 and 7).
-variants=(  # most informative first: with too little time, the last ones are the ones missing
-  "collision-halt|--set world.haltSteps=1000000"
-  "aggregation-mean|--set ga.aggregation=\"mean\""
-  "occlusion-off|--set world.lightOcclusion=false"
-  "activity-mapped|--set plasticity.activity=\"mapped\""
-  "mutation-0.01|--mutation-rate 0.01"
-  "mutation-0.1|--mutation-rate 0.1"
-  "mutation-0.02|--mutation-rate 0.02"
-)
-# The tiny configuration runs two variants: enough to exercise the path, quick enough for ctest.
-if [ "$tiny" = 1 ]; then variants=("${variants[@]:0:2}"); fi
-if [ "$sensitivity" = 1 ]; then
-  for variant in "${variants[@]}"; do
-    label="${variant%%|*}"
-    read -r -a flags <<< "${variant#*|}"
-    for name in monolithic layered; do
-      evolve_one "$out/sensitivity/$name-$label" --experiment "$name" "${sens_scale[@]}" "${flags[@]}"
-    done
-  done
-fi
+[ -n "$trace_seed" ] || { echo "reproduce.sh: analyze study-plan gave no trace line" >&2; exit 2; }
 
 # 3. Figures, drawn by the project's own plot command from each folder's generations.csv.
 for dir in "$out"/main/* "$out"/sensitivity/*; do
@@ -148,14 +150,14 @@ done
 # 4. The learning-layer analysis (paper 3.2.4): traces of one evolved layer 3, chosen by analyze.
 learner="$("$analyze" best-learner "$out/main/merging")"
 rm -rf "$out/traces"; mkdir -p "$out/traces"
-for k in 0 1 2 3 4 5 6 7 8 9; do
-  "$replay" "$learner" --task learning --trials 10 --seed 2026 --trace "$out/traces/trial-$k.csv" --trace-trial "$k" \
+for (( k = 0; k < trace_trials; ++k )); do
+  "$replay" "$learner" --task learning --trials "$trace_trials" --seed "$trace_seed" --trace "$out/traces/trial-$k.csv" --trace-trial "$k" \
     --json > "$out/traces/replay.json"
 done
 
 # 5. Re-tests are in each folder's summary.json; analyze adds the reference controllers, the ideal-learner
 #    diagnostic, the neutral-drift control and the statistics, and writes the tables and data into --docs.
-"$analyze" report --study "$out" --docs "$docs" --threads "$threads" --traces "$out/traces" \
+"$analyze" report --study "$out" --docs "$docs" --plan "$plan" --threads "$threads" --traces "$out/traces" \
   --learner "$learner" "${analyze_scale[@]}" --wall-seconds "$(( $(date +%s) - start ))"
 
 echo "reproduce.sh: done in $(( $(date +%s) - start )) s (output $out, tables $docs)"

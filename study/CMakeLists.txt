@@ -1,9 +1,13 @@
-# study: the analysis across finished run folders: reading them back, rank tests, the paper's comparisons,
-# reference scores, the neutral-drift control, learning-trace analysis, fitness figures and the report.
+# study: the analysis across finished run folders: the study plan, reading them back, rank tests, the paper's
+# comparisons, reference scores, the neutral-drift control, learning-trace analysis, fitness figures and the report.
 add_library(study
   src/study_folder.cpp
   src/rank_tests.cpp
-  src/reproduction.cpp
+  src/reference_scores.cpp
+  src/comparisons.cpp
+  src/neutral_drift.cpp
+  src/learning_traces.cpp
+  src/study_plan.cpp
   src/report.cpp
   src/fitness_plot.cpp
 )

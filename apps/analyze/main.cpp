@@ -1,5 +1,5 @@
 // apps/analyze/main.cpp: the reproduction's analysis: `analyze report`, `analyze complete DIR`,
-// `analyze best-learner DIR`. All logic is in evolution/reproduction.h; this parses flags and prints.
+// `analyze best-learner DIR`, `analyze study-plan FILE`. All logic is in study/; this parses flags and prints.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -7,16 +7,19 @@
 #include <boost/program_options.hpp>
 
 #include "common/error.h"
-#include "study/reproduction.h"
+#include "study/report.h"
 #include "study/study_folder.h"
+#include "study/study_plan.h"
 
 namespace {
 
 namespace po = boost::program_options;
 
 const char* kUsage =
-    "usage: analyze report --study DIR --docs DIR [--traces DIR --learner FILE] [--trials N] [--random-genomes N]\n"
-    "                      [--diagnostic-trials N] [--seed S] [--threads N] [--wall-seconds X]\n"
+    "usage: analyze report --study DIR --docs DIR --plan FILE [--traces DIR --learner FILE] [--trials N]\n"
+    "                      [--random-genomes N] [--diagnostic-trials N] [--seed S] [--threads N] [--wall-seconds X]\n"
+    "       analyze study-plan FILE --out DIR [--tiny] [--no-sensitivity]\n"
+    "                                 print the study plan's jobs and traces for scripts/reproduce.sh, one a line\n"
     "       analyze complete DIR      exit 0 if the evolve output folder DIR has finished, else 1\n"
     "       analyze best-learner DIR  print the stage-2-best.json of the layered run with the best LEARN re-test\n";
 
@@ -28,12 +31,13 @@ int report(int argc, const char* const* argv)
         ("help,h", "this text")
         ("study", po::value<std::string>(&options.study)->required(), "scripts/reproduce.sh's --out folder")
         ("docs", po::value<std::string>(&options.docs)->required(), "where results.md, results.json, data/, figures/ go")
+        ("plan", po::value<std::string>(&options.plan)->required(), "the study plan (assets/studies/reproduction.json)")
         ("traces", po::value<std::string>(&options.traces), "folder of replay --trace CSVs of --learner")
         ("learner", po::value<std::string>(&options.learner), "the traced controller file")
         ("trials", po::value<int>(&options.trials), "fresh trials per reference controller (default 500)")
         ("random-genomes", po::value<int>(&options.randomGenomes), "random genomes per chance level (default 20)")
         ("diagnostic-trials", po::value<int>(&options.diagnosticTrials), "trials of the ideal-learner diagnostic (default 500)")
-        ("seed", po::value<std::uint64_t>(&options.seed), "seed of the reference trials (default 2026)")
+        ("seed", po::value<std::uint64_t>(), "seed of the reference trials (default: the plan's referenceSeed)")
         ("threads", po::value<int>(&options.threads), "worker threads (default 1)")
         ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
     po::variables_map vm;
@@ -47,11 +51,41 @@ int report(int argc, const char* const* argv)
     } catch (const po::error& e) {
         throw common::Error(std::string("report: ") + e.what());
     }
+    if (vm.count("seed")) options.seed = vm["seed"].as<std::uint64_t>();
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
     if (options.traces.empty() != options.learner.empty())
         throw common::Error("--traces and --learner go together (the traces are of the learner)");
     std::printf("%s\n", study::writeReproductionReport(options).c_str());
+    return 0;
+}
+
+int studyPlan(int argc, const char* const* argv)
+{
+    std::string file;
+    std::string out;
+    po::options_description flags("analyze study-plan");
+    flags.add_options()
+        ("help,h", "this text")
+        ("file", po::value<std::string>(&file)->required(), "the study plan")
+        ("out", po::value<std::string>(&out)->required(), "scripts/reproduce.sh's --out folder")
+        ("tiny", "only the plan's tinyVariants sensitivity variants")
+        ("no-sensitivity", "no sensitivity jobs");
+    po::positional_options_description positional;
+    positional.add("file", 1);
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        if (vm.count("help")) {
+            std::printf("%s", kUsage);
+            return 0;
+        }
+        po::notify(vm);
+    } catch (const po::error& e) {
+        throw common::Error(std::string("study-plan: ") + e.what());
+    }
+    const study::StudyPlan plan = study::loadStudyPlan(file);
+    std::printf("%s", study::studyPlanLines(plan, out, vm.count("tiny") > 0, vm.count("no-sensitivity") == 0).c_str());
     return 0;
 }
 
@@ -63,14 +97,16 @@ int run(int argc, char** argv)
         return 0;
     }
     if (command == "report") return report(argc - 1, argv + 1);
+    if (command == "study-plan") return studyPlan(argc - 1, argv + 1);
     if (command == "complete" || command == "best-learner") {
         if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
         if (command == "complete") return study::studyFolderComplete(argv[2]) ? 0 : 1;
         std::printf("%s\n", study::bestLearnerFile(argv[2]).c_str());
         return 0;
     }
-    throw common::Error(command.empty() ? "expected a command: report, complete or best-learner (see --help)"
-                                        : "unknown command '" + command + "': expected report, complete or best-learner");
+    throw common::Error(command.empty() ? "expected a command: report, study-plan, complete or best-learner (see --help)"
+                                        : "unknown command '" + command +
+                                              "': expected report, study-plan, complete or best-learner");
 }
 
 } // namespace

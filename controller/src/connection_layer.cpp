@@ -54,8 +54,10 @@ void mutateConnections(ConnectionLayer& layer, const ConnectionEndpoints& endpoi
 
 double neutralExpectedSize(double start, int events, const ConnectionMutation& mutation)
 {
-    // E[n'] = (1 - p) n + addFactor p, so n_k - addFactor shrinks by (1 - p) per event.
-    return mutation.addFactor + (start - mutation.addFactor) * std::pow(1.0 - mutation.probability, events);
+    // E[n'] = (1 - p) n + addFactor p, so n_k - addFactor shrinks by (1 - p) per event. Written as
+    // start q + addFactor (1 - q) so that from empty it is exactly SPEC section 6's addFactor (1 - (1 - p)^k).
+    const double q = std::pow(1.0 - mutation.probability, events);
+    return start * q + mutation.addFactor * (1.0 - q);
 }
 
 } // namespace controller

@@ -251,21 +251,10 @@ RetestResult runRetest(const ExperimentConfig& experiment, const ControllerLayou
     for (int t = 0; t < retest.trials; ++t) batch.trialSeeds.push_back(retestSeed(seed, stage, retestIndex, t));
     std::vector<Evaluation> evaluations;
     evaluator.evaluate(batch, evaluations);
-    const std::vector<TrialResult>& trials = evaluations.front().trials;
-
     RetestResult result;
+    // scoreTrials' mean is the Mean aggregation the evaluator applied, so it equals evaluations.front().fitness.
+    static_cast<TrialScore&>(result) = scoreTrials(evaluations.front().trials, /*fullGroupsOnly=*/true);
     result.name = retest.name;
-    result.trials = retest.trials;
-    result.mean = evaluations.front().fitness;
-    result.worstOf5Mean = worstOf5Mean(trials, /*fullGroupsOnly=*/true);
-    for (const TrialResult& t : trials) {
-        result.meanDistance += t.meanDistance;
-        result.meanRightTouches += t.rightTouches;
-        result.meanWrongTouches += t.wrongTouches;
-    }
-    result.meanDistance /= static_cast<double>(trials.size());
-    result.meanRightTouches /= static_cast<double>(trials.size());
-    result.meanWrongTouches /= static_cast<double>(trials.size());
     return result;
 }
 

@@ -14,7 +14,16 @@
 #include "common/rng.h"
 #include "storage/atomic_file.h"
 #include "storage/json_io.h"
-#include "study/reproduction.h"
+#include "controller/connection_layer.h"
+#include "evolution/summary.h"
+#include "evolution/trial_score.h"
+#include "study/comparisons.h"
+#include "study/learning_traces.h"
+#include "study/neutral_drift.h"
+#include "study/reference_scores.h"
+#include "study/report.h"
+#include "study/study_folder.h"
+#include "study/study_plan.h"
 
 namespace study {
 
@@ -28,6 +37,13 @@ namespace {
 using nlohmann::json;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// Salts of the report's own streams, all derived from the plan's referenceSeed: they only keep the streams apart
+// and are matched by nothing outside this file (changing one changes every table, as a new seed would).
+constexpr std::uint64_t kReferenceTrialsSalt = 1;     // the reference controllers' trials
+constexpr std::uint64_t kDiagnosticTrialsSalt = 2;    // the ideal-learner diagnostic's trials
+constexpr std::uint64_t kRandomGenomeSalt = 77;       // random genome g of a chance level
+constexpr std::uint64_t kRandomGenomeTrialsSalt = 78; // random genome g's trials
 
 // ---------------------------------------------------------------- formatting
 
@@ -67,8 +83,8 @@ json summaryJson(const Summary& s)
 json scoreJson(const TrialScore& s)
 {
     return {{"trials", s.trials}, {"mean", number(s.mean)}, {"worstOf5Mean", number(s.worstOf5Mean)},
-            {"meanDistance", number(s.meanDistance)}, {"meanRightTouches", number(s.meanRight)},
-            {"meanWrongTouches", number(s.meanWrong)}};
+            {"meanDistance", number(s.meanDistance)}, {"meanRightTouches", number(s.meanRightTouches)},
+            {"meanWrongTouches", number(s.meanWrongTouches)}};
 }
 
 json comparisonJson(const Comparison& c)
@@ -148,18 +164,6 @@ std::vector<ExperimentRow> experimentRows()
     };
 }
 
-/// The sensitivity variants of scripts/reproduce.sh, with what each changes.
-std::vector<std::pair<std::string, std::string>> sensitivityVariants()
-{
-    return {{"mutation-0.01", "mutation rate p_m = 0.01 (main: 0.05)"},
-            {"mutation-0.02", "mutation rate p_m = 0.02"},
-            {"mutation-0.1", "mutation rate p_m = 0.1"},
-            {"aggregation-mean", "fitness = mean of the 5 trials (main: worst of 5)"},
-            {"collision-halt", "a collision halts translation for the rest of the trial (main: `stop` per step)"},
-            {"occlusion-off", "light sensors not occluded by obstacles (main: occluded)"},
-            {"activity-mapped", "plastic rules read mapped activities (v + 1) / 2 (main: raw)"}};
-}
-
 struct Study {
     std::map<std::string, StudyFolder> main;
     std::map<std::string, StudyFolder> sensitivity;  ///< "monolithic-mutation-0.01", ...
@@ -169,7 +173,7 @@ struct Study {
 /// preset's three stages with the same seeds (checked bit for bit against E6b's below), so E5 is read from them.
 std::string mainFolderName(const std::string& preset) { return preset == "layered" ? "merging" : preset; }
 
-Study loadStudy(const std::string& dir)
+Study loadStudy(const std::string& dir, const StudyPlan& plan)
 {
     Study study;
     const fs::path mainDir = fs::path(dir) / "main";
@@ -182,12 +186,11 @@ Study loadStudy(const std::string& dir)
         study.main.emplace(row.preset, loadStudyFolder(job.string()));
     }
     const fs::path sensDir = fs::path(dir) / "sensitivity";
-    for (const auto& [variant, what] : sensitivityVariants()) {
-        (void)what;
-        for (const char* preset : {"monolithic", "layered"}) {
-            const fs::path job = sensDir / (std::string(preset) + "-" + variant);
-            if (studyFolderComplete(job.string()))
-                study.sensitivity.emplace(std::string(preset) + "-" + variant, loadStudyFolder(job.string()));
+    for (const SensitivityVariant& variant : plan.variants) {
+        for (const std::string& preset : plan.sensitivityPresets) {
+            const std::string name = preset + "-" + variant.label;
+            const fs::path job = sensDir / name;
+            if (studyFolderComplete(job.string())) study.sensitivity.emplace(name, loadStudyFolder(job.string()));
         }
     }
     return study;
@@ -219,19 +222,21 @@ TrialScore randomGenomeScore(const ExperimentConfig& experiment, int stage, cons
     const controller::ControllerLayout layout = stageLayout(experiment, stage);
     const int trials = std::max(5, options.trials / 5);
     TrialScore total;
-    total.mean = total.worstOf5Mean = total.meanDistance = total.meanRight = total.meanWrong = 0.0;
+    total.mean = total.worstOf5Mean = total.meanDistance = total.meanRightTouches = total.meanWrongTouches = 0.0;
     for (int g = 0; g < options.randomGenomes; ++g) {
         const ReferenceController random =
-            randomReference(layout, common::deriveSeed({options.seed, 77, static_cast<std::uint64_t>(g)}));
+            randomReference(
+                layout, common::deriveSeed({*options.seed, kRandomGenomeSalt, static_cast<std::uint64_t>(g)}));
         const TrialScore s = scoreReference(random, experiment.plasticity, stageContext(experiment, task), trials,
-                                            common::deriveSeed({options.seed, 78, static_cast<std::uint64_t>(g)}),
+                                            common::deriveSeed({*options.seed, kRandomGenomeTrialsSalt,
+                                                                static_cast<std::uint64_t>(g)}),
                                             options.threads);
         total.trials += s.trials;
         total.mean += s.mean / options.randomGenomes;
         total.worstOf5Mean += s.worstOf5Mean / options.randomGenomes;
         total.meanDistance += s.meanDistance / options.randomGenomes;
-        total.meanRight += s.meanRight / options.randomGenomes;
-        total.meanWrong += s.meanWrong / options.randomGenomes;
+        total.meanRightTouches += s.meanRightTouches / options.randomGenomes;
+        total.meanWrongTouches += s.meanWrongTouches / options.randomGenomes;
     }
     return total;
 }
@@ -254,7 +259,8 @@ ReferenceScores scoreReferences(const Study& study, const ReportOptions& options
             if (task.kind == TaskKind::Phototaxis && (name == "learner" || name == "ideal-learner")) continue;
             const ReferenceController reference = referenceController(name);
             scores.byTask[key][name] = scoreReference(reference, base.plasticity, stageContext(base, task), options.trials,
-                                                      common::deriveSeed({options.seed, 1}), options.threads);
+                                                      common::deriveSeed({*options.seed, kReferenceTrialsSalt}),
+                                                      options.threads);
         }
     }
     for (const ExperimentRow& row : experimentRows()) {
@@ -284,7 +290,7 @@ std::vector<TrialScore> idealLearnerDiagnostic(const StudyFolder& layered, int t
         const ControllerFile file = loadController(path);
         const ReferenceController ideal = withIdealLearner(path, file.layout, file.genome);
         perRun.push_back(scoreReference(ideal, file.plasticity, stageContext(layered.experiment, taskOf("learning")),
-                                        trials, common::deriveSeed({options.seed, 2}), options.threads));
+                                        trials, common::deriveSeed({*options.seed, kDiagnosticTrialsSalt}), options.threads));
     }
     return perRun;
 }
@@ -313,6 +319,15 @@ std::vector<double> connectionSizes(const StudyFolder& folder, int stage, int ge
         perRun.push_back(size);
     }
     return perRun;
+}
+
+/// SPEC section 6's neutral expectation of a connection layer's size after g mutation events from empty.
+double neutralExpected(double mutationRate, double addFactor, int events)
+{
+    controller::ConnectionMutation mutation;
+    mutation.probability = mutationRate;
+    mutation.addFactor = addFactor;
+    return controller::neutralExpectedSize(0.0, events, mutation);
 }
 
 int lastGeneration(const StudyFolder& folder, int stage) { return folder.generations(stage) - 1; }
@@ -504,7 +519,7 @@ std::string chanceTable(const ReferenceScores& refs, json& out)
     for (const ExperimentRow& row : experimentRows()) {
         const TrialScore& s = refs.chance.at(chanceKey(row.preset, row.stage));
         md << "| " << row.id << " (" << row.preset << " stage " << row.stage << ") | " << row.task << " | "
-           << fmt(s.mean) << " / " << fmt(s.worstOf5Mean) << " | " << fmt(s.meanRight, 2) << " / " << fmt(s.meanWrong, 2)
+           << fmt(s.mean) << " / " << fmt(s.worstOf5Mean) << " | " << fmt(s.meanRightTouches, 2) << " / " << fmt(s.meanWrongTouches, 2)
            << " |\n";
         out[chanceKey(row.preset, row.stage)] = scoreJson(s);
     }
@@ -525,7 +540,7 @@ std::string diagnosticTable(const StudyFolder& e5, const std::vector<TrialScore>
     for (std::size_t r = 0; r < diagnostic.size(); ++r) {
         const TrialScore& d = diagnostic[r];
         md << "| " << r << " | " << fmt(photo[r]) << " | " << fmt(learn[r], 2) << " (" << fmt(right[r], 2) << " / "
-           << fmt(wrong[r], 2) << ") | " << fmt(d.mean, 2) << " (" << fmt(d.meanRight, 2) << " / " << fmt(d.meanWrong, 2)
+           << fmt(wrong[r], 2) << ") | " << fmt(d.mean, 2) << " (" << fmt(d.meanRightTouches, 2) << " / " << fmt(d.meanWrongTouches, 2)
            << ") | " << fmt(learnW[r], 2) << " / " << fmt(d.worstOf5Mean, 2) << " |\n";
         out.push_back({{"run", r}, {"evolvedMean", number(learn[r])}, {"ideal", scoreJson(d)}});
     }
@@ -557,7 +572,7 @@ std::string curveTable(const Study& study, json& out)
 
 // ---------------------------------------------------------------- the learning layer
 
-std::string learningLayerSection(const ReportOptions& options, json& out)
+std::string learningLayerSection(const ReportOptions& options, const StudyPlan& plan, json& out)
 {
     std::ostringstream md;
     if (options.traces.empty() || options.learner.empty()) return "(no traces given)\n";
@@ -577,7 +592,7 @@ std::string learningLayerSection(const ReportOptions& options, json& out)
     const LearningTraceAnalysis a = analyzeLearningTraces(texts, sources, spec.name + "_out0");
     md << "Controller: `" << fs::path(options.learner).filename().string() << "` of `"
        << fs::path(options.learner).parent_path().filename().string() << "` (the E5 run with the best LEARN re-test), "
-       << a.trials << " traced LEARN trials (replay --trace, seed " << 2026 << ").\n\n";
+       << a.trials << " traced LEARN trials (replay --trace, seed " << plan.traceSeed << ").\n\n";
     md << "| phase | steps | layer-3 output mean | min | max |\n|---|---|---|---|---|\n";
     const auto phase = [&](const char* name, const OutputPhase& p) {
         md << "| " << name << " | " << p.steps << " | " << fmt(p.mean) << " | " << fmt(p.min) << " | " << fmt(p.max)
@@ -682,7 +697,7 @@ SensitivityRow sensitivityRow(const std::string& label, const std::string& what,
     row.idealEvolved = summarize(meansOf(idealLearnerDiagnostic(e5, std::max(5, options.diagnosticTrials / 5), options))).median;
     row.idealCeiling = scoreReference(referenceController("ideal-learner"), e5.experiment.plasticity,
                                       stageContext(e5.experiment, taskOf("learning")), std::max(5, options.trials / 5),
-                                      common::deriveSeed({options.seed, 1}), options.threads)
+                                      common::deriveSeed({*options.seed, kReferenceTrialsSalt}), options.threads)
                            .mean;
     return row;
 }
@@ -773,19 +788,22 @@ std::string bestLearnerFile(const std::string& dir)
     return stageBestPath(runFolderPath(dir, static_cast<int>(best)), 2);
 }
 
-std::string writeReproductionReport(const ReportOptions& options)
+std::string writeReproductionReport(const ReportOptions& given)
 {
+    const StudyPlan plan = loadStudyPlan(given.plan);
+    ReportOptions options = given;
+    if (!options.seed) options.seed = plan.referenceSeed;
     if (options.trials < 5) throw common::Error("--trials " + std::to_string(options.trials) + ": expected >= 5");
     if (options.randomGenomes < 1)
         throw common::Error("--random-genomes " + std::to_string(options.randomGenomes) + ": expected >= 1");
     if (options.diagnosticTrials < 5)
         throw common::Error("--diagnostic-trials " + std::to_string(options.diagnosticTrials) + ": expected >= 5");
-    const Study study = loadStudy(options.study);
+    const Study study = loadStudy(options.study, plan);
     const ReferenceScores refs = scoreReferences(study, options);
     const StudyFolder& e5 = folderOf(study, "layered");
     const std::vector<TrialScore> diagnostic = idealLearnerDiagnostic(e5, options.diagnosticTrials, options);
     const StudyFolder& e6b = folderOf(study, "merging-connections");
-    const std::vector<double> neutral = neutralConnectionDrift(e6b.experiment, 3, 100, options.seed);
+    const std::vector<double> neutral = neutralConnectionDrift(e6b.experiment, 3, 100, *options.seed);
     const std::vector<Comparison> comparisons = mainComparisons(study, refs, diagnostic, neutral);
     const std::vector<Comparison> blocks = e1Blocks(folderOf(study, "monolithic"));
 
@@ -827,16 +845,16 @@ std::string writeReproductionReport(const ReportOptions& options)
         if (g > last) continue;
         const Summary measured = summarize(connectionSizes(e6b, 3, g));
         md << "| " << g << " | " << medianIqr(measured, 2) << " | " << fmt(neutral[static_cast<std::size_t>(g)], 2)
-           << " | " << fmt(neutralConnectionSize(pm, factor, g), 2) << " |\n";
+           << " | " << fmt(neutralExpected(pm, factor, g), 2) << " |\n";
         drift.push_back({{"generation", g}, {"measured", summaryJson(measured)},
                          {"neutralControl", number(neutral[static_cast<std::size_t>(g)])},
-                         {"neutralFormula", neutralConnectionSize(pm, factor, g)}});
+                         {"neutralFormula", neutralExpected(pm, factor, g)}});
     }
     results["connectionDrift"] = drift;
 
     json refJson;
     md << "\n## Reference controllers (chance levels and ceilings)\n\n"
-       << options.trials << " fresh trials each, mean / worst-of-5 mean; seed " << options.seed
+       << options.trials << " fresh trials each, mean / worst-of-5 mean; seed " << *options.seed
        << ". `learner` is SPEC section 5's latch (flips on any wrong touch), `ideal-learner` the last-touch rule "
           "in front of the follower and the reflex, `oracle` is told the target; on LEARN, `follower` and "
           "`follower-avoid` always seek light A (their conditional input is 0). The learners are n/a on PHOTO: they "
@@ -861,7 +879,7 @@ std::string writeReproductionReport(const ReportOptions& options)
     results["idealLearnerDiagnostic"] = diagJson;
 
     json learning;
-    md << "\n## The learning layer of one evolved controller (paper 3.2.4)\n\n" << learningLayerSection(options, learning);
+    md << "\n## The learning layer of one evolved controller (paper 3.2.4)\n\n" << learningLayerSection(options, plan, learning);
     results["learningLayer"] = learning;
 
     // E5 is read from the merging job's stages 0-2, and the merging-connections job took them over from it
@@ -881,11 +899,11 @@ std::string writeReproductionReport(const ReportOptions& options)
 
     std::vector<SensitivityRow> rows;
     rows.push_back(sensitivityRow("main study", "SPEC defaults", folderOf(study, "monolithic"), e5, options));
-    for (const auto& [variant, what] : sensitivityVariants()) {
-        const auto e1 = study.sensitivity.find("monolithic-" + variant);
-        const auto l = study.sensitivity.find("layered-" + variant);
+    for (const SensitivityVariant& variant : plan.variantsInTableOrder()) {
+        const auto e1 = study.sensitivity.find("monolithic-" + variant.label);
+        const auto l = study.sensitivity.find("layered-" + variant.label);
         if (e1 == study.sensitivity.end() || l == study.sensitivity.end()) continue;
-        rows.push_back(sensitivityRow(variant, what, e1->second, l->second, options));
+        rows.push_back(sensitivityRow(variant.label, variant.description, e1->second, l->second, options));
     }
     json sensJson;
     md << "\n## Sensitivity studies (one choice at a time, E1 and E5)\n\n"

@@ -134,6 +134,9 @@ TEST(ConnectionMutation, NeutralExpectedSizeFormula)
     EXPECT_NEAR(neutralExpectedSize(0.0, 100, m), 3.1698383, 1e-6);
     EXPECT_NEAR(neutralExpectedSize(12.0, 1, m), 0.99 * 12.0 + 0.05, 1e-12);
     EXPECT_NEAR(neutralExpectedSize(0.0, 100000, m), 5.0, 1e-9);
+    // From empty it is SPEC section 6's addFactor (1 - (1 - p)^k) to the bit (the report prints it in full).
+    for (const int k : {0, 1, 10, 25, 50, 99})
+        EXPECT_EQ(neutralExpectedSize(0.0, k, ConnectionMutation{0.05, 5.0, 0.4}), 5.0 * (1.0 - std::pow(0.95, k)));
 }
 
 TEST(ConnectionMutation, NeutralSizeDriftsToFive)

@@ -1,2 +1,7 @@
-# tests/study: rank tests, comparisons, reference scores, the neutral-drift control, trace analysis, study folders.
-le_add_test_suite(study_tests LABEL fast SOURCES rank_tests_test.cpp reproduction_test.cpp LIBS study::study)
+# tests/study: study folders, rank tests, comparisons, reference scores, the neutral-drift control, trace analysis,
+# the study plan.
+le_add_test_suite(study_tests LABEL fast
+  SOURCES study_folder_test.cpp rank_tests_test.cpp comparisons_test.cpp reference_scores_test.cpp
+          neutral_drift_test.cpp learning_traces_test.cpp study_plan_test.cpp
+  LIBS study::study)
+target_compile_definitions(study_tests PRIVATE LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -53,7 +53,7 @@ void mutateConnections(ConnectionLayer& layer, const ConnectionEndpoints& endpoi
                        const ConnectionMutation& mutation, common::Rng& rng);
 
 /// Neutral expectation of the size after k mutation events from `start`: the fixed point is addFactor.
-///   E[n_k] = addFactor + (start - addFactor) * (1 - p)^k
+///   E[n_k] = addFactor + (start - addFactor) * (1 - p)^k; from empty, addFactor * (1 - (1 - p)^k) (SPEC section 6)
 double neutralExpectedSize(double start, int events, const ConnectionMutation& mutation);
 
 } // namespace controller

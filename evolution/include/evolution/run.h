@@ -9,6 +9,7 @@
 #include "controller/layered_controller.h"
 #include "evolution/evaluator.h"
 #include "evolution/experiment.h"
+#include "evolution/trial_score.h"
 
 namespace evolution {
 
@@ -31,15 +32,9 @@ struct GenerationStats {
     double seconds = 0.0;            ///< wall time of this generation
 };
 
-/// A re-test's outcome.
-struct RetestResult {
+/// A re-test's outcome: its name and the best's score on the re-test's trials (only full groups of 5 count).
+struct RetestResult : TrialScore {
     std::string name;
-    double mean = 0.0;         ///< mean trial fitness over all trials
-    double worstOf5Mean = 0.0; ///< mean over consecutive groups of 5 of the group's worst
-    double meanDistance = 0.0;
-    double meanRightTouches = 0.0;
-    double meanWrongTouches = 0.0;
-    int trials = 0;
 };
 
 /// The result of a finished stage.

@@ -1,0 +1,56 @@
+// study/study_plan.h: a study's configuration (assets/studies/*.json): its jobs, sensitivity variants and seeds.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace study {
+
+/// One job of the main study: evolve --experiment EXPERIMENT into main/FOLDER.
+struct MainJob {
+    std::string folder;      ///< the folder under main/
+    std::string experiment;  ///< the preset name
+    std::string forkFrom;    ///< a main/ folder whose first stages the job takes over (evolve --fork-from); may be empty
+};
+
+/// One sensitivity variant: every sensitivity preset run with `flags` into sensitivity/<preset>-<label>.
+struct SensitivityVariant {
+    std::string label;               ///< e.g. "mutation-0.01"
+    std::vector<std::string> flags;  ///< evolve flags, one word each (e.g. "--set", "world.lightOcclusion=false")
+    std::string description;         ///< what the variant changes, for the report's table
+};
+
+/// What scripts/reproduce.sh runs and analyze report reads: the one list of jobs, variants and seeds.
+struct StudyPlan {
+    std::string name;
+    std::string description;
+    std::vector<MainJob> main;                     ///< in run order
+    std::vector<std::string> sensitivityPresets;   ///< the presets each variant is run on
+    std::vector<SensitivityVariant> variants;      ///< in run order: most informative first
+    std::vector<std::string> tableOrder;           ///< the variants' labels in the report's order (each once)
+    int tinyVariants = 2;                          ///< variants the --tiny configuration runs (the first ones)
+    std::uint64_t traceSeed = 2026;                ///< replay --seed of the learning-layer traces
+    int traceTrials = 10;                          ///< traced LEARN trials (replay --trials, one trace per trial)
+    std::uint64_t referenceSeed = 2026;            ///< seed of the reference and diagnostic trials
+
+    /// The variants in tableOrder.
+    std::vector<SensitivityVariant> variantsInTableOrder() const;
+};
+
+/// Parses a study plan strictly: every key required, an unknown key is an error; labels and folders unique,
+/// tableOrder a permutation of the labels, forkFrom an earlier main folder, tinyVariants in 0..variants,
+/// traceTrials >= 1. Throws common::Error naming SOURCE and the key path.
+StudyPlan parseStudyPlan(const std::string& text, const std::string& source);
+
+/// Reads and parses the study plan file PATH.
+StudyPlan loadStudyPlan(const std::string& path);
+
+/// The plan as lines for scripts/reproduce.sh, fields separated by tabs, in run order:
+///   main<TAB>OUT/main/<folder><TAB><experiment>[<TAB>OUT/main/<forkFrom>]
+///   sensitivity<TAB>OUT/sensitivity/<preset>-<label><TAB><preset><TAB><flag>...
+///   trace<TAB><traceSeed><TAB><traceTrials>
+/// Sensitivity lines are left out without `sensitivity`; with `tiny` only the first tinyVariants are listed.
+std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool tiny, bool sensitivity);
+
+} // namespace study
