@@ -676,8 +676,9 @@ evolution::StageResult randomStageResult(const ExperimentConfig& e, int stage, c
         s.bestTrialSeeds.push_back(rng.nextU64());
     }
     s.generations = 100;
-    s.retests.push_back({"learning", randomFinite(rng), randomFinite(rng), randomFinite(rng), randomFinite(rng),
-                         randomFinite(rng), 500});
+    s.retests.push_back({{randomFinite(rng), randomFinite(rng), randomFinite(rng), randomFinite(rng),
+                          randomFinite(rng), 500},
+                         "learning"});  // the TrialScore (mean, worstOf5Mean, ..., trials), then the name
     return s;
 }
 
