@@ -5,7 +5,7 @@
 
 #include "common/error.h"
 #include "controller/connection_layer.h"
-#include "storage/json_io.h"
+#include "storage/experiment_file.h"
 #include "storage/presets.h"
 
 namespace {
