@@ -8,7 +8,7 @@
 
 #include "controller/paper_layouts.h"
 #include "evolution/reference_controllers.h"
-#include "study/reproduction.h"
+#include "study/reference_scores.h"
 
 namespace study {
 
@@ -54,7 +54,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     out << "reference search on PHOTO with " << obstacles << " obstacles, " << trials << " trials from deriveSeed({"
         << seed << ", t})\n";
     const auto score = [&](const evolution::ReferenceController& reference) {
-        const TrialScore s = scoreReference(reference, experiment.plasticity, context, trials, seed, threads);
+        const evolution::TrialScore s = scoreReference(reference, experiment.plasticity, context, trials, seed, threads);
         return std::make_pair(s.mean, s.worstOf5Mean);
     };
     {
@@ -92,7 +92,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     const auto oracleOf = [&](controller::LayerGenome l1) {
         evolution::ReferenceController oracle = custom("L1+L2", {std::move(l1), skirt});
         oracle.conditional = evolution::ConditionalSource::TrueTarget;
-        const TrialScore s = scoreReference(oracle, experiment.plasticity, learn, trials, seed, threads);
+        const evolution::TrialScore s = scoreReference(oracle, experiment.plasticity, learn, trials, seed, threads);
         return std::make_pair(s.mean, s.worstOf5Mean);
     };
     {

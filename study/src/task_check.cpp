@@ -16,7 +16,7 @@
 #include "controller/paper_layouts.h"
 #include "evolution/operators.h"
 #include "storage/world_file.h"
-#include "study/reproduction.h"
+#include "study/reference_scores.h"
 
 namespace study {
 

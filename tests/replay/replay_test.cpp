@@ -145,13 +145,17 @@ TEST_F(ReplayTest, ShippedExampleControllersReproduceExactly)
 
 TEST_F(ReplayTest, ShippedExampleLayersLoad)
 {
-    int checked = 0;
+    int evolved = 0;
+    int references = 0;  // the hand-built reference layers (study/reference_search.h, referenceLayerFiles)
     for (const auto& entry : fs::directory_iterator(fs::path(ASSETS_DIR) / "layers")) {
         if (entry.path().extension() != ".json") continue;
         EXPECT_NO_THROW(storage::loadLayer(entry.path().string())) << entry.path();
-        ++checked;
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("layer-", 0) == 0) ++evolved;
+        if (name.rfind("reference-", 0) == 0) ++references;
     }
-    EXPECT_EQ(checked, 3);
+    EXPECT_EQ(evolved, 3);
+    EXPECT_EQ(references, 5);
 }
 
 TEST_F(ReplayTest, ChangedRecordedFitnessIsNotReproduced)
