@@ -99,7 +99,7 @@ void drawScene(cairo_t* cr, const Frame& f, const TraceRecording& rec, const Ren
     cairo_text_extents_t title;
     cairo_text_extents(cr, settings.title.c_str(), &title);
     if (title.x_advance > 0.94 * f.size) font *= 0.94 * f.size / title.x_advance;
-    drawText(cr, 0.03 * f.size, 0.05 * f.size, font, settings.title);
+    drawText(cr, 0.03 * f.size, 0.045 * f.size, font, settings.title);
 
     // Legend: one swatch per layer that can drive, then the lights and the markers; wraps onto a second row.
     const double small = 0.022 * f.size;
@@ -134,7 +134,7 @@ void drawScene(cairo_t* cr, const Frame& f, const TraceRecording& rec, const Ren
     entry(nullptr, "ring: target");
     entry(nullptr, "*: right touch");
     entry(nullptr, "x: wrong touch");
-    entry(nullptr, "dot: collision");
+    entry(nullptr, "small ring: collision");
 }
 
 /// The lights where they are after `stepCount` steps, the places they left (faded, with a dashed move line)
@@ -180,8 +180,11 @@ void drawLights(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::siz
     }
 }
 
-/// The trajectory of the first `stepCount` steps, each segment in its driving layer's colour, and the markers.
-void drawTrail(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::size_t stepCount)
+/// The trajectory of the first `stepCount` steps, each segment in its driving layer's colour, with a tick and
+/// the step number every `kTickSteps` steps (time along the path).
+constexpr std::size_t kTickSteps = 50;
+
+void drawPath(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::size_t stepCount)
 {
     cairo_set_line_width(cr, std::max(1.0, f.size / 250.0));
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
@@ -194,16 +197,36 @@ void drawTrail(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::size
         cairo_stroke(cr);
         previous = step.pose;
     }
+    const double tick = std::max(1.5, f.size / 300.0);
+    for (std::size_t s = kTickSteps; s <= stepCount; s += kTickSteps) {
+        const sim::Pose& pose = rec.steps[s - 1].pose;
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, f.x(pose.x), f.y(pose.y), tick, 0.0, 2.0 * M_PI);
+        cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+        cairo_fill(cr);
+        drawText(cr, f.x(pose.x) + 1.5 * tick, f.y(pose.y) - 1.5 * tick, 0.018 * f.size, std::to_string(s),
+                 {0.25, 0.25, 0.25});
+    }
+}
+
+/// Touches and collisions of the first `stepCount` steps where they happened, drawn last so that the robot
+/// disc never hides them (a robot stuck against an obstacle sits on its collision mark).
+void drawMarkers(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::size_t stepCount)
+{
     const double mark = std::max(3.0, f.size / 120.0);
     for (std::size_t s = 0; s < stepCount; ++s) {
         const TraceStep& step = rec.steps[s];
         const double x = f.x(step.pose.x);
         const double y = f.y(step.pose.y);
-        if (step.events.newCollision) {
+        if (step.events.newCollision) {  // a black ring with a white halo: visible on the yellow disc too
             cairo_new_sub_path(cr);
-            cairo_arc(cr, x, y, mark * 0.45, 0.0, 2.0 * M_PI);
+            cairo_arc(cr, x, y, mark * 0.55, 0.0, 2.0 * M_PI);
+            cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
+            cairo_set_line_width(cr, std::max(2.5, f.size / 160.0));
+            cairo_stroke_preserve(cr);
             cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
-            cairo_fill(cr);
+            cairo_set_line_width(cr, std::max(1.2, f.size / 400.0));
+            cairo_stroke(cr);
         }
         if (!step.events.touched) continue;
         const Colour c = kLightColours[static_cast<int>(step.events.touchedLight)];
@@ -242,16 +265,29 @@ void drawRobot(cairo_t* cr, const Frame& f, const sim::Pose& pose, double radius
     cairo_stroke(cr);
 }
 
+/// The step counter and the driving layer of an animation frame, on the right of the title band.
+void drawCounter(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::size_t stepCount)
+{
+    const int layer = stepCount == 0 ? (rec.steps.empty() ? 0 : rec.steps[0].drivingLayer)
+                                     : rec.steps[stepCount - 1].drivingLayer;
+    char text[160];
+    std::snprintf(text, sizeof text, "step %zu/%zu  driving: %s", stepCount, rec.steps.size(),
+                  rec.layerNames.empty() ? "-" : rec.layerNames[static_cast<std::size_t>(layer)].c_str());
+    drawText(cr, 0.03 * f.size, 0.068 * f.size, 0.024 * f.size, text, layerColour(layer));
+}
+
 void drawPicture(cairo_t* cr, const TraceRecording& rec, const RenderSettings& settings, std::size_t stepCount,
                  bool animated)
 {
     const Frame f(rec.world, settings.size);
     drawScene(cr, f, rec, settings);
     drawLights(cr, f, rec, stepCount);
-    drawTrail(cr, f, rec, stepCount);
+    drawPath(cr, f, rec, stepCount);
     if (!animated) drawRobot(cr, f, rec.start, rec.world.robotRadius, false);
     const sim::Pose& now = stepCount == 0 ? rec.start : rec.steps[stepCount - 1].pose;
     drawRobot(cr, f, now, rec.world.robotRadius, true);
+    drawMarkers(cr, f, rec, stepCount);
+    if (animated) drawCounter(cr, f, rec, stepCount);
 }
 
 cairo_status_t appendBytes(void* closure, const unsigned char* data, unsigned int length)
@@ -325,6 +361,9 @@ GifByteType paletteIndex(std::uint32_t pixel)
                                     level(pixel & 0xff));
 }
 
+/// The palette entry used as "unchanged" in sub-rectangle frames: a padding grey that paletteIndex never returns.
+constexpr GifByteType kTransparent = 255;
+
 int appendGifBytes(GifFileType* gif, const GifByteType* data, int length)
 {
     static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(data), static_cast<std::size_t>(length));
@@ -361,25 +400,55 @@ public:
     GifWriter(const GifWriter&) = delete;
     GifWriter& operator=(const GifWriter&) = delete;
 
+    /// Adds a frame. Only the rectangle of pixels that differ from the previous frame is written, and inside it
+    /// the unchanged pixels are transparent (kTransparent, an entry paletteIndex never produces), so a frame in
+    /// which only the robot moved costs a few hundred bytes instead of the whole picture.
     void addFrame(cairo_surface_t* surface, int delayCentiseconds)
     {
         cairo_surface_flush(surface);
+        const unsigned char* data = cairo_image_surface_get_data(surface);
+        const int stride = cairo_image_surface_get_stride(surface);
+        const std::size_t n = static_cast<std::size_t>(m_size);
+        m_current.resize(n * n);
+        for (int y = 0; y < m_size; ++y) {
+            const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+            for (int x = 0; x < m_size; ++x)
+                m_current[static_cast<std::size_t>(y) * n + static_cast<std::size_t>(x)] = paletteIndex(row[x]);
+        }
+        // The changed rectangle [x0, x1) x [y0, y1); the whole picture for the first frame.
+        int x0 = 0, y0 = 0, x1 = m_size, y1 = m_size;
+        const bool first = m_previous.empty();
+        if (!first) {
+            x0 = m_size, y0 = m_size, x1 = 0, y1 = 0;
+            for (int y = 0; y < m_size; ++y)
+                for (int x = 0; x < m_size; ++x) {
+                    const std::size_t i = static_cast<std::size_t>(y) * n + static_cast<std::size_t>(x);
+                    if (m_current[i] == m_previous[i]) continue;
+                    x0 = std::min(x0, x);
+                    x1 = std::max(x1, x + 1);
+                    y0 = std::min(y0, y);
+                    y1 = std::max(y1, y + 1);
+                }
+            if (x1 <= x0) x0 = 0, y0 = 0, x1 = 1, y1 = 1;  // nothing changed: one transparent pixel holds the delay
+        }
         GraphicsControlBlock control{};
         control.DisposalMode = DISPOSE_DO_NOT;
         control.DelayTime = delayCentiseconds;
-        control.TransparentColor = NO_TRANSPARENT_COLOR;
+        control.TransparentColor = first ? NO_TRANSPARENT_COLOR : kTransparent;
         GifByteType extension[4];
         EGifGCBToExtension(&control, extension);
         if (EGifPutExtension(m_gif, GRAPHICS_EXT_FUNC_CODE, 4, extension) == GIF_ERROR ||
-            EGifPutImageDesc(m_gif, 0, 0, m_size, m_size, false, nullptr) == GIF_ERROR)
+            EGifPutImageDesc(m_gif, x0, y0, x1 - x0, y1 - y0, false, nullptr) == GIF_ERROR)
             fail(m_gif->Error);
-        const unsigned char* data = cairo_image_surface_get_data(surface);
-        const int stride = cairo_image_surface_get_stride(surface);
-        for (int y = 0; y < m_size; ++y) {
-            const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-            for (int x = 0; x < m_size; ++x) m_line[static_cast<std::size_t>(x)] = paletteIndex(row[x]);
-            if (EGifPutLine(m_gif, m_line.data(), m_size) == GIF_ERROR) fail(m_gif->Error);
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * n + static_cast<std::size_t>(x);
+                m_line[static_cast<std::size_t>(x - x0)] =
+                    !first && m_current[i] == m_previous[i] ? kTransparent : m_current[i];
+            }
+            if (EGifPutLine(m_gif, m_line.data(), x1 - x0) == GIF_ERROR) fail(m_gif->Error);
         }
+        m_previous.swap(m_current);
     }
 
     void close()
@@ -400,6 +469,8 @@ private:
     int m_size;
     std::string m_path;
     std::vector<GifByteType> m_line;
+    std::vector<GifByteType> m_previous;  ///< palette indices of the picture shown so far (empty: no frame yet)
+    std::vector<GifByteType> m_current;
 };
 
 std::string renderGif(const TraceRecording& rec, const RenderSettings& settings, const std::string& path)

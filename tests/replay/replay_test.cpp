@@ -340,6 +340,36 @@ TEST_F(ReplayTest, GifIsAnimatedAtTheRequestedSize)
     DGifCloseFile(file, &error);
 }
 
+TEST_F(ReplayTest, GifFramesAreTheChangedRectangleOnly)
+{
+    // After the first (whole) frame, each frame covers only what changed: the robot's neighbourhood, the trail
+    // and the step counter, with unchanged pixels transparent.
+    const std::string gif = path("trial.gif");
+    const Result r = replay(quote(std::string(ASSETS_DIR) + "/controllers/layered-seed1-run0.json") + " --render " + quote(gif));
+    ASSERT_EQ(r.status, 0) << r.err;
+    int error = 0;
+    GifFileType* file = DGifOpenFileName(gif.c_str(), &error);
+    ASSERT_NE(file, nullptr) << GifErrorString(error);
+    ASSERT_EQ(DGifSlurp(file), GIF_OK) << GifErrorString(file->Error);
+    ASSERT_EQ(file->ImageCount, 201);
+    EXPECT_EQ(file->SavedImages[0].ImageDesc.Width, 600);
+    EXPECT_EQ(file->SavedImages[0].ImageDesc.Height, 600);
+    long pixels = 0;
+    for (int i = 1; i < file->ImageCount; ++i) {
+        const GifImageDesc& d = file->SavedImages[i].ImageDesc;
+        EXPECT_LE(d.Left + d.Width, 600);
+        EXPECT_LE(d.Top + d.Height, 600);
+        pixels += static_cast<long>(d.Width) * d.Height;
+        GraphicsControlBlock control{};
+        ASSERT_EQ(DGifSavedExtensionToGCB(file, i, &control), GIF_OK);
+        EXPECT_EQ(control.TransparentColor, 255);
+    }
+    EXPECT_LT(pixels, 200L * 600 * 600 / 2);  // well under half of 200 whole frames
+    DGifCloseFile(file, &error);
+    // 2.5 MB when every frame was the whole picture; about 0.11 MB now.
+    EXPECT_LT(read(gif).size(), 300000u);
+}
+
 // ---- bad input: exit 2, one line naming the culprit, no partial file ---------------------------
 
 TEST_F(ReplayTest, MissingFile)
