@@ -50,6 +50,7 @@ void TraceRecorder::onStart(const sim::World& world)
     m_recording.start = world.pose();
     m_recording.startLights = {world.light(sim::LightId::A), world.light(sim::LightId::B)};
     m_recording.steps.clear();
+    m_recording.weights.clear();
 }
 
 void TraceRecorder::onStep(const evolution::StepView& view)
@@ -65,7 +66,18 @@ void TraceRecorder::onStep(const evolution::StepView& view)
     const std::vector<controller::Network>& networks = m_controller->networks();
     for (std::size_t k = 0; k < networks.size(); ++k) {
         const controller::NetworkState& state = view.state->layers[k];
+        const int inputs = networks[k].shape().inputs;
+        step.layerInputs.emplace_back(state.input.data(), state.input.data() + inputs);
+        step.layerHidden.emplace_back(state.hidden.data(), state.hidden.data() + state.hidden.size());
         step.layerOutputs.emplace_back(state.output.data(), state.output.data() + state.output.size());
+        std::vector<double> plastic;
+        for (const controller::PlasticSynapse& p : networks[k].first().plastic) plastic.push_back(state.firstEff(p.index));
+        for (const controller::PlasticSynapse& p : networks[k].second().plastic) plastic.push_back(state.secondEff(p.index));
+        step.plasticWeights.push_back(std::move(plastic));
+        if (m_recording.weights.size() == k) {
+            m_recording.weights.push_back({std::vector<double>(state.firstEff.data(), state.firstEff.data() + state.firstEff.size()),
+                                           std::vector<double>(state.secondEff.data(), state.secondEff.data() + state.secondEff.size())});
+        }
         double sum = 0.0;
         int count = 0;
         addPlastic(networks[k].first(), state.firstW, sum, count);

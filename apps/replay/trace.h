@@ -22,7 +22,12 @@ struct TraceStep {
     double right = 0.0;
     int drivingLayer = 0;
     std::array<double, controller::kExternalInputCount> external{};  ///< the inputs the controller read
+    std::vector<std::vector<double>> layerInputs;                     ///< per layer, its inputs (no bias) as it read them
+    std::vector<std::vector<double>> layerHidden;                     ///< per layer, its hidden activations (may be empty)
     std::vector<std::vector<double>> layerOutputs;                    ///< per layer, its output activations
+    /// Per layer, the effective weight (fixed part + sign * scale * w) of every plastic synapse after the step, in
+    /// the order of Network::first().plastic then Network::second().plastic.
+    std::vector<std::vector<double>> plasticWeights;
     std::vector<std::optional<double>> meanPlasticWeight;            ///< per layer; empty if it has no plastic synapse
     int rightTouches = 0;
     int wrongTouches = 0;
@@ -41,6 +46,9 @@ struct TraceRecording {
     std::vector<std::string> layerNames;
     std::vector<int> layerOutputCounts;
     std::vector<TraceStep> steps;
+    /// Per layer, the effective weight matrices {first, second} after step 1 (column-major, rows = target units;
+    /// `second` empty without a hidden layer): the fixed synapses' weights, which never change.
+    std::vector<std::array<std::vector<double>, 2>> weights;
 };
 
 /// Records a trial through runTrial's observer hook. `ctrl` must outlive the recorder; it tells which synapses

@@ -1,0 +1,81 @@
+// apps/report/main.cpp: `report DIR [DIR...] [-o FILE]` writes one self-contained HTML page (report/page.h):
+// a folder's manifest, fitness curves, tables and animated replays; several folders compared.
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/program_options.hpp>
+
+#include "common/error.h"
+#include "report/page.h"
+
+namespace {
+
+namespace po = boost::program_options;
+
+const char* kUsage =
+    "usage: report DIR [DIR...] [-o FILE] [--trials N] [--controller FILE]... [--reference-trials N] [--threads N]\n"
+    "  writes one self-contained HTML file (no network access when opened) for evolve output folders:\n"
+    "  manifest, fitness curves per stage with chance and ceiling lines, summary and re-tests, animated replays\n"
+    "  of every run's final best; with several folders, their curves overlaid and rank tests against the first.\n"
+    "  Default FILE: DIR/report.html for one folder, report.html for several.\n";
+
+int run(int argc, const char* const* argv)
+{
+    std::vector<std::string> dirs;
+    std::string out;
+    report::ReportOptions options;
+    options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    po::options_description flags("report");
+    flags.add_options()
+        ("help,h", "this text")
+        ("out,o", po::value<std::string>(&out), "the HTML file to write")
+        ("trials", po::value<int>(&options.trialsPerRun), "replays per run: the final best on its first N trials (default 2)")
+        ("controller", po::value<std::vector<std::string>>(&options.controllers), "also replay this controller file (repeatable)")
+        ("reference-trials", po::value<int>(&options.referenceTrials), "trials per reference for the chance and ceiling lines (default 20; 0: none)")
+        ("threads", po::value<int>(&options.threads), "threads for the reference scores (default: all cores)")
+        ("dir", po::value<std::vector<std::string>>(&dirs), "output folders");
+    po::positional_options_description positional;
+    positional.add("dir", -1);
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        if (vm.count("help")) {
+            std::printf("%s", kUsage);
+            return 0;
+        }
+        po::notify(vm);
+    } catch (const po::error& e) {
+        throw common::Error(e.what());
+    }
+    if (dirs.empty()) throw common::Error("expected at least one evolve output folder (report DIR [DIR...] [-o FILE])");
+    if (options.trialsPerRun < 0 || options.trialsPerRun > 100)
+        throw common::Error("--trials " + std::to_string(options.trialsPerRun) + ": expected 0 to 100");
+    if (options.referenceTrials < 0 || options.referenceTrials > 100000)
+        throw common::Error("--reference-trials " + std::to_string(options.referenceTrials) + ": expected 0 to 100000");
+    if (options.threads < 1 || options.threads > 1024)
+        throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1 to 1024");
+    for (const std::string& dir : dirs)
+        if (!std::filesystem::is_directory(dir)) throw common::Error(dir + ": not a folder (expected an evolve output folder)");
+    if (out.empty()) out = dirs.size() == 1 ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
+    const std::size_t bytes = report::writeReport(dirs, out, options);
+    std::printf("report: %s (%.2f MB)\n", out.c_str(), static_cast<double>(bytes) / 1e6);
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    try {
+        return run(argc, argv);
+    } catch (const common::Error& e) {
+        std::fprintf(stderr, "report: %s\n", e.what());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "report: %s\n", e.what());
+    }
+    return 2;
+}

@@ -1,0 +1,25 @@
+# report: the self-contained HTML report of evolve output folders (apps/report; evolve writes report.html).
+set(LE_REPORT_JS ${CMAKE_CURRENT_SOURCE_DIR}/../assets/report/viewer.js)
+set(LE_REPORT_CSS ${CMAKE_CURRENT_SOURCE_DIR}/../assets/report/viewer.css)
+set(LE_REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
+add_custom_command(
+  OUTPUT ${LE_REPORT_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LE_REPORT_ASSETS_CPP} -DJS=${LE_REPORT_JS} -DCSS=${LE_REPORT_CSS}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${LE_REPORT_JS} ${LE_REPORT_CSS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the report viewer (assets/report/viewer.js, viewer.css)"
+  VERBATIM
+)
+
+add_library(report
+  src/replay_data.cpp
+  src/page.cpp
+  ${LE_REPORT_ASSETS_CPP}
+)
+add_library(report::report ALIAS report)
+target_include_directories(report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(report PUBLIC evolution::evolution)
+le_set_warnings(report)
+# TEMPORARY (until the split lands): the trace recorder from apps/replay.
+target_sources(report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps/replay/trace.cpp)
+target_include_directories(report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/shim)

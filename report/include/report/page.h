@@ -1,0 +1,44 @@
+// report/page.h: the self-contained HTML report of one or more evolve output folders (apps/report, evolve).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace report {
+
+/// What goes into a page besides the folders.
+struct ReportOptions {
+    int trialsPerRun = 2;                 ///< replays per run: the final best on its first N recorded trials (0: none)
+    int referenceTrials = 20;             ///< fresh trials per reference for each stage's chance and ceiling lines
+                                          ///< (0: no lines)
+    std::uint64_t referenceSeed = 1;      ///< reference trial t has seed deriveSeed({referenceSeed, t})
+    int threads = 1;                      ///< threads for the reference scores (results do not depend on it)
+    std::vector<std::string> controllers; ///< further controller files to replay (their first trialsPerRun trials,
+                                          ///< at least one)
+    std::string program = "report";       ///< the writer's name, shown on the page
+    std::string generated;                ///< UTC time of writing, shown on the page (empty: now)
+
+    /// Throws common::Error naming the field (trialsPerRun, referenceTrials and threads in range).
+    void validate() const;
+};
+
+/// The page's data (format "layered-evolution-report", version 1): per folder its manifest, per stage the fitness
+/// curves over runs (best and population mean: mean, min, max per generation), chance and ceiling lines (the
+/// `stationary` and `oracle` references on the stage's task, scored like the stage's fitness), the summary
+/// metrics, every run's final best and re-tests; with several folders a comparison (per stage and metric,
+/// Mann-Whitney U of each folder against the first, Wilcoxon signed-rank against the chance level); and the
+/// replays, exact re-runs of each run's final best (run-NNN/best.json) recorded step by step.
+/// Throws common::Error naming the folder or file (not a finished evolve folder, a malformed file).
+nlohmann::json reportData(const std::vector<std::string>& dirs, const ReportOptions& options);
+
+/// The whole HTML file: a Content-Security-Policy that forbids every network fetch, the style, the data as
+/// JSON (every '<' escaped) and the viewer script (assets/report/viewer.js), all inline.
+std::string reportHtml(const nlohmann::json& data);
+
+/// reportData + reportHtml, written to `path` atomically. Returns the file's size in bytes.
+std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options);
+
+} // namespace report

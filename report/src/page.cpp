@@ -1,0 +1,401 @@
+// report/page.cpp: reading output folders into the page's data, the comparison, and the HTML around it.
+#include "report/page.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "controller/layered_controller.h"
+#include "evolution/atomic_file.h"
+#include "evolution/experiment.h"
+#include "evolution/json_io.h"
+#include "evolution/output_folder.h"
+#include "evolution/reference_controllers.h"
+#include "evolution/reproduction.h"
+#include "evolution/statistics.h"
+#include "evolution/study_folder.h"
+#include "evolution/task.h"
+#include "evolution/trace.h"
+#include "report/replay_data.h"
+#include "report_assets.h"
+
+namespace report {
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string fixed(double v, int digits)
+{
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", digits, v);
+    return text;
+}
+
+std::string taskText(const evolution::TaskConfig& task)
+{
+    return std::string(evolution::toString(task.kind)) + ", " + std::to_string(task.obstacles) + " obstacles, " +
+           std::to_string(task.steps) + " steps";
+}
+
+std::string joined(const std::vector<std::string>& words)
+{
+    std::string text;
+    for (const std::string& w : words) text += (text.empty() ? "" : " ") + w;
+    return text;
+}
+
+/// Per generation: mean, min and max over runs of `column` of `stage` (runs shorter than the first are skipped
+/// where they have no row).
+json curve(const evolution::StudyFolder& folder, int stage, double evolution::GenerationRow::*column)
+{
+    std::vector<std::vector<double>> perGeneration;
+    for (const std::vector<evolution::GenerationRow>& rows : folder.runs) {
+        for (const evolution::GenerationRow& row : rows) {
+            if (row.stage != stage || row.generation < 0) continue;
+            const std::size_t g = static_cast<std::size_t>(row.generation);
+            if (perGeneration.size() <= g) perGeneration.resize(g + 1);
+            perGeneration[g].push_back(row.*column);
+        }
+    }
+    json mean = json::array(), min = json::array(), max = json::array();
+    for (const std::vector<double>& values : perGeneration) {
+        const evolution::Summary s = evolution::summarize(values);
+        mean.push_back(number(s.mean));
+        min.push_back(number(s.min));
+        max.push_back(number(s.max));
+    }
+    return {{"mean", mean}, {"min", min}, {"max", max}};
+}
+
+/// The score a reference gets on the stage's task, aggregated like the stage's fitness.
+double referenceScore(const std::string& name, const evolution::ExperimentConfig& experiment,
+                      const evolution::StageConfig& stage, const ReportOptions& options)
+{
+    const evolution::ReferenceController reference = evolution::referenceController(name);
+    const evolution::TrialScore score =
+        evolution::scoreReference(reference, experiment.plasticity, evolution::stageContext(experiment, stage.task),
+                                  options.referenceTrials, options.referenceSeed, options.threads);
+    return experiment.ga.aggregation == evolution::Aggregation::Min ? score.worstOf5Mean : score.mean;
+}
+
+const evolution::SummaryMetric* findMetric(const evolution::StudyFolder& folder, int stage, const std::string& name)
+{
+    if (stage < 0 || static_cast<std::size_t>(stage) >= folder.metrics.size()) return nullptr;
+    for (const evolution::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(stage)])
+        if (m.name == name) return &m;
+    return nullptr;
+}
+
+bool endsWith(const std::string& text, const std::string& suffix)
+{
+    return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+json summaryRow(const std::string& name, const std::vector<double>& values)
+{
+    std::vector<double> finite;
+    for (double v : values)
+        if (std::isfinite(v)) finite.push_back(v);
+    const evolution::Summary s = evolution::summarize(finite);
+    return {{"metric", name}, {"n", s.n}, {"mean", number(s.mean)}, {"median", number(s.median)},
+            {"min", number(s.min)}, {"max", number(s.max)}, {"iqr", number(s.q3 - s.q1)}};
+}
+
+/// The controller file a run's replays use: best.json, or the last stage's best if best.json is missing.
+std::string finalBestFile(const std::string& runDir, int stages)
+{
+    const fs::path best = fs::path(runDir) / "best.json";
+    if (fs::exists(best)) return best.string();
+    for (int k = stages - 1; k >= 0; --k) {
+        const fs::path stage = fs::path(runDir) / ("stage-" + std::to_string(k) + "-best.json");
+        if (fs::exists(stage)) return stage.string();
+    }
+    return {};
+}
+
+/// Replays of one controller file: trials 0..count-1 of its recorded trial seeds, each an exact re-run.
+void addReplays(const std::string& path, int folder, int run, const std::string& prefix, int count, json& replays,
+                json* ids)
+{
+    const evolution::ControllerFile file = evolution::loadController(path);
+    evolution::TrialContext context;
+    context.task = file.task;
+    if (!file.experiment.is_null())
+        context = evolution::stageContext(evolution::experimentFromJson(file.experiment, path + ": experiment"), file.task);
+    controller::Controller ctrl = [&] {
+        try {
+            return controller::Controller::build(file.layout, file.genome, file.plasticity);
+        } catch (const common::Error& e) {
+            common::rethrowWithContext(path, e);
+        }
+    }();
+    const int trials = std::min(count, static_cast<int>(file.trialSeeds.size()));
+    for (int t = 0; t < trials; ++t) {
+        const std::uint64_t seed = file.trialSeeds[static_cast<std::size_t>(t)];
+        evolution::TraceRecorder recorder(ctrl);
+        const evolution::TrialResult result = evolution::runTrial(ctrl, context, seed, &recorder);
+        ReplayInfo info;
+        info.folder = folder;
+        info.run = run;
+        info.trial = t;
+        info.seed = seed;
+        info.fitness = result.fitness;
+        const char target = result.target == sim::LightId::A ? 'A' : 'B';
+        info.label = prefix + "trial " + std::to_string(t) + " (" + evolution::toString(file.task.kind) +
+                     ", target " + target + ", fitness " + fixed(result.fitness, 3) + ")";
+        json replay = replayJson(recorder.recording(), ctrl, info);
+        // Exact: the recorded trial's fitness, bit for bit (both NaN counts as equal).
+        if (static_cast<std::size_t>(t) < file.trials.size()) {
+            const double recorded = file.trials[static_cast<std::size_t>(t)].fitness;
+            replay["reproduced"] = recorded == result.fitness || (std::isnan(recorded) && std::isnan(result.fitness));
+        }
+        replay["source"] = path;
+        if (ids) ids->push_back(replays.size());
+        replays.push_back(std::move(replay));
+    }
+}
+
+struct LoadedFolder {
+    evolution::StudyFolder study;
+    std::vector<double> chance;  ///< per stage; NaN without reference lines
+};
+
+json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& options, json& replays)
+{
+    const evolution::StudyFolder& folder = loaded.study;
+    const evolution::ExperimentConfig& experiment = folder.experiment;
+    const evolution::Manifest& manifest = folder.manifest;
+    json f;
+    f["dir"] = folder.dir;
+    f["label"] = experiment.name + (experiment.id.empty() ? "" : " (" + experiment.id + ")");
+    json runSeeds = json::array();
+    for (std::uint64_t seed : manifest.runSeeds) runSeeds.push_back(std::to_string(seed));
+    json resumes = json::array();
+    for (const json& r : manifest.resumes) {
+        std::vector<std::string> command;
+        if (r.contains("commandLine") && r.at("commandLine").is_array())
+            for (const json& word : r.at("commandLine"))
+                if (word.is_string()) command.push_back(word.get<std::string>());
+        resumes.push_back({{"time", r.value("time", std::string())}, {"command", joined(command)}});
+    }
+    f["manifest"] = {{"experiment", experiment.name},       {"id", experiment.id},
+                     {"paperSection", experiment.paperSection}, {"description", experiment.description},
+                     {"jobSeed", std::to_string(experiment.seed)}, {"runSeeds", runSeeds},
+                     {"commit", manifest.gitCommit},        {"version", manifest.version},
+                     {"command", joined(manifest.commandLine)}, {"startTime", manifest.startTime},
+                     {"endTime", manifest.endTime},         {"resumes", resumes}};
+    json stages = json::array();
+    for (int k = 0; k < static_cast<int>(experiment.stages.size()); ++k) {
+        const evolution::StageConfig& stage = experiment.stages[static_cast<std::size_t>(k)];
+        json s;
+        s["name"] = stage.name;
+        s["task"] = taskText(stage.task);
+        s["generations"] = stage.generations;
+        s["curves"] = {{"best", curve(folder, k, &evolution::GenerationRow::best)},
+                       {"mean", curve(folder, k, &evolution::GenerationRow::mean)}};
+        json lines = json::array();
+        if (options.referenceTrials > 0) {
+            const std::string how = experiment.ga.aggregation == evolution::Aggregation::Min ? "worst-of-5" : "mean";
+            lines.push_back({{"label", "chance (stationary, " + how + ")"}, {"value", number(loaded.chance[static_cast<std::size_t>(k)])}});
+            lines.push_back({{"label", "ceiling (oracle, " + how + ")"}, {"value", number(referenceScore("oracle", experiment, stage, options))}});
+        }
+        s["lines"] = std::move(lines);
+        json summary = json::array();
+        if (static_cast<std::size_t>(k) < folder.metrics.size())
+            for (const evolution::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(k)])
+                if (!endsWith(m.name, ".trials") && m.name != "generations") summary.push_back(summaryRow(m.name, m.perRun));
+        s["summary"] = std::move(summary);
+        stages.push_back(std::move(s));
+    }
+    f["stages"] = std::move(stages);
+
+    json runs = json::array();
+    const int stageCount = static_cast<int>(experiment.stages.size());
+    for (std::size_t r = 0; r < manifest.runSeeds.size(); ++r) {
+        json run;
+        run["run"] = r;
+        run["seed"] = std::to_string(manifest.runSeeds[r]);
+        json stageBest = json::array();
+        for (int k = 0; k < stageCount; ++k) {
+            const evolution::SummaryMetric* m = findMetric(folder, k, "best_fitness");
+            stageBest.push_back(m && r < m->perRun.size() ? number(m->perRun[r]) : json(nullptr));
+        }
+        run["stageBest"] = std::move(stageBest);
+        json retests = json::array();
+        const int last = stageCount - 1;
+        for (const evolution::Retest& retest : experiment.stages[static_cast<std::size_t>(last)].retests) {
+            const evolution::SummaryMetric* mean = findMetric(folder, last, "retest." + retest.name + ".mean");
+            if (!mean || r >= mean->perRun.size()) continue;
+            retests.push_back({{"name", retest.name}, {"mean", number(mean->perRun[r])}, {"trials", retest.trials}});
+        }
+        run["retests"] = std::move(retests);
+        json ids = json::array();
+        char runDir[32];
+        std::snprintf(runDir, sizeof runDir, "run-%03zu", r);
+        const std::string file = finalBestFile((fs::path(folder.dir) / runDir).string(), stageCount);
+        if (!file.empty() && options.trialsPerRun > 0) {
+            const std::string prefix = "folder " + std::to_string(index + 1) + " " + experiment.name + ", run " +
+                                       std::to_string(r) + ", final best, ";
+            addReplays(file, index, static_cast<int>(r), prefix, options.trialsPerRun, replays, &ids);
+        }
+        run["replays"] = std::move(ids);
+        runs.push_back(std::move(run));
+    }
+    f["runs"] = std::move(runs);
+    return f;
+}
+
+/// Per stage (present in every folder) and metric (best fitness, final mean, every re-test mean present in
+/// every folder): each folder's summary, Mann-Whitney U against the first folder, Wilcoxon against chance.
+json comparisonJson(const std::vector<LoadedFolder>& folders)
+{
+    json rows = json::array();
+    std::size_t stages = std::numeric_limits<std::size_t>::max();
+    for (const LoadedFolder& f : folders) stages = std::min(stages, f.study.metrics.size());
+    for (std::size_t k = 0; k < stages; ++k) {
+        std::vector<std::string> names;
+        for (const evolution::SummaryMetric& m : folders[0].study.metrics[k]) {
+            const bool wanted = m.name == "best_fitness" || m.name == "final_mean" ||
+                                (m.name.rfind("retest.", 0) == 0 && endsWith(m.name, ".mean"));
+            if (!wanted) continue;
+            bool everywhere = true;
+            for (const LoadedFolder& f : folders) everywhere = everywhere && findMetric(f.study, static_cast<int>(k), m.name);
+            if (everywhere) names.push_back(m.name);
+        }
+        for (const std::string& name : names) {
+            json row;
+            row["stage"] = k;
+            row["stageName"] = folders[0].study.experiment.stages[k].name;
+            row["metric"] = name;
+            json cells = json::array();
+            std::vector<double> first;
+            for (std::size_t i = 0; i < folders.size(); ++i) {
+                std::vector<double> values;
+                for (double v : findMetric(folders[i].study, static_cast<int>(k), name)->perRun)
+                    if (std::isfinite(v)) values.push_back(v);
+                if (i == 0) first = values;
+                json cell = summaryRow(name, values);
+                cell["folder"] = i;
+                if (i > 0 && !values.empty() && !first.empty()) {
+                    const evolution::TestResult test = evolution::mannWhitneyU(values, first);
+                    cell["u"] = test.statistic;
+                    cell["p"] = number(test.pValue);
+                }
+                const double chance = k < folders[i].chance.size() ? folders[i].chance[k] : std::nan("");
+                if (std::isfinite(chance) && !values.empty()) cell["wilcoxonP"] = number(evolution::wilcoxonSignedRank(values, chance).pValue);
+                cells.push_back(std::move(cell));
+            }
+            row["folders"] = std::move(cells);
+            rows.push_back(std::move(row));
+        }
+    }
+    return {{"rows", rows},
+            {"note", "Mann-Whitney U (two-sided) compares each folder's runs with the first folder's; U counts the "
+                     "pairs in which this folder's run is higher. The Wilcoxon signed-rank test (two-sided) compares "
+                     "a folder's runs with its stage's chance level (the stationary robot), when the page has one. "
+                     "p < 0.05 in bold; no correction for multiple tests."}};
+}
+
+std::string htmlEscape(const std::string& text)
+{
+    std::string out;
+    for (char c : text) {
+        switch (c) {
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '&': out += "&amp;"; break;
+        case '"': out += "&quot;"; break;
+        default: out += c;
+        }
+    }
+    return out;
+}
+
+} // namespace
+
+void ReportOptions::validate() const
+{
+    if (trialsPerRun < 0 || trialsPerRun > 100)
+        throw common::Error("trialsPerRun: expected 0 to 100, got " + std::to_string(trialsPerRun));
+    if (referenceTrials < 0 || referenceTrials > 100000)
+        throw common::Error("referenceTrials: expected 0 to 100000, got " + std::to_string(referenceTrials));
+    if (threads < 1) throw common::Error("threads: expected at least 1, got " + std::to_string(threads));
+}
+
+json reportData(const std::vector<std::string>& dirs, const ReportOptions& options)
+{
+    options.validate();
+    if (dirs.empty()) throw common::Error("no output folder given");
+    std::vector<LoadedFolder> folders;
+    for (const std::string& dir : dirs) {
+        LoadedFolder loaded{evolution::loadStudyFolder(dir), {}};
+        for (const evolution::StageConfig& stage : loaded.study.experiment.stages)
+            loaded.chance.push_back(options.referenceTrials > 0
+                                        ? referenceScore("stationary", loaded.study.experiment, stage, options)
+                                        : std::nan(""));
+        folders.push_back(std::move(loaded));
+    }
+    json data;
+    data["format"] = "layered-evolution-report";
+    data["version"] = 1;
+    data["program"] = options.program;
+    data["generated"] = options.generated.empty() ? evolution::utcTimestamp(std::chrono::system_clock::now())
+                                                  : options.generated;
+    std::string title;
+    for (const LoadedFolder& f : folders)
+        title += (title.empty() ? "" : " vs ") + f.study.experiment.name +
+                 (f.study.experiment.id.empty() ? "" : " (" + f.study.experiment.id + ")");
+    data["title"] = (folders.size() > 1 ? "Comparison: " : "Report: ") + title;
+    json replays = json::array();
+    json list = json::array();
+    for (std::size_t i = 0; i < folders.size(); ++i) list.push_back(folderJson(folders[i], static_cast<int>(i), options, replays));
+    data["folders"] = std::move(list);
+    data["comparison"] = folders.size() > 1 ? comparisonJson(folders) : json(nullptr);
+    for (const std::string& path : options.controllers)
+        addReplays(path, -1, -1, fs::path(path).filename().string() + ", ", std::max(1, options.trialsPerRun), replays,
+                   nullptr);
+    data["replays"] = std::move(replays);
+    return data;
+}
+
+std::string reportHtml(const json& data)
+{
+    // '<' never appears raw in the JSON, so the data cannot close its <script> element.
+    std::string text = data.dump();
+    std::string escaped;
+    escaped.reserve(text.size());
+    for (char c : text) {
+        if (c == '<') escaped += "\\u003c";
+        else escaped += c;
+    }
+    std::string html;
+    html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+    // No fetch of any kind: every resource is inline, and anything else is a CSP violation in the console.
+    html += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
+            "style-src 'unsafe-inline'; img-src data:\">\n";
+    html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+    html += "<title>" + htmlEscape(data.value("title", std::string("report"))) + "</title>\n";
+    html += "<style>\n" + std::string(detail::viewerCss()) + "</style>\n</head>\n<body>\n";
+    html += "<noscript><p>This report draws its charts and replays with JavaScript; the data are in the "
+            "&lt;script id=\"le-data\"&gt; element of this file.</p></noscript>\n";
+    html += "<script type=\"application/json\" id=\"le-data\">" + escaped + "</script>\n";
+    html += "<script>\n" + std::string(detail::viewerJs()) + "</script>\n</body>\n</html>\n";
+    return html;
+}
+
+std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options)
+{
+    const std::string html = reportHtml(reportData(dirs, options));
+    evolution::writeFileAtomic(path, html);
+    return html.size();
+}
+
+} // namespace report
