@@ -18,7 +18,7 @@ add_executable(evolve
   options.cpp
 )
 target_include_directories(evolve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(evolve PRIVATE evolution::evolution Boost::program_options)
+target_link_libraries(evolve PRIVATE evolution::evolution report::report Boost::program_options)
 if(LE_WITH_MPI)
   # Under mpirun/srun, the job over the ranks (cluster/); a plain `evolve` never initialises MPI.
   target_sources(evolve PRIVATE mpi_main.cpp)

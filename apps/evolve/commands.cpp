@@ -14,6 +14,7 @@
 #include "evolution/fitness_plot.h"
 #include "evolution/job.h"
 #include "evolution/json_io.h"
+#include "report/page.h"
 #include "version.h"
 
 namespace evolve {
@@ -113,6 +114,15 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
     if (!options.noPlot) {
         const evolution::PlotResult plot = evolution::plotFitness(job.dir);
         std::printf("%s\n", plot.message.c_str());
+    }
+    if (!options.noReport) {
+        report::ReportOptions page;
+        page.program = std::string("evolve ") + build_info::kProgramVersion;
+        page.threads = std::max(1, job.manifest.threads);
+        const std::string path = (std::filesystem::path(job.dir) / "report.html").string();
+        const std::size_t bytes = report::writeReport({job.dir}, path, page);
+        std::printf("report: %s (%.2f MB; open it in any browser, it needs no network)\n", path.c_str(),
+                    static_cast<double>(bytes) / 1e6);
     }
     std::printf("results: %s\n", job.dir.c_str());
     return 0;

@@ -66,7 +66,8 @@ Options parseOptions(int argc, char** argv)
         ("force", "overwrite an existing output folder")
         ("dry-run", "print the resolved configuration as JSON and exit")
         ("quiet", "print only errors and the final summary")
-        ("no-plot", "do not draw the figures at the end");
+        ("no-plot", "do not draw the figures at the end")
+        ("no-report", "do not write report.html (the HTML report) at the end");
     po::options_description hidden;
     std::string kill;
     hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations),
@@ -89,6 +90,7 @@ Options parseOptions(int argc, char** argv)
     options.quiet = vm.count("quiet") > 0;
     options.force = vm.count("force") > 0;
     options.noPlot = vm.count("no-plot") > 0;
+    options.noReport = vm.count("no-report") > 0;
     copyIfGiven(vm, "runs", options.runs);
     copyIfGiven(vm, "seed", options.seed);
     copyIfGiven(vm, "generations", options.generations);
@@ -125,12 +127,12 @@ Options parseOptions(int argc, char** argv)
     if (!options.resume.empty()) {
         // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
         for (const auto& [name, value] : vm) {
-            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" ||
+            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" || name == "no-report" ||
                                  name == "stop-after-generations" || name == "distribute" ||
                                  name == "kill-rank-after-batches";
             if (!allowed && !value.defaulted())
                 throw common::Error("--" + name + " cannot be combined with --resume: the configuration is DIR/manifest.json's "
-                                    "(only --threads, --distribute, --quiet and --no-plot are allowed)");
+                                    "(only --threads, --distribute, --quiet, --no-plot and --no-report are allowed)");
         }
     }
     return options;

@@ -19,6 +19,7 @@ struct Options {
     bool quiet = false;
     bool force = false;
     bool noPlot = false;
+    bool noReport = false;                    ///< --no-report: no report.html at the end
     std::string experiment;                   ///< --experiment NAME (a preset)
     std::string config;                       ///< --config FILE
     std::string out;                          ///< --out DIR

@@ -180,7 +180,7 @@
       html('td', {}, run.seed, r);
       run.stageBest.forEach(function (v) { html('td', {}, fmt(v), r); });
       html('td', { class: 'l' }, run.retests.map(function (x) { return x.name + ' ' + fmt(x.mean) + ' (' + x.trials + ' trials)'; }).join('; '), r);
-      const cell = html('td', { class: 'l' }, null, r);
+      const cell = html('td', { class: 'l' }, run.replays.length ? null : 'none embedded', r);
       run.replays.forEach(function (id) {
         const a = html('a', { class: 'replay-link' }, 'trial ' + data.replays[id].trial, cell);
         a.addEventListener('click', function () { viewer.open(id, 0); document.getElementById('replay').scrollIntoView(); });

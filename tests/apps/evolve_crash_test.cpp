@@ -165,6 +165,19 @@ std::string masked(const fs::path& file)
         return checkpoint.dump(1);
     }
     if (name == "generations.csv") return withoutSeconds(file);
+    if (name == "report.html") {
+        // The page's data without the times and command lines it shows (the manifest's, and when it was written).
+        const std::string text = slurp(file);
+        const std::string open = "<script type=\"application/json\" id=\"le-data\">";
+        const std::size_t begin = text.find(open);
+        if (begin == std::string::npos) return text;
+        const std::size_t end = text.find("</script>", begin);
+        nlohmann::json data = nlohmann::json::parse(text.substr(begin + open.size(), end - begin - open.size()));
+        data.erase("generated");
+        for (nlohmann::json& folder : data["folders"])
+            for (const char* key : {"startTime", "endTime", "resumes", "command"}) folder["manifest"].erase(key);
+        return text.substr(0, begin) + data.dump(1) + text.substr(end);
+    }
     return slurp(file);
 }
 
