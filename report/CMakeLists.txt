@@ -1,4 +1,5 @@
 # report: the self-contained HTML report of evolve output folders (apps/report; evolve writes report.html).
+# Above study/ (it reads finished folders back and uses the rank tests): apps -> report -> study -> storage.
 set(LE_REPORT_JS ${CMAKE_CURRENT_SOURCE_DIR}/../assets/report/viewer.js)
 set(LE_REPORT_CSS ${CMAKE_CURRENT_SOURCE_DIR}/../assets/report/viewer.css)
 set(LE_REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
@@ -18,8 +19,5 @@ add_library(report
 )
 add_library(report::report ALIAS report)
 target_include_directories(report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(report PUBLIC evolution::evolution)
+target_link_libraries(report PUBLIC study::study storage::storage evolution::evolution nlohmann_json::nlohmann_json)
 le_set_warnings(report)
-# TEMPORARY (until the split lands): the trace recorder from apps/replay.
-target_sources(report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps/replay/trace.cpp)
-target_include_directories(report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/shim)

@@ -10,16 +10,17 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "controller/layered_controller.h"
-#include "evolution/atomic_file.h"
 #include "evolution/experiment.h"
-#include "evolution/json_io.h"
-#include "evolution/output_folder.h"
 #include "evolution/reference_controllers.h"
-#include "evolution/reproduction.h"
-#include "evolution/statistics.h"
-#include "evolution/study_folder.h"
+#include "evolution/summary.h"
 #include "evolution/task.h"
 #include "evolution/trace.h"
+#include "storage/atomic_file.h"
+#include "storage/json_io.h"
+#include "storage/output_folder.h"
+#include "study/rank_tests.h"
+#include "study/reproduction.h"
+#include "study/study_folder.h"
 #include "report/replay_data.h"
 #include "report_assets.h"
 
@@ -54,11 +55,11 @@ std::string joined(const std::vector<std::string>& words)
 
 /// Per generation: mean, min and max over runs of `column` of `stage` (runs shorter than the first are skipped
 /// where they have no row).
-json curve(const evolution::StudyFolder& folder, int stage, double evolution::GenerationRow::*column)
+json curve(const study::StudyFolder& folder, int stage, double study::GenerationRow::*column)
 {
     std::vector<std::vector<double>> perGeneration;
-    for (const std::vector<evolution::GenerationRow>& rows : folder.runs) {
-        for (const evolution::GenerationRow& row : rows) {
+    for (const std::vector<study::GenerationRow>& rows : folder.runs) {
+        for (const study::GenerationRow& row : rows) {
             if (row.stage != stage || row.generation < 0) continue;
             const std::size_t g = static_cast<std::size_t>(row.generation);
             if (perGeneration.size() <= g) perGeneration.resize(g + 1);
@@ -80,16 +81,16 @@ double referenceScore(const std::string& name, const evolution::ExperimentConfig
                       const evolution::StageConfig& stage, const ReportOptions& options)
 {
     const evolution::ReferenceController reference = evolution::referenceController(name);
-    const evolution::TrialScore score =
-        evolution::scoreReference(reference, experiment.plasticity, evolution::stageContext(experiment, stage.task),
+    const study::TrialScore score =
+        study::scoreReference(reference, experiment.plasticity, evolution::stageContext(experiment, stage.task),
                                   options.referenceTrials, options.referenceSeed, options.threads);
     return experiment.ga.aggregation == evolution::Aggregation::Min ? score.worstOf5Mean : score.mean;
 }
 
-const evolution::SummaryMetric* findMetric(const evolution::StudyFolder& folder, int stage, const std::string& name)
+const storage::SummaryMetric* findMetric(const study::StudyFolder& folder, int stage, const std::string& name)
 {
     if (stage < 0 || static_cast<std::size_t>(stage) >= folder.metrics.size()) return nullptr;
-    for (const evolution::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(stage)])
+    for (const storage::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(stage)])
         if (m.name == name) return &m;
     return nullptr;
 }
@@ -125,11 +126,11 @@ std::string finalBestFile(const std::string& runDir, int stages)
 void addReplays(const std::string& path, int folder, int run, const std::string& prefix, int count, json& replays,
                 json* ids)
 {
-    const evolution::ControllerFile file = evolution::loadController(path);
+    const storage::ControllerFile file = storage::loadController(path);
     evolution::TrialContext context;
     context.task = file.task;
     if (!file.experiment.is_null())
-        context = evolution::stageContext(evolution::experimentFromJson(file.experiment, path + ": experiment"), file.task);
+        context = evolution::stageContext(storage::experimentFromJson(file.experiment, path + ": experiment"), file.task);
     controller::Controller ctrl = [&] {
         try {
             return controller::Controller::build(file.layout, file.genome, file.plasticity);
@@ -164,15 +165,15 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
 }
 
 struct LoadedFolder {
-    evolution::StudyFolder study;
+    study::StudyFolder study;
     std::vector<double> chance;  ///< per stage; NaN without reference lines
 };
 
 json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& options, json& replays)
 {
-    const evolution::StudyFolder& folder = loaded.study;
+    const study::StudyFolder& folder = loaded.study;
     const evolution::ExperimentConfig& experiment = folder.experiment;
-    const evolution::Manifest& manifest = folder.manifest;
+    const storage::Manifest& manifest = folder.manifest;
     json f;
     f["dir"] = folder.dir;
     f["label"] = experiment.name + (experiment.id.empty() ? "" : " (" + experiment.id + ")");
@@ -199,8 +200,8 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         s["name"] = stage.name;
         s["task"] = taskText(stage.task);
         s["generations"] = stage.generations;
-        s["curves"] = {{"best", curve(folder, k, &evolution::GenerationRow::best)},
-                       {"mean", curve(folder, k, &evolution::GenerationRow::mean)}};
+        s["curves"] = {{"best", curve(folder, k, &study::GenerationRow::best)},
+                       {"mean", curve(folder, k, &study::GenerationRow::mean)}};
         json lines = json::array();
         if (options.referenceTrials > 0) {
             const std::string how = experiment.ga.aggregation == evolution::Aggregation::Min ? "worst-of-5" : "mean";
@@ -210,7 +211,7 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         s["lines"] = std::move(lines);
         json summary = json::array();
         if (static_cast<std::size_t>(k) < folder.metrics.size())
-            for (const evolution::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(k)])
+            for (const storage::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(k)])
                 if (!endsWith(m.name, ".trials") && m.name != "generations") summary.push_back(summaryRow(m.name, m.perRun));
         s["summary"] = std::move(summary);
         stages.push_back(std::move(s));
@@ -225,14 +226,14 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         run["seed"] = std::to_string(manifest.runSeeds[r]);
         json stageBest = json::array();
         for (int k = 0; k < stageCount; ++k) {
-            const evolution::SummaryMetric* m = findMetric(folder, k, "best_fitness");
+            const storage::SummaryMetric* m = findMetric(folder, k, "best_fitness");
             stageBest.push_back(m && r < m->perRun.size() ? number(m->perRun[r]) : json(nullptr));
         }
         run["stageBest"] = std::move(stageBest);
         json retests = json::array();
         const int last = stageCount - 1;
         for (const evolution::Retest& retest : experiment.stages[static_cast<std::size_t>(last)].retests) {
-            const evolution::SummaryMetric* mean = findMetric(folder, last, "retest." + retest.name + ".mean");
+            const storage::SummaryMetric* mean = findMetric(folder, last, "retest." + retest.name + ".mean");
             if (!mean || r >= mean->perRun.size()) continue;
             retests.push_back({{"name", retest.name}, {"mean", number(mean->perRun[r])}, {"trials", retest.trials}});
         }
@@ -262,7 +263,7 @@ json comparisonJson(const std::vector<LoadedFolder>& folders)
     for (const LoadedFolder& f : folders) stages = std::min(stages, f.study.metrics.size());
     for (std::size_t k = 0; k < stages; ++k) {
         std::vector<std::string> names;
-        for (const evolution::SummaryMetric& m : folders[0].study.metrics[k]) {
+        for (const storage::SummaryMetric& m : folders[0].study.metrics[k]) {
             const bool wanted = m.name == "best_fitness" || m.name == "final_mean" ||
                                 (m.name.rfind("retest.", 0) == 0 && endsWith(m.name, ".mean"));
             if (!wanted) continue;
@@ -285,12 +286,12 @@ json comparisonJson(const std::vector<LoadedFolder>& folders)
                 json cell = summaryRow(name, values);
                 cell["folder"] = i;
                 if (i > 0 && !values.empty() && !first.empty()) {
-                    const evolution::TestResult test = evolution::mannWhitneyU(values, first);
+                    const study::TestResult test = study::mannWhitneyU(values, first);
                     cell["u"] = test.statistic;
                     cell["p"] = number(test.pValue);
                 }
                 const double chance = k < folders[i].chance.size() ? folders[i].chance[k] : std::nan("");
-                if (std::isfinite(chance) && !values.empty()) cell["wilcoxonP"] = number(evolution::wilcoxonSignedRank(values, chance).pValue);
+                if (std::isfinite(chance) && !values.empty()) cell["wilcoxonP"] = number(study::wilcoxonSignedRank(values, chance).pValue);
                 cells.push_back(std::move(cell));
             }
             row["folders"] = std::move(cells);
@@ -336,7 +337,7 @@ json reportData(const std::vector<std::string>& dirs, const ReportOptions& optio
     if (dirs.empty()) throw common::Error("no output folder given");
     std::vector<LoadedFolder> folders;
     for (const std::string& dir : dirs) {
-        LoadedFolder loaded{evolution::loadStudyFolder(dir), {}};
+        LoadedFolder loaded{study::loadStudyFolder(dir), {}};
         for (const evolution::StageConfig& stage : loaded.study.experiment.stages)
             loaded.chance.push_back(options.referenceTrials > 0
                                         ? referenceScore("stationary", loaded.study.experiment, stage, options)
@@ -347,7 +348,7 @@ json reportData(const std::vector<std::string>& dirs, const ReportOptions& optio
     data["format"] = "layered-evolution-report";
     data["version"] = 1;
     data["program"] = options.program;
-    data["generated"] = options.generated.empty() ? evolution::utcTimestamp(std::chrono::system_clock::now())
+    data["generated"] = options.generated.empty() ? storage::utcTimestamp(std::chrono::system_clock::now())
                                                   : options.generated;
     std::string title;
     for (const LoadedFolder& f : folders)
@@ -394,7 +395,7 @@ std::string reportHtml(const json& data)
 std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options)
 {
     const std::string html = reportHtml(reportData(dirs, options));
-    evolution::writeFileAtomic(path, html);
+    storage::writeFileAtomic(path, html);
     return html.size();
 }
 

@@ -8,9 +8,6 @@ namespace report {
 
 namespace {
 
-constexpr std::array<const char*, controller::kExternalInputCount> kExternalNames{
-    "light_a", "light_b", "ir_left", "ir_centre", "ir_right", "contact_a", "contact_b", "feedback", "conditional"};
-
 /// v in units of 1/scale, rounded; a non-finite value becomes 0 (the page draws it as 0, never NaN).
 long long quantise(double v, int scale)
 {
@@ -26,17 +23,11 @@ nlohmann::json point(sim::Vec2 p) { return nlohmann::json::array({rounded(p.x), 
 /// The label of one layer input slot: the external input's name or "<layer>.out<k>".
 std::string inputLabel(const controller::ControllerLayout& layout, const controller::InputSource& source)
 {
-    if (source.kind == controller::InputSource::Kind::External) return externalInputName(source.index);
+    if (source.kind == controller::InputSource::Kind::External) return evolution::externalInputName(source.index);
     return layout.layers[static_cast<std::size_t>(source.layer)].name + ".out" + std::to_string(source.index);
 }
 
 } // namespace
-
-const char* externalInputName(int index)
-{
-    if (index < 0 || index >= controller::kExternalInputCount) return "?";
-    return kExternalNames[static_cast<std::size_t>(index)];
-}
 
 nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller::Controller& ctrl,
                           const ReplayInfo& info)
@@ -65,7 +56,7 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
     r["start"] = {rounded(rec.start.x), rounded(rec.start.y), rounded(rec.start.heading)};
     r["startLights"] = {point(rec.startLights[0]), point(rec.startLights[1])};
     json names = json::array();
-    for (int i = 0; i < controller::kExternalInputCount; ++i) names.push_back(externalInputName(i));
+    for (int i = 0; i < controller::kExternalInputCount; ++i) names.push_back(evolution::externalInputName(i));
     r["inputNames"] = std::move(names);
 
     json x = json::array(), y = json::array(), heading = json::array(), left = json::array(), right = json::array();

@@ -33,7 +33,4 @@ constexpr int kPoseScale = 100;
 nlohmann::json replayJson(const evolution::TraceRecording& recording, const controller::Controller& ctrl,
                           const ReplayInfo& info);
 
-/// External input names in controller::ExternalInput order ("light_a", ..., "conditional").
-const char* externalInputName(int index);
-
 } // namespace report
