@@ -17,7 +17,8 @@ namespace {
 namespace po = boost::program_options;
 
 const char* kUsage =
-    "usage: report DIR [DIR...] [-o FILE] [--trials N] [--controller FILE]... [--reference-trials N] [--threads N]\n"
+    "usage: report DIR [DIR...] [-o FILE] [--trials N] [--controller FILE]... [--reference NAME]...\n"
+    "              [--reference-trials N] [--threads N]\n"
     "  writes one self-contained HTML file (no network access when opened) for evolve output folders:\n"
     "  manifest, fitness curves per stage with chance and ceiling lines, summary and re-tests, animated replays\n"
     "  of every run's final best; with several folders, their curves overlaid and rank tests against the first.\n"
@@ -35,6 +36,8 @@ int run(int argc, const char* const* argv)
         ("out,o", po::value<std::string>(&out), "the HTML file to write")
         ("trials", po::value<int>(&options.trialsPerRun), "replays per run: the final best on its first N trials (default 2)")
         ("controller", po::value<std::vector<std::string>>(&options.controllers), "also replay this controller file (repeatable)")
+        ("reference", po::value<std::vector<std::string>>(&options.references),
+         "also replay this reference controller on fresh learning trials (repeatable; e.g. learner)")
         ("reference-trials", po::value<int>(&options.referenceTrials), "trials per reference for the chance and ceiling lines (default 20; 0: none)")
         ("threads", po::value<int>(&options.threads), "threads for the reference scores (default: all cores)")
         ("dir", po::value<std::vector<std::string>>(&dirs), "output folders");

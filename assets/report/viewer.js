@@ -51,6 +51,11 @@
   }
   function fmtP(p) { return p < 0.001 ? p.toExponential(1) : p.toFixed(3); }
   function layerColour(k) { return LAYER_COLOURS[k % LAYER_COLOURS.length]; }
+  /// "2: results/x" — folders of one experiment differ by their folder, not their label.
+  function folderName(i) {
+    const dir = data.folders[i].dir.replace(/\/+$/, '');
+    return (i + 1) + ': ' + dir.slice(dir.lastIndexOf('/') + 1);
+  }
 
   // ---- Charts ------------------------------------------------------------------------------------
   /// A line chart: series [{label, colour, values, lo, hi, dash}], hlines [{label, value, colour}].
@@ -196,7 +201,7 @@
     data.folders.forEach(function (f, i) {
       const li = html('li', {}, null, ul);
       html('span', { style: 'color:' + FOLDER_COLOURS[i % FOLDER_COLOURS.length] + ';font-weight:600' }, '■ ', li);
-      li.appendChild(document.createTextNode(f.label + ' — ' + f.dir));
+      li.appendChild(document.createTextNode(folderName(i) + ' — ' + f.label + ', ' + f.dir));
     });
     html('h3', {}, 'Best fitness per stage (mean over runs, band min–max)', parent);
     const box = html('div', { class: 'charts' }, null, parent);
@@ -206,7 +211,7 @@
       data.folders.forEach(function (f, i) {
         const st = f.stages[k];
         if (!st) return;
-        series.push({ label: f.label + ': ' + st.name, colour: FOLDER_COLOURS[i % FOLDER_COLOURS.length],
+        series.push({ label: folderName(i) + ' ' + st.name, colour: FOLDER_COLOURS[i % FOLDER_COLOURS.length],
           values: st.curves.best.mean, lo: st.curves.best.min, hi: st.curves.best.max });
       });
       lineChart(box, { title: 'stage ' + k, series: series, width: 420 });
@@ -214,7 +219,7 @@
     html('h3', {}, 'Re-test statistics and rank tests (two-sided; Mann-Whitney U against the first folder)', parent);
     const t = html('table', {}, null, parent);
     const hr = html('tr', {}, null, t);
-    ['stage', 'metric', 'folder', 'n', 'mean', 'median', 'min', 'max', 'U', 'p', 'Wilcoxon vs 0: p'].forEach(function (s, i) {
+    ['stage', 'metric', 'folder', 'n', 'mean', 'median', 'min', 'max', 'U', 'p', 'Wilcoxon vs chance: p'].forEach(function (s, i) {
       html('th', i < 3 ? { class: 'l' } : {}, s, hr);
     });
     cmp.rows.forEach(function (row) {
@@ -222,7 +227,7 @@
         const r = html('tr', {}, null, t);
         html('td', { class: 'l' }, i === 0 ? row.stage + ' ' + row.stageName : '', r);
         html('td', { class: 'l' }, i === 0 ? row.metric : '', r);
-        html('td', { class: 'l' }, data.folders[f.folder].label, r);
+        html('td', { class: 'l' }, folderName(f.folder), r);
         [f.n, fmt(f.mean), fmt(f.median), fmt(f.min), fmt(f.max)].forEach(function (v) { html('td', {}, v, r); });
         html('td', {}, f.u === undefined ? '' : fmt(f.u, 1), r);
         html('td', f.p !== undefined && f.p < 0.05 ? { class: 'sig' } : {}, f.p === undefined ? '' : fmtP(f.p), r);
@@ -243,7 +248,9 @@
     html('h2', { id: 'replay' }, 'Replay', parent);
     html('p', { class: 'muted' }, 'Exact re-runs of the saved controllers (runTrial with a step observer), recorded ' +
       'when the page was written. Trail: the last 60 steps fade in; the path is coloured by the driving layer, ' +
-      'with a tick every 50 steps. x: wrong touch, star: right touch, black ring: collision. Click a strip to seek.', parent);
+      'with a tick every 50 steps; the robot\'s rim has the colour of the layer driving; the rest of the path is ' +
+      'drawn faintly. x: wrong touch, star: right touch (in the touched light\'s colour), black ring: collision; a red ' +
+      'halo while the robot is against an obstacle. Click a strip to seek; click the arena to play or pause.', parent);
     const bar = html('div', { class: 'replay-bar' }, null, parent);
     this.select = html('select', { id: 'le-replay-select' }, null, bar);
     data.replays.forEach(function (r, i) { html('option', { value: i }, r.label, self.select); });
@@ -329,7 +336,7 @@
         transform: 'translate(' + o[0] + ',' + o[1] + ') rotate(' + (o[4] * 180 / Math.PI) + ')' }, g);
     });
     // The whole path, faint and coloured by the driving layer, with ticks every 50 steps.
-    const path = svg('g', { opacity: 0.35 }, g);
+    const path = svg('g', { opacity: 0.13 }, g);  // the whole path, faint: where the robot will go
     let prev = this.pose(0), seg = '', segLayer = r.d.driving[0];
     const flush = function (layer) {
       if (seg) svg('path', { d: seg, fill: 'none', stroke: layerColour(layer), 'stroke-width': 2 / px, 'stroke-linecap': 'round' }, path);
@@ -351,8 +358,11 @@
     this.tickLabels = [];
     for (let t = 50; t <= r.steps; t += 50) {
       const q = this.pose(t);
-      this.tickLabels.push(svgText(root, 10 + q.x * px + 4, H + 10 - q.y * px - 4, String(t), { 'font-size': 9, fill: '#444' }));
+      const label = svgText(root, 10 + q.x * px + 4, H + 10 - q.y * px - 4, String(t), { 'font-size': 9, fill: '#444' });
+      label.dataset.step = t;
+      this.tickLabels.push(label);
     }
+    this.pastG = svg('g', { opacity: 0.6 }, g);  // the path so far, by driving layer
     this.lightG = svg('g', {}, g);
     this.trailG = svg('g', {}, g);
     this.robotG = svg('g', { id: 'le-robot' }, g);
@@ -371,6 +381,22 @@
       svg('circle', { cx: lights[i][0], cy: lights[i][1], r: 5 / px, fill: LIGHT_COLOURS[i] }, this.lightG);
       if (i === r.target) svg('circle', { cx: lights[i][0], cy: lights[i][1], r: 11 / px, fill: 'none', stroke: '#000', 'stroke-width': 1.5 / px }, this.lightG);
     }
+    // The path so far, one polyline per stretch driven by one layer; tick labels of steps reached.
+    this.pastG.textContent = '';
+    let seg = '', segLayer = -1;
+    const flush = function (g) {
+      if (seg) svg('path', { d: seg, fill: 'none', stroke: layerColour(segLayer), 'stroke-width': 2 / px, 'stroke-linecap': 'round' }, g);
+      seg = '';
+    };
+    for (let s = 1; s <= t; ++s) {
+      const layer = d.driving[s - 1];
+      if (layer !== segLayer) { flush(this.pastG); segLayer = layer; }
+      const a = this.pose(s - 1), b = this.pose(s);
+      if (!seg) seg = 'M' + a.x.toFixed(2) + ',' + a.y.toFixed(2);
+      seg += 'L' + b.x.toFixed(2) + ',' + b.y.toFixed(2);
+    }
+    flush(this.pastG);
+    this.tickLabels.forEach(function (label) { label.setAttribute('visibility', +label.dataset.step <= t ? 'visible' : 'hidden'); });
     // Fading trail: the last 60 steps.
     this.trailG.textContent = '';
     const from = Math.max(0, t - 60);
@@ -391,7 +417,9 @@
       svg('line', { x1: x0, y1: y0, x2: x0 + w.irRange * Math.cos(a), y2: y0 + w.irRange * Math.sin(a),
         stroke: '#e01b24', 'stroke-width': 2 / px, 'stroke-opacity': (0.25 + 0.75 * ir[k]).toFixed(2) }, this.robotG);
     }, this);
-    svg('circle', { cx: q.x, cy: q.y, r: R, fill: '#f2d933', stroke: '#000', 'stroke-width': 1.2 / px }, this.robotG);
+    // The disc's rim in the colour of the layer driving: a handover changes it.
+    const driver = t > 0 ? d.driving[t - 1] : d.driving[0];
+    svg('circle', { cx: q.x, cy: q.y, r: R, fill: '#f2d933', stroke: layerColour(driver), 'stroke-width': 3 / px }, this.robotG);
     svg('line', { x1: q.x, y1: q.y, x2: q.x + 1.5 * R * Math.cos(q.h), y2: q.y + 1.5 * R * Math.sin(q.h), stroke: '#000', 'stroke-width': 1.5 / px }, this.robotG);
     // Events up to t, drawn above the robot.
     this.eventG.textContent = '';
@@ -621,10 +649,11 @@
   if (!hash.view) {
     html('h1', {}, data.title, main);
     html('p', { class: 'muted' }, 'Written ' + data.generated + ' by ' + data.program + '. Self-contained: this file needs no network and no other file.', main);
-    const nav = html('p', {}, 'Contents: ', main);
-    if (data.folders.length > 1) html('a', { href: '#comparison' }, 'comparison', nav);
-    data.folders.forEach(function (f, i) { nav.appendChild(document.createTextNode(' · ')); html('a', { href: '#folder-' + i }, f.label, nav); });
-    if (data.replays.length) { nav.appendChild(document.createTextNode(' · ')); html('a', { href: '#replay' }, 'replay', nav); }
+    const nav = html('p', {}, 'Contents:', main);
+    const link = function (href, text) { nav.appendChild(document.createTextNode(nav.childNodes.length > 1 ? ' · ' : ' ')); html('a', { href: href }, text, nav); };
+    if (data.folders.length > 1) link('#comparison', 'comparison');
+    data.folders.forEach(function (f, i) { link('#folder-' + i, f.label + ' (' + f.dir + ')'); });
+    if (data.replays.length) link('#replay', 'replay');
     if (data.folders.length > 1) comparisonSection(main);
     data.folders.forEach(function (folder, i) {
       html('h2', { id: 'folder-' + i }, (data.folders.length > 1 ? 'Folder ' + (i + 1) + ': ' : '') + folder.label, main);

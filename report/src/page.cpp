@@ -164,6 +164,31 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
     }
 }
 
+/// Replays of a reference controller on fresh learning trials (as `replay --reference NAME --task learning
+/// --seed S` runs them).
+void addReferenceReplays(const std::string& name, int count, std::uint64_t seed, json& replays)
+{
+    const evolution::ReferenceController reference = evolution::referenceController(name);
+    evolution::TrialContext context;
+    context.task = evolution::defaultTask(evolution::TaskKind::Learning, 10);
+    const controller::Controller ctrl = controller::Controller::build(reference.layout, reference.genome);
+    for (int t = 0; t < count; ++t) {
+        const std::uint64_t trialSeed = common::deriveSeed({seed, static_cast<std::uint64_t>(t)});
+        evolution::TraceRecorder recorder(ctrl);
+        const evolution::TrialResult result = evolution::runReferenceTrial(reference, {}, context, trialSeed, {}, &recorder);
+        ReplayInfo info;
+        info.trial = t;
+        info.seed = trialSeed;
+        info.fitness = result.fitness;
+        info.label = "reference " + name + " (" + reference.layoutName + "), trial " + std::to_string(t) +
+                     " (learning, target " + (result.target == sim::LightId::A ? "A" : "B") + ", fitness " +
+                     fixed(result.fitness, 3) + ")";
+        json replay = replayJson(recorder.recording(), ctrl, info);
+        replay["source"] = "reference " + name;
+        replays.push_back(std::move(replay));
+    }
+}
+
 struct LoadedFolder {
     study::StudyFolder study;
     std::vector<double> chance;  ///< per stage; NaN without reference lines
@@ -363,6 +388,8 @@ json reportData(const std::vector<std::string>& dirs, const ReportOptions& optio
     for (const std::string& path : options.controllers)
         addReplays(path, -1, -1, fs::path(path).filename().string() + ", ", std::max(1, options.trialsPerRun), replays,
                    nullptr);
+    for (const std::string& name : options.references)
+        addReferenceReplays(name, std::max(1, options.trialsPerRun), options.referenceSeed, replays);
     data["replays"] = std::move(replays);
     return data;
 }

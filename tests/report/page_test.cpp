@@ -150,6 +150,9 @@ TEST(ReportApp, BadInputGetsOneLineNamingTheCulprit)
     expectBadInput(report(". --trials -1"), "--trials");
     expectBadInput(report(". --threads 0"), "--threads");
     expectBadInput(report("."), "manifest.json");  // a folder, but not an evolve job
+    const std::string job = "'" + (kStudy / "merging").string() + "' --trials 0 --reference-trials 0";
+    expectBadInput(report(job + " --reference nobody"), "nobody");
+    expectBadInput(report(job + " --controller missing.json"), "missing.json");
 }
 
 TEST(ReportApp, WritesTheFileItNames)

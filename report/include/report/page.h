@@ -18,6 +18,9 @@ struct ReportOptions {
     int threads = 1;                      ///< threads for the reference scores (results do not depend on it)
     std::vector<std::string> controllers; ///< further controller files to replay (their first trialsPerRun trials,
                                           ///< at least one)
+    std::vector<std::string> references;  ///< reference controllers to replay (evolution/reference_controllers.h
+                                          ///< names) on fresh LEARN trials with 10 obstacles, seeded as
+                                          ///< deriveSeed({referenceSeed, t}), trialsPerRun of them (at least one)
     std::string program = "report";       ///< the writer's name, shown on the page
     std::string generated;                ///< UTC time of writing, shown on the page (empty: now)
 
