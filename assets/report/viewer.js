@@ -263,6 +263,7 @@
     [0.25, 0.5, 1, 2, 4, 8].forEach(function (s) { html('option', s === 1 ? { value: s, selected: '' } : { value: s }, s + '×', speed); });
     speed.addEventListener('change', function () { self.speed = +speed.value; });
     this.status = html('span', { class: 'status', id: 'le-status' }, '', bar);
+    this.source = html('p', { class: 'muted', id: 'le-source' }, '', parent);
     const grid = html('div', { class: 'replay-grid' }, null, parent);
     this.arenaBox = html('div', {}, null, grid);
     this.stripBox = html('div', {}, null, grid);
@@ -277,6 +278,8 @@
     this.r = r;
     this.select.value = id;
     this.slider.max = r.steps;
+    this.source.textContent = r.source + ', trial seed ' + r.seed +
+      (r.reproduced === undefined ? '' : r.reproduced ? '; the recorded fitness reproduced bit for bit' : '; NOT the recorded fitness');
     decode(r);
     this.buildArena();
     this.buildStrips();
