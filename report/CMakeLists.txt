@@ -19,5 +19,8 @@ add_library(report
 )
 add_library(report::report ALIAS report)
 target_include_directories(report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(report PUBLIC study::study storage::storage evolution::evolution nlohmann_json::nlohmann_json)
+target_link_libraries(report
+  PUBLIC study::study storage::storage evolution::evolution controller::controller common::common
+         nlohmann_json::nlohmann_json
+)
 le_set_warnings(report)
