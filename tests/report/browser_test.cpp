@@ -183,7 +183,9 @@ TEST(ReportBrowser, EvolveLeavesAWorkingReportOfASmallJob)
 TEST(ReportBrowser, AComparisonOfTwoFoldersWorks)
 {
     const fs::path dir = scratch("compare");
-    const std::string tiny = " --experiment layered --runs 2 --generations 3 --threads 2 --quiet --no-plot --no-report";
+    const std::string tiny = " --experiment layered --runs 2 --generations 3 --threads 2 --quiet --no-plot --no-report"
+                             " --set stages.0.retests.0.trials=5 --set stages.1.retests.0.trials=5"
+                             " --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5";
     ASSERT_EQ(run(dir, kEvolve + tiny + " --seed 1 --out a").status, 0);
     ASSERT_EQ(run(dir, kEvolve + tiny + " --seed 2 --out b").status, 0);
     const Result r = run(dir, kReport + " a b -o compare.html --trials 1");
