@@ -28,7 +28,14 @@ add_custom_command(
 
 add_library(storage
   src/atomic_file.cpp
-  src/json_io.cpp
+  src/json_reader.cpp
+  src/json_text.cpp
+  src/world_file.cpp
+  src/experiment_file.cpp
+  src/controller_file.cpp
+  src/checkpoint_file.cpp
+  src/batch_settings.cpp
+  src/manifest.cpp
   src/presets.cpp
   ${LE_PRESETS_CPP}
   src/base_layers.cpp
@@ -40,7 +47,7 @@ add_library(storage
 add_library(storage::storage ALIAS storage)
 target_include_directories(storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(storage
-  PUBLIC evolution::evolution controller::controller common::common nlohmann_json::nlohmann_json
+  PUBLIC evolution::evolution controller::controller sim::sim common::common nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads
 )
 le_set_warnings(storage)

@@ -14,7 +14,9 @@
 #include "study/fitness_plot.h"
 #include "storage/job.h"
 #include "report/page.h"
-#include "storage/json_io.h"
+#include "storage/json_text.h"
+#include "storage/experiment_file.h"
+#include "storage/manifest.h"
 #include "version.h"
 
 namespace evolve {
