@@ -11,18 +11,6 @@ namespace {
 constexpr std::array<const char*, controller::kExternalInputCount> kExternalNames{
     "light_a", "light_b", "ir_left", "ir_centre", "ir_right", "contact_a", "contact_b", "feedback", "conditional"};
 
-/// Sum and count of the plastic magnitudes w of one synapse matrix (where the mask is 1).
-void addPlastic(const controller::SynapseMatrix& matrix, const Eigen::MatrixXd& w, double& sum, int& count)
-{
-    if (!matrix.anyPlastic) return;
-    for (Eigen::Index i = 0; i < matrix.plasticMask.size(); ++i) {
-        if (matrix.plasticMask(i) != 0.0) {
-            sum += w(i);
-            ++count;
-        }
-    }
-}
-
 } // namespace
 
 const char* externalInputName(int index)
@@ -68,18 +56,14 @@ void TraceRecorder::onStep(const StepView& view)
         step.layerHidden.emplace_back(state.hidden.data(), state.hidden.data() + state.hidden.size());
         step.layerOutputs.emplace_back(state.output.data(), state.output.data() + state.output.size());
         std::vector<double> plastic;
-        for (const controller::PlasticSynapse& p : networks[k].first().plastic) plastic.push_back(state.firstEff(p.index));
-        for (const controller::PlasticSynapse& p : networks[k].second().plastic) plastic.push_back(state.secondEff(p.index));
+        for (int i : controller::plasticSynapseOffsets(networks[k], 0)) plastic.push_back(state.firstEff(i));
+        for (int i : controller::plasticSynapseOffsets(networks[k], 1)) plastic.push_back(state.secondEff(i));
         step.plasticWeights.push_back(std::move(plastic));
         if (m_recording.weights.size() == k) {
             m_recording.weights.push_back({std::vector<double>(state.firstEff.data(), state.firstEff.data() + state.firstEff.size()),
                                            std::vector<double>(state.secondEff.data(), state.secondEff.data() + state.secondEff.size())});
         }
-        double sum = 0.0;
-        int count = 0;
-        addPlastic(networks[k].first(), state.firstW, sum, count);
-        addPlastic(networks[k].second(), state.secondW, sum, count);
-        step.meanPlasticWeight.push_back(count > 0 ? std::optional<double>(sum / count) : std::nullopt);
+        step.meanPlasticWeight.push_back(controller::meanPlasticWeight(networks[k], state));
     }
     step.rightTouches = world.rightTouches();
     step.wrongTouches = world.wrongTouches();

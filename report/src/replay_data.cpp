@@ -115,13 +115,11 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
         json labels = json::array();
         for (const controller::InputSource& source : spec.inputs) labels.push_back(inputLabel(layout, source));
         L["inputLabels"] = std::move(labels);
-        // Weights: after step 1 as recorded (fixed ones never change), else the decoded fixed weights.
+        // Weights after step 1 as recorded (the fixed ones never change; the plastic ones follow below).
         json weights = json::array();
-        for (int m = 0; m < 2; ++m) {
-            const controller::SynapseMatrix& matrix = m == 0 ? net.first() : net.second();
-            std::vector<double> w;
-            if (k < rec.weights.size()) w = rec.weights[k][static_cast<std::size_t>(m)];
-            else w.assign(matrix.fixedWeight.data(), matrix.fixedWeight.data() + matrix.fixedWeight.size());
+        for (std::size_t m = 0; m < 2; ++m) {
+            const std::vector<double> none;
+            const std::vector<double>& w = k < rec.weights.size() ? rec.weights[k][m] : none;
             if (w.empty()) {
                 weights.push_back(nullptr);
                 continue;
@@ -135,13 +133,12 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
         json plastic = json::array();
         std::size_t p = 0;
         for (int m = 0; m < 2; ++m) {
-            const controller::SynapseMatrix& matrix = m == 0 ? net.first() : net.second();
-            for (const controller::PlasticSynapse& synapse : matrix.plastic) {
-                plasticIndex[static_cast<std::size_t>(m)].push_back(synapse.index);
+            for (int offset : controller::plasticSynapseOffsets(net, m)) {
+                plasticIndex[static_cast<std::size_t>(m)].push_back(offset);
                 json series = json::array();
                 for (const evolution::TraceStep& s : steps)
                     series.push_back(p < s.plasticWeights[k].size() ? quantise(s.plasticWeights[k][p], kValueScale) : 0);
-                plastic.push_back({{"m", m}, {"i", synapse.index}, {"w", std::move(series)}});
+                plastic.push_back({{"m", m}, {"i", offset}, {"w", std::move(series)}});
                 ++p;
             }
         }

@@ -66,7 +66,8 @@ TEST(ReplayJson, RecordsEveryStepOfALearningTrial)
         EXPECT_EQ(L["units"]["input"].size(), L["inputs"].get<std::size_t>());
         EXPECT_EQ(L["units"]["output"].size(), L["outputs"].get<std::size_t>());
         EXPECT_EQ(L["units"]["hidden"].size(), L["hidden"].get<std::size_t>());
-        EXPECT_EQ(L["plastic"].size(), ctrl.networks()[k].first().plastic.size() + ctrl.networks()[k].second().plastic.size());
+        EXPECT_EQ(L["plastic"].size(), controller::plasticSynapseOffsets(ctrl.networks()[k], 0).size() +
+                                           controller::plasticSynapseOffsets(ctrl.networks()[k], 1).size());
     }
     EXPECT_FALSE(r["layers"][2]["plastic"].empty());  // the latch is hybrid
     int touches = 0;

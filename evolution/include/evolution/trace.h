@@ -27,7 +27,7 @@ struct TraceStep {
     std::vector<std::vector<double>> layerHidden;                     ///< per layer, its hidden activations (may be empty)
     std::vector<std::vector<double>> layerOutputs;                    ///< per layer, its output activations
     /// Per layer, the effective weight (fixed part + sign * scale * w) of every plastic synapse after the step, in
-    /// the order of Network::first().plastic then Network::second().plastic.
+    /// the order of controller::plasticSynapseOffsets(net, 0) then (net, 1).
     std::vector<std::vector<double>> plasticWeights;
     std::vector<std::optional<double>> meanPlasticWeight;            ///< per layer; empty if it has no plastic synapse
     int rightTouches = 0;
