@@ -107,6 +107,19 @@ TEST(NetworkState, MeanPlasticWeightAveragesThePlasticMagnitudes)
     EXPECT_FALSE(meanPlasticWeight(fixedNet, makeState(fixedNet)).has_value());
 }
 
+TEST(NetworkState, PlasticSynapseOffsetsAreColumnMajorPositions)
+{
+    // 1 input + bias to 2 outputs; genes by target then source: (out0, in), (out0, bias), (out1, in), (out1, bias).
+    LayerGenome g;
+    g.shape = LayerShape{1, 0, 2, SynapseKind::Hybrid, true};
+    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 0), fixedGene(0.5), fixedGene(-0.5), plasticGene(PlasticRule::Hebb, -1, 0)};
+    const Network net = Network::decode(g);
+    // (row 0, col 0) -> 0 and (row 1, col 1) -> 1 * 2 + 1 = 3; no second synapse layer.
+    EXPECT_EQ(plasticSynapseOffsets(net, 0), (std::vector<int>{0, 3}));
+    EXPECT_TRUE(plasticSynapseOffsets(net, 1).empty());
+    EXPECT_TRUE(plasticSynapseOffsets(net, 2).empty());
+}
+
 TEST(NetworkDecode, WrongLengthRejected)
 {
     LayerGenome g;
