@@ -11,6 +11,7 @@ add_library(evolution
   src/run.cpp
   src/reference_controllers.cpp
   src/summary.cpp
+  src/trial_score.cpp
   src/trace.cpp
 )
 add_library(evolution::evolution ALIAS evolution)

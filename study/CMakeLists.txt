@@ -1,13 +1,18 @@
-# study: the analysis across finished run folders: reading them back, rank tests, the paper's comparisons,
-# reference scores, the neutral-drift control, learning-trace analysis, fitness figures and the report.
+# study: the analysis across finished run folders: the study plan, reading them back, rank tests, the paper's
+# comparisons, reference scores, the neutral-drift control, learning-trace analysis, fitness figures and the report.
 add_library(study
   src/study_folder.cpp
   src/rank_tests.cpp
-  src/reproduction.cpp
+  src/reference_scores.cpp
+  src/comparisons.cpp
+  src/neutral_drift.cpp
+  src/learning_traces.cpp
+  src/study_plan.cpp
   src/report.cpp
   src/fitness_plot.cpp
 )
 add_library(study::study ALIAS study)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(study PUBLIC storage::storage evolution::evolution PRIVATE common::common nlohmann_json::nlohmann_json)
+target_link_libraries(study PUBLIC storage::storage evolution::evolution controller::controller
+  PRIVATE common::common nlohmann_json::nlohmann_json)
 le_set_warnings(study)

@@ -18,10 +18,11 @@
 #include "storage/atomic_file.h"
 #include "storage/controller_file.h"
 #include "storage/experiment_file.h"
+#include "storage/generations_csv.h"
 #include "storage/manifest.h"
 #include "storage/output_folder.h"
 #include "study/rank_tests.h"
-#include "study/reproduction.h"
+#include "study/reference_scores.h"
 #include "study/study_folder.h"
 #include "report/replay_data.h"
 #include "report_assets.h"
@@ -57,11 +58,11 @@ std::string joined(const std::vector<std::string>& words)
 
 /// Per generation: mean, min and max over runs of `column` of `stage` (runs shorter than the first are skipped
 /// where they have no row).
-json curve(const study::StudyFolder& folder, int stage, double study::GenerationRow::*column)
+json curve(const study::StudyFolder& folder, int stage, double storage::GenerationRow::*column)
 {
     std::vector<std::vector<double>> perGeneration;
-    for (const std::vector<study::GenerationRow>& rows : folder.runs) {
-        for (const study::GenerationRow& row : rows) {
+    for (const std::vector<storage::GenerationRow>& rows : folder.runs) {
+        for (const storage::GenerationRow& row : rows) {
             if (row.stage != stage || row.generation < 0) continue;
             const std::size_t g = static_cast<std::size_t>(row.generation);
             if (perGeneration.size() <= g) perGeneration.resize(g + 1);
@@ -83,7 +84,7 @@ double referenceScore(const std::string& name, const evolution::ExperimentConfig
                       const evolution::StageConfig& stage, const ReportOptions& options)
 {
     const evolution::ReferenceController reference = evolution::referenceController(name);
-    const study::TrialScore score =
+    const evolution::TrialScore score =
         study::scoreReference(reference, experiment.plasticity, evolution::stageContext(experiment, stage.task),
                                   options.referenceTrials, options.referenceSeed, options.threads);
     return experiment.ga.aggregation == evolution::Aggregation::Min ? score.worstOf5Mean : score.mean;
@@ -227,8 +228,8 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         s["name"] = stage.name;
         s["task"] = taskText(stage.task);
         s["generations"] = stage.generations;
-        s["curves"] = {{"best", curve(folder, k, &study::GenerationRow::best)},
-                       {"mean", curve(folder, k, &study::GenerationRow::mean)}};
+        s["curves"] = {{"best", curve(folder, k, &storage::GenerationRow::best)},
+                       {"mean", curve(folder, k, &storage::GenerationRow::mean)}};
         json lines = json::array();
         if (options.referenceTrials > 0) {
             const std::string how = experiment.ga.aggregation == evolution::Aggregation::Min ? "worst-of-5" : "mean";

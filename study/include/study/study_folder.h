@@ -12,17 +12,13 @@
 
 namespace study {
 
-// generations.csv's reader lives with its writer in storage; these names keep study's callers unchanged.
-using storage::GenerationRow;
-using storage::parseGenerationsCsv;
-
 /// A finished evolve output folder.
 struct StudyFolder {
     std::string dir;
     evolution::ExperimentConfig experiment;                       ///< the manifest's recorded configuration
     storage::Manifest manifest;
     std::vector<std::vector<storage::SummaryMetric>> metrics;   ///< summary.json: per stage, per metric, per run
-    std::vector<std::vector<GenerationRow>> runs;      ///< per run, its generations.csv rows in file order
+    std::vector<std::vector<storage::GenerationRow>> runs;      ///< per run, its generations.csv rows in file order
     double wallSeconds = 0.0;                          ///< manifest endTime - startTime (0 if unknown)
 
     /// The per-run values of a summary metric ("best_fitness", "retest.learning.mean", ...) of `stage`.
