@@ -13,6 +13,7 @@ add_library(evolution
   src/reference_layers.cpp
   src/summary.cpp
   src/trial_score.cpp
+  src/trace.cpp
 )
 add_library(evolution::evolution ALIAS evolution)
 target_include_directories(evolution PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

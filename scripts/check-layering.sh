@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/check-layering.sh: the libraries' dependency direction, checked on the sources (run by ctest).
-#   apps -> [cluster ->] study -> storage -> evolution -> {controller, sim} -> common
+#   apps -> [cluster ->] [report ->] study -> storage -> evolution -> {controller, sim} -> common
 # A library may include only its own headers and those of the libraries below it, and its CMake target must
 # link exactly the project libraries it includes (no more, no fewer). Also: Box2D only inside sim/src, and
 # no JSON in the core's public headers. Prints every violation; exits 1 if there is one.
@@ -17,12 +17,13 @@ declare -A allowed=(
   [storage]="common sim controller evolution"
   [study]="common sim controller evolution storage"
   [cluster]="common sim controller evolution storage"
+  [report]="common sim controller evolution storage study"
 )
 # What each may include transitively through a public link (the CMake targets it must name directly).
 declare -A target=([common]=common::common [sim]=sim::sim [controller]=controller::controller
                    [evolution]=evolution::evolution [storage]=storage::storage [study]=study::study
-                   [cluster]=cluster::cluster)
-libraries="common sim controller evolution storage study cluster"
+                   [cluster]=cluster::cluster [report]=report::report)
+libraries="common sim controller evolution storage study cluster report"
 failures=0
 fail() { echo "layering: $*"; failures=$((failures + 1)); }
 
@@ -55,7 +56,7 @@ for lib in $libraries; do
 done
 
 # Box2D stays behind sim's wall; the core's public headers carry no JSON.
-while IFS= read -r hit; do fail "$hit: Box2D outside sim/src"; done < <(grep -rlE '#include [<"]box2d/' --include='*.h' --include='*.cpp' common controller evolution storage study cluster apps sim/include 2>/dev/null | grep -v '^apps/bench/' || true)
+while IFS= read -r hit; do fail "$hit: Box2D outside sim/src"; done < <(grep -rlE '#include [<"]box2d/' --include='*.h' --include='*.cpp' common controller evolution storage study cluster report apps sim/include 2>/dev/null | grep -v '^apps/bench/' || true)
 while IFS= read -r hit; do fail "$hit: JSON in a public header of the core"; done < <(grep -rl 'nlohmann' common sim/include controller/include evolution/include 2>/dev/null || true)
 
 if [ "$failures" -gt 0 ]; then

@@ -21,6 +21,7 @@ if(LE_WITH_MPI)
 endif()
 add_subdirectory(apps)
 add_subdirectory(replay)
+add_subdirectory(report)
 
 # The dependency direction (apps -> study -> storage -> evolution -> {controller, sim} -> common), checked on
 # the sources: each library includes only the libraries below it and links exactly those it includes. The

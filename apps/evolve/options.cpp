@@ -71,7 +71,8 @@ Options parseOptions(int argc, char** argv)
                   "criteria, then run the job whatever it found")
         ("check-only", "run the task check, print it and exit: 0 if every applicable criterion passes, 1 if not")
         ("check-trials", po::value<int>(&options.checkTrials)->default_value(500),
-         "trials per hand-built controller of --check / --check-only");
+         "trials per hand-built controller of --check / --check-only")
+        ("no-report", "do not write report.html (the HTML report) at the end");
     po::options_description hidden;
     std::string kill;
     hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations),
@@ -100,6 +101,7 @@ Options parseOptions(int argc, char** argv)
         throw common::Error("--check-trials needs --check or --check-only");
     if (options.checkTrials < 5 || options.checkTrials > 1000000)
         throw common::Error("--check-trials " + std::to_string(options.checkTrials) + ": expected 5..1000000");
+    options.noReport = vm.count("no-report") > 0;
     copyIfGiven(vm, "runs", options.runs);
     copyIfGiven(vm, "seed", options.seed);
     copyIfGiven(vm, "generations", options.generations);
@@ -136,12 +138,12 @@ Options parseOptions(int argc, char** argv)
     if (!options.resume.empty()) {
         // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
         for (const auto& [name, value] : vm) {
-            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" ||
+            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" || name == "no-report" ||
                                  name == "stop-after-generations" || name == "distribute" ||
                                  name == "kill-rank-after-batches";
             if (!allowed && !value.defaulted())
                 throw common::Error("--" + name + " cannot be combined with --resume: the configuration is DIR/manifest.json's "
-                                    "(only --threads, --distribute, --quiet and --no-plot are allowed)");
+                                    "(only --threads, --distribute, --quiet, --no-plot and --no-report are allowed)");
         }
     }
     return options;

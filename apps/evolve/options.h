@@ -22,6 +22,7 @@ struct Options {
     bool check = false;                       ///< --check: run the task check (analyze task) before the job
     bool checkOnly = false;                   ///< --check-only: run it and exit (0 pass, 1 fail)
     int checkTrials = 500;                    ///< --check-trials N: trials per hand-built controller of the check
+    bool noReport = false;                    ///< --no-report: no report.html at the end
     std::string experiment;                   ///< --experiment NAME (a preset)
     std::string config;                       ///< --config FILE
     std::string out;                          ///< --out DIR

@@ -1,17 +1,11 @@
-// apps/replay/trace.cpp: recording a trial step by step and writing it as CSV.
+// apps/replay/trace.cpp: a recorded trial written as CSV.
 #include "trace.h"
 
 #include <cstdio>
 
-#include "sim/world.h"
-
 namespace replay {
 
 namespace {
-
-/// External input names, in controller::ExternalInput order.
-constexpr std::array<const char*, controller::kExternalInputCount> kExternalNames{
-    "light_a", "light_b", "ir_left", "ir_centre", "ir_right", "contact_a", "contact_b", "feedback", "conditional"};
 
 std::string number(double value)
 {
@@ -22,52 +16,10 @@ std::string number(double value)
 
 } // namespace
 
-TraceRecorder::TraceRecorder(const controller::Controller& ctrl) : m_controller(&ctrl)
-{
-    for (const controller::LayerSpec& spec : ctrl.layout().layers) {
-        m_recording.layerNames.push_back(spec.name);
-        m_recording.layerOutputCounts.push_back(spec.shape.outputs);
-    }
-}
-
-void TraceRecorder::onStart(const sim::World& world)
-{
-    m_recording.world = world.config();
-    m_recording.obstacles = world.obstacles();
-    m_recording.target = world.setup().target;
-    m_recording.start = world.pose();
-    m_recording.startLights = {world.light(sim::LightId::A), world.light(sim::LightId::B)};
-    m_recording.steps.clear();
-}
-
-void TraceRecorder::onStep(const evolution::StepView& view)
-{
-    const sim::World& world = *view.world;
-    TraceStep step;
-    step.step = view.step;
-    step.pose = world.pose();
-    step.left = view.output.left;
-    step.right = view.output.right;
-    step.drivingLayer = view.output.drivingLayer;
-    for (int i = 0; i < controller::kExternalInputCount; ++i) step.external[static_cast<std::size_t>(i)] = view.external[i];
-    const std::vector<controller::Network>& networks = m_controller->networks();
-    for (std::size_t k = 0; k < networks.size(); ++k) {
-        const controller::NetworkState& state = view.state->layers[k];
-        step.layerOutputs.emplace_back(state.output.data(), state.output.data() + state.output.size());
-        step.meanPlasticWeight.push_back(controller::meanPlasticWeight(networks[k], state));
-    }
-    step.rightTouches = world.rightTouches();
-    step.wrongTouches = world.wrongTouches();
-    step.collisions = world.collisions();
-    step.lights = {world.light(sim::LightId::A), world.light(sim::LightId::B)};
-    step.events = view.events;
-    m_recording.steps.push_back(std::move(step));
-}
-
 std::vector<std::string> traceColumns(const TraceRecording& recording)
 {
     std::vector<std::string> columns{"time", "x", "y", "heading", "left", "right", "driving_layer"};
-    for (const char* name : kExternalNames) columns.emplace_back(name);
+    for (int i = 0; i < controller::kExternalInputCount; ++i) columns.emplace_back(evolution::externalInputName(i));
     for (std::size_t k = 0; k < recording.layerNames.size(); ++k)
         for (int o = 0; o < recording.layerOutputCounts[k]; ++o)
             columns.push_back(recording.layerNames[k] + "_out" + std::to_string(o));

@@ -306,4 +306,14 @@ std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& 
     return sum / count;
 }
 
+std::vector<int> plasticSynapseOffsets(const Network& net, int layer)
+{
+    std::vector<int> offsets;
+    if (layer != 0 && layer != 1) return offsets;
+    const SynapseMatrix& m = layer == 0 ? net.m_first : net.m_second;
+    for (Eigen::Index i = 0; i < m.plasticMask.size(); ++i)
+        if (m.plasticMask(i) != 0.0) offsets.push_back(static_cast<int>(i));
+    return offsets;
+}
+
 } // namespace controller

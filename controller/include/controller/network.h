@@ -68,6 +68,7 @@ private:
     friend void refreshEffectiveWeights(const Network& net, NetworkState& state);
     friend void step(const Network& net, NetworkState& state, std::span<const double> inputs);
     friend std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& state);
+    friend std::vector<int> plasticSynapseOffsets(const Network& net, int layer);
 
     std::uint64_t m_signedInputs = 0;
     LayerShape m_shape;
@@ -120,5 +121,10 @@ void step(const Network& net, NetworkState& state, std::span<const double> input
 /// The mean plastic magnitude w over every plastic synapse (first layer, then second, each column-major), or
 /// nullopt if the network has none: replay's per-layer trace of what was learned.
 std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& state);
+
+/// The column-major offsets (col * rows + row) of the plastic synapses of synapse layer `layer` (0: the first,
+/// 1: the second; empty for any other), ascending: where a trace finds each plastic synapse in firstEff /
+/// secondEff (the report's live network diagrams).
+std::vector<int> plasticSynapseOffsets(const Network& net, int layer);
 
 } // namespace controller
