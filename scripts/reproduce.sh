@@ -4,6 +4,7 @@
 #
 #   scripts/reproduce.sh [--tiny] [--fresh] [--out DIR] [--docs DIR] [--threads N] [--sensitivity-runs N]
 #                        [--no-sensitivity] [--analysis-only] [--bin DIR] [--no-build] [--plan FILE]
+#                        [--world NAME|FILE]
 #
 # The shell only orchestrates: evolution is `evolve`, figures are `plot`, traces are `replay --trace`, and every
 # number of the tables comes from `analyze` (apps/analyze over study/). The jobs, the sensitivity variants and the
@@ -11,6 +12,8 @@
 # and read by `analyze report`: the shell has no list of its own.
 # An output folder that is already complete is kept (so an interrupted regeneration continues where it stopped);
 # one that exists but is unfinished is resumed from its checkpoints. --fresh deletes --out first (from scratch).
+# --world runs every job in that world profile (evolve --world); without it each preset's own world. The committed
+# reproduction in docs/reproduction is `scripts/reproduce.sh --world spec-v2`.
 # --analysis-only starts no evolve job: figures, traces and tables from the complete folders in --out (sensitivity
 # variants whose folders are missing or unfinished are left out of the tables).
 set -euo pipefail
@@ -28,7 +31,8 @@ evolve_jobs=1
 bin=""
 build=1
 plan=assets/studies/reproduction.json
-usage() { sed -n '4,6p' "$0" | sed 's/^# \{0,3\}//'; }
+world=()
+usage() { sed -n '4,7p' "$0" | sed 's/^# \{0,3\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --tiny) tiny=1 ;;
@@ -42,6 +46,7 @@ while [ $# -gt 0 ]; do
     --bin) bin="${2:?--bin needs a folder}"; shift ;;
     --no-build) build=0 ;;
     --plan) plan="${2:?--plan needs a file}"; shift ;;
+    --world) world=(--world "${2:?--world needs a profile name or file}"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "reproduce.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -110,8 +115,8 @@ evolve_one() {
     echo "== $dir: resuming (log $log)"
     "$evolve" --resume "$dir" --threads "$threads" --quiet --no-plot >> "$log"
   else
-    echo "== $dir: evolve $* (log $log)"
-    "$evolve" "$@" --out "$dir" --threads "$threads" --quiet --no-plot --force > "$log"
+    echo "== $dir: evolve ${world[*]} $* (log $log)"
+    "$evolve" "${world[@]}" "$@" --out "$dir" --threads "$threads" --quiet --no-plot --force > "$log"
   fi
   echo "   $dir: $(( $(date +%s) - t0 )) s"
 }

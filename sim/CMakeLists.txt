@@ -3,6 +3,7 @@ add_library(sim
   src/world_config.cpp
   src/world.cpp
   src/placement.cpp
+  src/placement_stress.cpp
   src/placement_check.cpp
   src/allocator.cpp
 )

@@ -26,6 +26,22 @@ add_custom_command(
   VERBATIM
 )
 
+# The world profiles (assets/worlds/*.json), embedded the same way: `--world NAME` and an experiment's
+# "worldProfile" name one of them. Listed explicitly too.
+set(LE_WORLD_FILES
+  ${PROJECT_SOURCE_DIR}/assets/worlds/calibrated.json
+  ${PROJECT_SOURCE_DIR}/assets/worlds/spec-v2.json
+)
+set(LE_WORLDS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/worlds_data.cpp)
+add_custom_command(
+  OUTPUT ${LE_WORLDS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LE_WORLDS_CPP} -DFUNCTION=embeddedWorlds
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake ${LE_WORLD_FILES}
+  DEPENDS ${LE_WORLD_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake
+  COMMENT "Embedding the world profiles (assets/worlds/*.json)"
+  VERBATIM
+)
+
 add_library(storage
   src/atomic_file.cpp
   src/json_reader.cpp
@@ -39,6 +55,8 @@ add_library(storage
   src/presets.cpp
   src/experiment_source.cpp
   ${LE_PRESETS_CPP}
+  src/world_profile.cpp
+  ${LE_WORLDS_CPP}
   src/base_layers.cpp
   src/output_folder.cpp
   src/summary_file.cpp
@@ -48,6 +66,7 @@ add_library(storage
   src/checkpoint_reporter.cpp
   src/job.cpp
 )
+
 add_library(storage::storage ALIAS storage)
 target_include_directories(storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(storage

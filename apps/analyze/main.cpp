@@ -1,13 +1,20 @@
 // apps/analyze/main.cpp: the reproduction's analysis: `analyze report`, `analyze complete DIR`,
-// `analyze best-learner DIR`, `analyze study-plan FILE`, and the task check `analyze task` (task_command.cpp).
-// All logic is in study/; this parses flags and prints.
+// `analyze best-learner DIR`, `analyze study-plan FILE`, the task check `analyze task` (task_command.cpp), and
+// `analyze world` (a world profile and its placement stress count). All logic is in study/, storage/ and sim/.
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <boost/program_options.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "common/error.h"
+#include "sim/placement_stress.h"
+#include "storage/json_text.h"
+#include "storage/world_file.h"
+#include "storage/world_profile.h"
 #include "study/report.h"
 #include "study/study_folder.h"
 #include "study/study_plan.h"
@@ -27,7 +34,9 @@ const char* kUsage =
     "       analyze task --experiment NAME | --config FILE [--set K=V ...] [--evolved FILE] [--json] ...\n"
     "                                 is the task well-posed? (analyze task --help)\n"
     "       analyze reference-search --experiment NAME [--set K=V ...] [--trials N] [--seed S]\n"
-    "                                 the search behind the searching and skirting references\n";
+    "                                 the search behind the searching and skirting references\n"
+    "       analyze world [--world NAME|FILE] [--set world.KEY=VALUE]... [--layouts N] [--seed S]\n"
+    "                                 print the resolved world and its placement stress count (JSON)\n";
 
 int report(int argc, const char* const* argv)
 {
@@ -95,6 +104,52 @@ int studyPlan(int argc, const char* const* argv)
     return 0;
 }
 
+/// `analyze world`: the world a --world (and --set world.*) resolves to, and sim::placementStress over it.
+int world(int argc, const char* const* argv)
+{
+    std::string name = storage::kDefaultWorldProfile;
+    std::vector<std::string> settings;
+    long long layouts = 100000;
+    std::uint64_t seed = 1;
+    po::options_description flags("analyze world");
+    flags.add_options()
+        ("help,h", "this text")
+        ("world", po::value<std::string>(&name), "world profile NAME (compiled in) or profile FILE (default spec-v2)")
+        ("set", po::value<std::vector<std::string>>(&settings)->composing(), "world.KEY=VALUE over it (repeatable)")
+        ("layouts", po::value<long long>(&layouts), "layouts of the placement stress count (default 100000)")
+        ("seed", po::value<std::uint64_t>(&seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        if (vm.count("help")) {
+            std::printf("%s", kUsage);
+            return 0;
+        }
+        po::notify(vm);
+    } catch (const po::error& e) {
+        throw common::Error(std::string("world: ") + e.what());
+    }
+    if (layouts < 0 || layouts > 100000000)
+        throw common::Error("--layouts " + std::to_string(layouts) + ": expected 0..100000000");
+    storage::ResolvedWorld resolved = storage::resolveWorld(name);
+    resolved.world = storage::applyWorldSettings(resolved.world, settings);
+    const sim::PlacementStress stress = sim::placementStress(resolved.world, layouts, seed);
+    const nlohmann::json out{{"worldProfile", resolved.profile},
+                             {"settings", settings},
+                             {"world", storage::toJson(resolved.world)},
+                             {"placement",
+                              {{"seed", seed},
+                               {"layouts", stress.layouts},
+                               {"relocations", stress.relocations},
+                               {"layoutRetries", stress.layoutRetries},
+                               {"relocationRetries", stress.relocationRetries},
+                               {"relocationFallbacks", stress.relocationFallbacks},
+                               {"failures", stress.failures},
+                               {"firstDrawFailures", stress.firstDrawFailures()}}}};
+    std::printf("%s\n", storage::dumpReadable(out).c_str());
+    return 0;
+}
+
 int run(int argc, char** argv)
 {
     const std::string command = argc > 1 ? argv[1] : "";
@@ -104,6 +159,7 @@ int run(int argc, char** argv)
     }
     if (command == "report") return report(argc - 1, argv + 1);
     if (command == "study-plan") return studyPlan(argc - 1, argv + 1);
+    if (command == "world") return world(argc - 1, argv + 1);
     if (command == "task") return analyze::taskCommand(argc - 1, argv + 1);
     if (command == "reference-search") return analyze::referenceSearchCommand(argc - 1, argv + 1);
     if (command == "complete" || command == "best-learner") {
@@ -113,9 +169,10 @@ int run(int argc, char** argv)
         return 0;
     }
     throw common::Error(command.empty()
-                            ? "expected a command: report, study-plan, task, reference-search, complete or best-learner (see --help)"
+                            ? "expected a command: report, study-plan, task, reference-search, world, complete or best-learner "
+                              "(see --help)"
                             : "unknown command '" + command +
-                                  "': expected report, study-plan, task, reference-search, complete or best-learner");
+                                  "': expected report, study-plan, task, reference-search, world, complete or best-learner");
 }
 
 } // namespace

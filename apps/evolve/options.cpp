@@ -12,6 +12,7 @@
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/presets.h"
+#include "storage/world_profile.h"
 
 namespace evolve {
 
@@ -53,6 +54,9 @@ Options parseOptions(int argc, char** argv)
         ("trials", po::value<int>(), "trials per genome and generation (ga.trials)")
         ("mutation-rate", po::value<double>(), "per-field mutation probability (ga.mutationRate)")
         ("retest-trials", po::value<int>(), "trials of every stage's re-tests (retests.N.trials)")
+        ("world", po::value<std::string>(&options.world),
+         "world profile NAME (assets/worlds/NAME.json, compiled in) or profile FILE: replaces the experiment's world "
+         "(its profile and overrides); --set world.KEY=VALUE still applies on top")
         ("set", po::value<std::vector<std::string>>(&options.settings)->composing(),
          "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")
         ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->multitoken(),
@@ -162,6 +166,8 @@ ResolvedExperiment resolveExperiment(const Options& options)
     storage::parseExperiment(text, source);  // the file as given must be valid; errors name its line and key
     nlohmann::json document = nlohmann::json::parse(text);
 
+    if (!options.world.empty()) storage::applyWorld(document, storage::resolveWorld(options.world));
+
     std::vector<std::string> settings;
     if (options.runs) settings.push_back(assignment("runs", *options.runs));
     if (options.seed) settings.push_back(assignment("seed", *options.seed));
@@ -185,7 +191,8 @@ ResolvedExperiment resolveExperiment(const Options& options)
     for (const std::string& setting : settings) storage::applySetting(document, setting);
 
     ResolvedExperiment resolved;
-    const std::string label = settings.empty() ? source : source + " with the command line's settings";
+    const std::string label =
+        settings.empty() && options.world.empty() ? source : source + " with the command line's settings";
     resolved.experiment = storage::experimentFromJson(document, label);
     resolved.baseLayers = storage::loadBaseLayers(options.baseLayers);
     resolved.experiment = storage::withBaseLayers(resolved.experiment, resolved.baseLayers);

@@ -36,6 +36,7 @@ struct Options {
     std::optional<int> trials;
     std::optional<double> mutationRate;
     std::optional<int> retestTrials;          ///< every retest of every stage
+    std::string world;                        ///< --world NAME|FILE: above the experiment's world, below --set
     std::vector<std::string> settings;        ///< --set key.path=value, in order
     std::vector<std::string> baseLayers;      ///< --base-layers FILE...
     int threads = 1;                          ///< --threads, default: all cores

@@ -61,6 +61,10 @@ Options parseOptions(int argc, const char* const* argv)
         ("seed", po::value<std::uint64_t>(&seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")
         ("layout", po::value<std::string>(&layout), "paper layout of --reference random (default: by task)")
         ("lesion", po::value<std::vector<std::string>>(&options.lesion), "disable a layer by name (repeatable)")
+        ("world", po::value<std::string>(), "world profile NAME (compiled in) or profile FILE instead of the "
+         "controller's world (default for --reference: spec-v2)")
+        ("set", po::value<std::vector<std::string>>(&options.settings)->composing(),
+         "world.KEY=VALUE over the world, e.g. world.haltSteps=50 (repeatable)")
         ("json", po::bool_switch(&options.json), "print a machine-readable summary on stdout")
         ("trace", po::value<std::string>(&options.tracePath), "write one CSV row per step of the traced trial")
         ("trace-trial", po::value<int>(&options.traceTrial), "which trial --trace and --render show, 0-based (default 0)")
@@ -108,6 +112,7 @@ Options parseOptions(int argc, const char* const* argv)
         options.trials = trials;
     }
     if (vm.count("seed")) options.seed = seed;
+    if (vm.count("world")) options.world = vm["world"].as<std::string>();
     if (vm.count("layout")) {
         if (options.reference != "random") throw common::Error("--layout " + layout + ": only for --reference random");
         options.layout = layout;

@@ -21,6 +21,8 @@ struct Options {
     std::optional<std::uint64_t> seed;     ///< --seed S: new trial t has seed deriveSeed({S, t})
     std::optional<std::string> layout;     ///< --layout NAME: the random reference's paper layout
     std::vector<std::string> lesion;       ///< --lesion LAYER (repeatable)
+    std::optional<std::string> world;      ///< --world NAME|FILE: replaces the file's (or the default) world
+    std::vector<std::string> settings;     ///< --set world.KEY=VALUE (repeatable), over --world
     bool json = false;                     ///< --json: machine-readable summary on stdout
     std::string tracePath;                 ///< --trace FILE.csv (empty: none)
     std::string renderPath;                ///< --render FILE.png|.svg|.gif (empty: none)

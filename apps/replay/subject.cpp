@@ -11,8 +11,9 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
-#include "storage/experiment_file.h"
 #include "storage/controller_file.h"
+#include "storage/experiment_file.h"
+#include "storage/world_profile.h"
 
 namespace replay {
 
@@ -43,6 +44,9 @@ Subject fromFile(const std::string& path)
             storage::experimentFromJson(file.experiment, path + ": experiment");
         subject.context = evolution::stageContext(experiment, file.task);
         subject.aggregation = experiment.ga.aggregation;
+        subject.worldProfile = experiment.worldProfile;
+    } else {
+        subject.worldProfile = storage::kLegacyWorldProfile;  // a file without its experiment: the SPEC defaults
     }
     subject.trialSeeds = file.trialSeeds;
     subject.recorded = file.fitness;
@@ -64,6 +68,8 @@ Subject fromReference(const Options& options)
     // [P] LEARN is always run with obstacles; PHOTO defaults to the obstacle-free world.
     const int obstacles = options.obstacles.value_or(kind == evolution::TaskKind::Learning ? 10 : 0);
     subject.context.task = evolution::defaultTask(kind, obstacles);
+    subject.context.world = storage::worldProfile(storage::kDefaultWorldProfile);
+    subject.worldProfile = storage::kDefaultWorldProfile;
     const std::string layout = options.layout.value_or(evolution::defaultRandomLayout(subject.context.task));
     try {
         subject.controller = evolution::referenceController(options.reference, options.seed.value_or(1), layout);
@@ -125,6 +131,16 @@ std::string formatDouble(double value)
 Subject makeSubject(const Options& options)
 {
     Subject subject = options.reference.empty() ? fromFile(options.controllerPath) : fromReference(options);
+    if (options.world) {
+        const storage::ResolvedWorld world = storage::resolveWorld(*options.world);
+        subject.context.world = world.world;
+        subject.worldProfile = world.profile;
+        subject.recorded.reset();  // another world: nothing recorded to compare with
+    }
+    if (!options.settings.empty()) {
+        subject.context.world = storage::applyWorldSettings(subject.context.world, options.settings);
+        subject.recorded.reset();
+    }
     if (options.newTrials() || !options.reference.empty()) applyNewTrials(options, subject);
     if (subject.trialSeeds.empty())
         throw common::Error(subject.source + ": trialSeeds: the file records no trials to replay; give --trials N");
@@ -186,6 +202,7 @@ nlohmann::json summaryJson(const Subject& subject, const Outcome& outcome)
               {"obstacles", task.obstacles},
               {"targetAProbability", task.targetAProbability}}},
             {"aggregation", evolution::toString(subject.aggregation)},
+            {"worldProfile", subject.worldProfile},
             {"lesion", lesion},
             {"fitness", numberOrNull(outcome.fitness)},
             {"recorded", subject.fileFitness ? numberOrNull(*subject.fileFitness) : nlohmann::json(nullptr)},
@@ -209,7 +226,7 @@ std::string summaryText(const Subject& subject, const Outcome& outcome)
     if (outcome.reproduced)
         text << (*outcome.reproduced ? "reproduced: yes, bit for bit\n" : "reproduced: NO\n");
     else
-        text << "reproduced: not compared (new trials or lesions)\n";
+        text << "reproduced: not compared (new trials, lesions or another world)\n";
     return text.str();
 }
 

@@ -20,6 +20,7 @@ struct Subject {
     evolution::ReferenceController controller;  ///< layout and genome (and its conditional source)
     controller::PlasticityConfig plasticity;
     evolution::TrialContext context;            ///< world (the file's experiment "world") and task
+    std::string worldProfile;                   ///< the world's profile label (storage/world_profile.h)
     std::vector<std::uint64_t> trialSeeds;
     evolution::Aggregation aggregation = evolution::Aggregation::Min;  ///< the file's experiment "ga"
     std::vector<bool> lesioned;                 ///< per layer; empty when nothing is lesioned
@@ -28,7 +29,7 @@ struct Subject {
 };
 
 /// Builds the subject: loads FILE.json (its experiment's world and aggregation) or the reference, then applies
-/// --task/--obstacles/--trials/--seed and --lesion. Throws common::Error naming the file, key or flag.
+/// --world and --set world.* (the world, then its keys), --task/--obstacles/--trials/--seed and --lesion. Throws common::Error naming the file, key or flag.
 Subject makeSubject(const Options& options);
 
 /// The trials' results and their summaries.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/rng.h"
 #include "geometry.h"
 
 namespace sim::detail {
@@ -20,14 +21,6 @@ std::string num(double value)
     out << value;
     return out.str();
 }
-
-[[noreturn]] void fail(const std::string& what, const WorldConfig& config, const std::string& advice)
-{
-    throw common::Error("world placement: could not place " + what + " within world.placementAttempts = " +
-                        std::to_string(config.placementAttempts) + " tries; " + advice);
-}
-
-const char* lightName(int index) { return index == 0 ? "light A" : "light B"; }
 
 /// An obstacle with its rotation precomputed, for the many distance checks of rejection sampling
 /// (placement is dominated by them: most light draws fall within 15 cm of some obstacle).
@@ -68,7 +61,7 @@ bool farFrom(Vec2 p, Vec2 q, double d)
 
 } // namespace
 
-std::vector<Obstacle> placeObstacles(const WorldConfig& config, common::Rng& rng)
+std::optional<std::vector<Obstacle>> tryPlaceObstacles(const WorldConfig& config, common::Rng& rng)
 {
     std::vector<Obstacle> placed;
     placed.reserve(static_cast<std::size_t>(config.obstacleCount));
@@ -95,57 +88,44 @@ std::vector<Obstacle> placeObstacles(const WorldConfig& config, common::Rng& rng
             }
             if (ok) placed.push_back(o);
         }
-        if (!ok) {
-            fail("obstacle " + std::to_string(i + 1) + " of world.obstacleCount = " +
-                     std::to_string(config.obstacleCount) + " inside the arena without overlapping the others",
-                 config, "lower world.obstacleCount or world.obstacleMaxSide, or enlarge world.arenaWidth/arenaHeight");
-        }
+        if (!ok) return std::nullopt;
     }
     return placed;
 }
 
-std::array<Vec2, 2> placeLights(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
-                                const std::optional<Vec2>& robot, common::Rng& rng)
+std::optional<std::array<Vec2, 2>> tryPlaceLights(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
+                                                  const std::optional<Vec2>& robot, double robotDistance,
+                                                  common::Rng& rng)
 {
     // Light A is drawn first and B around it. The region 15 cm clear of every obstacle can be a few small
     // patches, so an A can leave no spot for B 30 cm away (and 15 cm from the robot): then every try of B fails
     // although the pair can be placed. Such a pair is redrawn, A too, up to kPairRounds rounds. The first
-    // round's draws are exactly those of a single round, so every layout that placed before is unchanged;
-    // only what used to be an error (seen once in 10 runs of E1, in a relocation) now places.
-    constexpr int kPairRounds = 100;
+    // round's draws are exactly those of a single round, so every layout that placed before is unchanged.
     std::array<Vec2, 2> lights{};
     const double c = config.lightClearance;
+    if (!(2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight)) return std::nullopt;  // no light fits
     const std::vector<PreparedRect> rects = prepare(obstacles);
-    for (int round = 0;; ++round) {
+    for (int round = 0; round < kPairRounds; ++round) {
         bool placed = true;
         for (int i = 0; i < 2 && placed; ++i) {
             bool ok = false;
             for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
                 const Vec2 p{rng.uniform(c, config.arenaWidth - c), rng.uniform(c, config.arenaHeight - c)};
-                ok = 2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight &&
-                     (i == 0 || farFrom(p, lights[0], config.lightSeparation)) &&
-                     (!robot || farFrom(p, *robot, config.robotLightDistance)) && clearOf(p, rects, c);
+                ok = (i == 0 || farFrom(p, lights[0], config.lightSeparation)) &&
+                     (!robot || farFrom(p, *robot, robotDistance)) && clearOf(p, rects, c);
                 if (ok) lights[static_cast<std::size_t>(i)] = p;
             }
             if (ok) continue;
-            if (i == 1 && round + 1 < kPairRounds) {
-                placed = false;  // B found no spot around this A: redraw the pair
-                continue;
-            }
-            std::string what = std::string(lightName(i)) + " at least world.lightClearance = " + num(c) +
-                               " cm from walls and obstacles";
-            if (i == 1) what += ", world.lightSeparation = " + num(config.lightSeparation) + " cm from light A";
-            if (robot) what += " and world.robotLightDistance = " + num(config.robotLightDistance) + " cm from the robot";
-            if (i == 1) what += " (light A redrawn " + std::to_string(kPairRounds) + " times)";
-            fail(what, config,
-                 "lower world.lightClearance, world.lightSeparation, world.robotLightDistance or world.obstacleCount");
+            if (i == 0) return std::nullopt;  // no spot for A at all: another round would see the same region
+            placed = false;                   // B found no spot around this A: redraw the pair
         }
         if (placed) return lights;
     }
+    return std::nullopt;
 }
 
-Pose placeRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
-                const std::array<Vec2, 2>& lights, common::Rng& rng)
+std::optional<Pose> tryPlaceRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacles,
+                                  const std::array<Vec2, 2>& lights, common::Rng& rng)
 {
     const double rim = config.robotRadius + config.robotClearance;  // centre's distance from walls and obstacles
     const std::vector<PreparedRect> rects = prepare(obstacles);
@@ -154,12 +134,90 @@ Pose placeRobot(const WorldConfig& config, const std::vector<Obstacle>& obstacle
         const bool ok = 2.0 * rim < config.arenaWidth && 2.0 * rim < config.arenaHeight &&
                         farFrom(p, lights[0], config.robotLightDistance) &&
                         farFrom(p, lights[1], config.robotLightDistance) && clearOf(p, rects, rim);
-        if (ok) return {p.x, p.y, wrapAngle(rng.uniform(0.0, 2.0 * std::numbers::pi))};
+        if (ok) return Pose{p.x, p.y, wrapAngle(rng.uniform(0.0, 2.0 * std::numbers::pi))};
     }
-    fail("the robot with world.robotClearance = " + num(config.robotClearance) +
-             " cm from walls and obstacles and world.robotLightDistance = " + num(config.robotLightDistance) +
-             " cm from both lights",
-         config, "lower world.robotClearance, world.robotLightDistance or world.obstacleCount");
+    return std::nullopt;
+}
+
+Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::optional<std::vector<Obstacle>>& obstacles,
+                   const std::optional<std::array<Vec2, 2>>& lights, const std::optional<Pose>& robot)
+{
+    // Round 0 draws from the placement stream exactly as a single draw always did, so every layout that placed
+    // at the first try is unchanged; a layout with no room (an unlucky obstacle set) is redrawn whole from a
+    // seed derived from (seed, stream, round) instead of ending the job.
+    std::string failed;
+    for (int round = 0; round < kLayoutRounds; ++round) {
+        common::Rng rng(round == 0 ? common::deriveSeed({seed, kPlacementStream})
+                                   : common::deriveSeed({seed, kPlacementStream, static_cast<std::uint64_t>(round)}));
+        Layout layout;
+        layout.redraws = round;
+        if (obstacles) {
+            layout.obstacles = *obstacles;
+        } else if (auto drawn = tryPlaceObstacles(config, rng)) {
+            layout.obstacles = std::move(*drawn);
+        } else {
+            // Obstacles come first and depend on nothing else: a failure is the config's, not the draw's luck.
+            throw common::Error("world placement: could not place obstacle rectangles: world.obstacleCount = " +
+                                std::to_string(config.obstacleCount) + " of sides up to world.obstacleMaxSide = " +
+                                num(config.obstacleMaxSide) + " cm inside the arena without overlapping each other "
+                                "within world.placementAttempts = " + std::to_string(config.placementAttempts) +
+                                " tries per obstacle; lower world.obstacleCount or world.obstacleMaxSide, or enlarge "
+                                "world.arenaWidth/arenaHeight");
+        }
+        if (lights) {
+            layout.lights = *lights;
+        } else if (auto drawn = tryPlaceLights(config, layout.obstacles, std::nullopt, 0.0, rng)) {
+            layout.lights = *drawn;
+        } else {
+            failed = "the lights: light A, then light B, both world.lightClearance = " + num(config.lightClearance) +
+                     " cm from walls and obstacles, B world.lightSeparation = " + num(config.lightSeparation) +
+                     " cm from A (A redrawn " + std::to_string(kPairRounds) + " times); lower world.lightClearance, world.lightSeparation or world.obstacleCount";
+            continue;
+        }
+        if (robot) {
+            layout.robot = *robot;
+        } else if (auto drawn = tryPlaceRobot(config, layout.obstacles, layout.lights, rng)) {
+            layout.robot = *drawn;
+        } else {
+            failed = "the robot: world.robotClearance = " + num(config.robotClearance) +
+                     " cm from walls and obstacles and world.robotLightDistance = " + num(config.robotLightDistance) +
+                     " cm from both lights; lower world.robotClearance, world.robotLightDistance or world.obstacleCount";
+            continue;
+        }
+        return layout;
+    }
+    throw common::Error("world placement: could not place " + failed + " (" + std::to_string(kLayoutRounds) +
+                        " layouts drawn, world.placementAttempts = " + std::to_string(config.placementAttempts) +
+                        " tries per object)");
+}
+
+Relocation relocateLights(const WorldConfig& config, const std::vector<Obstacle>& obstacles, Vec2 robot,
+                          const std::array<Vec2, 2>& fallback, common::Rng& rng)
+{
+    Relocation out;
+    if (auto lights = tryPlaceLights(config, obstacles, robot, config.relocationDistance, rng)) {
+        out.lights = *lights;  // the usual case: the draws of a single try, exactly as always
+        return out;
+    }
+    // The robot's disc of world.relocationDistance can cover the only places a pair fits. Retry from the
+    // same stream (fresh draws) with that distance halved, down to the touch reach (so the new lights are
+    // not touched at once); the obstacles allow a pair, since this layout placed one.
+    const double reach = config.robotRadius + config.touchMargin;
+    double distance = config.relocationDistance;
+    for (int level = 1; level <= kRelocationLevels; ++level) {
+        distance = level == kRelocationLevels ? reach * (1.0 + 1e-9) : std::max(0.5 * distance, reach * (1.0 + 1e-9));
+        out.retries = level;
+        if (auto lights = tryPlaceLights(config, obstacles, robot, distance, rng)) {
+            out.lights = *lights;
+            return out;
+        }
+    }
+    // Last resort, so that a relocation can never end a job: the trial's first pair, which is valid against
+    // walls, obstacles and each other. Counted apart (retries = kRelocationLevels + 1); none was seen in the
+    // stress counts of docs/WORLDS.md.
+    out.lights = fallback;
+    out.retries = kRelocationLevels + 1;
+    return out;
 }
 
 } // namespace sim::detail

@@ -84,11 +84,8 @@ constexpr double kRayMargin = 0.01;
     return t0 > t1 + 1e-9;
 }
 
-/// Seed-stream tags for common::deriveSeed: placement, light relocation and noise draw from independent
-/// streams, so switching noise on does not move the lights, and relocations do not depend on noise.
-constexpr std::uint64_t kPlacementStream = 1;
-constexpr std::uint64_t kRelocationStream = 2;
-constexpr std::uint64_t kNoiseStream = 3;
+using detail::kNoiseStream;
+using detail::kRelocationStream;
 
 b2Vec2 toB2(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
 
@@ -206,6 +203,7 @@ struct World::Impl {
 
     std::vector<Obstacle> obstacles;
     std::array<Vec2, 2> lights{};
+    std::array<Vec2, 2> firstLights{};  // the trial's first pair: a relocation's last resort
     Pose pose;  // in double; the body holds its float copy
     double distanceToTarget = 0.0;  // from pose to the target light, kept up to date with both
 
@@ -214,6 +212,7 @@ struct World::Impl {
     int wrongTouches = 0;
     int collisions = 0;
     int lightMoves = 0;
+    int placementRetries = 0;  // layout redraws plus relocation retries (0 in every run of the spec-v2 world seen)
     int haltRemaining = 0;
     std::array<double, 2> pendingContact{};  // LEARN: flagged by a touch, read by the next sense()
     double pendingFeedback = 0.0;
@@ -515,10 +514,13 @@ World::World(const WorldConfig& config, std::uint64_t seed, const TrialSetup& se
 
     // Draw order from the placement stream: obstacles, then lights (A, B), then the robot (position,
     // heading). A part given in `setup` skips its draws; the later parts are drawn against it.
-    common::Rng placement(common::deriveSeed({seed, kPlacementStream}));
-    w.obstacles = setup.obstacles ? *setup.obstacles : detail::placeObstacles(config, placement);
-    w.lights = setup.lights ? *setup.lights : detail::placeLights(config, w.obstacles, std::nullopt, placement);
-    w.pose = setup.robotStart ? *setup.robotStart : detail::placeRobot(config, w.obstacles, w.lights, placement);
+    // A layout without room is redrawn from a derived seed (detail::placeLayout), counted in placementRetries().
+    detail::Layout layout = detail::placeLayout(config, seed, setup.obstacles, setup.lights, setup.robotStart);
+    w.obstacles = std::move(layout.obstacles);
+    w.lights = layout.lights;
+    w.firstLights = layout.lights;
+    w.pose = layout.robot;
+    w.placementRetries = layout.redraws;
     w.pose.heading = detail::wrapAngle(w.pose.heading);
 
     w.buildBodies();
@@ -638,7 +640,9 @@ StepEvents World::step(WheelCommand command)
             }
             w.pendingContact[static_cast<std::size_t>(events.touchedLight)] = 1.0;
             w.pendingFeedback = events.correct ? 1.0 : -1.0;
-            w.lights = detail::placeLights(c, w.obstacles, centre, w.relocationRng);
+            const detail::Relocation moved = detail::relocateLights(c, w.obstacles, centre, w.firstLights, w.relocationRng);
+            w.lights = moved.lights;
+            w.placementRetries += moved.retries;
             ++w.lightMoves;
             w.distanceToTarget = detail::distance(centre, w.lights[target]);
         }
@@ -675,5 +679,7 @@ int World::wrongTouches() const { return m_impl->wrongTouches; }
 int World::collisions() const { return m_impl->collisions; }
 
 int World::lightMoves() const { return m_impl->lightMoves; }
+
+int World::placementRetries() const { return m_impl->placementRetries; }
 
 } // namespace sim

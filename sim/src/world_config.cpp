@@ -90,6 +90,7 @@ void WorldConfig::validate() const
     requireNonNegative("lightSeparation", lightSeparation);
     requireNonNegative("robotClearance", robotClearance);
     requireNonNegative("robotLightDistance", robotLightDistance);
+    requireNonNegative("relocationDistance", relocationDistance);
     requireNonNegative("touchMargin", touchMargin);
 
     requireNonNegative("sensorNoise", sensorNoise);

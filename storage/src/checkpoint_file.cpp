@@ -268,13 +268,26 @@ std::string hex64(std::uint64_t value)
 
 } // namespace
 
+namespace {
+
+/// The experiment's canonical dump hashed without "worldProfile": the label changes no value (the dump
+/// holds the whole world), and checkpoints written before profiles existed stay resumable.
+std::string experimentHash(const ExperimentConfig& experiment)
+{
+    json document = toJson(experiment);
+    document.erase("worldProfile");
+    return hex64(fnv1a64(document.dump()));
+}
+
+} // namespace
+
 json checkpointToJson(const RunState& state, const ExperimentConfig& experiment)
 {
     json stateDocument = stateJson(state);
     const std::string checksum = hex64(fnv1a64(stateDocument.dump()));
     return {{"format", kCheckpointFormat},
             {"version", kCheckpointFormatVersion},
-            {"experimentHash", hex64(fnv1a64(toJson(experiment).dump()))},
+            {"experimentHash", experimentHash(experiment)},
             {"checksum", checksum},
             {"state", std::move(stateDocument)}};
 }
@@ -290,7 +303,7 @@ RunState checkpointFromJson(const json& document, const ExperimentConfig& experi
     if (asString(r, o.require("checksum"), "checksum") != hex64(fnv1a64(state.dump()))) {
         throw common::Error(source + ": checksum mismatch: the checkpoint is corrupted; it was not used");
     }
-    if (asString(r, o.require("experimentHash"), "experimentHash") != hex64(fnv1a64(toJson(experiment).dump()))) {
+    if (asString(r, o.require("experimentHash"), "experimentHash") != experimentHash(experiment)) {
         throw common::Error(source + ": written for a different experiment configuration");
     }
     return readState(r, state, experiment);

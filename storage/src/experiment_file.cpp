@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "json_reader.h"
+#include "storage/world_profile.h"
 
 namespace storage {
 
@@ -112,8 +113,8 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
 ExperimentConfig readExperiment(const Reader& r, const json& j)
 {
     const Object o(r, j, "",
-                   {"name", "id", "paperSection", "description", "seed", "runs", "ga", "world", "plasticity",
-                    "layoutOptions", "stages"});
+                   {"name", "id", "paperSection", "description", "seed", "runs", "ga", "worldProfile", "world",
+                    "plasticity", "layoutOptions", "stages"});
     ExperimentConfig e;
     read(o, "name", e.name);
     read(o, "id", e.id);
@@ -122,7 +123,28 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
     read(o, "seed", e.seed);
     read(o, "runs", e.runs, 1, static_cast<int>(kMaxRuns));
     if (const json* ga = o.find("ga")) e.ga = readGa(r, *ga, "ga");
-    if (const json* world = o.find("world")) e.world = readWorld(r, *world, "world");
+    // The world: the named profile's values, overridden by the keys of "world" (storage/world_profile.h).
+    read(o, "worldProfile", e.worldProfile);
+    const json* world = o.find("world");
+    sim::WorldConfig base;
+    if (isWorldProfile(e.worldProfile)) {
+        base = worldProfile(e.worldProfile);
+    } else if (e.worldProfile.rfind(kFileProfilePrefix, 0) == 0) {
+        // A world read from a file (--world FILE) is recorded with every key, so it reads back without the file.
+        const json every = worldJson(base);
+        for (auto it = every.begin(); it != every.end(); ++it) {
+            const std::string& key = it.key();
+            if (world == nullptr || !world->is_object() || !world->contains(key))
+                r.fail(child("world", key), "missing key: a world from a file (worldProfile \"" + e.worldProfile +
+                                                "\") lists every key");
+        }
+    } else {
+        std::string names;
+        for (const WorldProfile& p : worldProfiles()) names += (names.empty() ? "" : ", ") + p.name;
+        r.fail("worldProfile", "expected an embedded world profile (" + names + ") or \"file:PATH\", got \"" +
+                                   e.worldProfile + "\"");
+    }
+    e.world = world ? readWorld(r, *world, "world", base) : base;
     if (const json* p = o.find("plasticity")) e.plasticity = readPlasticity(r, *p, "plasticity");
     if (const json* l = o.find("layoutOptions")) e.layoutOptions = readLayoutOptions(r, *l, "layoutOptions");
     const json& stages = o.require("stages");
@@ -145,6 +167,7 @@ json toJson(const ExperimentConfig& experiment)
             {"seed", experiment.seed},
             {"runs", experiment.runs},
             {"ga", gaJson(experiment.ga)},
+            {"worldProfile", experiment.worldProfile},
             {"world", worldJson(experiment.world)},
             {"plasticity", plasticityJson(experiment.plasticity)},
             {"layoutOptions", layoutOptionsJson(experiment.layoutOptions)},

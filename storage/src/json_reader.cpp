@@ -254,12 +254,13 @@ json worldJson(const sim::WorldConfig& w)
             {"lightSeparation", w.lightSeparation},
             {"robotClearance", w.robotClearance},
             {"robotLightDistance", w.robotLightDistance},
+            {"relocationDistance", w.relocationDistance},
             {"touchMargin", w.touchMargin},
             {"sensorNoise", w.sensorNoise},
             {"motorNoise", w.motorNoise}};
 }
 
-sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path)
+sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path, const sim::WorldConfig& base)
 {
     const Object o(r, j, path,
                    {"arenaWidth",      "arenaHeight",       "robotRadius",       "wheelBase",
@@ -268,8 +269,8 @@ sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& pa
                     "obstacleCount",   "obstacleMinSide",   "obstacleMaxSide",   "placementAttempts",
                     "irRange",         "irAngle",           "lightFalloff",      "lightSensorOffsetDeg",
                     "lightOcclusion",  "lightClearance",    "lightSeparation",   "robotClearance",
-                    "robotLightDistance", "touchMargin",    "sensorNoise",       "motorNoise"});
-    sim::WorldConfig w;
+                    "robotLightDistance", "relocationDistance", "touchMargin", "sensorNoise",    "motorNoise"});
+    sim::WorldConfig w = base;  // a profile's values, which the keys given override
     read(o, "arenaWidth", w.arenaWidth);
     read(o, "arenaHeight", w.arenaHeight);
     read(o, "robotRadius", w.robotRadius);
@@ -295,6 +296,7 @@ sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& pa
     read(o, "lightSeparation", w.lightSeparation);
     read(o, "robotClearance", w.robotClearance);
     read(o, "robotLightDistance", w.robotLightDistance);
+    read(o, "relocationDistance", w.relocationDistance);
     read(o, "touchMargin", w.touchMargin);
     read(o, "sensorNoise", w.sensorNoise);
     read(o, "motorNoise", w.motorNoise);

@@ -167,8 +167,9 @@ std::string parseErrorText(const json::exception& e);
 // ---- sections several formats share (each writer's output is what its reader reads) ---------------
 
 json worldJson(const sim::WorldConfig& world);
-/// Missing keys take the struct's defaults; not validated (the caller validates).
-sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path);
+/// Missing keys keep `base`'s values (a world profile's; by default the struct's defaults); not validated
+/// (the caller validates).
+sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path, const sim::WorldConfig& base = {});
 json plasticityJson(const controller::PlasticityConfig& plasticity);
 controller::PlasticityConfig readPlasticity(const Reader& r, const json& j, const std::string& path);
 json layoutOptionsJson(const controller::PaperLayoutOptions& options);

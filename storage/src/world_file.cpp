@@ -14,7 +14,12 @@ nlohmann::json toJson(const sim::WorldConfig& world) { return detail::worldJson(
 
 sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source)
 {
-    sim::WorldConfig world = detail::readWorld(detail::Reader(source), json, "");
+    return worldFromJson(json, source, sim::WorldConfig{});
+}
+
+sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source, const sim::WorldConfig& base)
+{
+    sim::WorldConfig world = detail::readWorld(detail::Reader(source), json, "", base);
     try {
         world.validate();
     } catch (const common::Error& e) {

@@ -68,6 +68,23 @@ TEST(EvolveCli, DryRunPrintsTheResolvedConfigurationAndWritesNothing)
     EXPECT_FALSE(fs::exists(dir / "results"));
 }
 
+TEST(EvolveCli, WorldFlagIsAboveThePresetAndBelowSet)
+{
+    const fs::path dir = scratch("world-flag");
+    std::ofstream(dir / "w.json") << R"({"arenaWidth": 110, "haltSteps": 50})";
+    Result r = run(dir, kEvolve + " --experiment layered --dry-run");
+    ASSERT_EQ(r.status, 0) << r.err;
+    nlohmann::json config = nlohmann::json::parse(r.out);
+    EXPECT_EQ(config["worldProfile"], "spec-v2");
+    EXPECT_EQ(config["world"]["arenaWidth"], 100.0);
+    r = run(dir, kEvolve + " --experiment layered --world w.json --set world.haltSteps=30 --dry-run");
+    ASSERT_EQ(r.status, 0) << r.err;
+    config = nlohmann::json::parse(r.out);
+    EXPECT_EQ(config["worldProfile"], "file:w.json");
+    EXPECT_EQ(config["world"]["arenaWidth"], 110.0);
+    EXPECT_EQ(config["world"]["haltSteps"], 30);
+}
+
 TEST(EvolveCli, TinyJobWritesTheWholeOutputFolderContract)
 {
     const fs::path dir = scratch("contract");
@@ -215,6 +232,7 @@ TEST_P(EvolveBadInput, FailsWithOneLineAndWritesNothing)
     std::ofstream(dir / "malformed.json") << "{\"name\": \"x\",\n \"runs\": 2,,\n}";
     std::ofstream(dir / "unknown-key.json") << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}], "colour": 1})";
     std::ofstream(dir / "bad-layer.json") << R"({"format": "layered-evolution-layer", "name": "avoidance"})";
+    std::ofstream(dir / "bad-world.json") << R"({"irRange": 4, "iRange": 3})";
     const Result r = run(dir, kEvolve + " " + c.arguments);
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_EQ(count(r.err, '\n'), 1) << r.err;
@@ -246,6 +264,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"malformed-layer-file", "--experiment layered --base-layers bad-layer.json" + kSmall, "bad-layer.json"},
         BadInput{"unwritable-out", "--experiment layered --generations 1 --population 6 --trials 1 --out /dev/null/out",
                  "/dev/null/out"},
+        BadInput{"unknown-world", "--experiment layered --world spec-v3" + kSmall, "--world spec-v3: neither an embedded"},
+        BadInput{"bad-world-file", "--experiment layered --world bad-world.json" + kSmall, "bad-world.json: iRange: unknown key"},
+        BadInput{"resume-with-world", "--resume . --world spec-v2", "--world"},
         BadInput{"resume-with-flags", "--resume . --runs 3", "--runs"},
         BadInput{"resume-missing", "--resume nofolder", "nofolder"},
         BadInput{"unknown-distribution", "--experiment layered --distribute ranks" + kSmall,

@@ -251,6 +251,30 @@ TEST_F(ReplayTest, LesioningAvoidanceChangesTheResultInAnObstacleWorld)
     EXPECT_GT(collisionsB, collisionsA);  // without its reflex the robot runs into things
 }
 
+// ---- --world and --set world.* ------------------------------------------------------------------
+
+TEST_F(ReplayTest, WorldAndWorldSettingsChangeTheWorld)
+{
+    const std::string common = "--reference follower --task phototaxis --trials 5 --json";
+    const Result plain = replay(common);
+    const Result named = replay(common + " --world spec-v2");
+    const Result wider = replay(common + " --world spec-v2 --set world.arenaWidth=120");
+    ASSERT_EQ(plain.status, 0) << plain.err;
+    ASSERT_EQ(named.status, 0) << named.err;
+    ASSERT_EQ(wider.status, 0) << wider.err;
+    const nlohmann::json a = nlohmann::json::parse(plain.out);
+    EXPECT_EQ(a["worldProfile"], "spec-v2");
+    EXPECT_EQ(a["trials"], nlohmann::json::parse(named.out)["trials"]);  // the default world is spec-v2
+    EXPECT_NE(a["mean"], nlohmann::json::parse(wider.out)["mean"]);
+}
+
+TEST_F(ReplayTest, BadWorldInput)
+{
+    expectBadInput(replay("--reference follower --world spec-v3"), "--world spec-v3");
+    expectBadInput(replay("--reference follower --set world.arena=3"), "--set world.arena: no such key");
+    expectBadInput(replay("--reference follower --set ga.trials=3"), "expected world.KEY=VALUE");
+}
+
 // ---- --trace -----------------------------------------------------------------------------------
 
 TEST_F(ReplayTest, TraceHasOneRowPerStepAndTheDocumentedHeader)

@@ -76,6 +76,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"lightSeparation", [](sim::WorldConfig& c) { c.lightSeparation = kNaN; }},
         BadField{"robotClearance", [](sim::WorldConfig& c) { c.robotClearance = -0.5; }},
         BadField{"robotLightDistance", [](sim::WorldConfig& c) { c.robotLightDistance = -1.0; }},
+        BadField{"relocationDistance", [](sim::WorldConfig& c) { c.relocationDistance = -1.0; }},
         BadField{"touchMargin", [](sim::WorldConfig& c) { c.touchMargin = -0.1; }},
         BadField{"sensorNoise", [](sim::WorldConfig& c) { c.sensorNoise = -0.1; }},
         BadField{"motorNoise", [](sim::WorldConfig& c) { c.motorNoise = std::numeric_limits<double>::infinity(); }}),

@@ -245,8 +245,8 @@ TEST(WorldTouch, LearnCountsRightTouchPulsesAndRelocates)
     const sim::Vec2 newB = world.light(sim::LightId::B);
     EXPECT_FALSE(newA.x == a.x && newA.y == a.y);
     EXPECT_FALSE(newB.x == b.x && newB.y == b.y);
-    EXPECT_GE(world.distanceToLight(sim::LightId::A), config.robotLightDistance);
-    EXPECT_GE(world.distanceToLight(sim::LightId::B), config.robotLightDistance);
+    EXPECT_GE(world.distanceToLight(sim::LightId::A), config.relocationDistance);
+    EXPECT_GE(world.distanceToLight(sim::LightId::B), config.relocationDistance);
     EXPECT_GE(std::hypot(newA.x - newB.x, newA.y - newB.y), config.lightSeparation);
     for (const sim::Vec2 l : {newA, newB}) {
         EXPECT_GE(l.x, config.lightClearance);

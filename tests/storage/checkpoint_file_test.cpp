@@ -219,9 +219,12 @@ TEST_F(CheckpointJson, UnknownVersionIsRefused)
 TEST_F(CheckpointJson, HeaderHoldsHexHashes)
 {
     const json j = storage::checkpointToJson(evolution::RunState{}, m_experiment);
+    // The label is left out of the hash (docs/DECISIONS.md, "World profiles").
+    nlohmann::json experimentWithoutProfile = storage::toJson(m_experiment);
+    experimentWithoutProfile.erase("worldProfile");
     char expected[17];
     std::snprintf(expected, sizeof expected, "%016llx",
-                  static_cast<unsigned long long>(storage::fnv1a64(storage::toJson(m_experiment).dump())));
+                  static_cast<unsigned long long>(storage::fnv1a64(experimentWithoutProfile.dump())));
     EXPECT_EQ(j["experimentHash"], std::string(expected));
     std::snprintf(expected, sizeof expected, "%016llx", static_cast<unsigned long long>(storage::fnv1a64(j["state"].dump())));
     EXPECT_EQ(j["checksum"], std::string(expected));

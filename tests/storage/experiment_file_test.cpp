@@ -38,7 +38,8 @@ TEST(ExperimentJson, EveryFieldRoundTrips)
 TEST(ExperimentJson, WritesEveryFieldWithDefaults)
 {
     const json j = storage::toJson(storage::parseExperiment(R"({"stages": [{"name": "s"}]})", "min.json"));
-    EXPECT_EQ(j["world"].size(), 28u);
+    EXPECT_EQ(j["world"].size(), 29u);
+    EXPECT_EQ(j["worldProfile"], "spec-v2");
     EXPECT_EQ(j["ga"].size(), 7u);
     EXPECT_EQ(j["world"]["collisionMode"], "stop");
     EXPECT_EQ(j["ga"]["aggregation"], "min");

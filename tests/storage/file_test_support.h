@@ -179,6 +179,7 @@ inline void expectSameExperiment(const ExperimentConfig& a, const ExperimentConf
     EXPECT_SAME(w.lightSeparation, v.lightSeparation);
     EXPECT_SAME(w.robotClearance, v.robotClearance);
     EXPECT_SAME(w.robotLightDistance, v.robotLightDistance);
+    EXPECT_SAME(w.relocationDistance, v.relocationDistance);
     EXPECT_SAME(w.touchMargin, v.touchMargin);
     EXPECT_SAME(w.sensorNoise, v.sensorNoise);
     EXPECT_SAME(w.motorNoise, v.motorNoise);
@@ -253,6 +254,7 @@ inline ExperimentConfig unusualExperiment()
     w.lightSeparation = 29.0;
     w.robotClearance = 1.5;
     w.robotLightDistance = 16.0;
+    w.relocationDistance = 17.0;
     w.touchMargin = 2.5;
     w.sensorNoise = 0.01;
     w.motorNoise = 0.02;

@@ -61,6 +61,9 @@ struct ExperimentConfig {
     std::uint64_t seed = 1;     ///< run r uses deriveSeed({seed, r})
     int runs = 10;              ///< [P]
     GaConfig ga;
+    /// The world profile `world` was built on (storage/world_profile.h): an embedded profile's name, or
+    /// "file:PATH". A label only: `world` holds every value. Files without the key are in "spec-v2".
+    std::string worldProfile = "spec-v2";
     sim::WorldConfig world;
     controller::PlasticityConfig plasticity;
     controller::PaperLayoutOptions layoutOptions;

@@ -33,7 +33,8 @@ struct TrialSetup {
 class World {
 public:
     /// Builds the arena, places obstacles, lights and robot by rejection sampling from `seed`.
-    /// Throws common::Error if the config is invalid or placement fails within the attempt bound.
+    /// A layout with no room for the lights or the robot is redrawn whole from a derived seed; throws
+    /// common::Error if the config is invalid or no layout places (a world without room, not bad luck).
     World(const WorldConfig& config, std::uint64_t seed, const TrialSetup& setup);
     ~World();
     World(World&&) noexcept;
@@ -48,7 +49,7 @@ public:
 
     /// One control step: sets the robot's velocity from `command`, steps the physics, detects touches,
     /// counts collisions and, in LEARN, relocates the lights after a touch. Commands are clamped to
-    /// [-1, 1]; NaN is a programmer error. Throws common::Error if a relocation cannot place the lights.
+    /// [-1, 1]; NaN is a programmer error. A relocation never fails (detail::relocateLights).
     StepEvents step(WheelCommand command);
 
     Pose pose() const;                          ///< robot pose after the last step
@@ -63,6 +64,9 @@ public:
     int wrongTouches() const;                   ///< LEARN: touches of the other light
     int collisions() const;                     ///< contacts begun with obstacles or walls
     int lightMoves() const;                     ///< LEARN: relocations so far
+    /// Placements that needed more than one try: layouts redrawn from a derived seed at construction, plus
+    /// relocation retries with a relaxed robot distance (see sim/placement_stress.h). 0 in the usual case.
+    int placementRetries() const;
 
 private:
     struct Impl;

@@ -47,7 +47,8 @@ struct WorldConfig {
     double lightClearance = 15.0;     ///< cm a light keeps from walls and obstacles [C]
     double lightSeparation = 30.0;    ///< cm between the two lights [C]
     double robotClearance = 1.0;      ///< cm between the robot's rim and walls/obstacles at the start [C]
-    double robotLightDistance = 15.0; ///< cm from the robot's centre to each light at the start and after relocation
+    double robotLightDistance = 15.0; ///< cm from the robot's centre to each light at the start [C]
+    double relocationDistance = 15.0; ///< cm from the robot's centre to each light after a relocation (LEARN) [C]
     double touchMargin = 2.0;         ///< touch when centre-to-light distance <= robotRadius + touchMargin [C]
 
     double sensorNoise = 0.0;         ///< uniform noise amplitude added to every sensor reading (clamped to its range)

@@ -16,6 +16,8 @@ nlohmann::json toJson(const sim::WorldConfig& world);
 /// defaults; unknown keys and bad values throw common::Error "SOURCE: irRange: expected a number, got ...".
 /// Validates (sim::WorldConfig::validate), errors naming SOURCE.
 sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source);
+/// The same over `base` (a world profile's values): keys left out keep base's values. Validates.
+sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source, const sim::WorldConfig& base);
 /// A world file's text; a syntax error names SOURCE.
 sim::WorldConfig parseWorld(const std::string& text, const std::string& source);
 /// Reads the file at `path`; errors name it.
