@@ -12,8 +12,9 @@
 # and read by `analyze report`: the shell has no list of its own.
 # An output folder that is already complete is kept (so an interrupted regeneration continues where it stopped);
 # one that exists but is unfinished is resumed from its checkpoints. --fresh deletes --out first (from scratch).
-# --world runs every job in that world profile (evolve --world); without it each preset's own world. The committed
-# reproduction in docs/reproduction is `scripts/reproduce.sh --world spec-v2`.
+# Every job runs in the plan's world profile (its "world" key, passed as evolve --world); --world overrides it (the
+# manifests record which). The committed reproduction in docs/reproduction is the plan assets/studies/reproduction.json
+# (world spec-v2); the study in the calibrated world is assets/studies/calibrated.json.
 # --analysis-only starts no evolve job: figures, traces and tables from the complete folders in --out (sensitivity
 # variants whose folders are missing or unfinished are left out of the tables).
 set -euo pipefail
@@ -139,6 +140,7 @@ for line in "${plan_lines[@]}"; do
       evolve_one "${fields[1]}" "${args[@]}" "${scale[@]}" ;;
     sensitivity)
       evolve_one "${fields[1]}" --experiment "${fields[2]}" "${sens_scale[@]}" "${fields[@]:3}" ;;
+    world) [ "${#world[@]}" -gt 0 ] || world=(--world "${fields[1]}"); echo "== world: ${world[1]}" ;;
     trace) trace_seed="${fields[1]}"; trace_trials="${fields[2]}" ;;
     *) echo "reproduce.sh: analyze study-plan: unexpected line '$line'" >&2; exit 2 ;;
   esac

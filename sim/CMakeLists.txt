@@ -4,7 +4,6 @@ add_library(sim
   src/world.cpp
   src/placement.cpp
   src/placement_stress.cpp
-  src/placement_check.cpp
   src/allocator.cpp
 )
 add_library(sim::sim ALIAS sim)

@@ -73,9 +73,11 @@ std::vector<SkirtingParams> skirtingCandidates()
 {
     std::vector<SkirtingParams> out;
     for (double side : {1.0, 1.5, 2.0})
-        for (double centre : {1.0, 2.0})
-            for (double forward : {0.0, 0.3, 0.6, 1.0})
-                for (double gateBias : {-0.5, 0.0, 0.5}) out.push_back({side, centre, forward, 2.0, gateBias});
+        for (double centre : {0.5, 1.0, 2.0})
+            for (double forward : {0.3, 0.6, 1.0, 1.5, 2.0})
+                for (double gate : {1.0, 2.0})
+                    for (double gateBias : {-1.0, -0.5, 0.0, 0.5})
+                        out.push_back({side, centre, forward, gate, gateBias});
     return out;
 }
 

@@ -119,6 +119,8 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
     StudyPlan plan;
     plan.name = top.string("name");
     plan.description = top.string("description");
+    plan.world = top.string("world");
+    if (plan.world.empty()) top.fail("world", "expected a world profile name or file");
 
     const json& mainList = list(top, "main");
     std::set<std::string> folders;
@@ -184,6 +186,7 @@ StudyPlan loadStudyPlan(const std::string& path) { return parseStudyPlan(storage
 std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool tiny, bool sensitivity)
 {
     std::ostringstream lines;
+    lines << "world\t" << plan.world << '\n';
     for (const MainJob& job : plan.main) {
         lines << "main\t" << out << "/main/" << job.folder << '\t' << job.experiment;
         if (!job.forkFrom.empty()) lines << '\t' << out << "/main/" << job.forkFrom;

@@ -355,7 +355,7 @@ Room roomOf(const std::vector<ControllerScore>& with, const std::vector<Controll
     return room;
 }
 
-std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, const sim::PlacementCheck& placement)
+std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, const sim::PlacementStress& placement)
 {
     std::vector<Criterion> out;
     const auto add = [&out](std::string id, std::string text, double measured, double threshold, bool applicable,
@@ -420,9 +420,13 @@ std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, c
     add("c2", "PHOTO: best L1 mean - random genomes' mean >= 0.2 (smallest over PHOTO stages)", gapRandom, 0.2,
         photoApplicable, gapRandom >= 0.2);
     // (d) placement.
-    const int failures = placement.layoutFailures + placement.relocationFailures;
-    add("d1", "no placement failure in >= 10^5 layouts and >= 10^5 relocations", failures, 0.0, true,
-        failures == 0 && placement.layouts >= kPlacementRequired && placement.relocations >= kPlacementRequired);
+    // A failure is a placement a job could not make (it would end the job). A first draw that found no room is
+    // redrawn (a layout from a derived seed, a relocation with the robot distance relaxed) and counted apart as
+    // a retry: since placement retries, the criterion is that no job ends, and the retries are printed beside it.
+    const double failures = static_cast<double>(placement.failures);
+    add("d1", "no placement failure (a job would end) in >= 10^5 layouts and >= 10^5 relocations", failures, 0.0,
+        true, placement.failures == 0 && placement.layouts >= kPlacementRequired &&
+                  placement.relocations >= kPlacementRequired);
     return out;
 }
 
@@ -681,8 +685,8 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
     sim::WorldConfig world = experiment.world;
     world.obstacleCount = 0;
     for (const evolution::StageConfig& stage : experiment.stages) world.obstacleCount = std::max(world.obstacleCount, stage.task.obstacles);
-    check.placement = sim::checkPlacement(world, common::deriveSeed({options.seed, kPlacementStream}),
-                                          options.placementLayouts, 1);
+    check.placement = sim::placementStress(world, options.placementLayouts,
+                                           common::deriveSeed({options.seed, kPlacementStream}));
     check.criteria = evaluateCriteria(check.stages, check.placement);
     check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return check;
@@ -746,9 +750,13 @@ nlohmann::json toJson(const TaskCheck& check)
                                                 {"worseShare", e.mutantWorseShare}};
         out["stages"].push_back(stage);
     }
-    const sim::PlacementCheck& p = check.placement;
-    out["placement"] = {{"layouts", p.layouts}, {"layoutFailures", p.layoutFailures}, {"relocations", p.relocations},
-                        {"relocationFailures", p.relocationFailures}, {"firstFailure", p.firstFailure}};
+    const sim::PlacementStress& p = check.placement;
+    out["placement"] = {{"layouts", p.layouts},
+                        {"relocations", p.relocations},
+                        {"layoutRetries", p.layoutRetries},
+                        {"relocationRetries", p.relocationRetries},
+                        {"relocationFallbacks", p.relocationFallbacks},
+                        {"failures", p.failures}};
     out["criteria"] = nlohmann::json::array();
     for (const Criterion& c : check.criteria)
         out["criteria"].push_back({{"id", c.id}, {"text", c.text}, {"measured", number(c.measured)},
@@ -819,10 +827,11 @@ std::string formatTaskCheck(const TaskCheck& check)
     out << "\n(worst5: the mean over groups of 5 trials of the group's worst; sd(w5): its spread over the groups, the "
            "selection noise; coll: collisions per trial; blind: of those, begun with all three IR readings 0; right, "
            "wrong: touches per trial; no-tch: trials without a touch; flipA: target-A trials whose first touch is B)\n";
-    const sim::PlacementCheck& p = check.placement;
-    out << "\nplacement: " << p.layoutFailures << " of " << p.layouts << " layouts and " << p.relocationFailures << " of "
-        << p.relocations << " relocations failed" << (p.firstFailure.empty() ? "" : " (first: " + p.firstFailure + ")")
-        << "\n";
+    const sim::PlacementStress& p = check.placement;
+    out << "\nplacement (sim::placementStress: corners, centre, against each obstacle, on each light, chains of 8): "
+        << p.failures << " failures in " << p.layouts << " layouts and " << p.relocations
+        << " relocations; first draws retried: " << p.layoutRetries << " layouts (redrawn), " << p.relocationRetries
+        << " relocations (robot distance relaxed), " << p.relocationFallbacks << " kept the first pair\n";
     out << "\ncriteria of SPEC 4.4 (this is one seed; the criteria ask for three seeds of 500 trials):\n";
     for (const Criterion& c : check.criteria) {
         std::snprintf(line, sizeof line, "  %-4s (%s) %s: measured %+.3f\n",

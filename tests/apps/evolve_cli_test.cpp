@@ -75,8 +75,8 @@ TEST(EvolveCli, WorldFlagIsAboveThePresetAndBelowSet)
     Result r = run(dir, kEvolve + " --experiment layered --dry-run");
     ASSERT_EQ(r.status, 0) << r.err;
     nlohmann::json config = nlohmann::json::parse(r.out);
-    EXPECT_EQ(config["worldProfile"], "spec-v2");
-    EXPECT_EQ(config["world"]["arenaWidth"], 100.0);
+    EXPECT_EQ(config["worldProfile"], "calibrated");  // the presets' default world (docs/WORLDS.md)
+    EXPECT_EQ(config["world"]["arenaWidth"], 110.0);
     r = run(dir, kEvolve + " --experiment layered --world w.json --set world.haltSteps=30 --dry-run");
     ASSERT_EQ(r.status, 0) << r.err;
     config = nlohmann::json::parse(r.out);

@@ -257,15 +257,19 @@ TEST_F(ReplayTest, WorldAndWorldSettingsChangeTheWorld)
 {
     const std::string common = "--reference follower --task phototaxis --trials 5 --json";
     const Result plain = replay(common);
-    const Result named = replay(common + " --world spec-v2");
-    const Result wider = replay(common + " --world spec-v2 --set world.arenaWidth=120");
+    const Result named = replay(common + " --world calibrated");
+    const Result wider = replay(common + " --world calibrated --set world.arenaWidth=120");
+    const Result old = replay(common + " --world spec-v2");
     ASSERT_EQ(plain.status, 0) << plain.err;
     ASSERT_EQ(named.status, 0) << named.err;
     ASSERT_EQ(wider.status, 0) << wider.err;
     const nlohmann::json a = nlohmann::json::parse(plain.out);
-    EXPECT_EQ(a["worldProfile"], "spec-v2");
-    EXPECT_EQ(a["trials"], nlohmann::json::parse(named.out)["trials"]);  // the default world is spec-v2
+    EXPECT_EQ(a["worldProfile"], "calibrated");
+    EXPECT_EQ(a["trials"], nlohmann::json::parse(named.out)["trials"]);  // the default world is calibrated
     EXPECT_NE(a["mean"], nlohmann::json::parse(wider.out)["mean"]);
+    ASSERT_EQ(old.status, 0) << old.err;
+    EXPECT_EQ(nlohmann::json::parse(old.out)["worldProfile"], "spec-v2");
+    EXPECT_NE(a["mean"], nlohmann::json::parse(old.out)["mean"]);
 }
 
 TEST_F(ReplayTest, BadWorldInput)
@@ -301,9 +305,11 @@ TEST_F(ReplayTest, TraceHasOneRowPerStepAndTheDocumentedHeader)
 
 TEST_F(ReplayTest, LearnerLatchesAfterItsFirstWrongTouch)
 {
-    // Seed 1, trial 35 of LEARN: the learner touches the wrong light several times (measured: 12).
+    // Seed 1, trial 35 of LEARN in spec-v2 (the trial was picked there): the learner touches the wrong light
+    // several times (measured: 12).
     const std::string csv = path("trace.csv");
-    const Result r = replay("--reference learner --task learning --trials 36 --trace-trial 35 --trace " + quote(csv));
+    const Result r = replay("--reference learner --task learning --trials 36 --trace-trial 35 --world spec-v2 --trace " +
+                            quote(csv));
     ASSERT_EQ(r.status, 0) << r.err;
     const std::vector<std::string> rows = lines(read(csv));
     ASSERT_EQ(rows.size(), 401u);

@@ -10,7 +10,7 @@
 namespace {
 
 const char* kPlan = R"({
-  "name": "p", "description": "d",
+  "name": "p", "description": "d", "world": "spec-v2",
   "main": [{"folder": "a", "experiment": "monolithic"}, {"folder": "b", "experiment": "merging", "forkFrom": "a"}],
   "sensitivity": {"presets": ["monolithic", "layered"], "tinyVariants": 1,
                   "variants": [{"label": "x", "flags": ["--set", "ga.aggregation=\"mean\""], "description": "X"},
@@ -49,12 +49,14 @@ TEST(StudyPlan, ParsesJobsVariantsAndSeeds)
     EXPECT_EQ(plan.traceSeed, 7u);
     EXPECT_EQ(plan.traceTrials, 3);
     EXPECT_EQ(plan.referenceSeed, 9u);
+    EXPECT_EQ(plan.world, "spec-v2");
 }
 
 TEST(StudyPlan, LinesListTheJobsInRunOrderForTheShell)
 {
     const study::StudyPlan plan = study::parseStudyPlan(kPlan, "plan.json");
     EXPECT_EQ(study::studyPlanLines(plan, "out", false, true),
+              "world\tspec-v2\n"
               "main\tout/main/a\tmonolithic\n"
               "main\tout/main/b\tmerging\tout/main/a\n"
               "sensitivity\tout/sensitivity/monolithic-x\tmonolithic\t--set\tga.aggregation=\"mean\"\n"
@@ -87,6 +89,8 @@ TEST(StudyPlan, BadValuesAreRefused)
     EXPECT_NE(errorOf(replaced(kPlan, "\"seed\": 7", "\"seed\": -1")).find("traces.seed"), std::string::npos);
     EXPECT_NE(errorOf(replaced(kPlan, "\"label\": \"y\"", "\"label\": \"x\"")).find("twice"), std::string::npos);
     EXPECT_NE(errorOf("[1]").find("plan.json"), std::string::npos);
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"world\": \"spec-v2\"", "\"world\": \"\"")),
+              "plan.json: world: expected a world profile name or file");
 }
 
 TEST(StudyPlan, TheRepositorysReproductionPlanParses)
@@ -97,6 +101,7 @@ TEST(StudyPlan, TheRepositorysReproductionPlanParses)
     EXPECT_EQ(plan.tinyVariants, 2);
     EXPECT_EQ(plan.referenceSeed, 2026u);
     EXPECT_EQ(plan.traceSeed, 2026u);
+    EXPECT_EQ(plan.world, "spec-v2");  // the committed reproduction stays in the world it was made in
 }
 
 } // namespace

@@ -62,12 +62,13 @@ std::vector<StageCheck> stages(double skirtMean, double skirtWorst, double latch
     return {free, obstacles, learning};
 }
 
-sim::PlacementCheck placement(int layouts, int failures)
+sim::PlacementStress placement(int layouts, int failures)
 {
-    sim::PlacementCheck p;
+    sim::PlacementStress p;
     p.layouts = layouts;
-    p.relocations = layouts;
-    p.relocationFailures = failures;
+    p.relocations = 25LL * layouts;
+    p.relocationRetries = 3;  // retried first draws do not fail the criterion; failures do
+    p.failures = failures;
     return p;
 }
 

@@ -17,7 +17,7 @@ namespace storage {
 /// and it is sim::WorldConfig's defaults bit for bit (tested).
 inline constexpr const char* kLegacyWorldProfile = "spec-v2";
 /// The world of what has no experiment (replay --reference, analyze world without --world).
-inline constexpr const char* kDefaultWorldProfile = "spec-v2";
+inline constexpr const char* kDefaultWorldProfile = "calibrated";
 /// How a world read from a file is labelled in an experiment ("file:" + the path as given). Such an
 /// experiment lists every world key itself, so it reads back without the file.
 inline constexpr const char* kFileProfilePrefix = "file:";

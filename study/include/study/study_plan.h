@@ -25,6 +25,7 @@ struct SensitivityVariant {
 struct StudyPlan {
     std::string name;
     std::string description;
+    std::string world;                             ///< the world profile every job runs in (evolve --world NAME|FILE)
     std::vector<MainJob> main;                     ///< in run order
     std::vector<std::string> sensitivityPresets;   ///< the presets each variant is run on
     std::vector<SensitivityVariant> variants;      ///< in run order: most informative first
@@ -38,7 +39,7 @@ struct StudyPlan {
     std::vector<SensitivityVariant> variantsInTableOrder() const;
 };
 
-/// Parses a study plan strictly: every key required, an unknown key is an error; labels and folders unique,
+/// Parses a study plan strictly: every key required (world a non-empty profile name or file), an unknown key is an error; labels and folders unique,
 /// tableOrder a permutation of the labels, forkFrom an earlier main folder, tinyVariants in 0..variants,
 /// traceTrials >= 1. Throws common::Error naming SOURCE and the key path.
 StudyPlan parseStudyPlan(const std::string& text, const std::string& source);
@@ -47,6 +48,7 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source);
 StudyPlan loadStudyPlan(const std::string& path);
 
 /// The plan as lines for scripts/reproduce.sh, fields separated by tabs, in run order:
+///   world<TAB><world>
 ///   main<TAB>OUT/main/<folder><TAB><experiment>[<TAB>OUT/main/<forkFrom>]
 ///   sensitivity<TAB>OUT/sensitivity/<preset>-<label><TAB><preset><TAB><flag>...
 ///   trace<TAB><traceSeed><TAB><traceTrials>

@@ -11,7 +11,7 @@
 
 #include "evolution/experiment.h"
 #include "evolution/reference_controllers.h"
-#include "sim/placement_check.h"
+#include "sim/placement_stress.h"
 #include "storage/controller_file.h"
 
 namespace study {
@@ -30,7 +30,7 @@ struct TaskCheckOptions {
     int randomGenomeTrials = 100;      ///< ... each on this many trials
     int evolvabilityGenomes = 50;      ///< random genomes of the new layer in front of the layers below it ...
     int evolvabilityTrials = 50;       ///< ... each on these trials (the first ones of the stage's seeds)
-    int placementLayouts = 100000;     ///< fresh layouts for criterion (d), each followed by one relocation
+    int placementLayouts = 100000;     ///< layouts for criterion (d), each with 25 relocations (sim::placementStress)
     int mutants = 50;                  ///< single mutations of the evolved layer (with an evolved controller)
     int mutantTrials = 100;            ///< the re-test trials of each mutant and of the evolved controller
     double photoMargin = 0.005;        ///< PHOTO: "beats" means by more than this (fitness units)
@@ -129,7 +129,7 @@ struct Criterion {
 };
 
 /// Evaluates the criteria from the stages and the placement check (pure: no trials).
-std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, const sim::PlacementCheck& placement);
+std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, const sim::PlacementStress& placement);
 
 /// Everything a task check found.
 struct TaskCheck {
@@ -137,7 +137,7 @@ struct TaskCheck {
     sim::WorldConfig world;            ///< the experiment's world (each stage sets the obstacle count)
     TaskCheckOptions options;
     std::vector<StageCheck> stages;
-    sim::PlacementCheck placement;
+    sim::PlacementStress placement;
     std::vector<Criterion> criteria;
     double seconds = 0.0;              ///< wall time
 };
