@@ -35,7 +35,7 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
     FloorStats stats;
     const double t = 5.0;  // half the wall thickness, as sim
     const double a = s.arena;
-    const float dt = static_cast<float>(s.controlPeriod);
+    const float dt = static_cast<float>(s.controlPeriod / s.physicsSubsteps);
     for (const FloorTrial& trial : trials) {
         b2World world(b2Vec2(0.0f, 0.0f));
         world.SetAllowSleeping(false);
@@ -87,7 +87,7 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
             const double v = 0.5 * (vl + vr);
             heading += (vr - vl) / s.wheelBase * s.controlPeriod;
             robot->SetLinearVelocity(v2(v * std::cos(heading), v * std::sin(heading)));
-            world.Step(dt, s.velocityIterations, s.positionIterations);
+            for (int k = 0; k < s.physicsSubsteps; ++k) world.Step(dt, s.velocityIterations, s.positionIterations);
 
             const b2Vec2 p = robot->GetPosition();
             const double px = static_cast<double>(p.x);
@@ -102,7 +102,7 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
             }
             const double c = std::cos(heading);
             const double sn = std::sin(heading);
-            for (int i = 0; i < 2; ++i) {
+            for (int i = 0; i < 2 && s.lightRays; ++i) {
                 const double lx = trial.lights[static_cast<std::size_t>(2 * i)];
                 const double ly = trial.lights[static_cast<std::size_t>(2 * i + 1)];
                 const double sx = px + r * c;

@@ -25,6 +25,7 @@
 #include "evolution/task.h"
 #include "floor.h"
 #include "sim/world.h"
+#include "storage/world_profile.h"
 
 namespace bench {
 
@@ -94,6 +95,33 @@ struct Workload {
     int obstacles;
 };
 
+/// The world every measurement but `--profile hash` runs in: the presets' default profile.
+const sim::WorldConfig& benchWorld()
+{
+    static const sim::WorldConfig world = storage::worldProfile(storage::kDefaultWorldProfile);
+    return world;
+}
+
+/// The floor does the Box2D work of that world: its arena, speed, substeps, IR range, and light rays only when
+/// the world occludes lights (without occlusion sim casts none).
+FloorSettings floorSettingsOf(const sim::WorldConfig& w)
+{
+    FloorSettings s;
+    s.arena = w.arenaWidth;  // the floor's arena is square; the profiles' are
+    s.robotRadius = w.robotRadius;
+    s.wheelBase = w.wheelBase;
+    s.maxWheelSpeed = w.maxWheelSpeed;
+    s.controlPeriod = w.controlPeriod;
+    s.physicsSubsteps = w.physicsSubsteps;
+    s.velocityIterations = w.velocityIterations;
+    s.positionIterations = w.positionIterations;
+    s.continuousPhysics = w.continuousPhysics;
+    s.irRange = w.irRange;
+    s.irAngle = w.irAngle;
+    s.lightRays = w.lightOcclusion;
+    return s;
+}
+
 /// One task's generation on 1 and on 2 threads, interleaved repeat by repeat (the same load for both), each
 /// chunk a generation with new trial seeds (the same sequence of seeds for both thread counts).
 std::array<GenerationResult, 2> measureGenerations(const Workload& w, const HarnessConfig& harness)
@@ -117,6 +145,7 @@ std::array<GenerationResult, 2> measureGenerations(const Workload& w, const Harn
         p.batch.layout = &layout;
         p.batch.genomes = &genomes;
         p.batch.context.task = evolution::defaultTask(w.kind, w.obstacles);
+        p.batch.context.world = benchWorld();
         p.batch.trialSeeds.resize(kTrials);
         p.evaluator = evolution::makeThreadPoolEvaluator(static_cast<int>(k) + 1);
         chunks.push_back([&p] {
@@ -177,6 +206,7 @@ ControlWorkload makeControlWorkload()
     common::Rng rng(7);
     for (int i = 0; i < 8; ++i) w.controllers.push_back(controller::Controller::build(w.layout, randomGenome(w.layout, rng)));
     w.context.task = evolution::defaultTask(evolution::TaskKind::Learning, 10);
+    w.context.world = benchWorld();
     for (std::uint64_t s = 0; s < 5; ++s) w.seeds.push_back(common::deriveSeed({123, s}));
     return w;
 }
@@ -287,7 +317,7 @@ Report runSuite(const HarnessConfig& harness)
     // (3) the control step, (1) the floor (the same scenes and wheel commands, bare Box2D) and (2) the network
     // step, interleaved repeat by repeat so that all three see the same load; (5) is taken repeat by repeat.
     double sink = 0.0;
-    const FloorSettings floorSettings;
+    const FloorSettings floorSettings = floorSettingsOf(benchWorld());
     FloorStats floorStats;
     NetworkWorkload network = makeNetworkWorkload();
     const std::vector<Timing> steps = measureInterleaved(
@@ -319,7 +349,8 @@ Report runSuite(const HarnessConfig& harness)
         harness);
 
     // sim::World's build alone (placement by rejection sampling, bodies, first readings).
-    const sim::WorldConfig worldConfig;
+    sim::WorldConfig worldConfig = benchWorld();
+    worldConfig.obstacleCount = 10;  // LEARN's, as runTrial sets it from the task
     const sim::TrialSetup setup{sim::LightId::A, sim::LightMode::RelocateOnTouch, {}, {}, {}};
     std::uint64_t buildSeed = 0;
     report.worldBuild = measure(
@@ -376,7 +407,8 @@ Report runSuite(const HarnessConfig& harness)
 void printTable(const Report& r, std::ostream& out)
 {
     out << std::fixed;
-    out << "bench: " << r.hardwareThreads << " hardware threads, load average " << std::setprecision(2) << r.loadBefore
+    out << "bench: world '" << storage::kDefaultWorldProfile << "', " << r.hardwareThreads
+        << " hardware threads, load average " << std::setprecision(2) << r.loadBefore
         << " -> " << r.loadAfter << ", medians of " << r.harness.repeats << " repeats (>= "
         << r.harness.minSecondsPerRepeat << " s each)\n";
     out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time; load = 1-min load\n"
@@ -429,6 +461,7 @@ void printJson(const Report& r, std::ostream& out)
             << "\", \"units_per_repeat\": " << t.units << ", \"load_average\": " << t.load << extra << "},\n";
     };
     out << "{\n";
+    out << "  \"world\": \"" << storage::kDefaultWorldProfile << "\",\n";
     out << "  \"hardware_threads\": " << r.hardwareThreads << ",\n";
     out << "  \"load_average_before\": " << r.loadBefore << ",\n";
     out << "  \"load_average_after\": " << r.loadAfter << ",\n";
@@ -501,7 +534,7 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
         std::vector<FloorTrial> trials;
         recordFloorTrials(control, trials);
         for (int r = 0; r < repeats; ++r) {
-            const FloorStats stats = runFloor(trials, FloorSettings{});
+            const FloorStats stats = runFloor(trials, floorSettingsOf(benchWorld()));
             sink += stats.checksum;
             steps += stats.steps;
         }
@@ -513,8 +546,9 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
         }
     } else if (which == "hash") {
         // Every workload of the suite's trials (LEARN with Mono-9, PHOTO-obs with L1+L2, PHOTO-free with L1), in
-        // the default world and in worlds that take the other collision paths: `halt` steps, `slide`, two
-        // physics substeps, sensor and motor noise.
+        // spec-v2 (sim::WorldConfig's defaults, so the checksum stays comparable across the default switch) and in
+        // worlds that take the other collision paths: `halt` steps, `slide`, two physics substeps, sensor and motor
+        // noise.
         const ControlWorkload control = makeControlWorkload();
         std::vector<sim::WorldConfig> worlds(5);
         worlds[1].haltSteps = 3;
