@@ -12,6 +12,7 @@ add_library(study
   src/fitness_plot.cpp
   src/task_check.cpp
   src/reference_search.cpp
+  src/stage_diagnostics.cpp
 )
 add_library(study::study ALIAS study)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -16,6 +16,7 @@
 #include "storage/world_file.h"
 #include "storage/world_profile.h"
 #include "study/report.h"
+#include "study/stage_diagnostics.h"
 #include "study/study_folder.h"
 #include "study/study_plan.h"
 #include "task_command.h"
@@ -35,6 +36,8 @@ const char* kUsage =
     "                                 is the task well-posed? (analyze task --help)\n"
     "       analyze reference-search --experiment NAME [--set K=V ...] [--trials N] [--seed S]\n"
     "                                 the search behind the searching and skirting references\n"
+    "       analyze stages DIR [--trials N] [--seed S] [--threads N] [--json]\n"
+    "                                 per run: convergence, gate use and distance from the hand-built layer\n"
     "       analyze world [--world NAME|FILE] [--set world.KEY=VALUE]... [--layouts N] [--seed S]\n"
     "                                 print the resolved world and its placement stress count (JSON)\n";
 
@@ -104,6 +107,45 @@ int studyPlan(int argc, const char* const* argv)
     return 0;
 }
 
+/// `analyze stages DIR`: per run of a finished folder, why each layered stage did or did not take its room.
+int stages(int argc, const char* const* argv)
+{
+    std::string dir;
+    int trials = 100;
+    std::uint64_t seed = 2026;
+    int threads = 1;
+    po::options_description flags("analyze stages");
+    flags.add_options()
+        ("help,h", "this text")
+        ("dir", po::value<std::string>(&dir)->required(), "a finished evolve output folder")
+        ("trials", po::value<int>(&trials), "fresh trials per run and stage (default 100)")
+        ("seed", po::value<std::uint64_t>(&seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")
+        ("threads", po::value<int>(&threads), "worker threads, one run each (default 1)")
+        ("json", "print JSON instead of the tables");
+    po::positional_options_description positional;
+    positional.add("dir", 1);
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        if (vm.count("help")) {
+            std::printf("%s", kUsage);
+            return 0;
+        }
+        po::notify(vm);
+    } catch (const po::error& e) {
+        throw common::Error(std::string("stages: ") + e.what());
+    }
+    if (trials < 5 || trials > 1000000) throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
+    if (threads < 1 || threads > 1024) throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
+    const std::vector<study::StageDiagnostics> result =
+        study::diagnoseStages(study::loadStudyFolder(dir), trials, seed, threads);
+    if (vm.count("json"))
+        std::printf("%s\n", storage::dumpReadable(study::toJson(result)).c_str());
+    else
+        std::printf("%s", study::formatStageDiagnostics(result).c_str());
+    return 0;
+}
+
 /// `analyze world`: the world a --world (and --set world.*) resolves to, and sim::placementStress over it.
 int world(int argc, const char* const* argv)
 {
@@ -114,7 +156,7 @@ int world(int argc, const char* const* argv)
     po::options_description flags("analyze world");
     flags.add_options()
         ("help,h", "this text")
-        ("world", po::value<std::string>(&name), "world profile NAME (compiled in) or profile FILE (default spec-v2)")
+        ("world", po::value<std::string>(&name), "world profile NAME (compiled in) or profile FILE (default: the presets' default, calibrated)")
         ("set", po::value<std::vector<std::string>>(&settings)->composing(), "world.KEY=VALUE over it (repeatable)")
         ("layouts", po::value<long long>(&layouts), "layouts of the placement stress count (default 100000)")
         ("seed", po::value<std::uint64_t>(&seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
@@ -161,6 +203,7 @@ int run(int argc, char** argv)
     if (command == "study-plan") return studyPlan(argc - 1, argv + 1);
     if (command == "world") return world(argc - 1, argv + 1);
     if (command == "task") return analyze::taskCommand(argc - 1, argv + 1);
+    if (command == "stages") return stages(argc - 1, argv + 1);
     if (command == "reference-search") return analyze::referenceSearchCommand(argc - 1, argv + 1);
     if (command == "complete" || command == "best-learner") {
         if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
@@ -169,10 +212,10 @@ int run(int argc, char** argv)
         return 0;
     }
     throw common::Error(command.empty()
-                            ? "expected a command: report, study-plan, task, reference-search, world, complete or best-learner "
+                            ? "expected a command: report, study-plan, task, stages, reference-search, world, complete or best-learner "
                               "(see --help)"
                             : "unknown command '" + command +
-                                  "': expected report, study-plan, task, reference-search, world, complete or best-learner");
+                                  "': expected report, study-plan, task, stages, reference-search, world, complete or best-learner");
 }
 
 } // namespace

@@ -1,0 +1,229 @@
+// study/src/stage_diagnostics.cpp: convergence, gate use and distance from the hand-built layer, per run.
+#include "study/stage_diagnostics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "controller/layered_controller.h"
+#include "evolution/reference_controllers.h"
+#include "evolution/reference_layers.h"
+#include "evolution/task.h"
+#include "evolution/trial_score.h"
+#include "storage/controller_file.h"
+#include "storage/json_text.h"
+#include "storage/output_folder.h"
+
+namespace study {
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr std::uint64_t kShadowLifeStream = 0x5348;  // the hand-built controller's plastic weights, per trial
+
+/// The hand-built layer of the new layer's role, by the layer's position in the paper's stack.
+std::pair<std::string, controller::LayerGenome> referenceLayer(std::size_t layerIndex)
+{
+    if (layerIndex == 0) return {"follower", evolution::followerLayer()};
+    if (layerIndex == 1) return {"skirting", evolution::skirtingLayer()};
+    return {"latch", evolution::latchLayer()};
+}
+
+/// Runs the hand-built controller beside the evolved one on the evolved one's inputs, step by step.
+class ShadowObserver : public evolution::StepObserver {
+public:
+    ShadowObserver(const controller::Controller& shadow, std::uint64_t trialSeed)
+        : m_shadow(shadow), m_state(controller::makeState(shadow)), m_trialSeed(trialSeed)
+    {
+    }
+    void onStart(const sim::World&) override
+    {
+        common::Rng rng(common::deriveSeed({m_trialSeed, kShadowLifeStream}));
+        controller::resetLife(m_shadow, m_state, rng);
+    }
+    void onStep(const evolution::StepView& view) override
+    {
+        const std::size_t n = static_cast<std::size_t>(m_shadow.layout().externalInputs);
+        const controller::ControlOutput out = controller::step(m_shadow, m_state, {view.external, n});
+        distance += 0.5 * (std::abs(view.output.left - out.left) + std::abs(view.output.right - out.right));
+        const int motor = m_shadow.layout().motorLayer;
+        if (view.output.drivingLayer != motor) ++driven;
+        if (out.drivingLayer != motor) ++referenceDriven;
+        ++steps;
+    }
+    double distance = 0.0;
+    long driven = 0;
+    long referenceDriven = 0;
+    long steps = 0;
+
+private:
+    const controller::Controller& m_shadow;
+    controller::ControllerState m_state;
+    std::uint64_t m_trialSeed;
+};
+
+/// Stages that evolve one new top layer: a one-layer layout, or every layer but the top one frozen.
+bool evolvesNewTopLayer(const evolution::StageConfig& stage, const controller::ControllerLayout& layout)
+{
+    if (layout.layers.size() == 1) return true;
+    if (!layout.connectionPairs.empty()) return false;
+    for (std::size_t i = 0; i + 1 < layout.layers.size(); ++i)
+        if (std::find(stage.frozen.begin(), stage.frozen.end(), layout.layers[i].name) == stage.frozen.end()) return false;
+    return std::find(stage.frozen.begin(), stage.frozen.end(), layout.layers.back().name) == stage.frozen.end();
+}
+
+StageRunDiagnostic diagnoseRun(const StudyFolder& folder, int stageIndex, int run, int trials, std::uint64_t seed)
+{
+    StageRunDiagnostic d;
+    d.run = run;
+    const std::vector<storage::GenerationRow>& rows = folder.runs.at(static_cast<std::size_t>(run));
+    const storage::GenerationRow* last = nullptr;
+    for (const storage::GenerationRow& row : rows)
+        if (row.stage == stageIndex && (!last || row.generation > last->generation)) last = &row;
+    if (!last)
+        throw common::Error(storage::runFolderPath(folder.dir, run) + "/generations.csv: no row of stage " +
+                            std::to_string(stageIndex));
+    d.best = last->best;
+    d.mean = last->mean;
+    d.worst = last->worst;
+
+    const std::string path = storage::stageBestPath(storage::runFolderPath(folder.dir, run), stageIndex);
+    const storage::ControllerFile file = storage::loadController(path);
+    const controller::Controller evolved = controller::Controller::build(file.layout, file.genome, file.plasticity);
+    controller::ControllerGenome shadowGenome = file.genome;
+    shadowGenome.layers.back() = referenceLayer(file.layout.layers.size() - 1).second;
+    const controller::Controller shadow = controller::Controller::build(file.layout, shadowGenome, file.plasticity);
+    const evolution::TrialContext context = evolution::stageContext(
+        folder.experiment, folder.experiment.stages.at(static_cast<std::size_t>(stageIndex)).task);
+
+    std::vector<evolution::TrialResult> results;
+    double distance = 0.0;
+    long driven = 0, referenceDriven = 0, steps = 0;
+    for (int t = 0; t < trials; ++t) {
+        const std::uint64_t trialSeed =
+            common::deriveSeed({seed, static_cast<std::uint64_t>(stageIndex), static_cast<std::uint64_t>(t)});
+        ShadowObserver observer(shadow, trialSeed);
+        results.push_back(evolution::runTrial(evolved, context, trialSeed, &observer));
+        distance += observer.distance;
+        driven += observer.driven;
+        referenceDriven += observer.referenceDriven;
+        steps += observer.steps;
+    }
+    const evolution::TrialScore score = evolution::scoreTrials(results, /*fullGroupsOnly=*/false);
+    d.retestMean = score.mean;
+    d.retestWorstOf5 = score.worstOf5Mean;
+    const double n = static_cast<double>(std::max(steps, 1L));
+    const bool gated = !file.layout.subsumptions.empty();
+    d.drivenShare = gated ? static_cast<double>(driven) / n : kNan;
+    d.referenceDrivenShare = gated ? static_cast<double>(referenceDriven) / n : kNan;
+    d.wheelDistance = distance / n;
+    return d;
+}
+
+double median(std::vector<double> v)
+{
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return kNan;
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+} // namespace
+
+std::vector<StageDiagnostics> diagnoseStages(const StudyFolder& folder, int trials, std::uint64_t seed, int threads)
+{
+    std::vector<StageDiagnostics> out;
+    for (std::size_t s = 0; s < folder.experiment.stages.size(); ++s) {
+        const evolution::StageConfig& stage = folder.experiment.stages[s];
+        const controller::ControllerLayout layout = evolution::stageLayout(folder.experiment, static_cast<int>(s));
+        if (!evolvesNewTopLayer(stage, layout)) continue;
+        StageDiagnostics d;
+        d.stage = static_cast<int>(s);
+        d.name = stage.name;
+        d.layout = stage.controller;
+        d.newLayer = layout.layers.back().name;
+        d.reference = referenceLayer(layout.layers.size() - 1).first;
+        const int runs = static_cast<int>(folder.runs.size());
+        d.runs.resize(static_cast<std::size_t>(runs));
+        std::vector<std::string> errors(static_cast<std::size_t>(runs));
+        const int workers = std::clamp(threads, 1, std::max(runs, 1));
+        // Run r writes only slot r, and its trials do not depend on the split.
+        const auto work = [&](int first) {
+            for (int r = first; r < runs; r += workers) {
+                try {
+                    d.runs[static_cast<std::size_t>(r)] = diagnoseRun(folder, d.stage, r, trials, seed);
+                } catch (const std::exception& e) {
+                    errors[static_cast<std::size_t>(r)] = e.what();
+                }
+            }
+        };
+        std::vector<std::thread> pool;
+        for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+        work(0);
+        for (std::thread& thread : pool) thread.join();
+        for (const std::string& e : errors)
+            if (!e.empty()) throw common::Error(e);
+        out.push_back(std::move(d));
+    }
+    return out;
+}
+
+std::string formatStageDiagnostics(const std::vector<StageDiagnostics>& stages)
+{
+    std::ostringstream out;
+    char line[256];
+    for (const StageDiagnostics& s : stages) {
+        out << "stage " << s.stage << " '" << s.name << "' (" << s.layout << "), new layer '" << s.newLayer
+            << "' against the hand-built '" << s.reference << "'\n";
+        std::snprintf(line, sizeof line, "  %4s %9s %9s %9s %9s %9s %8s %8s %8s\n", "run", "best", "pop mean",
+                      "worst", "re mean", "re w5", "drives", "ref drv", "wheel d");
+        out << line;
+        std::vector<double> cols[8];
+        for (const StageRunDiagnostic& r : s.runs) {
+            std::snprintf(line, sizeof line, "  %4d %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f %8.3f %8.3f\n", r.run, r.best,
+                          r.mean, r.worst, r.retestMean, r.retestWorstOf5, r.drivenShare, r.referenceDrivenShare,
+                          r.wheelDistance);
+            out << line;
+            const double values[8] = {r.best, r.mean, r.worst, r.retestMean, r.retestWorstOf5, r.drivenShare,
+                                      r.referenceDrivenShare, r.wheelDistance};
+            for (int k = 0; k < 8; ++k) cols[k].push_back(values[k]);
+        }
+        std::snprintf(line, sizeof line, "  %4s %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f %8.3f %8.3f\n", "med", median(cols[0]),
+                      median(cols[1]), median(cols[2]), median(cols[3]), median(cols[4]), median(cols[5]),
+                      median(cols[6]), median(cols[7]));
+        out << line;
+    }
+    out << "(best, pop mean, worst: the stage's last generation; re mean, re w5: the stage best on fresh trials of its "
+           "task, mean and worst-of-5; drives: share of steps a layer above the motor layer drove; ref drv: the same "
+           "for the hand-built layer on the same inputs; wheel d: mean (|dl| + |dr|) / 2 between the two)\n";
+    return out.str();
+}
+
+nlohmann::json toJson(const std::vector<StageDiagnostics>& stages)
+{
+    nlohmann::json out = nlohmann::json::array();
+    for (const StageDiagnostics& s : stages) {
+        nlohmann::json runs = nlohmann::json::array();
+        for (const StageRunDiagnostic& r : s.runs)
+            runs.push_back({{"run", r.run},
+                            {"best", storage::finiteOrNull(r.best)},
+                            {"mean", storage::finiteOrNull(r.mean)},
+                            {"worst", storage::finiteOrNull(r.worst)},
+                            {"retestMean", storage::finiteOrNull(r.retestMean)},
+                            {"retestWorstOf5", storage::finiteOrNull(r.retestWorstOf5)},
+                            {"drivenShare", storage::finiteOrNull(r.drivenShare)},
+                            {"referenceDrivenShare", storage::finiteOrNull(r.referenceDrivenShare)},
+                            {"wheelDistance", storage::finiteOrNull(r.wheelDistance)}});
+        out.push_back({{"stage", s.stage}, {"name", s.name}, {"layout", s.layout}, {"newLayer", s.newLayer},
+                       {"reference", s.reference}, {"runs", runs}});
+    }
+    return out;
+}
+
+} // namespace study

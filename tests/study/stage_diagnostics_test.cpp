@@ -1,0 +1,104 @@
+// tests/study/stage_diagnostics_test.cpp: per-run stage diagnostics (study/stage_diagnostics.h) on a tiny finished
+// layered job: the stages found, convergence from generations.csv, and the distance to the hand-built layer (0 when
+// the run's layer is the hand-built one).
+#include "study/stage_diagnostics.h"
+
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "evolution/reference_layers.h"
+#include "storage/controller_file.h"
+#include "storage/experiment_file.h"
+#include "storage/job.h"
+#include "storage/manifest.h"
+#include "storage/output_folder.h"
+#include "storage/summary_file.h"
+#include "support/tiny_layered.h"
+
+namespace study {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tinyFolder(const std::string& name)
+{
+    const fs::path dir = fs::temp_directory_path() / ("le-stage-diag-test-" + std::to_string(getpid())) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const evolution::ExperimentConfig experiment = testing_support::tinyLayered(
+        "tiny-diag", {.seed = 3, .runs = 2, .population = 6, .trials = 2, .generations = 2, .steps = 40,
+                      .learningSteps = 60, .retestTrials = 5});
+    std::vector<evolution::RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
+    EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, storage::JobOptions{}));
+    // What evolve writes around the job: the manifest (with its end time) and the summary.
+    storage::Manifest manifest;
+    manifest.experiment = storage::toJson(experiment);
+    for (const evolution::RunState& state : states) manifest.runSeeds.push_back(state.seed);
+    manifest.version = "test";
+    manifest.gitCommit = "test";
+    manifest.startTime = "2026-12-18T00:00:00Z";
+    manifest.endTime = "2026-12-18T00:00:01Z";
+    storage::saveManifest(dir.string(), manifest);
+    storage::writeSummary(dir.string(), experiment, states);
+    return dir;
+}
+
+TEST(StageDiagnostics, FindsTheLayeredStagesAndReadsTheirLastGeneration)
+{
+    const fs::path dir = tinyFolder("stages");
+    const StudyFolder folder = loadStudyFolder(dir.string());
+    const std::vector<StageDiagnostics> stages = diagnoseStages(folder, 10, 7, 2);
+    ASSERT_EQ(stages.size(), 3u);
+    EXPECT_EQ(stages[0].newLayer, "phototaxis");
+    EXPECT_EQ(stages[1].reference, "skirting");
+    EXPECT_EQ(stages[2].reference, "latch");
+    for (const StageDiagnostics& s : stages) {
+        ASSERT_EQ(s.runs.size(), 2u);
+        for (const StageRunDiagnostic& r : s.runs) {
+            const std::vector<double> best = folder.atGeneration(s.stage, 1, "best");
+            EXPECT_EQ(r.best, best[static_cast<std::size_t>(r.run)]);
+            EXPECT_GE(r.best, r.mean);
+            EXPECT_GE(r.mean, r.worst);
+            EXPECT_GE(r.wheelDistance, 0.0);
+            EXPECT_LE(r.wheelDistance, 2.0);
+        }
+    }
+    EXPECT_TRUE(std::isnan(stages[0].runs[0].drivenShare));  // L1 has no subsumption
+    EXPECT_GE(stages[1].runs[0].drivenShare, 0.0);
+    EXPECT_LE(stages[1].runs[0].drivenShare, 1.0);
+    // The split over threads changes nothing.
+    EXPECT_EQ(toJson(diagnoseStages(folder, 10, 7, 1)).dump(), toJson(stages).dump());
+}
+
+TEST(StageDiagnostics, TheHandBuiltLayerInPlaceIsAtDistanceZeroAndDrivesAsItsShadow)
+{
+    const fs::path dir = tinyFolder("hand-built");
+    // Put the skirting layer into run 0's stage-1 best, as if evolution had found it.
+    const std::string path = storage::stageBestPath(storage::runFolderPath(dir.string(), 0), 1);
+    storage::ControllerFile file = storage::loadController(path);
+    file.genome.layers.back() = evolution::skirtingLayer();
+    storage::saveController(path, file);
+    const std::vector<StageDiagnostics> stages = diagnoseStages(loadStudyFolder(dir.string()), 10, 7, 1);
+    const StageRunDiagnostic& r = stages[1].runs[0];
+    EXPECT_EQ(r.wheelDistance, 0.0);
+    EXPECT_EQ(r.drivenShare, r.referenceDrivenShare);
+}
+
+TEST(StageDiagnostics, AMissingStageBestIsNamed)
+{
+    const fs::path dir = tinyFolder("missing");
+    const std::string path = storage::stageBestPath(storage::runFolderPath(dir.string(), 1), 2);
+    fs::remove(path);
+    try {
+        diagnoseStages(loadStudyFolder(dir.string()), 5, 7, 2);
+        FAIL() << "no error";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("stage-2-best.json"), std::string::npos) << e.what();
+    }
+}
+
+} // namespace
+} // namespace study
