@@ -1,9 +1,13 @@
 // tests/storage/checkpoint_file_test.cpp: checkpoints: bitwise round trips, checksum, foreign configs, resumable states.
 #include "storage/checkpoint_file.h"
 
+#include <memory>
+
 #include <gtest/gtest.h>
 
+#include "evolution/evaluator.h"
 #include "storage/json_text.h"
+#include "storage/manifest.h"
 #include "file_test_support.h"
 
 namespace {
@@ -291,6 +295,31 @@ TEST_F(ResumableCheckpoint, AGenomeThatCannotBuildIsRefusedNamingIt)
     state.population[4].connectionLayers.push_back(state.population[4].connectionLayers.front());
     const std::string error = errorFor(state);
     EXPECT_EQ(error.rfind("ck.json: state.population[4]: ", 0), 0u) << error;
+}
+
+// ---- a job written before world.obstacleCount was retired ------------------------------------------
+
+/// tests/data/job-before-task-obstacles: a tiny layered job in a world from a file (its command line is in its
+/// manifest), written at 7c468ed, when every world section held "obstacleCount": 10, and stopped after 3
+/// generations; finished-checkpoint.json is the checkpoint of the same job run to the end in one go.
+TEST(CheckpointWrittenBefore, ObstacleCountWasRetiredStillResumesAndFinishesAsTheUninterruptedRun)
+{
+    const std::string dir = std::string(LE_SOURCE_DIR) + "/tests/data/job-before-task-obstacles";
+    const storage::Manifest manifest = storage::loadManifest(dir);
+    ASSERT_EQ(manifest.experiment.at("world").at("obstacleCount"), 10);
+    const ExperimentConfig experiment = storage::experimentFromJson(manifest.experiment, dir + "/manifest.json: experiment");
+    evolution::RunState state;
+    ASSERT_NO_THROW(state = storage::loadCheckpoint(dir + "/run-000/checkpoint.json", experiment));
+    EXPECT_EQ(state.stage, 1);
+    const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeSerialEvaluator();
+    evolution::Reporter nothing;
+    evolution::finishRun(experiment, state, *evaluator, nothing);
+    evolution::RunState uninterrupted;
+    ASSERT_NO_THROW(uninterrupted = storage::loadCheckpoint(dir + "/finished-checkpoint.json", experiment));
+    for (evolution::RunState* s : {&state, &uninterrupted}) {
+        for (evolution::GenerationStats& h : s->history) h.seconds = 0.0;  // wall time, the one field that differs
+    }
+    expectSameState(state, uninterrupted);
 }
 
 } // namespace
