@@ -112,19 +112,4 @@ nlohmann::json toJson(const std::vector<BaseLayer>& layers)
     return json;
 }
 
-std::vector<BaseLayer> baseLayersFromJson(const nlohmann::json& json, const std::string& source)
-{
-    std::vector<BaseLayer> layers;
-    if (json.is_null()) return layers;
-    if (!json.is_array()) throw common::Error(source + ": baseLayers: expected an array");
-    for (std::size_t i = 0; i < json.size(); ++i) {
-        const nlohmann::json& entry = json[i];
-        const std::string path = source + ": baseLayers[" + std::to_string(i) + "]";
-        if (!entry.is_object() || !entry.contains("source") || !entry["source"].is_string() || !entry.contains("layer"))
-            throw common::Error(path + ": expected {\"source\": FILE, \"layer\": {...}}");
-        layers.push_back(BaseLayer{entry["source"].get<std::string>(), layerFromJson(entry["layer"], path + ".layer")});
-    }
-    return layers;
-}
-
 } // namespace storage

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "storage/experiment_file.h"
+#include "storage/manifest.h"
 #include "support/tiny_layered.h"
 
 namespace storage {
@@ -101,31 +103,23 @@ TEST(BaseLayers, TheRunStartsFromTheDrawnPopulationWithTheLayerSwappedIn)
     EXPECT_EQ(startRunWithBaseLayers(recorded, 0, {}).population, plain.population);
 }
 
-TEST(BaseLayers, JsonRoundTripAndItsErrors)
+TEST(BaseLayers, JsonRoundTripsThroughTheManifest)
 {
+    // The manifest is the one reader of the list (its errors: tests/storage/manifest_test.cpp).
     Fixture f;
     const nlohmann::json json = toJson(std::vector<BaseLayer>{f.base});
     ASSERT_TRUE(json.is_array());
     EXPECT_EQ(json[0]["source"], "photo.json");
-    const std::vector<BaseLayer> back = baseLayersFromJson(json, "manifest.json");
+    Manifest manifest;
+    manifest.experiment = toJson(f.experiment);
+    manifest.baseLayers = {f.base};
+    manifest.commandLine = {"evolve"};
+    const std::vector<BaseLayer> back = manifestFromJson(toJson(manifest), "manifest.json").baseLayers;
     ASSERT_EQ(back.size(), 1u);
     EXPECT_EQ(back[0].source, "photo.json");
     EXPECT_EQ(back[0].layer.spec, f.base.layer.spec);
     EXPECT_EQ(back[0].layer.genome, f.base.layer.genome);
     EXPECT_EQ(back[0].layer.provenance, f.base.layer.provenance);
-    EXPECT_TRUE(baseLayersFromJson(nlohmann::json(), "m").empty());  // older manifests have none
-    try {
-        baseLayersFromJson(nlohmann::json::object(), "m.json");
-        FAIL() << "expected common::Error";
-    } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), "m.json: baseLayers: expected an array");
-    }
-    try {
-        baseLayersFromJson(nlohmann::json::parse(R"([{"layer": {}}])"), "m.json");
-        FAIL() << "expected common::Error";
-    } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), "m.json: baseLayers[0]: expected {\"source\": FILE, \"layer\": {...}}");
-    }
 }
 
 TEST(BaseLayers, LoadNamesTheFlagAndTheFile)

@@ -34,8 +34,7 @@ evolution::ExperimentConfig withBaseLayers(const evolution::ExperimentConfig& ex
 /// its name in every genome; the run loop is then given `recorded` itself. Without base layers: startRun.
 evolution::RunState startRunWithBaseLayers(const evolution::ExperimentConfig& recorded, int run, const std::vector<BaseLayer>& layers);
 
-/// [{"source": FILE, "layer": toJson(LayerFile)}, ...] for the manifest, and back (errors name `source`).
+/// [{"source": FILE, "layer": toJson(LayerFile)}, ...] for the manifest (which reads it back: manifest.h).
 nlohmann::json toJson(const std::vector<BaseLayer>& layers);
-std::vector<BaseLayer> baseLayersFromJson(const nlohmann::json& json, const std::string& source);
 
 } // namespace storage
