@@ -51,7 +51,7 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     if (!options.forkFrom.empty()) {
         // The source job's runs, after the stages the two experiments share, become this job's checkpoints.
         const storage::Manifest source = storage::loadManifest(options.forkFrom);
-        const evolution::ExperimentConfig sourceExperiment = storage::experimentFromJson(
+        const evolution::ExperimentConfig sourceExperiment = storage::recordedExperimentFromJson(
             source.experiment, (std::filesystem::path(options.forkFrom) / "manifest.json").string() + ": experiment");
         if (source.endTime.empty()) throw common::Error("--fork-from " + options.forkFrom + ": the job has not finished");
         const int shared = storage::sharedStages(sourceExperiment, resolved.experiment);
@@ -73,7 +73,7 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     // A job killed mid-write leaves its temporary behind; the file it was replacing is intact.
     storage::removeStaleTemporaries(job.dir);
     const std::string source = (std::filesystem::path(job.dir) / "manifest.json").string() + ": experiment";
-    job.experiment = storage::experimentFromJson(job.manifest.experiment, source);
+    job.experiment = storage::recordedExperimentFromJson(job.manifest.experiment, source);
     storage::checkBaseLayers(job.experiment, job.manifest.baseLayers);
     job.baseLayers = job.manifest.baseLayers;
     nlohmann::json resume{{"time", storage::utcTimestamp(std::chrono::system_clock::now())},

@@ -41,7 +41,7 @@ Subject fromFile(const std::string& path)
     // by its mean) replays only in that world (or with that aggregation).
     if (!file.experiment.is_null()) {
         const evolution::ExperimentConfig experiment =
-            storage::experimentFromJson(file.experiment, path + ": experiment");
+            storage::recordedExperimentFromJson(file.experiment, path + ": experiment");
         subject.context = evolution::stageContext(experiment, file.task);
         subject.aggregation = experiment.ga.aggregation;
         subject.worldProfile = experiment.worldProfile;

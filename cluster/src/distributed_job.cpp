@@ -212,7 +212,7 @@ int serveJob(const MpiSession& session, const RankOptions& options)
             serveEvaluations(session, options.threads, options.killRank == session.rank() ? options.killAfterBatches : 0);
         } else {
             const std::string source = "the job announced by rank 0";
-            const evolution::ExperimentConfig recorded = storage::experimentFromJson(announcement.at("experiment"), source);
+            const evolution::ExperimentConfig recorded = storage::recordedExperimentFromJson(announcement.at("experiment"), source);
             const std::string dir = announcement.at("dir").get<std::string>();
             std::vector<evolution::RunState> states =
                 statesFromJson(nlohmann::json::parse(receiveText(session, 0, kStatesTag)), recorded, "the states sent by rank 0");

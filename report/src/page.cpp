@@ -133,7 +133,7 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
     evolution::TrialContext context;
     context.task = file.task;
     if (!file.experiment.is_null())
-        context = evolution::stageContext(storage::experimentFromJson(file.experiment, path + ": experiment"), file.task);
+        context = evolution::stageContext(storage::recordedExperimentFromJson(file.experiment, path + ": experiment"), file.task);
     controller::Controller ctrl = [&] {
         try {
             return controller::Controller::build(file.layout, file.genome, file.plasticity);

@@ -157,11 +157,12 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
             layout.obstacles = std::move(*drawn);
         } else {
             // Obstacles come first and depend on nothing else: a failure is the config's, not the draw's luck.
-            throw common::Error("world placement: could not place obstacle rectangles: world.obstacleCount = " +
-                                std::to_string(config.obstacleCount) + " of sides up to world.obstacleMaxSide = " +
+            // The count is the task's: a stage's task.obstacles (replay's --obstacles).
+            throw common::Error("world placement: could not place " + std::to_string(config.obstacleCount) +
+                                " obstacles (task.obstacles) of sides up to world.obstacleMaxSide = " +
                                 num(config.obstacleMaxSide) + " cm inside the arena without overlapping each other "
                                 "within world.placementAttempts = " + std::to_string(config.placementAttempts) +
-                                " tries per obstacle; lower world.obstacleCount or world.obstacleMaxSide, or enlarge "
+                                " tries per obstacle; lower task.obstacles or world.obstacleMaxSide, or enlarge "
                                 "world.arenaWidth/arenaHeight");
         }
         if (lights) {
@@ -171,7 +172,7 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else {
             failed = "the lights: light A, then light B, both world.lightClearance = " + num(config.lightClearance) +
                      " cm from walls and obstacles, B world.lightSeparation = " + num(config.lightSeparation) +
-                     " cm from A (A redrawn " + std::to_string(kPairRounds) + " times); lower world.lightClearance, world.lightSeparation or world.obstacleCount";
+                     " cm from A (A redrawn " + std::to_string(kPairRounds) + " times); lower world.lightClearance, world.lightSeparation or task.obstacles";
             continue;
         }
         if (robot) {
@@ -181,7 +182,7 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else {
             failed = "the robot: world.robotClearance = " + num(config.robotClearance) +
                      " cm from walls and obstacles and world.robotLightDistance = " + num(config.robotLightDistance) +
-                     " cm from both lights; lower world.robotClearance, world.robotLightDistance or world.obstacleCount";
+                     " cm from both lights; lower world.robotClearance, world.robotLightDistance or task.obstacles";
             continue;
         }
         return layout;

@@ -270,12 +270,18 @@ std::string hex64(std::uint64_t value)
 
 namespace {
 
+/// What every world section held before the obstacle count became the task's alone (kObstacleCountKey).
+constexpr int kRecordedObstacleCount = 10;
+
 /// The experiment's canonical dump hashed without "worldProfile": the label changes no value (the dump
-/// holds the whole world), and checkpoints written before profiles existed stay resumable.
+/// holds the whole world), and checkpoints written before profiles existed stay resumable. And with
+/// "world.obstacleCount": 10 put back: the world section no longer holds the count (it is each stage's
+/// task.obstacles), but every file written before held 10 there, so their checkpoints stay resumable.
 std::string experimentHash(const ExperimentConfig& experiment)
 {
     json document = toJson(experiment);
     document.erase("worldProfile");
+    document["world"][kObstacleCountKey] = kRecordedObstacleCount;
     return hex64(fnv1a64(document.dump()));
 }
 

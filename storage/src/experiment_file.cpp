@@ -174,16 +174,29 @@ json toJson(const ExperimentConfig& experiment)
             {"stages", stages}};
 }
 
-ExperimentConfig experimentFromJson(const json& document, const std::string& source)
+namespace {
+
+ExperimentConfig readValidated(const Reader& reader, const json& document)
 {
-    const Reader reader(source);
     ExperimentConfig experiment = readExperiment(reader, document);
     try {
         experiment.validate();
     } catch (const common::Error& e) {
-        common::rethrowWithContext(source, e);
+        common::rethrowWithContext(reader.source(), e);
     }
     return experiment;
+}
+
+} // namespace
+
+ExperimentConfig experimentFromJson(const json& document, const std::string& source)
+{
+    return readValidated(Reader(source, Writer::User), document);
+}
+
+ExperimentConfig recordedExperimentFromJson(const json& document, const std::string& source)
+{
+    return readValidated(Reader(source, Writer::Tool), document);
 }
 
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
@@ -233,6 +246,7 @@ void applySetting(json& document, const std::string& assignment)
         const std::string here = walked.empty() ? "the top level" : walked;
         if (segment.empty()) throw common::Error(where + ": empty key segment");
         if (reference->is_object()) {
+            if (walked == "world" && segment == kObstacleCountKey) throw common::Error(where + ": " + kObstacleCountRefused);
             if (!reference->contains(segment)) {
                 std::string keys;
                 for (auto it = reference->begin(); it != reference->end(); ++it) {

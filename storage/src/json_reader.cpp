@@ -241,7 +241,6 @@ json worldJson(const sim::WorldConfig& w)
             {"continuousPhysics", w.continuousPhysics},
             {"collisionMode", toString(w.collisionMode)},
             {"haltSteps", w.haltSteps},
-            {"obstacleCount", w.obstacleCount},
             {"obstacleMinSide", w.obstacleMinSide},
             {"obstacleMaxSide", w.obstacleMaxSide},
             {"placementAttempts", w.placementAttempts},
@@ -262,11 +261,20 @@ json worldJson(const sim::WorldConfig& w)
 
 sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path, const sim::WorldConfig& base)
 {
-    const Object o(r, j, path,
+    // The retired key: refused in a user's file; in one this tool wrote, skipped (its value was always replaced).
+    json withoutObstacleCount;
+    const json* world = &j;
+    if (j.is_object() && j.contains(kObstacleCountKey)) {
+        if (r.writer() != Writer::Tool) r.fail(child(path, kObstacleCountKey), kObstacleCountRefused);
+        withoutObstacleCount = j;
+        withoutObstacleCount.erase(kObstacleCountKey);
+        world = &withoutObstacleCount;
+    }
+    const Object o(r, *world, path,
                    {"arenaWidth",      "arenaHeight",       "robotRadius",       "wheelBase",
                     "maxWheelSpeed",   "controlPeriod",     "physicsSubsteps",   "velocityIterations",
                     "positionIterations", "continuousPhysics", "collisionMode",  "haltSteps",
-                    "obstacleCount",   "obstacleMinSide",   "obstacleMaxSide",   "placementAttempts",
+                    "obstacleMinSide", "obstacleMaxSide",   "placementAttempts",
                     "irRange",         "irAngle",           "lightFalloff",      "lightSensorOffsetDeg",
                     "lightOcclusion",  "lightClearance",    "lightSeparation",   "robotClearance",
                     "robotLightDistance", "relocationDistance", "touchMargin", "sensorNoise",    "motorNoise"});
@@ -283,7 +291,6 @@ sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& pa
     read(o, "continuousPhysics", w.continuousPhysics);
     readEnum(o, "collisionMode", w.collisionMode, kCollisionModes);
     read(o, "haltSteps", w.haltSteps);
-    read(o, "obstacleCount", w.obstacleCount);
     read(o, "obstacleMinSide", w.obstacleMinSide);
     read(o, "obstacleMaxSide", w.obstacleMaxSide);
     read(o, "placementAttempts", w.placementAttempts);

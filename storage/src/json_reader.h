@@ -39,19 +39,36 @@ inline constexpr std::size_t kMaxConnections = 100000;    // per connection laye
 
 // ---- reading with context ------------------------------------------------------------------------
 
+/// Who wrote what is read. A user's file (an experiment, a world profile, --set) is held to today's keys; a file
+/// this tool wrote (a manifest, a controller or layer file, a checkpoint, batch settings) may be older than a
+/// key's retirement, and a retired key in it is skipped (see kObstacleCountKey).
+enum class Writer {
+    User,  ///< a retired key is refused, naming where its value lives now
+    Tool,  ///< a retired key is skipped: its value was never used
+};
+
 /// The source being read (a file name, "--set ...") and the error format "SOURCE: path: what".
 class Reader {
 public:
-    explicit Reader(std::string source) : m_source(std::move(source)) {}
+    explicit Reader(std::string source, Writer writer = Writer::User) : m_source(std::move(source)), m_writer(writer) {}
 
     /// Throws common::Error "SOURCE: path: what" (no path part when `path` is empty).
     [[noreturn]] void fail(const std::string& path, const std::string& what) const;
 
     const std::string& source() const { return m_source; }
+    Writer writer() const { return m_writer; }
 
 private:
     std::string m_source;
+    Writer m_writer;
 };
+
+/// A world key no more: the obstacle count is each stage's task.obstacles, which evolution::runTrial puts into
+/// sim::WorldConfig::obstacleCount. Every world section this tool wrote before held it (always 10, always
+/// replaced by the task's count), so readWorld skips it in a Writer::Tool file and refuses it in a user's.
+inline constexpr const char* kObstacleCountKey = "obstacleCount";
+/// What a user is told of world.obstacleCount (after "SOURCE: world.obstacleCount: " or "--set world.obstacleCount: ").
+inline constexpr const char* kObstacleCountRefused = "not a world key: the obstacle count is each stage's task.obstacles";
 
 /// "path.key", or "key" at the top level.
 std::string child(const std::string& path, const std::string& key);
@@ -166,9 +183,10 @@ std::string parseErrorText(const json::exception& e);
 
 // ---- sections several formats share (each writer's output is what its reader reads) ---------------
 
+/// Every world key but the obstacle count (the task's: kObstacleCountKey).
 json worldJson(const sim::WorldConfig& world);
 /// Missing keys keep `base`'s values (a world profile's; by default the struct's defaults); not validated
-/// (the caller validates).
+/// (the caller validates). "obstacleCount" is refused, or skipped in a file this tool wrote (kObstacleCountKey).
 sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& path, const sim::WorldConfig& base = {});
 json plasticityJson(const controller::PlasticityConfig& plasticity);
 controller::PlasticityConfig readPlasticity(const Reader& r, const json& j, const std::string& path);

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "json_reader.h"
 #include "presets_data.h"
 #include "storage/atomic_file.h"
 #include "storage/json_text.h"
@@ -92,6 +93,7 @@ sim::WorldConfig applyWorldSettings(const sim::WorldConfig& world, const std::ve
         if (equals == std::string::npos || key.rfind("world.", 0) != 0 || key.size() <= 6)
             throw common::Error("--set " + setting + ": expected world.KEY=VALUE, e.g. world.haltSteps=50");
         const std::string name = key.substr(6);
+        if (name == detail::kObstacleCountKey) throw common::Error(where + ": " + detail::kObstacleCountRefused);
         if (!document.contains(name)) {
             std::string keys;
             for (const auto& [k, v] : document.items()) keys += (keys.empty() ? "" : ", ") + k;

@@ -138,7 +138,7 @@ StudyFolder loadStudyFolder(const std::string& dir)
     StudyFolder folder;
     folder.dir = dir;
     folder.manifest = loadManifest(dir);
-    folder.experiment = experimentFromJson(folder.manifest.experiment, dir + "/manifest.json: experiment");
+    folder.experiment = recordedExperimentFromJson(folder.manifest.experiment, dir + "/manifest.json: experiment");
     if (!folder.manifest.endTime.empty())
         folder.wallSeconds = secondsBetween(folder.manifest.startTime, folder.manifest.endTime);
 

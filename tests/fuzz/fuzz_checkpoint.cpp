@@ -67,7 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!fuzz::accepts([&] { document = storage::parseJsonText(text, "checkpoint.json"); })) return 0;
     if (!document.is_object() || !document.contains("state")) return 0;
     document["checksum"] = hex64(storage::fnv1a64(document["state"].dump()));
-    document["experimentHash"] = hex64(storage::fnv1a64(storage::toJson(experiment()).dump()));
+    // The hash a checkpoint of this experiment records (its recipe is checkpoint_file.cpp's).
+    document["experimentHash"] = storage::checkpointToJson(evolution::RunState{}, experiment()).at("experimentHash");
     if (!fuzz::accepts([&] { state = storage::checkpointFromJson(document, experiment(), "checkpoint.json"); })) return 0;
     continueRun(state);
     return 0;

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::accepts([&] {
         const storage::Manifest manifest =
             storage::manifestFromJson(storage::parseJsonText(fuzz::text(data, size), "manifest.json"), "manifest.json");
-        const evolution::ExperimentConfig experiment = storage::experimentFromJson(manifest.experiment, "manifest.json");
+        const evolution::ExperimentConfig experiment = storage::recordedExperimentFromJson(manifest.experiment, "manifest.json");
         storage::checkBaseLayers(experiment, manifest.baseLayers);
         storage::toJson(manifest);
     });

@@ -153,7 +153,8 @@ TEST(WorldPlacement, TooManyObstaclesFailsClearly)
     c.placementAttempts = 2000;  // keeps the test quick; the message reports the bound it used
     const std::string message = placementError(c);
     EXPECT_NE(message.find("obstacle"), std::string::npos) << message;
-    EXPECT_NE(message.find("world.obstacleCount = 500"), std::string::npos) << message;
+    // The count is named as a user sets it: a stage's task.obstacles (world files no longer hold it).
+    EXPECT_NE(message.find("could not place 500 obstacles (task.obstacles)"), std::string::npos) << message;
     EXPECT_NE(message.find("world.placementAttempts = 2000"), std::string::npos) << message;
 }
 

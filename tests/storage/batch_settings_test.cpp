@@ -31,7 +31,6 @@ TEST(BatchSettingsJson, RoundTripsEveryFieldBitExactly)
     EXPECT_EQ(std::bit_cast<std::uint64_t>(back.plasticity.weightScale), std::bit_cast<std::uint64_t>(0.1 + 0.2));
     EXPECT_EQ(std::bit_cast<std::uint64_t>(back.context.world.sensorNoise), std::bit_cast<std::uint64_t>(1.0 / 3.0));
     EXPECT_EQ(back.context.world.collisionMode, sim::CollisionMode::Slide);
-    EXPECT_EQ(back.context.world.obstacleCount, batch.context.world.obstacleCount);
     EXPECT_EQ(back.context.task.kind, evolution::TaskKind::Learning);
     EXPECT_EQ(back.context.task.steps, batch.context.task.steps);
     EXPECT_EQ(back.aggregation, evolution::Aggregation::Mean);
@@ -53,6 +52,24 @@ TEST(BatchSettingsJson, AnUnknownKeyOrAForeignFormatIsRefusedNamingIt)
     document = storage::batchSettingsToJson(batch);
     document["format"] = "something-else";
     EXPECT_NE(errorOf([&] { storage::batchSettingsFromJson(document, "from rank 0"); }).find("format"), std::string::npos);
+}
+
+TEST(BatchSettingsJson, TheObstacleCountIsTheTasksAndAnOlderWorldSectionWithItStillReads)
+{
+    const ExperimentConfig e = storage::parseExperiment(storage::presetJson("layered"), "preset");
+    const controller::ControllerLayout layout = evolution::stageLayout(e, 1);
+    evolution::EvaluationBatch batch;
+    batch.layout = &layout;
+    batch.context = evolution::stageContext(e, e.stages[1].task);
+    json document = storage::batchSettingsToJson(batch);
+    EXPECT_FALSE(document["world"].contains("obstacleCount"));
+    EXPECT_EQ(document["task"]["obstacles"], 10);
+    // Written by this tool before the count left the world section: skipped, not refused.
+    document["world"]["obstacleCount"] = 10;
+    const storage::BatchSettings back = storage::batchSettingsFromJson(document, "from rank 0");
+    evolution::EvaluationBatch again = batch;
+    again.context = back.context;
+    EXPECT_EQ(storage::batchSettingsToJson(again), storage::batchSettingsToJson(batch));
 }
 
 } // namespace

@@ -226,6 +226,8 @@ TEST_F(CheckpointJson, HeaderHoldsHexHashes)
     // The label is left out of the hash (docs/DECISIONS.md, "World profiles").
     nlohmann::json experimentWithoutProfile = storage::toJson(m_experiment);
     experimentWithoutProfile.erase("worldProfile");
+    // And with the obstacle count every world section held before it was the task's alone.
+    experimentWithoutProfile["world"]["obstacleCount"] = 10;
     char expected[17];
     std::snprintf(expected, sizeof expected, "%016llx",
                   static_cast<unsigned long long>(storage::fnv1a64(experimentWithoutProfile.dump())));
@@ -307,7 +309,9 @@ TEST(CheckpointWrittenBefore, ObstacleCountWasRetiredStillResumesAndFinishesAsTh
     const std::string dir = std::string(LE_SOURCE_DIR) + "/tests/data/job-before-task-obstacles";
     const storage::Manifest manifest = storage::loadManifest(dir);
     ASSERT_EQ(manifest.experiment.at("world").at("obstacleCount"), 10);
-    const ExperimentConfig experiment = storage::experimentFromJson(manifest.experiment, dir + "/manifest.json: experiment");
+    const ExperimentConfig experiment =
+        storage::recordedExperimentFromJson(manifest.experiment, dir + "/manifest.json: experiment");
+    EXPECT_FALSE(storage::toJson(experiment)["world"].contains("obstacleCount"));
     evolution::RunState state;
     ASSERT_NO_THROW(state = storage::loadCheckpoint(dir + "/run-000/checkpoint.json", experiment));
     EXPECT_EQ(state.stage, 1);

@@ -1,6 +1,8 @@
 // tests/storage/controller_file_test.cpp: controller and layer files: bitwise round trips, readable synapses, strict errors.
 #include "storage/controller_file.h"
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "storage/json_text.h"
@@ -185,6 +187,31 @@ TEST(LayerJson, RoundTripsBitwise)
     EXPECT_EQ(errorOf([&] { storage::layerFromJson(j, "l.json"); }),
               "l.json: inputs: expected 3 entries (one per shape input), got 2");
     std::filesystem::remove(path);
+}
+
+TEST(ControllerJson, EveryCommittedControllerFileLoadsWithItsRecordedExperiment)
+{
+    // Written when every world section held "obstacleCount" (each stage's task.obstacles now): the embedded
+    // experiment reads as a recorded one, the key skipped.
+    std::vector<std::filesystem::path> files;
+    for (const char* root : {"assets/controllers", "docs/reproduction/data", "tests/fuzz/corpus/controller"}) {
+        for (const auto& entry : std::filesystem::recursive_directory_iterator(std::filesystem::path(LE_SOURCE_DIR) / root)) {
+            const std::string name = entry.path().filename().string();
+            if (entry.is_regular_file() && entry.path().extension() == ".json" &&
+                (name == "best.json" || name.find("-best.json") != std::string::npos || std::string(root) == "assets/controllers"))
+                files.push_back(entry.path());
+        }
+    }
+    EXPECT_GE(files.size(), 40u);
+    for (const std::filesystem::path& path : files) {
+        SCOPED_TRACE(path.string());
+        storage::ControllerFile file;
+        ASSERT_NO_THROW(file = storage::loadController(path.string()));
+        ASSERT_FALSE(file.experiment.is_null());
+        ExperimentConfig experiment;
+        ASSERT_NO_THROW(experiment = storage::recordedExperimentFromJson(file.experiment, path.string() + ": experiment"));
+        EXPECT_FALSE(storage::toJson(experiment)["world"].contains("obstacleCount"));
+    }
 }
 
 } // namespace

@@ -38,7 +38,8 @@ TEST(ExperimentJson, EveryFieldRoundTrips)
 TEST(ExperimentJson, WritesEveryFieldWithDefaults)
 {
     const json j = storage::toJson(storage::parseExperiment(R"({"stages": [{"name": "s"}]})", "min.json"));
-    EXPECT_EQ(j["world"].size(), 29u);
+    EXPECT_EQ(j["world"].size(), 28u);  // every sim::WorldConfig field but obstacleCount (the stages' task.obstacles)
+    EXPECT_FALSE(j["world"].contains("obstacleCount"));
     EXPECT_EQ(j["worldProfile"], "spec-v2");
     EXPECT_EQ(j["ga"].size(), 7u);
     EXPECT_EQ(j["world"]["collisionMode"], "stop");
@@ -169,6 +170,34 @@ TEST(ExperimentJson, SeedKeepsAllSixtyFourBits)
     const ExperimentConfig e = storage::experimentFromJson(json::parse(doc.dump()), "seed.json");
     EXPECT_EQ(e.seed, 18446744073709551557ULL);
     EXPECT_EQ(storage::toJson(e)["seed"].get<std::uint64_t>(), 18446744073709551557ULL);
+}
+
+TEST(ExperimentJson, AUsersWorldObstacleCountIsRefusedSayingItIsTheTasks)
+{
+    json doc = presetDocument("layered");
+    doc["world"] = {{"haltSteps", 3}, {"obstacleCount", 10}};
+    const std::string refused = "not a world key: the obstacle count is each stage's task.obstacles";
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "mine.json"); }), "mine.json: world.obstacleCount: " + refused);
+    EXPECT_EQ(errorOf([&] { storage::parseExperiment(doc.dump(), "mine.json"); }), "mine.json: world.obstacleCount: " + refused);
+    json set = presetDocument("layered");
+    const json before = set;
+    EXPECT_EQ(errorOf([&] { storage::applySetting(set, "world.obstacleCount=5"); }), "--set world.obstacleCount: " + refused);
+    EXPECT_EQ(set, before);
+}
+
+TEST(ExperimentJson, ARecordedWorldObstacleCountIsSkipped)
+{
+    // What this tool wrote before the count was the task's alone: every world section held "obstacleCount": 10,
+    // a value every trial replaced with its stage's task.obstacles.
+    json doc = presetDocument("layered");
+    const ExperimentConfig today = storage::experimentFromJson(doc, "layered");
+    doc["world"] = {{"haltSteps", 0}, {"obstacleCount", 10}};
+    const ExperimentConfig recorded = storage::recordedExperimentFromJson(doc, "manifest.json: experiment");
+    expectSameExperiment(recorded, today);
+    EXPECT_EQ(storage::toJson(recorded), storage::toJson(today));
+    // Any other unknown key is still refused in a recorded experiment.
+    doc["world"]["obstacleCuont"] = 10;
+    EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "m.json"); }).rfind("m.json: world.obstacleCuont: unknown key", 0), 0u);
 }
 
 // ---- settings ------------------------------------------------------------------------------------

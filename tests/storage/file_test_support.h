@@ -165,8 +165,7 @@ inline void expectSameExperiment(const ExperimentConfig& a, const ExperimentConf
     EXPECT_EQ(w.positionIterations, v.positionIterations);
     EXPECT_EQ(w.continuousPhysics, v.continuousPhysics);
     EXPECT_EQ(w.collisionMode, v.collisionMode);
-    EXPECT_EQ(w.haltSteps, v.haltSteps);
-    EXPECT_EQ(w.obstacleCount, v.obstacleCount);
+    EXPECT_EQ(w.haltSteps, v.haltSteps);  // no obstacleCount: the count is each stage's task.obstacles
     EXPECT_SAME(w.obstacleMinSide, v.obstacleMinSide);
     EXPECT_SAME(w.obstacleMaxSide, v.obstacleMaxSide);
     EXPECT_EQ(w.placementAttempts, v.placementAttempts);
@@ -240,8 +239,7 @@ inline ExperimentConfig unusualExperiment()
     w.positionIterations = 4;
     w.continuousPhysics = !sim::WorldConfig{}.continuousPhysics;
     w.collisionMode = sim::CollisionMode::Slide;
-    w.haltSteps = 3;
-    w.obstacleCount = 7;
+    w.haltSteps = 3;  // (obstacleCount is no file's: the stages' task.obstacles are)
     w.obstacleMinSide = 2.5;
     w.obstacleMaxSide = 5.5;
     w.placementAttempts = 999;

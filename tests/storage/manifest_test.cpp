@@ -113,7 +113,14 @@ TEST(Manifest, EveryCommittedManifestLoadsAndRewritesByteForByte)
         const std::string text = storage::readFile(path.string());
         storage::Manifest manifest;
         ASSERT_NO_THROW(manifest = storage::manifestFromJson(storage::parseJsonText(text, path.string()), path.string()));
-        EXPECT_NO_THROW(storage::experimentFromJson(manifest.experiment, path.string() + ": experiment"));
+        EXPECT_NO_THROW(storage::recordedExperimentFromJson(manifest.experiment, path.string() + ": experiment"));
+        // Written when every world section held "obstacleCount" (each stage's task.obstacles now): a user's
+        // experiment may not, a recorded one is read without it.
+        if (manifest.experiment.at("world").contains("obstacleCount")) {
+            EXPECT_NE(errorOf([&] { storage::experimentFromJson(manifest.experiment, "as a user's"); })
+                          .find("as a user's: world.obstacleCount: not a world key"),
+                      std::string::npos);
+        }
         // Rewriting what was read gives back the same document (plus "ranks": 1 where an older one had none).
         const json original = json::parse(text);
         json rewritten = storage::toJson(manifest);

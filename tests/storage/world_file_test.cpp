@@ -52,6 +52,15 @@ TEST(WorldFile, UnknownKeysAndBadValuesNameTheFileAndTheKey)
               0u);
 }
 
+TEST(WorldFile, TheObstacleCountIsNotAWorldKey)
+{
+    EXPECT_FALSE(storage::toJson(sim::WorldConfig{}).contains("obstacleCount"));
+    EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"obstacleCount": 3})", "w.json"); }),
+              "w.json: obstacleCount: not a world key: the obstacle count is each stage's task.obstacles");
+    const std::string unknown = errorOf([] { storage::parseWorld(R"({"irRnage": 4.5})", "w.json"); });
+    EXPECT_EQ(unknown.find("obstacleCount"), std::string::npos) << unknown;  // not among the keys it lists
+}
+
 TEST(WorldFile, TheExperimentsWorldSectionFollowsTheSameRules)
 {
     json doc = json::parse(R"({"world": {"irRnage": 4.5}, "stages": [{}]})");

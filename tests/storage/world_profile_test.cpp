@@ -204,6 +204,7 @@ TEST(WorldProfiles, TheCheckpointHashIgnoresTheLabel)
               storage::checkpointToJson(state, b).at("experimentHash"));
     json before = storage::toJson(a);
     before.erase("worldProfile");
+    before["world"]["obstacleCount"] = 10;  // what every world section held before the count was the task's alone
     EXPECT_EQ(storage::checkpointToJson(state, a).at("experimentHash"),
               [&] {
                   char text[17];
@@ -224,6 +225,16 @@ TEST(WorldProfiles, WorldSettingsNameAWorldKey)
               std::string::npos);
     EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"world.haltSteps=-3"}); }).find("world.haltSteps = -3"),
               std::string::npos);
+}
+
+TEST_F(WorldProfileFile, TheObstacleCountIsRefusedSayingItIsTheTasks)
+{
+    const std::string path = write("count.json", R"({"haltSteps": 50, "obstacleCount": 10})");
+    EXPECT_EQ(errorOf([&] { storage::resolveWorld(path); }),
+              "--world: " + path + ": obstacleCount: not a world key: the obstacle count is each stage's task.obstacles");
+    EXPECT_EQ(errorOf([] { storage::applyWorldSettings({}, {"world.obstacleCount=5"}); }),
+              "--set world.obstacleCount: not a world key: the obstacle count is each stage's task.obstacles");
+    for (const storage::WorldProfile& p : storage::worldProfiles()) EXPECT_FALSE(json::parse(p.json).contains("obstacleCount")) << p.name;
 }
 
 TEST(WorldProfiles, EveryPresetNamesItsWorld)

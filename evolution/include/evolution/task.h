@@ -24,7 +24,8 @@ enum class TaskKind {
 struct TaskConfig {
     TaskKind kind = TaskKind::Phototaxis;
     int steps = 200;                 ///< [P] 200 for PHOTO, 400 for LEARN
-    int obstacles = 10;              ///< overrides WorldConfig::obstacleCount (0: PHOTO-free)
+    int obstacles = 10;              ///< the world's obstacle count (0: PHOTO-free); runTrial puts it into
+                                     ///< WorldConfig::obstacleCount, which no world file holds
     double targetAProbability = 0.5; ///< [P] 0.5; 2/3 in E1b
 
     /// Throws common::Error naming the field.

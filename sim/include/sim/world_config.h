@@ -33,7 +33,8 @@ struct WorldConfig {
     CollisionMode collisionMode = CollisionMode::Stop;
     int haltSteps = 0;                ///< after a new collision the robot cannot translate for this many steps
 
-    int obstacleCount = 10;           ///< [P] ten rectangles; 0 gives the obstacle-free world
+    int obstacleCount = 10;           ///< [P] ten rectangles; 0 gives the obstacle-free world. Set from the
+                                      ///< stage's task.obstacles by evolution::runTrial; no world file holds it
     double obstacleMinSide = 2.0;     ///< cm [C]
     double obstacleMaxSide = 6.0;     ///< cm [C]
     int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error

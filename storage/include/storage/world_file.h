@@ -10,11 +10,13 @@
 
 namespace storage {
 
-/// Every field of the world, defaults included (the experiment's "world" section).
+/// Every field of the world, defaults included (the experiment's "world" section), but obstacleCount: the
+/// obstacle count is each stage's task.obstacles, which evolution::runTrial puts into the world it builds.
 nlohmann::json toJson(const sim::WorldConfig& world);
 /// Strict parse of a world object (the rules of the experiment's "world" section): missing keys take the
-/// defaults; unknown keys and bad values throw common::Error "SOURCE: irRange: expected a number, got ...".
-/// Validates (sim::WorldConfig::validate), errors naming SOURCE.
+/// defaults; unknown keys and bad values throw common::Error "SOURCE: irRange: expected a number, got ...", and
+/// so does "obstacleCount" ("SOURCE: obstacleCount: not a world key: the obstacle count is each stage's
+/// task.obstacles"). Validates (sim::WorldConfig::validate), errors naming SOURCE.
 sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source);
 /// The same over `base` (a world profile's values): keys left out keep base's values. Validates.
 sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source, const sim::WorldConfig& base);

@@ -54,7 +54,8 @@ ResolvedWorld resolveWorld(const std::string& nameOrFile, const std::string& fla
 void applyWorld(nlohmann::json& experimentDocument, const ResolvedWorld& world);
 
 /// `--set world.KEY=VALUE` on a world alone (replay, analyze): each assignment must start with "world." and
-/// name a world key; the value is read as JSON, as evolve's --set reads it. Validated.
+/// name a world key (not world.obstacleCount: the count is the task's); the value is read as JSON, as evolve's
+/// --set reads it. Validated.
 sim::WorldConfig applyWorldSettings(const sim::WorldConfig& world, const std::vector<std::string>& settings);
 
 } // namespace storage
