@@ -12,14 +12,14 @@ InputSource external(int index) { return InputSource{InputSource::Kind::External
 /// L1, conditional phototaxis: light A, light B, conditional + bias / 3 / 2, fixed.
 LayerSpec phototaxisLayer()
 {
-    return LayerSpec{"phototaxis", LayerShape{3, 3, 2, SynapseKind::Fixed, true},
+    return LayerSpec{kPhototaxisLayer, LayerShape{3, 3, 2, SynapseKind::Fixed, true},
                      {external(kLightA), external(kLightB), external(kConditional)}};
 }
 
 /// L2, obstacle avoidance: IR left, centre, right (+ bias, A2) / l2Hidden (A3) / 3 (wheels, subsume), fixed.
 LayerSpec avoidanceLayer(const PaperLayoutOptions& options)
 {
-    return LayerSpec{"avoidance", LayerShape{3, options.l2Hidden, 3, SynapseKind::Fixed, options.l2Bias},
+    return LayerSpec{kAvoidanceLayer, LayerShape{3, options.l2Hidden, 3, SynapseKind::Fixed, options.l2Bias},
                      {external(kIrLeft), external(kIrCentre), external(kIrRight)}};
 }
 
@@ -34,7 +34,7 @@ ControllerLayout monoLayout(const PaperLayoutOptions& options)
     layout.externalInputs = kExternalInputCount;
     const int slot7 = options.monoConditionalInFeedbackSlot ? kConditional : kFeedback;  // A7
     // 8 external inputs + the bias = the paper's nine inputs (A1); 9 * 6 + 6 * 2 = 66 synapses.
-    layout.layers.push_back(LayerSpec{"mono", LayerShape{8, 6, 2, options.monoKind, true},
+    layout.layers.push_back(LayerSpec{kMonoLayer, LayerShape{8, 6, 2, options.monoKind, true},
                                       {external(kLightA), external(kLightB), external(kIrLeft), external(kIrCentre),
                                        external(kIrRight), external(kContactA), external(kContactB),
                                        external(slot7)}});
@@ -65,7 +65,7 @@ ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options)
     ControllerLayout layout = l1l2Layout(options);
     // A5: L3's output replaces L1's external conditional input (slot 2).
     layout.layers[0].inputs[2] = InputSource{InputSource::Kind::LayerOutput, 0, 2};
-    layout.layers.push_back(LayerSpec{"learning", LayerShape{3, 2, 1, options.l3Kind, true},
+    layout.layers.push_back(LayerSpec{kLearningLayer, LayerShape{3, 2, 1, options.l3Kind, true},
                                       {external(kFeedback), external(kContactA), external(kContactB)}});
     layout.connectionPairs = {{2, 1}, {1, 0}};
     return layout;
@@ -73,13 +73,15 @@ ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options)
 
 ControllerLayout paperLayout(const std::string& name, const PaperLayoutOptions& options)
 {
-    if (name == "mono") return monoLayout(options);
-    if (name == "L1") return l1Layout(options);
-    if (name == "L1+L2") return l1l2Layout(options);
-    if (name == "L1+L2+L3") return l1l2l3Layout(options);
-    throw common::Error("controller layout '" + name + "': expected one of mono, L1, L1+L2, L1+L2+L3");
+    if (name == kMonoLayout) return monoLayout(options);
+    if (name == kL1Layout) return l1Layout(options);
+    if (name == kL1L2Layout) return l1l2Layout(options);
+    if (name == kL1L2L3Layout) return l1l2l3Layout(options);
+    std::string names;
+    for (const char* known : kPaperLayoutNames) names += (names.empty() ? "" : ", ") + std::string(known);
+    throw common::Error("controller layout '" + name + "': expected one of " + names);
 }
 
-std::vector<std::string> paperLayoutNames() { return {"mono", "L1", "L1+L2", "L1+L2+L3"}; }
+std::vector<std::string> paperLayoutNames() { return {kPaperLayoutNames.begin(), kPaperLayoutNames.end()}; }
 
 } // namespace controller

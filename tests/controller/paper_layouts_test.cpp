@@ -100,6 +100,20 @@ TEST(PaperLayouts, LookupByName)
     }
 }
 
+TEST(PaperLayouts, NamesAreTheConstants)
+{
+    // The spellings files hold are pinned by the literals above; code names them through the constants.
+    EXPECT_EQ(paperLayoutNames(), (std::vector<std::string>{kMonoLayout, kL1Layout, kL1L2Layout, kL1L2L3Layout}));
+    EXPECT_EQ(paperLayout(kMonoLayout), monoLayout());
+    EXPECT_EQ(paperLayout(kL1Layout), l1Layout());
+    EXPECT_EQ(paperLayout(kL1L2L3Layout), l1l2l3Layout());
+    EXPECT_EQ(monoLayout().layers[0].name, kMonoLayer);
+    const ControllerLayout full = l1l2l3Layout();
+    EXPECT_EQ(full.layers[0].name, kPhototaxisLayer);
+    EXPECT_EQ(full.layers[1].name, kAvoidanceLayer);
+    EXPECT_EQ(full.layers[2].name, kLearningLayer);
+}
+
 TEST(PaperLayouts, RandomControllersBuildAndStayInRange)
 {
     common::Rng rng(4);

@@ -1,12 +1,27 @@
 // controller/paper_layouts.h: the paper's four controllers as layouts (SPEC sections 1 and 8).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "controller/layered_controller.h"
 
 namespace controller {
+
+/// The paper layouts' names (what paperLayout looks up; a stage's controller names one, evolution/experiment.h).
+inline constexpr const char* kMonoLayout = "mono";        ///< Mono-9, one layer
+inline constexpr const char* kL1Layout = "L1";            ///< L1 alone
+inline constexpr const char* kL1L2Layout = "L1+L2";       ///< L1 and L2
+inline constexpr const char* kL1L2L3Layout = "L1+L2+L3";  ///< L1, L2 and L3
+/// Every paper layout's name, in the order errors list them.
+inline constexpr std::array<const char*, 4> kPaperLayoutNames{kMonoLayout, kL1Layout, kL1L2Layout, kL1L2L3Layout};
+
+/// The paper layouts' layer names (LayerSpec::name): what frozen lists, lesions, layer files and base layers name.
+inline constexpr const char* kMonoLayer = "mono";              ///< Mono-9's one layer
+inline constexpr const char* kPhototaxisLayer = "phototaxis";  ///< L1, conditional phototaxis
+inline constexpr const char* kAvoidanceLayer = "avoidance";    ///< L2, obstacle avoidance
+inline constexpr const char* kLearningLayer = "learning";      ///< L3, learning which light is the target
 
 /// The external input vector every paper layout reads, in this order (SPEC section 4).
 enum ExternalInput : int {
@@ -34,8 +49,10 @@ ControllerLayout l1l2Layout(const PaperLayoutOptions& options = {});
 /// L1 + L2 + L3 (feedback, contact A, B + bias / 2 / 1, hybrid); L3's output is L1's conditional input.
 ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options = {});
 
-/// Looks a layout up by name: "mono", "L1", "L1+L2", "L1+L2+L3". Throws common::Error listing the names.
+/// Looks a layout up by name (one of kPaperLayoutNames), for names that come from a user or a file; code that
+/// knows its layout calls the function (l1l2Layout(), ...). Throws common::Error listing the names.
 ControllerLayout paperLayout(const std::string& name, const PaperLayoutOptions& options = {});
+/// kPaperLayoutNames as strings.
 std::vector<std::string> paperLayoutNames();
 
 } // namespace controller
