@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <utility>
 
 #include "common/error.h"
 #include "common/rng.h"
@@ -57,31 +58,50 @@ const char* toString(Inherit inherit)
     return "none";
 }
 
+bool isStageController(const std::string& name)
+{
+    return std::any_of(kStageControllers.begin(), kStageControllers.end(), [&](const char* known) { return name == known; });
+}
+
+controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options)
+{
+    // SPEC A7: the conditional input takes the feedback slot of Mono-9 in the phototaxis experiments.
+    if (name == kMonoConditionalController) {
+        controller::PaperLayoutOptions conditional = options;
+        conditional.monoConditionalInFeedbackSlot = true;
+        return controller::monoLayout(conditional);
+    }
+    return controller::paperLayout(name, options);  // any other name: the paper layout's error
+}
+
 controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
 {
     const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    controller::PaperLayoutOptions options = experiment.layoutOptions;
-    std::string name = stage.controller;
-    // SPEC A7: the conditional input takes the feedback slot of Mono-9 in the phototaxis experiments.
-    if (name == "mono-conditional") {
-        name = "mono";
-        options.monoConditionalInFeedbackSlot = true;
-    }
-    controller::ControllerLayout layout = controller::paperLayout(name, options);
+    controller::ControllerLayout layout = stageControllerLayout(stage.controller, experiment.layoutOptions);
     if (!stage.connectionLayers) layout.connectionPairs.clear();
     return layout;
 }
 
-std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex)
+std::vector<controller::ControllerLayout> stageLayouts(const ExperimentConfig& experiment)
 {
-    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    const controller::ControllerLayout layout = stageLayout(experiment, stageIndex);
+    std::vector<controller::ControllerLayout> layouts;
+    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) layouts.push_back(stageLayout(experiment, s));
+    return layouts;
+}
+
+std::vector<bool> stageMutableLayers(const StageConfig& stage, const controller::ControllerLayout& layout)
+{
     std::vector<bool> mutableLayers;
     for (const controller::LayerSpec& spec : layout.layers) {
         const bool frozen = std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) != stage.frozen.end();
         mutableLayers.push_back(!frozen);
     }
     return mutableLayers;
+}
+
+std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex)
+{
+    return stageMutableLayers(experiment.stages[static_cast<std::size_t>(stageIndex)], stageLayout(experiment, stageIndex));
 }
 
 TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task)
@@ -101,6 +121,7 @@ void ExperimentConfig::validate() const
     world.validate();
     plasticity.validate();
     if (stages.empty()) throw common::Error("stages: expected at least one stage");
+    controller::ControllerLayout previous;  // the layout of stage s - 1, built once
     for (int s = 0; s < static_cast<int>(stages.size()); ++s) {
         const StageConfig& stage = stages[static_cast<std::size_t>(s)];
         const std::string label = stageLabel(*this, s);
@@ -136,12 +157,10 @@ void ExperimentConfig::validate() const
             throw common::Error(label + ".stopRule.generations: expected >= 1");
         if (s == 0 && stage.inherit != Inherit::None)
             throw common::Error(label + ".inherit: the first stage has nothing to inherit; expected \"none\"");
-        if (s > 0 && stage.inherit == Inherit::Population) {
-            const controller::ControllerLayout previous = stageLayout(*this, s - 1);
-            if (previous.layers != layout.layers)
-                throw common::Error(label + ".inherit: \"population\" needs the previous stage's controller (" +
-                                    stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
-        }
+        if (s > 0 && stage.inherit == Inherit::Population && previous.layers != layout.layers)
+            throw common::Error(label + ".inherit: \"population\" needs the previous stage's controller (" +
+                                stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
+        previous = std::move(layout);
     }
 }
 

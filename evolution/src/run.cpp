@@ -120,11 +120,12 @@ GenerationStats computeStats(const RunState& state, const std::vector<Evaluation
     return stats;
 }
 
-void endStage(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
+/// `layout` is the stage's (stepRun's, built once).
+void endStage(const ExperimentConfig& experiment, const ControllerLayout& layout, RunState& state, Evaluator& evaluator,
+              Reporter& reporter)
 {
     StageResult result = *state.current;
     const StageConfig& stage = stageOf(experiment, state.stage);
-    const ControllerLayout layout = stageLayout(experiment, state.stage);
     for (int r = 0; r < static_cast<int>(stage.retests.size()); ++r) {
         result.retests.push_back(runRetest(experiment, layout, result.best, stage.retests[static_cast<std::size_t>(r)],
                                            state.seed, state.stage, r, evaluator));
@@ -216,12 +217,12 @@ bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& eva
     const bool lastGeneration = state.generation + 1 >= stage.generations ||
                                 (stage.stopRule && state.stopStreak >= stage.stopRule->generations);
 
-    breed(state.population, fitness, layout, stageMutableLayers(experiment, state.stage), stage.connectionLayers,
-          experiment.ga, breedSeed(state.seed, state.stage, state.generation));
+    breed(state.population, fitness, layout, stageMutableLayers(stage, layout), stage.connectionLayers, experiment.ga,
+          breedSeed(state.seed, state.stage, state.generation));
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     state.history.push_back(stats);
     ++state.generation;
-    if (lastGeneration) endStage(experiment, state, evaluator, reporter);
+    if (lastGeneration) endStage(experiment, layout, state, evaluator, reporter);
     reporter.onGenerationEnd(state, stats);
     return true;
 }

@@ -115,12 +115,15 @@ json stageResultJson(const StageResult& s)
             {"retests", retests}};
 }
 
+/// The stage layouts a checkpoint's genomes are checked against, built once (stageLayouts) and indexed by stage.
+using StageLayouts = std::vector<controller::ControllerLayout>;
+
 /// The genome must fit the stage's layout (shapes); connection pairs are the run's business.
 void checkFitsStage(const Reader& r, const controller::ControllerGenome& genome, const ExperimentConfig& experiment,
-                    int stage, const std::string& path)
+                    const StageLayouts& layouts, int stage, const std::string& path)
 {
-    if (stage < 0 || stage >= static_cast<int>(experiment.stages.size())) return;
-    const controller::ControllerLayout layout = stageLayout(experiment, stage);
+    if (stage < 0 || stage >= static_cast<int>(layouts.size())) return;
+    const controller::ControllerLayout& layout = layouts[static_cast<std::size_t>(stage)];
     checkGenomeFitsLayout(r, genome, layout, path, true);
     // What the run will do with it: the controller must build (connection layers at most one per pair,
     // end-points in range), or the failure would come later, from a worker, without the file's name.
@@ -182,7 +185,8 @@ void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& 
     }
 }
 
-StageResult readStageResult(const Reader& r, const json& j, const std::string& path, const ExperimentConfig& experiment)
+StageResult readStageResult(const Reader& r, const json& j, const std::string& path, const ExperimentConfig& experiment,
+                            const StageLayouts& layouts)
 {
     const Object o(r, j, path,
                    {"stage", "best", "bestFitness", "finalMean", "bestTrials", "bestTrialSeeds", "generations",
@@ -190,7 +194,7 @@ StageResult readStageResult(const Reader& r, const json& j, const std::string& p
     StageResult s;
     s.stage = asInt(r, o.require("stage"), o.path("stage"), 0, static_cast<int>(experiment.stages.size()) - 1);
     s.best = readGenome(r, o.require("best"), o.path("best"));
-    checkFitsStage(r, s.best, experiment, s.stage, o.path("best"));
+    checkFitsStage(r, s.best, experiment, layouts, s.stage, o.path("best"));
     readNullable(o, "bestFitness", s.bestFitness);
     readNullable(o, "finalMean", s.finalMean);
     if (const json* t = o.find("bestTrials")) s.bestTrials = readTrials(r, *t, o.path("bestTrials"));
@@ -231,6 +235,7 @@ RunState readState(const Reader& r, const json& j, const ExperimentConfig& exper
     const Object o(r, j, path,
                    {"run", "seed", "stage", "generation", "stopStreak", "evaluations", "population", "current",
                     "finished", "history"});
+    const StageLayouts layouts = stageLayouts(experiment);
     RunState s;
     s.run = asInt(r, o.require("run"), o.path("run"), 0, experiment.runs - 1);
     s.seed = asUint64(r, o.require("seed"), o.path("seed"));
@@ -243,14 +248,14 @@ RunState readState(const Reader& r, const json& j, const ExperimentConfig& exper
     for (std::size_t i = 0; i < population.size(); ++i) {
         const std::string p = item(o.path("population"), i);
         s.population.push_back(readGenome(r, population[i], p));
-        checkFitsStage(r, s.population.back(), experiment, s.stage, p);
+        checkFitsStage(r, s.population.back(), experiment, layouts, s.stage, p);
     }
     if (const json* c = o.find("current"); c != nullptr && !c->is_null()) {
-        s.current = readStageResult(r, *c, o.path("current"), experiment);
+        s.current = readStageResult(r, *c, o.path("current"), experiment, layouts);
     }
     const json& finished = asList(r, o.require("finished"), o.path("finished"), kMaxStages);
     for (std::size_t i = 0; i < finished.size(); ++i) {
-        s.finished.push_back(readStageResult(r, finished[i], item(o.path("finished"), i), experiment));
+        s.finished.push_back(readStageResult(r, finished[i], item(o.path("finished"), i), experiment, layouts));
     }
     const json& history = asList(r, o.require("history"), o.path("history"), std::numeric_limits<std::size_t>::max());
     s.history.reserve(history.size());

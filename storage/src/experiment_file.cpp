@@ -1,7 +1,6 @@
 // storage/src/experiment_file.cpp: experiments written with every default and parsed strictly; --set.
 #include "storage/experiment_file.h"
 
-#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,9 +15,6 @@ using namespace evolution;
 using namespace detail;
 
 namespace {
-
-/// The controller names a stage may ask for.
-constexpr std::array<const char*, 5> kStageControllers{"mono", "mono-conditional", "L1", "L1+L2", "L1+L2+L3"};
 
 json gaJson(const GaConfig& ga)
 {
@@ -84,9 +80,7 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
     StageConfig s;
     read(o, "name", s.name);
     read(o, "controller", s.controller);
-    bool knownController = false;
-    for (const char* name : kStageControllers) knownController = knownController || s.controller == name;
-    if (!knownController) {
+    if (!isStageController(s.controller)) {
         r.fail(o.path("controller"), "expected " + quotedChoices(kStageControllers.data(), kStageControllers.size()) +
                                          ", got \"" + s.controller + "\"");
     }

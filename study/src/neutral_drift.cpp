@@ -22,7 +22,7 @@ std::vector<double> neutralConnectionDrift(const ExperimentConfig& experiment, i
         throw common::Error("neutral drift: stage " + std::to_string(stage) + " of '" + experiment.name +
                             "' evolves no connection layers");
     const controller::ControllerLayout layout = stageLayout(experiment, stage);
-    const std::vector<bool> mutableLayers = stageMutableLayers(experiment, stage);
+    const std::vector<bool> mutableLayers = stageMutableLayers(config, layout);
     const int n = experiment.ga.population;
     std::vector<double> curve(static_cast<std::size_t>(config.generations), 0.0);
     for (int r = 0; r < replicates; ++r) {

@@ -120,8 +120,8 @@ TEST(Run, IncrementalCarriesThePopulationOn)
 {
     ExperimentConfig experiment = tinyLayered(2);
     experiment.stages.resize(2);
-    experiment.stages[0].controller = "mono-conditional";
-    experiment.stages[1].controller = "mono-conditional";
+    experiment.stages[0].controller = kMonoConditionalController;
+    experiment.stages[1].controller = kMonoConditionalController;
     experiment.stages[1].inherit = Inherit::Population;
     experiment.stages[1].frozen.clear();
     auto evaluator = makeSerialEvaluator();

@@ -1,6 +1,7 @@
 // evolution/experiment.h: an experiment as data: GA, world, and a list of stages (the schedules).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -13,6 +14,15 @@
 #include "sim/world_config.h"
 
 namespace evolution {
+
+/// Mono-9 with the conditional input in the feedback slot (SPEC A7; E1c, E1d, E2): a controller a stage may name,
+/// built as the paper layout "mono" with PaperLayoutOptions::monoConditionalInFeedbackSlot.
+inline constexpr const char* kMonoConditionalController = "mono-conditional";
+/// The controllers a stage may name (StageConfig::controller), in the order errors list them: the paper layouts
+/// (controller::kPaperLayoutNames) and kMonoConditionalController. The one list; the file reader names it.
+inline constexpr std::array<const char*, 5> kStageControllers{controller::kMonoLayout, kMonoConditionalController,
+                                                              controller::kL1Layout, controller::kL1L2Layout,
+                                                              controller::kL1L2L3Layout};
 
 /// Where a stage's starting population comes from.
 enum class Inherit {
@@ -42,7 +52,7 @@ struct Retest {
 /// One stage of an experiment.
 struct StageConfig {
     std::string name;                       ///< e.g. "phototaxis"
-    std::string controller = "L1";          ///< a paper layout name (controller::paperLayoutNames())
+    std::string controller = controller::kL1Layout;  ///< one of kStageControllers (stageLayout builds it)
     TaskConfig task;
     int generations = 100;                  ///< [P]
     Inherit inherit = Inherit::None;
@@ -74,9 +84,20 @@ struct ExperimentConfig {
     void validate() const;
 };
 
-/// The controller layout a stage runs (with the stage's connection pairs only if connectionLayers).
+/// True if `name` is one of kStageControllers.
+bool isStageController(const std::string& name);
+/// The layout a stage's controller name stands for, built with `options`: the one place a stage's name becomes a
+/// layout ("mono-conditional" is "mono" with options.monoConditionalInFeedbackSlot set). Any other name throws
+/// controller::paperLayout's common::Error (the file reader refuses it first, listing kStageControllers).
+controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options);
+/// The controller layout a stage runs: its controller's, with the connection pairs only if connectionLayers. Callers
+/// that need it more than once compute it once and pass the layout on.
 controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex);
-/// mutableLayers[i] = layer i is not frozen in the stage.
+/// stageLayout of every stage, in order.
+std::vector<controller::ControllerLayout> stageLayouts(const ExperimentConfig& experiment);
+/// mutableLayers[i] = layer i of `layout` (the stage's layout) is not frozen in `stage`.
+std::vector<bool> stageMutableLayers(const StageConfig& stage, const controller::ControllerLayout& layout);
+/// The same for stage `stageIndex`, its layout built by stageLayout.
 std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex);
 /// The world and task of a stage's trials.
 TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task);
