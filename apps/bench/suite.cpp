@@ -335,9 +335,9 @@ Report runSuite(const HarnessConfig& harness)
 
     // (4) Generations: population 30 on 5 shared trials, random genomes, 1 and 2 threads.
     const Workload workloads[3] = {
-        {"photo_obstacles", "L1+L2", evolution::TaskKind::Phototaxis, 10},  // E3
-        {"learning", "mono", evolution::TaskKind::Learning, 10},            // E1
-        {"photo_free", "L1", evolution::TaskKind::Phototaxis, 0},           // E5.1, for the projection
+        {"photo_obstacles", controller::kL1L2Layout, evolution::TaskKind::Phototaxis, 10},  // E3
+        {"learning", controller::kMonoLayout, evolution::TaskKind::Learning, 10},            // E1
+        {"photo_free", controller::kL1Layout, evolution::TaskKind::Phototaxis, 0},           // E5.1, for the projection
     };
     for (const Workload& w : workloads) {
         for (const GenerationResult& g : measureGenerations(w, harness)) report.generations.push_back(g);
@@ -524,7 +524,7 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
         worlds[4].motorNoise = 0.1;
         TraceHash hash;
         for (std::size_t v = 0; v < worlds.size(); ++v) {
-            for (const char* name : {"mono", "L1+L2", "L1"}) {
+            for (const char* name : {controller::kMonoLayout, controller::kL1L2Layout, controller::kL1Layout}) {
                 const controller::ControllerLayout layout = controller::paperLayout(name);
                 common::Rng rng(31);
                 for (int g = 0; g < 10; ++g) {
@@ -532,8 +532,10 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
                     for (std::uint64_t seed : control.seeds) {
                         evolution::TrialContext context;
                         context.world = worlds[v];
-                        context.task = std::string(name) == "mono" ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
-                                     : evolution::defaultTask(evolution::TaskKind::Phototaxis, std::string(name) == "L1" ? 0 : 10);
+                        context.task = std::string(name) == controller::kMonoLayout
+                                           ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
+                                           : evolution::defaultTask(evolution::TaskKind::Phototaxis,
+                                                                    std::string(name) == controller::kL1Layout ? 0 : 10);
                         evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g) + 1000 * v, &hash);
                         steps += context.task.steps;
                     }

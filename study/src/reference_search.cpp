@@ -68,7 +68,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     std::vector<Row> rows;
     std::vector<evolution::SkirtingParams> skirting = evolution::skirtingCandidates();
     for (const evolution::SkirtingParams& p : skirting) {
-        const auto [m, w] = score(custom("L1+L2", {evolution::followerLayer(), evolution::skirtingLayer(p)}));
+        const auto [m, w] = score(custom(controller::kL1L2Layout, {evolution::followerLayer(), evolution::skirtingLayer(p)}));
         rows.push_back({evolution::describe(p), m, w});
     }
     const std::vector<Row> skirtRows = rows;
@@ -90,7 +90,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     };
     std::vector<SearchRow> searchRows;
     const auto oracleOf = [&](controller::LayerGenome l1) {
-        evolution::ReferenceController oracle = custom("L1+L2", {std::move(l1), skirt});
+        evolution::ReferenceController oracle = custom(controller::kL1L2Layout, {std::move(l1), skirt});
         oracle.conditional = evolution::ConditionalSource::TrueTarget;
         const evolution::TrialScore s = scoreReference(oracle, experiment.plasticity, learn, trials, seed, threads);
         return std::make_pair(s.mean, s.worstOf5Mean);
@@ -103,7 +103,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
         out << line;
     }
     for (const evolution::SearchingParams& p : evolution::searchingCandidates()) {
-        const auto [m, w] = score(custom("L1", {evolution::searchingFollowerLayer(p)}));
+        const auto [m, w] = score(custom(controller::kL1Layout, {evolution::searchingFollowerLayer(p)}));
         const auto [lm, lw] = oracleOf(evolution::searchingFollowerLayer(p));
         searchRows.push_back({evolution::describe(p), m, w, lm, lw});
     }
@@ -123,9 +123,9 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
 
 std::vector<std::pair<std::string, storage::LayerFile>> referenceLayerFiles()
 {
-    const controller::ControllerLayout full = controller::paperLayout("L1+L2+L3");
-    const controller::ControllerLayout l1l2 = controller::paperLayout("L1+L2");
-    const controller::ControllerLayout l1 = controller::paperLayout("L1");
+    const controller::ControllerLayout full = controller::l1l2l3Layout();
+    const controller::ControllerLayout l1l2 = controller::l1l2Layout();
+    const controller::ControllerLayout l1 = controller::l1Layout();
     const auto file = [](const controller::LayerSpec& spec, controller::LayerGenome genome, const char* reference) {
         storage::LayerFile layer;
         layer.spec = spec;

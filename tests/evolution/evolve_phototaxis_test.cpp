@@ -1,6 +1,7 @@
 // A short real evolution: layer 1 on obstacle-free conditional phototaxis must beat random genomes.
 #include <gtest/gtest.h>
 
+#include "controller/paper_layouts.h"
 #include "evolution/operators.h"
 #include "evolution/run.h"
 
@@ -14,7 +15,7 @@ TEST(EvolvePhototaxis, BestRisesClearlyAboveRandomGenomes)
     experiment.runs = 1;
     StageConfig photo;
     photo.name = "phototaxis";
-    photo.controller = "L1";
+    photo.controller = controller::kL1Layout;
     photo.task = defaultTask(TaskKind::Phototaxis, 0);
     photo.generations = 20;
     Retest retest;

@@ -54,7 +54,7 @@ TEST(ReferenceControllers, RandomGenomeDependsOnTheSeedOnly)
 {
     EXPECT_EQ(evolution::referenceController("random", 9).genome, evolution::referenceController("random", 9).genome);
     EXPECT_NE(evolution::referenceController("random", 9).genome, evolution::referenceController("random", 10).genome);
-    EXPECT_EQ(evolution::referenceController("random", 9, "L1").layout, controller::l1Layout());
+    EXPECT_EQ(evolution::referenceController("random", 9, controller::kL1Layout).layout, controller::l1Layout());
 }
 
 TEST(ReferenceControllers, FollowerScoresClearlyAboveStationaryOnPhotoFree)

@@ -67,14 +67,14 @@ protected:
     {
         evolution::ExperimentConfig experiment;
         experiment.stages.push_back(evolution::StageConfig{});
-        experiment.stages[0].controller = "L1+L2";
+        experiment.stages[0].controller = controller::kL1L2Layout;
         experiment.world.arenaWidth = 120.0;
         experiment.world.maxWheelSpeed = 15.0;
-        const evolution::ReferenceController random = evolution::referenceController("random", 11, "L1+L2");
+        const evolution::ReferenceController random = evolution::referenceController("random", 11, controller::kL1L2Layout);
 
         storage::ControllerFile file;
         file.layout = random.layout;
-        file.layoutName = "L1+L2";
+        file.layoutName = controller::kL1L2Layout;
         file.genome = random.genome;
         file.experiment = storage::toJson(experiment);
         file.task = evolution::defaultTask(evolution::TaskKind::Phototaxis, 10);

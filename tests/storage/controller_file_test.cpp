@@ -17,10 +17,10 @@ using namespace storage_test;
 storage::ControllerFile randomControllerFile(common::Rng& rng)
 {
     storage::ControllerFile file;
-    file.layout = controller::paperLayout("L1+L2+L3");
-    file.layoutName = "L1+L2+L3";
+    file.layout = controller::l1l2l3Layout();
+    file.layoutName = controller::kL1L2L3Layout;
     file.genome = randomGenome(file.layout, rng);
-    file.frozen = {"phototaxis", "avoidance"};
+    file.frozen = {controller::kPhototaxisLayer, controller::kAvoidanceLayer};
     file.plasticity = {controller::ActivityConvention::Mapped, 2.0, 0.05};
     file.experiment = storage::toJson(storage::parseExperiment(storage::presetJson("layered"), "layered"));
     file.stage = 2;
@@ -163,7 +163,7 @@ TEST(ControllerJson, LoadNamesTheFileOnTruncation)
 TEST(LayerJson, RoundTripsBitwise)
 {
     common::Rng rng(11);
-    const controller::ControllerLayout layout = controller::paperLayout("L1+L2+L3");
+    const controller::ControllerLayout layout = controller::l1l2l3Layout();
     const std::string path = tempPath("layer.json");
     for (const auto& spec : layout.layers) {
         storage::LayerFile file;

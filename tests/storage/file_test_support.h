@@ -261,7 +261,7 @@ inline ExperimentConfig unusualExperiment()
     e.stages[0].task = {evolution::TaskKind::Phototaxis, 123, 0, 0.25};
     e.stages[0].generations = 7;
     e.stages[0].stopRule = evolution::StopRule{0.75, 4};
-    e.stages[1].retests[1].lesion = {"avoidance", "phototaxis"};
+    e.stages[1].retests[1].lesion = {controller::kAvoidanceLayer, controller::kPhototaxisLayer};
     e.stages[1].retests[1].trials = 50;
     return e;
 }

@@ -40,7 +40,7 @@ TEST(HostileInput, AMillionLayersAreRefusedBeforeAnyIsRead)
 {
     common::Rng rng(3);
     storage::ControllerFile file;
-    file.layout = controller::paperLayout("L1", {});
+    file.layout = controller::l1Layout();
     file.genome = randomGenome(file.layout, rng);
     json j = storage::toJson(file);
     j["genome"]["layers"] = json::array();

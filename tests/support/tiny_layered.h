@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "controller/paper_layouts.h"
 #include "evolution/experiment.h"
 #include "evolution/task.h"
 
@@ -33,24 +34,24 @@ inline evolution::ExperimentConfig tinyLayered(const std::string& name, const Ti
     experiment.ga.trials = scale.trials;
     StageConfig photo;
     photo.name = "phototaxis";
-    photo.controller = "L1";
+    photo.controller = controller::kL1Layout;
     photo.task = defaultTask(TaskKind::Phototaxis, 0);
     photo.task.steps = scale.steps;
     photo.generations = scale.generations;
     StageConfig avoid = photo;
     avoid.name = "avoidance";
-    avoid.controller = "L1+L2";
+    avoid.controller = controller::kL1L2Layout;
     avoid.task.obstacles = 10;
     avoid.inherit = Inherit::Best;
-    avoid.frozen = {"phototaxis"};
+    avoid.frozen = {controller::kPhototaxisLayer};
     StageConfig learn;
     learn.name = "learning";
-    learn.controller = "L1+L2+L3";
+    learn.controller = controller::kL1L2L3Layout;
     learn.task = defaultTask(TaskKind::Learning, 10);
     learn.task.steps = scale.learningSteps;
     learn.generations = scale.generations;
     learn.inherit = Inherit::Best;
-    learn.frozen = {"phototaxis", "avoidance"};
+    learn.frozen = {controller::kPhototaxisLayer, controller::kAvoidanceLayer};
     Retest retest;
     retest.name = "learning";
     retest.task = learn.task;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller/layered_controller.h"
+#include "controller/paper_layouts.h"
 #include "evolution/reference_layers.h"
 #include "evolution/task.h"
 #include "sim/types.h"
@@ -16,7 +17,7 @@ namespace evolution {
 /// One reference controller: a paper layout, a genome of it, and where its conditional input comes from.
 struct ReferenceController {
     std::string name;                    ///< e.g. "follower-avoid"
-    std::string layoutName;              ///< the paper layout it uses ("L1", "L1+L2", "L1+L2+L3")
+    std::string layoutName;              ///< the paper layout it uses (controller::kL1Layout, ...), or "custom"
     controller::ControllerLayout layout;
     controller::ControllerGenome genome;
     /// Task for most; LastTouch for the ideal learner; TrueTarget for the oracle (told the target, also in LEARN).
@@ -31,7 +32,7 @@ std::vector<std::string> referenceControllerNames();
 /// The reference named `name`. "random" draws a genome of `randomLayout` (a paper layout name) from an Rng
 /// seeded with `seed`; the others are fixed and ignore both. Throws common::Error listing the names.
 ReferenceController referenceController(const std::string& name, std::uint64_t seed = 1,
-                                        const std::string& randomLayout = "L1+L2");
+                                        const std::string& randomLayout = controller::kL1L2Layout);
 
 /// The paper layout a random reference uses by default for a task: L1 for PHOTO-free, L1+L2 for PHOTO-obs,
 /// L1+L2+L3 for LEARN.
