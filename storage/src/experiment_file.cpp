@@ -1,7 +1,6 @@
 // storage/src/experiment_file.cpp: experiments written with every default and parsed strictly; --set.
 #include "storage/experiment_file.h"
 
-#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,9 +15,6 @@ using namespace evolution;
 using namespace detail;
 
 namespace {
-
-/// The controller names a stage may ask for.
-constexpr std::array<const char*, 5> kStageControllers{"mono", "mono-conditional", "L1", "L1+L2", "L1+L2+L3"};
 
 json gaJson(const GaConfig& ga)
 {
@@ -84,9 +80,7 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
     StageConfig s;
     read(o, "name", s.name);
     read(o, "controller", s.controller);
-    bool knownController = false;
-    for (const char* name : kStageControllers) knownController = knownController || s.controller == name;
-    if (!knownController) {
+    if (!isStageController(s.controller)) {
         r.fail(o.path("controller"), "expected " + quotedChoices(kStageControllers.data(), kStageControllers.size()) +
                                          ", got \"" + s.controller + "\"");
     }
@@ -174,16 +168,29 @@ json toJson(const ExperimentConfig& experiment)
             {"stages", stages}};
 }
 
-ExperimentConfig experimentFromJson(const json& document, const std::string& source)
+namespace {
+
+ExperimentConfig readValidated(const Reader& reader, const json& document)
 {
-    const Reader reader(source);
     ExperimentConfig experiment = readExperiment(reader, document);
     try {
         experiment.validate();
     } catch (const common::Error& e) {
-        common::rethrowWithContext(source, e);
+        common::rethrowWithContext(reader.source(), e);
     }
     return experiment;
+}
+
+} // namespace
+
+ExperimentConfig experimentFromJson(const json& document, const std::string& source)
+{
+    return readValidated(Reader(source, Writer::User), document);
+}
+
+ExperimentConfig recordedExperimentFromJson(const json& document, const std::string& source)
+{
+    return readValidated(Reader(source, Writer::Tool), document);
 }
 
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
@@ -233,6 +240,7 @@ void applySetting(json& document, const std::string& assignment)
         const std::string here = walked.empty() ? "the top level" : walked;
         if (segment.empty()) throw common::Error(where + ": empty key segment");
         if (reference->is_object()) {
+            if (walked == "world" && segment == kObstacleCountKey) throw common::Error(where + ": " + kObstacleCountRefused);
             if (!reference->contains(segment)) {
                 std::string keys;
                 for (auto it = reference->begin(); it != reference->end(); ++it) {
