@@ -22,7 +22,7 @@ namespace po = boost::program_options;
 namespace {
 
 const char* kTaskUsage =
-    "usage: analyze task --experiment NAME | --config FILE [--world FILE] [--set KEY.PATH=VALUE ...] [--evolved FILE ...]\n"
+    "usage: analyze task --experiment NAME | --config FILE [--world NAME|FILE] [--set KEY.PATH=VALUE ...] [--evolved FILE ...]\n"
     "                    [--json] [--write-json FILE]\n"
     "                    [--trials N] [--seed S] [--threads N] [further sizes below]\n"
     "Per stage: the chance level, the hand-built ceilings, the room the stage leaves its new layer, evolvability;\n"
@@ -53,7 +53,7 @@ int taskCommand(int argc, const char* const* argv)
         ("experiment", po::value<std::string>(&source.preset), "a compiled-in preset (evolve --list)")
         ("config", po::value<std::string>(&source.file), "an experiment file (the presets' format)")
         ("world", po::value<std::string>(&source.world),
-         "a world file (storage/world_file.h's format) that replaces the experiment's world, before any --set")
+         "a world profile NAME or FILE that replaces the experiment's world, before any --set")
         ("set", po::value<std::vector<std::string>>(&source.settings)->composing(),
          "KEY.PATH=VALUE as in evolve, e.g. world.haltSteps=50 (repeatable)")
         ("evolved", po::value<std::vector<std::string>>(&evolved)->composing(),
@@ -116,7 +116,7 @@ int referenceSearchCommand(int argc, const char* const* argv)
         ("help,h", "this text")
         ("experiment", po::value<std::string>(&source.preset), "a compiled-in preset whose world is used")
         ("config", po::value<std::string>(&source.file), "an experiment file")
-        ("world", po::value<std::string>(&source.world), "a world file that replaces the experiment's world")
+        ("world", po::value<std::string>(&source.world), "a world profile NAME or FILE that replaces the experiment's world")
         ("set", po::value<std::vector<std::string>>(&source.settings)->composing(), "KEY.PATH=VALUE (repeatable)")
         ("obstacles", po::value<int>(&obstacles), "obstacles of the PHOTO task (default 10)")
         ("trials", po::value<int>(&trials), "trials per candidate (default 100)")

@@ -8,6 +8,7 @@
 #include "storage/experiment_file.h"
 #include "storage/presets.h"
 #include "storage/world_file.h"
+#include "storage/world_profile.h"
 
 namespace storage {
 
@@ -25,13 +26,8 @@ evolution::ExperimentConfig resolveExperiment(const ExperimentSource& source)
     }
     parseExperiment(text, label);  // the file as given must be valid; errors name its line and key
     nlohmann::json document = nlohmann::json::parse(text);
-    if (!source.world.empty()) {
-        try {
-            document["world"] = toJson(loadWorld(source.world));
-        } catch (const common::Error& e) {
-            throw common::Error("--world: " + std::string(e.what()));
-        }
-    }
+    // --world NAME|FILE as in evolve: the profile (or file) replaces the experiment's world and its overrides.
+    if (!source.world.empty()) applyWorld(document, resolveWorld(source.world, "--world"));
     for (const std::string& setting : source.settings) applySetting(document, setting);
     evolution::ExperimentConfig experiment =
         experimentFromJson(document, source.settings.empty() ? label : label + " with the command line's settings");

@@ -94,6 +94,12 @@ TEST(AnalyzeTaskCli, WorldFileReplacesTheWorldBeforeTheSettings)
     const Result bad = run(dir, kAnalyze + " task --experiment layered --world missing.json");
     EXPECT_EQ(bad.status, 2);
     EXPECT_NE(bad.err.find("--world"), std::string::npos) << bad.err;
+    // A profile by name, as evolve and replay take it: spec-v2's values, not the preset's calibrated world.
+    const Result named = run(dir, kAnalyze + " task" + kShort + kSmall + " --world spec-v2 --json");
+    ASSERT_NE(named.out, "") << named.err;
+    const nlohmann::json n = nlohmann::json::parse(named.out);
+    EXPECT_EQ(n["world"]["arenaWidth"], 100.0);
+    EXPECT_EQ(n["world"]["haltSteps"], 0);
 }
 
 TEST(AnalyzeTaskCli, BadInputGetsOneLineAndExitTwo)

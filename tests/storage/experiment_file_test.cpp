@@ -191,7 +191,7 @@ TEST(ExperimentJson, ARecordedWorldObstacleCountIsSkipped)
     // a value every trial replaced with its stage's task.obstacles.
     json doc = presetDocument("layered");
     const ExperimentConfig today = storage::experimentFromJson(doc, "layered");
-    doc["world"] = {{"haltSteps", 0}, {"obstacleCount", 10}};
+    doc["world"] = {{"haltSteps", today.world.haltSteps}, {"obstacleCount", 10}};
     const ExperimentConfig recorded = storage::recordedExperimentFromJson(doc, "manifest.json: experiment");
     expectSameExperiment(recorded, today);
     EXPECT_EQ(storage::toJson(recorded), storage::toJson(today));

@@ -14,7 +14,7 @@ namespace storage {
 struct ExperimentSource {
     std::string preset;                 ///< --experiment NAME (a compiled-in preset)
     std::string file;                   ///< --config FILE
-    std::string world;                  ///< --world FILE (storage/world_file.h), or empty
+    std::string world;                  ///< --world NAME|FILE (storage/world_profile.h's resolveWorld), or empty
     std::vector<std::string> settings;  ///< --set KEY.PATH=VALUE, in order (storage::applySetting)
 };
 
