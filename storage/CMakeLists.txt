@@ -58,6 +58,7 @@ add_library(storage
   src/world_profile.cpp
   ${LE_WORLDS_CPP}
   src/base_layers.cpp
+  src/folder_lock.cpp
   src/output_folder.cpp
   src/summary_file.cpp
   src/csv.cpp

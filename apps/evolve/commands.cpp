@@ -34,7 +34,7 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     const auto now = std::chrono::system_clock::now();
     PreparedJob job;
     job.dir = options.out.empty() ? storage::defaultOutputFolder(resolved.experiment.name, now) : options.out;
-    storage::prepareOutputFolder(job.dir, options.force);
+    job.lock = storage::prepareOutputFolder(job.dir, options.force);
     if (options.out.empty() && !options.quiet) std::fprintf(stderr, "evolve: writing to %s\n", job.dir.c_str());
 
     storage::Manifest& manifest = job.manifest;
@@ -69,7 +69,9 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     PreparedJob job;
     job.dir = options.resume;
     if (!std::filesystem::is_directory(job.dir)) throw common::Error("--resume " + job.dir + ": no such folder");
-    job.manifest = storage::loadManifest(job.dir);
+    storage::loadManifest(job.dir);  // a job's folder: only then is anything written into it
+    job.lock = storage::FolderLock(job.dir, "--resume " + job.dir);
+    job.manifest = storage::loadManifest(job.dir);  // again, under the lock: the last job may have just ended
     // A job killed mid-write leaves its temporary behind; the file it was replacing is intact.
     storage::removeStaleTemporaries(job.dir);
     const std::string source = (std::filesystem::path(job.dir) / "manifest.json").string() + ": experiment";

@@ -9,15 +9,18 @@
 #include "storage/base_layers.h"
 #include "console_progress.h"
 #include "evolution/experiment.h"
+#include "storage/folder_lock.h"
 #include "storage/output_folder.h"
 #include "evolution/run.h"
 #include "options.h"
 
 namespace evolve {
 
-/// A job ready to run: its folder, its manifest (already saved), the recorded experiment and base layers.
+/// A job ready to run: its folder and the lock on it, its manifest (already saved), the recorded experiment
+/// and base layers.
 struct PreparedJob {
     std::string dir;
+    storage::FolderLock lock;  ///< held until the job (this object) ends: one job per folder
     storage::Manifest manifest;
     evolution::ExperimentConfig experiment;
     std::vector<storage::BaseLayer> baseLayers;

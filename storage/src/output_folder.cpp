@@ -60,37 +60,47 @@ std::string defaultOutputFolder(const std::string& experimentName, std::chrono::
            twoDigits(p.tm_mday) + "-" + twoDigits(p.tm_hour) + twoDigits(p.tm_min) + twoDigits(p.tm_sec);
 }
 
-void prepareOutputFolder(const std::string& dir, bool force)
+FolderLock prepareOutputFolder(const std::string& dir, bool force)
 {
     std::error_code ec;
     const fs::path path(dir);
+    const std::string what = "--out " + dir;
+    const std::string notEmpty = what + ": folder exists and is not empty; use --resume DIR to continue it or --force to overwrite";
+    const auto emptyButTheLock = [&] {
+        for (const fs::directory_entry& entry : fs::directory_iterator(path, ec))
+            if (entry.path().filename() != kLockFileName) return false;
+        return true;
+    };
     if (fs::exists(path, ec)) {
-        if (!fs::is_directory(path, ec)) throw common::Error("--out " + dir + ": exists and is not a folder");
-        if (!fs::is_empty(path, ec)) {
-            if (!force)
-                throw common::Error("--out " + dir +
-                                    ": folder exists and is not empty; use --resume DIR to continue it or --force to overwrite");
-            // Only what a job writes is removed, so a mistaken --force never empties an unrelated folder.
-            removeStaleTemporaries(dir);
-            for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
-                const std::string name = entry.path().filename().string();
-                const bool ours = name == "manifest.json" || name == "summary.json" || name == "summary.csv" ||
-                                  name == "figures" || name.rfind("run-", 0) == 0;
-                if (ours) fs::remove_all(entry.path(), ec);
-                if (ec) throw common::Error("--out " + dir + ": cannot remove " + entry.path().string() + ": " + ec.message());
-            }
+        if (!fs::is_directory(path, ec)) throw common::Error(what + ": exists and is not a folder");
+        // Refused before anything is written, unless a job's lock file says it may be one running there now.
+        if (!force && !fs::exists(path / kLockFileName, ec) && !emptyButTheLock()) throw common::Error(notEmpty);
+    }
+    fs::create_directories(path, ec);
+    if (ec) throw common::Error(what + ": cannot create the folder: " + ec.message());
+    // The lock comes before anything is written or removed, so two jobs never share the folder; emptiness
+    // is judged again under it.
+    FolderLock lock(dir, what);
+    if (!emptyButTheLock()) {
+        if (!force) throw common::Error(notEmpty);
+        // Only what a job writes is removed, so a mistaken --force never empties an unrelated folder.
+        removeStaleTemporaries(dir);
+        for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
+            const std::string name = entry.path().filename().string();
+            const bool ours = name == "manifest.json" || name == "summary.json" || name == "summary.csv" ||
+                              name == "figures" || name.rfind("run-", 0) == 0;
+            if (ours) fs::remove_all(entry.path(), ec);
+            if (ec) throw common::Error(what + ": cannot remove " + entry.path().string() + ": " + ec.message());
         }
     }
-    const bool created = fs::create_directories(path, ec);
-    if (ec) throw common::Error("--out " + dir + ": cannot create the folder: " + ec.message());
     try {
         const std::string probe = (path / ".evolve-write-test").string();
         writeFileAtomic(probe, "");
         fs::remove(probe, ec);
     } catch (const common::Error& e) {
-        if (created) fs::remove(path, ec);
-        throw common::Error("--out " + dir + ": folder is not writable (" + e.what() + ")");
+        throw common::Error(what + ": folder is not writable (" + e.what() + ")");
     }
+    return lock;
 }
 
 int removeStaleTemporaries(const std::string& dir)

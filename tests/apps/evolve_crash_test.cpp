@@ -75,28 +75,13 @@ Outcome runEvolve(const fs::path& cwd, const std::vector<std::string>& args, con
                   rlim_t fileSizeLimit = 0)
 {
     const fs::path errPath = cwd / ".stderr";
-    const pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(cwd.c_str()) != 0) _exit(120);
-        const int err = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int null = open("/dev/null", O_WRONLY);
-        if (err < 0 || null < 0) _exit(121);
-        dup2(null, 1);
-        dup2(err, 2);
+    const pid_t pid = testing_support::startProcess(cwd, EVOLVE_BIN, args, errPath, [fileSizeLimit] {
         if (fileSizeLimit > 0) {
             signal(SIGXFSZ, SIG_IGN);  // survives exec: the write fails with EFBIG instead of killing evolve
             const rlimit limit{fileSizeLimit, fileSizeLimit};
             if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(122);
         }
-        std::vector<char*> argv;
-        static std::string evolve = EVOLVE_BIN;
-        argv.push_back(evolve.data());
-        std::vector<std::string> copies = args;
-        for (std::string& a : copies) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(123);
-    }
+    });
     if (plan) {
         int early = 0;
         bool exited = false;

@@ -1,8 +1,9 @@
-// tests/storage/output_folder_test.cpp: the output folder contract (storage/output_folder.h): preparing,
-// --force, stale temporaries and the paths inside a folder.
+// tests/storage/output_folder_test.cpp: the output folder contract (storage/output_folder.h): preparing and
+// locking (storage/folder_lock.h), --force, stale temporaries and the paths inside a folder.
 #include "storage/output_folder.h"
 
 #include <chrono>
+#include <iterator>
 #include <filesystem>
 #include <unistd.h>
 
@@ -51,10 +52,35 @@ TEST(OutputFolderPaths, DefaultFolderAndTimestampAreUtc)
 TEST(PrepareOutputFolder, CreatesAMissingFolderAndAcceptsAnEmptyOne)
 {
     const fs::path dir = scratch("new") / "nested";
-    prepareOutputFolder(dir.string(), false);
+    {
+        const FolderLock lock = prepareOutputFolder(dir.string(), false);
+        EXPECT_TRUE(lock.held());
+    }
     EXPECT_TRUE(fs::is_directory(dir));
-    EXPECT_TRUE(fs::is_empty(dir));  // the write probe is gone
-    prepareOutputFolder(dir.string(), false);
+    // Only the lock file, its pid cleared on release: the write probe is gone.
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+    EXPECT_EQ(fs::file_size(dir / ".lock"), 0u);
+    const FolderLock again = prepareOutputFolder(dir.string(), false);  // a folder holding only a lock file is empty
+}
+
+TEST(PrepareOutputFolder, AFolderAnotherHolderLocksIsRefusedAndLeftAlone)
+{
+    const fs::path dir = scratch("held");
+    fs::create_directories(dir);
+    const FolderLock held(dir.string(), "--resume " + dir.string());
+    EXPECT_EQ(readFile((dir / ".lock").string()), std::to_string(getpid()) + "\n");
+    touch(dir / "manifest.json");
+    for (const bool force : {false, true}) {
+        try {
+            const FolderLock second = prepareOutputFolder(dir.string(), force);
+            FAIL() << "expected common::Error";
+        } catch (const common::Error& e) {
+            // flock locks belong to the open file, so a second open in one process conflicts like another process.
+            EXPECT_EQ(std::string(e.what()),
+                      "--out " + dir.string() + ": in use by another evolve job (pid " + std::to_string(getpid()) + ")");
+        }
+        EXPECT_TRUE(fs::exists(dir / "manifest.json")) << "force " << force;
+    }
 }
 
 TEST(PrepareOutputFolder, RefusesANonEmptyFolderWithoutForce)
@@ -62,7 +88,7 @@ TEST(PrepareOutputFolder, RefusesANonEmptyFolderWithoutForce)
     const fs::path dir = scratch("full");
     touch(dir / "notes.txt");
     try {
-        prepareOutputFolder(dir.string(), false);
+        const FolderLock lock = prepareOutputFolder(dir.string(), false);
         FAIL() << "expected common::Error";
     } catch (const common::Error& e) {
         EXPECT_EQ(std::string(e.what()), "--out " + dir.string() +
@@ -70,6 +96,7 @@ TEST(PrepareOutputFolder, RefusesANonEmptyFolderWithoutForce)
                                              "--force to overwrite");
     }
     EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+    EXPECT_FALSE(fs::exists(dir / ".lock"));  // refused before anything was written
 }
 
 TEST(PrepareOutputFolder, ForceRemovesOnlyTheContractsFiles)
@@ -80,7 +107,7 @@ TEST(PrepareOutputFolder, ForceRemovesOnlyTheContractsFiles)
         touch(dir / ours);
     for (const char* theirs : {"notes.txt", "runs/keep.json", "my-run-000.txt", "summary.txt", "data/x.tmp.5"})
         touch(dir / theirs);
-    prepareOutputFolder(dir.string(), true);
+    const FolderLock lock = prepareOutputFolder(dir.string(), true);
     for (const char* ours : {"manifest.json", "summary.json", "summary.csv", "run-000", "run-017", "figures", "summary.csv.tmp.123"})
         EXPECT_FALSE(fs::exists(dir / ours)) << ours;
     for (const char* theirs : {"notes.txt", "runs/keep.json", "my-run-000.txt", "summary.txt", "data/x.tmp.5"})
@@ -92,7 +119,7 @@ TEST(PrepareOutputFolder, AFileIsNotAFolder)
     const fs::path file = scratch("file");
     touch(file);
     try {
-        prepareOutputFolder(file.string(), true);
+        const FolderLock lock = prepareOutputFolder(file.string(), true);
         FAIL() << "expected common::Error";
     } catch (const common::Error& e) {
         EXPECT_EQ(std::string(e.what()), "--out " + file.string() + ": exists and is not a folder");

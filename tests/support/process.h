@@ -1,13 +1,17 @@
 // tests/support/process.h: what the tests that run the built apps as processes share: reading files, running
-// a shell line with its output captured, and comparing run folders without their wall-clock column.
+// a shell line with its output captured, starting a process in the background, and comparing run folders
+// without their wall-clock column.
 #pragma once
 
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -58,6 +62,29 @@ inline ProcessResult runShell(const std::filesystem::path& cwd, const std::strin
     std::filesystem::remove(out);
     std::filesystem::remove(err);
     return result;
+}
+
+// Starts `program args...` in `cwd` without waiting: stdout to /dev/null, stderr to `errPath`. `inChild` runs in
+// the child just before the exec (e.g. setrlimit; it may _exit). Returns the pid, for waitpid.
+inline pid_t startProcess(const std::filesystem::path& cwd, const std::string& program, const std::vector<std::string>& args,
+                          const std::filesystem::path& errPath, const std::function<void()>& inChild = {})
+{
+    const pid_t pid = fork();
+    if (pid != 0) return pid;
+    if (chdir(cwd.c_str()) != 0) _exit(120);
+    const int err = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null = open("/dev/null", O_WRONLY);
+    if (err < 0 || null < 0) _exit(121);
+    dup2(null, 1);
+    dup2(err, 2);
+    if (inChild) inChild();
+    std::vector<std::string> copies{program};
+    copies.insert(copies.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : copies) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(123);
 }
 
 inline std::vector<std::string> lines(const std::string& text)

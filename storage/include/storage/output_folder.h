@@ -12,6 +12,7 @@
 #include "storage/base_layers.h"
 #include "evolution/experiment.h"
 #include "storage/controller_file.h"
+#include "storage/folder_lock.h"
 #include "storage/manifest.h"
 #include "evolution/run.h"
 
@@ -22,11 +23,13 @@ std::string utcTimestamp(std::chrono::system_clock::time_point time);
 /// "results/<name>-20261213-041500": a new folder per job, named by experiment and UTC time.
 std::string defaultOutputFolder(const std::string& experimentName, std::chrono::system_clock::time_point time);
 
-/// Makes `dir` ready for a new job. A folder that exists and is not empty is refused ("--out DIR: folder
-/// exists and is not empty; use --resume DIR to continue it or --force to overwrite") unless `force`, which
-/// removes the contract's files (manifest, summaries, run-*/ and figures/) and nothing else. Creates the
-/// folder and checks it is writable; errors name the flag and the OS reason.
-void prepareOutputFolder(const std::string& dir, bool force);
+/// Makes `dir` ready for a new job and locks it for the job (FolderLock, before anything is written into
+/// it): a folder another job holds is refused ("--out DIR: in use by another evolve job (pid N)"). A folder
+/// that exists and is not empty (but for its lock file) is refused ("--out DIR: folder exists and is not
+/// empty; use --resume DIR to continue it or --force to overwrite") unless `force`, which removes the
+/// contract's files (manifest, summaries, run-*/ and figures/) and nothing else. Creates the folder and
+/// checks it is writable; errors name the flag and the OS reason. The caller keeps the lock for the job.
+[[nodiscard]] FolderLock prepareOutputFolder(const std::string& dir, bool force);
 
 /// Removes the temporaries a killed writer leaves (`<file>.tmp.<pid>`, see writeFileAtomic) from `dir`, its
 /// run-*/ and figures/ folders; nothing else is touched. The finished files never depend on them: each was
