@@ -1,4 +1,5 @@
 # apps: thin mains over the libraries.
+add_subdirectory(cli)
 add_subdirectory(bench)
 add_subdirectory(replay)
 add_subdirectory(evolve)

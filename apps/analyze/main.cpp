@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/command_line.h"
 #include "common/error.h"
 #include "sim/placement_stress.h"
 #include "storage/json_text.h"
@@ -57,7 +58,7 @@ int report(int argc, const char* const* argv)
         ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        cli::store(argc, argv, flags, vm);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;
@@ -90,7 +91,7 @@ int studyPlan(int argc, const char* const* argv)
     positional.add("file", 1);
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        cli::store(argc, argv, flags, vm, positional);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;
@@ -120,7 +121,7 @@ int world(int argc, const char* const* argv)
         ("seed", po::value<std::uint64_t>(&seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        cli::store(argc, argv, flags, vm);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;

@@ -8,6 +8,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "cli/command_line.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_source.h"
@@ -32,7 +33,7 @@ const char* kTaskUsage =
 void parse(po::options_description& flags, int argc, const char* const* argv, po::variables_map& vm, const char* what)
 {
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        cli::store(argc, argv, flags, vm);
         if (!vm.count("help")) po::notify(vm);
     } catch (const po::error& e) {
         throw common::Error(std::string(what) + ": " + e.what());

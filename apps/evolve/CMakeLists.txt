@@ -24,7 +24,7 @@ add_executable(evolve
   options.cpp
 )
 target_include_directories(evolve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(evolve PRIVATE evolve_lib report::report study::study storage::storage evolution::evolution Boost::program_options)
+target_link_libraries(evolve PRIVATE evolve_lib report::report study::study storage::storage evolution::evolution cli::cli)
 if(LE_WITH_MPI)
   # Under mpirun/srun, the job over the ranks (cluster/); a plain `evolve` never initialises MPI.
   target_sources(evolve PRIVATE mpi_main.cpp)

@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli/command_line.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
@@ -87,7 +88,7 @@ Options parseOptions(int argc, char** argv)
     all.add(visible).add(hidden);
 
     po::variables_map vm;
-    po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+    cli::store(argc, argv, all, vm);
     po::notify(vm);
     std::ostringstream usage;
     usage << visible;

@@ -12,7 +12,7 @@ add_library(replay_lib STATIC
 target_include_directories(replay_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${LE_GIF_INCLUDE_DIR})
 target_link_libraries(replay_lib
   PUBLIC storage::storage evolution::evolution
-  PRIVATE Boost::program_options PkgConfig::CAIRO ${LE_GIF_LIBRARY}
+  PRIVATE cli::cli PkgConfig::CAIRO ${LE_GIF_LIBRARY}
 )
 le_set_warnings(replay_lib)
 

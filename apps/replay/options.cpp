@@ -5,6 +5,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "cli/command_line.h"
 #include "common/error.h"
 
 namespace replay {
@@ -79,7 +80,7 @@ Options parseOptions(int argc, const char* const* argv)
 
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+        cli::store(argc, argv, all, vm, positional);
         po::notify(vm);
     } catch (const po::error& e) {
         throw common::Error(e.what());

@@ -9,6 +9,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "cli/command_line.h"
 #include "common/error.h"
 #include "report/page.h"
 
@@ -45,7 +46,7 @@ int run(int argc, const char* const* argv)
     positional.add("dir", -1);
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        cli::store(argc, argv, flags, vm, positional);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;

@@ -58,3 +58,14 @@ target_compile_definitions(analyze_task_cli_tests PRIVATE
   LE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
+
+# What every app's command line shares (apps/cli): no prefix guessing, on the built apps.
+le_add_test_suite(apps_command_line_tests LABEL fast SOURCES command_line_test.cpp)
+add_dependencies(apps_command_line_tests evolve replay report_app analyze)
+target_compile_definitions(apps_command_line_tests PRIVATE
+  EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  REPLAY_BIN="$<TARGET_FILE:replay>"
+  REPORT_BIN="$<TARGET_FILE:report_app>"
+  ANALYZE_BIN="$<TARGET_FILE:analyze>"
+  TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+)
