@@ -42,6 +42,7 @@ const char* kUsage =
 int report(int argc, const char* const* argv)
 {
     study::ReportOptions options;
+    std::uint64_t seed = 0;
     po::options_description flags("analyze report");
     flags.add_options()
         ("help,h", "this text")
@@ -53,7 +54,7 @@ int report(int argc, const char* const* argv)
         ("trials", po::value<int>(&options.trials), "fresh trials per reference controller (default 500)")
         ("random-genomes", po::value<int>(&options.randomGenomes), "random genomes per chance level (default 20)")
         ("diagnostic-trials", po::value<int>(&options.diagnosticTrials), "trials of the ideal-learner diagnostic (default 500)")
-        ("seed", po::value<std::uint64_t>(), "seed of the reference trials (default: the plan's referenceSeed)")
+        ("seed", cli::seedValue("--seed", &seed), "seed of the reference trials (default: the plan's referenceSeed)")
         ("threads", po::value<int>(&options.threads), "worker threads (default 1)")
         ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
     po::variables_map vm;
@@ -67,7 +68,7 @@ int report(int argc, const char* const* argv)
     } catch (const po::error& e) {
         throw common::Error(std::string("report: ") + e.what());
     }
-    if (vm.count("seed")) options.seed = vm["seed"].as<std::uint64_t>();
+    if (vm.count("seed")) options.seed = seed;
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
     if (options.traces.empty() != options.learner.empty())
@@ -118,7 +119,7 @@ int world(int argc, const char* const* argv)
         ("world", po::value<std::string>(&name), "world profile NAME (compiled in) or profile FILE (default spec-v2)")
         ("set", po::value<std::vector<std::string>>(&settings)->composing(), "world.KEY=VALUE over it (repeatable)")
         ("layouts", po::value<long long>(&layouts), "layouts of the placement stress count (default 100000)")
-        ("seed", po::value<std::uint64_t>(&seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
+        ("seed", cli::seedValue("--seed", &seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
     po::variables_map vm;
     try {
         cli::store(argc, argv, flags, vm);

@@ -35,6 +35,7 @@ std::string assignment(const std::string& path, const nlohmann::json& value) { r
 Options parseOptions(int argc, char** argv)
 {
     Options options;
+    std::uint64_t seed = 0;
     const unsigned cores = std::thread::hardware_concurrency();
     po::options_description visible("evolve: evolve the paper's controllers into an output folder\n\n"
                                     "usage: evolve --experiment NAME | --config FILE | --resume DIR | --list [flags]\n\nflags");
@@ -44,7 +45,7 @@ Options parseOptions(int argc, char** argv)
         ("config", po::value<std::string>(&options.config), "run an experiment file (the presets' format)")
         ("list", "list the presets with their paper section and description")
         ("runs", po::value<int>(), "independent runs (default: the experiment's)")
-        ("seed", po::value<std::uint64_t>(), "experiment seed; run r uses a seed derived from (seed, r)")
+        ("seed", cli::seedValue("--seed", &seed), "experiment seed; run r uses a seed derived from (seed, r)")
         ("threads", po::value<int>(&options.threads)->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
          "worker threads (default: all cores; under MPI per rank, default the node's cores shared by its ranks)")
         ("distribute", po::value<std::string>(&options.distribute)->default_value("auto"),
@@ -108,7 +109,7 @@ Options parseOptions(int argc, char** argv)
         throw common::Error("--check-trials " + std::to_string(options.checkTrials) + ": expected 5..1000000");
     options.noReport = vm.count("no-report") > 0;
     copyIfGiven(vm, "runs", options.runs);
-    copyIfGiven(vm, "seed", options.seed);
+    if (vm.count("seed")) options.seed = seed;
     copyIfGiven(vm, "generations", options.generations);
     copyIfGiven(vm, "population", options.population);
     copyIfGiven(vm, "trials", options.trials);

@@ -59,7 +59,7 @@ Options parseOptions(int argc, const char* const* argv)
         ("task", po::value<std::string>(&task), "new trials of this task: phototaxis or learning")
         ("obstacles", po::value<int>(&obstacles), "obstacles in the new trials (default: 0 for phototaxis, 10 for learning)")
         ("trials", po::value<int>(&trials), "number of new trials (default 5)")
-        ("seed", po::value<std::uint64_t>(&seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")
+        ("seed", cli::seedValue("--seed", &seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")
         ("layout", po::value<std::string>(&layout), "paper layout of --reference random (default: by task)")
         ("lesion", po::value<std::vector<std::string>>(&options.lesion), "disable a layer by name (repeatable)")
         ("world", po::value<std::string>(), "world profile NAME (compiled in) or profile FILE instead of the "

@@ -59,8 +59,8 @@ target_compile_definitions(analyze_task_cli_tests PRIVATE
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
 
-# What every app's command line shares (apps/cli): no prefix guessing, on the built apps.
-le_add_test_suite(apps_command_line_tests LABEL fast SOURCES command_line_test.cpp)
+# What every app's command line shares (apps/cli): strict seeds, and no prefix guessing on the built apps.
+le_add_test_suite(apps_command_line_tests LABEL fast SOURCES command_line_test.cpp LIBS cli::cli common::common)
 add_dependencies(apps_command_line_tests evolve replay report_app analyze)
 target_compile_definitions(apps_command_line_tests PRIVATE
   EVOLVE_BIN="$<TARGET_FILE:evolve>"

@@ -1,5 +1,6 @@
-// tests/apps/command_line_test.cpp: what every app's command line shares (apps/cli), run on the built apps: no
-// prefix guessing (an abbreviated flag is an error naming it, never taken for the flag it abbreviates).
+// tests/apps/command_line_test.cpp: what every app's command line shares (apps/cli): seeds parsed strictly, and,
+// run on the built apps, no prefix guessing (an abbreviated flag is an error naming it, never taken for the
+// flag it abbreviates) and no negative seed taken for a huge one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,6 +8,8 @@
 #include <ostream>
 #include <string>
 
+#include "cli/command_line.h"
+#include "common/error.h"
 #include "support/process.h"
 
 namespace {
@@ -16,6 +19,33 @@ namespace fs = std::filesystem;
 using Result = testing_support::ProcessResult;
 
 fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "command-line", name); }
+
+std::string seedError(const std::string& text)
+{
+    try {
+        cli::parseSeed("--seed", text);
+    } catch (const common::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(ParseSeed, TakesEveryWholeNumberOfSixtyFourBits)
+{
+    EXPECT_EQ(cli::parseSeed("--seed", "0"), 0u);
+    EXPECT_EQ(cli::parseSeed("--seed", "2026"), 2026u);
+    EXPECT_EQ(cli::parseSeed("--seed", "007"), 7u);
+    EXPECT_EQ(cli::parseSeed("--seed", "18446744073709551615"), 18446744073709551615u);
+}
+
+TEST(ParseSeed, RefusesNegativeOutOfRangeAndNonNumbersNamingTheFlagAndTheRange)
+{
+    EXPECT_EQ(seedError("-1"), "--seed -1: expected a whole number from 0 to 18446744073709551615");
+    for (const char* bad : {"18446744073709551616", "99999999999999999999", "123456789012345678901", "", "+5", " 5", "5 ",
+                            "1e3", "0x10", "seven"})
+        EXPECT_EQ(seedError(bad), "--seed " + std::string(bad) + ": expected a whole number from 0 to 18446744073709551615")
+            << bad;
+}
 
 // One app, its arguments, and what the one line on stderr must hold.
 struct Case {
@@ -27,13 +57,14 @@ struct Case {
 
 void PrintTo(const Case& c, std::ostream* out) { *out << c.name; }
 
-class AbbreviatedFlag : public ::testing::TestWithParam<Case> {};
+class BadFlag : public ::testing::TestWithParam<Case> {};
 
-TEST_P(AbbreviatedFlag, IsRefusedNamingIt)
+TEST_P(BadFlag, IsRefusedWithOneLineNamingItAndNothingIsWritten)
 {
     const Case& c = GetParam();
     const fs::path dir = scratch(c.name);
-    // A bound on the time: before, the abbreviation was taken for the flag and the command ran.
+    // A bound on the time: before, the flag was taken for another (a prefix for a flag, -1 for 2^64 - 1) and the
+    // command ran.
     const Result r = testing_support::runShell(dir, "timeout 120 " + c.binary + " " + c.arguments);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -41,8 +72,15 @@ TEST_P(AbbreviatedFlag, IsRefusedNamingIt)
     EXPECT_TRUE(fs::is_empty(dir)) << "nothing is written";
 }
 
+std::string caseName(const ::testing::TestParamInfo<Case>& param)
+{
+    std::string name = param.param.name;
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+}
+
 INSTANTIATE_TEST_SUITE_P(
-    EveryApp, AbbreviatedFlag,
+    Abbreviated, BadFlag,
     ::testing::Values(
         Case{"evolve-generation", EVOLVE_BIN, "--experiment layered --generation 5 --out out", "unrecognised option '--generation'"},
         Case{"evolve-gen", EVOLVE_BIN, "--experiment layered --gen 5 --dry-run", "unrecognised option '--gen'"},
@@ -54,10 +92,19 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"analyze-task", ANALYZE_BIN, "task --experiment layered --trial 5", "unrecognised option '--trial'"},
         Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trial 5",
              "unrecognised option '--trial'"}),
-    [](const ::testing::TestParamInfo<Case>& param) {
-        std::string name = param.param.name;
-        std::replace(name.begin(), name.end(), '-', '_');
-        return name;
-    });
+    caseName);
+
+const std::string kNegativeSeed = "--seed -1: expected a whole number from 0 to 18446744073709551615";
+
+INSTANTIATE_TEST_SUITE_P(
+    NegativeSeed, BadFlag,
+    ::testing::Values(Case{"evolve", EVOLVE_BIN, "--experiment layered --seed -1 --out out", kNegativeSeed},
+                      Case{"replay", REPLAY_BIN, "--reference random --seed -1", kNegativeSeed},
+                      Case{"analyze-report", ANALYZE_BIN, "report --study s --docs d --plan p --seed -1", kNegativeSeed},
+                      Case{"analyze-world", ANALYZE_BIN, "world --layouts 10 --seed -1", kNegativeSeed},
+                      Case{"analyze-task", ANALYZE_BIN, "task --experiment layered --trials 5 --seed -1", kNegativeSeed},
+                      Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trials 5 --seed -1",
+                           kNegativeSeed}),
+    caseName);
 
 } // namespace

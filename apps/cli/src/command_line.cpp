@@ -1,5 +1,9 @@
-// apps/cli/src/command_line.cpp: the shared parser style (see cli/command_line.h).
+// apps/cli/src/command_line.cpp: the shared parser style and strict seeds (see cli/command_line.h).
 #include "cli/command_line.h"
+
+#include <limits>
+
+#include "common/error.h"
 
 namespace cli {
 
@@ -11,6 +15,27 @@ void store(int argc, const char* const* argv, const po::options_description& opt
            const po::positional_options_description& positional)
 {
     po::store(po::command_line_parser(argc, argv).options(options).positional(positional).style(style()).run(), vm);
+}
+
+std::uint64_t parseSeed(const std::string& flag, const std::string& text)
+{
+    constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+    const auto refuse = [&] {
+        return common::Error(flag + " " + text + ": expected a whole number from 0 to " + std::to_string(kMax));
+    };
+    if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) throw refuse();
+    std::uint64_t value = 0;
+    for (const char c : text) {
+        const auto digit = static_cast<std::uint64_t>(c - '0');
+        if (value > (kMax - digit) / 10) throw refuse();
+        value = value * 10 + digit;
+    }
+    return value;
+}
+
+po::typed_value<std::string>* seedValue(const std::string& flag, std::uint64_t* target)
+{
+    return po::value<std::string>()->notifier([flag, target](const std::string& text) { *target = parseSeed(flag, text); });
 }
 
 } // namespace cli

@@ -1,5 +1,8 @@
-// cli/command_line.h: what the apps' command lines share: one parser style (no prefix guessing).
+// cli/command_line.h: what the apps' command lines share: one parser style (no prefix guessing), strict seeds.
 #pragma once
+
+#include <cstdint>
+#include <string>
 
 #include <boost/program_options.hpp>
 
@@ -14,5 +17,14 @@ int style();
 void store(int argc, const char* const* argv, const boost::program_options::options_description& options,
            boost::program_options::variables_map& vm,
            const boost::program_options::positional_options_description& positional = {});
+
+/// `text` as a seed: a whole number from 0 to 18446744073709551615, digits only. Throws common::Error
+/// "<flag> <text>: expected a whole number from 0 to 18446744073709551615" otherwise (Boost's own
+/// conversion takes `-1` for 2^64 - 1).
+std::uint64_t parseSeed(const std::string& flag, const std::string& text);
+
+/// The value of a seed flag `flag` (e.g. "--seed"): read as text and stored into `*target` by parseSeed when
+/// the parsed flags are notified (po::notify). `target` must outlive the notification.
+boost::program_options::typed_value<std::string>* seedValue(const std::string& flag, std::uint64_t* target);
 
 } // namespace cli
