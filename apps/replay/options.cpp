@@ -120,6 +120,10 @@ Options parseOptions(int argc, const char* const* argv)
     }
     checkRange("--size", options.size, 16, 8192);
     checkRange("--trace-trial", options.traceTrial, 0, 1000000 - 1);
+    // Without them it would pick a trial nothing shows, and the run would look as if it had done what was asked.
+    if (vm.count("trace-trial") && options.tracePath.empty() && options.renderPath.empty())
+        throw common::Error("--trace-trial " + std::to_string(options.traceTrial) +
+                            ": needs --trace FILE.csv or --render FILE (it picks the trial they show)");
     if (!options.renderPath.empty()) options.renderFormat = renderFormatOf(options.renderPath);
     return options;
 }

@@ -37,7 +37,8 @@ struct Options {
 };
 
 /// Parses argv. Throws common::Error naming the flag and what was expected (unknown flag, bad value, FILE and
-/// --reference both or neither, an unsupported --render extension, out-of-range numbers).
+/// --reference both or neither, an unsupported --render extension, out-of-range numbers, --trace-trial
+/// without --trace or --render).
 Options parseOptions(int argc, const char* const* argv);
 
 } // namespace replay

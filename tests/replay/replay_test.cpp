@@ -480,4 +480,14 @@ TEST_F(ReplayTest, BadFlags)
     expectBadInput(replay("--reference follower --trials 2 --trace-trial 2 --trace x.csv"), "--trace-trial");
 }
 
+TEST_F(ReplayTest, TraceTrialWithoutTraceOrRenderIsRefused)
+{
+    const Result r = replay("--reference follower --trials 2 --trace-trial 1");
+    expectBadInput(r, "--trace-trial 1");
+    EXPECT_NE(r.err.find("--trace FILE.csv or --render FILE"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << "nothing ran: " << r.out;
+    const Result traced = replay("--reference follower --trials 2 --trace-trial 1 --trace " + quote(path("t.csv")));
+    EXPECT_EQ(traced.status, 0) << traced.err;
+}
+
 } // namespace
