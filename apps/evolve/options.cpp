@@ -1,6 +1,7 @@
 // apps/evolve/options.cpp: flag parsing (Boost.Program_options) and resolving the experiment.
 #include "options.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <thread>
@@ -114,6 +115,10 @@ Options parseOptions(int argc, char** argv)
     copyIfGiven(vm, "population", options.population);
     copyIfGiven(vm, "trials", options.trials);
     copyIfGiven(vm, "mutation-rate", options.mutationRate);
+    // JSON has no NaN or infinity: in the --set the flag stands for, NaN would be written as null, and the
+    // next setting (or the final parse) would report the broken document as its own error.
+    if (options.mutationRate && !std::isfinite(*options.mutationRate))
+        throw common::Error("--mutation-rate " + std::to_string(*options.mutationRate) + ": expected a finite number in [0, 1]");
     copyIfGiven(vm, "retest-trials", options.retestTrials);
     copyIfGiven(vm, "fork-stages", options.forkStages);
     if (options.help) return options;

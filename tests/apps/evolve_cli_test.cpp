@@ -257,6 +257,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"set-without-value", "--experiment layered --set ga.population" + kSmall, "ga.population"},
         BadInput{"odd-population", "--experiment layered --generations 1 --population 5 --out out", "ga.population"},
         BadInput{"mutation-rate-range", "--experiment layered --mutation-rate 1.5 --out out", "mutationRate"},
+        // Not blamed on the next setting (stages.0.generations) or the document: NaN has no JSON form.
+        BadInput{"mutation-rate-nan", "--experiment layered --mutation-rate nan --generations 2 --out out",
+                 "evolve: --mutation-rate nan: expected a finite number in [0, 1]"},
+        BadInput{"mutation-rate-infinite", "--experiment layered --mutation-rate inf --out out",
+                 "evolve: --mutation-rate inf: expected a finite number in [0, 1]"},
         BadInput{"not-a-number", "--experiment layered --runs many --out out", "--runs"},
         BadInput{"zero-threads", "--experiment layered --threads 0 --out out", "--threads"},
         BadInput{"zero-generations", "--experiment layered --generations 0 --out out", "generations"},
