@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 #include "sim/placement_stress.h"
 #include "storage/json_text.h"
@@ -37,7 +38,8 @@ const char* kUsage =
     "       analyze reference-search --experiment NAME [--set K=V ...] [--trials N] [--seed S]\n"
     "                                 the search behind the searching and skirting references\n"
     "       analyze world [--world NAME|FILE] [--set world.KEY=VALUE]... [--layouts N] [--seed S]\n"
-    "                                 print the resolved world and its placement stress count (JSON)\n";
+    "                                 print the resolved world and its placement stress count (JSON)\n"
+    "       analyze --version         print the version and the git commit this build was made from\n";
 
 int report(int argc, const char* const* argv)
 {
@@ -157,6 +159,10 @@ int run(int argc, char** argv)
     const std::string command = argc > 1 ? argv[1] : "";
     if (command == "-h" || command == "--help") {
         std::printf("%s", kUsage);
+        return 0;
+    }
+    if (command == "--version") {
+        std::printf("%s", cli::versionText("analyze").c_str());
         return 0;
     }
     if (command == "report") return report(argc - 1, argv + 1);

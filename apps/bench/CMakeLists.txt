@@ -9,5 +9,5 @@ add_executable(bench
   sim_bench.cpp
   controller_bench.cpp
 )
-target_link_libraries(bench PRIVATE evolution::evolution sim::sim controller::controller box2d::box2d benchmark::benchmark)
+target_link_libraries(bench PRIVATE evolution::evolution sim::sim controller::controller box2d::box2d benchmark::benchmark cli::cli)
 le_set_warnings(bench)

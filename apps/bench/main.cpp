@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/version.h"
 #include "sim/allocator.h"
 #include "suite.h"
 
@@ -19,7 +20,8 @@ void usage(std::ostream& out)
     out << "usage: bench [--json] [--repeats N] [--min-time SECONDS] [--no-tune]\n"
            "       bench --profile control|floor|network [--repeats N]   one workload only, for callgrind\n"
            "       bench --profile hash   a hash of every step of 150 trials (bit-identity check)\n"
-           "       bench --cases [Google Benchmark flags]   the individual sim/controller cases\n";
+           "       bench --cases [Google Benchmark flags]   the individual sim/controller cases\n"
+           "       bench --version   the version and the git commit this build was made from\n";
 }
 
 } // namespace
@@ -60,6 +62,9 @@ int main(int argc, char** argv)
                 // handled above
             } else if (arg == "--help" || arg == "-h") {
                 usage(std::cout);
+                return 0;
+            } else if (arg == "--version") {
+                std::cout << cli::versionText("bench");
                 return 0;
             } else {
                 std::cerr << "bench: unknown argument '" << arg << "'\n";

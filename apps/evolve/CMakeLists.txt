@@ -1,17 +1,4 @@
 # evolve: runs an experiment (a preset or a file) into an output folder; thin over storage:: (files, job runner) and evolution:: (the GA).
-execute_process(
-  COMMAND git rev-parse HEAD
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE LE_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE
-  RESULT_VARIABLE LE_GIT_RESULT
-  ERROR_QUIET
-)
-if(NOT LE_GIT_RESULT EQUAL 0 OR LE_GIT_COMMIT STREQUAL "")
-  set(LE_GIT_COMMIT "unknown")
-endif()
-configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
-
 # The console progress reporter is a library of the app's own, so its tests link it without the binary.
 add_library(evolve_lib STATIC console_progress.cpp)
 target_include_directories(evolve_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,7 +10,7 @@ add_executable(evolve
   commands.cpp
   options.cpp
 )
-target_include_directories(evolve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(evolve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(evolve PRIVATE evolve_lib report::report study::study storage::storage evolution::evolution cli::cli)
 if(LE_WITH_MPI)
   # Under mpirun/srun, the job over the ranks (cluster/); a plain `evolve` never initialises MPI.

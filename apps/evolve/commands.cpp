@@ -10,6 +10,7 @@
 
 #include <boost/program_options/errors.hpp>
 
+#include "cli/version.h"
 #include "common/error.h"
 #include "study/fitness_plot.h"
 #include "storage/job.h"
@@ -18,7 +19,6 @@
 #include "storage/experiment_file.h"
 #include "storage/manifest.h"
 #include "storage/summary_file.h"
-#include "version.h"
 
 namespace evolve {
 
@@ -41,8 +41,8 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     manifest.experiment = storage::toJson(resolved.experiment);
     manifest.baseLayers = resolved.baseLayers;
     for (int r = 0; r < resolved.experiment.runs; ++r) manifest.runSeeds.push_back(evolution::runSeed(resolved.experiment.seed, r));
-    manifest.version = build_info::kProgramVersion;
-    manifest.gitCommit = build_info::kGitCommit;
+    manifest.version = cli::programVersion();
+    manifest.gitCommit = cli::gitCommit();
     manifest.startTime = storage::utcTimestamp(now);
     manifest.threads = threads;
     manifest.ranks = ranks;
@@ -122,7 +122,7 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
     }
     if (!options.noReport) {
         report::ReportOptions page;
-        page.program = std::string("evolve ") + build_info::kProgramVersion;
+        page.program = std::string("evolve ") + cli::programVersion();
         page.threads = std::max(1, job.manifest.threads);
         const std::string path = (std::filesystem::path(job.dir) / "report.html").string();
         const std::size_t bytes = report::writeReport({job.dir}, path, page);

@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "cli/version.h"
 #include "commands.h"
 #include "common/error.h"
 #include "console_progress.h"
@@ -83,6 +84,10 @@ int main(int argc, char** argv)
         const evolve::Options options = evolve::parseOptions(argc, argv);
         if (options.help) {
             std::printf("%s", options.usage.c_str());
+            return 0;
+        }
+        if (options.version) {
+            std::printf("%s", cli::versionText("evolve").c_str());
             return 0;
         }
         if (options.list) {

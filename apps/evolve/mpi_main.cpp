@@ -6,13 +6,13 @@
 #include <exception>
 #include <thread>
 
+#include "cli/version.h"
 #include "cluster/distributed_job.h"
 #include "cluster/mpi_session.h"
 #include "commands.h"
 #include "console_progress.h"
 #include "storage/job.h"
 #include "options.h"
-#include "version.h"
 
 namespace evolve {
 
@@ -70,8 +70,11 @@ int mpiMain(int argc, char** argv)
         if (root) printError(e);
         return 2;
     }
-    if (options.help || options.list) {
-        if (root) std::printf("%s", options.help ? options.usage.c_str() : presetList().c_str());
+    if (options.help || options.version || options.list) {
+        if (root)
+            std::printf("%s", options.help      ? options.usage.c_str()
+                              : options.version ? cli::versionText("evolve").c_str()
+                                                : presetList().c_str());
         return 0;
     }
     if (options.check) {
@@ -80,7 +83,7 @@ int mpiMain(int argc, char** argv)
         return 2;
     }
     const std::string mismatch = session.disagreement(
-        cluster::buildFingerprint(std::string("evolve ") + build_info::kProgramVersion + " " + build_info::kGitCommit));
+        cluster::buildFingerprint(std::string("evolve ") + cli::programVersion() + " " + cli::gitCommit()));
     if (!mismatch.empty()) {
         if (root) std::fprintf(stderr, "evolve: every MPI rank must run the same build: %s\n", mismatch.c_str());
         return 2;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
@@ -42,6 +43,7 @@ Options parseOptions(int argc, char** argv)
                                     "usage: evolve --experiment NAME | --config FILE | --resume DIR | --list [flags]\n\nflags");
     visible.add_options()
         ("help,h", "this text")
+        ("version", cli::kVersionHelp)
         ("experiment", po::value<std::string>(&options.experiment), "run a compiled-in preset (see --list)")
         ("config", po::value<std::string>(&options.config), "run an experiment file (the presets' format)")
         ("list", "list the presets with their paper section and description")
@@ -97,6 +99,7 @@ Options parseOptions(int argc, char** argv)
     options.usage = usage.str();
     for (int i = 0; i < argc; ++i) options.commandLine.emplace_back(argv[i]);
     options.help = vm.count("help") > 0;
+    options.version = vm.count("version") > 0;
     options.list = vm.count("list") > 0;
     options.dryRun = vm.count("dry-run") > 0;
     options.quiet = vm.count("quiet") > 0;
@@ -121,7 +124,7 @@ Options parseOptions(int argc, char** argv)
         throw common::Error("--mutation-rate " + std::to_string(*options.mutationRate) + ": expected a finite number in [0, 1]");
     copyIfGiven(vm, "retest-trials", options.retestTrials);
     copyIfGiven(vm, "fork-stages", options.forkStages);
-    if (options.help) return options;
+    if (options.help || options.version) return options;
 
     const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
     if (sources != 1)

@@ -14,6 +14,7 @@ namespace evolve {
 /// The parsed flags, before anything is read from disk.
 struct Options {
     bool help = false;
+    bool version = false;                     ///< --version: print the version and the commit, and exit
     bool list = false;
     bool dryRun = false;
     bool quiet = false;

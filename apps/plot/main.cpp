@@ -3,14 +3,19 @@
 #include <cstring>
 #include <exception>
 
+#include "cli/version.h"
 #include "common/error.h"
 #include "study/fitness_plot.h"
 
 int main(int argc, char** argv)
 {
     if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
-        std::printf("usage: plot DIR\n  draws DIR/figures/fitness.png and .svg (best and mean fitness per generation,\n"
-                    "  averaged over runs, with a min-max band across runs; one panel per stage) with gnuplot\n");
+        std::printf("usage: plot DIR | plot --version\n  draws DIR/figures/fitness.png and .svg (best and mean fitness per\n"
+                    "  generation, averaged over runs, with a min-max band across runs; one panel per stage) with gnuplot\n");
+        return 0;
+    }
+    if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+        std::printf("%s", cli::versionText("plot").c_str());
         return 0;
     }
     if (argc != 2) {

@@ -11,8 +11,8 @@ add_library(replay_lib STATIC
 )
 target_include_directories(replay_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${LE_GIF_INCLUDE_DIR})
 target_link_libraries(replay_lib
-  PUBLIC storage::storage evolution::evolution
-  PRIVATE cli::cli PkgConfig::CAIRO ${LE_GIF_LIBRARY}
+  PUBLIC storage::storage evolution::evolution cli::cli
+  PRIVATE PkgConfig::CAIRO ${LE_GIF_LIBRARY}
 )
 le_set_warnings(replay_lib)
 

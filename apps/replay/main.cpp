@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/version.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "options.h"
@@ -28,6 +29,10 @@ int run(int argc, const char* const* argv)
     const replay::Options options = replay::parseOptions(argc, argv);
     if (options.help) {
         std::fputs(options.usage.c_str(), stdout);
+        return 0;
+    }
+    if (options.version) {
+        std::fputs(cli::versionText("replay").c_str(), stdout);
         return 0;
     }
     const replay::Subject subject = replay::makeSubject(options);

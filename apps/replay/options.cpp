@@ -6,6 +6,7 @@
 #include <boost/program_options.hpp>
 
 #include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 
 namespace replay {
@@ -54,6 +55,7 @@ Options parseOptions(int argc, const char* const* argv)
     std::string layout;
     visible.add_options()
         ("help,h", "show this help")
+        ("version", cli::kVersionHelp)
         ("reference", po::value<std::string>(&options.reference),
          "a reference controller instead of FILE.json: stationary, random, follower, follower-avoid, learner (the latch), ideal-learner, oracle, follower-skirt, searcher, searcher-avoid, searcher-skirt")
         ("task", po::value<std::string>(&task), "new trials of this task: phototaxis or learning")
@@ -84,6 +86,10 @@ Options parseOptions(int argc, const char* const* argv)
         po::notify(vm);
     } catch (const po::error& e) {
         throw common::Error(e.what());
+    }
+    if (vm.count("version")) {
+        options.version = true;
+        return options;
     }
     if (vm.count("help")) {
         std::ostringstream text;

@@ -30,6 +30,7 @@ struct Options {
     int traceTrial = 0;                    ///< --trace-trial K, 0-based: the trial traced and rendered
     int size = 600;                        ///< --size PX: rendered image width and height
     bool help = false;                     ///< --help was given; `usage` holds the text
+    bool version = false;                  ///< --version was given
     std::string usage;
 
     /// New trials rather than the recorded ones (a task, trial count, seed or obstacle count was given).

@@ -10,6 +10,7 @@
 #include <boost/program_options.hpp>
 
 #include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 #include "report/page.h"
 
@@ -20,6 +21,7 @@ namespace po = boost::program_options;
 const char* kUsage =
     "usage: report DIR [DIR...] [-o FILE] [--trials N] [--controller FILE]... [--reference NAME]...\n"
     "              [--reference-trials N] [--threads N]\n"
+    "       report --version\n"
     "  writes one self-contained HTML file (no network access when opened) for evolve output folders:\n"
     "  manifest, fitness curves per stage with chance and ceiling lines, summary and re-tests, animated replays\n"
     "  of every run's final best; with several folders, their curves overlaid and rank tests against the first.\n"
@@ -34,6 +36,7 @@ int run(int argc, const char* const* argv)
     po::options_description flags("report");
     flags.add_options()
         ("help,h", "this text")
+        ("version", cli::kVersionHelp)
         ("out,o", po::value<std::string>(&out), "the HTML file to write")
         ("trials", po::value<int>(&options.trialsPerRun), "replays per run: the final best on its first N trials (default 2)")
         ("controller", po::value<std::vector<std::string>>(&options.controllers), "also replay this controller file (repeatable)")
@@ -49,6 +52,10 @@ int run(int argc, const char* const* argv)
         cli::store(argc, argv, flags, vm, positional);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
+            return 0;
+        }
+        if (vm.count("version")) {
+            std::printf("%s", cli::versionText("report").c_str());
             return 0;
         }
         po::notify(vm);

@@ -59,13 +59,18 @@ target_compile_definitions(analyze_task_cli_tests PRIVATE
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
 
-# What every app's command line shares (apps/cli): strict seeds, and no prefix guessing on the built apps.
+# What every app's command line shares (apps/cli): strict seeds, and on the built apps --version, no prefix
+# guessing and no negative seed.
 le_add_test_suite(apps_command_line_tests LABEL fast SOURCES command_line_test.cpp LIBS cli::cli common::common)
-add_dependencies(apps_command_line_tests evolve replay report_app analyze)
+add_dependencies(apps_command_line_tests evolve replay report_app analyze plot bench)
 target_compile_definitions(apps_command_line_tests PRIVATE
   EVOLVE_BIN="$<TARGET_FILE:evolve>"
   REPLAY_BIN="$<TARGET_FILE:replay>"
   REPORT_BIN="$<TARGET_FILE:report_app>"
   ANALYZE_BIN="$<TARGET_FILE:analyze>"
+  PLOT_BIN="$<TARGET_FILE:plot>"
+  BENCH_BIN="$<TARGET_FILE:bench>"
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_PROJECT_VERSION="${PROJECT_VERSION}"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )

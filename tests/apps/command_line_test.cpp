@@ -1,10 +1,12 @@
 // tests/apps/command_line_test.cpp: what every app's command line shares (apps/cli): seeds parsed strictly, and,
-// run on the built apps, no prefix guessing (an abbreviated flag is an error naming it, never taken for the
-// flag it abbreviates) and no negative seed taken for a huge one.
+// run on the built apps, --version (the version and the commit of the build), no prefix guessing (an
+// abbreviated flag is an error naming it, never taken for the flag it abbreviates) and no negative seed taken
+// for a huge one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <ostream>
 #include <string>
 
@@ -106,5 +108,34 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trials 5 --seed -1",
                            kNegativeSeed}),
     caseName);
+
+// `git rev-parse --short HEAD` of the source tree, or "" if it is not a git checkout (or there is no git).
+std::string sourceCommit(const fs::path& cwd)
+{
+    const Result r = testing_support::runShell(cwd, "git -C '" + std::string(LE_SOURCE_DIR) + "' rev-parse --short HEAD");
+    if (r.status != 0) return "";
+    std::string commit = r.out;
+    while (!commit.empty() && (commit.back() == '\n' || commit.back() == ' ')) commit.pop_back();
+    return commit;
+}
+
+class Version : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
+{
+    const std::string app = GetParam();
+    const fs::path dir = scratch("version-" + app);  // one each: ctest runs the cases side by side
+    const std::string commit = sourceCommit(dir);
+    if (commit.empty()) GTEST_SKIP() << LE_SOURCE_DIR << " is not a git checkout";
+    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN}, {"replay", REPLAY_BIN}, {"report", REPORT_BIN},
+                                                      {"plot", PLOT_BIN},     {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+    const Result r = testing_support::runShell(dir, binaries.at(app) + " --version");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out.rfind(app + " " + LE_PROJECT_VERSION + " (commit " + commit, 0), 0u) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryApp, Version, ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
 
 } // namespace

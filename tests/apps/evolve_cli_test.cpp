@@ -96,7 +96,11 @@ TEST(EvolveCli, TinyJobWritesTheWholeOutputFolderContract)
     EXPECT_EQ(manifest["experiment"]["ga"]["population"], 6);
     EXPECT_EQ(manifest["runSeeds"].size(), 2u);
     EXPECT_FALSE(manifest["programVersion"].get<std::string>().empty());
-    EXPECT_FALSE(manifest["gitCommit"].get<std::string>().empty());
+    // The commit of the build, as --version prints it ("evolve 0.1.0 (commit C)").
+    const Result version = run(dir, kEvolve + " --version");
+    ASSERT_EQ(version.status, 0) << version.err;
+    EXPECT_EQ(version.out, "evolve " + manifest["programVersion"].get<std::string>() + " (commit " +
+                               manifest["gitCommit"].get<std::string>() + ")\n");
     EXPECT_TRUE(manifest["startTime"].is_string());
     EXPECT_TRUE(manifest["endTime"].is_string());
     EXPECT_EQ(manifest["threads"], 2);

@@ -21,7 +21,8 @@ struct Manifest {
     std::vector<BaseLayer> baseLayers;      ///< --base-layers, with their content (so resume needs no other file)
     std::vector<std::uint64_t> runSeeds;    ///< runSeed(experiment.seed, r) per run
     std::string version;                    ///< the program's PROJECT_VERSION
-    std::string gitCommit;                  ///< configure-time `git rev-parse HEAD`, or "unknown"
+    std::string gitCommit;                  ///< build-time `git rev-parse HEAD` ("-dirty" appended with uncommitted
+                                            ///< changes), or "unknown": what `evolve --version` prints
     std::string startTime;                  ///< UTC, ISO 8601 ("2026-12-13T04:15:00Z")
     std::string endTime;                    ///< UTC, ISO 8601; empty until the job has finished
     int threads = 1;                        ///< worker threads of the first start (per rank under MPI)
