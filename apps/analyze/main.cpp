@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 #include "sim/placement_stress.h"
 #include "storage/json_text.h"
@@ -39,11 +41,13 @@ const char* kUsage =
     "       analyze stages DIR [--trials N] [--seed S] [--threads N] [--json]\n"
     "                                 per run: convergence, gate use and distance from the hand-built layer\n"
     "       analyze world [--world NAME|FILE] [--set world.KEY=VALUE]... [--layouts N] [--seed S]\n"
-    "                                 print the resolved world and its placement stress count (JSON)\n";
+    "                                 print the resolved world and its placement stress count (JSON)\n"
+    "       analyze --version         print the version and the git commit this build was made from\n";
 
 int report(int argc, const char* const* argv)
 {
     study::ReportOptions options;
+    std::uint64_t seed = 0;
     po::options_description flags("analyze report");
     flags.add_options()
         ("help,h", "this text")
@@ -55,12 +59,12 @@ int report(int argc, const char* const* argv)
         ("trials", po::value<int>(&options.trials), "fresh trials per reference controller (default 500)")
         ("random-genomes", po::value<int>(&options.randomGenomes), "random genomes per chance level (default 20)")
         ("diagnostic-trials", po::value<int>(&options.diagnosticTrials), "trials of the ideal-learner diagnostic (default 500)")
-        ("seed", po::value<std::uint64_t>(), "seed of the reference trials (default: the plan's referenceSeed)")
+        ("seed", cli::seedValue("--seed", &seed), "seed of the reference trials (default: the plan's referenceSeed)")
         ("threads", po::value<int>(&options.threads), "worker threads (default 1)")
         ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        cli::store(argc, argv, flags, vm);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;
@@ -69,7 +73,7 @@ int report(int argc, const char* const* argv)
     } catch (const po::error& e) {
         throw common::Error(std::string("report: ") + e.what());
     }
-    if (vm.count("seed")) options.seed = vm["seed"].as<std::uint64_t>();
+    if (vm.count("seed")) options.seed = seed;
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
     if (options.traces.empty() != options.learner.empty())
@@ -93,7 +97,7 @@ int studyPlan(int argc, const char* const* argv)
     positional.add("file", 1);
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        cli::store(argc, argv, flags, vm, positional);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;
@@ -159,10 +163,10 @@ int world(int argc, const char* const* argv)
         ("world", po::value<std::string>(&name), "world profile NAME (compiled in) or profile FILE (default: the presets' default, calibrated)")
         ("set", po::value<std::vector<std::string>>(&settings)->composing(), "world.KEY=VALUE over it (repeatable)")
         ("layouts", po::value<long long>(&layouts), "layouts of the placement stress count (default 100000)")
-        ("seed", po::value<std::uint64_t>(&seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
+        ("seed", cli::seedValue("--seed", &seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        cli::store(argc, argv, flags, vm);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;
@@ -197,6 +201,10 @@ int run(int argc, char** argv)
     const std::string command = argc > 1 ? argv[1] : "";
     if (command == "-h" || command == "--help") {
         std::printf("%s", kUsage);
+        return 0;
+    }
+    if (command == "--version") {
+        std::printf("%s", cli::versionText("analyze").c_str());
         return 0;
     }
     if (command == "report") return report(argc - 1, argv + 1);

@@ -8,6 +8,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "cli/command_line.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_source.h"
@@ -32,7 +33,7 @@ const char* kTaskUsage =
 void parse(po::options_description& flags, int argc, const char* const* argv, po::variables_map& vm, const char* what)
 {
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).run(), vm);
+        cli::store(argc, argv, flags, vm);
         if (!vm.count("help")) po::notify(vm);
     } catch (const po::error& e) {
         throw common::Error(std::string(what) + ": " + e.what());
@@ -62,7 +63,7 @@ int taskCommand(int argc, const char* const* argv)
         ("json", "print the check as JSON instead of tables")
         ("write-json", po::value<std::string>(&writeJson), "also write the check as JSON to FILE")
         ("trials", po::value<int>(&options.trials), "trials per hand-built controller (default 500)")
-        ("seed", po::value<std::uint64_t>(&options.seed), "seed of every trial and draw (default 2026)")
+        ("seed", cli::seedValue("--seed", &options.seed), "seed of every trial and draw (default 2026)")
         ("threads", po::value<int>(&options.threads), "worker threads (default 1); results do not depend on it")
         ("random-genomes", po::value<int>(&options.randomGenomes), "chance level: random genomes (default 20)")
         ("random-genome-trials", po::value<int>(&options.randomGenomeTrials), "trials of each (default 100)")
@@ -120,7 +121,7 @@ int referenceSearchCommand(int argc, const char* const* argv)
         ("set", po::value<std::vector<std::string>>(&source.settings)->composing(), "KEY.PATH=VALUE (repeatable)")
         ("obstacles", po::value<int>(&obstacles), "obstacles of the PHOTO task (default 10)")
         ("trials", po::value<int>(&trials), "trials per candidate (default 100)")
-        ("seed", po::value<std::uint64_t>(&seed), "seed of the trials (default 777, kept apart from 2026)")
+        ("seed", cli::seedValue("--seed", &seed), "seed of the trials (default 777, kept apart from 2026)")
         ("threads", po::value<int>(&threads), "worker threads (default 1)")
         ("write-layers", po::value<std::string>(&writeLayers),
          "instead of searching, write the reference layers as layer files into DIR (assets/layers/reference-*.json)");

@@ -10,6 +10,7 @@
 
 #include <boost/program_options/errors.hpp>
 
+#include "cli/version.h"
 #include "common/error.h"
 #include "study/fitness_plot.h"
 #include "storage/job.h"
@@ -18,7 +19,6 @@
 #include "storage/experiment_file.h"
 #include "storage/manifest.h"
 #include "storage/summary_file.h"
-#include "version.h"
 
 namespace evolve {
 
@@ -34,15 +34,15 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     const auto now = std::chrono::system_clock::now();
     PreparedJob job;
     job.dir = options.out.empty() ? storage::defaultOutputFolder(resolved.experiment.name, now) : options.out;
-    storage::prepareOutputFolder(job.dir, options.force);
+    job.lock = storage::prepareOutputFolder(job.dir, options.force);
     if (options.out.empty() && !options.quiet) std::fprintf(stderr, "evolve: writing to %s\n", job.dir.c_str());
 
     storage::Manifest& manifest = job.manifest;
     manifest.experiment = storage::toJson(resolved.experiment);
     manifest.baseLayers = resolved.baseLayers;
     for (int r = 0; r < resolved.experiment.runs; ++r) manifest.runSeeds.push_back(evolution::runSeed(resolved.experiment.seed, r));
-    manifest.version = build_info::kProgramVersion;
-    manifest.gitCommit = build_info::kGitCommit;
+    manifest.version = cli::programVersion();
+    manifest.gitCommit = cli::gitCommit();
     manifest.startTime = storage::utcTimestamp(now);
     manifest.threads = threads;
     manifest.ranks = ranks;
@@ -69,7 +69,9 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     PreparedJob job;
     job.dir = options.resume;
     if (!std::filesystem::is_directory(job.dir)) throw common::Error("--resume " + job.dir + ": no such folder");
-    job.manifest = storage::loadManifest(job.dir);
+    storage::loadManifest(job.dir);  // a job's folder: only then is anything written into it
+    job.lock = storage::FolderLock(job.dir, "--resume " + job.dir);
+    job.manifest = storage::loadManifest(job.dir);  // again, under the lock: the last job may have just ended
     // A job killed mid-write leaves its temporary behind; the file it was replacing is intact.
     storage::removeStaleTemporaries(job.dir);
     const std::string source = (std::filesystem::path(job.dir) / "manifest.json").string() + ": experiment";
@@ -120,7 +122,7 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
     }
     if (!options.noReport) {
         report::ReportOptions page;
-        page.program = std::string("evolve ") + build_info::kProgramVersion;
+        page.program = std::string("evolve ") + cli::programVersion();
         page.threads = std::max(1, job.manifest.threads);
         const std::string path = (std::filesystem::path(job.dir) / "report.html").string();
         const std::size_t bytes = report::writeReport({job.dir}, path, page);

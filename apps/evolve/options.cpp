@@ -1,6 +1,7 @@
 // apps/evolve/options.cpp: flag parsing (Boost.Program_options) and resolving the experiment.
 #include "options.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <thread>
@@ -8,6 +9,8 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
@@ -34,16 +37,18 @@ std::string assignment(const std::string& path, const nlohmann::json& value) { r
 Options parseOptions(int argc, char** argv)
 {
     Options options;
+    std::uint64_t seed = 0;
     const unsigned cores = std::thread::hardware_concurrency();
     po::options_description visible("evolve: evolve the paper's controllers into an output folder\n\n"
                                     "usage: evolve --experiment NAME | --config FILE | --resume DIR | --list [flags]\n\nflags");
     visible.add_options()
         ("help,h", "this text")
+        ("version", cli::kVersionHelp)
         ("experiment", po::value<std::string>(&options.experiment), "run a compiled-in preset (see --list)")
         ("config", po::value<std::string>(&options.config), "run an experiment file (the presets' format)")
         ("list", "list the presets with their paper section and description")
         ("runs", po::value<int>(), "independent runs (default: the experiment's)")
-        ("seed", po::value<std::uint64_t>(), "experiment seed; run r uses a seed derived from (seed, r)")
+        ("seed", cli::seedValue("--seed", &seed), "experiment seed; run r uses a seed derived from (seed, r)")
         ("threads", po::value<int>(&options.threads)->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
          "worker threads (default: all cores; under MPI per rank, default the node's cores shared by its ranks)")
         ("distribute", po::value<std::string>(&options.distribute)->default_value("auto"),
@@ -87,13 +92,14 @@ Options parseOptions(int argc, char** argv)
     all.add(visible).add(hidden);
 
     po::variables_map vm;
-    po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+    cli::store(argc, argv, all, vm);
     po::notify(vm);
     std::ostringstream usage;
     usage << visible;
     options.usage = usage.str();
     for (int i = 0; i < argc; ++i) options.commandLine.emplace_back(argv[i]);
     options.help = vm.count("help") > 0;
+    options.version = vm.count("version") > 0;
     options.list = vm.count("list") > 0;
     options.dryRun = vm.count("dry-run") > 0;
     options.quiet = vm.count("quiet") > 0;
@@ -107,14 +113,18 @@ Options parseOptions(int argc, char** argv)
         throw common::Error("--check-trials " + std::to_string(options.checkTrials) + ": expected 5..1000000");
     options.noReport = vm.count("no-report") > 0;
     copyIfGiven(vm, "runs", options.runs);
-    copyIfGiven(vm, "seed", options.seed);
+    if (vm.count("seed")) options.seed = seed;
     copyIfGiven(vm, "generations", options.generations);
     copyIfGiven(vm, "population", options.population);
     copyIfGiven(vm, "trials", options.trials);
     copyIfGiven(vm, "mutation-rate", options.mutationRate);
+    // JSON has no NaN or infinity: in the --set the flag stands for, NaN would be written as null, and the
+    // next setting (or the final parse) would report the broken document as its own error.
+    if (options.mutationRate && !std::isfinite(*options.mutationRate))
+        throw common::Error("--mutation-rate " + std::to_string(*options.mutationRate) + ": expected a finite number in [0, 1]");
     copyIfGiven(vm, "retest-trials", options.retestTrials);
     copyIfGiven(vm, "fork-stages", options.forkStages);
-    if (options.help) return options;
+    if (options.help || options.version) return options;
 
     const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
     if (sources != 1)

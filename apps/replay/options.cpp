@@ -5,6 +5,8 @@
 
 #include <boost/program_options.hpp>
 
+#include "cli/command_line.h"
+#include "cli/version.h"
 #include "common/error.h"
 
 namespace replay {
@@ -53,12 +55,13 @@ Options parseOptions(int argc, const char* const* argv)
     std::string layout;
     visible.add_options()
         ("help,h", "show this help")
+        ("version", cli::kVersionHelp)
         ("reference", po::value<std::string>(&options.reference),
          "a reference controller instead of FILE.json: stationary, random, follower, follower-avoid, learner (the latch), ideal-learner, oracle, follower-skirt, searcher, searcher-avoid, searcher-skirt")
         ("task", po::value<std::string>(&task), "new trials of this task: phototaxis or learning")
         ("obstacles", po::value<int>(&obstacles), "obstacles in the new trials (default: 0 for phototaxis, 10 for learning)")
         ("trials", po::value<int>(&trials), "number of new trials (default 5)")
-        ("seed", po::value<std::uint64_t>(&seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")
+        ("seed", cli::seedValue("--seed", &seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")
         ("layout", po::value<std::string>(&layout), "paper layout of --reference random (default: by task)")
         ("lesion", po::value<std::vector<std::string>>(&options.lesion), "disable a layer by name (repeatable)")
         ("world", po::value<std::string>(), "world profile NAME (compiled in) or profile FILE instead of the "
@@ -79,10 +82,14 @@ Options parseOptions(int argc, const char* const* argv)
 
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+        cli::store(argc, argv, all, vm, positional);
         po::notify(vm);
     } catch (const po::error& e) {
         throw common::Error(e.what());
+    }
+    if (vm.count("version")) {
+        options.version = true;
+        return options;
     }
     if (vm.count("help")) {
         std::ostringstream text;
@@ -119,6 +126,10 @@ Options parseOptions(int argc, const char* const* argv)
     }
     checkRange("--size", options.size, 16, 8192);
     checkRange("--trace-trial", options.traceTrial, 0, 1000000 - 1);
+    // Without them it would pick a trial nothing shows, and the run would look as if it had done what was asked.
+    if (vm.count("trace-trial") && options.tracePath.empty() && options.renderPath.empty())
+        throw common::Error("--trace-trial " + std::to_string(options.traceTrial) +
+                            ": needs --trace FILE.csv or --render FILE (it picks the trial they show)");
     if (!options.renderPath.empty()) options.renderFormat = renderFormatOf(options.renderPath);
     return options;
 }

@@ -30,6 +30,7 @@ struct Options {
     int traceTrial = 0;                    ///< --trace-trial K, 0-based: the trial traced and rendered
     int size = 600;                        ///< --size PX: rendered image width and height
     bool help = false;                     ///< --help was given; `usage` holds the text
+    bool version = false;                  ///< --version was given
     std::string usage;
 
     /// New trials rather than the recorded ones (a task, trial count, seed or obstacle count was given).
@@ -37,7 +38,8 @@ struct Options {
 };
 
 /// Parses argv. Throws common::Error naming the flag and what was expected (unknown flag, bad value, FILE and
-/// --reference both or neither, an unsupported --render extension, out-of-range numbers).
+/// --reference both or neither, an unsupported --render extension, out-of-range numbers, --trace-trial
+/// without --trace or --render).
 Options parseOptions(int argc, const char* const* argv);
 
 } // namespace replay

@@ -1,6 +1,7 @@
-# CLI tests: GoogleTest cases that run the built evolve and plot binaries (paths via compile definitions).
+# CLI tests: GoogleTest cases that run the built evolve and plot binaries (paths via compile definitions), and
+# one job per folder (evolve_lock_test: a second job against a running one, real processes).
 le_add_test_suite(apps_tests LABEL fast
-  SOURCES evolve_cli_test.cpp
+  SOURCES evolve_cli_test.cpp evolve_lock_test.cpp
   LIBS nlohmann_json::nlohmann_json
 )
 add_dependencies(apps_tests evolve plot)
@@ -55,5 +56,21 @@ target_compile_definitions(analyze_task_cli_tests PRIVATE
   ANALYZE_BIN="$<TARGET_FILE:analyze>"
   EVOLVE_BIN="$<TARGET_FILE:evolve>"
   LE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+)
+
+# What every app's command line shares (apps/cli): strict seeds, and on the built apps --version, no prefix
+# guessing and no negative seed.
+le_add_test_suite(apps_command_line_tests LABEL fast SOURCES command_line_test.cpp LIBS cli::cli common::common)
+add_dependencies(apps_command_line_tests evolve replay report_app analyze plot bench)
+target_compile_definitions(apps_command_line_tests PRIVATE
+  EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  REPLAY_BIN="$<TARGET_FILE:replay>"
+  REPORT_BIN="$<TARGET_FILE:report_app>"
+  ANALYZE_BIN="$<TARGET_FILE:analyze>"
+  PLOT_BIN="$<TARGET_FILE:plot>"
+  BENCH_BIN="$<TARGET_FILE:bench>"
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_PROJECT_VERSION="${PROJECT_VERSION}"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )

@@ -96,7 +96,11 @@ TEST(EvolveCli, TinyJobWritesTheWholeOutputFolderContract)
     EXPECT_EQ(manifest["experiment"]["ga"]["population"], 6);
     EXPECT_EQ(manifest["runSeeds"].size(), 2u);
     EXPECT_FALSE(manifest["programVersion"].get<std::string>().empty());
-    EXPECT_FALSE(manifest["gitCommit"].get<std::string>().empty());
+    // The commit of the build, as --version prints it ("evolve 0.1.0 (commit C)").
+    const Result version = run(dir, kEvolve + " --version");
+    ASSERT_EQ(version.status, 0) << version.err;
+    EXPECT_EQ(version.out, "evolve " + manifest["programVersion"].get<std::string>() + " (commit " +
+                               manifest["gitCommit"].get<std::string>() + ")\n");
     EXPECT_TRUE(manifest["startTime"].is_string());
     EXPECT_TRUE(manifest["endTime"].is_string());
     EXPECT_EQ(manifest["threads"], 2);
@@ -257,6 +261,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"set-without-value", "--experiment layered --set ga.population" + kSmall, "ga.population"},
         BadInput{"odd-population", "--experiment layered --generations 1 --population 5 --out out", "ga.population"},
         BadInput{"mutation-rate-range", "--experiment layered --mutation-rate 1.5 --out out", "mutationRate"},
+        // Not blamed on the next setting (stages.0.generations) or the document: NaN has no JSON form.
+        BadInput{"mutation-rate-nan", "--experiment layered --mutation-rate nan --generations 2 --out out",
+                 "evolve: --mutation-rate nan: expected a finite number in [0, 1]"},
+        BadInput{"mutation-rate-infinite", "--experiment layered --mutation-rate inf --out out",
+                 "evolve: --mutation-rate inf: expected a finite number in [0, 1]"},
         BadInput{"not-a-number", "--experiment layered --runs many --out out", "--runs"},
         BadInput{"zero-threads", "--experiment layered --threads 0 --out out", "--threads"},
         BadInput{"zero-generations", "--experiment layered --generations 0 --out out", "generations"},

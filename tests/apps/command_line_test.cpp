@@ -1,0 +1,141 @@
+// tests/apps/command_line_test.cpp: what every app's command line shares (apps/cli): seeds parsed strictly, and,
+// run on the built apps, --version (the version and the commit of the build), no prefix guessing (an
+// abbreviated flag is an error naming it, never taken for the flag it abbreviates) and no negative seed taken
+// for a huge one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <string>
+
+#include "cli/command_line.h"
+#include "common/error.h"
+#include "support/process.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using Result = testing_support::ProcessResult;
+
+fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "command-line", name); }
+
+std::string seedError(const std::string& text)
+{
+    try {
+        cli::parseSeed("--seed", text);
+    } catch (const common::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(ParseSeed, TakesEveryWholeNumberOfSixtyFourBits)
+{
+    EXPECT_EQ(cli::parseSeed("--seed", "0"), 0u);
+    EXPECT_EQ(cli::parseSeed("--seed", "2026"), 2026u);
+    EXPECT_EQ(cli::parseSeed("--seed", "007"), 7u);
+    EXPECT_EQ(cli::parseSeed("--seed", "18446744073709551615"), 18446744073709551615u);
+}
+
+TEST(ParseSeed, RefusesNegativeOutOfRangeAndNonNumbersNamingTheFlagAndTheRange)
+{
+    EXPECT_EQ(seedError("-1"), "--seed -1: expected a whole number from 0 to 18446744073709551615");
+    for (const char* bad : {"18446744073709551616", "99999999999999999999", "123456789012345678901", "", "+5", " 5", "5 ",
+                            "1e3", "0x10", "seven"})
+        EXPECT_EQ(seedError(bad), "--seed " + std::string(bad) + ": expected a whole number from 0 to 18446744073709551615")
+            << bad;
+}
+
+// One app, its arguments, and what the one line on stderr must hold.
+struct Case {
+    const char* name;
+    std::string binary;
+    std::string arguments;
+    std::string expected;
+};
+
+void PrintTo(const Case& c, std::ostream* out) { *out << c.name; }
+
+class BadFlag : public ::testing::TestWithParam<Case> {};
+
+TEST_P(BadFlag, IsRefusedWithOneLineNamingItAndNothingIsWritten)
+{
+    const Case& c = GetParam();
+    const fs::path dir = scratch(c.name);
+    // A bound on the time: before, the flag was taken for another (a prefix for a flag, -1 for 2^64 - 1) and the
+    // command ran.
+    const Result r = testing_support::runShell(dir, "timeout 120 " + c.binary + " " + c.arguments);
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(dir)) << "nothing is written";
+}
+
+std::string caseName(const ::testing::TestParamInfo<Case>& param)
+{
+    std::string name = param.param.name;
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Abbreviated, BadFlag,
+    ::testing::Values(
+        Case{"evolve-generation", EVOLVE_BIN, "--experiment layered --generation 5 --out out", "unrecognised option '--generation'"},
+        Case{"evolve-gen", EVOLVE_BIN, "--experiment layered --gen 5 --dry-run", "unrecognised option '--gen'"},
+        Case{"replay-trial", REPLAY_BIN, "--reference random --trial 2", "unrecognised option '--trial'"},
+        Case{"report-trial", REPORT_BIN, "--trial 2 out", "unrecognised option '--trial'"},
+        Case{"analyze-report", ANALYZE_BIN, "report --stud s --docs d --plan p", "unrecognised option '--stud'"},
+        Case{"analyze-study-plan", ANALYZE_BIN, "study-plan plan.json --ou out", "unrecognised option '--ou'"},
+        Case{"analyze-world", ANALYZE_BIN, "world --layout 5", "unrecognised option '--layout'"},
+        Case{"analyze-task", ANALYZE_BIN, "task --experiment layered --trial 5", "unrecognised option '--trial'"},
+        Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trial 5",
+             "unrecognised option '--trial'"}),
+    caseName);
+
+const std::string kNegativeSeed = "--seed -1: expected a whole number from 0 to 18446744073709551615";
+
+INSTANTIATE_TEST_SUITE_P(
+    NegativeSeed, BadFlag,
+    ::testing::Values(Case{"evolve", EVOLVE_BIN, "--experiment layered --seed -1 --out out", kNegativeSeed},
+                      Case{"replay", REPLAY_BIN, "--reference random --seed -1", kNegativeSeed},
+                      Case{"analyze-report", ANALYZE_BIN, "report --study s --docs d --plan p --seed -1", kNegativeSeed},
+                      Case{"analyze-world", ANALYZE_BIN, "world --layouts 10 --seed -1", kNegativeSeed},
+                      Case{"analyze-task", ANALYZE_BIN, "task --experiment layered --trials 5 --seed -1", kNegativeSeed},
+                      Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trials 5 --seed -1",
+                           kNegativeSeed}),
+    caseName);
+
+// `git rev-parse --short HEAD` of the source tree, or "" if it is not a git checkout (or there is no git).
+std::string sourceCommit(const fs::path& cwd)
+{
+    const Result r = testing_support::runShell(cwd, "git -C '" + std::string(LE_SOURCE_DIR) + "' rev-parse --short HEAD");
+    if (r.status != 0) return "";
+    std::string commit = r.out;
+    while (!commit.empty() && (commit.back() == '\n' || commit.back() == ' ')) commit.pop_back();
+    return commit;
+}
+
+class Version : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
+{
+    const std::string app = GetParam();
+    const fs::path dir = scratch("version-" + app);  // one each: ctest runs the cases side by side
+    const std::string commit = sourceCommit(dir);
+    if (commit.empty()) GTEST_SKIP() << LE_SOURCE_DIR << " is not a git checkout";
+    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN}, {"replay", REPLAY_BIN}, {"report", REPORT_BIN},
+                                                      {"plot", PLOT_BIN},     {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+    const Result r = testing_support::runShell(dir, binaries.at(app) + " --version");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out.rfind(app + " " + LE_PROJECT_VERSION + " (commit " + commit, 0), 0u) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryApp, Version, ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
+
+} // namespace
