@@ -123,14 +123,14 @@ int stages(int argc, const char* const* argv)
         ("help,h", "this text")
         ("dir", po::value<std::string>(&dir)->required(), "a finished evolve output folder")
         ("trials", po::value<int>(&trials), "fresh trials per run and stage (default 100)")
-        ("seed", po::value<std::uint64_t>(&seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")
+        ("seed", cli::seedValue("--seed", &seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")
         ("threads", po::value<int>(&threads), "worker threads, one run each (default 1)")
         ("json", "print JSON instead of the tables");
     po::positional_options_description positional;
     positional.add("dir", 1);
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(argc, argv).options(flags).positional(positional).run(), vm);
+        cli::store(argc, argv, flags, vm, positional);
         if (vm.count("help")) {
             std::printf("%s", kUsage);
             return 0;
