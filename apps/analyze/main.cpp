@@ -21,6 +21,7 @@
 #include "study/stage_diagnostics.h"
 #include "study/study_folder.h"
 #include "study/study_plan.h"
+#include "flags.h"
 #include "task_command.h"
 
 namespace {
@@ -63,15 +64,9 @@ int report(int argc, const char* const* argv)
         ("threads", po::value<int>(&options.threads), "worker threads (default 1)")
         ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
     po::variables_map vm;
-    try {
-        cli::store(argc, argv, flags, vm);
-        if (vm.count("help")) {
-            std::printf("%s", kUsage);
-            return 0;
-        }
-        po::notify(vm);
-    } catch (const po::error& e) {
-        throw common::Error(std::string("report: ") + e.what());
+    if (analyze::parseFlags(flags, argc, argv, vm, "report")) {
+        std::printf("%s", kUsage);
+        return 0;
     }
     if (vm.count("seed")) options.seed = seed;
     if (options.threads < 1 || options.threads > 1024)
@@ -96,15 +91,9 @@ int studyPlan(int argc, const char* const* argv)
     po::positional_options_description positional;
     positional.add("file", 1);
     po::variables_map vm;
-    try {
-        cli::store(argc, argv, flags, vm, positional);
-        if (vm.count("help")) {
-            std::printf("%s", kUsage);
-            return 0;
-        }
-        po::notify(vm);
-    } catch (const po::error& e) {
-        throw common::Error(std::string("study-plan: ") + e.what());
+    if (analyze::parseFlags(flags, argc, argv, vm, "study-plan", positional)) {
+        std::printf("%s", kUsage);
+        return 0;
     }
     const study::StudyPlan plan = study::loadStudyPlan(file);
     std::printf("%s", study::studyPlanLines(plan, out, vm.count("tiny") > 0, vm.count("no-sensitivity") == 0).c_str());
@@ -129,15 +118,9 @@ int stages(int argc, const char* const* argv)
     po::positional_options_description positional;
     positional.add("dir", 1);
     po::variables_map vm;
-    try {
-        cli::store(argc, argv, flags, vm, positional);
-        if (vm.count("help")) {
-            std::printf("%s", kUsage);
-            return 0;
-        }
-        po::notify(vm);
-    } catch (const po::error& e) {
-        throw common::Error(std::string("stages: ") + e.what());
+    if (analyze::parseFlags(flags, argc, argv, vm, "stages", positional)) {
+        std::printf("%s", kUsage);
+        return 0;
     }
     if (trials < 5 || trials > 1000000) throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
     if (threads < 1 || threads > 1024) throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
@@ -165,15 +148,9 @@ int world(int argc, const char* const* argv)
         ("layouts", po::value<long long>(&layouts), "layouts of the placement stress count (default 100000)")
         ("seed", cli::seedValue("--seed", &seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
     po::variables_map vm;
-    try {
-        cli::store(argc, argv, flags, vm);
-        if (vm.count("help")) {
-            std::printf("%s", kUsage);
-            return 0;
-        }
-        po::notify(vm);
-    } catch (const po::error& e) {
-        throw common::Error(std::string("world: ") + e.what());
+    if (analyze::parseFlags(flags, argc, argv, vm, "world")) {
+        std::printf("%s", kUsage);
+        return 0;
     }
     if (layouts < 0 || layouts > 100000000)
         throw common::Error("--layouts " + std::to_string(layouts) + ": expected 0..100000000");

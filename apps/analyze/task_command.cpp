@@ -10,6 +10,7 @@
 
 #include "cli/command_line.h"
 #include "common/error.h"
+#include "flags.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_source.h"
 #include "storage/controller_file.h"
@@ -29,16 +30,6 @@ const char* kTaskUsage =
     "Per stage: the chance level, the hand-built ceilings, the room the stage leaves its new layer, evolvability;\n"
     "then placement failures and the criteria (a)-(d) of SPEC 4.4, each PASS or FAIL.\n"
     "Exit status: 0 every applicable criterion passes, 1 some fail, 2 bad input.\n";
-
-void parse(po::options_description& flags, int argc, const char* const* argv, po::variables_map& vm, const char* what)
-{
-    try {
-        cli::store(argc, argv, flags, vm);
-        if (!vm.count("help")) po::notify(vm);
-    } catch (const po::error& e) {
-        throw common::Error(std::string(what) + ": " + e.what());
-    }
-}
 
 } // namespace
 
@@ -75,7 +66,7 @@ int taskCommand(int argc, const char* const* argv)
         ("photo-margin", po::value<double>(&options.photoMargin), "PHOTO: beats = better by more than this (default 0.005)")
         ("learn-margin", po::value<double>(&options.learnMargin), "LEARN: beats = better by more than this (default 0.1)");
     po::variables_map vm;
-    parse(flags, argc, argv, vm, "task");
+    analyze::parseFlags(flags, argc, argv, vm, "task");
     if (vm.count("help")) {
         std::printf("%s\n", kTaskUsage);
         std::printf("%s", [&] { std::ostringstream o; o << flags; return o.str(); }().c_str());
@@ -126,7 +117,7 @@ int referenceSearchCommand(int argc, const char* const* argv)
         ("write-layers", po::value<std::string>(&writeLayers),
          "instead of searching, write the reference layers as layer files into DIR (assets/layers/reference-*.json)");
     po::variables_map vm;
-    parse(flags, argc, argv, vm, "reference-search");
+    analyze::parseFlags(flags, argc, argv, vm, "reference-search");
     if (!writeLayers.empty()) {
         for (const auto& [name, layer] : study::referenceLayerFiles()) {
             storage::saveLayer(writeLayers + "/" + name, layer);
