@@ -738,7 +738,7 @@ void copyIfExists(const fs::path& from, const fs::path& to)
     fs::copy_file(from, to, fs::copy_options::overwrite_existing);
 }
 
-/// The small files of a job: manifest, summaries, each run's generations.csv (and for the layered job, whose
+/// The small files of a job: manifest, summaries, each run's generations.csv (and for the layered jobs, whose
 /// controllers the diagnostics replay, each run's stage-best files); its figures go to figures/.
 void copyJob(const StudyFolder& f, const fs::path& docs, const std::string& group, bool controllers)
 {
@@ -924,7 +924,9 @@ std::string writeReproductionReport(const ReportOptions& given)
     fs::create_directories(docs);
     for (const auto& [name, f] : study.main)
         if (name != "layered") copyJob(f, docs, "main", name == "merging");  // layered is the merging folder
-    for (const auto& [name, f] : study.sensitivity) copyJob(f, docs, "sensitivity", false);
+    // A layered variant's controllers too: its ideal-learner diagnostic replays them, so --analysis-only on data/
+    // needs them.
+    for (const auto& [name, f] : study.sensitivity) copyJob(f, docs, "sensitivity", f.experiment.name == "layered");
     writeFileAtomic((docs / "results.md").string(), md.str());
     writeFileAtomic((docs / "results.json").string(), results.dump(2) + "\n");
     return "wrote " + (docs / "results.md").string() + ", results.json, data/ and figures/";
