@@ -53,6 +53,8 @@ int runHere(const evolve::Options& options)
         // The samples that are prefixes of the trials shrink with them (defaults at 500 trials).
         check.randomGenomeTrials = std::min(check.randomGenomeTrials, check.trials);
         check.evolvabilityTrials = std::min(check.evolvabilityTrials, check.trials);
+        // So does the placement count: 10^5 layouts (criterion d's size) at 500 trials, 200 per trial below.
+        check.placementLayouts = std::min(check.placementLayouts, 200 * check.trials);
         check.threads = options.threads;
         const study::TaskCheck result = study::runTaskCheck(input, check);
         std::printf("%s", study::formatTaskCheck(result).c_str());

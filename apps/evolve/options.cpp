@@ -80,7 +80,7 @@ Options parseOptions(int argc, char** argv)
                   "criteria, then run the job whatever it found")
         ("check-only", "run the task check, print it and exit: 0 if every applicable criterion passes, 1 if not")
         ("check-trials", po::value<int>(&options.checkTrials)->default_value(500),
-         "trials per hand-built controller of --check / --check-only")
+         "trials per hand-built controller of --check / --check-only (below 500 the placement check shrinks with them)")
         ("no-report", "do not write report.html (the HTML report) at the end");
     po::options_description hidden;
     std::string kill;
