@@ -13,6 +13,7 @@
 #include "controller/layered_controller.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/reference_layers.h"
+#include "evolution/summary.h"
 #include "evolution/task.h"
 #include "evolution/trial_score.h"
 #include "storage/controller_file.h"
@@ -125,14 +126,7 @@ StageRunDiagnostic diagnoseRun(const StudyFolder& folder, int stageIndex, int ru
     return d;
 }
 
-double median(std::vector<double> v)
-{
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-    if (v.empty()) return kNan;
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+double median(const std::vector<double>& v) { return evolution::summarizeFinite(v).median; }
 
 } // namespace
 

@@ -17,21 +17,13 @@
 #include "storage/json_text.h"
 #include "storage/world_file.h"
 #include "storage/presets.h"
+#include "file_test_support.h"
 
 namespace {
 
 using nlohmann::json;
 
-template <typename F>
-std::string errorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const common::Error& e) {
-        return e.what();
-    }
-    return "";
-}
+using storage_test::errorOf;
 
 /// A profile file in a fresh temporary folder, removed at the end of the test.
 class WorldProfileFile : public ::testing::Test {
