@@ -2,6 +2,7 @@
 #include "evolution/experiment.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <utility>
 
@@ -155,6 +156,23 @@ void ExperimentConfig::validate() const
             throw common::Error(label + ".connectionLayers: " + stage.controller + " has no connection layers");
         if (stage.stopRule && stage.stopRule->generations < 1)
             throw common::Error(label + ".stopRule.generations: expected >= 1");
+        if (stage.initialGateBias) {
+            const double b = *stage.initialGateBias;
+            if (!std::isfinite(b) || b < -controller::kMaxWeight || b > controller::kMaxWeight)
+                throw common::Error(label + ".initialGateBias = " + std::to_string(b) + ": expected -2..2 (a weight)");
+            const std::vector<controller::Subsumption> gates = freshGates(*this, s);
+            if (gates.empty())
+                throw common::Error(label + ".initialGateBias: " + stage.controller +
+                                    " has no gated layer that starts fresh in this stage");
+            for (const controller::Subsumption& gate : gates) {
+                const controller::LayerShape& shape = layout.layers[static_cast<std::size_t>(gate.layer)].shape;
+                if (shape.hidden != 0 || !shape.bias || shape.kind != controller::SynapseKind::Fixed)
+                    throw common::Error(label + ".initialGateBias: layer '" +
+                                        layout.layers[static_cast<std::size_t>(gate.layer)].name +
+                                        "' has hidden units, no bias or plastic synapses; expected a fixed layer "
+                                        "with a bias input and no hidden units");
+            }
+        }
         if (s == 0 && stage.inherit != Inherit::None)
             throw common::Error(label + ".inherit: the first stage has nothing to inherit; expected \"none\"");
         if (s > 0 && stage.inherit == Inherit::Population && previous.layers != layout.layers)
@@ -162,6 +180,24 @@ void ExperimentConfig::validate() const
                                 stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
         previous = std::move(layout);
     }
+}
+
+std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex)
+{
+    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
+    if (stage.inherit == Inherit::Population) return {};
+    const controller::ControllerLayout layout = stageLayout(experiment, stageIndex);
+    controller::ControllerLayout previous;
+    if (stage.inherit == Inherit::Best && stageIndex > 0) previous = stageLayout(experiment, stageIndex - 1);
+    std::vector<controller::Subsumption> gates;
+    for (const controller::Subsumption& gate : layout.subsumptions) {
+        const controller::LayerSpec& spec = layout.layers[static_cast<std::size_t>(gate.layer)];
+        const bool inherited = std::any_of(previous.layers.begin(), previous.layers.end(), [&](const auto& p) {
+            return p.name == spec.name && p.shape == spec.shape;
+        });
+        if (!inherited) gates.push_back(gate);
+    }
+    return gates;
 }
 
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run)

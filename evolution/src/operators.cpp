@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cassert>
+#include <string>
+
+#include "common/error.h"
 
 namespace evolution {
 
@@ -37,6 +40,19 @@ LayerGenome randomLayer(const controller::LayerShape& shape, common::Rng& rng)
         gene.plastic = shape.kind == SynapseKind::Plastic || (shape.kind == SynapseKind::Hybrid && coin);
     }
     return layer;
+}
+
+void setGateBias(LayerGenome& layer, int gateOutput, double bias)
+{
+    const controller::LayerShape& shape = layer.shape;
+    if (shape.hidden != 0 || !shape.bias || shape.kind != SynapseKind::Fixed)
+        throw common::Error("a gate bias needs a fixed layer with a bias input and no hidden units");
+    if (gateOutput < 0 || gateOutput >= shape.outputs)
+        throw common::Error("gate output " + std::to_string(gateOutput) + ": the layer has " +
+                            std::to_string(shape.outputs) + " outputs");
+    // Synapses are row-major by output, then input, the bias input last (controller/genome.h).
+    const int n = shape.inputs + 1;
+    layer.synapses[static_cast<std::size_t>(gateOutput * n + shape.inputs)].weight = bias;
 }
 
 int mutateLayer(LayerGenome& layer, const GaConfig& ga, common::Rng& rng)

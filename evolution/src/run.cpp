@@ -38,6 +38,8 @@ std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experime
         parent = &state.finished.back().best;
         parentLayout = stageLayout(experiment, s - 1);
     }
+    const std::vector<controller::Subsumption> gates =
+        stage.initialGateBias ? freshGates(experiment, s) : std::vector<controller::Subsumption>{};
     std::vector<ControllerGenome> population(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
         common::Rng rng(common::deriveSeed({initSeed(state.seed, s), static_cast<std::uint64_t>(i)}));
@@ -53,6 +55,8 @@ std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experime
             }
             genome.layers.push_back(inherited ? *inherited : fresh);
         }
+        for (const controller::Subsumption& gate : gates)
+            setGateBias(genome.layers[static_cast<std::size_t>(gate.layer)], gate.gateOutput, *stage.initialGateBias);
         for (const auto& [from, to] : layout.connectionPairs) {
             const controller::ConnectionLayer* inherited = nullptr;
             if (parent) {

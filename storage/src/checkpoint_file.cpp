@@ -281,12 +281,16 @@ constexpr int kRecordedObstacleCount = 10;
 /// The experiment's canonical dump hashed without "worldProfile": the label changes no value (the dump
 /// holds the whole world), and checkpoints written before profiles existed stay resumable. And with
 /// "world.obstacleCount": 10 put back: the world section no longer holds the count (it is each stage's
-/// task.obstacles), but every file written before held 10 there, so their checkpoints stay resumable.
+/// task.obstacles), but every file written before held 10 there, so their checkpoints stay resumable. A null
+/// "initialGateBias" is left out for the same reason.
 std::string experimentHash(const ExperimentConfig& experiment)
 {
     json document = toJson(experiment);
     document.erase("worldProfile");
     document["world"][kObstacleCountKey] = kRecordedObstacleCount;
+    // Stages without an initial gate bias hash as before the key existed.
+    for (json& stage : document["stages"])
+        if (stage["initialGateBias"].is_null()) stage.erase("initialGateBias");
     return hex64(fnv1a64(document.dump()));
 }
 

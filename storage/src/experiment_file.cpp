@@ -69,6 +69,7 @@ json stageJson(const StageConfig& s)
             {"frozen", s.frozen},
             {"connectionLayers", s.connectionLayers},
             {"stopRule", stopRule},
+            {"initialGateBias", s.initialGateBias ? json(*s.initialGateBias) : json(nullptr)},
             {"retests", retests}};
 }
 
@@ -76,7 +77,7 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
 {
     const Object o(r, j, path,
                    {"name", "controller", "task", "generations", "inherit", "frozen", "connectionLayers", "stopRule",
-                    "retests"});
+                    "initialGateBias", "retests"});
     StageConfig s;
     read(o, "name", s.name);
     read(o, "controller", s.controller);
@@ -95,6 +96,11 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
         read(ro, "threshold", stop.threshold);
         read(ro, "generations", stop.generations);
         s.stopRule = stop;
+    }
+    if (const json* bias = o.find("initialGateBias"); bias != nullptr && !bias->is_null()) {
+        double b = 0.0;
+        read(o, "initialGateBias", b);
+        s.initialGateBias = b;
     }
     if (const json* retests = o.find("retests")) {
         const json& list = asList(r, *retests, o.path("retests"), kMaxListEntries);

@@ -189,7 +189,7 @@ Study loadStudy(const std::string& dir, const StudyPlan& plan)
     }
     const fs::path sensDir = fs::path(dir) / "sensitivity";
     for (const SensitivityVariant& variant : plan.variants) {
-        for (const std::string& preset : plan.sensitivityPresets) {
+        for (const std::string& preset : plan.presetsOf(variant)) {
             const std::string name = preset + "-" + variant.label;
             const fs::path job = sensDir / name;
             if (studyFolderComplete(job.string())) study.sensitivity.emplace(name, loadStudyFolder(job.string()));
@@ -902,9 +902,17 @@ std::string writeReproductionReport(const ReportOptions& given)
     std::vector<SensitivityRow> rows;
     rows.push_back(sensitivityRow("main study", "SPEC defaults", folderOf(study, "monolithic"), e5, options));
     for (const SensitivityVariant& variant : plan.variantsInTableOrder()) {
-        const auto e1 = study.sensitivity.find("monolithic-" + variant.label);
         const auto l = study.sensitivity.find("layered-" + variant.label);
-        if (e1 == study.sensitivity.end() || l == study.sensitivity.end()) continue;
+        if (l == study.sensitivity.end()) continue;
+        const std::vector<std::string>& presets = plan.presetsOf(variant);
+        if (std::find(presets.begin(), presets.end(), "monolithic") == presets.end()) {
+            // The variant changes nothing E1 has: E1 is the main study's.
+            rows.push_back(sensitivityRow(variant.label, variant.description + " (E1: the main study's)",
+                                          folderOf(study, "monolithic"), l->second, options));
+            continue;
+        }
+        const auto e1 = study.sensitivity.find("monolithic-" + variant.label);
+        if (e1 == study.sensitivity.end()) continue;
         rows.push_back(sensitivityRow(variant.label, variant.description, e1->second, l->second, options));
     }
     json sensJson;

@@ -112,6 +112,11 @@ std::vector<SensitivityVariant> StudyPlan::variantsInTableOrder() const
     return out;
 }
 
+const std::vector<std::string>& StudyPlan::presetsOf(const SensitivityVariant& variant) const
+{
+    return variant.presets.empty() ? sensitivityPresets : variant.presets;
+}
+
 StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
 {
     const json root = storage::parseJsonText(text, source);
@@ -150,6 +155,14 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         v.label = r.string("label");
         v.flags = r.strings("flags");
         v.description = r.string("description");
+        if (r.has("presets")) {
+            v.presets = r.strings("presets");
+            if (v.presets.empty()) r.fail("presets", "expected at least one preset (leave the key out for all)");
+            for (const std::string& preset : v.presets)
+                if (std::find(plan.sensitivityPresets.begin(), plan.sensitivityPresets.end(), preset) ==
+                    plan.sensitivityPresets.end())
+                    r.fail("presets", "'" + preset + "' is not one of sensitivity.presets");
+        }
         if (v.label.empty() || v.label.find('/') != std::string::npos)
             r.fail("label", "expected a folder name without '/'");
         if (!labels.insert(v.label).second) r.fail("label", "'" + v.label + "' twice");
@@ -196,7 +209,7 @@ std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool t
         const std::size_t count = tiny ? static_cast<std::size_t>(plan.tinyVariants) : plan.variants.size();
         for (std::size_t i = 0; i < count; ++i) {
             const SensitivityVariant& v = plan.variants[i];
-            for (const std::string& preset : plan.sensitivityPresets) {
+            for (const std::string& preset : plan.presetsOf(v)) {
                 lines << "sensitivity\t" << out << "/sensitivity/" << preset << '-' << v.label << '\t' << preset;
                 for (const std::string& flag : v.flags) lines << '\t' << flag;
                 lines << '\n';

@@ -622,6 +622,12 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
                     r.genome.layers = below;
                     common::Rng rng(seed);
                     r.genome.layers.push_back(evolution::randomLayer(newLayout.layers.back().shape, rng));
+                    // Drawn as the stage's initial population draws them (StageConfig::initialGateBias).
+                    const auto& initialGateBias = config.initialGateBias;
+                    for (const controller::Subsumption& gate : newLayout.subsumptions) {
+                        if (initialGateBias && gate.layer + 1 == static_cast<int>(newLayout.layers.size()))
+                            evolution::setGateBias(r.genome.layers.back(), gate.gateOutput, *initialGateBias);
+                    }
                     layers.push_back(r);
                 }
             }

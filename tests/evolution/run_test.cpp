@@ -74,6 +74,41 @@ TEST(Run, LayeredStagesFreezeInheritAndFinish)
     EXPECT_EQ(state.history.back().evaluations, 9 * 10 * 3);
 }
 
+TEST(Run, InitialGateBiasSetsOnlyTheNewGatesBias)
+{
+    ExperimentConfig plain = tinyLayered();
+    ExperimentConfig gated = plain;
+    gated.stages[1].initialGateBias = -0.5;
+    gated.validate();
+    RunState state = startRun(plain, 0);
+    Reporter none;
+    auto evaluator = makeSerialEvaluator();
+    while (state.stage == 0) stepRun(plain, state, *evaluator, none);  // stage 1 inherits stage 0's best
+    ASSERT_EQ(state.stage, 1);
+    ASSERT_TRUE(state.population.empty());
+    const auto without = initialPopulation(plain, state);
+    const auto with = initialPopulation(gated, state);
+    ASSERT_EQ(with.size(), without.size());
+    const controller::Subsumption gate = controller::paperLayout(controller::kL1L2Layout).subsumptions.at(0);
+    const std::size_t biasGene = static_cast<std::size_t>(gate.gateOutput * 4 + 3);  // 3 IR inputs + bias per output
+    for (std::size_t i = 0; i < with.size(); ++i) {
+        EXPECT_EQ(with[i].layers[0], without[i].layers[0]);  // the inherited L1
+        controller::ControllerGenome expected = without[i];
+        EXPECT_NE(expected.layers[1].synapses[biasGene].weight, -0.5);
+        expected.layers[1].synapses[biasGene].weight = -0.5;
+        EXPECT_EQ(with[i], expected) << "genome " << i;
+    }
+    EXPECT_EQ(freshGates(gated, 0).size(), 0u);
+    EXPECT_EQ(freshGates(gated, 1).size(), 1u);
+    EXPECT_EQ(freshGates(gated, 2).size(), 0u);  // L2 is inherited in the learning stage
+    // Only a fixed layer without hidden units has a gate bias of its own.
+    common::Rng rng(7);
+    controller::LayerGenome l1 = randomLayer(controller::paperLayout(controller::kL1Layout).layers[0].shape, rng);
+    EXPECT_THROW(setGateBias(l1, 0, 0.5), common::Error);
+    controller::LayerGenome l2 = with[0].layers[1];
+    EXPECT_THROW(setGateBias(l2, 3, 0.5), common::Error);
+}
+
 TEST(Run, FitnessIsTheWorstTrial)
 {
     const ExperimentConfig experiment = tinyLayered(1);

@@ -228,6 +228,8 @@ TEST_F(CheckpointJson, HeaderHoldsHexHashes)
     experimentWithoutProfile.erase("worldProfile");
     // And with the obstacle count every world section held before it was the task's alone.
     experimentWithoutProfile["world"]["obstacleCount"] = 10;
+    // And without the stages' initialGateBias while it is null (it did not exist before).
+    for (auto& stage : experimentWithoutProfile["stages"]) stage.erase("initialGateBias");
     char expected[17];
     std::snprintf(expected, sizeof expected, "%016llx",
                   static_cast<unsigned long long>(storage::fnv1a64(experimentWithoutProfile.dump())));

@@ -76,6 +76,37 @@ TEST(ExperimentJson, StopRuleIsOptional)
     EXPECT_EQ(e.stages[2].stopRule->generations, 1);
 }
 
+TEST(ExperimentJson, InitialGateBiasIsOptionalAndChecked)
+{
+    json doc = presetDocument("layered");
+    EXPECT_TRUE(storage::toJson(storage::experimentFromJson(doc, "l.json"))["stages"][1]["initialGateBias"].is_null());
+    storage::applySetting(doc, "stages.1.initialGateBias=-0.5");
+    const ExperimentConfig e = storage::experimentFromJson(doc, "gate.json");
+    EXPECT_FALSE(e.stages[0].initialGateBias.has_value());
+    ASSERT_TRUE(e.stages[1].initialGateBias.has_value());
+    EXPECT_EQ(*e.stages[1].initialGateBias, -0.5);
+    const json written = storage::toJson(e);
+    EXPECT_EQ(written["stages"][1]["initialGateBias"], -0.5);
+    EXPECT_EQ(*storage::experimentFromJson(written, "written").stages[1].initialGateBias, -0.5);
+
+    doc["stages"][1]["initialGateBias"] = 2.5;
+    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); }).find("initialGateBias = 2.5"), std::string::npos);
+    doc["stages"][1]["initialGateBias"] = "open";
+    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); }).find("stages[1].initialGateBias"),
+              std::string::npos);
+    // The phototaxis stage (L1) has no gate; the learning stage's new L3 has none either.
+    doc["stages"][1]["initialGateBias"] = nullptr;
+    doc["stages"][0]["initialGateBias"] = 0.5;
+    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); })
+                  .find("no gated layer that starts fresh in this stage"),
+              std::string::npos);
+    doc["stages"][0]["initialGateBias"] = nullptr;
+    doc["stages"][2]["initialGateBias"] = 0.5;
+    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); })
+                  .find("no gated layer that starts fresh in this stage"),
+              std::string::npos);
+}
+
 TEST(ExperimentJson, UnknownKeyNamesThePath)
 {
     json doc = presetDocument("layered");

@@ -206,6 +206,10 @@ inline void expectSameExperiment(const ExperimentConfig& a, const ExperimentConf
             EXPECT_SAME(x.stopRule->threshold, y.stopRule->threshold);
             EXPECT_EQ(x.stopRule->generations, y.stopRule->generations);
         }
+        ASSERT_EQ(x.initialGateBias.has_value(), y.initialGateBias.has_value());
+        if (x.initialGateBias) {
+            EXPECT_SAME(*x.initialGateBias, *y.initialGateBias);
+        }
         ASSERT_EQ(x.retests.size(), y.retests.size());
         for (std::size_t r = 0; r < x.retests.size(); ++r) {
             EXPECT_EQ(x.retests[r].name, y.retests[r].name);

@@ -197,6 +197,7 @@ TEST(WorldProfiles, TheCheckpointHashIgnoresTheLabel)
     json before = storage::toJson(a);
     before.erase("worldProfile");
     before["world"]["obstacleCount"] = 10;  // what every world section held before the count was the task's alone
+    for (auto& stage : before["stages"]) stage.erase("initialGateBias");  // null: as before the key existed
     EXPECT_EQ(storage::checkpointToJson(state, a).at("experimentHash"),
               [&] {
                   char text[17];

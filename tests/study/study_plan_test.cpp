@@ -70,6 +70,24 @@ TEST(StudyPlan, LinesListTheJobsInRunOrderForTheShell)
     EXPECT_EQ(study::studyPlanLines(plan, "out", false, false).find("sensitivity"), std::string::npos);
 }
 
+TEST(StudyPlan, AVariantMayRunOnSomePresetsOnly)
+{
+    const std::string text =
+        replaced(kPlan, "\"description\": \"Y\"", "\"description\": \"Y\", \"presets\": [\"layered\"]");
+    const study::StudyPlan plan = study::parseStudyPlan(text, "plan.json");
+    EXPECT_EQ(plan.presetsOf(plan.variants[0]), (std::vector<std::string>{"monolithic", "layered"}));
+    EXPECT_EQ(plan.presetsOf(plan.variants[1]), std::vector<std::string>{"layered"});
+    const std::string lines = study::studyPlanLines(plan, "out", false, true);
+    EXPECT_NE(lines.find("layered-y"), std::string::npos);
+    EXPECT_EQ(lines.find("monolithic-y"), std::string::npos);
+    EXPECT_NE(errorOf(replaced(kPlan, "\"description\": \"Y\"", "\"description\": \"Y\", \"presets\": [\"modularised\"]"))
+                  .find("sensitivity.variants[1].presets: 'modularised' is not one of sensitivity.presets"),
+              std::string::npos);
+    EXPECT_NE(errorOf(replaced(kPlan, "\"description\": \"Y\"", "\"description\": \"Y\", \"presets\": []"))
+                  .find("expected at least one preset"),
+              std::string::npos);
+}
+
 TEST(StudyPlan, AnUnknownKeyIsAnErrorNamingTheFileAndKey)
 {
     EXPECT_EQ(errorOf(replaced(kPlan, "\"referenceSeed\"", "\"referenceSeeds\": 1, \"referenceSeed\"")),

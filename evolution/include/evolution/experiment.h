@@ -60,6 +60,10 @@ struct StageConfig {
     bool connectionLayers = false;          ///< E6b: evolve the layout's connection layers (start empty)
     std::optional<StopRule> stopRule;
     std::vector<Retest> retests;
+    /// A labelled sensitivity choice, never a preset's: the bias weight each gate new in this stage (freshGates)
+    /// starts at in every genome of the initial population, its other genes drawn as usual. Empty: drawn like
+    /// every weight ([P]). The new layer must be fixed, without hidden units and with a bias input.
+    std::optional<double> initialGateBias;
 };
 
 /// A whole experiment: every value a run uses, recorded in its manifest.
@@ -101,6 +105,10 @@ std::vector<bool> stageMutableLayers(const StageConfig& stage, const controller:
 std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex);
 /// The world and task of a stage's trials.
 TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task);
+
+/// The subsumption gates of stage `stageIndex`'s layout whose layer starts fresh in that stage (not copied from the
+/// previous stage's best or population, as initialPopulation decides): where StageConfig::initialGateBias applies.
+std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex);
 
 /// Seeds, all derived by hashing (SPEC section 3 "RNG"): results do not depend on order or threads.
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run);

@@ -13,6 +13,10 @@ namespace evolution {
 /// Draw order per synapse: weight, sign, rule, rate, type.
 controller::LayerGenome randomLayer(const controller::LayerShape& shape, common::Rng& rng);
 
+/// Sets the bias weight of output `gateOutput` of a fixed layer without hidden units (its last input synapse).
+/// Throws common::Error if the layer has hidden units, no bias, is not fixed, or has no such output.
+void setGateBias(controller::LayerGenome& layer, int gateOutput, double bias);
+
 /// Mutates each field of each synapse independently with probability p_m: weight += N(0, sigma^2) then
 /// clamp; sign and type flip (type only in hybrid nets); rule and rate redraw from the other 3 values.
 /// Fields not in use drift too (neutrally). Returns the number of fields changed.

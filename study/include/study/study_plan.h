@@ -19,6 +19,10 @@ struct SensitivityVariant {
     std::string label;               ///< e.g. "mutation-0.01"
     std::vector<std::string> flags;  ///< evolve flags, one word each (e.g. "--set", "world.lightOcclusion=false")
     std::string description;         ///< what the variant changes, for the report's table
+    /// The presets it runs on: a subset of StudyPlan::sensitivityPresets, empty for all of them. A variant that
+    /// changes a layer E1 lacks (the avoidance layer's initial gate) runs on layered only, and the report
+    /// compares it with the main study's E1.
+    std::vector<std::string> presets;
 };
 
 /// What scripts/reproduce.sh runs and analyze report reads: the one list of jobs, variants and seeds.
@@ -37,10 +41,12 @@ struct StudyPlan {
 
     /// The variants in tableOrder.
     std::vector<SensitivityVariant> variantsInTableOrder() const;
+    /// The presets `variant` runs on (its own list, or sensitivityPresets).
+    const std::vector<std::string>& presetsOf(const SensitivityVariant& variant) const;
 };
 
 /// Parses a study plan strictly: every key required (world a non-empty profile name or file), an unknown key is an error; labels and folders unique,
-/// tableOrder a permutation of the labels, forkFrom an earlier main folder, tinyVariants in 0..variants,
+/// tableOrder a permutation of the labels, a variant's presets a non-empty subset of the sensitivity presets, forkFrom an earlier main folder, tinyVariants in 0..variants,
 /// traceTrials >= 1. Throws common::Error naming SOURCE and the key path.
 StudyPlan parseStudyPlan(const std::string& text, const std::string& source);
 
