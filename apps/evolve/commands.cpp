@@ -24,6 +24,18 @@ namespace evolve {
 
 namespace {
 
+// The runs a --fork-from job starts from, read and checked before its folder exists: a refused fork leaves nothing.
+std::vector<evolution::RunState> forkedStates(const Options& options, const evolution::ExperimentConfig& target)
+{
+    const storage::Manifest source = storage::loadManifest(options.forkFrom);
+    const evolution::ExperimentConfig sourceExperiment = storage::recordedExperimentFromJson(
+        source.experiment, (std::filesystem::path(options.forkFrom) / "manifest.json").string() + ": experiment");
+    if (source.endTime.empty()) throw common::Error("--fork-from " + options.forkFrom + ": the job has not finished");
+    const int shared = storage::sharedStages(sourceExperiment, target);
+    const int stages = options.forkStages.value_or(std::min(shared, static_cast<int>(target.stages.size()) - 1));
+    return storage::forkStates(sourceExperiment, options.forkFrom, target, stages);
+}
+
 std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, int ranks)
 {
     const ResolvedExperiment resolved = resolveExperiment(options);
@@ -31,6 +43,12 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
         std::printf("%s", storage::dumpReadable(storage::toJson(resolved.experiment)).c_str());
         return std::nullopt;
     }
+    // Whatever can refuse the job is checked before its folder exists: a world without room for a task's
+    // obstacles, lights or robot (a trial placement of each task), a fork that cannot be made.
+    evolution::checkPlacements(resolved.experiment);
+    std::vector<evolution::RunState> forked;
+    if (!options.forkFrom.empty()) forked = forkedStates(options, resolved.experiment);
+
     const auto now = std::chrono::system_clock::now();
     PreparedJob job;
     job.dir = options.out.empty() ? storage::defaultOutputFolder(resolved.experiment.name, now) : options.out;
@@ -48,19 +66,12 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     manifest.ranks = ranks;
     manifest.commandLine = options.commandLine;
     storage::saveManifest(job.dir, manifest);
-    if (!options.forkFrom.empty()) {
-        // The source job's runs, after the stages the two experiments share, become this job's checkpoints.
-        const storage::Manifest source = storage::loadManifest(options.forkFrom);
-        const evolution::ExperimentConfig sourceExperiment = storage::recordedExperimentFromJson(
-            source.experiment, (std::filesystem::path(options.forkFrom) / "manifest.json").string() + ": experiment");
-        if (source.endTime.empty()) throw common::Error("--fork-from " + options.forkFrom + ": the job has not finished");
-        const int shared = storage::sharedStages(sourceExperiment, resolved.experiment);
-        const int stages = options.forkStages.value_or(
-            std::min(shared, static_cast<int>(resolved.experiment.stages.size()) - 1));
-        storage::forkRuns(sourceExperiment, options.forkFrom, resolved.experiment, stages, job.dir);
-    }
+    // The source job's runs, after the stages the two experiments share, become this job's checkpoints. Killed
+    // before they are all written, the job resumes by running those stages again: bit for bit the same runs.
+    if (!options.forkFrom.empty()) storage::writeForkedRuns(resolved.experiment, forked, job.dir);
     job.experiment = resolved.experiment;
     job.baseLayers = resolved.baseLayers;
+    job.states = storage::loadOrStartRuns(job.experiment, job.baseLayers, job.dir);
     return job;
 }
 
@@ -69,6 +80,7 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     PreparedJob job;
     job.dir = options.resume;
     if (!std::filesystem::is_directory(job.dir)) throw common::Error("--resume " + job.dir + ": no such folder");
+    storage::checkResumable(job.dir);
     storage::loadManifest(job.dir);  // a job's folder: only then is anything written into it
     job.lock = storage::FolderLock(job.dir, "--resume " + job.dir);
     job.manifest = storage::loadManifest(job.dir);  // again, under the lock: the last job may have just ended
@@ -78,6 +90,8 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     job.experiment = storage::recordedExperimentFromJson(job.manifest.experiment, source);
     storage::checkBaseLayers(job.experiment, job.manifest.baseLayers);
     job.baseLayers = job.manifest.baseLayers;
+    job.states = storage::loadOrStartRuns(job.experiment, job.baseLayers, job.dir);
+    // Recorded only once every checkpoint has been accepted: a refused resume leaves the manifest as it was.
     nlohmann::json resume{{"time", storage::utcTimestamp(std::chrono::system_clock::now())},
                           {"threads", threads},
                           {"commandLine", options.commandLine}};
@@ -116,9 +130,17 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
     if (progress.nonFiniteCount() > 0)
         std::printf("warning: %d non-finite fitness values (see the warnings above and the non_finite column)\n",
                     progress.nonFiniteCount());
+    // The job is complete either way; figures that failed (gnuplot's exit, a figure cut short by a full disk)
+    // are reported and make the exit status 2, after the report is written.
+    int status = 0;
     if (!options.noPlot) {
         const study::PlotResult plot = study::plotFitness(job.dir);
-        std::printf("%s\n", plot.message.c_str());
+        if (plot.failed) {
+            std::fprintf(stderr, "evolve: %s\n", plot.message.c_str());
+            status = 2;
+        } else {
+            std::printf("%s\n", plot.message.c_str());
+        }
     }
     if (!options.noReport) {
         report::ReportOptions page;
@@ -130,7 +152,7 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
                     static_cast<double>(bytes) / 1e6);
     }
     std::printf("results: %s\n", job.dir.c_str());
-    return 0;
+    return status;
 }
 
 void printError(const std::exception& error)

@@ -16,18 +16,19 @@
 
 namespace evolve {
 
-/// A job ready to run: its folder and the lock on it, its manifest (already saved), the recorded experiment
-/// and base layers.
+/// A job ready to run: its folder and the lock on it, its manifest (already saved), the recorded experiment,
+/// base layers and each run's starting state (storage::loadOrStartRuns).
 struct PreparedJob {
     std::string dir;
     storage::FolderLock lock;  ///< held until the job (this object) ends: one job per folder
     storage::Manifest manifest;
     evolution::ExperimentConfig experiment;
     std::vector<storage::BaseLayer> baseLayers;
+    std::vector<evolution::RunState> states;  ///< every run's state: its checkpoint, or a fresh start
 };
 
-/// A new job (resolve, prepare the folder, save the manifest) or a resumed one (load the manifest, record the
-/// resume). `threads` (per rank) and `ranks` go into the manifest. Empty for --dry-run (the configuration
+/// A new job (resolve, check every task's placement and the fork, prepare the folder, save the manifest, write
+/// the forked runs) or a resumed one (load the manifest and every checkpoint, then record the resume). `threads` (per rank) and `ranks` go into the manifest. Empty for --dry-run (the configuration
 /// has been printed).
 std::optional<PreparedJob> prepareJob(const Options& options, int threads, int ranks);
 
@@ -35,7 +36,8 @@ std::optional<PreparedJob> prepareJob(const Options& options, int threads, int r
 ProgressMode progressMode(const Options& options);
 
 /// After the runs: the --stop-after-generations message (status 3), or the summary, the manifest's end time,
-/// the figures and the closing lines (status 0). Returns the exit status.
+/// the figures and the closing lines (status 0; 2 if the figures failed, reported on stderr, the job being
+/// complete). Returns the exit status.
 int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
               const ConsoleProgress& progress);
 

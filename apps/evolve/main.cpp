@@ -63,7 +63,7 @@ int runHere(const evolve::Options& options)
     }
     std::optional<evolve::PreparedJob> job = evolve::prepareJob(options, options.threads, 1);
     if (!job) return 0;
-    std::vector<evolution::RunState> states = storage::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
+    std::vector<evolution::RunState>& states = job->states;
     evolve::ConsoleProgress progress(job->experiment, states, evolve::progressMode(options), stderr);
     storage::JobOptions run;
     run.threads = options.threads;

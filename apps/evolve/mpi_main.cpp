@@ -28,7 +28,7 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
             coordinator.cancel(0);
             return 0;
         }
-        std::vector<evolution::RunState> states = storage::loadOrStartRuns(job->experiment, job->baseLayers, job->dir);
+        std::vector<evolution::RunState>& states = job->states;
         cluster::sayOnTermination("\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
                                   "evolve: every run's checkpoint is its last finished generation: continue with\n"
                                   "evolve:   mpirun ... evolve --resume " + job->dir + "\n");

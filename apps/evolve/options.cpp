@@ -1,10 +1,14 @@
 // apps/evolve/options.cpp: flag parsing (Boost.Program_options) and resolving the experiment.
 #include "options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <thread>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
@@ -211,11 +215,23 @@ ResolvedExperiment resolveExperiment(const Options& options)
 
 std::string presetList()
 {
+    // In the paper's order, by experiment ID: E1, E1b, ..., E2, ..., E6a, E6b (the number, then the letters).
+    std::vector<std::pair<const storage::Preset*, evolution::ExperimentConfig>> entries;
+    for (const storage::Preset& preset : storage::presets())
+        entries.emplace_back(&preset, storage::parseExperiment(preset.json, "preset " + preset.name));
+    const auto key = [](const std::string& id) {
+        const std::size_t digits = id.find_first_of("0123456789");
+        const std::size_t end = digits == std::string::npos ? id.size() : id.find_first_not_of("0123456789", digits);
+        const long number = digits == std::string::npos ? 0 : std::stol(id.substr(digits, end - digits));
+        return std::make_tuple(id.substr(0, digits == std::string::npos ? id.size() : digits), number,
+                               end == std::string::npos ? std::string() : id.substr(end));
+    };
+    std::stable_sort(entries.begin(), entries.end(),
+                     [&](const auto& a, const auto& b) { return key(a.second.id) < key(b.second.id); });
     std::string text;
-    for (const storage::Preset& preset : storage::presets()) {
-        const evolution::ExperimentConfig e = storage::parseExperiment(preset.json, "preset " + preset.name);
+    for (const auto& [preset, e] : entries) {
         char line[512];
-        std::snprintf(line, sizeof line, "%-34s %-5s section %-6s %s\n", preset.name.c_str(), e.id.c_str(),
+        std::snprintf(line, sizeof line, "%-34s %-5s section %-6s %s\n", preset->name.c_str(), e.id.c_str(),
                       e.paperSection.c_str(), e.description.c_str());
         text += line;
     }

@@ -24,6 +24,10 @@ int main(int argc, char** argv)
     }
     try {
         const study::PlotResult result = study::plotFitness(argv[1]);
+        if (result.failed) {
+            std::fprintf(stderr, "plot: %s\n", result.message.c_str());
+            return 2;
+        }
         std::printf("%s\n", result.message.c_str());
         return 0;
     } catch (const common::Error& e) {

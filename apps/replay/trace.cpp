@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include "storage/csv.h"
+
 namespace replay {
 
 namespace {
@@ -34,12 +36,13 @@ std::string traceCsv(const TraceRecording& recording)
 {
     std::string csv;
     const std::vector<std::string> columns = traceColumns(recording);
-    for (std::size_t i = 0; i < columns.size(); ++i) csv += (i ? "," : "") + columns[i];
+    // Layer names come from the controller file: quoted by the CSV rules if they hold a comma, quote or line break.
+    for (std::size_t i = 0; i < columns.size(); ++i) csv += (i ? "," : "") + storage::csvField(columns[i]);
     csv += '\n';
     for (const TraceStep& s : recording.steps) {
         std::vector<std::string> cells{number(s.step * recording.world.controlPeriod), number(s.pose.x),
                                        number(s.pose.y), number(s.pose.heading), number(s.left), number(s.right),
-                                       recording.layerNames[static_cast<std::size_t>(s.drivingLayer)]};
+                                       storage::csvField(recording.layerNames[static_cast<std::size_t>(s.drivingLayer)])};
         for (double value : s.external) cells.push_back(number(value));
         for (const std::vector<double>& outputs : s.layerOutputs)
             for (double value : outputs) cells.push_back(number(value));

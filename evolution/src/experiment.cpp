@@ -38,6 +38,51 @@ std::string layerNames(const controller::ControllerLayout& layout)
     return names;
 }
 
+bool isControl(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }
+
+// `text` in double quotes with control characters escaped, so an error message naming it stays one line.
+std::string quoted(const std::string& text)
+{
+    std::string out = "\"";
+    for (char c : text) {
+        if (c == '\n') {
+            out += "\\n";
+        } else if (c == '\r') {
+            out += "\\r";
+        } else if (isControl(c)) {
+            constexpr char kHex[] = "0123456789abcdef";
+            out += "\\x";
+            out += kHex[(static_cast<unsigned char>(c) >> 4) & 0xf];
+            out += kHex[static_cast<unsigned char>(c) & 0xf];
+        } else {
+            out += c;
+        }
+    }
+    return out + "\"";
+}
+
+// A stage's or re-test's name is a field of generations.csv and summary.csv: no comma, quote or control
+// character (line breaks), so a reader that splits on commas and lines gets it right too.
+void checkFieldName(const std::string& field, const std::string& name)
+{
+    if (std::none_of(name.begin(), name.end(), [](char c) { return c == ',' || c == '"' || isControl(c); })) return;
+    throw common::Error(field + " = " + quoted(name) +
+                        ": expected a name without commas, double quotes or control characters (it is a CSV field)");
+}
+
+// The experiment's name becomes the default output folder (results/<name>-<time>): only [A-Za-z0-9._-],
+// not starting with '.', so it can neither leave results/ ("../x") nor hide there (".x").
+void checkFolderName(const std::string& field, const std::string& name)
+{
+    const bool safe = std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+               c == '-';
+    });
+    if (safe && (name.empty() || name[0] != '.')) return;
+    throw common::Error(field + " = " + quoted(name) +
+                        ": expected letters, digits, '.', '_' and '-', not starting with '.' (it names the output folder)");
+}
+
 } // namespace
 
 Inherit parseInherit(const std::string& text)
@@ -121,6 +166,14 @@ void ExperimentConfig::validate() const
     world.validate();
     plasticity.validate();
     if (stages.empty()) throw common::Error("stages: expected at least one stage");
+    // Names first: the labels of the errors below quote them.
+    checkFolderName("name", name);
+    for (std::size_t s = 0; s < stages.size(); ++s) {
+        const std::string field = "stages[" + std::to_string(s) + "]";
+        checkFieldName(field + ".name", stages[s].name);
+        for (std::size_t k = 0; k < stages[s].retests.size(); ++k)
+            checkFieldName(field + ".retests[" + std::to_string(k) + "].name", stages[s].retests[k].name);
+    }
     controller::ControllerLayout previous;  // the layout of stage s - 1, built once
     for (int s = 0; s < static_cast<int>(stages.size()); ++s) {
         const StageConfig& stage = stages[static_cast<std::size_t>(s)];
@@ -189,6 +242,27 @@ std::uint64_t retestSeed(std::uint64_t seed, int stage, int retest, int trial)
 {
     return common::deriveSeed({seed, kRetestTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(retest),
                                static_cast<std::uint64_t>(trial)});
+}
+
+void checkPlacements(const ExperimentConfig& experiment)
+{
+    const std::uint64_t seed = runSeed(experiment.seed, 0);
+    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) {
+        const StageConfig& stage = experiment.stages[static_cast<std::size_t>(s)];
+        try {
+            checkTrialPlacement(experiment.world, stage.task, trialSeed(seed, s, 0, 0));
+        } catch (const common::Error& e) {
+            throw common::Error(stageLabel(experiment, s) + ".task: " + e.what());
+        }
+        for (int k = 0; k < static_cast<int>(stage.retests.size()); ++k) {
+            try {
+                checkTrialPlacement(experiment.world, stage.retests[static_cast<std::size_t>(k)].task, retestSeed(seed, s, k, 0));
+            } catch (const common::Error& e) {
+                throw common::Error(stageLabel(experiment, s) + ".retests[" + std::to_string(k) + "] '" +
+                                    stage.retests[static_cast<std::size_t>(k)].name + "'.task: " + e.what());
+            }
+        }
+    }
 }
 
 } // namespace evolution

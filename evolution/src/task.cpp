@@ -84,6 +84,13 @@ double lastTouchConditional(const double* external, double held)
     return held;
 }
 
+void checkTrialPlacement(const sim::WorldConfig& world, const TaskConfig& task, std::uint64_t trialSeed)
+{
+    sim::WorldConfig worldConfig = world;
+    worldConfig.obstacleCount = task.obstacles;
+    sim::checkPlacement(worldConfig, common::deriveSeed({trialSeed, kWorldStream}));
+}
+
 TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& context, std::uint64_t trialSeed,
                      StepObserver* observer)
 {

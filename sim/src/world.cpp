@@ -506,6 +506,12 @@ void World::Impl::computeReadings()
     readings = r;
 }
 
+void checkPlacement(const WorldConfig& config, std::uint64_t seed)
+{
+    config.validate();
+    detail::placeLayout(config, seed, std::nullopt, std::nullopt, std::nullopt);
+}
+
 World::World(const WorldConfig& config, std::uint64_t seed, const TrialSetup& setup)
 {
     config.validate();

@@ -185,12 +185,12 @@ ExperimentConfig readValidated(const Reader& reader, const json& document)
 
 ExperimentConfig experimentFromJson(const json& document, const std::string& source)
 {
-    return readValidated(Reader(source, Writer::User), document);
+    return readValidated(Reader(source, Writer::User, kExperimentKind), document);
 }
 
 ExperimentConfig recordedExperimentFromJson(const json& document, const std::string& source)
 {
-    return readValidated(Reader(source, Writer::Tool), document);
+    return readValidated(Reader(source, Writer::Tool, kExperimentKind), document);
 }
 
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)

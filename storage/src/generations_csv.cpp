@@ -13,10 +13,19 @@ using namespace evolution;
 
 namespace {
 
-int parseInt(const std::string& text, const std::string& where)
+// The largest run, stage and generation index a job can write (runs <= 100000, stages <= 1000, generations
+// <= 10^6 a stage), so what a reader sizes or draws from them stays in the job's bounds.
+constexpr int kMaxRunIndex = 99999;
+constexpr int kMaxStageIndex = 999;
+constexpr int kMaxGenerationIndex = 999999;
+
+// An index 0..max: checked before the cast (a double out of int's range converts to undefined behaviour).
+int parseIndex(const std::string& text, const std::string& where, int max)
 {
     const double value = parseNumber(text, where);
-    if (!(value == std::floor(value)) || std::fabs(value) > 1e9) throw common::Error(where + ": expected an integer, got '" + text + "'");
+    if (!(value == std::floor(value))) throw common::Error(where + ": expected an integer, got '" + text + "'");
+    if (!(value >= 0.0 && value <= max))
+        throw common::Error(where + ": expected 0.." + std::to_string(max) + ", got '" + text + "'");
     return static_cast<int>(value);
 }
 
@@ -97,10 +106,10 @@ std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const st
             throw common::Error(where + ": expected " + std::to_string(header.size()) + " fields, got " +
                                 std::to_string(cells.size()));
         GenerationRow row;
-        row.run = parseInt(cells[column["run"]], where + " run");
-        row.stage = parseInt(cells[column["stage"]], where + " stage");
+        row.run = parseIndex(cells[column["run"]], where + " run", kMaxRunIndex);
+        row.stage = parseIndex(cells[column["stage"]], where + " stage", kMaxStageIndex);
         if (nameColumn != column.end()) row.stageName = cells[nameColumn->second];
-        row.generation = parseInt(cells[column["generation"]], where + " generation");
+        row.generation = parseIndex(cells[column["generation"]], where + " generation", kMaxGenerationIndex);
         row.best = parseNumber(cells[column["best"]], where + " best");
         row.mean = parseNumber(cells[column["mean"]], where + " mean");
         row.worst = parseNumber(cells[column["worst"]], where + " worst");

@@ -117,15 +117,56 @@ int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target)
     return shared;
 }
 
-std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string& sourceDir,
-                               const ExperimentConfig& target, int stages, const std::string& dir)
+namespace {
+
+// The first key path where `a` and `b` differ, depth first, with both values ("" if equal).
+std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path)
 {
+    if (a == b) return "";
+    const auto child = [&path](const std::string& key) { return path.empty() ? key : path + "." + key; };
+    if (a.is_object() && b.is_object()) {
+        for (auto it = a.begin(); it != a.end(); ++it) {
+            if (!b.contains(it.key())) return child(it.key()) + " (only in the source)";
+            const std::string d = firstDifference(it.value(), b[it.key()], child(it.key()));
+            if (!d.empty()) return d;
+        }
+        for (auto it = b.begin(); it != b.end(); ++it)
+            if (!a.contains(it.key())) return child(it.key()) + " (only in the new experiment)";
+    }
+    if (a.is_array() && b.is_array() && a.size() == b.size()) {
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            const std::string d = firstDifference(a[i], b[i], child(std::to_string(i)));
+            if (!d.empty()) return d;
+        }
+    }
+    return path + " (" + a.dump() + " in the source, " + b.dump() + " here)";
+}
+
+} // namespace
+
+std::vector<RunState> forkStates(const ExperimentConfig& source, const std::string& sourceDir,
+                                 const ExperimentConfig& target, int stages)
+{
+    const std::string what = "--fork-from " + sourceDir + ": ";
     const int shared = sharedStages(source, target);
     const int limit = std::min(shared, static_cast<int>(target.stages.size()) - 1);
+    if (shared == 0) {
+        const nlohmann::json a = toJson(source), b = toJson(target);
+        std::string difference;
+        for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+            if (difference.empty()) difference = firstDifference(a.value(key, nlohmann::json()), b.value(key, nlohmann::json()), key);
+        if (difference.empty()) difference = firstDifference(a["stages"][0], b["stages"][0], "stages.0");
+        throw common::Error(what + "nothing to take over: the experiments differ at " + difference +
+                            "; a fork takes over the leading stages of a job with the same seed, runs, ga, world, "
+                            "plasticity and layoutOptions, up to the first stage that differs");
+    }
+    if (limit == 0)
+        throw common::Error(what + "nothing to take over: the new experiment has " + std::to_string(target.stages.size()) +
+                            " stage(s), all of them the source's, and a fork leaves at least its last stage to run");
     if (stages < 1 || stages > limit)
-        throw common::Error("--fork-from " + sourceDir + ": can take over " + std::to_string(limit) +
-                            " stage(s) (the experiments share " + std::to_string(shared) + "), asked for " +
-                            std::to_string(stages));
+        throw common::Error(what + "--fork-stages " + std::to_string(stages) + ": expected 1.." + std::to_string(limit) +
+                            " (the experiments share " + std::to_string(shared) +
+                            " stage(s), and a fork leaves at least the new experiment's last stage to run)");
     std::vector<RunState> states;
     for (int r = 0; r < target.runs; ++r) {
         const std::string path = checkpointPath(runFolderPath(sourceDir, r));
@@ -145,8 +186,16 @@ std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string
             state.history.push_back(row);
             state.evaluations = row.evaluations;
         }
+        states.push_back(std::move(state));
+    }
+    return states;
+}
+
+void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>& states, const std::string& dir)
+{
+    for (const RunState& state : states) {
         // The files the taken-over stages would have written.
-        const std::string runDir = runFolderPath(dir, r);
+        const std::string runDir = runFolderPath(dir, state.run);
         std::error_code ec;
         fs::create_directories(runDir, ec);
         if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
@@ -154,8 +203,14 @@ std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string
             saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));
         CsvReporter(target, generationsCsvPath(runDir)).write(state);
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
-        states.push_back(std::move(state));
     }
+}
+
+std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string& sourceDir,
+                               const ExperimentConfig& target, int stages, const std::string& dir)
+{
+    std::vector<RunState> states = forkStates(source, sourceDir, target, stages);
+    writeForkedRuns(target, states, dir);
     return states;
 }
 

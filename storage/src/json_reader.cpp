@@ -27,6 +27,12 @@ Object::Object(const Reader& reader, const json& j, std::string path, std::initi
         bool known = false;
         for (const char* k : keys) known = known || key == k;
         if (known) continue;
+        // At the top of a document, a file of another kind is named as such, not by its first foreign key.
+        if (m_path.empty() && !m_reader.kind().empty()) {
+            const std::string kind = documentKind(j);
+            if (!kind.empty() && kind != m_reader.kind())
+                m_reader.fail("", "this is " + kind + "; expected " + m_reader.kind());
+        }
         std::string list;
         for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
         m_reader.fail(child(m_path, key), "unknown key; expected one of " + list);
@@ -213,10 +219,39 @@ std::string quotedChoices(const char* const* names, std::size_t count)
 }
 
 /// Checks the "format" and "version" keys of a self-describing file.
+namespace {
+
+// The kind of file a "format" value names; empty if none of this project's.
+std::string formatKind(const std::string& format)
+{
+    if (format == "layered-evolution-controller") return kControllerKind;
+    if (format == "layered-evolution-layer") return kLayerKind;
+    if (format == "layered-evolution-checkpoint") return kCheckpointKind;
+    if (format == "layered-evolution-batch") return kBatchKind;
+    if (format == "evolve-manifest") return kManifestKind;
+    if (format == "layered-evolution-report") return "a report's data";
+    if (format == "layered-evolution-task-check") return "a task check (analyze task --write-json)";
+    return "";
+}
+
+} // namespace
+
+std::string documentKind(const json& j)
+{
+    if (!j.is_object()) return "";
+    const auto format = j.find("format");
+    if (format != j.end()) return format->is_string() ? formatKind(format->get<std::string>()) : "";
+    if (j.contains("stages")) return kExperimentKind;
+    if (j.contains("arenaWidth") || j.contains("robotRadius") || j.contains("irRange")) return kWorldKind;
+    return "";
+}
+
 void checkFormat(const Object& o, const char* format, int version)
 {
     const json& f = o.require("format");
     if (!f.is_string() || f.get_ref<const std::string&>() != format) {
+        const std::string kind = f.is_string() ? formatKind(f.get<std::string>()) : "";
+        if (!kind.empty() && o.path().empty()) o.reader().fail("", "this is " + kind + "; expected " + formatKind(format));
         o.reader().fail(o.path("format"), "expected \"" + std::string(format) + "\", got " + describe(f) +
                                               " (not a file of this kind)");
     }

@@ -51,17 +51,40 @@ enum class Writer {
 class Reader {
 public:
     explicit Reader(std::string source, Writer writer = Writer::User) : m_source(std::move(source)), m_writer(writer) {}
+    /// `kind`: what the source should be, as documentKind names it ("an experiment file"), so a file of another
+    /// kind is named as such ("this is a controller file; expected an experiment file") rather than by its
+    /// first unknown key.
+    Reader(std::string source, Writer writer, std::string kind)
+        : m_source(std::move(source)), m_writer(writer), m_kind(std::move(kind))
+    {
+    }
 
     /// Throws common::Error "SOURCE: path: what" (no path part when `path` is empty).
     [[noreturn]] void fail(const std::string& path, const std::string& what) const;
 
     const std::string& source() const { return m_source; }
     Writer writer() const { return m_writer; }
+    const std::string& kind() const { return m_kind; }  ///< empty: not checked
 
 private:
     std::string m_source;
     Writer m_writer;
+    std::string m_kind;
 };
+
+/// What kind of file of this project a document is, from its "format" or its keys: "a controller file",
+/// "a layer file", "a checkpoint", "MPI batch settings", "a job's manifest.json", "an experiment file", "a world
+/// profile", "a report's data", "a task check"; empty if it looks like none of them.
+std::string documentKind(const json& j);
+
+/// The kind names documentKind gives, for Reader's `kind`.
+inline constexpr const char* kExperimentKind = "an experiment file";
+inline constexpr const char* kWorldKind = "a world profile";
+inline constexpr const char* kControllerKind = "a controller file";
+inline constexpr const char* kLayerKind = "a layer file";
+inline constexpr const char* kCheckpointKind = "a checkpoint";
+inline constexpr const char* kManifestKind = "a job's manifest.json";
+inline constexpr const char* kBatchKind = "MPI batch settings";
 
 /// A world key no more: the obstacle count is each stage's task.obstacles, which evolution::runTrial puts into
 /// sim::WorldConfig::obstacleCount. Every world section this tool wrote before held it (always 10, always

@@ -2,10 +2,15 @@
 #include "study/fitness_plot.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <system_error>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -77,6 +82,21 @@ std::string panels(const std::map<int, StageSeries>& stages, int runs)
     return text;
 }
 
+// What a whole figure ends with: a PNG its IEND chunk (length 0, "IEND", CRC), an SVG its closing tag. A
+// figure cut short by a full disk does not (gnuplot's cairo terminals may exit 0 after a failed write).
+bool isWholeFigure(const std::string& name, const std::string& bytes)
+{
+    if (name == "fitness.png") {
+        static constexpr char kSignature[] = "\x89PNG\r\n\x1a\n";
+        static constexpr char kEnd[] = "\0\0\0\0IEND\xae\x42\x60\x82";
+        return bytes.size() > 20 && bytes.compare(0, 8, kSignature, 8) == 0 &&
+               bytes.compare(bytes.size() - 12, 12, kEnd, 12) == 0;
+    }
+    const std::size_t end = bytes.find_last_not_of(" \t\r\n");
+    return bytes.find("<svg") != std::string::npos && end != std::string::npos && end >= 5 &&
+           bytes.compare(end - 5, 6, "</svg>") == 0;
+}
+
 } // namespace
 
 PlotResult plotFitness(const std::string& dir)
@@ -135,13 +155,18 @@ PlotResult plotFitness(const std::string& dir)
     const int width = 480 * std::min(count, 3), height = 360 * ((count + 2) / 3);
     const std::string layout = "set multiplot layout " + std::to_string((count + 2) / 3) + "," + std::to_string(std::min(count, 3)) +
                                " title " + quoteForGnuplot(title) + "\n";
+    // The output names are variables, so the script run by hand draws fitness.png and .svg, and plot has gnuplot
+    // write to temporaries (writeFileAtomic's names, so a killed job's are removed on resume); each figure is
+    // checked whole and then written like every other file, so a figure is never seen half-written.
     std::string script = "# fitness.gp: written by evolve/plot; run in this folder with `gnuplot fitness.gp`.\n"
+                         "if (!exists('pngfile')) pngfile = 'fitness.png'\n"
+                         "if (!exists('svgfile')) svgfile = 'fitness.svg'\n"
                          "set datafile missing 'nan'\nset key bottom right font ',8'\nset grid\n"
                          "set xlabel 'generation'\nset ylabel 'fitness'\n";
     script += "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) + " font 'Sans,10'\n";
-    script += "set output 'fitness.png.tmp'\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
+    script += "set output pngfile\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
     script += "set terminal svg size " + std::to_string(width) + "," + std::to_string(height) + " font 'Sans,10'\n";
-    script += "set output 'fitness.svg.tmp'\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
+    script += "set output svgfile\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
     const std::string scriptPath = (figures / "fitness.gp").string();
     writeFileAtomic(scriptPath, script);
     result.files.push_back(scriptPath);
@@ -150,27 +175,48 @@ PlotResult plotFitness(const std::string& dir)
         result.message = "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " + figures.string() + ")";
         return result;
     }
-    // gnuplot writes to temporary names, renamed below, so a figure is never seen half-written.
-    const std::string command = "cd " + quoteForShell(figures.string()) + " && gnuplot fitness.gp 2>&1";
+    const std::string suffix = ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+    const std::string command = "cd " + quoteForShell(figures.string()) + " && gnuplot -e " +
+                                quoteForShell("pngfile='fitness.png" + suffix + "'; svgfile='fitness.svg" + suffix + "'") +
+                                " fitness.gp 2>&1";
+    const auto removeTemporaries = [&] {
+        for (const char* name : {"fitness.png", "fitness.svg"}) fs::remove(figures / (name + suffix), ec);
+    };
+    const auto fail = [&](const std::string& why) {
+        removeTemporaries();
+        result.failed = true;
+        result.message = "figures: " + why + "; no figure was installed (draw them again with `plot " + dir + "`)";
+        return result;
+    };
     std::string output;
-    if (std::FILE* pipe = popen(command.c_str(), "r")) {
-        char buffer[512];
-        while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-        const int status = pclose(pipe);
-        if (status != 0) {
-            const std::string first = output.substr(0, output.find('\n'));
-            result.message = "gnuplot failed (" + first + "): figures skipped";
-            return result;
-        }
+    std::FILE* pipe = popen(command.c_str(), "r");
+    if (pipe == nullptr) return fail(std::string("cannot start gnuplot: ") + std::strerror(errno));
+    char buffer[512];
+    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    const int status = pclose(pipe);
+    if (status != 0) {
+        const std::string first = output.substr(0, output.find('\n'));
+        return fail("gnuplot failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                    (first.empty() ? "" : ": " + first) + ")");
     }
     for (const char* name : {"fitness.png", "fitness.svg"}) {
-        const fs::path target = figures / name;
-        fs::rename(figures / (std::string(name) + ".tmp"), target, ec);
-        if (ec) {
-            result.message = "gnuplot wrote no " + target.string() + ": figures skipped";
-            return result;
+        const fs::path written = figures / (name + suffix);
+        std::string bytes;
+        try {
+            bytes = readFile(written.string());
+        } catch (const common::Error& e) {
+            return fail(std::string("gnuplot wrote no ") + name + " (" + e.what() + ")");
         }
-        result.files.push_back(target.string());
+        if (!isWholeFigure(name, bytes))
+            return fail(std::string("gnuplot's ") + name + " is incomplete (" + std::to_string(bytes.size()) +
+                        " bytes; a full disk?)" + (output.empty() ? "" : ": " + output.substr(0, output.find('\n'))));
+        try {
+            writeFileAtomic((figures / name).string(), bytes);
+        } catch (const common::Error& e) {
+            return fail(e.what());
+        }
+        fs::remove(written, ec);
+        result.files.push_back((figures / name).string());
     }
     result.plotted = true;
     result.message = "figures: " + (figures / "fitness.png").string() + " and " + (figures / "fitness.svg").string();

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,17 @@ TEST(EvolveCli, ListShowsEveryPresetWithItsSection)
                              "monolithic", "monolithic-biased", "monolithic-phototaxis", "monolithic-phototaxis-obstacles"})
         EXPECT_NE(r.out.find(std::string(name) + " "), std::string::npos) << name;
     EXPECT_NE(r.out.find("3.2.4"), std::string::npos);
-    EXPECT_EQ(lines(r.out).size(), 10u);
+    const std::vector<std::string> rows = lines(r.out);
+    ASSERT_EQ(rows.size(), 10u);
+    // In the paper's order (by experiment ID), not by name.
+    std::vector<std::string> ids;
+    for (const std::string& row : rows) {
+        std::istringstream fields(row);
+        std::string name, id;
+        fields >> name >> id;
+        ids.push_back(id);
+    }
+    EXPECT_EQ(ids, (std::vector<std::string>{"E1", "E1b", "E1c", "E1d", "E2", "E3", "E4", "E5", "E6a", "E6b"}));
 }
 
 TEST(EvolveCli, DryRunPrintsTheResolvedConfigurationAndWritesNothing)
@@ -220,6 +231,62 @@ TEST(EvolveCli, PlotDrawsTheFiguresAndSaysSoWhenGnuplotIsMissing)
     EXPECT_NE(slurp(dir / "job" / "figures" / "fitness.gp").find("min-max over 2 runs"), std::string::npos);
 }
 
+// gnuplot as on a full disk: a wrapper first on PATH runs the real one with writes capped at 4 KB
+// (RLIMIT_FSIZE with SIGXFSZ ignored: a write beyond fails with EFBIG). Returns the PATH prefix.
+std::string fullDiskGnuplot(const fs::path& dir)
+{
+    const Result which = run(dir, "command -v gnuplot");
+    std::string real = which.out.substr(0, which.out.find('\n'));
+    fs::create_directories(dir / "full-disk-bin");
+    testing_support::spit(dir / "full-disk-bin" / "gnuplot",
+                          "#!/bin/sh\ntrap '' XFSZ\nulimit -f 8\nexec '" + real + "' \"$@\"\n");
+    fs::permissions(dir / "full-disk-bin" / "gnuplot", fs::perms::owner_all);
+    return "PATH=" + (dir / "full-disk-bin").string() + ":$PATH ";
+}
+
+std::vector<std::string> temporariesIn(const fs::path& folder)
+{
+    std::vector<std::string> found;
+    for (const fs::directory_entry& e : fs::directory_iterator(folder))
+        if (e.path().filename().string().find(".tmp") != std::string::npos) found.push_back(e.path().filename().string());
+    return found;
+}
+
+TEST(EvolveCli, FiguresOnAFullDiskFailWithAnErrorAndInstallNothing)
+{
+    // Before, plot and evolve said "figures: ..." and exited 0 with a truncated fitness.png and an empty
+    // fitness.svg in place.
+    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+    const fs::path dir = scratch("plot-full-disk");
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 2 --out job --quiet --no-report").status, 0);
+    ASSERT_EQ(run(dir, kPlot + " job").status, 0);
+    const fs::path figures = dir / "job" / "figures";
+    const std::string png = slurp(figures / "fitness.png"), svg = slurp(figures / "fitness.svg");
+    const std::string full = fullDiskGnuplot(dir);
+
+    const Result plot = run(dir, full + kPlot + " job");
+    EXPECT_EQ(plot.status, 2) << plot.out;
+    EXPECT_EQ(plot.err.rfind("plot: figures: ", 0), 0u) << plot.err;
+    EXPECT_NE(plot.err.find("no figure was installed (draw them again with `plot job`)"), std::string::npos) << plot.err;
+    EXPECT_EQ(count(plot.err, '\n'), 1) << plot.err;
+    EXPECT_EQ(slurp(figures / "fitness.png"), png);  // the last good figures stay
+    EXPECT_EQ(slurp(figures / "fitness.svg"), svg);
+    EXPECT_EQ(temporariesIn(figures), std::vector<std::string>{});
+
+    // evolve: the job is complete (summary, report), the figures' failure is one line and exit status 2.
+    const std::string plotted = kTiny.substr(0, kTiny.rfind(" --no-plot"));
+    const Result evolve = run(dir, full + kEvolve + plotted + " --runs 2 --out job2 --quiet");
+    EXPECT_EQ(evolve.status, 2) << evolve.err;
+    EXPECT_EQ(evolve.err.rfind("evolve: figures: ", 0), 0u) << evolve.err;
+    EXPECT_EQ(count(evolve.err, '\n'), 1) << evolve.err;
+    EXPECT_TRUE(fs::exists(dir / "job2" / "summary.json"));
+    EXPECT_TRUE(fs::exists(dir / "job2" / "report.html"));
+    EXPECT_NE(evolve.out.find("results: job2"), std::string::npos) << evolve.out;
+    EXPECT_FALSE(fs::exists(dir / "job2" / "figures" / "fitness.png"));
+    EXPECT_FALSE(fs::exists(dir / "job2" / "figures" / "fitness.svg"));
+    EXPECT_EQ(temporariesIn(dir / "job2" / "figures"), std::vector<std::string>{});
+}
+
 // Every bad input: exit status 2, one line on stderr naming what was wrong, and no output folder.
 struct BadInput {
     const char* name;
@@ -237,6 +304,9 @@ TEST_P(EvolveBadInput, FailsWithOneLineAndWritesNothing)
     std::ofstream(dir / "unknown-key.json") << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}], "colour": 1})";
     std::ofstream(dir / "bad-layer.json") << R"({"format": "layered-evolution-layer", "name": "avoidance"})";
     std::ofstream(dir / "bad-world.json") << R"({"irRange": 4, "iRange": 3})";
+    std::ofstream(dir / "controller.json") << R"({"format": "layered-evolution-controller", "version": 1, "fitness": 0.5})";
+    std::ofstream(dir / "layer.json") << R"({"format": "layered-evolution-layer", "version": 1, "name": "avoidance"})";
+    std::ofstream(dir / "experiment.json") << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}]})";
     const Result r = run(dir, kEvolve + " " + c.arguments);
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_EQ(count(r.err, '\n'), 1) << r.err;
@@ -281,7 +351,40 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown-distribution", "--experiment layered --distribute ranks" + kSmall,
                  "--distribute ranks: expected auto, runs or genomes"},
         BadInput{"malformed-kill-hook", "--experiment layered --kill-rank-after-batches 0:2" + kSmall,
-                 "--kill-rank-after-batches 0:2: expected RANK:N"}),
+                 "--kill-rank-after-batches 0:2: expected RANK:N"},
+        // A file of the wrong kind is named as such, not by its first key the reader does not know.
+        BadInput{"controller-as-experiment", "--config controller.json" + kSmall,
+                 "evolve: controller.json: this is a controller file; expected an experiment file"},
+        BadInput{"layer-as-world", "--experiment layered --world layer.json" + kSmall,
+                 "layer.json: this is a layer file; expected a world profile"},
+        BadInput{"experiment-as-layer", "--experiment layered --base-layers experiment.json" + kSmall,
+                 "experiment.json: this is an experiment file; expected a layer file"},
+        BadInput{"controller-as-layer", "--experiment layered --base-layers controller.json" + kSmall,
+                 "controller.json: this is a controller file; expected a layer file"},
+        // Names written into the CSVs (stage and re-test names) and the default folder (the experiment's):
+        // refused at validation, before the job runs and writes CSVs a reader splits wrongly.
+        BadInput{"stage-name-comma", "--experiment layered --set 'stages.0.name=photo,taxis'" + kSmall,
+                 "stages[0].name = \"photo,taxis\": expected a name without commas, double quotes or control characters"},
+        BadInput{"stage-name-quote", "--experiment layered --set 'stages.1.name=say \"hi\"'" + kSmall,
+                 "stages[1].name = \"say \"hi\"\": expected a name without commas"},
+        BadInput{"stage-name-newline", "--experiment layered --set 'stages.2.name=two\nlines'" + kSmall,
+                 "stages[2].name = \"two\\nlines\": expected a name without commas"},
+        BadInput{"retest-name-comma", "--experiment layered --set 'stages.1.retests.1.name=a,b'" + kSmall,
+                 "stages[1].retests[1].name = \"a,b\""},
+        BadInput{"unsafe-experiment-name", "--experiment layered --set name=../../escaped --generations 1 --population 6 --trials 1",
+                 "name = \"../../escaped\": expected letters, digits, '.', '_' and '-', not starting with '.'"},
+        BadInput{"hidden-experiment-name", "--experiment layered --set name=.hidden" + kSmall, "name = \".hidden\""},
+        // Worlds that can never be placed: refused by a trial placement of every task before the folder exists.
+        BadInput{"robot-too-large", "--experiment layered --set world.robotRadius=60" + kSmall,
+                 "stages[0] 'phototaxis'.task: world placement: could not place the robot"},
+        BadInput{"too-many-obstacles", "--experiment layered --set stages.1.task.obstacles=1000" + kSmall,
+                 "stages[1] 'avoidance'.task: world placement: could not place 1000 obstacles"},
+        BadInput{"retest-too-many-obstacles", "--experiment layered --set stages.2.retests.0.task.obstacles=1000" + kSmall,
+                 "stages[2] 'learning'.retests[0] 'learning'.task: world placement: could not place 1000 obstacles"},
+        BadInput{"light-separation-1e308", "--experiment layered --set world.lightSeparation=1e308" + kSmall,
+                 "stages[0] 'phototaxis'.task: world placement: could not place the lights"},
+        BadInput{"robot-clearance-1e308", "--experiment layered --set world.robotClearance=1e308" + kSmall,
+                 "world placement: could not place the robot"}),
     [](const ::testing::TestParamInfo<BadInput>& param) {
         std::string name = param.param.name;
         std::replace(name.begin(), name.end(), '-', '_');
@@ -334,6 +437,71 @@ TEST(EvolveCli, ANonEmptyOutputFolderIsRefusedUnlessForced)
     EXPECT_EQ(forced.status, 0) << forced.err;
     EXPECT_TRUE(fs::exists(dir / "out" / "manifest.json"));
     EXPECT_EQ(slurp(dir / "out" / "notes.txt"), "keep me");  // --force removes only what a job writes
+}
+
+TEST(EvolveCli, AnUnsafeExperimentNameWritesNothingOutsideResults)
+{
+    // Before, results/<name>-<time> with name "../../escaped" was a folder beside the working directory.
+    const fs::path dir = scratch("unsafe-name");
+    fs::create_directories(dir / "work");
+    const Result r = run(dir / "work", kEvolve + " --experiment layered --set name=../../escaped --generations 1 --population 6"
+                                                 " --trials 1 --no-plot --no-report --quiet");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("evolve: --experiment layered with the command line's settings: name = \"../../escaped\""),
+              std::string::npos) << r.err;
+    for (const fs::path& folder : {dir, dir / "work"})
+        for (const fs::directory_entry& e : fs::directory_iterator(folder))
+            EXPECT_EQ(e.path().filename().string().find("escaped"), std::string::npos) << e.path();
+    EXPECT_FALSE(fs::exists(dir / "work" / "results"));
+}
+
+TEST(EvolveCli, ForceRemovesOnlyWhatAJobWrote)
+{
+    const fs::path dir = scratch("force-only-ours");
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --out out --quiet").status, 0);
+    // A user's files beside the job's: a folder that starts like a run's, a temporary-looking file, notes in figures/
+    // are the job's to remove, notes beside them are not.
+    fs::create_directories(dir / "out" / "run-notes");
+    testing_support::spit(dir / "out" / "run-notes" / "todo.txt", "keep me");
+    testing_support::spit(dir / "out" / "data.tmp.1", "keep me too");
+    testing_support::spit(dir / "out" / "run-000" / "notes.tmp.2", "mine? no: inside a run folder, which --force replaces");
+    testing_support::spit(dir / "out" / "manifest.json.tmp.12345", "a killed writer's temporary");
+    testing_support::spit(dir / "out" / "run-7", "a file, not a run folder");
+    const Result forced = run(dir, kEvolve + kTiny + " --runs 1 --out out --force --quiet");
+    ASSERT_EQ(forced.status, 0) << forced.err;
+    EXPECT_EQ(slurp(dir / "out" / "run-notes" / "todo.txt"), "keep me");
+    EXPECT_EQ(slurp(dir / "out" / "data.tmp.1"), "keep me too");
+    EXPECT_EQ(slurp(dir / "out" / "run-7"), "a file, not a run folder");
+    EXPECT_FALSE(fs::exists(dir / "out" / "manifest.json.tmp.12345"));
+    EXPECT_FALSE(fs::exists(dir / "out" / "run-000" / "notes.tmp.2"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "run-000" / "best.json"));
+}
+
+TEST(EvolveCli, ARefusedForkLeavesNothingAndSaysWhy)
+{
+    const fs::path dir = scratch("fork-refused");
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --out source --quiet --no-report").status, 0);
+    const auto expectRefused = [&](const std::string& flags, const std::string& expected) {
+        const Result r = run(dir, kEvolve + kTiny + " --runs 1 --out out --quiet " + flags);
+        EXPECT_EQ(r.status, 2) << flags << ": " << r.err;
+        EXPECT_EQ(count(r.err, '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(expected), std::string::npos) << flags << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "out")) << flags << ": a refused fork leaves no folder (it left a manifest)";
+    };
+    // Before: "can take over 0 stage(s) (the experiments share 0), asked for 0", after the manifest was written.
+    expectRefused("--fork-from source --seed 99",
+                  "evolve: --fork-from source: nothing to take over: the experiments differ at seed (1 in the source, 99 here)");
+    expectRefused("--fork-from source --set stages.0.task.steps=41",
+                  "nothing to take over: the experiments differ at stages.0.task.steps (40 in the source, 41 here)");
+    expectRefused("--fork-from source --fork-stages 3",
+                  "--fork-from source: --fork-stages 3: expected 1..2 (the experiments share 3 stage(s)");
+    expectRefused("--fork-from nosuch", "nosuch");
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --out unfinished --quiet --stop-after-generations 2").status, 3);
+    expectRefused("--fork-from unfinished", "--fork-from unfinished: the job has not finished");
+    // The fork that can be made: the last stage run again from the first two ends where the source did.
+    const Result fork = run(dir, kEvolve + kTiny + " --runs 1 --out out --quiet --no-report --fork-from source");
+    ASSERT_EQ(fork.status, 0) << fork.err;
+    EXPECT_EQ(slurp(dir / "out" / "run-000" / "best.json"), slurp(dir / "source" / "run-000" / "best.json"));
 }
 
 } // namespace

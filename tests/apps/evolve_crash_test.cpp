@@ -433,11 +433,90 @@ TEST(EvolveCrash, ResumeRemovesTheTemporariesAKilledWriterLeft)
     spit(dir / "job" / "manifest.json.tmp.99999", "{\"half");
     spit(dir / "job" / "run-000" / "checkpoint.json.tmp.12345", "{\"format\": \"layered-evo");
     spit(dir / "job" / "run-000" / "notes.tmp.txt", "mine");  // not a temporary of ours: kept
+    spit(dir / "job" / "run-000" / "notes.tmp.2", "mine too");  // named like one, but of no file a job writes
+    spit(dir / "job" / "data.tmp.7", "and mine");
     const Outcome outcome = runEvolve(dir, kResume);
     ASSERT_EQ(outcome.status, 0) << outcome.err;
     EXPECT_FALSE(fs::exists(dir / "job" / "manifest.json.tmp.99999"));
     EXPECT_FALSE(fs::exists(dir / "job" / "run-000" / "checkpoint.json.tmp.12345"));
     EXPECT_TRUE(fs::exists(dir / "job" / "run-000" / "notes.tmp.txt"));
+    EXPECT_EQ(slurp(dir / "job" / "run-000" / "notes.tmp.2"), "mine too");
+    EXPECT_EQ(slurp(dir / "job" / "data.tmp.7"), "and mine");
+}
+
+TEST(EvolveCrash, ARefusedResumeLeavesTheManifestAsItWas)
+{
+    // Before, each refused resume added a resume record to manifest.json (three refusals, three records).
+    const fs::path dir = prepare("refused-resume");
+    const std::string good = stoppedJob(dir, 5)[1];
+    const fs::path checkpoint = dir / "job" / "run-001" / "checkpoint.json";
+    spit(checkpoint, good.substr(0, good.size() / 2));
+    const std::string manifest = slurp(dir / "job" / "manifest.json");
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        const Outcome outcome = runEvolve(dir, kResume);
+        EXPECT_EQ(outcome.status, 2) << outcome.err;
+        EXPECT_NE(outcome.err.find("job/run-001/checkpoint.json"), std::string::npos) << outcome.err;
+    }
+    EXPECT_EQ(slurp(dir / "job" / "manifest.json"), manifest);
+    // Repaired, the job resumes and records that one resume.
+    spit(checkpoint, good);
+    ASSERT_EQ(runEvolve(dir, kResume).status, 0);
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "job" / "manifest.json"))["resumes"].size(), 1u);
+}
+
+// A new job's command line without --force: what a user types again after a job died at its start.
+std::vector<std::string> startWithoutForce()
+{
+    std::vector<std::string> args = kStart;
+    args.erase(std::find(args.begin(), args.end(), "--force"));
+    return args;
+}
+
+TEST(EvolveCrash, WhatAJobKilledBeforeItsManifestLeavesIsStartedAgainWithAClearMessage)
+{
+    // What a job killed in its first milliseconds leaves: its lock, the write probe (or its temporary), a
+    // manifest's temporary. Before, --resume said "cannot read job/manifest.json" and --out "folder not empty".
+    const std::vector<std::vector<std::string>> leftovers{
+        {".lock"}, {".lock", "manifest.json.tmp.4242"}, {".lock", ".evolve-write-test.tmp.4242"}, {".lock", ".evolve-write-test"}, {}};
+    for (const std::vector<std::string>& files : leftovers) {
+        const fs::path dir = prepare("killed-at-start");
+        fs::create_directories(dir / "job");
+        for (const std::string& file : files) spit(dir / "job" / file, file == ".lock" ? "4242\n" : "{\"format\": \"lay");
+        const Outcome resumed = runEvolve(dir, kResume);
+        EXPECT_EQ(resumed.status, 2) << resumed.err;
+        EXPECT_EQ(resumed.err, "evolve: --resume job: nothing to continue: the job that made this folder was stopped before it "
+                               "wrote its manifest.json; start it again with --out job\n");
+        const Outcome again = runEvolve(dir, startWithoutForce());
+        EXPECT_EQ(again.status, 0) << again.err;
+        EXPECT_TRUE(fs::exists(dir / "job" / "summary.json"));
+        for (const std::string& file : files) {
+            if (file == ".lock") continue;
+            EXPECT_FALSE(fs::exists(dir / "job" / file)) << file;
+        }
+    }
+    // A folder that is no job's is named as such.
+    const fs::path dir = prepare("not-a-job");
+    fs::create_directories(dir / "job");
+    spit(dir / "job" / "notes.txt", "mine");
+    const Outcome resumed = runEvolve(dir, kResume);
+    EXPECT_EQ(resumed.err, "evolve: --resume job: no manifest.json: not the output folder of an evolve job\n");
+}
+
+TEST(EvolveCrash, AJobKilledInItsFirstMillisecondsIsResumedOrStartedAgainToTheSameResult)
+{
+    const Reference ref = reference();
+    std::mt19937 random(2026);
+    for (int attempt = 0; attempt < 8; ++attempt) {
+        const fs::path dir = prepare("killed-early-" + std::to_string(attempt));
+        // 0 to 12 ms after the start: before, at or just after the folder, the lock and the manifest.
+        const std::chrono::microseconds delay(std::uniform_int_distribution<int>(0, 12000)(random));
+        const Outcome killed = runEvolve(dir, startWithoutForce(), KillPlan{{}, delay});
+        const bool started = fs::exists(dir / "job" / "manifest.json");
+        const Outcome finished = runEvolve(dir, started ? kResume : startWithoutForce());
+        ASSERT_EQ(finished.status, 0) << "killed after " << delay.count() << " us (" << (killed.killed ? "killed" : "ended")
+                                      << ", manifest " << (started ? "written" : "not written") << "): " << finished.err;
+        expectSameOutputs(ref.job, dir / "job");
+    }
 }
 
 } // namespace

@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
 #include <gif_lib.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -443,6 +447,14 @@ TEST_F(ReplayTest, WrongGeneCount)
     EXPECT_NE(r.err.find("expected 18 synapses, got 17"), std::string::npos) << r.err;
 }
 
+TEST_F(ReplayTest, AFileOfAnotherKindIsNamedAsSuch)
+{
+    write(path("layer.json"), R"({"format": "layered-evolution-layer", "version": 1, "name": "avoidance", "shape": {}})");
+    expectBadInput(replay(quote(path("layer.json"))), "layer.json: this is a layer file; expected a controller file");
+    write(path("experiment.json"), R"({"name": "x", "stages": []})");
+    expectBadInput(replay(quote(path("experiment.json"))), "experiment.json: this is an experiment file; expected a controller file");
+}
+
 TEST_F(ReplayTest, UnknownLesionLayer)
 {
     const Result r = replay("--reference follower --lesion wings");
@@ -469,6 +481,68 @@ TEST_F(ReplayTest, UnwritableOutput)
     const std::string png = path("missing-folder/trial.png");
     expectBadInput(replay("--reference follower --render " + quote(png)), "missing-folder/trial.png");
     EXPECT_FALSE(fs::exists(path("missing-folder")));
+}
+
+// An existing file that is not a regular one is written through, never replaced: before, a symbolic link, a FIFO
+// or a device (as root: /dev/full itself) became a regular file.
+TEST_F(ReplayTest, TraceAndRenderKeepASymbolicLinkAndWriteItsTarget)
+{
+    fs::create_directories(path("kept"));
+    fs::create_symlink("kept/trace.csv", path("trace.csv"));
+    fs::create_symlink("kept/trial.svg", path("trial.svg"));
+    const Result r = replay("--reference follower --trials 1 --trace trace.csv --render trial.svg");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(path("trace.csv")));
+    EXPECT_TRUE(fs::is_symlink(path("trial.svg")));
+    EXPECT_EQ(read(path("kept/trace.csv")).rfind("time,x,y,heading,", 0), 0u);
+    EXPECT_NE(read(path("kept/trial.svg")).find("<svg"), std::string::npos);
+}
+
+TEST_F(ReplayTest, TraceIntoAFifoIsWrittenThroughIt)
+{
+    ASSERT_EQ(::mkfifo(path("trace.fifo").c_str(), 0600), 0);
+    const Result r = runBinary("/bin/sh", "-c " + quote("cat trace.fifo > got.csv & " + quote(REPLAY_BINARY) +
+                                                       " --reference follower --trials 1 --trace trace.fifo; status=$?; wait; exit $status"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    struct stat info {};
+    ASSERT_EQ(::lstat(path("trace.fifo").c_str(), &info), 0);
+    EXPECT_TRUE(S_ISFIFO(info.st_mode));
+    EXPECT_EQ(read(path("got.csv")).rfind("time,x,y,heading,", 0), 0u);
+}
+
+TEST_F(ReplayTest, RenderIntoADeviceWritesThroughItAndReportsItsError)
+{
+    // Copies of /dev/null and /dev/full in the test's folder (making device nodes needs root).
+    if (::mknod(path("null.png").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+        ::mknod(path("full.csv").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+        GTEST_SKIP() << "cannot make device nodes here (not root)";
+    const Result r = replay("--reference follower --trials 1 --render null.png");
+    EXPECT_EQ(r.status, 0) << r.err;
+    expectBadInput(replay("--reference follower --trials 1 --trace full.csv"), "--trace: cannot write full.csv: No space left on device");
+    for (const char* device : {"null.png", "full.csv"}) {
+        struct stat info {};
+        ASSERT_EQ(::lstat(path(device).c_str(), &info), 0);
+        EXPECT_TRUE(S_ISCHR(info.st_mode)) << device;
+    }
+}
+
+TEST_F(ReplayTest, LayerNamesInTheTraceAreQuotedByTheCsvRules)
+{
+    // A controller file's layer names reach the trace's header and driving_layer column as they are.
+    nlohmann::json file = nlohmann::json::parse(read(makeControllerFile("c.json")));
+    const std::string renamed = "photo,taxis";
+    const std::string old = file["layout"]["layers"][0]["name"];
+    std::string text = file.dump();
+    for (std::size_t at = text.find("\"" + old + "\""); at != std::string::npos; at = text.find("\"" + old + "\"", at + 1))
+        text.replace(at, old.size() + 2, "\"" + renamed + "\"");
+    write(path("renamed.json"), text);
+    const Result r = replay(quote(path("renamed.json")) + " --trials 1 --trace t.csv");
+    if (r.status == 2) GTEST_SKIP() << "the controller reader refuses the name: " << r.err;
+    ASSERT_LE(r.status, 1) << r.err;
+    const std::vector<std::string> rows = lines(read(path("t.csv")));
+    ASSERT_GT(rows.size(), 2u);
+    EXPECT_NE(rows[0].find(",\"photo,taxis_out0\","), std::string::npos) << rows[0];
+    EXPECT_NE(rows[1].find(",\"photo,taxis\","), std::string::npos) << rows[1];
 }
 
 TEST_F(ReplayTest, BadFlags)

@@ -4,11 +4,13 @@
 #include <csignal>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include "common/error.h"
@@ -138,6 +140,59 @@ TEST(WriteFileAtomic, AFileWhereTheFolderShouldBeThrowsNamingThePath)
     EXPECT_EQ(errorOf(path, "new"), "cannot write " + path + ": Not a directory");
     EXPECT_EQ(storage::readFile(folder.file("run-000")), "a file, not a folder");
     EXPECT_EQ(folder.entries(), std::vector<std::string>{"run-000"});
+}
+
+TEST(WriteFileAtomic, ASymbolicLinkIsKeptAndItsTargetReplaced)
+{
+    const TempFolder folder;
+    fs::create_directory(folder.file("elsewhere"));
+    storage::writeFileAtomic(folder.file("elsewhere/trace.csv"), "old");
+    fs::create_symlink("elsewhere/trace.csv", folder.file("trace.csv"));  // relative, as `ln -s` makes them
+    fs::create_symlink(folder.file("trace.csv"), folder.file("link-to-link.csv"));
+    storage::writeFileAtomic(folder.file("link-to-link.csv"), "new");
+    EXPECT_TRUE(fs::is_symlink(folder.file("trace.csv")));
+    EXPECT_TRUE(fs::is_symlink(folder.file("link-to-link.csv")));
+    EXPECT_EQ(storage::readFile(folder.file("elsewhere/trace.csv")), "new");
+    // A dangling link is kept too: the file it names is created.
+    fs::create_symlink("elsewhere/new.csv", folder.file("dangling.csv"));
+    storage::writeFileAtomic(folder.file("dangling.csv"), "made");
+    EXPECT_TRUE(fs::is_symlink(folder.file("dangling.csv")));
+    EXPECT_EQ(storage::readFile(folder.file("elsewhere/new.csv")), "made");
+    EXPECT_EQ(folder.entries().size(), 4u);  // elsewhere and three links: no temporary
+}
+
+TEST(WriteFileAtomic, AFifoIsWrittenThroughNotReplaced)
+{
+    const TempFolder folder;
+    const std::string fifo = folder.file("trace.fifo");
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string received;
+    std::thread reader([&] { received = storage::readFile(fifo); });
+    storage::writeFileAtomic(fifo, std::string(200000, 'x'));  // more than a pipe holds: the reader drains it
+    reader.join();
+    EXPECT_EQ(received, std::string(200000, 'x'));
+    struct stat info {};
+    ASSERT_EQ(::lstat(fifo.c_str(), &info), 0);
+    EXPECT_TRUE(S_ISFIFO(info.st_mode));
+    EXPECT_EQ(folder.entries(), std::vector<std::string>{"trace.fifo"});
+}
+
+TEST(WriteFileAtomic, ADeviceIsWrittenThroughNotReplacedAndItsErrorsReported)
+{
+    // Copies of /dev/null (1, 3) and /dev/full (1, 7) in the test's folder: before, as root, the rename replaced
+    // the device itself. Making device nodes needs root (CAP_MKNOD).
+    const TempFolder folder;
+    const std::string null = folder.file("null"), full = folder.file("full");
+    if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 || ::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+        GTEST_SKIP() << "cannot make device nodes here (not root)";
+    storage::writeFileAtomic(null, "into the void");
+    EXPECT_EQ(errorOf(full, "x"), "cannot write " + full + ": No space left on device");
+    for (const std::string& device : {null, full}) {
+        struct stat info {};
+        ASSERT_EQ(::lstat(device.c_str(), &info), 0);
+        EXPECT_TRUE(S_ISCHR(info.st_mode)) << device;
+    }
+    EXPECT_EQ(folder.entries().size(), 2u);
 }
 
 TEST(ReadFile, AnEndlessDeviceStopsAtTheSizeLimitNamingThePath)

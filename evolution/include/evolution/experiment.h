@@ -109,4 +109,10 @@ std::uint64_t breedSeed(std::uint64_t runSeed, int stage, int generation);
 std::uint64_t initSeed(std::uint64_t runSeed, int stage);
 std::uint64_t retestSeed(std::uint64_t runSeed, int stage, int retest, int trial);
 
+/// A trial placement of every task the job will run (each stage's, each re-test's), with the seed of its first
+/// trial in run 0, so a world without room is refused before a job writes anything. Throws common::Error naming
+/// the stage or re-test and what could not be placed ("stages[1] 'avoidance'.task: world placement: could not
+/// place 1000 obstacles ...").
+void checkPlacements(const ExperimentConfig& experiment);
+
 } // namespace evolution

@@ -94,6 +94,11 @@ void externalInputs(const sim::Readings& readings, TaskKind kind, sim::LightId t
 TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& context, std::uint64_t trialSeed,
                      StepObserver* observer = nullptr);
 
+/// Places the world of the trial `trialSeed` of `task` (obstacles, lights, robot start) as runTrial would,
+/// without running it; throws runTrial's common::Error ("world placement: could not place ...") if the world
+/// has no room for them.
+void checkTrialPlacement(const sim::WorldConfig& world, const TaskConfig& task, std::uint64_t trialSeed);
+
 /// Aggregates trial fitnesses (min or mean). Non-finite values propagate as NaN.
 double aggregate(const std::vector<TrialResult>& trials, Aggregation aggregation);
 

@@ -73,4 +73,9 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
+/// Draws the layout World(config, seed, {}) would place (obstacles, lights, robot start) without building the
+/// Box2D world, so a job can refuse a world without room before it writes anything. Throws what the
+/// constructor would: common::Error if the config is invalid or no layout places.
+void checkPlacement(const WorldConfig& config, std::uint64_t seed);
+
 } // namespace sim

@@ -34,8 +34,9 @@ struct GenerationRow {
 };
 
 /// Parses generations.csv text (generationsCsvHeader's columns; run, stage, generation, best, mean, worst and
-/// mean_connections required, others ignored), rows in file order. Throws common::Error naming `source`,
-/// the line and the column.
+/// mean_connections required, others ignored), rows in file order. Run, stage and generation are integers in
+/// the bounds a job writes (0..99999, 0..999, 0..999999). Throws common::Error naming `source`, the line and
+/// the column.
 std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source);
 
 } // namespace storage

@@ -32,11 +32,21 @@ std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConf
 /// and layout options are equal; then the count of leading stages whose configurations are equal.
 int sharedStages(const evolution::ExperimentConfig& source, const evolution::ExperimentConfig& target);
 
-/// A new job forked from a finished one (evolve --fork-from): each run's state is SRC's run after its first
-/// `stages` stages (results, best genomes, history), about to start stage `stages` of `target`. Since every seed is
-/// derived, the forked runs end bit for bit where `target` run from scratch would. Writes each run's
-/// stage-<k>-best.json (k < stages), generations.csv and checkpoint.json into DIR. Throws common::Error naming the folder or the
-/// checkpoint if SRC is not finished, or if `stages` is not in 1..min(sharedStages, target stages - 1).
+/// The runs of a new job forked from a finished one (evolve --fork-from), read and checked without writing
+/// anything: each run's state is SRC's run after its first `stages` stages (results, best genomes, history),
+/// about to start stage `stages` of `target`. Since every seed is derived, the forked runs end bit for bit where
+/// `target` run from scratch would. Throws common::Error "--fork-from SRC: ..." saying why there is nothing to
+/// take over (the first setting the experiments differ at; a target whose stages are all shared) or that
+/// `stages` is not in 1..min(sharedStages, target stages - 1), or naming the checkpoint that cannot be used.
+std::vector<evolution::RunState> forkStates(const evolution::ExperimentConfig& source, const std::string& sourceDir,
+                                            const evolution::ExperimentConfig& target, int stages);
+
+/// Writes the forked runs' files into DIR: each run's stage-<k>-best.json (k < its stage), generations.csv and
+/// checkpoint.json, from which the job starts (and resumes).
+void writeForkedRuns(const evolution::ExperimentConfig& target, const std::vector<evolution::RunState>& states,
+                     const std::string& dir);
+
+/// forkStates, then writeForkedRuns into DIR.
 std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& source, const std::string& sourceDir,
                                const evolution::ExperimentConfig& target, int stages, const std::string& dir);
 

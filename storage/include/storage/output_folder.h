@@ -25,14 +25,22 @@ std::string defaultOutputFolder(const std::string& experimentName, std::chrono::
 
 /// Makes `dir` ready for a new job and locks it for the job (FolderLock, before anything is written into
 /// it): a folder another job holds is refused ("--out DIR: in use by another evolve job (pid N)"). A folder
-/// that exists and is not empty (but for its lock file) is refused ("--out DIR: folder exists and is not
-/// empty; use --resume DIR to continue it or --force to overwrite") unless `force`, which removes the
-/// contract's files (manifest, summaries, run-*/ and figures/) and nothing else. Creates the folder and
-/// checks it is writable; errors name the flag and the OS reason. The caller keeps the lock for the job.
+/// that exists and is not empty is refused ("--out DIR: folder exists and is not empty; use --resume DIR to
+/// continue it or --force to overwrite") unless `force`, which removes the contract's files (manifest.json,
+/// summary.json, summary.csv, report.html, the run-<digits>/ and figures/ folders, and the temporaries of these
+/// files) and nothing else. What a job killed before its manifest leaves (its lock file, write probe, and a
+/// manifest's temporary) does not count and is removed. Creates the folder and checks it is writable; errors
+/// name the flag and the OS reason. The caller keeps the lock for the job.
 [[nodiscard]] FolderLock prepareOutputFolder(const std::string& dir, bool force);
 
-/// Removes the temporaries a killed writer leaves (`<file>.tmp.<pid>`, see writeFileAtomic) from `dir`, its
-/// run-*/ and figures/ folders; nothing else is touched. The finished files never depend on them: each was
+/// Throws common::Error if `dir` (a folder) holds no manifest.json, saying whether the job that made it was
+/// killed before writing one (the folder holds only its lock, probe or temporaries: "start it again with --out
+/// DIR") or it is no job's folder at all.
+void checkResumable(const std::string& dir);
+
+/// Removes the temporaries a killed writer leaves (`<file>.tmp.<pid>`, see writeFileAtomic) of the files a job
+/// writes, from `dir`, its run-<digits>/ and figures/ folders; nothing else is touched (a user's data.tmp.1
+/// stays). The finished files never depend on them: each was
 /// either renamed into place or never was. Returns how many were removed; errors name the file.
 int removeStaleTemporaries(const std::string& dir);
 
