@@ -43,8 +43,9 @@ bool isControl(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7
 // `text` in double quotes with control characters escaped, so an error message naming it stays one line.
 std::string quoted(const std::string& text)
 {
+    constexpr std::size_t kShown = 60;  // a longer name is cut, so the message stays readable
     std::string out = "\"";
-    for (char c : text) {
+    for (char c : text.substr(0, kShown)) {
         if (c == '\n') {
             out += "\\n";
         } else if (c == '\r') {
@@ -58,7 +59,7 @@ std::string quoted(const std::string& text)
             out += c;
         }
     }
-    return out + "\"";
+    return out + (text.size() > kShown ? "...\"" : "\"");
 }
 
 // A stage's or re-test's name is a field of generations.csv and summary.csv: no comma, quote or control

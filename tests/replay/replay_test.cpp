@@ -20,6 +20,7 @@
 #include "evolution/experiment.h"
 #include "storage/experiment_file.h"
 #include "storage/controller_file.h"
+#include "storage/csv.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/task.h"
 #include "support/process.h"
@@ -36,7 +37,8 @@ protected:
     void SetUp() override
     {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        m_dir = fs::path(::testing::TempDir()) / (std::string("replay_") + info->name());
+        // The pid too: other checkouts' test runs on this machine use the same temporary folder.
+        m_dir = fs::path(::testing::TempDir()) / (std::string("replay_") + info->name() + "_" + std::to_string(::getpid()));
         fs::remove_all(m_dir);
         fs::create_directories(m_dir);
     }
@@ -528,21 +530,23 @@ TEST_F(ReplayTest, RenderIntoADeviceWritesThroughItAndReportsItsError)
 
 TEST_F(ReplayTest, LayerNamesInTheTraceAreQuotedByTheCsvRules)
 {
-    // A controller file's layer names reach the trace's header and driving_layer column as they are.
-    nlohmann::json file = nlohmann::json::parse(read(makeControllerFile("c.json")));
-    const std::string renamed = "photo,taxis";
-    const std::string old = file["layout"]["layers"][0]["name"];
+    // A controller file's layer names reach the trace's header and driving_layer column as they are; before, a
+    // comma in one split its columns.
+    const nlohmann::json file = nlohmann::json::parse(read(makeControllerFile("c.json")));
+    const std::string old = file["layout"]["layers"][1]["name"];
+    ASSERT_EQ(old, "avoidance");
     std::string text = file.dump();
-    for (std::size_t at = text.find("\"" + old + "\""); at != std::string::npos; at = text.find("\"" + old + "\"", at + 1))
-        text.replace(at, old.size() + 2, "\"" + renamed + "\"");
+    for (std::size_t at = text.find("\"avoidance\""); at != std::string::npos; at = text.find("\"avoidance\"", at + 1))
+        text.replace(at, 11, "\"avoid,ance\"");
     write(path("renamed.json"), text);
     const Result r = replay(quote(path("renamed.json")) + " --trials 1 --trace t.csv");
-    if (r.status == 2) GTEST_SKIP() << "the controller reader refuses the name: " << r.err;
-    ASSERT_LE(r.status, 1) << r.err;
-    const std::vector<std::string> rows = lines(read(path("t.csv")));
-    ASSERT_GT(rows.size(), 2u);
-    EXPECT_NE(rows[0].find(",\"photo,taxis_out0\","), std::string::npos) << rows[0];
-    EXPECT_NE(rows[1].find(",\"photo,taxis\","), std::string::npos) << rows[1];
+    ASSERT_LE(r.status, 1) << r.err;  // 1: a new name, so not the recorded fitness
+    const std::vector<storage::CsvRecord> records = storage::readCsvRecords(read(path("t.csv")), "t.csv");
+    ASSERT_GT(records.size(), 2u);
+    const std::vector<std::string>& header = records[0].fields;
+    EXPECT_NE(std::find(header.begin(), header.end(), "avoid,ance_out0"), header.end());
+    EXPECT_NE(std::find(header.begin(), header.end(), "avoid,ance_mean_plastic_w"), header.end());
+    for (const storage::CsvRecord& record : records) EXPECT_EQ(record.fields.size(), header.size()) << "line " << record.line;
 }
 
 TEST_F(ReplayTest, BadFlags)

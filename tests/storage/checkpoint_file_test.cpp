@@ -217,7 +217,8 @@ TEST_F(CheckpointJson, UnknownVersionIsRefused)
               "ck.json: version: unsupported version 2; this build reads version 1");
     j = storage::checkpointToJson(randomState(m_experiment, m_rng), m_experiment);
     j["format"] = "layered-evolution-controller";
-    EXPECT_EQ(errorOf([&] { storage::checkpointFromJson(j, m_experiment, "ck.json"); }).rfind("ck.json: format: ", 0), 0u);
+    EXPECT_EQ(errorOf([&] { storage::checkpointFromJson(j, m_experiment, "ck.json"); }),
+              "ck.json: this is a controller file; expected a checkpoint");
 }
 
 TEST_F(CheckpointJson, HeaderHoldsHexHashes)

@@ -130,8 +130,10 @@ TEST(ControllerJson, BadGenesAndMismatchesAreRefused)
               "c.json: genome.layers[0].synapses[3].rule: expected one of \"hebb\", \"post\", \"pre\", \"cov\", got \"oja\"");
     EXPECT_NE(errorWith("/genome/layers/0/synapses/3/plastic", true).find("c.json: genome.layers[0]: synapse 3"),
               std::string::npos);
-    EXPECT_EQ(errorWith("/format", "layered-evolution-checkpoint"),
-              "c.json: format: expected \"layered-evolution-controller\", got \"layered-evolution-checkpoint\" (not a file of "
+    // A file of another kind of this project is named as such; any other format as what it is.
+    EXPECT_EQ(errorWith("/format", "layered-evolution-checkpoint"), "c.json: this is a checkpoint; expected a controller file");
+    EXPECT_EQ(errorWith("/format", "layered-evolution-gizmo"),
+              "c.json: format: expected \"layered-evolution-controller\", got \"layered-evolution-gizmo\" (not a file of "
               "this kind)");
     EXPECT_EQ(errorWith("/version", 2), "c.json: version: unsupported version 2; this build reads version 1");
     EXPECT_EQ(errorWith("/frozen/0", "learnin"), "c.json: frozen[0]: no layer named 'learnin' in the layout");

@@ -220,10 +220,10 @@ inline void expectSameExperiment(const ExperimentConfig& a, const ExperimentConf
 inline ExperimentConfig unusualExperiment()
 {
     ExperimentConfig e = storage::parseExperiment(storage::presetJson("merging-connections"), "merging-connections");
-    e.name = "unusual \"quoted\" \\ name";
+    e.name = "unusual.name_2-x";
     e.id = "X9";
     e.paperSection = "9.9";
-    e.description = "every field changed; unicode \u00e9";
+    e.description = "every field changed; \"quoted\" \\ and unicode \u00e9";
     e.seed = std::numeric_limits<std::uint64_t>::max();
     e.runs = 3;
     e.ga = {8, 3, 7, evolution::Aggregation::Mean, 0.1 / 3.0, 0.3, 2.5};

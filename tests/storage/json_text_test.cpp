@@ -100,8 +100,8 @@ TEST(HostileInput, DeepNestingIsRefusedBeforeParsing)
     EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "description=" + deep); }),
               "--set description: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
     // Brackets inside strings do not count; 64 levels do.
-    const std::string quoted = "{\"stages\": [{\"name\": \"" + std::string(1000, '[') + "\\\"\"}]}";
-    EXPECT_EQ(storage::parseExperiment(quoted, "q.json").stages[0].name, std::string(1000, '[') + "\"");
+    const std::string quoted = "{\"description\": \"" + std::string(1000, '[') + "\\\"\", \"stages\": [{\"name\": \"s\"}]}";
+    EXPECT_EQ(storage::parseExperiment(quoted, "q.json").description, std::string(1000, '[') + "\"");
     const std::string sixtyFour = std::string(64, '[') + std::string(64, ']');
     EXPECT_NO_THROW(storage::parseJsonText(sixtyFour, "ok.json"));
     EXPECT_THROW(storage::parseJsonText("[" + sixtyFour + "]", "deep.json"), common::Error);
