@@ -508,9 +508,14 @@ TEST(EvolveCrash, AJobKilledInItsFirstMillisecondsIsResumedOrStartedAgainToTheSa
     std::mt19937 random(2026);
     for (int attempt = 0; attempt < 8; ++attempt) {
         const fs::path dir = prepare("killed-early-" + std::to_string(attempt));
-        // 0 to 12 ms after the start: before, at or just after the folder, the lock and the manifest.
-        const std::chrono::microseconds delay(std::uniform_int_distribution<int>(0, 12000)(random));
-        const Outcome killed = runEvolve(dir, startWithoutForce(), KillPlan{{}, delay});
+        // Even attempts: 0 to 12 ms after the start (before, at or just after the folder, the lock and the
+        // manifest); odd ones: 0 to 200 us after the lock file appears (between the lock and the manifest).
+        const bool atLock = attempt % 2 == 1;
+        const std::chrono::microseconds delay(std::uniform_int_distribution<int>(0, atLock ? 200 : 12000)(random));
+        const fs::path lock = dir / "job" / ".lock";
+        KillPlan plan{{}, delay};
+        if (atLock) plan.ready = [lock] { return fs::exists(lock); };
+        const Outcome killed = runEvolve(dir, startWithoutForce(), plan);
         const bool started = fs::exists(dir / "job" / "manifest.json");
         const Outcome finished = runEvolve(dir, started ? kResume : startWithoutForce());
         ASSERT_EQ(finished.status, 0) << "killed after " << delay.count() << " us (" << (killed.killed ? "killed" : "ended")

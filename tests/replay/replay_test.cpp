@@ -503,7 +503,7 @@ TEST_F(ReplayTest, TraceAndRenderKeepASymbolicLinkAndWriteItsTarget)
 TEST_F(ReplayTest, TraceIntoAFifoIsWrittenThroughIt)
 {
     ASSERT_EQ(::mkfifo(path("trace.fifo").c_str(), 0600), 0);
-    const Result r = runBinary("/bin/sh", "-c " + quote("cat trace.fifo > got.csv & " + quote(REPLAY_BINARY) +
+    const Result r = runBinary("/bin/sh", "-c " + quote("timeout 10 cat trace.fifo > got.csv & " + quote(REPLAY_BINARY) +
                                                        " --reference follower --trials 1 --trace trace.fifo; status=$?; wait; exit $status"));
     ASSERT_EQ(r.status, 0) << r.err;
     struct stat info {};

@@ -1,12 +1,14 @@
 // tests/storage/atomic_file_test.cpp: atomic writes leave the old file or the new one, never a temporary.
 #include "storage/atomic_file.h"
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -166,8 +168,25 @@ TEST(WriteFileAtomic, AFifoIsWrittenThroughNotReplaced)
     const TempFolder folder;
     const std::string fifo = folder.file("trace.fifo");
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    // The reader opens without blocking and gives up after 10 s: a writer that replaced the FIFO never reaches it.
     std::string received;
-    std::thread reader([&] { received = storage::readFile(fifo); });
+    std::thread reader([&] {
+        const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+        if (fd < 0) return;
+        char buffer[65536];
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (std::chrono::steady_clock::now() < deadline) {
+            const ssize_t got = ::read(fd, buffer, sizeof buffer);
+            if (got > 0) {
+                received.append(buffer, static_cast<std::size_t>(got));
+            } else if (got == 0 && !received.empty()) {
+                break;  // the writer is done
+            } else {
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));  // no writer yet, or no data yet
+            }
+        }
+        ::close(fd);
+    });
     storage::writeFileAtomic(fifo, std::string(200000, 'x'));  // more than a pipe holds: the reader drains it
     reader.join();
     EXPECT_EQ(received, std::string(200000, 'x'));
