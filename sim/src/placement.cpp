@@ -180,9 +180,10 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else if (auto drawn = tryPlaceRobot(config, layout.obstacles, layout.lights, rng)) {
             layout.robot = *drawn;
         } else {
-            failed = "the robot: world.robotClearance = " + num(config.robotClearance) +
-                     " cm from walls and obstacles and world.robotLightDistance = " + num(config.robotLightDistance) +
-                     " cm from both lights; lower world.robotClearance, world.robotLightDistance or task.obstacles";
+            failed = "the robot: its centre world.robotRadius = " + num(config.robotRadius) + " cm + world.robotClearance = " +
+                     num(config.robotClearance) + " cm from walls and obstacles and world.robotLightDistance = " +
+                     num(config.robotLightDistance) + " cm from both lights; lower world.robotRadius, world.robotClearance, "
+                     "world.robotLightDistance or task.obstacles";
             continue;
         }
         return layout;

@@ -209,7 +209,7 @@ PlotResult plotFitness(const std::string& dir)
         }
         if (!isWholeFigure(name, bytes))
             return fail(std::string("gnuplot's ") + name + " is incomplete (" + std::to_string(bytes.size()) +
-                        " bytes; a full disk?)" + (output.empty() ? "" : ": " + output.substr(0, output.find('\n'))));
+                        " bytes; a full disk?)");
         try {
             writeFileAtomic((figures / name).string(), bytes);
         } catch (const common::Error& e) {
