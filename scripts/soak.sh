@@ -1,44 +1,70 @@
 #!/usr/bin/env bash
-# Soak run: one long evolve job of a small configuration with its memory sampled along the way.
-# usage: scripts/soak.sh [GENERATIONS [EVOLVE_BINARY]]   (default: 2000, build/release/apps/evolve/evolve)
-# Samples resident memory (VmRSS), the generation reached and the checkpoint's size every 0.5 s into
-# build/soak/memory.tsv and prints a table per 10% of the run. Writes to build/soak/ (replaced each time).
+# Soak run: one long evolve job of a tiny configuration, with the wall time of a generation (evaluation, breeding
+# and every file it writes) and the resident memory taken along the way.
+# usage: scripts/soak.sh [GENERATIONS [EVOLVE_BINARY [OUT]]]
+#   (defaults: 100000, build/release/apps/evolve/evolve, build/soak; OUT is replaced each time)
+# monolithic-phototaxis, 1 run, 4 genomes, 1 trial of 10 steps, 1 thread: a generation is mostly its writes.
+# evolve prints one progress line per generation, after the generation's files are written; each line is
+# timed as it arrives. At g = 10, 100, 1000, ... and GENERATIONS it prints the mean and median wall time of
+# the generations just before g (the last half, at most 100: the median shrugs off a stall of the machine),
+# VmRSS, and the sizes of checkpoint.json and generations.csv. Not in CI: 10^5 generations take about 10 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-generations="${1:-2000}"
+generations="${1:-100000}"
 evolve="${2:-build/release/apps/evolve/evolve}"
-out=build/soak
+out="${3:-build/soak}"
 rm -rf "$out"
 mkdir -p "$out"
-"$evolve" --experiment monolithic-phototaxis --runs 1 --population 10 --set ga.elites=3 --trials 2 \
-  --generations "$generations" --set stages.0.task.steps=50 --threads 2 --quiet --no-plot --out "$out/job" \
-  > "$out/stdout" 2> "$out/stderr" &
+fifo="$out/progress"
+mkfifo "$fifo"
+"$evolve" --experiment monolithic-phototaxis --runs 1 --population 4 --set ga.elites=1 --trials 1 \
+  --generations "$((generations + 100))" --set stages.0.task.steps=10 --threads 1 --no-plot --no-report --out "$out/job" \
+  > "$out/stdout" 2> "$fifo" &
 pid=$!
-csv="$out/job/run-000/generations.csv"
-samples="$out/memory.tsv"
-printf 'seconds\tgeneration\trss_kb\tcheckpoint_bytes\n' > "$samples"
-start=$(date +%s.%N)
-while kill -0 "$pid" 2>/dev/null; do
-  rss=$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null || true)
-  rows=$( { wc -l < "$csv"; } 2>/dev/null || echo 1)
-  size=$(stat -c %s "$out/job/run-000/checkpoint.json" 2>/dev/null || echo 0)
-  now=$(date +%s.%N)
-  elapsed=$(awk -v a="$now" -v b="$start" 'BEGIN { printf "%.1f", a - b }')
-  [ -n "$rss" ] && printf '%s\t%d\t%s\t%s\n' "$elapsed" "$((rows - 1))" "$rss" "$size" >> "$samples"
-  sleep 0.5
+run="$out/job/run-000"
+targets=()
+for ((g = 10; g < generations; g *= 10)); do targets+=("$g"); done
+targets+=("$generations")  # the job runs 100 more, so none of these is the stage's last (its re-tests and files)
+# The time of each generation's line is kept only inside the windows.
+declare -A inWindow
+for g in "${targets[@]}"; do
+  w=$((g / 2)); ((w > 100)) && w=100
+  for ((k = g - w; k <= g; ++k)); do inWindow[$k]=1; done
 done
+printf '%10s %8s %13s %15s %10s %16s %18s\n' generation window ms_gen_mean ms_gen_median rss_MB checkpoint_bytes \
+  generations_csv_MB
+declare -A at
+n=0
+start=$EPOCHREALTIME
+at[0]=$start
+next=0
+while IFS= read -r line; do
+  case "$line" in
+    run\ *\ gen\ *) ;;
+    *) printf '%s\n' "$line" >> "$out/stderr"; continue ;;
+  esac
+  n=$((n + 1))
+  now=$EPOCHREALTIME
+  [[ -n "${inWindow[$n]:-}" ]] && at[$n]=$now
+  if ((next < ${#targets[@]})) && ((n == targets[next])); then
+    g=${targets[next]}
+    w=$((g / 2)); ((w > 100)) && w=100
+    times=""
+    for ((k = g - w; k <= g; ++k)); do times+="${at[$k]} "; done
+    rss=$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo 0)
+    ck=$(stat -c %s "$run/checkpoint.json" 2>/dev/null || echo 0)
+    csv=$(stat -c %s "$run/generations.csv" 2>/dev/null || echo 0)
+    awk -v g="$g" -v times="$times" -v w="$w" -v rss="$rss" -v ck="$ck" -v csv="$csv" 'BEGIN {
+      n = split(times, t, " ")
+      for (i = 2; i <= n; ++i) d[i - 1] = (t[i] - t[i - 1]) * 1000
+      m = n - 1
+      for (i = 2; i <= m; ++i) { v = d[i]; for (j = i - 1; j >= 1 && d[j] > v; --j) d[j + 1] = d[j]; d[j + 1] = v }
+      median = m % 2 ? d[(m + 1) / 2] : (d[m / 2] + d[m / 2 + 1]) / 2
+      printf "%10d %8d %13.3f %15.3f %10.1f %16d %18.2f\n", g, w, (t[n] - t[1]) * 1000 / w, median, rss / 1024, ck, csv / 1048576
+    }'
+    next=$((next + 1))
+  fi
+done < "$fifo"
 wait "$pid" || { echo "soak: evolve failed:"; cat "$out/stderr"; exit 1; }
-# Per 10% of the run: the lowest and highest sample (the highest catch the checkpoint being built and
-# written, which grows with the run's history), then the lows of the first and last tenth compared.
-awk -v total="$generations" 'NR == 1 { next }
-  { w = int($2 * 10 / total); if (w > 9) w = 9
-    if (!(w in lo) || $3 < lo[w]) lo[w] = $3; if ($3 > hi[w]) hi[w] = $3
-    ck[w] = $4; n[w]++; last = w }
-  END {
-    printf "%-13s %8s %12s %12s %16s\n", "generations", "samples", "rss_min_MB", "rss_max_MB", "checkpoint_MB"
-    for (w = 0; w <= last; w++) if (n[w])
-      printf "%5d-%-7d %8d %12.1f %12.1f %16.2f\n", w * total / 10, (w + 1) * total / 10, n[w], lo[w] / 1024, hi[w] / 1024, ck[w] / 1048576
-    printf "soak: lowest rss %.1f MB in the first tenth, %.1f MB in the last (%+.1f MB); highest %.1f and %.1f MB\n",
-      lo[0] / 1024, lo[last] / 1024, (lo[last] - lo[0]) / 1024, hi[0] / 1024, hi[last] / 1024
-  }' "$samples"
-echo "soak: samples in $samples; the job in $out/job"
+awk -v a="$start" -v b="$EPOCHREALTIME" -v n="$n" 'BEGIN { printf "soak: %d generations in %.0f s\n", n, b - a }'
+echo "soak: the job in $out/job"

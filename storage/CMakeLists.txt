@@ -43,6 +43,7 @@ add_custom_command(
 )
 
 add_library(storage
+  src/append_file.cpp
   src/atomic_file.cpp
   src/json_reader.cpp
   src/json_text.cpp

@@ -44,7 +44,7 @@ ConsoleProgress::ConsoleProgress(const ExperimentConfig& experiment, const std::
         // Stages a stop rule ended early do not count against the total.
         for (const StageResult& result : state.finished)
             m_total -= experiment.stages[static_cast<std::size_t>(result.stage)].generations - result.generations;
-        m_done += static_cast<long>(state.history.size());
+        m_done += static_cast<long>(state.completedGenerations);
     }
 }
 

@@ -24,7 +24,7 @@ enum class ProgressMode {
 /// side by side: every call takes one lock.
 class ConsoleProgress : public evolution::Reporter {
 public:
-    /// `states` are the runs' starting states (a resumed run's history counts as done); `experiment` must
+    /// `states` are the runs' starting states (a resumed run's completed generations count as done); `experiment` must
     /// outlive the reporter; output goes to `out` (stderr in evolve).
     ConsoleProgress(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states, ProgressMode mode,
                     std::FILE* out);

@@ -220,7 +220,7 @@ bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& eva
     breed(state.population, fitness, layout, stageMutableLayers(stage, layout), stage.connectionLayers, experiment.ga,
           breedSeed(state.seed, state.stage, state.generation));
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    state.history.push_back(stats);
+    ++state.completedGenerations;
     ++state.generation;
     if (lastGeneration) endStage(experiment, layout, state, evaluator, reporter);
     reporter.onGenerationEnd(state, stats);

@@ -24,27 +24,7 @@ namespace {
 
 constexpr const char* kCheckpointFormat = "layered-evolution-checkpoint";
 
-json statsJson(const GenerationStats& s)
-{
-    json meanConnections = json::array();
-    for (double m : s.meanConnections) meanConnections.push_back(finiteOrNull(m));
-    return {{"run", s.run},
-            {"stage", s.stage},
-            {"generation", s.generation},
-            {"best", finiteOrNull(s.best)},
-            {"mean", finiteOrNull(s.mean)},
-            {"median", finiteOrNull(s.median)},
-            {"worst", finiteOrNull(s.worst)},
-            {"bestMeanDistance", finiteOrNull(s.bestMeanDistance)},
-            {"bestRightTouches", finiteOrNull(s.bestRightTouches)},
-            {"bestWrongTouches", finiteOrNull(s.bestWrongTouches)},
-            {"bestCollisions", finiteOrNull(s.bestCollisions)},
-            {"nonFinite", s.nonFinite},
-            {"meanConnections", meanConnections},
-            {"evaluations", s.evaluations},
-            {"seconds", finiteOrNull(s.seconds)}};
-}
-
+/// A row of a version-1 checkpoint's "history" (still read, so those checkpoints resume).
 GenerationStats readStats(const Reader& r, const json& j, const std::string& path)
 {
     const Object o(r, j, path,
@@ -134,10 +114,22 @@ void checkFitsStage(const Reader& r, const controller::ControllerGenome& genome,
     }
 }
 
+/// generations.csv is cut back to this count on resume, so it must be the run's, not a number out of thin air.
+void checkCompletedGenerations(const Reader& r, const RunState& s)
+{
+    std::int64_t rows = s.generation;
+    for (const StageResult& result : s.finished) rows += result.generations;
+    if (s.completedGenerations != rows) {
+        r.fail("state.completedGenerations", "expected " + std::to_string(rows) +
+                                                 " (the finished stages' generations plus state.generation), got " +
+                                                 std::to_string(s.completedGenerations));
+    }
+}
+
 /// The run loop continues from a state as it stands, so everything it will index must be there: one
 /// finished result per earlier stage, in order; within a stage, a population of ga.population genomes
 /// (or none before the stage's first generation, unless the stage carries the previous one on), and the
-/// latest generation's result once a generation has run.
+/// latest generation's result once a generation has run; and the count of generations done must add up.
 void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& experiment)
 {
     const int stages = static_cast<int>(experiment.stages.size());
@@ -156,6 +148,7 @@ void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& 
             r.fail("state", "a finished run (stage " + std::to_string(stages) +
                                 ") has generation 0, no current result and no population");
         }
+        checkCompletedGenerations(r, s);
         return;
     }
     const StageConfig& stage = experiment.stages[static_cast<std::size_t>(s.stage)];
@@ -183,6 +176,7 @@ void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& 
         r.fail("state.stopStreak", "expected at most " + std::to_string(s.generation) + " (the generations run), got " +
                                        std::to_string(s.stopStreak));
     }
+    checkCompletedGenerations(r, s);
 }
 
 StageResult readStageResult(const Reader& r, const json& j, const std::string& path, const ExperimentConfig& experiment,
@@ -215,8 +209,6 @@ json stateJson(const RunState& state)
     for (const auto& g : state.population) population.push_back(genomeJson(g));
     json finished = json::array();
     for (const auto& s : state.finished) finished.push_back(stageResultJson(s));
-    json history = json::array();
-    for (const auto& h : state.history) history.push_back(statsJson(h));
     return {{"run", state.run},
             {"seed", state.seed},
             {"stage", state.stage},
@@ -226,15 +218,17 @@ json stateJson(const RunState& state)
             {"population", population},
             {"current", state.current ? stageResultJson(*state.current) : json(nullptr)},
             {"finished", finished},
-            {"history", history}};
+            {"completedGenerations", state.completedGenerations}};
 }
 
-RunState readState(const Reader& r, const json& j, const ExperimentConfig& experiment)
+/// `version` 2 records completedGenerations; version 1 held every generation's statistics ("history"), read
+/// strictly and counted (generations.csv holds the same rows).
+RunState readState(const Reader& r, const json& j, const ExperimentConfig& experiment, int version)
 {
     const std::string path = "state";
     const Object o(r, j, path,
                    {"run", "seed", "stage", "generation", "stopStreak", "evaluations", "population", "current",
-                    "finished", "history"});
+                    "finished", version == 1 ? "history" : "completedGenerations"});
     const StageLayouts layouts = stageLayouts(experiment);
     RunState s;
     s.run = asInt(r, o.require("run"), o.path("run"), 0, experiment.runs - 1);
@@ -257,9 +251,14 @@ RunState readState(const Reader& r, const json& j, const ExperimentConfig& exper
     for (std::size_t i = 0; i < finished.size(); ++i) {
         s.finished.push_back(readStageResult(r, finished[i], item(o.path("finished"), i), experiment, layouts));
     }
-    const json& history = asList(r, o.require("history"), o.path("history"), std::numeric_limits<std::size_t>::max());
-    s.history.reserve(history.size());
-    for (std::size_t i = 0; i < history.size(); ++i) s.history.push_back(readStats(r, history[i], item(o.path("history"), i)));
+    if (version == 1) {
+        const json& history = asList(r, o.require("history"), o.path("history"), std::numeric_limits<std::size_t>::max());
+        for (std::size_t i = 0; i < history.size(); ++i) (void)readStats(r, history[i], item(o.path("history"), i));
+        s.completedGenerations = static_cast<std::int64_t>(history.size());
+    } else {
+        s.completedGenerations = asInt64(r, o.require("completedGenerations"), o.path("completedGenerations"), 0,
+                                         std::numeric_limits<std::int64_t>::max());
+    }
     checkResumable(r, s, experiment);
     return s;
 }
@@ -307,7 +306,7 @@ RunState checkpointFromJson(const json& document, const ExperimentConfig& experi
 {
     const Reader r(source);
     const Object o(r, document, "", {"format", "version", "experimentHash", "checksum", "state"});
-    checkFormat(o, kCheckpointFormat, kCheckpointFormatVersion);
+    const int version = checkFormat(o, kCheckpointFormat, kOldestCheckpointFormatVersion, kCheckpointFormatVersion);
     const json& state = o.require("state");
     // The dump is canonical (sorted keys, shortest round-trip numbers), so re-dumping what was read gives
     // back the bytes that were hashed, unless something changed.
@@ -317,7 +316,7 @@ RunState checkpointFromJson(const json& document, const ExperimentConfig& experi
     if (asString(r, o.require("experimentHash"), "experimentHash") != experimentHash(experiment)) {
         throw common::Error(source + ": written for a different experiment configuration");
     }
-    return readState(r, state, experiment);
+    return readState(r, state, experiment, version);
 }
 
 void saveCheckpoint(const std::string& path, const RunState& state, const ExperimentConfig& experiment)

@@ -1,8 +1,10 @@
-// storage/src/csv_reporter.cpp: the generations.csv reporter.
+// storage/src/csv_reporter.cpp: the generations.csv reporter: one appended row a generation.
 #include "storage/csv_reporter.h"
 
+#include <cassert>
 #include <utility>
 
+#include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/generations_csv.h"
 
@@ -15,15 +17,35 @@ CsvReporter::CsvReporter(const ExperimentConfig& experiment, std::string path)
 {
 }
 
-void CsvReporter::onGenerationEnd(const RunState& state, const GenerationStats& stats)
+void CsvReporter::open(const RunState& state)
 {
-    (void)stats;
-    write(state);
+    if (state.completedGenerations == 0) {
+        const std::string header = generationsCsvHeader() + "\n";
+        writeFileAtomic(m_path, header);
+        m_file = AppendFile(m_path, header.size());
+        return;
+    }
+    // Read once per resume: the only time the file's length in rows is needed.
+    const std::string text = readFile(m_path);
+    std::size_t keep = 0;
+    try {
+        keep = generationsCsvPrefix(text, state.completedGenerations, m_path);
+    } catch (const common::Error& e) {
+        throw common::Error(std::string(e.what()) + " (the generations its run's checkpoint records); the run cannot be continued");
+    }
+    m_file = AppendFile(m_path, keep);
 }
 
-void CsvReporter::write(const RunState& state) const
+void CsvReporter::onGenerationStart(const RunState& state)
 {
-    writeFileAtomic(m_path, generationsCsv(m_experiment, state.history));
+    if (!m_file.isOpen()) open(state);
+}
+
+void CsvReporter::onGenerationEnd(const RunState& state, const GenerationStats& stats)
+{
+    (void)state;
+    assert(m_file.isOpen() && "onGenerationStart opens the file");
+    m_file.append(generationsCsvRow(m_experiment, stats) + "\n");
 }
 
 } // namespace storage

@@ -1,6 +1,7 @@
 // storage/src/generations_csv.cpp: the generations.csv writer and reader.
 #include "storage/generations_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -77,6 +78,32 @@ std::string generationsCsv(const ExperimentConfig& experiment, const std::vector
     std::string text = generationsCsvHeader() + "\n";
     for (const GenerationStats& stats : history) text += generationsCsvRow(experiment, stats) + "\n";
     return text;
+}
+
+std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source)
+{
+    const std::string header = generationsCsvHeader() + "\n";
+    if (text.compare(0, header.size(), header) != 0) {
+        const std::string first = text.substr(0, std::min(text.find('\n'), std::size_t{200}));
+        throw common::Error(source + ": the first line is not this version's generations.csv header, got '" + first +
+                            "' (rows could not be appended to it)");
+    }
+    // Rows end at a line break outside quotes; a doubled quote inside a quoted field toggles twice.
+    std::size_t end = header.size();
+    std::int64_t complete = 0;
+    bool quoted = false;
+    for (std::size_t i = end; i < text.size() && complete < rows; ++i) {
+        if (text[i] == '"') quoted = !quoted;
+        else if (text[i] == '\n' && !quoted) {
+            ++complete;
+            end = i + 1;
+        }
+    }
+    if (complete < rows) {
+        throw common::Error(source + ": holds " + std::to_string(complete) + " complete rows, expected at least " +
+                            std::to_string(rows));
+    }
+    return end;
 }
 
 std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source)

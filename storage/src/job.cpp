@@ -9,11 +9,13 @@
 #include <thread>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 #include "storage/checkpoint_reporter.h"
 #include "storage/csv_reporter.h"
 #include "storage/experiment_file.h"
 #include "storage/controller_file.h"
 #include "storage/checkpoint_file.h"
+#include "storage/generations_csv.h"
 #include "storage/output_folder.h"
 
 namespace storage {
@@ -140,11 +142,9 @@ std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string
         state.stage = stages;
         state.generation = 0;
         state.finished.assign(finished.finished.begin(), finished.finished.begin() + stages);
-        for (const GenerationStats& row : finished.history) {
-            if (row.stage >= stages) continue;
-            state.history.push_back(row);
-            state.evaluations = row.evaluations;
-        }
+        for (const StageResult& result : state.finished) state.completedGenerations += result.generations;
+        // Each generation evaluates ga.population genomes on ga.trials trials, and the two experiments share ga.
+        state.evaluations = state.completedGenerations * target.ga.population * target.ga.trials;
         // The files the taken-over stages would have written.
         const std::string runDir = runFolderPath(dir, r);
         std::error_code ec;
@@ -152,7 +152,10 @@ std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string
         if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
         for (const StageResult& result : state.finished)
             saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));
-        CsvReporter(target, generationsCsvPath(runDir)).write(state);
+        // The taken-over stages' rows, as the source wrote them (the shared stages have the same names).
+        const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, r));
+        const std::string rows = readFile(sourceCsv);
+        writeFileAtomic(generationsCsvPath(runDir), rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
         states.push_back(std::move(state));
     }

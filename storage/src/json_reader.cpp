@@ -215,16 +215,23 @@ std::string quotedChoices(const char* const* names, std::size_t count)
 /// Checks the "format" and "version" keys of a self-describing file.
 void checkFormat(const Object& o, const char* format, int version)
 {
+    checkFormat(o, format, version, version);
+}
+
+int checkFormat(const Object& o, const char* format, int oldest, int newest)
+{
     const json& f = o.require("format");
     if (!f.is_string() || f.get_ref<const std::string&>() != format) {
         o.reader().fail(o.path("format"), "expected \"" + std::string(format) + "\", got " + describe(f) +
                                               " (not a file of this kind)");
     }
     const int got = asInt(o.reader(), o.require("version"), o.path("version"));
-    if (got != version) {
-        o.reader().fail(o.path("version"), "unsupported version " + std::to_string(got) + "; this build reads version " +
-                                               std::to_string(version));
+    if (got < oldest || got > newest) {
+        const std::string versions = oldest == newest ? "version " + std::to_string(newest)
+                                                      : "versions " + std::to_string(oldest) + " to " + std::to_string(newest);
+        o.reader().fail(o.path("version"), "unsupported version " + std::to_string(got) + "; this build reads " + versions);
     }
+    return got;
 }
 
 json worldJson(const sim::WorldConfig& w)

@@ -127,6 +127,8 @@ void read(const Object& o, const char* key, std::vector<std::string>& out);
 
 /// Checks the "format" and "version" keys of a self-describing file.
 void checkFormat(const Object& o, const char* format, int version);
+/// The same for a format this build reads in versions `oldest`..`newest`; returns the file's version.
+int checkFormat(const Object& o, const char* format, int oldest, int newest);
 
 // ---- enums as strings ----------------------------------------------------------------------------
 // A spelling lives in the enum's library (its toString); here only the list of values, in the order the

@@ -133,8 +133,8 @@ std::vector<std::string> listing(const fs::path& job)
     return files;
 }
 
-// A file's content with its times masked: the manifest's start/end times, resume records and command line, the
-// checkpoint's per-generation seconds (and so its checksum), generations.csv's seconds column.
+// A file's content with its times masked: the manifest's start/end times, resume records and command line,
+// generations.csv's seconds column. Checkpoints hold no time (no per-generation rows): compared byte for byte.
 std::string masked(const fs::path& file)
 {
     const std::string name = file.filename().string();
@@ -143,12 +143,6 @@ std::string masked(const fs::path& file)
         // The command line differs only where a test stopped the job with --stop-after-generations.
         for (const char* key : {"startTime", "endTime", "resumes", "commandLine"}) manifest.erase(key);
         return manifest.dump(1);
-    }
-    if (name == "checkpoint.json") {
-        nlohmann::json checkpoint = nlohmann::json::parse(slurp(file));
-        checkpoint.erase("checksum");
-        for (nlohmann::json& row : checkpoint["state"]["history"]) row.erase("seconds");
-        return checkpoint.dump(1);
     }
     if (name == "generations.csv") return withoutSeconds(file);
     if (name == "report.html") {
@@ -337,8 +331,11 @@ TEST(EvolveCrash, AFullDiskStopsWithAClearErrorAndKeepsTheLastGoodCheckpoint)
 {
     const fs::path dir = prepare("full-disk");
     const std::vector<std::string> before = stoppedJob(dir, 4);
-    // Every next checkpoint is larger (one more history row), the other files of a generation are smaller.
-    const rlim_t limit = std::min(before[0].size(), before[1].size());
+    // A checkpoint's size does not grow with the generations, so the limit goes below it; it stays above the
+    // manifest's (rewritten first, with one more resume record) and generations.csv's, so the checkpoint fails.
+    const rlim_t limit = std::min(before[0].size(), before[1].size()) * 9 / 10;
+    ASSERT_LT(slurp(dir / "job" / "manifest.json").size() + 1000, limit);
+    ASSERT_LT(slurp(dir / "job" / "run-000" / "generations.csv").size() + 1000, limit);
     const Outcome full = runEvolve(dir, kResume, std::nullopt, limit);
     EXPECT_EQ(full.status, 2) << full.err;
     EXPECT_NE(full.err.find("checkpoint.json: File too large"), std::string::npos) << full.err;

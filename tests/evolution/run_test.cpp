@@ -27,23 +27,34 @@ public:
     std::vector<GenerationStats> rows;
 };
 
-RunState runWith(const ExperimentConfig& experiment, Evaluator& evaluator)
+// A finished run and the statistics rows its reporter saw (the state keeps only their count).
+struct Finished {
+    RunState state;
+    std::vector<GenerationStats> rows;
+};
+
+Finished runWith(const ExperimentConfig& experiment, Evaluator& evaluator)
 {
-    RunState state = startRun(experiment, 0);
-    Reporter none;
-    finishRun(experiment, state, evaluator, none);
-    return state;
+    Finished finished{startRun(experiment, 0), {}};
+    Recorder recorder;
+    finishRun(experiment, finished.state, evaluator, recorder);
+    finished.rows = recorder.rows;
+    return finished;
 }
 
-void expectSameResults(const RunState& a, const RunState& b)
+void expectSameResults(const Finished& x, const Finished& y)
 {
-    ASSERT_EQ(a.history.size(), b.history.size());
-    for (std::size_t i = 0; i < a.history.size(); ++i) {
+    ASSERT_EQ(x.rows.size(), y.rows.size());
+    for (std::size_t i = 0; i < x.rows.size(); ++i) {
         // Bitwise, not approximately: the same seed must give the same numbers.
-        EXPECT_EQ(0, std::memcmp(&a.history[i].best, &b.history[i].best, sizeof(double))) << "row " << i;
-        EXPECT_EQ(0, std::memcmp(&a.history[i].mean, &b.history[i].mean, sizeof(double))) << "row " << i;
-        EXPECT_EQ(a.history[i].bestMeanDistance, b.history[i].bestMeanDistance);
+        EXPECT_EQ(0, std::memcmp(&x.rows[i].best, &y.rows[i].best, sizeof(double))) << "row " << i;
+        EXPECT_EQ(0, std::memcmp(&x.rows[i].mean, &y.rows[i].mean, sizeof(double))) << "row " << i;
+        EXPECT_EQ(x.rows[i].bestMeanDistance, y.rows[i].bestMeanDistance);
     }
+    const RunState& a = x.state;
+    const RunState& b = y.state;
+    EXPECT_EQ(a.completedGenerations, b.completedGenerations);
+    EXPECT_EQ(a.completedGenerations, static_cast<std::int64_t>(x.rows.size()));
     ASSERT_EQ(a.finished.size(), b.finished.size());
     for (std::size_t s = 0; s < a.finished.size(); ++s) {
         EXPECT_EQ(a.finished[s].best, b.finished[s].best) << "stage " << s;
@@ -71,14 +82,15 @@ TEST(Run, LayeredStagesFreezeInheritAndFinish)
     EXPECT_EQ(state.finished[2].best.layers[1], state.finished[1].best.layers[1]);
     EXPECT_EQ(state.finished[2].retests.size(), 1u);
     EXPECT_EQ(state.finished[2].retests[0].trials, 10);
-    EXPECT_EQ(state.history.back().evaluations, 9 * 10 * 3);
+    EXPECT_EQ(recorder.rows.back().evaluations, 9 * 10 * 3);
+    EXPECT_EQ(state.completedGenerations, 9);
 }
 
 TEST(Run, FitnessIsTheWorstTrial)
 {
     const ExperimentConfig experiment = tinyLayered(1);
     auto evaluator = makeSerialEvaluator();
-    const RunState state = runWith(experiment, *evaluator);
+    const RunState state = runWith(experiment, *evaluator).state;
     for (const StageResult& stage : state.finished) {
         double worst = 1e300;
         for (const TrialResult& t : stage.bestTrials) worst = std::min(worst, t.fitness);
@@ -93,9 +105,9 @@ TEST(Run, BitIdenticalWithOneTwoAndFourThreads)
     auto serial = makeSerialEvaluator();
     auto two = makeThreadPoolEvaluator(2);
     auto four = makeThreadPoolEvaluator(4);
-    const RunState a = runWith(experiment, *serial);
-    const RunState b = runWith(experiment, *two);
-    const RunState c = runWith(experiment, *four);
+    const Finished a = runWith(experiment, *serial);
+    const Finished b = runWith(experiment, *two);
+    const Finished c = runWith(experiment, *four);
     expectSameResults(a, b);
     expectSameResults(a, c);
 }
@@ -106,13 +118,14 @@ TEST(Run, TenGenerationsEqualFivePlusResumePlusFive)
     experiment.stages.resize(1);
     experiment.stages[0].generations = 10;
     auto evaluator = makeSerialEvaluator();
-    const RunState straight = runWith(experiment, *evaluator);
+    const Finished straight = runWith(experiment, *evaluator);
 
-    Reporter none;
+    Recorder recorder;
     RunState first = startRun(experiment, 0);
-    for (int g = 0; g < 5; ++g) ASSERT_TRUE(stepRun(experiment, first, *evaluator, none));
-    RunState resumed = first;  // what a checkpoint holds (the JSON round trip is tested in checkpoint_file_test)
-    finishRun(experiment, resumed, *evaluator, none);
+    for (int g = 0; g < 5; ++g) ASSERT_TRUE(stepRun(experiment, first, *evaluator, recorder));
+    Finished resumed{first, {}};  // what a checkpoint holds (the JSON round trip is tested in checkpoint_file_test)
+    finishRun(experiment, resumed.state, *evaluator, recorder);
+    resumed.rows = recorder.rows;
     expectSameResults(straight, resumed);
 }
 

@@ -51,32 +51,7 @@ evolution::RunState randomState(const ExperimentConfig& e, common::Rng& rng)
     for (int i = 0; i < 30; ++i) state.population.push_back(randomGenome(evolution::stageLayout(e, 3), rng));
     state.current = randomStageResult(e, 3, rng);
     for (int s = 0; s < 3; ++s) state.finished.push_back(randomStageResult(e, s, rng));
-    for (int g = 0; g < 40; ++g) {
-        evolution::GenerationStats h;
-        h.run = 7;
-        h.stage = g / 10;
-        h.generation = g % 10;
-        h.best = randomFinite(rng);
-        h.mean = randomFinite(rng);
-        h.median = randomFinite(rng);
-        h.worst = randomFinite(rng);
-        h.bestMeanDistance = randomFinite(rng);
-        h.bestRightTouches = randomFinite(rng);
-        h.bestWrongTouches = randomFinite(rng);
-        h.bestCollisions = randomFinite(rng);
-        h.nonFinite = static_cast<int>(rng.below(30));
-        h.meanConnections = {randomFinite(rng), rng.uniform(0.0, 5.0)};
-        h.evaluations = static_cast<std::int64_t>(rng.below(1000000000000ULL));
-        h.seconds = rng.uniform(0.0, 10.0);
-        state.history.push_back(h);
-    }
-    // A generation where every genome was non-finite: its statistics are NaN, stored as null.
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    state.history.back().best = nan;
-    state.history.back().mean = nan;
-    state.history.back().median = nan;
-    state.history.back().worst = nan;
-    state.history.back().nonFinite = 30;
+    state.completedGenerations = 3 * 100 + 42;  // the finished stages' generations, then this stage's
     return state;
 }
 
@@ -121,27 +96,7 @@ void expectSameState(const evolution::RunState& a, const evolution::RunState& b)
     if (a.current) expectSameStageResult(*a.current, *b.current);
     ASSERT_EQ(a.finished.size(), b.finished.size());
     for (std::size_t i = 0; i < a.finished.size(); ++i) expectSameStageResult(a.finished[i], b.finished[i]);
-    ASSERT_EQ(a.history.size(), b.history.size());
-    for (std::size_t i = 0; i < a.history.size(); ++i) {
-        const auto& x = a.history[i];
-        const auto& y = b.history[i];
-        EXPECT_EQ(x.run, y.run);
-        EXPECT_EQ(x.stage, y.stage);
-        EXPECT_EQ(x.generation, y.generation);
-        EXPECT_SAME(x.best, y.best);
-        EXPECT_SAME(x.mean, y.mean);
-        EXPECT_SAME(x.median, y.median);
-        EXPECT_SAME(x.worst, y.worst);
-        EXPECT_SAME(x.bestMeanDistance, y.bestMeanDistance);
-        EXPECT_SAME(x.bestRightTouches, y.bestRightTouches);
-        EXPECT_SAME(x.bestWrongTouches, y.bestWrongTouches);
-        EXPECT_SAME(x.bestCollisions, y.bestCollisions);
-        EXPECT_EQ(x.nonFinite, y.nonFinite);
-        ASSERT_EQ(x.meanConnections.size(), y.meanConnections.size());
-        for (std::size_t k = 0; k < x.meanConnections.size(); ++k) EXPECT_SAME(x.meanConnections[k], y.meanConnections[k]);
-        EXPECT_EQ(x.evaluations, y.evaluations);
-        EXPECT_SAME(x.seconds, y.seconds);
-    }
+    EXPECT_EQ(a.completedGenerations, b.completedGenerations);
 }
 
 class CheckpointJson : public ::testing::Test {
@@ -161,7 +116,6 @@ TEST_F(CheckpointJson, RoundTripsBitwise)
     storage::saveCheckpoint(m_path, state, m_experiment);
     const evolution::RunState back = storage::loadCheckpoint(m_path, m_experiment);
     expectSameState(state, back);
-    EXPECT_TRUE(std::isnan(back.history.back().best));
     EXPECT_EQ(storage::checkpointToJson(back, m_experiment), storage::checkpointToJson(state, m_experiment));
 }
 
@@ -212,9 +166,9 @@ TEST_F(CheckpointJson, AnotherExperimentIsRefused)
 TEST_F(CheckpointJson, UnknownVersionIsRefused)
 {
     json j = storage::checkpointToJson(randomState(m_experiment, m_rng), m_experiment);
-    j["version"] = 2;
+    j["version"] = 3;
     EXPECT_EQ(errorOf([&] { storage::checkpointFromJson(j, m_experiment, "ck.json"); }),
-              "ck.json: version: unsupported version 2; this build reads version 1");
+              "ck.json: version: unsupported version 3; this build reads versions 1 to 2");
     j = storage::checkpointToJson(randomState(m_experiment, m_rng), m_experiment);
     j["format"] = "layered-evolution-controller";
     EXPECT_EQ(errorOf([&] { storage::checkpointFromJson(j, m_experiment, "ck.json"); }).rfind("ck.json: format: ", 0), 0u);
@@ -266,6 +220,7 @@ TEST_F(ResumableCheckpoint, FinishedStagesMustBeTheEarlierOnesInOrder)
     state.current.reset();
     state.population.clear();
     state.generation = 0;
+    state.completedGenerations = 100;
     EXPECT_EQ(errorFor(state), "");
     state.finished[0] = randomState(m_experiment, m_rng).finished[1];
     EXPECT_EQ(errorFor(state), "ck.json: state.finished[0].stage: expected 0, got 1");
@@ -288,6 +243,28 @@ TEST_F(ResumableCheckpoint, CurrentAndGenerationMustAgree)
     state = randomState(m_experiment, m_rng);
     state.generation = 100;
     EXPECT_EQ(errorFor(state), "ck.json: state.generation: expected 0..99 (stage 3 has 100 generations), got 100");
+}
+
+TEST_F(ResumableCheckpoint, ACountOfGenerationsThatDoesNotAddUpIsRefused)
+{
+    // generations.csv is cut back to this count on resume: a wrong one would cut off or keep rows.
+    evolution::RunState state = randomState(m_experiment, m_rng);
+    state.completedGenerations = 341;
+    EXPECT_EQ(errorFor(state), "ck.json: state.completedGenerations: expected 342 (the finished stages' generations "
+                               "plus state.generation), got 341");
+}
+
+TEST_F(CheckpointJson, HoldsNoPerGenerationRowsSoItsSizeDoesNotGrowWithTheRun)
+{
+    evolution::RunState state = randomState(m_experiment, m_rng);
+    const json early = storage::checkpointToJson(state, m_experiment);
+    EXPECT_FALSE(early["state"].contains("history"));
+    // The same state 10^5 generations on (the finished stages ran longer): only a number changes.
+    for (evolution::StageResult& result : state.finished) result.generations += 100000 / 3;
+    state.completedGenerations += 3 * (100000 / 3);
+    const json late = storage::checkpointToJson(state, m_experiment);
+    EXPECT_LE(late.dump().size(), early.dump().size() + 3 * 6 + 6);  // the digits of the larger counts
+    EXPECT_NO_THROW(storage::checkpointFromJson(late, m_experiment, "ck.json"));
 }
 
 TEST_F(ResumableCheckpoint, AGenomeThatCannotBuildIsRefusedNamingIt)
@@ -315,15 +292,21 @@ TEST(CheckpointWrittenBefore, ObstacleCountWasRetiredStillResumesAndFinishesAsTh
     evolution::RunState state;
     ASSERT_NO_THROW(state = storage::loadCheckpoint(dir + "/run-000/checkpoint.json", experiment));
     EXPECT_EQ(state.stage, 1);
+    // A version-1 checkpoint: its 3 history rows are counted, not kept.
+    EXPECT_EQ(nlohmann::json::parse(storage::readFile(dir + "/run-000/checkpoint.json"))["version"], 1);
+    EXPECT_EQ(state.completedGenerations, 3);
     const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeSerialEvaluator();
     evolution::Reporter nothing;
     evolution::finishRun(experiment, state, *evaluator, nothing);
     evolution::RunState uninterrupted;
     ASSERT_NO_THROW(uninterrupted = storage::loadCheckpoint(dir + "/finished-checkpoint.json", experiment));
-    for (evolution::RunState* s : {&state, &uninterrupted}) {
-        for (evolution::GenerationStats& h : s->history) h.seconds = 0.0;  // wall time, the one field that differs
-    }
+    EXPECT_EQ(uninterrupted.completedGenerations, 6);
     expectSameState(state, uninterrupted);
+    // Written again, it is a version-2 checkpoint, the same state without the rows.
+    const json rewritten = storage::checkpointToJson(state, experiment);
+    EXPECT_EQ(rewritten["version"], 2);
+    EXPECT_FALSE(rewritten["state"].contains("history"));
+    EXPECT_EQ(rewritten["state"]["completedGenerations"], 6);
 }
 
 } // namespace

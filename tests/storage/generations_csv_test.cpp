@@ -54,6 +54,28 @@ TEST(GenerationsCsvWriter, RowsAreByteForByteTheFormat)
               "4,1,merging,7,0.333333333333,1.5,1.25,-2,30.125,4,1,3,2,0.25;12,150,0.5\n");
 }
 
+TEST(GenerationsCsvPrefix, EndsAfterTheHeaderAndTheGivenRowsCountingOnlyCompleteOnes)
+{
+    // A stage name with a line break and quotes: the break inside quotes does not end a row.
+    const ExperimentConfig experiment = twoStages("two\nlines \"quoted\"");
+    const std::string header = generationsCsvHeader() + "\n";
+    const std::string row0 = generationsCsvRow(experiment, stats(0, 0, 1)) + "\n";
+    const std::string row1 = generationsCsvRow(experiment, stats(1, 0, 2)) + "\n";
+    const std::string row2 = generationsCsvRow(experiment, stats(1, 1, 3)) + "\n";
+    const std::string text = header + row0 + row1 + row2 + row2.substr(0, 20);  // and part of a fourth
+    EXPECT_EQ(generationsCsvPrefix(text, 0, "g.csv"), header.size());
+    EXPECT_EQ(generationsCsvPrefix(text, 2, "g.csv"), header.size() + row0.size() + row1.size());
+    EXPECT_EQ(generationsCsvPrefix(text, 3, "g.csv"), text.size() - 20);
+    try {
+        generationsCsvPrefix(text, 4, "g.csv");
+        ADD_FAILURE() << "a partial row counted";
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "g.csv: holds 3 complete rows, expected at least 4");
+    }
+    EXPECT_THROW(generationsCsvPrefix("run,stage\n" + row0, 1, "g.csv"), common::Error);
+    EXPECT_THROW(generationsCsvPrefix("", 0, "g.csv"), common::Error);
+}
+
 TEST(GenerationsCsvWriter, AStageNameIsQuotedOnlyWhenItNeedsIt)
 {
     EXPECT_EQ(generationsCsvRow(twoStages("a, \"b\""), stats(1, 0, 1)), "4,1,\"a, \"\"b\"\"\",0,1,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5");

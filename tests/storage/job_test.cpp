@@ -1,13 +1,17 @@
 // tests/storage/job_test.cpp: forking a job (storage/job.h forkRuns, evolve --fork-from).
 #include "storage/job.h"
 
-#include <cstring>
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
+#include "file_test_support.h"
+#include "storage/output_folder.h"
 #include "support/tiny_layered.h"
 
 namespace storage {
@@ -40,6 +44,15 @@ fs::path scratch(const std::string& name)
     return dir;
 }
 
+// A generations.csv without its last column (seconds, the one value that differs between two runs).
+std::string withoutSeconds(const fs::path& csv)
+{
+    std::istringstream in(readFile(csv.string()));
+    std::string result;
+    for (std::string line; std::getline(in, line);) result += line.substr(0, line.rfind(',')) + "\n";
+    return result;
+}
+
 std::vector<RunState> runFresh(const ExperimentConfig& experiment, const fs::path& dir)
 {
     std::vector<RunState> states = loadOrStartRuns(experiment, {}, dir.string());
@@ -62,7 +75,8 @@ TEST(JobFork, ForkedRunsEndBitForBitWhereARunFromScratchEnds)
     const ExperimentConfig e6b = tinyMerging(true);
     const fs::path a = scratch("a");
     runFresh(e6a, a);
-    const std::vector<RunState> fromScratch = runFresh(e6b, scratch("b-scratch"));
+    const fs::path scratchDir = scratch("b-scratch");
+    const std::vector<RunState> fromScratch = runFresh(e6b, scratchDir);
 
     const fs::path forkedDir = scratch("b-fork");
     std::vector<RunState> forked = forkRuns(e6a, a.string(), e6b, 3, forkedDir.string());
@@ -75,13 +89,12 @@ TEST(JobFork, ForkedRunsEndBitForBitWhereARunFromScratchEnds)
     for (std::size_t r = 0; r < loaded.size(); ++r) {
         const RunState& x = loaded[r];
         const RunState& y = fromScratch[r];
-        ASSERT_EQ(x.history.size(), y.history.size()) << "run " << r;
-        for (std::size_t i = 0; i < x.history.size(); ++i) {
-            EXPECT_EQ(0, std::memcmp(&x.history[i].best, &y.history[i].best, sizeof(double))) << "row " << i;
-            EXPECT_EQ(0, std::memcmp(&x.history[i].mean, &y.history[i].mean, sizeof(double))) << "row " << i;
-            EXPECT_EQ(x.history[i].meanConnections, y.history[i].meanConnections) << "row " << i;
-            EXPECT_EQ(x.history[i].evaluations, y.history[i].evaluations) << "row " << i;
-        }
+        // The rows taken over from SRC and the rows run after them: the same file as from scratch, times apart.
+        const std::string run = "run-00" + std::to_string(r);
+        EXPECT_EQ(withoutSeconds(forkedDir / run / "generations.csv"), withoutSeconds(scratchDir / run / "generations.csv"))
+            << run;
+        EXPECT_EQ(x.completedGenerations, y.completedGenerations);
+        EXPECT_EQ(x.evaluations, y.evaluations);
         ASSERT_EQ(x.finished.size(), 4u);
         for (std::size_t s = 0; s < 4; ++s) {
             EXPECT_EQ(x.finished[s].best, y.finished[s].best) << "stage " << s;
@@ -99,6 +112,110 @@ TEST(JobFork, RefusesMoreStagesThanShared)
     runFresh(e6a, a);
     EXPECT_THROW(forkRuns(e6a, a.string(), tinyMerging(true), 4, scratch("refuse-b").string()), common::Error);
     EXPECT_THROW(forkRuns(e6a, a.string(), tinyMerging(true), 0, scratch("refuse-c").string()), common::Error);
+}
+
+// ---- a generation's writes do not grow with the run ------------------------------------------------
+
+// One stage of many short generations: 4 genomes, 1 trial of 5 steps.
+ExperimentConfig manyGenerations(int generations)
+{
+    ExperimentConfig experiment = testing_support::tinyLayered(
+        "many-generations", {.seed = 3, .runs = 1, .population = 4, .trials = 1, .generations = generations, .steps = 5,
+                             .learningSteps = 5, .retestTrials = 5});
+    experiment.stages.resize(1);
+    experiment.stages[0].retests.clear();
+    return experiment;
+}
+
+// The run's files as they stand at the end of chosen generations (progress is called after the file reporters).
+class FilesAt : public Reporter {
+public:
+    FilesAt(fs::path runDir, std::vector<std::int64_t> at) : m_runDir(std::move(runDir)), m_at(std::move(at)) {}
+    void onGenerationEnd(const RunState& state, const GenerationStats&) override
+    {
+        for (const std::int64_t g : m_at) {
+            if (state.completedGenerations != g) continue;
+            checkpoints.push_back(readFile((m_runDir / "checkpoint.json").string()));
+            csvs.push_back(readFile((m_runDir / "generations.csv").string()));
+        }
+    }
+    std::vector<std::string> checkpoints, csvs;
+
+private:
+    fs::path m_runDir;
+    std::vector<std::int64_t> m_at;
+};
+
+std::size_t lineCount(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+TEST(JobFiles, TheCheckpointDoesNotGrowWithTheGenerationsAndGenerationsCsvOnlyGrowsByAppends)
+{
+    const ExperimentConfig experiment = manyGenerations(400);
+    const fs::path dir = scratch("many-generations");
+    std::vector<RunState> states = loadOrStartRuns(experiment, {}, dir.string());
+    FilesAt files(dir / "run-000", {10, 390});
+    JobOptions options;
+    options.progress = &files;
+    ASSERT_TRUE(runJob(experiment, dir.string(), states, options));
+    ASSERT_EQ(files.checkpoints.size(), 2u);
+    // 380 generations later the checkpoint holds the same kind of state: 4 genomes, the latest best, counters.
+    // (The numbers' digits vary a little; a row per generation would have added about 380 x 400 bytes.)
+    EXPECT_LE(files.checkpoints[1].size(), files.checkpoints[0].size() + files.checkpoints[0].size() / 20)
+        << files.checkpoints[0].size() << " bytes at generation 10, " << files.checkpoints[1].size() << " at 390";
+    EXPECT_EQ(files.checkpoints[1].find("\"history\""), std::string::npos);
+    // One row a generation, each appended after the ones before: the early file is the late one's beginning.
+    EXPECT_EQ(lineCount(files.csvs[0]), 1u + 10u);
+    EXPECT_EQ(lineCount(files.csvs[1]), 1u + 390u);
+    EXPECT_EQ(files.csvs[1].compare(0, files.csvs[0].size(), files.csvs[0]), 0);
+}
+
+TEST(JobFiles, AResumedRunCutsGenerationsCsvBackToTheRowsItsCheckpointRecords)
+{
+    const ExperimentConfig experiment = manyGenerations(12);
+    const fs::path reference = scratch("cut-reference");
+    runFresh(experiment, reference);
+    const fs::path dir = scratch("cut");
+    std::vector<RunState> states = loadOrStartRuns(experiment, {}, dir.string());
+    JobOptions stopAfter5;
+    stopAfter5.stopAfterGenerations = 5;
+    ASSERT_FALSE(runJob(experiment, dir.string(), states, stopAfter5));
+    // As a job killed after writing the next rows but before its checkpoint: one whole row and part of one.
+    const fs::path csv = dir / "run-000" / "generations.csv";
+    const std::string rows = readFile(csv.string());
+    ASSERT_EQ(lineCount(rows), 1u + 5u);
+    const std::string lastRow = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
+    writeFileAtomic(csv.string(), rows + lastRow + lastRow.substr(0, 7));
+    states = loadOrStartRuns(experiment, {}, dir.string());
+    ASSERT_EQ(states[0].completedGenerations, 5);
+    ASSERT_TRUE(runJob(experiment, dir.string(), states, JobOptions{}));
+    EXPECT_EQ(withoutSeconds(csv), withoutSeconds(reference / "run-000" / "generations.csv"));
+}
+
+TEST(JobFiles, AGenerationsCsvThatCannotBeContinuedIsRefusedNamingIt)
+{
+    const ExperimentConfig experiment = manyGenerations(12);
+    const fs::path dir = scratch("refuse-csv");
+    std::vector<RunState> states = loadOrStartRuns(experiment, {}, dir.string());
+    JobOptions stopAfter5;
+    stopAfter5.stopAfterGenerations = 5;
+    ASSERT_FALSE(runJob(experiment, dir.string(), states, stopAfter5));
+    const std::string csv = (dir / "run-000" / "generations.csv").string();
+    const std::string rows = readFile(csv);
+    const auto resumeError = [&] {
+        std::vector<RunState> resumed = loadOrStartRuns(experiment, {}, dir.string());
+        return storage_test::errorOf([&] { runJob(experiment, dir.string(), resumed, JobOptions{}); });
+    };
+    // Fewer rows than the checkpoint records: rows were lost, and appending would leave a gap.
+    writeFileAtomic(csv, rows.substr(0, rows.rfind('\n', rows.size() - 2) + 1));
+    EXPECT_EQ(resumeError(), csv + ": holds 4 complete rows, expected at least 5 (the generations its run's checkpoint "
+                                   "records); the run cannot be continued");
+    // Another header (a file of another version): rows of this one would not fit under it.
+    writeFileAtomic(csv, "run,stage,generation,best\n" + rows.substr(rows.find('\n') + 1));
+    EXPECT_EQ(resumeError().rfind(csv + ": the first line is not this version's generations.csv header, got 'run,stage,generation,best'", 0), 0u);
+    fs::remove(csv);
+    EXPECT_EQ(resumeError(), "cannot read " + csv + ": No such file or directory");
+    // Nothing was written: the checkpoint still says 5.
+    EXPECT_EQ(loadOrStartRuns(experiment, {}, dir.string())[0].completedGenerations, 5);
 }
 
 } // namespace

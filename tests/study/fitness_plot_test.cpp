@@ -32,25 +32,34 @@ fs::path scratch(const std::string& name)
     return dir;
 }
 
-// A finished two-run job of the layered schedule; returns the runs' states (with their histories).
-std::vector<RunState> tinyJob(const fs::path& dir)
+// Every generation's statistics as the job's reporters saw them (runJob calls `progress` on its one thread here).
+class Rows : public Reporter {
+public:
+    void onGenerationEnd(const RunState&, const GenerationStats& stats) override { all.push_back(stats); }
+    std::vector<GenerationStats> all;
+};
+
+// A finished two-run job of the layered schedule; returns its generations' statistics, both runs.
+std::vector<GenerationStats> tinyJob(const fs::path& dir)
 {
     const ExperimentConfig experiment = testing_support::tinyLayered(
         "tiny-plot", {.seed = 5, .runs = 2, .population = 6, .trials = 2, .generations = 3, .steps = 30, .learningSteps = 40,
                       .retestTrials = 5});
     std::vector<RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
-    EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, storage::JobOptions{}));
-    return states;
+    Rows rows;
+    storage::JobOptions options;
+    options.progress = &rows;
+    EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, options));
+    return rows.all;
 }
 
 // The .dat a stage should get, from the runs' histories: per generation, the run count and the mean, min,
 // max, q1 and q3 (interpolated) of best and mean over the two runs, computed here by hand.
-std::string expectedDat(const std::vector<RunState>& states, int stage)
+std::string expectedDat(const std::vector<GenerationStats>& history, int stage)
 {
     std::map<int, std::vector<const GenerationStats*>> byGeneration;
-    for (const RunState& state : states)
-        for (const GenerationStats& stats : state.history)
-            if (stats.stage == stage) byGeneration[stats.generation].push_back(&stats);
+    for (const GenerationStats& stats : history)
+        if (stats.stage == stage) byGeneration[stats.generation].push_back(&stats);
     std::string text = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
     for (const auto& [generation, rows] : byGeneration) {
         EXPECT_EQ(rows.size(), 2u);
@@ -86,7 +95,7 @@ private:
 TEST(PlotFitness, WithoutGnuplotTheDataAndScriptAreStillWritten)
 {
     const fs::path dir = scratch("no-gnuplot");
-    const std::vector<RunState> states = tinyJob(dir);
+    const std::vector<GenerationStats> rows = tinyJob(dir);
     PlotResult result;
     {
         const ScopedPath path("/nonexistent-le-test");
@@ -102,7 +111,7 @@ TEST(PlotFitness, WithoutGnuplotTheDataAndScriptAreStillWritten)
                                                       (figures / "fitness.gp").string()}));
     for (int stage = 0; stage < 3; ++stage)
         EXPECT_EQ(storage::readFile((figures / ("fitness-stage-" + std::to_string(stage) + ".dat")).string()),
-                  expectedDat(states, stage))
+                  expectedDat(rows, stage))
             << "stage " << stage;
     const std::string script = storage::readFile((figures / "fitness.gp").string());
     EXPECT_NE(script.find("set multiplot layout 1,3 title \"no-gnuplot\"\n"), std::string::npos) << script;
@@ -116,7 +125,7 @@ TEST(PlotFitness, WithGnuplotTheFiguresAreWrittenAndTheDataIsTheSame)
 {
     if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
     const fs::path dir = scratch("gnuplot");
-    const std::vector<RunState> states = tinyJob(dir);
+    const std::vector<GenerationStats> rows = tinyJob(dir);
     const PlotResult result = plotFitness(dir.string());
     const fs::path figures = dir / "figures";
     ASSERT_TRUE(result.plotted) << result.message;
@@ -125,7 +134,7 @@ TEST(PlotFitness, WithGnuplotTheFiguresAreWrittenAndTheDataIsTheSame)
     EXPECT_GT(fs::file_size(figures / "fitness.png"), 0u);
     EXPECT_NE(storage::readFile((figures / "fitness.svg").string()).find("<svg"), std::string::npos);
     EXPECT_FALSE(fs::exists(figures / "fitness.png.tmp"));
-    EXPECT_EQ(storage::readFile((figures / "fitness-stage-2.dat").string()), expectedDat(states, 2));
+    EXPECT_EQ(storage::readFile((figures / "fitness-stage-2.dat").string()), expectedDat(rows, 2));
 }
 
 TEST(PlotFitness, AFolderWithoutRunsOrWithABadCsvIsAnError)

@@ -13,7 +13,8 @@
 
 namespace evolution {
 
-/// Statistics of one evaluated generation (a row of generations.csv).
+/// Statistics of one evaluated generation (a row of generations.csv). The run state does not keep them: each
+/// is handed to the reporters once (Reporter::onGenerationEnd), so a generation costs the same at any age.
 struct GenerationStats {
     int run = 0;
     int stage = 0;
@@ -49,7 +50,8 @@ struct StageResult {
     std::vector<RetestResult> retests;
 };
 
-/// Everything needed to continue a run exactly: the checkpoint's content.
+/// Everything needed to continue a run exactly: the checkpoint's content. Its size does not grow with the
+/// generations run (population, the current stage's best, one result per finished stage).
 struct RunState {
     int run = 0;
     std::uint64_t seed = 0;              ///< this run's seed
@@ -60,7 +62,9 @@ struct RunState {
     std::vector<controller::ControllerGenome> population;  ///< to be evaluated next (empty: stage not started)
     std::optional<StageResult> current;  ///< best of the latest evaluated generation of the current stage
     std::vector<StageResult> finished;   ///< one per finished stage
-    std::vector<GenerationStats> history;
+    /// Generations evaluated so far over all stages, so the rows of generations.csv: the sum of the finished
+    /// stages' `generations` plus `generation`.
+    std::int64_t completedGenerations = 0;
 
     bool done(const ExperimentConfig& experiment) const { return stage >= static_cast<int>(experiment.stages.size()); }
 };

@@ -11,8 +11,12 @@
 
 namespace storage {
 
-/// Current checkpoint format version written; readers accept this only.
-inline constexpr int kCheckpointFormatVersion = 1;
+/// Current checkpoint format version written. Version 2 holds what the loop needs and a count of the rows of
+/// generations.csv ("completedGenerations"), so its size does not grow with the generations run; version 1
+/// also held every generation's statistics ("history").
+inline constexpr int kCheckpointFormatVersion = 2;
+/// The oldest version read: version 1 checkpoints resume (their history is checked and counted, not kept).
+inline constexpr int kOldestCheckpointFormatVersion = 1;
 
 /// The run state plus a checksum (FNV-1a 64 of the canonical dump of "state") and the experiment's
 /// canonical dump hash, so a checkpoint of another config is refused.

@@ -5,22 +5,33 @@
 
 #include "evolution/experiment.h"
 #include "evolution/run.h"
+#include "storage/append_file.h"
 
 namespace storage {
 
-/// Rewrites `path` (atomically) from RunState::history at the end of every generation, so the file always
-/// matches the checkpoint written at the same moment, also after a resume.
+/// Appends one row to `path` at the end of every generation (flushed and fsynced, storage::AppendFile), so a
+/// generation writes the same few bytes at any age of the run. The file runs ahead of the checkpoint by at
+/// most the row of the generation in progress: the checkpoint is written after it, and `open` cuts the file
+/// back to the rows the checkpoint records.
 class CsvReporter : public evolution::Reporter {
 public:
     /// `experiment` must outlive the reporter (it names the stages).
     CsvReporter(const evolution::ExperimentConfig& experiment, std::string path);
+    /// Readies the file to continue `state` (fresh or resumed), before its next generation: a run with no
+    /// generation done gets a file holding just the header (written atomically); otherwise the file is cut
+    /// back to its header and its first `state.completedGenerations` rows, dropping the rows (or the part of
+    /// one) written after the checkpoint, which the run will write again. Throws common::Error naming the file
+    /// if it is missing, has another header or holds fewer rows.
+    void open(const evolution::RunState& state);
+    /// Calls `open` at the run's first generation in this process (so a run that does not continue here is left alone).
+    void onGenerationStart(const evolution::RunState& state) override;
+    /// Appends the row of `stats`.
     void onGenerationEnd(const evolution::RunState& state, const evolution::GenerationStats& stats) override;
-    /// Writes the file from `state.history` now (e.g. before continuing a resumed run).
-    void write(const evolution::RunState& state) const;
 
 private:
     const evolution::ExperimentConfig& m_experiment;
     std::string m_path;
+    AppendFile m_file;
 };
 
 } // namespace storage

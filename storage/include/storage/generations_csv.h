@@ -1,6 +1,8 @@
 // storage/generations_csv.h: generations.csv, one row per stage and generation: the writer and the reader.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,8 +20,15 @@ std::string generationsCsvHeader();
 /// The stage name is quoted by the CSV rules if it holds a comma, quote or line break (csv.h's csvField).
 std::string generationsCsvRow(const evolution::ExperimentConfig& experiment, const evolution::GenerationStats& stats);
 
-/// The whole file for a run's history: header, then one row per entry, each line ending in "\n".
+/// A whole file: header, then one row per entry, each line ending in "\n" (what the appends of a run add up to).
 std::string generationsCsv(const evolution::ExperimentConfig& experiment, const std::vector<evolution::GenerationStats>& history);
+
+/// The length in bytes of the header line and the first `rows` rows of generations.csv `text` (each line
+/// ending in "\n"; a line break inside a quoted stage name does not end a row), so the file can be cut back
+/// to them: what a resumed run continues after, or what a forked run takes over. Throws common::Error naming
+/// `source` if the first line is not generationsCsvHeader() (rows of this version could not be appended to
+/// it) or the text holds fewer than `rows` complete rows.
+std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source);
 
 /// One row of generations.csv, the columns the analysis and the figures use.
 struct GenerationRow {

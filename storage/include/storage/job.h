@@ -33,7 +33,7 @@ std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConf
 int sharedStages(const evolution::ExperimentConfig& source, const evolution::ExperimentConfig& target);
 
 /// A new job forked from a finished one (evolve --fork-from): each run's state is SRC's run after its first
-/// `stages` stages (results, best genomes, history), about to start stage `stages` of `target`. Since every seed is
+/// `stages` stages (results, best genomes, and their rows of SRC's generations.csv), about to start stage `stages` of `target`. Since every seed is
 /// derived, the forked runs end bit for bit where `target` run from scratch would. Writes each run's
 /// stage-<k>-best.json (k < stages), generations.csv and checkpoint.json into DIR. Throws common::Error naming the folder or the
 /// checkpoint if SRC is not finished, or if `stages` is not in 1..min(sharedStages, target stages - 1).
@@ -41,7 +41,8 @@ std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& sou
                                const evolution::ExperimentConfig& target, int stages, const std::string& dir);
 
 /// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
-/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With `options.evaluator` set, runs
+/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. At a run's first generation here its
+/// generations.csv is cut back to the rows its state records (CsvReporter::open). With `options.evaluator` set, runs
 /// go one after another on it. Otherwise, with at least `threads` unfinished runs, `threads` runs go side by
 /// side, each with a serial evaluator; with fewer they go one after another on a thread-pool evaluator.
 /// Returns true if every run finished (false: stopped by stopAfterGenerations).
