@@ -25,12 +25,12 @@ void CsvReporter::open(const RunState& state)
         m_file = AppendFile(m_path, header.size());
         return;
     }
-    // Read once per resume: the only time the file's length in rows is needed.
-    const std::string text = readFile(m_path);
+    // Read once per resume, as far as the rows go: the only time the file's length in rows is needed.
     std::size_t keep = 0;
     try {
-        keep = generationsCsvPrefix(text, state.completedGenerations, m_path);
+        keep = generationsCsvFilePrefix(m_path, state.completedGenerations);
     } catch (const common::Error& e) {
+        if (std::string(e.what()).rfind("cannot read ", 0) == 0) throw;
         throw common::Error(std::string(e.what()) + " (the generations its run's checkpoint records); the run cannot be continued");
     }
     m_file = AppendFile(m_path, keep);

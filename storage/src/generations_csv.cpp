@@ -2,7 +2,10 @@
 #include "storage/generations_csv.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <map>
 
 #include "common/error.h"
@@ -80,30 +83,101 @@ std::string generationsCsv(const ExperimentConfig& experiment, const std::vector
     return text;
 }
 
-std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source)
-{
-    const std::string header = generationsCsvHeader() + "\n";
-    if (text.compare(0, header.size(), header) != 0) {
-        const std::string first = text.substr(0, std::min(text.find('\n'), std::size_t{200}));
-        throw common::Error(source + ": the first line is not this version's generations.csv header, got '" + first +
+namespace {
+
+/// Finds where the first `wanted` rows after the header end, as the text arrives in pieces: a row ends at a line
+/// break outside quotes (a doubled quote inside a quoted field toggles twice).
+class RowEnds {
+public:
+    explicit RowEnds(std::int64_t wanted) : m_wanted(wanted) {}
+
+    /// Takes the next `size` bytes (the first piece starts with the header); true once the rows are complete.
+    bool feed(const char* data, std::size_t size, const std::string& source)
+    {
+        const std::string& h = header();
+        std::size_t i = 0;
+        if (m_offset < h.size()) {
+            // The header, possibly over several pieces, compared as it comes.
+            const std::size_t take = std::min(size, h.size() - m_offset);
+            m_first.append(data, take);
+            if (h.compare(m_offset, take, data, take) != 0) failHeader(source);
+            i = take;
+            m_end = m_offset + take;
+        }
+        for (; i < size && m_complete < m_wanted; ++i) {
+            if (data[i] == '"') m_quoted = !m_quoted;
+            else if (data[i] == '\n' && !m_quoted) {
+                ++m_complete;
+                m_end = m_offset + i + 1;
+            }
+        }
+        m_offset += size;
+        return done();
+    }
+
+    bool done() const { return m_offset >= header().size() && m_complete >= m_wanted; }
+
+    /// After the last piece: the prefix's length, or common::Error naming `source`.
+    std::size_t end(const std::string& source) const
+    {
+        if (m_offset < header().size()) failHeader(source);
+        if (m_complete < m_wanted) {
+            throw common::Error(source + ": holds " + std::to_string(m_complete) + " complete rows, expected at least " +
+                                std::to_string(m_wanted));
+        }
+        return m_end;
+    }
+
+private:
+    static const std::string& header()
+    {
+        static const std::string text = generationsCsvHeader() + "\n";
+        return text;
+    }
+
+    [[noreturn]] void failHeader(const std::string& source) const
+    {
+        const std::string line = m_first.substr(0, std::min(m_first.find('\n'), std::size_t{200}));
+        throw common::Error(source + ": the first line is not this version's generations.csv header, got '" + line +
                             "' (rows could not be appended to it)");
     }
-    // Rows end at a line break outside quotes; a doubled quote inside a quoted field toggles twice.
-    std::size_t end = header.size();
-    std::int64_t complete = 0;
-    bool quoted = false;
-    for (std::size_t i = end; i < text.size() && complete < rows; ++i) {
-        if (text[i] == '"') quoted = !quoted;
-        else if (text[i] == '\n' && !quoted) {
-            ++complete;
-            end = i + 1;
+
+    std::int64_t m_wanted;
+    std::int64_t m_complete = 0;
+    bool m_quoted = false;
+    std::size_t m_offset = 0;  ///< bytes taken before the current piece
+    std::size_t m_end = 0;     ///< just after the last complete row (or the header) seen
+    std::string m_first;       ///< the first header-length bytes, for the message
+};
+
+} // namespace
+
+std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source)
+{
+    RowEnds ends(rows);
+    ends.feed(text.data(), text.size(), source);
+    return ends.end(source);
+}
+
+std::size_t generationsCsvFilePrefix(const std::string& path, std::int64_t rows)
+{
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) throw common::Error("cannot read " + path + ": " + std::strerror(errno));
+    RowEnds ends(rows);
+    char buffer[65536];
+    try {
+        for (;;) {
+            const std::size_t got = std::fread(buffer, 1, sizeof buffer, file);
+            if (ends.feed(buffer, got, path) || got < sizeof buffer) break;
         }
+    } catch (...) {
+        std::fclose(file);
+        throw;
     }
-    if (complete < rows) {
-        throw common::Error(source + ": holds " + std::to_string(complete) + " complete rows, expected at least " +
-                            std::to_string(rows));
-    }
-    return end;
+    const int error = std::ferror(file) != 0 ? errno : 0;
+    std::fclose(file);
+    if (error != 0) throw common::Error("cannot read " + path + ": " + std::strerror(error));
+    return ends.end(path);
 }
 
 std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source)

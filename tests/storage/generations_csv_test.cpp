@@ -2,11 +2,14 @@
 #include "storage/generations_csv.h"
 
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 #include <limits>
 
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 
 namespace storage {
 namespace {
@@ -74,6 +77,23 @@ TEST(GenerationsCsvPrefix, EndsAfterTheHeaderAndTheGivenRowsCountingOnlyComplete
     }
     EXPECT_THROW(generationsCsvPrefix("run,stage\n" + row0, 1, "g.csv"), common::Error);
     EXPECT_THROW(generationsCsvPrefix("", 0, "g.csv"), common::Error);
+}
+
+TEST(GenerationsCsvPrefix, AFileIsReadInPiecesWithTheSameResult)
+{
+    // Over 64 KiB, so the rows run across the reader's pieces.
+    const ExperimentConfig experiment = twoStages("with \"quotes\"\nand a break");
+    std::vector<GenerationStats> rows;
+    for (int g = 0; g < 1200; ++g) rows.push_back(stats(1, g, g / 7.0));
+    const std::string text = generationsCsv(experiment, rows) + "4,1,partial";
+    ASSERT_GT(text.size(), 65536u * 1.5);
+    const std::string path = (std::filesystem::temp_directory_path() / ("le-generations-csv-" + std::to_string(getpid()))).string();
+    writeFileAtomic(path, text);
+    for (const std::int64_t n : {0, 1, 500, 1199, 1200})
+        EXPECT_EQ(generationsCsvFilePrefix(path, n), generationsCsvPrefix(text, n, path)) << n << " rows";
+    EXPECT_THROW(generationsCsvFilePrefix(path, 1201), common::Error);
+    std::filesystem::remove(path);
+    EXPECT_THROW(generationsCsvFilePrefix(path, 0), common::Error);
 }
 
 TEST(GenerationsCsvWriter, AStageNameIsQuotedOnlyWhenItNeedsIt)

@@ -29,6 +29,9 @@ std::string generationsCsv(const evolution::ExperimentConfig& experiment, const 
 /// `source` if the first line is not generationsCsvHeader() (rows of this version could not be appended to
 /// it) or the text holds fewer than `rows` complete rows.
 std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source);
+/// The same for the file at `path`, read in pieces only as far as the rows go (no size limit, constant memory);
+/// errors name `path` ("cannot read PATH: reason" if it cannot be read).
+std::size_t generationsCsvFilePrefix(const std::string& path, std::int64_t rows);
 
 /// One row of generations.csv, the columns the analysis and the figures use.
 struct GenerationRow {
