@@ -68,7 +68,7 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     storage::saveManifest(job.dir, manifest);
     // The source job's runs, after the stages the two experiments share, become this job's checkpoints. Killed
     // before they are all written, the job resumes by running those stages again: bit for bit the same runs.
-    if (!options.forkFrom.empty()) storage::writeForkedRuns(resolved.experiment, forked, job.dir);
+    if (!options.forkFrom.empty()) storage::writeForkedRuns(resolved.experiment, forked, options.forkFrom, job.dir);
     job.experiment = resolved.experiment;
     job.baseLayers = resolved.baseLayers;
     job.states = storage::loadOrStartRuns(job.experiment, job.baseLayers, job.dir);

@@ -9,11 +9,13 @@
 #include <thread>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 #include "storage/checkpoint_reporter.h"
 #include "storage/csv_reporter.h"
 #include "storage/experiment_file.h"
 #include "storage/controller_file.h"
 #include "storage/checkpoint_file.h"
+#include "storage/generations_csv.h"
 #include "storage/output_folder.h"
 
 namespace storage {
@@ -181,17 +183,19 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         state.stage = stages;
         state.generation = 0;
         state.finished.assign(finished.finished.begin(), finished.finished.begin() + stages);
-        for (const GenerationStats& row : finished.history) {
-            if (row.stage >= stages) continue;
-            state.history.push_back(row);
-            state.evaluations = row.evaluations;
-        }
+        for (const StageResult& result : state.finished) state.completedGenerations += result.generations;
+        // Each generation evaluates ga.population genomes on ga.trials trials, and the two experiments share ga.
+        state.evaluations = state.completedGenerations * target.ga.population * target.ga.trials;
+        // The taken-over stages' rows must be there before anything is written (writeForkedRuns copies them).
+        const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, r));
+        generationsCsvPrefix(readFile(sourceCsv), state.completedGenerations, sourceCsv);
         states.push_back(std::move(state));
     }
     return states;
 }
 
-void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>& states, const std::string& dir)
+void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>& states, const std::string& sourceDir,
+                     const std::string& dir)
 {
     for (const RunState& state : states) {
         // The files the taken-over stages would have written.
@@ -201,7 +205,10 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
         if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
         for (const StageResult& result : state.finished)
             saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));
-        CsvReporter(target, generationsCsvPath(runDir)).write(state);
+        // The taken-over stages' rows, as the source wrote them (the shared stages have the same names).
+        const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, state.run));
+        const std::string rows = readFile(sourceCsv);
+        writeFileAtomic(generationsCsvPath(runDir), rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
     }
 }
@@ -210,7 +217,7 @@ std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string
                                const ExperimentConfig& target, int stages, const std::string& dir)
 {
     std::vector<RunState> states = forkStates(source, sourceDir, target, stages);
-    writeForkedRuns(target, states, dir);
+    writeForkedRuns(target, states, sourceDir, dir);
     return states;
 }
 

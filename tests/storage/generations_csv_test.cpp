@@ -2,11 +2,14 @@
 #include "storage/generations_csv.h"
 
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 #include <limits>
 
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 
 namespace storage {
 namespace {
@@ -52,6 +55,45 @@ TEST(GenerationsCsvWriter, RowsAreByteForByteTheFormat)
               "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds\n"
               "4,0,phototaxis,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5\n"
               "4,1,merging,7,0.333333333333,1.5,1.25,-2,30.125,4,1,3,2,0.25;12,150,0.5\n");
+}
+
+TEST(GenerationsCsvPrefix, EndsAfterTheHeaderAndTheGivenRowsCountingOnlyCompleteOnes)
+{
+    // A stage name with a line break and quotes: the break inside quotes does not end a row.
+    const ExperimentConfig experiment = twoStages("two\nlines \"quoted\"");
+    const std::string header = generationsCsvHeader() + "\n";
+    const std::string row0 = generationsCsvRow(experiment, stats(0, 0, 1)) + "\n";
+    const std::string row1 = generationsCsvRow(experiment, stats(1, 0, 2)) + "\n";
+    const std::string row2 = generationsCsvRow(experiment, stats(1, 1, 3)) + "\n";
+    const std::string text = header + row0 + row1 + row2 + row2.substr(0, 20);  // and part of a fourth
+    EXPECT_EQ(generationsCsvPrefix(text, 0, "g.csv"), header.size());
+    EXPECT_EQ(generationsCsvPrefix(text, 2, "g.csv"), header.size() + row0.size() + row1.size());
+    EXPECT_EQ(generationsCsvPrefix(text, 3, "g.csv"), text.size() - 20);
+    try {
+        generationsCsvPrefix(text, 4, "g.csv");
+        ADD_FAILURE() << "a partial row counted";
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "g.csv: holds 3 complete rows, expected at least 4");
+    }
+    EXPECT_THROW(generationsCsvPrefix("run,stage\n" + row0, 1, "g.csv"), common::Error);
+    EXPECT_THROW(generationsCsvPrefix("", 0, "g.csv"), common::Error);
+}
+
+TEST(GenerationsCsvPrefix, AFileIsReadInPiecesWithTheSameResult)
+{
+    // Over 64 KiB, so the rows run across the reader's pieces.
+    const ExperimentConfig experiment = twoStages("with \"quotes\"\nand a break");
+    std::vector<GenerationStats> rows;
+    for (int g = 0; g < 1200; ++g) rows.push_back(stats(1, g, g / 7.0));
+    const std::string text = generationsCsv(experiment, rows) + "4,1,partial";
+    ASSERT_GT(text.size(), 65536u * 1.5);
+    const std::string path = (std::filesystem::temp_directory_path() / ("le-generations-csv-" + std::to_string(getpid()))).string();
+    writeFileAtomic(path, text);
+    for (const std::int64_t n : {0, 1, 500, 1199, 1200})
+        EXPECT_EQ(generationsCsvFilePrefix(path, n), generationsCsvPrefix(text, n, path)) << n << " rows";
+    EXPECT_THROW(generationsCsvFilePrefix(path, 1201), common::Error);
+    std::filesystem::remove(path);
+    EXPECT_THROW(generationsCsvFilePrefix(path, 0), common::Error);
 }
 
 TEST(GenerationsCsvWriter, AStageNameIsQuotedOnlyWhenItNeedsIt)

@@ -33,7 +33,8 @@ std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConf
 int sharedStages(const evolution::ExperimentConfig& source, const evolution::ExperimentConfig& target);
 
 /// The runs of a new job forked from a finished one (evolve --fork-from), read and checked without writing
-/// anything: each run's state is SRC's run after its first `stages` stages (results, best genomes, history),
+/// anything: each run's state is SRC's run after its first `stages` stages (results, best genomes, the count of their rows of SRC's
+/// generations.csv, which must be there),
 /// about to start stage `stages` of `target`. Since every seed is derived, the forked runs end bit for bit where
 /// `target` run from scratch would. Throws common::Error "--fork-from SRC: ..." saying why there is nothing to
 /// take over (the first setting the experiments differ at; a target whose stages are all shared) or that
@@ -41,17 +42,18 @@ int sharedStages(const evolution::ExperimentConfig& source, const evolution::Exp
 std::vector<evolution::RunState> forkStates(const evolution::ExperimentConfig& source, const std::string& sourceDir,
                                             const evolution::ExperimentConfig& target, int stages);
 
-/// Writes the forked runs' files into DIR: each run's stage-<k>-best.json (k < its stage), generations.csv and
-/// checkpoint.json, from which the job starts (and resumes).
+/// Writes the forked runs' files into DIR: each run's stage-<k>-best.json (k < its stage), generations.csv (the
+/// taken-over stages' rows of SRC's) and checkpoint.json, from which the job starts (and resumes).
 void writeForkedRuns(const evolution::ExperimentConfig& target, const std::vector<evolution::RunState>& states,
-                     const std::string& dir);
+                     const std::string& sourceDir, const std::string& dir);
 
 /// forkStates, then writeForkedRuns into DIR.
 std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& source, const std::string& sourceDir,
                                const evolution::ExperimentConfig& target, int stages, const std::string& dir);
 
 /// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
-/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. With `options.evaluator` set, runs
+/// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. At a run's first generation here its
+/// generations.csv is cut back to the rows its state records (CsvReporter::open). With `options.evaluator` set, runs
 /// go one after another on it. Otherwise, with at least `threads` unfinished runs, `threads` runs go side by
 /// side, each with a serial evaluator; with fewer they go one after another on a thread-pool evaluator.
 /// Returns true if every run finished (false: stopped by stopAfterGenerations).
