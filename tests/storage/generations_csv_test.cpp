@@ -146,43 +146,36 @@ TEST(GenerationsCsvReader, StageNameIsOptionalOtherColumnsAreNot)
     EXPECT_THROW(parseGenerationsCsv("", "g.csv"), common::Error);
 }
 
+// The reader's message for ROWS under a minimal header, or "no error".
+std::string readerMessage(const std::string& rows)
+{
+    try {
+        parseGenerationsCsv("run,stage,generation,best,mean,worst,mean_connections\n" + rows, "g.csv");
+    } catch (const common::Error& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
 TEST(GenerationsCsvReader, BadRowsNameTheFileLineAndColumn)
 {
-    const std::string header = "run,stage,generation,best,mean,worst,mean_connections\n";
-    const auto message = [&](const std::string& rows) {
-        try {
-            parseGenerationsCsv(header + rows, "g.csv");
-        } catch (const common::Error& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(message("0,0,0,1,1,1,\n\n0,0,1.5,1,1,1,\n"), "g.csv:4 generation: expected an integer, got '1.5'");
-    EXPECT_EQ(message("0,0,0,1,1,1\n"), "g.csv:2: expected 7 fields, got 6");
-    EXPECT_EQ(message("0,0,0,1,inf,1,0.5;\n"), "g.csv:2 mean_connections: expected a number, got ''");
-    EXPECT_EQ(message("0,0,0,1,1,x,\n"), "g.csv:2 worst: expected a number, got 'x'");
+    EXPECT_EQ(readerMessage("0,0,0,1,1,1,\n\n0,0,1.5,1,1,1,\n"), "g.csv:4 generation: expected an integer, got '1.5'");
+    EXPECT_EQ(readerMessage("0,0,0,1,1,1\n"), "g.csv:2: expected 7 fields, got 6");
+    EXPECT_EQ(readerMessage("0,0,0,1,inf,1,0.5;\n"), "g.csv:2 mean_connections: expected a number, got ''");
+    EXPECT_EQ(readerMessage("0,0,0,1,1,x,\n"), "g.csv:2 worst: expected a number, got 'x'");
 }
 
 TEST(GenerationsCsvReader, IndicesOutsideWhatAJobWritesAreRefusedBeforeTheyAreCast)
 {
     // Before, any integer up to 1e9 in magnitude was taken: a stage of -3 or 999999999 went on to name a figure
     // panel and its .dat file, a generation of 1e9 set the plot's axis.
-    const std::string header = "run,stage,generation,best,mean,worst,mean_connections\n";
-    const auto message = [&](const std::string& rows) {
-        try {
-            parseGenerationsCsv(header + rows, "g.csv");
-        } catch (const common::Error& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(message("0,-3,0,1,1,1,\n"), "g.csv:2 stage: expected 0..999, got '-3'");
-    EXPECT_EQ(message("0,999999999,0,1,1,1,\n"), "g.csv:2 stage: expected 0..999, got '999999999'");
-    EXPECT_EQ(message("0,0,1e9,1,1,1,\n"), "g.csv:2 generation: expected 0..999999, got '1e9'");
-    EXPECT_EQ(message("1e300,0,0,1,1,1,\n"), "g.csv:2 run: expected 0..99999, got '1e300'");
-    EXPECT_EQ(message("0,0,inf,1,1,1,\n"), "g.csv:2 generation: expected 0..999999, got 'inf'");
-    EXPECT_EQ(message("0,0,nan,1,1,1,\n"), "g.csv:2 generation: expected an integer, got 'nan'");
-    EXPECT_EQ(message("99999,999,999999,1,1,1,\n"), "no error");
+    EXPECT_EQ(readerMessage("0,-3,0,1,1,1,\n"), "g.csv:2 stage: expected 0..999, got '-3'");
+    EXPECT_EQ(readerMessage("0,999999999,0,1,1,1,\n"), "g.csv:2 stage: expected 0..999, got '999999999'");
+    EXPECT_EQ(readerMessage("0,0,1e9,1,1,1,\n"), "g.csv:2 generation: expected 0..999999, got '1e9'");
+    EXPECT_EQ(readerMessage("1e300,0,0,1,1,1,\n"), "g.csv:2 run: expected 0..99999, got '1e300'");
+    EXPECT_EQ(readerMessage("0,0,inf,1,1,1,\n"), "g.csv:2 generation: expected 0..999999, got 'inf'");
+    EXPECT_EQ(readerMessage("0,0,nan,1,1,1,\n"), "g.csv:2 generation: expected an integer, got 'nan'");
+    EXPECT_EQ(readerMessage("99999,999,999999,1,1,1,\n"), "no error");
 }
 
 } // namespace
