@@ -203,9 +203,7 @@ int run(int argc, char** argv)
                                   "': expected report, study-plan, task, stages, reference-search, world, complete or best-learner");
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+int mainBody(int argc, char** argv)
 {
     try {
         return run(argc, argv);
@@ -214,3 +212,7 @@ int main(int argc, char** argv)
     }
     return 2;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::withStandardOutputChecked("analyze", mainBody(argc, argv)); }

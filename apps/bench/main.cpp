@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/command_line.h"
 #include "cli/version.h"
 #include "sim/allocator.h"
 #include "suite.h"
@@ -24,9 +25,7 @@ void usage(std::ostream& out)
            "       bench --version   the version and the git commit this build was made from\n";
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+int mainBody(int argc, char** argv)
 {
     // Without it a trial's World build can cost ~330 us instead of ~12 us (sim/allocator.h); `--no-tune`
     // keeps glibc's defaults to show the difference.
@@ -91,3 +90,7 @@ int main(int argc, char** argv)
     }
     return 0;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::withStandardOutputChecked("bench", mainBody(argc, argv)); }

@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "cli/command_line.h"
 #include "cli/version.h"
 #include "commands.h"
 #include "common/error.h"
@@ -74,9 +75,7 @@ int runHere(const evolve::Options& options)
     return evolve::finishJob(options, *job, states, complete, progress);
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+int mainBody(int argc, char** argv)
 {
 #ifdef LE_WITH_MPI
     if (cluster::launchedByMpi()) return evolve::mpiMain(argc, argv);
@@ -102,3 +101,7 @@ int main(int argc, char** argv)
     }
     return 2;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::withStandardOutputChecked("evolve", mainBody(argc, argv)); }

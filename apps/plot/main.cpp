@@ -3,11 +3,14 @@
 #include <cstring>
 #include <exception>
 
+#include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
 #include "study/fitness_plot.h"
 
-int main(int argc, char** argv)
+namespace {
+
+int mainBody(int argc, char** argv)
 {
     if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
         std::printf("usage: plot DIR | plot --version\n  draws DIR/figures/fitness.png and .svg (best and mean fitness per\n"
@@ -38,3 +41,7 @@ int main(int argc, char** argv)
         return 2;
     }
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::withStandardOutputChecked("plot", mainBody(argc, argv)); }

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
 #include "storage/atomic_file.h"
@@ -74,9 +75,7 @@ int run(int argc, const char* const* argv)
     return outcome.reproduced.value_or(true) ? 0 : 1;
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+int mainBody(int argc, char** argv)
 {
     try {
         return run(argc, argv);
@@ -88,3 +87,7 @@ int main(int argc, char** argv)
     }
     return 2;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::withStandardOutputChecked("replay", mainBody(argc, argv)); }

@@ -77,9 +77,7 @@ int run(int argc, const char* const* argv)
     return 0;
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+int mainBody(int argc, char** argv)
 {
     try {
         return run(argc, argv);
@@ -90,3 +88,7 @@ int main(int argc, char** argv)
     }
     return 2;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::withStandardOutputChecked("report", mainBody(argc, argv)); }

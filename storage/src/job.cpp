@@ -94,6 +94,12 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
         if (fs::exists(path, ec)) {
             RunState state = loadCheckpoint(path, recorded);
             if (state.run != r) throw common::Error(path + ": holds run " + std::to_string(state.run) + ", expected " + std::to_string(r));
+            // The checksum only says the file is whole: an edited checkpoint with a recomputed checksum passes it.
+            if (state.seed != evolution::runSeed(recorded.seed, r))
+                throw common::Error(path + ": state.seed = " + std::to_string(state.seed) + ": expected " +
+                                    std::to_string(evolution::runSeed(recorded.seed, r)) + ", run " + std::to_string(r) +
+                                    "'s seed from the experiment's seed " + std::to_string(recorded.seed) +
+                                    " in manifest.json");
             // With base layers the first stage starts from a population built before its first generation.
             if (!baseLayers.empty() && state.stage == 0 && state.population.empty())
                 throw common::Error(path + ": state.population: expected " + std::to_string(recorded.ga.population) +

@@ -138,4 +138,26 @@ TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
 
 INSTANTIATE_TEST_SUITE_P(EveryApp, Version, ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
 
+class FullStandardOutput : public ::testing::TestWithParam<const char*> {};
+
+// Before, `evolve --list > /dev/full` and the like lost their output and exited 0.
+TEST_P(FullStandardOutput, IsAnErrorWithOneLineNotASuccess)
+{
+    const std::string app = GetParam();
+    if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+    const fs::path dir = scratch("full-" + app);
+    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN}, {"replay", REPLAY_BIN}, {"report", REPORT_BIN},
+                                                      {"plot", PLOT_BIN},     {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+    for (const char* flags : {"--version", "--help"}) {
+        const Result r = testing_support::runShell(dir, "(" + binaries.at(app) + " " + flags + " > /dev/full)");
+        EXPECT_EQ(r.status, 2) << flags << ": " << r.err;
+        EXPECT_EQ(r.err, app + ": cannot write standard output: No space left on device\n") << flags;
+    }
+    const Result fine = testing_support::runShell(dir, "(" + binaries.at(app) + " --version > /dev/null)");
+    EXPECT_EQ(fine.status, 0) << fine.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryApp, FullStandardOutput,
+                         ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
+
 } // namespace

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
+#include "storage/checkpoint_file.h"
 #include "file_test_support.h"
 #include "storage/output_folder.h"
 #include "support/tiny_layered.h"
@@ -216,6 +217,25 @@ TEST(JobFiles, AGenerationsCsvThatCannotBeContinuedIsRefusedNamingIt)
     EXPECT_EQ(resumeError(), "cannot read " + csv + ": No such file or directory");
     // Nothing was written: the checkpoint still says 5.
     EXPECT_EQ(loadOrStartRuns(experiment, {}, dir.string())[0].completedGenerations, 5);
+}
+
+TEST(JobFiles, ACheckpointWhoseRunSeedContradictsTheManifestIsRefused)
+{
+    // Before, a checkpoint edited to another run seed, its checksum recomputed, resumed a different run.
+    const ExperimentConfig experiment = manyGenerations(12);
+    const fs::path dir = scratch("other-seed");
+    std::vector<RunState> states = loadOrStartRuns(experiment, {}, dir.string());
+    JobOptions stopAfter5;
+    stopAfter5.stopAfterGenerations = 5;
+    ASSERT_FALSE(runJob(experiment, dir.string(), states, stopAfter5));
+    const std::string checkpoint = (dir / "run-000" / "checkpoint.json").string();
+    RunState edited = loadCheckpoint(checkpoint, experiment);
+    edited.seed += 1;
+    saveCheckpoint(checkpoint, edited, experiment);  // a valid file, checksum and all
+    const std::uint64_t expected = runSeed(experiment.seed, 0);
+    EXPECT_EQ(storage_test::errorOf([&] { loadOrStartRuns(experiment, {}, dir.string()); }),
+              checkpoint + ": state.seed = " + std::to_string(expected + 1) + ": expected " + std::to_string(expected) +
+                  ", run 0's seed from the experiment's seed " + std::to_string(experiment.seed) + " in manifest.json");
 }
 
 } // namespace

@@ -1,6 +1,10 @@
 // apps/cli/src/command_line.cpp: the shared parser style and strict seeds (see cli/command_line.h).
 #include "cli/command_line.h"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
 #include <limits>
 
 #include "common/error.h"
@@ -36,6 +40,19 @@ std::uint64_t parseSeed(const std::string& flag, const std::string& text)
 po::typed_value<std::string>* seedValue(const std::string& flag, std::uint64_t* target)
 {
     return po::value<std::string>()->notifier([flag, target](const std::string& text) { *target = parseSeed(flag, text); });
+}
+
+int withStandardOutputChecked(const char* app, int status)
+{
+    errno = 0;
+    std::cout.flush();  // synced with stdio: this is where a buffered write fails
+    const bool streamFailed = std::cout.fail();
+    const bool flushFailed = std::fflush(stdout) != 0;
+    const int error = errno;
+    if (!streamFailed && !flushFailed && !std::ferror(stdout)) return status;
+    std::fprintf(stderr, "%s: cannot write standard output%s%s\n", app, error != 0 ? ": " : "",
+                 error != 0 ? std::strerror(error) : "");
+    return 2;
 }
 
 } // namespace cli

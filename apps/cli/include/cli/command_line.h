@@ -27,4 +27,9 @@ std::uint64_t parseSeed(const std::string& flag, const std::string& text);
 /// the parsed flags are notified (po::notify). `target` must outlive the notification.
 boost::program_options::typed_value<std::string>* seedValue(const std::string& flag, std::uint64_t* target);
 
+/// `status`, or 2 with one line on stderr ("APP: cannot write standard output: No space left on device") if
+/// anything written to standard output was lost (a full disk, a closed descriptor): what every app's main
+/// returns, so `evolve --list > /dev/full` is not a success. Flushes std::cout and stdout first.
+int withStandardOutputChecked(const char* app, int status);
+
 } // namespace cli
