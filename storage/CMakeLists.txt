@@ -15,13 +15,17 @@ set(LE_PRESET_FILES
   ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic-phototaxis-obstacles.json
   ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic-phototaxis.json
   ${PROJECT_SOURCE_DIR}/assets/experiments/monolithic.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/stack-escape-all-at-once.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/stack-escape-layered.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/stack-l1l3-all-at-once.json
+  ${PROJECT_SOURCE_DIR}/assets/experiments/stack-l1l3-layered.json
 )
 set(LE_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/presets_data.cpp)
 add_custom_command(
   OUTPUT ${LE_PRESETS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LE_PRESETS_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LE_PRESETS_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/embed_json.cmake
           ${LE_PRESET_FILES}
-  DEPENDS ${LE_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake
+  DEPENDS ${LE_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_json.cmake
   COMMENT "Embedding the experiment presets (assets/experiments/*.json)"
   VERBATIM
 )
@@ -36,8 +40,8 @@ set(LE_WORLDS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/worlds_data.cpp)
 add_custom_command(
   OUTPUT ${LE_WORLDS_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LE_WORLDS_CPP} -DFUNCTION=embeddedWorlds
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake ${LE_WORLD_FILES}
-  DEPENDS ${LE_WORLD_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_presets.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_json.cmake ${LE_WORLD_FILES}
+  DEPENDS ${LE_WORLD_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_json.cmake
   COMMENT "Embedding the world profiles (assets/worlds/*.json)"
   VERBATIM
 )

@@ -10,9 +10,6 @@ namespace controller {
 
 namespace {
 
-/// Largest unit count per layer of units; keeps bit masks over inputs in 64 bits.
-constexpr int kMaxUnits = 64;
-
 void checkUnitCount(const char* field, int value, int minimum)
 {
     if (value < minimum || value > kMaxUnits) {

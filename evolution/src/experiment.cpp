@@ -105,26 +105,18 @@ const char* toString(Inherit inherit)
     return "none";
 }
 
-bool isStageController(const std::string& name)
-{
-    return std::any_of(kStageControllers.begin(), kStageControllers.end(), [&](const char* known) { return name == known; });
-}
+bool isStageController(const std::string& name) { return controller::isEmbeddedLayout(name); }
 
 controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options)
 {
-    // SPEC A7: the conditional input takes the feedback slot of Mono-9 in the phototaxis experiments.
-    if (name == kMonoConditionalController) {
-        controller::PaperLayoutOptions conditional = options;
-        conditional.monoConditionalInFeedbackSlot = true;
-        return controller::monoLayout(conditional);
-    }
-    return controller::paperLayout(name, options);  // any other name: the paper layout's error
+    return controller::embeddedLayoutWithOptions(name, options);
 }
 
 controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
 {
     const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    controller::ControllerLayout layout = stageControllerLayout(stage.controller, experiment.layoutOptions);
+    controller::ControllerLayout layout = stage.layout ? controller::compileLayout(*stage.layout)
+                                                       : stageControllerLayout(stage.controller, experiment.layoutOptions);
     if (!stage.connectionLayers) layout.connectionPairs.clear();
     return layout;
 }
@@ -182,6 +174,9 @@ void ExperimentConfig::validate() const
         const std::string label = stageLabel(*this, s);
         controller::ControllerLayout layout;
         try {
+            if (stage.layout && stage.layout->name != stage.controller)
+                throw common::Error("controller \"" + stage.controller + "\" is not its layout's name \"" +
+                                    stage.layout->name + "\"");
             layout = stageLayout(*this, s);
             stage.task.validate();
             for (const Retest& retest : stage.retests) {

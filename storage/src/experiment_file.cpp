@@ -1,12 +1,16 @@
 // storage/src/experiment_file.cpp: experiments written with every default and parsed strictly; --set.
 #include "storage/experiment_file.h"
 
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "common/error.h"
+#include "controller/layout_definition.h"
 #include "json_reader.h"
+#include "storage/atomic_file.h"
+#include "storage/json_text.h"
 #include "storage/world_profile.h"
 
 namespace storage {
@@ -61,7 +65,7 @@ json stageJson(const StageConfig& s)
     for (const Retest& t : s.retests) retests.push_back(retestJson(t));
     json stopRule = nullptr;
     if (s.stopRule) stopRule = {{"threshold", s.stopRule->threshold}, {"generations", s.stopRule->generations}};
-    return {{"name", s.name},
+    json stage = {{"name", s.name},
             {"controller", s.controller},
             {"task", taskJson(s.task)},
             {"generations", s.generations},
@@ -71,19 +75,61 @@ json stageJson(const StageConfig& s)
             {"stopRule", stopRule},
             {"initialGateBias", s.initialGateBias ? json(*s.initialGateBias) : json(nullptr)},
             {"retests", retests}};
+    // Inline, so a manifest reads back without the file; absent (not null) for an embedded layout, so the experiments
+    // and checkpoint hashes of jobs from before layout files are unchanged.
+    if (s.layout) stage["layout"] = json::parse(controller::layoutDefinitionText(*s.layout));
+    return stage;
+}
+
+/// A stage's own layout: a file's path (relative to the experiment file's folder when it came from a file) or the
+/// layout inline, where "format" and "version" may be left out. Errors name the experiment and the key path.
+controller::LayoutDefinition readStageLayout(const Reader& r, const json& j, const std::string& path)
+{
+    if (j.is_string()) {
+        std::filesystem::path file = j.get<std::string>();
+        std::error_code error;
+        if (file.is_relative() && std::filesystem::is_regular_file(r.source(), error))
+            file = std::filesystem::path(r.source()).parent_path() / file;
+        try {
+            const std::string text = readFile(file.string());
+            parseJsonText(text, file.string());  // the syntax error's line and column
+            return controller::parseLayoutDefinition(text, file.string());
+        } catch (const common::Error& e) {
+            r.fail(path, e.what());
+        }
+    }
+    if (!j.is_object()) r.fail(path, "expected a layout file's path or a layout object, got " + describe(j));
+    try {
+        return controller::parseLayoutDefinition(j.dump(), "", /*inlined=*/true);
+    } catch (const common::Error& e) {
+        r.fail(path, e.what());
+    }
 }
 
 StageConfig readStage(const Reader& r, const json& j, const std::string& path)
 {
     const Object o(r, j, path,
-                   {"name", "controller", "task", "generations", "inherit", "frozen", "connectionLayers", "stopRule",
-                    "initialGateBias", "retests"});
+                   {"name", "controller", "layout", "task", "generations", "inherit", "frozen", "connectionLayers",
+                    "stopRule", "initialGateBias", "retests"});
     StageConfig s;
     read(o, "name", s.name);
-    read(o, "controller", s.controller);
-    if (!isStageController(s.controller)) {
-        r.fail(o.path("controller"), "expected " + quotedChoices(kStageControllers.data(), kStageControllers.size()) +
-                                         ", got \"" + s.controller + "\"");
+    if (const json* layout = o.find("layout"); layout != nullptr && !layout->is_null()) {
+        s.layout = readStageLayout(r, *layout, o.path("layout"));
+        s.controller = s.layout->name;
+        std::string named = s.controller;
+        read(o, "controller", named);
+        if (named != s.controller)
+            r.fail(o.path("controller"), "\"" + named + "\" names another layout than \"layout\" (\"" +
+                                             s.controller + "\"); give one of them");
+    } else {
+        read(o, "controller", s.controller);
+        if (!isStageController(s.controller)) {
+            std::string names;
+            for (const std::string& name : controller::embeddedLayoutNames())
+                names += (names.empty() ? "\"" : ", \"") + name + "\"";
+            r.fail(o.path("controller"), "expected one of " + names + " (assets/layouts/), or a \"layout\" of the stage's own, got \"" +
+                                             s.controller + "\"");
+        }
     }
     if (const json* task = o.find("task")) s.task = readTask(r, *task, o.path("task"));
     read(o, "generations", s.generations);

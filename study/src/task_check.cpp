@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -90,7 +91,7 @@ TrialStats runStats(const ReferenceController& reference, const controller::Plas
 {
     StatsObserver observer(context.task.kind == TaskKind::Learning);
     TrialStats stats;
-    stats.result = evolution::runReferenceTrial(reference, plasticity, context, trialSeed, {}, &observer);
+    stats.result = evolution::runReferenceTrial(reference, plasticity, context, trialSeed, reference.lesioned, &observer);
     stats.blindCollisions = observer.blind;
     stats.firstTouch = observer.firstTouch;
     return stats;
@@ -283,7 +284,7 @@ LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<b
     layer.clear();
     if (count != 1 || layout.layers.size() < 1) return LayerRole::Whole;
     const std::string& name = layout.layers[static_cast<std::size_t>(index)].name;
-    // The paper layouts name their layers; a single mutable layer of another name is treated as the whole.
+    // The paper's three layered stages by their layers' names; one new layer of any other stack is a Layer.
     const std::size_t n = layout.layers.size();
     if (name == "phototaxis" && n == 1) {
         layer = name;
@@ -297,7 +298,9 @@ LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<b
         layer = name;
         return LayerRole::Learning;
     }
-    return LayerRole::Whole;
+    if (n == 1) return LayerRole::Whole;
+    layer = name;
+    return LayerRole::Layer;
 }
 
 } // namespace
@@ -331,13 +334,18 @@ const char* toString(LayerRole role)
     case LayerRole::Avoidance: return "avoidance";
     case LayerRole::Learning: return "learning";
     case LayerRole::Whole: return "whole";
+    case LayerRole::Layer: return "layer";
     }
     return "?";
 }
 
 Room roomOf(const std::vector<ControllerScore>& with, const std::vector<ControllerScore>& without)
 {
-    if (with.empty() || without.empty()) throw common::Error("room: expected controllers with and without the layer");
+    if (without.empty()) throw common::Error("room: expected controllers without the layer");
+    if (with.empty()) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        return Room{nan, nan, "none", "none", "none", "none"};
+    }
     std::vector<const ControllerScore*> w, wo;
     for (const ControllerScore& s : with) w.push_back(&s);
     for (const ControllerScore& s : without) wo.push_back(&s);
@@ -586,6 +594,72 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
                 without = {stage.stationary};
             }
         }
+        // One new layer of another stack: the stack hand-built from the paper's hand-built layers by name, with and
+        // without (lesioned) the new layer, when every other layer has one.
+        int newIndex = -1;
+        std::vector<bool> newLesioned;
+        if (stage.role == LayerRole::Layer) {
+            for (std::size_t k = 0; k < layout.layers.size(); ++k)
+                if (layout.layers[k].name == stage.newLayer) newIndex = static_cast<int>(k);
+            // The hand-built L1 and L2 are those of the best hand-built L1+L2 on PHOTO with this task's obstacles, as
+            // the learning stage's; L3 is the latch.
+            const TaskConfig photo = evolution::defaultTask(TaskKind::Phototaxis, std::max(task.obstacles, 1));
+            const std::vector<std::pair<ReferenceController, std::string>> candidates = l1l2References();
+            const std::vector<ControllerScore> photoScores = bench.scores(candidates, photo);
+            std::size_t best = 0;
+            for (std::size_t i = 1; i < photoScores.size(); ++i)
+                if (photoScores[i].mean > photoScores[best].mean) best = i;
+            const controller::ControllerGenome& l1l2 = candidates[best].first.genome;
+            const auto handBuilt = [&](const controller::LayerSpec& spec) -> std::optional<controller::LayerGenome> {
+                std::optional<controller::LayerGenome> genome;
+                if (spec.name == controller::kPhototaxisLayer) genome = l1l2.layers[0];
+                if (spec.name == controller::kAvoidanceLayer) genome = l1l2.layers[1];
+                if (spec.name == controller::kLearningLayer) genome = evolution::latchLayer();
+                if (genome && genome->shape != spec.shape) genome.reset();
+                return genome;
+            };
+            std::vector<controller::LayerGenome> stack;
+            bool others = true;
+            bool newOne = false;
+            for (std::size_t k = 0; k < layout.layers.size(); ++k) {
+                std::optional<controller::LayerGenome> genome = handBuilt(layout.layers[k]);
+                if (static_cast<int>(k) == newIndex) {
+                    newOne = genome.has_value();
+                    if (!genome) {
+                        common::Rng placeholder(1);  // lesioned: never run
+                        genome = evolution::randomLayer(layout.layers[k].shape, placeholder);
+                    }
+                } else if (!genome) {
+                    others = false;
+                    break;
+                }
+                stack.push_back(*genome);
+            }
+            if (others) {
+                const std::string stackName = "hand-built " + config.controller;
+                ReferenceController full;
+                full.name = stackName + " (" + candidates[best].first.name + ")";
+                full.layoutName = "custom";
+                full.layout = layout;
+                full.genome.layers = stack;
+                ReferenceController lesioned = full;
+                lesioned.name = stackName + " without '" + stage.newLayer + "'";
+                newLesioned.assign(layout.layers.size(), false);
+                newLesioned[static_cast<std::size_t>(newIndex)] = true;
+                lesioned.lesioned = newLesioned;
+                std::vector<std::pair<ReferenceController, std::string>> list{{lesioned, "stack-without"}};
+                if (newOne) list.push_back({full, "stack"});
+                const std::vector<ControllerScore> scored = bench.scores(list, task);
+                stage.ceilings.insert(stage.ceilings.end(), scored.begin(), scored.end());
+                without = {scored.front(), stage.stationary};
+                with.clear();
+                if (newOne) with.push_back(scored.back());
+                baseline = lesioned;
+                below = stack;
+            } else {
+                newIndex = -1;  // compared with a robot that does not move, as a whole
+            }
+        }
         stage.room = roomOf(with, without);
 
         // Evolvability: random new layers over the layers below, against the controller without the new layer.
@@ -596,7 +670,9 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
         ev.randomGenomes = options.evolvabilityGenomes;
         ev.randomTrials = options.evolvabilityTrials;
         ev.handBuiltGain = aggregation == evolution::Aggregation::Min ? stage.room.worstOf5 : stage.room.mean;
-        {
+        if (with.empty()) {
+            ev.selectionNoise = std::numeric_limits<double>::quiet_NaN();  // nothing hand-built with the layer
+        } else {
             std::vector<const ControllerScore*> p;
             for (const ControllerScore& c : with) p.push_back(&c);
             ev.selectionNoise = noiseOf(bestBy(p, aggregation == evolution::Aggregation::Min), aggregation);
@@ -614,6 +690,20 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
                                                                static_cast<std::uint64_t>(g)});
                 if (below.empty()) {
                     layers.push_back(randomReference(newLayout, seed));
+                } else if (newIndex >= 0) {
+                    // A random new layer in its place in the hand-built stack, drawn as the stage draws it.
+                    ReferenceController r;
+                    r.name = "random " + stage.newLayer;
+                    r.layoutName = "custom";
+                    r.layout = layout;
+                    r.genome.layers = below;
+                    common::Rng rng(seed);
+                    controller::LayerGenome& fresh = r.genome.layers[static_cast<std::size_t>(newIndex)];
+                    fresh = evolution::randomLayer(fresh.shape, rng);
+                    for (const controller::Subsumption& gate : layout.subsumptions)
+                        if (config.initialGateBias && gate.layer == newIndex)
+                            evolution::setGateBias(fresh, gate.gateOutput, *config.initialGateBias);
+                    layers.push_back(r);
                 } else {
                     ReferenceController r;
                     r.name = "random " + stage.newLayer;
@@ -742,14 +832,14 @@ nlohmann::json toJson(const TaskCheck& check)
         stage["random"]["bestMean"] = number(s.randomBestMean);
         stage["ceilings"] = nlohmann::json::array();
         for (const ControllerScore& c : s.ceilings) stage["ceilings"].push_back(scoreJson(c));
-        stage["room"] = {{"mean", s.room.mean}, {"worstOf5", s.room.worstOf5},
+        stage["room"] = {{"mean", number(s.room.mean)}, {"worstOf5", number(s.room.worstOf5)},
                          {"bestWithMean", s.room.bestWithMean}, {"bestWithoutMean", s.room.bestWithoutMean},
                          {"bestWithWorstOf5", s.room.bestWithWorstOf5}, {"bestWithoutWorstOf5", s.room.bestWithoutWorstOf5}};
         const Evolvability& e = s.evolvability;
         stage["evolvability"] = {{"aggregation", e.aggregation}, {"margin", e.margin}, {"baseline", e.baseline},
                                  {"randomGenomes", e.randomGenomes}, {"randomTrials", e.randomTrials},
                                  {"randomBeatShare", e.randomBeatShare}, {"randomBestGain", number(e.randomBestGain)},
-                                 {"handBuiltGain", e.handBuiltGain}, {"selectionNoise", e.selectionNoise}};
+                                 {"handBuiltGain", number(e.handBuiltGain)}, {"selectionNoise", number(e.selectionNoise)}};
         if (e.evolved)
             stage["evolvability"]["evolved"] = {{"file", e.evolvedSource}, {"retest", e.evolvedRetest}, {"noise", e.evolvedNoise},
                                                 {"mutants", e.mutants}, {"improveShare", e.mutantImproveShare},

@@ -48,11 +48,12 @@ TEST(EvolveCli, ListShowsEveryPresetWithItsSection)
     const Result r = run(scratch("list"), kEvolve + " --list");
     ASSERT_EQ(r.status, 0) << r.err;
     for (const char* name : {"incremental", "layered", "merging", "merging-connections", "modularised", "modularised-learning",
-                             "monolithic", "monolithic-biased", "monolithic-phototaxis", "monolithic-phototaxis-obstacles"})
+                             "monolithic", "monolithic-biased", "monolithic-phototaxis", "monolithic-phototaxis-obstacles",
+                             "stack-l1l3-layered", "stack-l1l3-all-at-once", "stack-escape-layered", "stack-escape-all-at-once"})
         EXPECT_NE(r.out.find(std::string(name) + " "), std::string::npos) << name;
     EXPECT_NE(r.out.find("3.2.4"), std::string::npos);
     const std::vector<std::string> rows = lines(r.out);
-    ASSERT_EQ(rows.size(), 10u);
+    ASSERT_EQ(rows.size(), 14u);
     // In the paper's order (by experiment ID), not by name.
     std::vector<std::string> ids;
     for (const std::string& row : rows) {
@@ -61,7 +62,8 @@ TEST(EvolveCli, ListShowsEveryPresetWithItsSection)
         fields >> name >> id;
         ids.push_back(id);
     }
-    EXPECT_EQ(ids, (std::vector<std::string>{"E1", "E1b", "E1c", "E1d", "E2", "E3", "E4", "E5", "E6a", "E6b"}));
+    EXPECT_EQ(ids, (std::vector<std::string>{"E1", "E1b", "E1c", "E1d", "E2", "E3", "E4", "E5", "E6a", "E6b", "S1", "S1c",
+                                             "S2", "S2c"}));
 }
 
 TEST(EvolveCli, DryRunPrintsTheResolvedConfigurationAndWritesNothing)

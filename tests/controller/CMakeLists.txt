@@ -7,5 +7,6 @@ le_add_test_suite(controller_tests LABEL fast
     connection_layer_test.cpp
     layered_controller_test.cpp
     paper_layouts_test.cpp
+    layout_definition_test.cpp
   LIBS controller::controller
 )

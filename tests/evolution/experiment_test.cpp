@@ -12,10 +12,12 @@
 namespace evolution {
 namespace {
 
-TEST(StageControllers, TheListIsThePaperLayoutsAndMonoConditional)
+TEST(StageControllers, TheListIsTheEmbeddedLayoutsThePaperLayoutsFirst)
 {
-    std::vector<std::string> names(kStageControllers.begin(), kStageControllers.end());
+    const std::vector<std::string> all = controller::embeddedLayoutNames();
+    const std::vector<std::string> names(all.begin(), all.begin() + 5);
     EXPECT_EQ(names, (std::vector<std::string>{"mono", "mono-conditional", "L1", "L1+L2", "L1+L2+L3"}));
+    EXPECT_TRUE(isStageController("L1+L3"));
     for (const std::string& name : controller::paperLayoutNames()) EXPECT_TRUE(isStageController(name)) << name;
     EXPECT_TRUE(isStageController(kMonoConditionalController));
     EXPECT_FALSE(isStageController("L2"));
@@ -31,12 +33,13 @@ TEST(StageControllers, MonoConditionalIsMonoWithTheConditionalInTheFeedbackSlot)
     EXPECT_EQ(stageControllerLayout(kMonoConditionalController, options), controller::monoLayout(conditional));
     EXPECT_EQ(stageControllerLayout(controller::kMonoLayout, options), controller::monoLayout(options));
     EXPECT_EQ(stageControllerLayout(controller::kL1L2L3Layout, options), controller::l1l2l3Layout(options));
-    // Any other name: the paper layout's error, as before.
+    // Any other name: the embedded layouts' error, listing them.
     try {
         (void)stageControllerLayout("L2", options);
         FAIL();
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), "controller layout 'L2': expected one of mono, L1, L1+L2, L1+L2+L3");
+        EXPECT_EQ(std::string(e.what()).rfind("layout \"L2\": expected one of \"mono\", \"mono-conditional\", \"L1\"", 0), 0U)
+            << e.what();
     }
 }
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "controller/layout_definition.h"
+#include "evolution/experiment.h"
 #include "file_test_support.h"
 
 namespace {
@@ -107,6 +109,104 @@ TEST(ExperimentJson, InitialGateBiasIsOptionalAndChecked)
               std::string::npos);
 }
 
+// ---- a stage's own layout (layout files) ------------------------------------------------------------------
+
+/// The L1+L3 layout file's text with the learning layer renamed, so it is not an embedded layout's.
+std::string ownLayoutText()
+{
+    json layout = json::parse(controller::layoutDefinitionText(controller::embeddedLayout("L1+L3")));
+    layout["name"] = "my-stack";
+    return layout.dump(2);
+}
+
+TEST(ExperimentJson, AStagesLayoutInlineIsRecordedInlineAndRoundTrips)
+{
+    json layout = json::parse(ownLayoutText());
+    layout.erase("format");  // inline, format and version may be left out
+    layout.erase("version");
+    const json document = {{"name", "own"},
+                           {"stages", {{{"name", "s"}, {"layout", layout}, {"task", {{"kind", "learning"}}}}}}};
+    const ExperimentConfig e = storage::experimentFromJson(document, "own.json");
+    ASSERT_TRUE(e.stages[0].layout.has_value());
+    EXPECT_EQ(e.stages[0].controller, "my-stack");
+    controller::ControllerLayout expected = controller::compileLayout(controller::embeddedLayout("L1+L3"));
+    expected.connectionPairs.clear();  // the stage does not evolve connection layers
+    EXPECT_EQ(evolution::stageLayout(e, 0), expected);
+    const json written = storage::toJson(e);
+    EXPECT_EQ(written["stages"][0]["layout"]["name"], "my-stack");
+    expectSameExperiment(e, storage::experimentFromJson(written, "written"));
+    // An embedded layout's stage writes no "layout" key: experiments (and checkpoint hashes) as before layout files.
+    EXPECT_FALSE(storage::toJson(storage::parseExperiment(storage::presetJson("layered"), "layered"))["stages"][0]
+                     .contains("layout"));
+}
+
+TEST(ExperimentJson, AStagesLayoutFileIsReadRelativeToTheExperimentFile)
+{
+    const std::filesystem::path dir = tempPath("layout-file");
+    std::filesystem::create_directories(dir);
+    storage::writeFileAtomic((dir / "stack.json").string(), ownLayoutText());
+    const std::string experiment = (dir / "own.json").string();
+    const std::string text = R"({"name": "own", "stages": [{"name": "s", "layout": "stack.json",
+                               "task": {"kind": "learning"}}]})";
+    storage::writeFileAtomic(experiment, text);
+    const ExperimentConfig e = storage::parseExperiment(text, experiment);
+    std::filesystem::remove_all(dir);
+    ASSERT_TRUE(e.stages[0].layout.has_value());
+    EXPECT_EQ(e.stages[0].layout->name, "my-stack");
+    EXPECT_EQ(e.stages[0].layout->layers.size(), 2U);
+}
+
+TEST(ExperimentJson, AStagesLayoutErrorNamesTheStageAndTheLayer)
+{
+    json layout = json::parse(ownLayoutText());
+    layout["layers"][0]["inputs"][2] = "learning.nothing";
+    const json document = {{"name", "own"}, {"stages", {{{"name", "s"}, {"layout", layout}}}}};
+    try {
+        storage::experimentFromJson(document, "own.json");
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("own.json: stages[0].layout: layer 'phototaxis' input 2: "
+                                             "'learning.nothing': layer 'learning' has no signal 'nothing'"),
+                  std::string::npos)
+            << e.what();
+    }
+    const json missing = {{"name", "own"}, {"stages", {{{"name", "s"}, {"layout", "/nonexistent/stack.json"}}}}};
+    try {
+        storage::experimentFromJson(missing, "own.json");
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("own.json: stages[0].layout: "), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/stack.json"), std::string::npos) << e.what();
+    }
+    const json unknown = {{"name", "own"}, {"stages", {{{"name", "s"}, {"controller", "L2"}}}}};
+    try {
+        storage::experimentFromJson(unknown, "own.json");
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("\"L1+L3\""), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("or a \"layout\" of the stage's own, got \"L2\""), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(ExperimentJson, FrozenAndInheritNameTheLayersOfAnyStack)
+{
+    json layout = json::parse(ownLayoutText());
+    const json document = {
+        {"name", "own"},
+        {"stages",
+         {{{"name", "one"}, {"controller", "L1"}},
+          {{"name", "two"}, {"layout", layout}, {"inherit", "best"}, {"frozen", {"phototaxis", "avoidance"}}}}}};
+    try {
+        storage::experimentFromJson(document, "own.json");
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("frozen: no layer named 'avoidance' in my-stack (layers: phototaxis, learning)"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(ExperimentJson, UnknownKeyNamesThePath)
 {
     json doc = presetDocument("layered");
@@ -148,7 +248,8 @@ TEST(ExperimentJson, WrongTypesNameThePathAndWhatWasExpected)
     EXPECT_EQ(parseWith("/seed", -1), "x.json: seed: expected an unsigned 64-bit integer, got -1");
     EXPECT_EQ(parseWith("/stages/0/controller", "L2"),
               "x.json: stages[0].controller: expected one of \"mono\", \"mono-conditional\", \"L1\", \"L1+L2\", "
-              "\"L1+L2+L3\", got \"L2\"");
+              "\"L1+L2+L3\", \"L1+L3\", \"L1+L2+L3+L4\" (assets/layouts/), or a \"layout\" of the stage's own, got "
+              "\"L2\"");
     EXPECT_EQ(parseWith("/stages/0/retests/0", "r"), "x.json: stages[0].retests[0]: expected an object, got \"r\"");
 }
 

@@ -196,6 +196,7 @@ inline void expectSameExperiment(const ExperimentConfig& a, const ExperimentConf
         const auto& y = b.stages[s];
         EXPECT_EQ(x.name, y.name);
         EXPECT_EQ(x.controller, y.controller);
+        EXPECT_EQ(x.layout, y.layout);
         expectSameTask(x.task, y.task);
         EXPECT_EQ(x.generations, y.generations);
         EXPECT_EQ(x.inherit, y.inherit);

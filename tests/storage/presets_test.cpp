@@ -30,6 +30,11 @@ const std::map<std::string, std::pair<std::string, std::string>>& expectedPreset
         {"layered", {"E5", "3.2.4"}},
         {"merging", {"E6a", "4"}},
         {"merging-connections", {"E6b", "4"}},
+        // Beyond the paper: layer stacks as data (assets/layouts/), each layered and all at once.
+        {"stack-l1l3-layered", {"S1", "new"}},
+        {"stack-l1l3-all-at-once", {"S1c", "new"}},
+        {"stack-escape-layered", {"S2", "new"}},
+        {"stack-escape-all-at-once", {"S2c", "new"}},
     };
     return expected;
 }
@@ -62,8 +67,18 @@ TEST(Presets, EveryPresetParsesValidatesAndNamesItsExperiment)
         EXPECT_EQ(e.ga.elites, 5);
         EXPECT_EQ(e.ga.trials, 5);
         EXPECT_EQ(e.ga.aggregation, evolution::Aggregation::Min);
+        // The all-at-once controls of the layer-stack presets get their layered partner's generations in one stage.
+        const bool control = name.find("all-at-once") != std::string::npos;
+        if (control) {
+            const ExperimentConfig layered = preset(name.substr(0, name.find("all-at-once")) + "layered");
+            EXPECT_EQ(e.stages.size(), 1U);
+            EXPECT_EQ(e.stages.back().controller, layered.stages.back().controller);
+            EXPECT_EQ(e.stages.back().generations, 100 * static_cast<int>(layered.stages.size()));
+        }
         for (const auto& stage : e.stages) {
-            EXPECT_EQ(stage.generations, 100) << stage.name;
+            if (!control) {
+                EXPECT_EQ(stage.generations, 100) << stage.name;
+            }
             EXPECT_EQ(stage.task.steps, stage.task.kind == evolution::TaskKind::Learning ? 400 : 200) << stage.name;
             EXPECT_EQ(stage.task.obstacles, stage.name == "photo-free" || stage.name == "phototaxis" ? 0 : 10) << stage.name;
         }

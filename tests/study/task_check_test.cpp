@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/error.h"
 #include "evolution/reference_controllers.h"
 #include "study/reference_search.h"
@@ -87,7 +89,12 @@ TEST(TaskCheckRoom, IsTheBestWithMinusTheBestWithoutPerMeasure)
 TEST(TaskCheckRoom, CanBeNegativeAndNeedsBothSides)
 {
     EXPECT_LT(study::roomOf({score("a", "L1+L2", 0.80, 0.5)}, {score("b", "L1", 0.85, 0.6)}).mean, 0.0);
-    EXPECT_THROW(study::roomOf({}, {score("b", "L1", 0.85, 0.6)}), common::Error);
+    EXPECT_THROW(study::roomOf({score("a", "L1+L2", 0.80, 0.5)}, {}), common::Error);
+    // A new layer nobody has hand-built: no room to measure.
+    const study::Room none = study::roomOf({}, {score("b", "L1", 0.85, 0.6)});
+    EXPECT_TRUE(std::isnan(none.mean));
+    EXPECT_TRUE(std::isnan(none.worstOf5));
+    EXPECT_EQ(none.bestWithMean, "none");
 }
 
 TEST(TaskCheckCriteria, PassJustAboveEveryBound)

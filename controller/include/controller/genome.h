@@ -34,6 +34,9 @@ struct SynapseGene {
     bool operator==(const SynapseGene&) const = default;
 };
 
+/// Largest unit count per layer of units (inputs with the bias, hidden, outputs); keeps bit masks over inputs in 64 bits.
+inline constexpr int kMaxUnits = 64;
+
 /// A layer's shape. The bias (constant 1) is appended to the inputs and is not counted in `inputs`.
 struct LayerShape {
     int inputs = 0;                       ///< external inputs, bias excluded

@@ -1,4 +1,5 @@
-// controller/paper_layouts.h: the paper's four controllers as layouts (SPEC sections 1 and 8).
+// controller/paper_layouts.h: the paper's four controllers as layouts (SPEC sections 1 and 8), loaded from the
+// layout files assets/layouts/*.json that the binary embeds.
 #pragma once
 
 #include <array>
@@ -48,6 +49,11 @@ ControllerLayout l1Layout(const PaperLayoutOptions& options = {});
 ControllerLayout l1l2Layout(const PaperLayoutOptions& options = {});
 /// L1 + L2 + L3 (feedback, contact A, B + bias / 2 / 1, hybrid); L3's output is L1's conditional input.
 ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options = {});
+
+/// An embedded layout (controller/layout_definition.h) with `options` applied to its layers named avoidance (A2, A3),
+/// learning (A4) and mono (E1); "mono" with monoConditionalInFeedbackSlot is "mono-conditional" (A7). What every
+/// paper layout function returns; a layout from a user's file is taken as written, without options.
+ControllerLayout embeddedLayoutWithOptions(const std::string& name, const PaperLayoutOptions& options = {});
 
 /// Looks a layout up by name (one of kPaperLayoutNames), for names that come from a user or a file; code that
 /// knows its layout calls the function (l1l2Layout(), ...). Throws common::Error listing the names.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/layout_definition.h"
 #include "controller/paper_layouts.h"
 #include "controller/plasticity.h"
 #include "evolution/ga_config.h"
@@ -15,14 +16,9 @@
 
 namespace evolution {
 
-/// Mono-9 with the conditional input in the feedback slot (SPEC A7; E1c, E1d, E2): a controller a stage may name,
-/// built as the paper layout "mono" with PaperLayoutOptions::monoConditionalInFeedbackSlot.
+/// Mono-9 with the conditional input in the feedback slot (SPEC A7; E1c, E1d, E2): the embedded layout a stage names
+/// for it (assets/layouts/mono-conditional.json).
 inline constexpr const char* kMonoConditionalController = "mono-conditional";
-/// The controllers a stage may name (StageConfig::controller), in the order errors list them: the paper layouts
-/// (controller::kPaperLayoutNames) and kMonoConditionalController. The one list; the file reader names it.
-inline constexpr std::array<const char*, 5> kStageControllers{controller::kMonoLayout, kMonoConditionalController,
-                                                              controller::kL1Layout, controller::kL1L2Layout,
-                                                              controller::kL1L2L3Layout};
 
 /// Where a stage's starting population comes from.
 enum class Inherit {
@@ -52,7 +48,11 @@ struct Retest {
 /// One stage of an experiment.
 struct StageConfig {
     std::string name;                       ///< e.g. "phototaxis"
-    std::string controller = controller::kL1Layout;  ///< one of kStageControllers (stageLayout builds it)
+    /// An embedded layout's name (controller::embeddedLayoutNames(), built with the experiment's layoutOptions), or
+    /// `layout`'s name when the stage gives its own.
+    std::string controller = controller::kL1Layout;
+    /// A layout the experiment file gives (inline or by file), taken as written: layoutOptions do not apply to it.
+    std::optional<controller::LayoutDefinition> layout;
     TaskConfig task;
     int generations = 100;                  ///< [P]
     Inherit inherit = Inherit::None;
@@ -88,13 +88,13 @@ struct ExperimentConfig {
     void validate() const;
 };
 
-/// True if `name` is one of kStageControllers.
+/// True if `name` is an embedded layout's (controller::isEmbeddedLayout).
 bool isStageController(const std::string& name);
-/// The layout a stage's controller name stands for, built with `options`: the one place a stage's name becomes a
-/// layout ("mono-conditional" is "mono" with options.monoConditionalInFeedbackSlot set). Any other name throws
-/// controller::paperLayout's common::Error (the file reader refuses it first, listing kStageControllers).
+/// The layout an embedded layout's name stands for, built with `options` (controller::embeddedLayoutWithOptions): the
+/// one place a stage's name becomes a layout. Any other name throws controller::embeddedLayout's common::Error.
 controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options);
-/// The controller layout a stage runs: its controller's, with the connection pairs only if connectionLayers. Callers
+/// The controller layout a stage runs: its own `layout` compiled, or its controller's, with the connection pairs only
+/// if connectionLayers. Callers
 /// that need it more than once compute it once and pass the layout on.
 controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex);
 /// stageLayout of every stage, in order.

@@ -22,6 +22,7 @@ struct ReferenceController {
     controller::ControllerGenome genome;
     /// Task for most; LastTouch for the ideal learner; TrueTarget for the oracle (told the target, also in LEARN).
     ConditionalSource conditional = ConditionalSource::Task;
+    std::vector<bool> lesioned;          ///< empty, or one per layer: layers off (a stack without its new layer)
 };
 
 /// "stationary", "random", "follower", "follower-avoid", "learner" (the latch), "ideal-learner", "oracle", and the

@@ -66,6 +66,8 @@ enum class LayerRole {
     Avoidance,   ///< L2 over a given L1: compared with the best L1 alone
     Learning,    ///< L3 over a given L1+L2: compared with the best hand-built L1+L2 and a robot that does not move
     Whole,       ///< every layer is new (monolithic, modularised): compared with a robot that does not move
+    Layer,       ///< one new layer of any other stack (a layout file's): compared with the stack hand-built from the
+                 ///< paper's hand-built layers by name, with the new layer lesioned (TaskCheck's "hand-built stack")
 };
 const char* toString(LayerRole role);
 
@@ -78,7 +80,8 @@ struct Room {
 };
 
 /// Room from the scores of the controllers with and without the layer (each maximum taken per measure).
-/// Throws common::Error if either list is empty.
+/// Throws common::Error if `without` is empty; with `with` empty (a new layer nobody has hand-built) the room is
+/// NaN, its names "none".
 Room roomOf(const std::vector<ControllerScore>& with, const std::vector<ControllerScore>& without);
 
 /// Evolvability of a stage's new layer.
