@@ -1,6 +1,10 @@
 // apps/evolve/main.cpp: `evolve` parses flags, resolves the experiment, and runs the job into its folder.
 // Started by mpirun/srun (and built with LE_WITH_MPI) it runs the job over the MPI ranks (mpi_main.cpp).
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -21,6 +25,38 @@
 #endif
 
 namespace {
+
+// The signal that asked the job to stop (SIGINT, SIGTERM), 0 if none. The app's one piece of static mutable
+// state: a signal handler can reach nothing else. The job polls it between generations.
+std::atomic<int> g_stopSignal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free atomic");
+
+extern "C" void onStopSignal(int signal)
+{
+    int none = 0;
+    if (!g_stopSignal.compare_exchange_strong(none, signal)) {
+        // A second signal: stop at once, as without the handler (a temporary left behind is removed by --resume).
+        ::signal(signal, SIG_DFL);
+        ::raise(signal);
+        return;
+    }
+    static const char text[] = "evolve: stopping after the generation in progress (send the signal again to stop at once)\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, text, sizeof text - 1);
+}
+
+// Killed mid-write a job would leave `<file>.tmp.<pid>` behind, so SIGINT and SIGTERM only ask the job to stop
+// after the generation in progress. A signal the caller ignores (`nohup`, a background job of a script) stays ignored.
+void handleStopSignals()
+{
+    for (const int signal : {SIGINT, SIGTERM}) {
+        struct sigaction old {};
+        if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        struct sigaction action {};
+        action.sa_handler = onStopSignal;
+        sigemptyset(&action.sa_mask);
+        sigaction(signal, &action, nullptr);
+    }
+}
 
 // Several tasks of one launch that cannot talk to each other would be independent jobs writing one folder:
 // `srun -n N evolve` without an MPI plugin, or `mpirun evolve` built without MPI.
@@ -62,6 +98,7 @@ int runHere(const evolve::Options& options)
         std::fflush(stdout);
         if (options.checkOnly) return study::criteriaPass(result.criteria) ? 0 : 1;
     }
+    handleStopSignals();  // from the first write on (the check before writes nothing)
     std::optional<evolve::PreparedJob> job = evolve::prepareJob(options, options.threads, 1);
     if (!job) return 0;
     std::vector<evolution::RunState>& states = job->states;
@@ -70,8 +107,13 @@ int runHere(const evolve::Options& options)
     run.threads = options.threads;
     run.stopAfterGenerations = options.stopAfterGenerations;
     run.progress = &progress;
+    run.stopRequest = &g_stopSignal;
     const bool complete = storage::runJob(job->experiment, job->dir, states, run);
     progress.finish();
+    if (const int signal = g_stopSignal.load(); signal != 0 && !complete) {
+        std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", job->dir.c_str());
+        return 128 + signal;  // the shell's status for a process ended by the signal
+    }
     return evolve::finishJob(options, *job, states, complete, progress);
 }
 

@@ -29,11 +29,12 @@ namespace {
 // What the workers share: the stop hook's counter, the first error, and the stop flag it raises.
 class JobControl {
 public:
-    explicit JobControl(int stopAfter) : m_stopAfter(stopAfter) {}
+    JobControl(int stopAfter, const std::atomic<int>* stopRequest) : m_stopAfter(stopAfter), m_stopRequest(stopRequest) {}
 
     /// Claims one generation; false once the job must stop.
     bool claimGeneration()
     {
+        if (m_stopRequest && m_stopRequest->load() != 0) m_stopped = true;
         if (m_stopped.load()) return false;
         if (m_stopAfter > 0 && m_claimed.fetch_add(1) >= m_stopAfter) {
             m_stopped = true;
@@ -54,10 +55,11 @@ public:
         if (m_error) std::rethrow_exception(m_error);
     }
 
-    bool stopped() const { return m_stopped.load(); }
+    bool stopped() const { return m_stopped.load() || (m_stopRequest && m_stopRequest->load() != 0); }
 
 private:
     int m_stopAfter = 0;
+    const std::atomic<int>* m_stopRequest = nullptr;
     std::atomic<int> m_claimed{0};
     std::atomic<bool> m_stopped{false};
     std::mutex m_mutex;
@@ -234,7 +236,7 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
     for (RunState& state : states)
         if (!state.done(recorded)) pending.push_back(&state);
     const int threads = std::max(1, options.threads);
-    JobControl control(options.stopAfterGenerations);
+    JobControl control(options.stopAfterGenerations, options.stopRequest);
 
     if (options.evaluator) {
         for (RunState* state : pending) {

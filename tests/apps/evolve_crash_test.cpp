@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -439,6 +440,76 @@ TEST(EvolveCrash, ResumeRemovesTheTemporariesAKilledWriterLeft)
     EXPECT_TRUE(fs::exists(dir / "job" / "run-000" / "notes.tmp.txt"));
     EXPECT_EQ(slurp(dir / "job" / "run-000" / "notes.tmp.2"), "mine too");
     EXPECT_EQ(slurp(dir / "job" / "data.tmp.7"), "and mine");
+}
+
+// Temporaries (`<file>.tmp.<digits>`) anywhere in the job folder.
+std::vector<std::string> temporaries(const fs::path& job)
+{
+    std::vector<std::string> found;
+    for (const fs::directory_entry& entry : fs::recursive_directory_iterator(job)) {
+        const std::string name = entry.path().filename().string();
+        const std::size_t dot = name.rfind(".tmp.");
+        if (dot != std::string::npos && dot + 5 < name.size() &&
+            name.find_first_not_of("0123456789", dot + 5) == std::string::npos)
+            found.push_back(fs::relative(entry.path(), job).string());
+    }
+    return found;
+}
+
+// Starts evolve, sends `signal` once the job's runs have `rows` generations between them, and waits for it.
+Outcome signalledEvolve(const fs::path& dir, const std::vector<std::string>& args, int signal, int rows)
+{
+    const fs::path errPath = dir / ".stderr";
+    const pid_t pid = testing_support::startProcess(dir, EVOLVE_BIN, args, errPath, [] {
+        // A shell's background job inherits SIGINT ignored, and evolve keeps an ignored signal ignored.
+        std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
+    });
+    int status = 0;
+    bool exited = false;
+    while (!(exited = waitpid(pid, &status, WNOHANG) == pid) && finishedGenerations(dir / "job") < rows)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (!exited) {
+        kill(pid, signal);
+        waitpid(pid, &status, 0);
+    }
+    Outcome outcome;
+    outcome.killed = WIFSIGNALED(status);
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.err = slurp(errPath);
+    return outcome;
+}
+
+TEST(EvolveCrash, SigintAndSigtermStopAfterTheGenerationWithTheResumeCommandAndNoTemporaries)
+{
+    // 40 generations a stage (160 in all), so each signal lands well before the job's end.
+    std::vector<std::string> start = kStart;
+    start.insert(start.end(), {"--generations", "40"});
+    const fs::path refDir = prepare("signalled-reference");
+    ASSERT_EQ(runEvolve(refDir, start).status, 0);
+    const fs::path dir = prepare("signalled");
+    const Outcome interrupted = signalledEvolve(dir, start, SIGINT, 5);
+    EXPECT_FALSE(interrupted.killed) << "ended by the signal, not by the handler";
+    EXPECT_EQ(interrupted.status, 128 + SIGINT) << interrupted.err;
+    EXPECT_NE(interrupted.err.find("evolve: interrupted: continue with `evolve --resume job`\n"), std::string::npos)
+        << interrupted.err;
+    EXPECT_EQ(temporaries(dir / "job"), std::vector<std::string>{});
+    EXPECT_FALSE(fs::exists(dir / "job" / "summary.json"));
+    const int stoppedAt = finishedGenerations(dir / "job");
+    EXPECT_GE(stoppedAt, 5);
+    EXPECT_LT(stoppedAt, 160);
+
+    const Outcome terminated = signalledEvolve(dir, kResume, SIGTERM, stoppedAt + 40);
+    EXPECT_FALSE(terminated.killed);
+    EXPECT_EQ(terminated.status, 128 + SIGTERM) << terminated.err;
+    EXPECT_NE(terminated.err.find("evolve: interrupted: continue with `evolve --resume job`\n"), std::string::npos)
+        << terminated.err;
+    EXPECT_EQ(temporaries(dir / "job"), std::vector<std::string>{});
+    EXPECT_LT(finishedGenerations(dir / "job"), 160);
+
+    const Outcome resumed = runEvolve(dir, kResume);
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    expectSameOutputs(refDir / "job", dir / "job");
 }
 
 TEST(EvolveCrash, ARefusedResumeLeavesTheManifestAsItWas)

@@ -1,6 +1,7 @@
 // storage/job.h: all runs of an experiment in one output folder, side by side or one after another.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ struct JobOptions {
     /// Test hook (evolve --stop-after-generations): stop, as if killed, once this many generations have been
     /// run in this call, counted over all runs. 0: never.
     int stopAfterGenerations = 0;
+    /// If set, the job stops once it holds a non-zero value (evolve's SIGINT/SIGTERM handler stores the signal):
+    /// each run finishes the generation in progress and its files, so nothing is left half-written. Not owned.
+    const std::atomic<int>* stopRequest = nullptr;
     evolution::Reporter* progress = nullptr;  ///< shared by every run, called from worker threads (must be thread-safe); may be null
     /// If set, every run goes one after another on the calling thread with this evaluator (e.g.
     /// cluster::MpiEvaluator, which must be called from the thread that initialised MPI); `threads` is then
@@ -56,7 +60,7 @@ std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& sou
 /// generations.csv is cut back to the rows its state records (CsvReporter::open). With `options.evaluator` set, runs
 /// go one after another on it. Otherwise, with at least `threads` unfinished runs, `threads` runs go side by
 /// side, each with a serial evaluator; with fewer they go one after another on a thread-pool evaluator.
-/// Returns true if every run finished (false: stopped by stopAfterGenerations).
+/// Returns true if every run finished (false: stopped by stopAfterGenerations or stopRequest).
 /// An error in any run stops the others and is re-thrown.
 bool runJob(const evolution::ExperimentConfig& recorded, const std::string& dir, std::vector<evolution::RunState>& states,
             const JobOptions& options);
