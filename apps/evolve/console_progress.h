@@ -25,9 +25,10 @@ enum class ProgressMode {
 class ConsoleProgress : public evolution::Reporter {
 public:
     /// `states` are the runs' starting states (a resumed run's completed generations count as done); `experiment` must
-    /// outlive the reporter; output goes to `out` (stderr in evolve).
+    /// outlive the reporter; output goes to `out` (stderr in evolve). `width`: the columns a live line may take, 0 to
+    /// ask the terminal `out` is at each redraw (TIOCGWINSZ, else $COLUMNS, else 80), so a resized window is followed.
     ConsoleProgress(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states, ProgressMode mode,
-                    std::FILE* out);
+                    std::FILE* out, int width = 0);
 
     void onGenerationStart(const evolution::RunState& state) override;
     /// Prints a warning per non-finite fitness: run, stage, generation, genome index and trial.
@@ -43,7 +44,7 @@ public:
 private:
     struct RunLine {
         int stage = 0;
-        int generation = 0;      ///< generations done in the stage
+        int generation = -1;     ///< generations.csv's `generation` of the stage's last finished one (0-based), -1: none yet
         double best = 0.0;
         double mean = 0.0;
         double evaluationsPerSecond = 0.0;
@@ -51,8 +52,9 @@ private:
         int remaining = 0;       ///< generations left in the run
     };
 
-    std::string runLineText(int run, const RunLine& line) const;
-    std::string barText() const;
+    std::string runLineText(int run, const RunLine& line, int width) const;
+    std::string barText(int width) const;
+    int width() const;
     void printPermanent(const std::string& text);  // above the live block
     void redraw(bool force);
     void clearBlock();
@@ -61,6 +63,7 @@ private:
     const evolution::ExperimentConfig& m_experiment;
     ProgressMode m_mode;
     std::FILE* m_out;
+    int m_width = 0;
     mutable std::mutex m_mutex;
     std::chrono::steady_clock::time_point m_start;
     std::chrono::steady_clock::time_point m_lastDraw;
