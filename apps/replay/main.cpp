@@ -48,10 +48,12 @@ int run(int argc, const char* const* argv)
         recorder = std::make_unique<replay::TraceRecorder>(*decoded);
     }
     const replay::Outcome outcome = replay::runSubject(subject, options.traceTrial, recorder.get());
+    nlohmann::json written = nlohmann::json::object();  // every file written, by the flag that asked for it
 
     if (!options.tracePath.empty()) {
         try {
             storage::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()));
+            written["trace"] = options.tracePath;
         } catch (const std::exception& e) {
             common::rethrowWithContext("--trace", e);
         }
@@ -63,15 +65,22 @@ int run(int argc, const char* const* argv)
                                      outcome.trials[static_cast<std::size_t>(options.traceTrial)]);
         try {
             replay::renderTrial(recorder->recording(), settings, options.renderFormat, options.renderPath);
+            written["render"] = options.renderPath;
         } catch (const std::exception& e) {
             common::rethrowWithContext("--render", e);
         }
     }
 
-    if (options.json)
-        std::printf("%s\n", replay::summaryJson(subject, outcome).dump(2).c_str());
-    else
+    if (options.json) {
+        nlohmann::json summary = replay::summaryJson(subject, outcome);
+        summary["written"] = written;
+        std::printf("%s\n", summary.dump(2).c_str());
+    } else {
         std::fputs(replay::summaryText(subject, outcome).c_str(), stdout);
+        const std::string trial = " (trial " + std::to_string(options.traceTrial) + ")";
+        if (written.contains("trace")) std::printf("trace: %s%s\n", options.tracePath.c_str(), trial.c_str());
+        if (written.contains("render")) std::printf("render: %s%s\n", options.renderPath.c_str(), trial.c_str());
+    }
     return outcome.reproduced.value_or(true) ? 0 : 1;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "number.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
 #include "storage/controller_file.h"
@@ -119,11 +120,16 @@ nlohmann::json numberOrNull(double value)
     return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
-std::string formatDouble(double value)
+std::string formatDouble(double value) { return shortestNumber(value); }
+
+// The standard error of the mean trial fitness: the sample standard deviation over sqrt(n); NaN below 2 trials.
+double standardError(const std::vector<evolution::TrialResult>& trials, double mean)
 {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.17g", value);
-    return text;
+    const std::size_t n = trials.size();
+    if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+    double squares = 0.0;
+    for (const evolution::TrialResult& trial : trials) squares += (trial.fitness - mean) * (trial.fitness - mean);
+    return std::sqrt(squares / static_cast<double>(n - 1) / static_cast<double>(n));
 }
 
 } // namespace
@@ -168,6 +174,7 @@ Outcome runSubject(const Subject& subject, int observedTrial, evolution::StepObs
     }
     outcome.fitness = evolution::aggregate(outcome.trials, subject.aggregation);
     outcome.mean = evolution::aggregate(outcome.trials, evolution::Aggregation::Mean);
+    outcome.standardError = standardError(outcome.trials, outcome.mean);
     outcome.worstOf5Mean = evolution::worstOf5Mean(outcome.trials, /*fullGroupsOnly=*/false);
     if (subject.recorded) {
         const double recorded = *subject.recorded;
@@ -208,6 +215,7 @@ nlohmann::json summaryJson(const Subject& subject, const Outcome& outcome)
             {"recorded", subject.fileFitness ? numberOrNull(*subject.fileFitness) : nlohmann::json(nullptr)},
             {"reproduced", outcome.reproduced ? nlohmann::json(*outcome.reproduced) : nlohmann::json(nullptr)},
             {"mean", numberOrNull(outcome.mean)},
+            {"standardError", numberOrNull(outcome.standardError)},
             {"worstOf5Mean", numberOrNull(outcome.worstOf5Mean)},
             {"trials", trials}};
 }
@@ -219,10 +227,28 @@ std::string summaryText(const Subject& subject, const Outcome& outcome)
     text << subject.source << ": " << subject.controller.layoutName << ", " << evolution::toString(task.kind) << ", "
          << task.obstacles << " obstacles, " << outcome.trials.size() << " trials, "
          << evolution::toString(subject.aggregation) << "\n";
-    text << "fitness      " << formatDouble(outcome.fitness) << "\n";
-    if (subject.fileFitness) text << "recorded     " << formatDouble(*subject.fileFitness) << "\n";
-    text << "mean         " << formatDouble(outcome.mean) << "\n";
-    text << "worst-of-5   " << formatDouble(outcome.worstOf5Mean) << "\n";
+    const std::size_t n = outcome.trials.size();
+    const std::string mean = formatDouble(outcome.mean) + (std::isnan(outcome.standardError)
+                                                               ? std::string()
+                                                               : " ± " + formatDouble(outcome.standardError) + " (standard error)");
+    const std::size_t groups = (n + 4) / 5;
+    const std::string worstOf5 = formatDouble(outcome.worstOf5Mean) + " (the mean over " + std::to_string(groups) +
+                                 (groups == 1 ? " group" : " groups") + " of 5 trials of each group's worst)";
+    const std::string fitness = formatDouble(outcome.fitness) + " (" + evolution::toString(subject.aggregation) +
+                                " over the " + std::to_string(n) + " trials, the file's scoring)";
+    // With many trials the file's aggregation (the minimum, with the paper's scoring) says more about one unlucky
+    // trial than about the controller: the headline is then the mean and the worst-of-5 mean.
+    if (n > 5) {
+        text << "mean         " << mean << "\n";
+        text << "worst-of-5   " << worstOf5 << "\n";
+        text << "fitness      " << fitness << "\n";
+        if (subject.fileFitness) text << "recorded     " << formatDouble(*subject.fileFitness) << "\n";
+    } else {
+        text << "fitness      " << fitness << "\n";
+        if (subject.fileFitness) text << "recorded     " << formatDouble(*subject.fileFitness) << "\n";
+        text << "mean         " << mean << "\n";
+        text << "worst-of-5   " << worstOf5 << "\n";
+    }
     if (outcome.reproduced)
         text << (*outcome.reproduced ? "reproduced: yes, bit for bit\n" : "reproduced: NO\n");
     else

@@ -37,6 +37,7 @@ struct Outcome {
     std::vector<evolution::TrialResult> trials;
     double fitness = 0.0;        ///< aggregated as the subject says
     double mean = 0.0;           ///< mean trial fitness
+    double standardError = 0.0;  ///< of `mean`: sample standard deviation / sqrt(trials); NaN below 2 trials
     double worstOf5Mean = 0.0;   ///< mean over consecutive groups of 5 trials of the group's worst
     std::optional<bool> reproduced;  ///< fitness == recorded bit for bit (both NaN counts); unset: nothing to check
 };
@@ -44,9 +45,10 @@ struct Outcome {
 /// Runs every trial; `observer` watches trial `observedTrial` only (may be null).
 Outcome runSubject(const Subject& subject, int observedTrial, evolution::StepObserver* observer);
 
-/// The --json summary: source, task, fitness, recorded, reproduced, mean, worstOf5Mean, per-trial results.
+/// The --json summary: source, task, fitness, recorded, reproduced, mean, standardError, worstOf5Mean, per-trial results.
 nlohmann::json summaryJson(const Subject& subject, const Outcome& outcome);
-/// The human summary: a few lines, fitnesses with %.17g.
+/// The human summary: a few lines, numbers in their shortest exact form; with more than 5 trials the mean (± its
+/// standard error) and the worst-of-5 mean come first, then the file's aggregation (the minimum, as evolved).
 std::string summaryText(const Subject& subject, const Outcome& outcome);
 
 } // namespace replay

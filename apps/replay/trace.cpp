@@ -3,18 +3,14 @@
 
 #include <cstdio>
 
+#include "number.h"
 #include "storage/csv.h"
 
 namespace replay {
 
 namespace {
 
-std::string number(double value)
-{
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g", value);
-    return text;
-}
+std::string number(double value) { return shortestNumber(value); }
 
 } // namespace
 

@@ -16,7 +16,7 @@ using evolution::TraceStep;
 /// outputs (<layer>_out<k>), every layer's mean plastic weight (<layer>_mean_plastic_w), the counters and the
 /// light positions. Times in s, lengths in cm, angles in rad.
 std::vector<std::string> traceColumns(const TraceRecording& recording);
-/// Header plus one row per step; numbers with %.17g, a blank cell for a layer without plastic synapses.
+/// Header plus one row per step; numbers in their shortest exact form, a blank cell for a layer without plastic synapses.
 std::string traceCsv(const TraceRecording& recording);
 
 } // namespace replay

@@ -1,6 +1,8 @@
 // tests/replay/replay_test.cpp: the replay app run as a process: reproduction, JSON, lesions, traces, images,
 // the learner's latch, and one test per bad input.
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -307,6 +309,99 @@ TEST_F(ReplayTest, TraceHasOneRowPerStepAndTheDocumentedHeader)
     EXPECT_EQ(first[22], "");  // the fixed phototaxis layer has no plastic weight
     EXPECT_FALSE(first[24].empty());
     EXPECT_DOUBLE_EQ(std::stod(split(rows[400])[0]), 40.0);
+}
+
+// The shortest text that reads back as `value` (what replay prints, std::to_chars).
+std::string shortest(double value)
+{
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, value).ptr);
+}
+
+// The number after `label` on its line of replay's summary, as printed.
+std::string summaryNumber(const std::string& out, const std::string& label)
+{
+    for (const std::string& line : lines(out))
+        if (line.rfind(label, 0) == 0) {
+            std::istringstream in(line.substr(label.size()));
+            std::string number;
+            in >> number;
+            return number;
+        }
+    return "";
+}
+
+TEST_F(ReplayTest, NumbersArePrintedInTheirShortestExactForm)
+{
+    const std::string file = makeControllerFile("ctrl.json");
+    const double recorded = nlohmann::json::parse(read(file))["fitness"].get<double>();
+    const Result r = replay(quote(file) + " --trace " + quote(path("trace.csv")));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(summaryNumber(r.out, "fitness"), shortest(recorded)) << r.out;
+    EXPECT_EQ(summaryNumber(r.out, "recorded"), shortest(recorded)) << r.out;
+    // Every number of the trace reads back to itself and is no longer than it must be (0.1, not 0.10000000000000001).
+    const std::vector<std::string> rows = lines(read(path("trace.csv")));
+    ASSERT_GT(rows.size(), 2u);
+    EXPECT_EQ(split(rows[1])[0], "0.1");
+    int numbers = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        for (const std::string& cell : split(rows[i])) {
+            if (cell.empty() || !(std::isdigit(static_cast<unsigned char>(cell[0])) || cell[0] == '-')) continue;
+            ASSERT_EQ(shortest(std::stod(cell)), cell) << "row " << i;
+            ++numbers;
+        }
+    EXPECT_GT(numbers, 1000);
+}
+
+TEST_F(ReplayTest, ManyTrialsHeadlineTheMeanWithItsStandardErrorAndTheWorstOf5Mean)
+{
+    const std::string args = "--reference follower --task phototaxis --obstacles 4 --trials 50 --seed 3";
+    const Result text = replay(args);
+    const Result json = replay(args + " --json");
+    ASSERT_EQ(text.status, 0) << text.err;
+    ASSERT_EQ(json.status, 0) << json.err;
+    const nlohmann::json summary = nlohmann::json::parse(json.out);
+    std::vector<double> fitness;
+    for (const nlohmann::json& trial : summary["trials"]) fitness.push_back(trial["fitness"].get<double>());
+    ASSERT_EQ(fitness.size(), 50u);
+    double mean = 0.0, squares = 0.0;
+    for (const double f : fitness) mean += f / 50.0;
+    for (const double f : fitness) squares += (f - mean) * (f - mean);
+    const double standardError = std::sqrt(squares / 49.0 / 50.0);
+    EXPECT_NEAR(summary["standardError"].get<double>(), standardError, 1e-12);
+    EXPECT_GT(standardError, 0.0);
+    // The first number line is the mean with its standard error, then the worst-of-5 mean; the minimum of the 50
+    // trials (the file's aggregation) comes after them, labelled as such.
+    const std::vector<std::string> out = lines(text.out);
+    ASSERT_GE(out.size(), 4u) << text.out;
+    EXPECT_EQ(out[1], "mean         " + shortest(summary["mean"].get<double>()) + " ± " +
+                          shortest(summary["standardError"].get<double>()) + " (standard error)")
+        << text.out;
+    EXPECT_EQ(out[2].rfind("worst-of-5   " + shortest(summary["worstOf5Mean"].get<double>()) + " (the mean over 10 groups", 0), 0u)
+        << text.out;
+    EXPECT_EQ(out[3].rfind("fitness      " + shortest(*std::min_element(fitness.begin(), fitness.end())) +
+                               " (min over the 50 trials", 0),
+              0u)
+        << text.out;
+}
+
+TEST_F(ReplayTest, NamesEveryFileItWrote)
+{
+    const std::string args = "--reference learner --task learning --trials 2 --trace-trial 1 --trace t.csv --render r.svg";
+    const Result text = replay(args);
+    ASSERT_EQ(text.status, 0) << text.err;
+    EXPECT_NE(text.out.find("\ntrace: t.csv (trial 1)\n"), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find("\nrender: r.svg (trial 1)\n"), std::string::npos) << text.out;
+    const Result json = replay(args + " --json");
+    ASSERT_EQ(json.status, 0) << json.err;
+    EXPECT_EQ(nlohmann::json::parse(json.out)["written"], (nlohmann::json{{"trace", "t.csv"}, {"render", "r.svg"}}));
+    EXPECT_TRUE(fs::exists(m_dir / "t.csv"));
+    EXPECT_TRUE(fs::exists(m_dir / "r.svg"));
+    // Nothing written, nothing named.
+    const Result none = replay("--reference learner --task learning --trials 2");
+    EXPECT_EQ(none.out.find("trace:"), std::string::npos) << none.out;
+    EXPECT_EQ(nlohmann::json::parse(replay("--reference learner --task learning --trials 2 --json").out)["written"],
+              nlohmann::json::object());
 }
 
 TEST_F(ReplayTest, LearnerLatchesAfterItsFirstWrongTouch)
