@@ -52,17 +52,17 @@ int report(int argc, const char* const* argv)
     po::options_description flags("analyze report");
     flags.add_options()
         ("help,h", "this text")
-        ("study", po::value<std::string>(&options.study)->required(), "scripts/reproduce.sh's --out folder")
-        ("docs", po::value<std::string>(&options.docs)->required(), "where results.md, results.json, data/, figures/ go")
-        ("plan", po::value<std::string>(&options.plan)->required(), "the study plan (assets/studies/reproduction.json)")
-        ("traces", po::value<std::string>(&options.traces), "folder of replay --trace CSVs of --learner")
-        ("learner", po::value<std::string>(&options.learner), "the traced controller file")
-        ("trials", po::value<int>(&options.trials), "fresh trials per reference controller (default 500)")
-        ("random-genomes", po::value<int>(&options.randomGenomes), "random genomes per chance level (default 20)")
-        ("diagnostic-trials", po::value<int>(&options.diagnosticTrials), "trials of the ideal-learner diagnostic (default 500)")
+        ("study", po::value<std::string>(&options.study)->value_name("DIR")->required(), "scripts/reproduce.sh's --out folder")
+        ("docs", po::value<std::string>(&options.docs)->value_name("DIR")->required(), "where results.md, results.json, data/, figures/ go")
+        ("plan", po::value<std::string>(&options.plan)->value_name("FILE")->required(), "the study plan (assets/studies/reproduction.json)")
+        ("traces", po::value<std::string>(&options.traces)->value_name("DIR"), "folder of replay --trace CSVs of --learner")
+        ("learner", po::value<std::string>(&options.learner)->value_name("FILE"), "the traced controller file")
+        ("trials", po::value<int>(&options.trials)->value_name("N"), "fresh trials per reference controller (default 500)")
+        ("random-genomes", po::value<int>(&options.randomGenomes)->value_name("N"), "random genomes per chance level (default 20)")
+        ("diagnostic-trials", po::value<int>(&options.diagnosticTrials)->value_name("N"), "trials of the ideal-learner diagnostic (default 500)")
         ("seed", cli::seedValue("--seed", &seed), "seed of the reference trials (default: the plan's referenceSeed)")
-        ("threads", po::value<int>(&options.threads), "worker threads (default 1)")
-        ("wall-seconds", po::value<double>(&options.wallSeconds), "the script's elapsed time, recorded as given");
+        ("threads", po::value<int>(&options.threads)->value_name("N"), "worker threads (default 1)")
+        ("wall-seconds", po::value<double>(&options.wallSeconds)->value_name("X"), "the script's elapsed time, recorded as given");
     po::variables_map vm;
     if (analyze::parseFlags(flags, argc, argv, vm, "report")) {
         std::printf("%s", kUsage);
@@ -84,8 +84,8 @@ int studyPlan(int argc, const char* const* argv)
     po::options_description flags("analyze study-plan");
     flags.add_options()
         ("help,h", "this text")
-        ("file", po::value<std::string>(&file)->required(), "the study plan")
-        ("out", po::value<std::string>(&out)->required(), "scripts/reproduce.sh's --out folder")
+        ("file", po::value<std::string>(&file)->value_name("FILE")->required(), "the study plan")
+        ("out", po::value<std::string>(&out)->value_name("DIR")->required(), "scripts/reproduce.sh's --out folder")
         ("tiny", "only the plan's tinyVariants sensitivity variants")
         ("no-sensitivity", "no sensitivity jobs");
     po::positional_options_description positional;
@@ -110,10 +110,10 @@ int stages(int argc, const char* const* argv)
     po::options_description flags("analyze stages");
     flags.add_options()
         ("help,h", "this text")
-        ("dir", po::value<std::string>(&dir)->required(), "a finished evolve output folder")
-        ("trials", po::value<int>(&trials), "fresh trials per run and stage (default 100)")
+        ("dir", po::value<std::string>(&dir)->value_name("DIR")->required(), "a finished evolve output folder")
+        ("trials", po::value<int>(&trials)->value_name("N"), "fresh trials per run and stage (default 100)")
         ("seed", cli::seedValue("--seed", &seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")
-        ("threads", po::value<int>(&threads), "worker threads, one run each (default 1)")
+        ("threads", po::value<int>(&threads)->value_name("N"), "worker threads, one run each (default 1)")
         ("json", "print JSON instead of the tables");
     po::positional_options_description positional;
     positional.add("dir", 1);
@@ -143,9 +143,9 @@ int world(int argc, const char* const* argv)
     po::options_description flags("analyze world");
     flags.add_options()
         ("help,h", "this text")
-        ("world", po::value<std::string>(&name), "world profile NAME (compiled in) or profile FILE (default: the presets' default, calibrated)")
-        ("set", po::value<std::vector<std::string>>(&settings)->composing(), "world.KEY=VALUE over it (repeatable)")
-        ("layouts", po::value<long long>(&layouts), "layouts of the placement stress count (default 100000)")
+        ("world", po::value<std::string>(&name)->value_name("NAME|FILE"), "world profile NAME (compiled in) or profile FILE (default: the presets' default, calibrated)")
+        ("set", po::value<std::vector<std::string>>(&settings)->value_name("world.KEY=VALUE")->composing(), "world.KEY=VALUE over it (repeatable)")
+        ("layouts", po::value<long long>(&layouts)->value_name("N"), "layouts of the placement stress count (default 100000)")
         ("seed", cli::seedValue("--seed", &seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
     po::variables_map vm;
     if (analyze::parseFlags(flags, argc, argv, vm, "world")) {

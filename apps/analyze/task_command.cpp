@@ -42,29 +42,29 @@ int taskCommand(int argc, const char* const* argv)
     po::options_description flags("analyze task");
     flags.add_options()
         ("help,h", "this text")
-        ("experiment", po::value<std::string>(&source.preset), "a compiled-in preset (evolve --list)")
-        ("config", po::value<std::string>(&source.file), "an experiment file (the presets' format)")
-        ("world", po::value<std::string>(&source.world),
+        ("experiment", po::value<std::string>(&source.preset)->value_name("NAME"), "a compiled-in preset (evolve --list)")
+        ("config", po::value<std::string>(&source.file)->value_name("FILE"), "an experiment file (the presets' format)")
+        ("world", po::value<std::string>(&source.world)->value_name("NAME|FILE"),
          "a world profile NAME or FILE that replaces the experiment's world, before any --set")
-        ("set", po::value<std::vector<std::string>>(&source.settings)->composing(),
+        ("set", po::value<std::vector<std::string>>(&source.settings)->value_name("KEY.PATH=VALUE")->composing(),
          "KEY.PATH=VALUE as in evolve, e.g. world.haltSteps=50 (repeatable)")
-        ("evolved", po::value<std::vector<std::string>>(&evolved)->composing(),
+        ("evolved", po::value<std::vector<std::string>>(&evolved)->value_name("FILE")->composing(),
          "a controller file (e.g. run-000/stage-1-best.json): the share of its single mutations that improve it "
          "(repeatable, one per stage)")
         ("json", "print the check as JSON instead of tables")
-        ("write-json", po::value<std::string>(&writeJson), "also write the check as JSON to FILE")
-        ("trials", po::value<int>(&options.trials), "trials per hand-built controller (default 500)")
+        ("write-json", po::value<std::string>(&writeJson)->value_name("FILE"), "also write the check as JSON to FILE")
+        ("trials", po::value<int>(&options.trials)->value_name("N"), "trials per hand-built controller (default 500)")
         ("seed", cli::seedValue("--seed", &options.seed), "seed of every trial and draw (default 2026)")
-        ("threads", po::value<int>(&options.threads), "worker threads (default 1); results do not depend on it")
-        ("random-genomes", po::value<int>(&options.randomGenomes), "chance level: random genomes (default 20)")
-        ("random-genome-trials", po::value<int>(&options.randomGenomeTrials), "trials of each (default 100)")
-        ("evolvability-genomes", po::value<int>(&options.evolvabilityGenomes), "random new layers (default 50)")
-        ("evolvability-trials", po::value<int>(&options.evolvabilityTrials), "trials of each (default 50)")
-        ("layouts", po::value<int>(&options.placementLayouts), "placement check: layouts, each with 25 relocations where robots reach (default 100000)")
-        ("mutants", po::value<int>(&options.mutants), "single mutations of the --evolved layer (default 50)")
-        ("mutant-trials", po::value<int>(&options.mutantTrials), "re-test trials of each mutant (default 100)")
-        ("photo-margin", po::value<double>(&options.photoMargin), "PHOTO: beats = better by more than this (default 0.005)")
-        ("learn-margin", po::value<double>(&options.learnMargin), "LEARN: beats = better by more than this (default 0.1)");
+        ("threads", po::value<int>(&options.threads)->value_name("N"), "worker threads (default 1); results do not depend on it")
+        ("random-genomes", po::value<int>(&options.randomGenomes)->value_name("N"), "chance level: random genomes (default 20)")
+        ("random-genome-trials", po::value<int>(&options.randomGenomeTrials)->value_name("N"), "trials of each (default 100)")
+        ("evolvability-genomes", po::value<int>(&options.evolvabilityGenomes)->value_name("N"), "random new layers (default 50)")
+        ("evolvability-trials", po::value<int>(&options.evolvabilityTrials)->value_name("N"), "trials of each (default 50)")
+        ("layouts", po::value<int>(&options.placementLayouts)->value_name("N"), "placement check: layouts, each with 25 relocations where robots reach (default 100000)")
+        ("mutants", po::value<int>(&options.mutants)->value_name("N"), "single mutations of the --evolved layer (default 50)")
+        ("mutant-trials", po::value<int>(&options.mutantTrials)->value_name("N"), "re-test trials of each mutant (default 100)")
+        ("photo-margin", po::value<double>(&options.photoMargin)->value_name("X"), "PHOTO: beats = better by more than this (default 0.005)")
+        ("learn-margin", po::value<double>(&options.learnMargin)->value_name("X"), "LEARN: beats = better by more than this (default 0.1)");
     po::variables_map vm;
     analyze::parseFlags(flags, argc, argv, vm, "task");
     if (vm.count("help")) {
@@ -106,15 +106,15 @@ int referenceSearchCommand(int argc, const char* const* argv)
     po::options_description flags("analyze reference-search");
     flags.add_options()
         ("help,h", "this text")
-        ("experiment", po::value<std::string>(&source.preset), "a compiled-in preset whose world is used")
-        ("config", po::value<std::string>(&source.file), "an experiment file")
-        ("world", po::value<std::string>(&source.world), "a world profile NAME or FILE that replaces the experiment's world")
-        ("set", po::value<std::vector<std::string>>(&source.settings)->composing(), "KEY.PATH=VALUE (repeatable)")
-        ("obstacles", po::value<int>(&obstacles), "obstacles of the PHOTO task (default 10)")
-        ("trials", po::value<int>(&trials), "trials per candidate (default 100)")
+        ("experiment", po::value<std::string>(&source.preset)->value_name("NAME"), "a compiled-in preset whose world is used")
+        ("config", po::value<std::string>(&source.file)->value_name("FILE"), "an experiment file")
+        ("world", po::value<std::string>(&source.world)->value_name("NAME|FILE"), "a world profile NAME or FILE that replaces the experiment's world")
+        ("set", po::value<std::vector<std::string>>(&source.settings)->value_name("KEY.PATH=VALUE")->composing(), "KEY.PATH=VALUE (repeatable)")
+        ("obstacles", po::value<int>(&obstacles)->value_name("N"), "obstacles of the PHOTO task (default 10)")
+        ("trials", po::value<int>(&trials)->value_name("N"), "trials per candidate (default 100)")
         ("seed", cli::seedValue("--seed", &seed), "seed of the trials (default 777, kept apart from 2026)")
-        ("threads", po::value<int>(&threads), "worker threads (default 1)")
-        ("write-layers", po::value<std::string>(&writeLayers),
+        ("threads", po::value<int>(&threads)->value_name("N"), "worker threads (default 1)")
+        ("write-layers", po::value<std::string>(&writeLayers)->value_name("DIR"),
          "instead of searching, write the reference layers as layer files into DIR (assets/layers/reference-*.json)");
     po::variables_map vm;
     analyze::parseFlags(flags, argc, argv, vm, "reference-search");

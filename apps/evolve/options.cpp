@@ -48,34 +48,34 @@ Options parseOptions(int argc, char** argv)
     visible.add_options()
         ("help,h", "this text")
         ("version", cli::kVersionHelp)
-        ("experiment", po::value<std::string>(&options.experiment), "run a compiled-in preset (see --list)")
-        ("config", po::value<std::string>(&options.config), "run an experiment file (the presets' format)")
+        ("experiment", po::value<std::string>(&options.experiment)->value_name("NAME"), "run a compiled-in preset (see --list)")
+        ("config", po::value<std::string>(&options.config)->value_name("FILE"), "run an experiment file (the presets' format)")
         ("list", "list the presets with their paper section and description")
-        ("runs", po::value<int>(), "independent runs (default: the experiment's)")
+        ("runs", po::value<int>()->value_name("N"), "independent runs (default: the experiment's)")
         ("seed", cli::seedValue("--seed", &seed), "experiment seed; run r uses a seed derived from (seed, r)")
-        ("threads", po::value<int>(&options.threads)->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
+        ("threads", po::value<int>(&options.threads)->value_name("N")->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
          "worker threads (default: all cores; under MPI per rank, default the node's cores shared by its ranks)")
-        ("distribute", po::value<std::string>(&options.distribute)->default_value("auto"),
+        ("distribute", po::value<std::string>(&options.distribute)->value_name("MODE")->default_value("auto"),
          "under mpirun/srun: runs (whole runs per rank), genomes (each generation over all ranks) or auto "
          "(runs if there are at least as many unfinished runs as ranks)")
-        ("generations", po::value<int>(), "generations of every stage")
-        ("population", po::value<int>(), "population size (ga.population)")
-        ("trials", po::value<int>(), "trials per genome and generation (ga.trials)")
-        ("mutation-rate", po::value<double>(), "per-field mutation probability (ga.mutationRate)")
-        ("retest-trials", po::value<int>(), "trials of every stage's re-tests (retests.N.trials)")
-        ("world", po::value<std::string>(&options.world),
+        ("generations", po::value<int>()->value_name("N"), "generations of every stage")
+        ("population", po::value<int>()->value_name("N"), "population size (ga.population)")
+        ("trials", po::value<int>()->value_name("N"), "trials per genome and generation (ga.trials)")
+        ("mutation-rate", po::value<double>()->value_name("P"), "per-field mutation probability (ga.mutationRate)")
+        ("retest-trials", po::value<int>()->value_name("N"), "trials of every stage's re-tests (retests.N.trials)")
+        ("world", po::value<std::string>(&options.world)->value_name("NAME|FILE"),
          "world profile NAME (assets/worlds/NAME.json, compiled in) or profile FILE: replaces the experiment's world "
          "(its profile and overrides); --set world.KEY=VALUE still applies on top")
-        ("set", po::value<std::vector<std::string>>(&options.settings)->composing(),
+        ("set", po::value<std::vector<std::string>>(&options.settings)->value_name("KEY.PATH=VALUE")->composing(),
          "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")
-        ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->multitoken(),
+        ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->value_name("FILE...")->multitoken(),
          "layer files (layer-<name>.json) that replace and freeze the layers of those names in the first stage")
-        ("out", po::value<std::string>(&options.out), "output folder (default: results/<experiment>-<UTC time>)")
-        ("resume", po::value<std::string>(&options.resume), "continue the job in DIR from its checkpoints")
-        ("fork-from", po::value<std::string>(&options.forkFrom),
+        ("out", po::value<std::string>(&options.out)->value_name("DIR"), "output folder (default: results/<experiment>-<UTC time>)")
+        ("resume", po::value<std::string>(&options.resume)->value_name("DIR"), "continue the job in DIR from its checkpoints")
+        ("fork-from", po::value<std::string>(&options.forkFrom)->value_name("DIR"),
          "start each run from the finished job DIR's run after the stages both experiments share (bit for bit what "
          "a run from scratch gives, without recomputing them)")
-        ("fork-stages", po::value<int>(), "with --fork-from: take over this many stages (default: all shared but the last)")
+        ("fork-stages", po::value<int>()->value_name("N"), "with --fork-from: take over this many stages (default: all shared but the last)")
         ("force", "overwrite an existing output folder")
         ("dry-run", "print the resolved configuration as JSON and exit")
         ("quiet", "print only errors and the final summary")
@@ -83,14 +83,14 @@ Options parseOptions(int argc, char** argv)
         ("check", "first run the task check of `analyze task` on the resolved experiment (seed 2026), print it and the "
                   "criteria, then run the job whatever it found")
         ("check-only", "run the task check, print it and exit: 0 if every applicable criterion passes, 1 if not")
-        ("check-trials", po::value<int>(&options.checkTrials)->default_value(500),
+        ("check-trials", po::value<int>(&options.checkTrials)->value_name("N")->default_value(500),
          "trials per hand-built controller of --check / --check-only (below 500 the placement check shrinks with them)")
         ("no-report", "do not write report.html (the HTML report) at the end");
     po::options_description hidden;
     std::string kill;
-    hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations),
+    hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations)->value_name("N"),
                          "test hook: stop as if killed after N generations")
-        ("kill-rank-after-batches", po::value<std::string>(&kill),
+        ("kill-rank-after-batches", po::value<std::string>(&kill)->value_name("RANK:N"),
          "test hook under MPI: RANK:N, rank RANK (> 0) kills itself after receiving N batches");
     po::options_description all;
     all.add(visible).add(hidden);

@@ -37,14 +37,14 @@ int run(int argc, const char* const* argv)
     flags.add_options()
         ("help,h", "this text")
         ("version", cli::kVersionHelp)
-        ("out,o", po::value<std::string>(&out), "the HTML file to write")
-        ("trials", po::value<int>(&options.trialsPerRun), "replays per run: the final best on its first N trials (default 2)")
-        ("controller", po::value<std::vector<std::string>>(&options.controllers), "also replay this controller file (repeatable)")
-        ("reference", po::value<std::vector<std::string>>(&options.references),
+        ("out,o", po::value<std::string>(&out)->value_name("FILE"), "the HTML file to write")
+        ("trials", po::value<int>(&options.trialsPerRun)->value_name("N"), "replays per run: the final best on its first N trials (default 2)")
+        ("controller", po::value<std::vector<std::string>>(&options.controllers)->value_name("FILE"), "also replay this controller file (repeatable)")
+        ("reference", po::value<std::vector<std::string>>(&options.references)->value_name("NAME"),
          "also replay this reference controller on fresh learning trials (repeatable; e.g. learner)")
-        ("reference-trials", po::value<int>(&options.referenceTrials), "trials per reference for the chance and ceiling lines (default 20; 0: none)")
-        ("threads", po::value<int>(&options.threads), "threads for the reference scores (default: all cores)")
-        ("dir", po::value<std::vector<std::string>>(&dirs), "output folders");
+        ("reference-trials", po::value<int>(&options.referenceTrials)->value_name("N"), "trials per reference for the chance and ceiling lines (default 20; 0: none)")
+        ("threads", po::value<int>(&options.threads)->value_name("N"), "threads for the reference scores (default: all cores)")
+        ("dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR"), "output folders");
     po::positional_options_description positional;
     positional.add("dir", -1);
     po::variables_map vm;

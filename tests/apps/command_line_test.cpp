@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/command_line.h"
 #include "common/error.h"
@@ -159,5 +162,83 @@ TEST_P(FullStandardOutput, IsAnErrorWithOneLineNotASuccess)
 
 INSTANTIATE_TEST_SUITE_P(EveryApp, FullStandardOutput,
                          ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
+
+// Every help text a user can ask for: each app's, and each analyze subcommand's.
+std::vector<std::pair<std::string, std::string>> helpCommands()
+{
+    std::vector<std::pair<std::string, std::string>> commands{
+        {"evolve", std::string(EVOLVE_BIN) + " --help"}, {"replay", std::string(REPLAY_BIN) + " --help"},
+        {"report", std::string(REPORT_BIN) + " --help"}, {"plot", std::string(PLOT_BIN) + " --help"},
+        {"bench", std::string(BENCH_BIN) + " --help"},   {"analyze", std::string(ANALYZE_BIN) + " --help"}};
+    // `complete` and `best-learner` take only a folder (analyze --help describes them).
+    for (const char* sub : {"study-plan", "report", "task", "stages", "world", "reference-search"})
+        commands.emplace_back(std::string("analyze ") + sub, std::string(ANALYZE_BIN) + " " + sub + " --help");
+    return commands;
+}
+
+// The flags a help text names (`--name`), in order of first mention.
+std::vector<std::string> flagsIn(const std::string& text)
+{
+    std::vector<std::string> flags;
+    for (std::size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at + 2)) {
+        if (at > 0 && (std::isalnum(static_cast<unsigned char>(text[at - 1])) || text[at - 1] == '-')) continue;
+        std::size_t end = at + 2;
+        while (end < text.size() && (std::islower(static_cast<unsigned char>(text[end])) ||
+                                     std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '-'))
+            ++end;
+        const std::string flag = text.substr(at, end - at);
+        if (flag.size() > 2 && std::find(flags.begin(), flags.end(), flag) == flags.end()) flags.push_back(flag);
+    }
+    return flags;
+}
+
+TEST(Help, EveryValueHasAPlaceholderThatSaysWhatItIsNotArg)
+{
+    const fs::path dir = scratch("help-placeholders");
+    for (const auto& [name, command] : helpCommands()) {
+        const Result r = testing_support::runShell(dir, command);
+        ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+        ASSERT_FALSE(r.out.empty()) << name;
+        // Boost.Program_options writes `--flag arg` for a value without a value_name.
+        for (const char* bad : {" arg ", " arg\n", " arg)", "[=arg"})
+            EXPECT_EQ(r.out.find(bad), std::string::npos) << name << " --help says '" << bad << "':\n" << r.out;
+    }
+}
+
+TEST(Help, EveryFlagOfEveryAppIsInTheReadme)
+{
+    const std::string readme = testing_support::slurp(fs::path(LE_SOURCE_DIR) / "README.md");
+    ASSERT_FALSE(readme.empty());
+    const fs::path dir = scratch("help-readme");
+    int flags = 0;
+    for (const auto& [name, command] : helpCommands()) {
+        const Result r = testing_support::runShell(dir, command);
+        ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+        for (const std::string& flag : flagsIn(r.out)) {
+            ++flags;
+            bool found = false;
+            for (std::size_t at = readme.find(flag); at != std::string::npos && !found; at = readme.find(flag, at + 1)) {
+                const char next = at + flag.size() < readme.size() ? readme[at + flag.size()] : ' ';
+                found = !(std::islower(static_cast<unsigned char>(next)) || std::isdigit(static_cast<unsigned char>(next)) || next == '-');
+            }
+            EXPECT_TRUE(found) << name << ": " << flag << " is in its --help but not in README.md";
+        }
+    }
+    EXPECT_GT(flags, 60);
+}
+
+// A table with a blank line in it is two tables to Markdown, and the second, without a header, is not drawn.
+TEST(Readme, EveryTableIsInOnePiece)
+{
+    std::vector<std::string> rows = testing_support::lines(testing_support::slurp(fs::path(LE_SOURCE_DIR) / "README.md"));
+    ASSERT_GT(rows.size(), 100u);
+    for (std::size_t i = 2; i < rows.size(); ++i) {
+        if (!rows[i - 1].empty() || rows[i].rfind("|", 0) != 0 || rows[i - 2].rfind("|", 0) != 0) continue;
+        // A new table starts with its header and the |---| line under it.
+        const bool header = i + 1 < rows.size() && rows[i + 1].rfind("|---", 0) == 0;
+        EXPECT_TRUE(header) << "README.md line " << i + 1 << ": a table row after a blank line that splits its table: "
+                            << rows[i];
+    }
+}
 
 } // namespace

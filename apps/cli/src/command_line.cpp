@@ -39,7 +39,7 @@ std::uint64_t parseSeed(const std::string& flag, const std::string& text)
 
 po::typed_value<std::string>* seedValue(const std::string& flag, std::uint64_t* target)
 {
-    return po::value<std::string>()->notifier([flag, target](const std::string& text) { *target = parseSeed(flag, text); });
+    return po::value<std::string>()->value_name("S")->notifier([flag, target](const std::string& text) { *target = parseSeed(flag, text); });
 }
 
 int withStandardOutputChecked(const char* app, int status)
