@@ -146,6 +146,47 @@ void endStage(const ExperimentConfig& experiment, const ControllerLayout& layout
     if (!carry) state.population.clear();
 }
 
+// Breeding can change nothing in a stage whose every layer is frozen, with no connection layers to grow, that starts
+// from clones (evolve --base-layers covering the stage's controller): its generations would evaluate N copies
+// of one genome again and again. Such a stage is skipped (README, `--base-layers`).
+bool nothingToEvolve(const StageConfig& stage, const ControllerLayout& layout, const std::vector<ControllerGenome>& population)
+{
+    if (stage.connectionLayers || population.empty()) return false;
+    for (const bool isMutable : stageMutableLayers(stage, layout))
+        if (isMutable) return false;
+    return std::all_of(population.begin(), population.end(), [&](const ControllerGenome& g) { return g == population.front(); });
+}
+
+// Ends such a stage after 0 generations: its result is the genome, scored once on generation 0's trials (what every
+// clone would have scored there); its re-tests run as usual. No generations.csv row: no generation ran.
+void skipStage(const ExperimentConfig& experiment, const ControllerLayout& layout, RunState& state, Evaluator& evaluator,
+               Reporter& reporter)
+{
+    const StageConfig& stage = stageOf(experiment, state.stage);
+    std::vector<ControllerGenome> genomes{state.population.front()};
+    EvaluationBatch batch;
+    batch.layout = &layout;
+    batch.genomes = &genomes;
+    batch.plasticity = experiment.plasticity;
+    batch.context = stageContext(experiment, stage.task);
+    batch.aggregation = experiment.ga.aggregation;
+    for (int t = 0; t < experiment.ga.trials; ++t)
+        batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, 0, t));
+    std::vector<Evaluation> evaluations;
+    evaluator.evaluate(batch, evaluations);
+    state.evaluations += static_cast<std::int64_t>(batch.trialSeeds.size());
+    StageResult result;
+    result.stage = state.stage;
+    result.best = genomes.front();
+    result.bestFitness = evaluations.front().fitness;
+    result.finalMean = evaluations.front().fitness;
+    result.bestTrials = evaluations.front().trials;
+    result.bestTrialSeeds = batch.trialSeeds;
+    result.generations = 0;
+    state.current = result;
+    endStage(experiment, layout, state, evaluator, reporter);
+}
+
 } // namespace
 
 void ReporterList::onGenerationStart(const RunState& state)
@@ -185,6 +226,10 @@ bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& eva
     // A population already present at generation 0 was carried over by endStage (inherit: population) or
     // set by the caller (a run started from ready-evolved layers); otherwise the stage draws its own.
     if (state.generation == 0 && state.population.empty()) state.population = initialPopulation(experiment, state);
+    if (state.generation == 0 && nothingToEvolve(stage, layout, state.population)) {
+        skipStage(experiment, layout, state, evaluator, reporter);
+        return true;
+    }
     reporter.onGenerationStart(state);
 
     EvaluationBatch batch;

@@ -214,6 +214,39 @@ TEST(EvolveCli, BaseLayersReplaceAndFreezeTheFirstStagesLayer)
     EXPECT_EQ(readJson(dir / "child" / "run-000" / "layer-phototaxis.json")["synapses"], donor["synapses"]);
 }
 
+TEST(EvolveCli, BaseLayersThatFreezeAWholeStageSkipIt)
+{
+    // The first stage's controller is L1 alone: with L1 given, every genome is the same and nothing is mutable,
+    // so the stage is skipped (README, --base-layers) instead of evaluating clones for its generations.
+    const fs::path dir = scratch("base-layers-skip");
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --out donor --quiet").status, 0);
+    const fs::path layer = dir / "donor" / "run-000" / "layer-phototaxis.json";
+    const Result r = run(dir, kEvolve + kTiny + " --runs 1 --out child --seed 99 --base-layers " + layer.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("run 0 stage 0 'phototaxis' done after 0 generations"), std::string::npos) << r.err;
+    std::vector<int> rowsPerStage(3, 0);
+    const std::vector<std::string> rows = lines(slurp(dir / "child" / "run-000" / "generations.csv"));
+    for (std::size_t i = 1; i < rows.size(); ++i) ++rowsPerStage.at(static_cast<std::size_t>(std::stoi(rows[i].substr(rows[i].find(',') + 1))));
+    EXPECT_EQ(rowsPerStage, (std::vector<int>{0, 2, 2}));
+    // The stage's result is the given layer, scored and re-tested as usual.
+    const nlohmann::json donor = readJson(layer);
+    const nlohmann::json stage0 = readJson(dir / "child" / "run-000" / "stage-0-best.json");
+    EXPECT_EQ(stage0["genome"]["layers"][0]["synapses"], donor["synapses"]);
+    EXPECT_EQ(stage0["trials"].size(), 2u);
+    const nlohmann::json summary = readJson(dir / "child" / "summary.json");
+    EXPECT_NE(summary.dump().find("\"generations\":0"), std::string::npos) << summary.dump().substr(0, 400);
+    // The later stages ran their generations over it, and the final controller carries it unchanged.
+    EXPECT_EQ(readJson(dir / "child" / "run-000" / "layer-phototaxis.json")["synapses"], donor["synapses"]);
+    EXPECT_TRUE(fs::exists(dir / "child" / "run-000" / "stage-2-best.json"));
+    // A resume of the finished job changes nothing; the same job again gives the same files.
+    const Result again = run(dir, kEvolve + kTiny + " --runs 1 --out child2 --seed 99 --base-layers " + layer.string());
+    ASSERT_EQ(again.status, 0) << again.err;
+    for (const char* file : {"run-000/stage-0-best.json", "run-000/best.json", "summary.csv", "run-000/checkpoint.json"})
+        EXPECT_EQ(slurp(dir / "child" / file), slurp(dir / "child2" / file)) << file;
+    EXPECT_EQ(withoutSeconds(dir / "child" / "run-000" / "generations.csv"),
+              withoutSeconds(dir / "child2" / "run-000" / "generations.csv"));
+}
+
 TEST(EvolveCli, PlotDrawsTheFiguresAndSaysSoWhenGnuplotIsMissing)
 {
     const fs::path dir = scratch("plot");

@@ -219,6 +219,44 @@ TEST(Run, MergingStartsFromClonesWithEmptyConnectionLayers)
     }
 }
 
+// A first stage whose every layer is frozen, started from clones (what evolve --base-layers does with L1): nothing
+// can change in it, so it ends after 0 generations with the genome as its result; the later stages end exactly where
+// they end after the stage's generations had run (every clone is the best of every generation: its best is the
+// genome either way, and the later stages' seeds do not depend on it).
+TEST(Run, AStageWithNothingToEvolveIsSkippedAndTheLaterStagesEndAsIfItHadRun)
+{
+    ExperimentConfig experiment = tinyLayered(3);
+    experiment.stages[0].frozen = {controller::kPhototaxisLayer};
+    experiment.stages[0].retests.push_back({"photo", experiment.stages[0].task, 5, {}});
+    auto evaluator = makeSerialEvaluator();
+    RunState skipped = startRun(experiment, 0);
+    const controller::ControllerGenome given = initialPopulation(experiment, skipped).front();
+    skipped.population.assign(static_cast<std::size_t>(experiment.ga.population), given);
+    Recorder recorder;
+    finishRun(experiment, skipped, *evaluator, recorder);
+    ASSERT_EQ(skipped.finished.size(), 3u);
+    const StageResult& first = skipped.finished[0];
+    EXPECT_EQ(first.generations, 0);
+    EXPECT_EQ(first.best, given);
+    EXPECT_EQ(first.bestTrials.size(), 3u);
+    ASSERT_EQ(first.retests.size(), 1u);
+    EXPECT_EQ(first.retests[0].trials, 5);
+    EXPECT_EQ(skipped.completedGenerations, 6);
+    for (const GenerationStats& row : recorder.rows) EXPECT_NE(row.stage, 0);
+
+    // The expected run: stage 0 over with the genome as its best, from stage 1 on as usual.
+    RunState expected = startRun(experiment, 0);
+    StageResult done = first;
+    expected.finished.push_back(done);
+    expected.stage = 1;
+    finishRun(experiment, expected, *evaluator, recorder);
+    for (std::size_t s = 1; s < 3; ++s) {
+        EXPECT_EQ(skipped.finished[s].best, expected.finished[s].best) << s;
+        EXPECT_EQ(skipped.finished[s].bestFitness, expected.finished[s].bestFitness) << s;
+        EXPECT_EQ(skipped.finished[s].generations, 3) << s;
+    }
+}
+
 TEST(ExperimentValidate, ErrorsNameTheStageAndField)
 {
     ExperimentConfig experiment = tinyLayered();

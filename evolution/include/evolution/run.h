@@ -107,7 +107,10 @@ RunState startRun(const ExperimentConfig& experiment, int run);
 std::vector<controller::ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const RunState& state);
 
 /// Advances `state` by one generation (starting the stage, evaluating, recording, breeding, ending the
-/// stage when its generations or stop rule are reached). Returns false when the run is already done.
+/// stage when its generations or stop rule are reached). A stage that starts from clones with every layer frozen
+/// and no connection layers (evolve --base-layers) cannot change: it ends at once after 0 generations, its
+/// result the genome scored on generation 0's trials, with its re-tests and no onGenerationStart/End.
+/// Returns false when the run is already done.
 bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter);
 
 /// Runs to the end from `state` (fresh or resumed).
