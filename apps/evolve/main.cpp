@@ -100,7 +100,7 @@ int runHere(const evolve::Options& options)
     }
     handleStopSignals();  // from the first write on (the check before writes nothing)
     std::optional<evolve::PreparedJob> job = evolve::prepareJob(options, options.threads, 1);
-    if (!job) return 0;
+    if (!job) return g_stopSignal.load() == 0 ? 0 : 128 + g_stopSignal.load();  // --dry-run
     std::vector<evolution::RunState>& states = job->states;
     evolve::ConsoleProgress progress(job->experiment, states, evolve::progressMode(options), stderr);
     storage::JobOptions run;
