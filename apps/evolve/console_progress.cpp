@@ -184,6 +184,11 @@ void ConsoleProgress::finish()
     std::lock_guard<std::mutex> lock(m_mutex);
     clearBlock();
     m_active.clear();
+    // A stage that ended with no generation after it (the last stage skipped: nothing to evolve) still has its line.
+    for (const auto& [run, text] : m_pendingStageLines)
+        if (m_mode != ProgressMode::Quiet) std::fprintf(m_out, "%s\n", text.c_str());
+    m_pendingStageLines.clear();
+    std::fflush(m_out);
 }
 
 int ConsoleProgress::nonFiniteCount() const

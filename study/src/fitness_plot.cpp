@@ -114,6 +114,12 @@ PlotResult plotFitness(const std::string& dir)
 
     std::map<int, StageSeries> stages;
     for (const std::string& path : csvFiles) readGenerations(path, stages);
+    if (stages.empty()) {
+        // Every stage skipped (evolve --base-layers left nothing to evolve): a figure without a curve says nothing.
+        PlotResult none;
+        none.message = "figures: none (no generation was run: every stage was skipped)";
+        return none;
+    }
     std::string title = fs::path(dir).filename().string();
     try {
         const Manifest manifest = loadManifest(dir);

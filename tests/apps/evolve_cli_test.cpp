@@ -247,6 +247,25 @@ TEST(EvolveCli, BaseLayersThatFreezeAWholeStageSkipIt)
               withoutSeconds(dir / "child2" / "run-000" / "generations.csv"));
 }
 
+TEST(EvolveCli, AJobWhoseEveryStageIsSkippedIsAFinishedJobLikeAnyOther)
+{
+    const std::string mono = " --experiment monolithic-phototaxis --runs 1 --generations 2 --population 6 --trials 2"
+                             " --set stages.0.task.steps=40 --set stages.0.retests.0.trials=5 --no-report";
+    const fs::path dir = scratch("base-layers-skip-all");
+    ASSERT_EQ(run(dir, kEvolve + mono + " --no-plot --quiet --out donor").status, 0);
+    const Result r = run(dir, kEvolve + mono + " --out job --base-layers donor/run-000/layer-mono.json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("run 0 stage 0 'photo-free' done after 0 generations"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("figures: none (no generation was run: every stage was skipped)"), std::string::npos) << r.out;
+    // A header and no row; a checkpoint, so --resume sees a finished run.
+    EXPECT_EQ(lines(slurp(dir / "job" / "run-000" / "generations.csv")).size(), 1u);
+    ASSERT_TRUE(fs::exists(dir / "job" / "run-000" / "checkpoint.json"));
+    const std::string best = slurp(dir / "job" / "run-000" / "best.json");
+    const Result resumed = run(dir, kEvolve + " --resume job --no-plot --no-report");
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_EQ(slurp(dir / "job" / "run-000" / "best.json"), best);
+}
+
 TEST(EvolveCli, PlotDrawsTheFiguresAndSaysSoWhenGnuplotIsMissing)
 {
     const fs::path dir = scratch("plot");
