@@ -29,11 +29,12 @@ namespace {
 // What the workers share: the stop hook's counter, the first error, and the stop flag it raises.
 class JobControl {
 public:
-    explicit JobControl(int stopAfter) : m_stopAfter(stopAfter) {}
+    JobControl(int stopAfter, const std::atomic<int>* stopRequest) : m_stopAfter(stopAfter), m_stopRequest(stopRequest) {}
 
     /// Claims one generation; false once the job must stop.
     bool claimGeneration()
     {
+        if (m_stopRequest && m_stopRequest->load() != 0) m_stopped = true;
         if (m_stopped.load()) return false;
         if (m_stopAfter > 0 && m_claimed.fetch_add(1) >= m_stopAfter) {
             m_stopped = true;
@@ -54,10 +55,11 @@ public:
         if (m_error) std::rethrow_exception(m_error);
     }
 
-    bool stopped() const { return m_stopped.load(); }
+    bool stopped() const { return m_stopped.load() || (m_stopRequest && m_stopRequest->load() != 0); }
 
 private:
     int m_stopAfter = 0;
+    const std::atomic<int>* m_stopRequest = nullptr;
     std::atomic<int> m_claimed{0};
     std::atomic<bool> m_stopped{false};
     std::mutex m_mutex;
@@ -80,6 +82,12 @@ void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& 
     reporters.add(&checkpoint);  // last of the files: a checkpoint never runs ahead of what it describes
     if (options.progress) reporters.add(options.progress);
     while (!state.done(recorded) && control.claimGeneration()) stepRun(recorded, state, evaluator, reporters);
+    // A run whose every stage was skipped (nothing to evolve, see stepRun) saw no generation, so no reporter wrote
+    // its generations.csv (a header alone) or its checkpoint: written here, it is a finished run like any other.
+    if (state.done(recorded) && state.completedGenerations == 0) {
+        csv.open(state);
+        saveCheckpoint(checkpointPath(runDir), state, recorded);
+    }
 }
 
 } // namespace
@@ -234,7 +242,7 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
     for (RunState& state : states)
         if (!state.done(recorded)) pending.push_back(&state);
     const int threads = std::max(1, options.threads);
-    JobControl control(options.stopAfterGenerations);
+    JobControl control(options.stopAfterGenerations, options.stopRequest);
 
     if (options.evaluator) {
         for (RunState* state : pending) {
