@@ -15,6 +15,7 @@ packages=(
   clang                   # scripts/fuzz.sh: the libFuzzer targets (the `fuzz` preset)
   libclang-rt-14-dev      # scripts/fuzz.sh: libclang_rt.fuzzer and the sanitizer runtimes for clang 14
   libopenmpi-dev openmpi-bin  # mpirun evolve (cluster/, CMake option LE_WITH_MPI)
+  slurm-wlm munge         # the Slurm test (ctest -L slurm): slurmctld, slurmd, sbatch/srun, the PMIx plugin; munged
   chromium                # the report page's browser test (headless, from file://; tests/report)
 )
 missing=()

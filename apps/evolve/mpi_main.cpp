@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <thread>
 
@@ -29,9 +30,11 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
             return 0;
         }
         std::vector<evolution::RunState>& states = job->states;
+        // Under Slurm (scancel, --time, a lost node) the way back is srun or the batch script, not mpirun.
+        const std::string launcher = std::getenv("SLURM_JOB_ID") != nullptr ? "srun --mpi=pmix" : "mpirun";
         cluster::sayOnTermination("\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
                                   "evolve: every run's checkpoint is its last finished generation: continue with\n"
-                                  "evolve:   mpirun ... evolve --resume " + job->dir + "\n");
+                                  "evolve:   " + launcher + " ... evolve --resume " + job->dir + "\n");
         const std::vector<int> own = coordinator.plan(job->experiment, job->dir, states);
         std::vector<evolution::RunState> shown;  // the progress block shows the runs rank 0 takes part in
         for (int i : own) shown.push_back(states[static_cast<std::size_t>(i)]);
