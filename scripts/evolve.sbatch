@@ -13,6 +13,6 @@
 set -euo pipefail
 evolve="${LE_EVOLVE:-/shared/le/build/release/apps/evolve/evolve}"
 if [ $# -eq 0 ]; then set -- --experiment layered --runs 10 --out "/shared/results/layered-$SLURM_JOB_ID"; fi
-# srun does not inherit sbatch's --cpus-per-task (Slurm 22.05 on): ask again, or each task gets one CPU.
+# srun does not inherit sbatch's --cpus-per-task (from Slurm 22.05 on, man srun): ask for it again.
 exec srun --kill-on-bad-exit=1 --mpi=pmix --cpus-per-task="$SLURM_CPUS_PER_TASK" \
     "$evolve" "$@" --threads "$SLURM_CPUS_PER_TASK"

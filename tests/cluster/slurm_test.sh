@@ -39,7 +39,7 @@ skip() {
   echo "SKIPPED: slurm cannot start here: $*"
   exit 77
 }
-for tool in munged mungekey slurmctld slurmd sbatch srun scancel squeue sinfo; do
+for tool in munged mungekey munge unmunge slurmctld slurmd sbatch srun scancel scontrol sinfo; do
   command -v "$tool" >/dev/null || skip "$tool not found (scripts/install-deps.sh installs slurm-wlm and munge)"
 done
 
@@ -114,6 +114,8 @@ SlurmdParameters=config_overrides
 MpiDefault=none
 ReturnToService=2
 KillWait=5
+# Job ids of their own: the PMIx plugin names folders in /tmp after them, as a concurrent run of this test would.
+FirstJobId=$(((ctld_port - 19999) * 1000))
 NodeName=le-node NodeHostname=$(hostname) NodeAddr=127.0.0.1 CPUs=4 RealMemory=1000 State=UNKNOWN
 PartitionName=le Nodes=le-node Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -122,15 +124,15 @@ pids+=($!)
 slurmd -D -N le-node -f "$SLURM_CONF" >"$state/slurmd.out" 2>&1 &
 pids+=($!)
 node=""
-for _ in $(seq 100); do
+for _ in $(seq 150); do
   node="$(sinfo -h -n le-node -o %T 2>/dev/null || true)"
   [ "$node" = idle ] && break
   for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null || skip "a daemon exited: $(tail -q -n 3 "$state"/slurm*.out | tr '\n' ' ')"; done
   sleep 0.2
 done
-[ "$node" = idle ] || skip "the node is not idle after 20 s (state '${node:-none}'): $(tail -2 "$state/slurmd.log" | tr '\n' ' ')"
+[ "$node" = idle ] || skip "the node is not idle after 30 s (state '${node:-none}'): $(tail -2 "$state/slurmd.log" | tr '\n' ' ')"
 say "slurm up: slurmctld port $ctld_port, slurmd port $slurmd_port, node le-node idle"
-srun --mpi=list 2>&1 | grep -q pmix || fail "srun --mpi=list shows no pmix plugin (Debian: slurm-wlm-basic-plugins)"
+[[ "$(srun --mpi=list 2>&1)" == *pmix* ]] || fail "srun --mpi=list shows no pmix plugin (Debian: slurm-wlm-basic-plugins)"
 
 rm -rf "$scratch"; mkdir -p "$scratch"; cd "$scratch"
 
