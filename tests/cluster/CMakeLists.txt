@@ -3,7 +3,7 @@ le_add_test_suite(cluster_tests LABEL fast SOURCES wire_test.cpp partition_test.
 
 # The README's Slurm commands on a one-node Slurm the test starts itself (munged, slurmctld, slurmd on private
 # ports, no cgroups): scripts/evolve.sbatch under sbatch, srun -n 2 --mpi=pmix, scancel and --resume, each
-# against evolve --threads 1. About 30-60 s; exit 77 (skipped, with the reason) where Slurm cannot start.
+# against evolve --threads 1. About 20 s; exit 77 (skipped, with the reason) where Slurm cannot start.
 add_test(NAME Slurm.ReadmeCommandsGiveTheOneThreadFiles
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:evolve> ${CMAKE_CURRENT_BINARY_DIR}/scratch/slurm)
 set_tests_properties(Slurm.ReadmeCommandsGiveTheOneThreadFiles PROPERTIES LABELS slurm TIMEOUT 240 SKIP_RETURN_CODE 77)

@@ -50,17 +50,26 @@ export OMPI_MCA_btl_vader_single_copy_mechanism=none
 
 # The daemons' files under /tmp (socket paths must stay short); munged checks that its socket's folders are
 # not writable by others and its key folder private.
-state="$(mktemp -d /tmp/le-slurm.XXXXXX)"
-chmod 755 "$state"
-pids=()
+daemons="$(mktemp -d /tmp/le-slurm.XXXXXX)"
+readonly daemons
+chmod 755 "$daemons"
+pids=()       # munged, slurmctld, slurmd
+ref_long=""   # the background reference job
 cleanup() {
   local status=$?
+  set +e  # every step of the clean-up runs, whatever fails
+  # A failure mid-job: end this cluster's jobs (SLURM_CONF: ours only) and the reference before the daemons.
+  if [ "$status" -ne 0 ] && [ -n "${SLURM_CONF:-}" ]; then
+    scancel --user="$(id -un)" 2>/dev/null || true
+    for _ in $(seq 50); do [ -z "$(squeue -h 2>/dev/null)" ] && break; sleep 0.2; done
+  fi
+  if [ -n "$ref_long" ]; then kill "$ref_long" 2>/dev/null || true; fi
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill "${pids[i]}" 2>/dev/null || true; done
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
   if [ "$status" -ne 0 ] && [ "$status" -ne 77 ]; then
-    for log in "$state"/*.log; do [ -s "$log" ] && { echo "--- $log (last lines)"; tail -15 "$log"; }; done >&2
+    for log in "$daemons"/*.log; do [ -s "$log" ] && { echo "--- $log (last lines)"; tail -15 "$log"; }; done >&2
   fi
-  rm -rf "$state"
+  if [[ "$daemons" == /tmp/le-slurm.* ]]; then rm -rf "$daemons"; fi
   exit "$status"
 }
 trap cleanup EXIT
@@ -74,19 +83,19 @@ free_port() {
 ctld_port="$(free_port $((20000 + ($$ % 4000) * 2)))"
 slurmd_port="$(free_port $((ctld_port + 1)))"
 
-mkdir -m 700 "$state/munge-key"
-mkdir -m 755 "$state/munge" "$state/spool" "$state/ctld"
-mungekey --create --keyfile="$state/munge-key/munge.key" 2>"$state/mungekey.log" || skip "mungekey failed: $(cat "$state/mungekey.log")"
-munged --foreground --key-file="$state/munge-key/munge.key" --socket="$state/munge/socket" \
-  --pid-file="$state/munge/munged.pid" --log-file="$state/munged.log" --seed-file="$state/munge/seed" \
-  >>"$state/munged.log" 2>&1 &
+mkdir -m 700 "$daemons/munge-key"
+mkdir -m 755 "$daemons/munge" "$daemons/spool" "$daemons/ctld"
+mungekey --create --keyfile="$daemons/munge-key/munge.key" 2>"$daemons/mungekey.log" || skip "mungekey failed: $(cat "$daemons/mungekey.log")"
+munged --foreground --key-file="$daemons/munge-key/munge.key" --socket="$daemons/munge/socket" \
+  --pid-file="$daemons/munge/munged.pid" --log-file="$daemons/munged.log" --seed-file="$daemons/munge/seed" \
+  >>"$daemons/munged.log" 2>&1 &
 pids+=($!)
-for _ in $(seq 50); do [ -S "$state/munge/socket" ] && break; sleep 0.1; done
-munge --socket="$state/munge/socket" --no-input 2>/dev/null | unmunge --socket="$state/munge/socket" >/dev/null 2>&1 ||
-  skip "munged does not start or does not answer: $(tail -1 "$state/munged.log" 2>/dev/null)"
+for _ in $(seq 50); do [ -S "$daemons/munge/socket" ] && break; sleep 0.1; done
+munge --socket="$daemons/munge/socket" --no-input 2>/dev/null | unmunge --socket="$daemons/munge/socket" >/dev/null 2>&1 ||
+  skip "munged does not start or does not answer: $(tail -1 "$daemons/munged.log" 2>/dev/null)"
 
 user="$(id -un)"
-export SLURM_CONF="$state/slurm.conf"
+export SLURM_CONF="$daemons/slurm.conf"
 # One node of 4 CPUs (config_overrides: whatever the machine has), tracked by /proc, no cgroups, no accounting.
 cat >"$SLURM_CONF" <<EOF
 ClusterName=le-test
@@ -97,13 +106,13 @@ SlurmUser=$user
 SlurmdUser=$user
 AuthType=auth/munge
 CredType=cred/munge
-AuthInfo=socket=$state/munge/socket
-StateSaveLocation=$state/ctld
-SlurmdSpoolDir=$state/spool
-SlurmctldPidFile=$state/slurmctld.pid
-SlurmdPidFile=$state/slurmd.pid
-SlurmctldLogFile=$state/slurmctld.log
-SlurmdLogFile=$state/slurmd.log
+AuthInfo=socket=$daemons/munge/socket
+StateSaveLocation=$daemons/ctld
+SlurmdSpoolDir=$daemons/spool
+SlurmctldPidFile=$daemons/slurmctld.pid
+SlurmdPidFile=$daemons/slurmd.pid
+SlurmctldLogFile=$daemons/slurmctld.log
+SlurmdLogFile=$daemons/slurmd.log
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
@@ -119,18 +128,18 @@ FirstJobId=$(((ctld_port - 19999) * 1000))
 NodeName=le-node NodeHostname=$(hostname) NodeAddr=127.0.0.1 CPUs=4 RealMemory=1000 State=UNKNOWN
 PartitionName=le Nodes=le-node Default=YES MaxTime=INFINITE State=UP
 EOF
-slurmctld -D -f "$SLURM_CONF" >"$state/slurmctld.out" 2>&1 &  # -D: logs to stderr too
+slurmctld -D -f "$SLURM_CONF" >"$daemons/slurmctld.out" 2>&1 &  # -D: logs to stderr too
 pids+=($!)
-slurmd -D -N le-node -f "$SLURM_CONF" >"$state/slurmd.out" 2>&1 &
+slurmd -D -N le-node -f "$SLURM_CONF" >"$daemons/slurmd.out" 2>&1 &
 pids+=($!)
 node=""
 for _ in $(seq 150); do
   node="$(sinfo -h -n le-node -o %T 2>/dev/null || true)"
   [ "$node" = idle ] && break
-  for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null || skip "a daemon exited: $(tail -q -n 3 "$state"/slurm*.out | tr '\n' ' ')"; done
+  for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null || skip "a daemon exited: $(tail -q -n 3 "$daemons"/slurm*.out | tr '\n' ' ')"; done
   sleep 0.2
 done
-[ "$node" = idle ] || skip "the node is not idle after 30 s (state '${node:-none}'): $(tail -2 "$state/slurmd.log" | tr '\n' ' ')"
+[ "$node" = idle ] || skip "the node is not idle after 30 s (state '${node:-none}'): $(tail -2 "$daemons/slurmd.log" | tr '\n' ' ')"
 say "slurm up: slurmctld port $ctld_port, slurmd port $slurmd_port, node le-node idle"
 [[ "$(srun --mpi=list 2>&1)" == *pmix* ]] || fail "srun --mpi=list shows no pmix plugin (Debian: slurm-wlm-basic-plugins)"
 
@@ -219,8 +228,8 @@ for _ in $(seq 600); do
 done
 [ -f cut/run-001/checkpoint.json ] || fail "job $job: no checkpoints after 60 s: $(cat cut.out)"
 scancel "$job"
-state="$(job_end "$job" 60)"
-[ "$state" = CANCELLED ] || fail "job $job $state, not CANCELLED (make the long job longer?): $(cat cut.out)"
+cancelled="$(job_end "$job" 60)"
+[ "$cancelled" = CANCELLED ] || fail "job $job $cancelled, not CANCELLED (make the long job longer?): $(cat cut.out)"
 [ -f cut/summary.json ] && fail "job $job wrote its summary before scancel reached it"
 grep -q "srun --mpi=pmix ... evolve --resume cut" cut.out || fail "job $job: evolve did not say how to continue: $(cat cut.out)"
 say "job $job scancel-led with run-000 at $(($(wc -l <cut/run-000/generations.csv) - 1)) of 90 generations"
