@@ -45,7 +45,8 @@ done
 
 # Not inside someone else's allocation: the outer job's SLURM_* variables would reach our sbatch and srun.
 while read -r name; do unset "$name"; done < <(env | sed -n 's/^\(SLURM_[A-Z_]*\)=.*/\1/p')
-# Containers without ptrace rights refuse Open MPI's cross-memory attach (as in mpi_cli_test).
+# Containers without ptrace rights refuse Open MPI's cross-memory attach (as in mpi_cli_test; a precaution:
+# this machine passes without it).
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
 
 # The daemons' files under /tmp (socket paths must stay short); munged checks that its socket's folders are
