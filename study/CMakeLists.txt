@@ -13,6 +13,7 @@ add_library(study
   src/task_check.cpp
   src/reference_search.cpp
   src/stage_diagnostics.cpp
+  src/folder_comparison.cpp
 )
 add_library(study::study ALIAS study)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -17,6 +17,7 @@
 #include "storage/json_text.h"
 #include "storage/world_file.h"
 #include "storage/world_profile.h"
+#include "study/folder_comparison.h"
 #include "study/report.h"
 #include "study/stage_diagnostics.h"
 #include "study/study_folder.h"
@@ -41,6 +42,8 @@ const char* kUsage =
     "                                 the search behind the searching and skirting references\n"
     "       analyze stages DIR [--trials N] [--seed S] [--threads N] [--json]\n"
     "                                 per run: convergence, gate use and distance from the hand-built layer\n"
+    "       analyze compare DIR DIR [--metric NAME]... [--json]\n"
+    "                                 two finished jobs' last stages per metric: medians and the Mann-Whitney U test\n"
     "       analyze world [--world NAME|FILE] [--set world.KEY=VALUE]... [--layouts N] [--seed S]\n"
     "                                 print the resolved world and its placement stress count (JSON)\n"
     "       analyze --version         print the version and the git commit this build was made from\n";
@@ -133,6 +136,40 @@ int stages(int argc, const char* const* argv)
     return 0;
 }
 
+/// `analyze compare A B`: the last stages of two finished folders, metric by metric, with the rank test.
+int compare(int argc, const char* const* argv)
+{
+    std::vector<std::string> dirs;
+    std::vector<std::string> metrics;
+    po::options_description flags("analyze compare");
+    flags.add_options()
+        ("help,h", "this text")
+        ("dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR")->required(), "two finished evolve output folders")
+        ("metric", po::value<std::vector<std::string>>(&metrics)->value_name("NAME")->composing(),
+         "a summary.json metric of both last stages, e.g. retest.learning.mean (repeatable; default: every shared one)")
+        ("json", "print JSON instead of the Markdown table");
+    po::positional_options_description positional;
+    positional.add("dir", 2);
+    po::variables_map vm;
+    if (analyze::parseFlags(flags, argc, argv, vm, "compare", positional)) {
+        std::printf("%s", kUsage);
+        return 0;
+    }
+    if (dirs.size() != 2) throw common::Error("compare: expected two folders, got " + std::to_string(dirs.size()));
+    const study::FolderComparison c =
+        study::compareFolders(study::loadStudyFolder(dirs[0]), study::loadStudyFolder(dirs[1]), metrics);
+    if (vm.count("json")) {
+        nlohmann::json out = {{"a", c.a}, {"b", c.b}, {"stageA", c.stageA}, {"stageB", c.stageB}, {"metrics", nlohmann::json::array()}};
+        for (const study::MetricComparison& m : c.metrics)
+            out["metrics"].push_back({{"metric", m.metric}, {"a", m.a}, {"b", m.b}, {"U", m.test.statistic},
+                                      {"p", m.test.pValue}, {"exact", m.test.exact}});
+        std::printf("%s\n", storage::dumpReadable(out).c_str());
+    } else {
+        std::printf("%s", study::formatFolderComparison(c).c_str());
+    }
+    return 0;
+}
+
 /// `analyze world`: the world a --world (and --set world.*) resolves to, and sim::placementStress over it.
 int world(int argc, const char* const* argv)
 {
@@ -189,6 +226,7 @@ int run(int argc, char** argv)
     if (command == "world") return world(argc - 1, argv + 1);
     if (command == "task") return analyze::taskCommand(argc - 1, argv + 1);
     if (command == "stages") return stages(argc - 1, argv + 1);
+    if (command == "compare") return compare(argc - 1, argv + 1);
     if (command == "reference-search") return analyze::referenceSearchCommand(argc - 1, argv + 1);
     if (command == "complete" || command == "best-learner") {
         if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
@@ -197,10 +235,10 @@ int run(int argc, char** argv)
         return 0;
     }
     throw common::Error(command.empty()
-                            ? "expected a command: report, study-plan, task, stages, reference-search, world, complete or best-learner "
+                            ? "expected a command: report, study-plan, task, stages, compare, reference-search, world, complete or best-learner "
                               "(see --help)"
                             : "unknown command '" + command +
-                                  "': expected report, study-plan, task, stages, reference-search, world, complete or best-learner");
+                                  "': expected report, study-plan, task, stages, compare, reference-search, world, complete or best-learner");
 }
 
 int mainBody(int argc, char** argv)
