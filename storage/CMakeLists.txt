@@ -45,6 +45,8 @@ add_custom_command(
 add_library(storage
   src/append_file.cpp
   src/atomic_file.cpp
+  src/folders.cpp
+  src/user_file.cpp
   src/json_reader.cpp
   src/json_text.cpp
   src/world_file.cpp

@@ -5,6 +5,7 @@
 #include <exception>
 #include <string>
 #include <vector>
+#include <new>
 
 #include <boost/program_options.hpp>
 
@@ -207,6 +208,8 @@ int mainBody(int argc, char** argv)
 {
     try {
         return run(argc, argv);
+    } catch (const std::bad_alloc&) {
+        return cli::outOfMemory("analyze");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "analyze: %s\n", e.what());
     }

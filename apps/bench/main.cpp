@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 #include <vector>
+#include <new>
 
 #include "cli/command_line.h"
 #include "cli/version.h"
@@ -84,6 +85,8 @@ int mainBody(int argc, char** argv)
         } else {
             bench::printTable(report, std::cout);
         }
+    } catch (const std::bad_alloc&) {
+        return cli::outOfMemory("bench");
     } catch (const std::exception& e) {
         std::cerr << "bench: " << e.what() << "\n";
         return 1;

@@ -7,9 +7,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 
 #include <boost/program_options/errors.hpp>
 
+#include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
 #include "study/fitness_plot.h"
@@ -157,7 +159,9 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
 
 void printError(const std::exception& error)
 {
-    if (dynamic_cast<const boost::program_options::error*>(&error))
+    if (dynamic_cast<const std::bad_alloc*>(&error))
+        cli::outOfMemory("evolve");
+    else if (dynamic_cast<const boost::program_options::error*>(&error))
         std::fprintf(stderr, "evolve: %s (see --help)\n", error.what());
     else
         std::fprintf(stderr, "evolve: %s\n", error.what());

@@ -20,6 +20,7 @@
 #include "storage/experiment_file.h"
 #include "storage/presets.h"
 #include "storage/world_profile.h"
+#include "storage/user_file.h"
 
 namespace evolve {
 
@@ -173,7 +174,7 @@ ResolvedExperiment resolveExperiment(const Options& options)
     const std::string source = preset ? "--experiment " + options.experiment : options.config;
     std::string text;
     try {
-        text = preset ? storage::presetJson(options.experiment) : storage::readFile(options.config);
+        text = preset ? storage::presetJson(options.experiment) : storage::readUserFile(options.config, storage::FileKind::Experiment);
     } catch (const common::Error& e) {
         throw common::Error((preset ? "--experiment: " : "--config: ") + std::string(e.what()));
     }

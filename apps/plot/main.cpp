@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 
 #include "cli/command_line.h"
 #include "cli/version.h"
@@ -36,6 +37,8 @@ int mainBody(int argc, char** argv)
     } catch (const common::Error& e) {
         std::fprintf(stderr, "plot: %s\n", e.what());
         return 2;
+    } catch (const std::bad_alloc&) {
+        return cli::outOfMemory("plot");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "plot: %s\n", e.what());
         return 2;

@@ -3,6 +3,7 @@
 #include <exception>
 #include <memory>
 #include <string>
+#include <new>
 
 #include "cli/command_line.h"
 #include "cli/version.h"
@@ -81,6 +82,8 @@ int mainBody(int argc, char** argv)
         return run(argc, argv);
     } catch (const common::Error& e) {
         std::fprintf(stderr, "replay: %s\n", e.what());
+    } catch (const std::bad_alloc&) {
+        return cli::outOfMemory("replay");
     } catch (const std::exception& e) {
         // Anything else escaping is still reported on one line, never as an abort.
         std::fprintf(stderr, "replay: %s\n", e.what());

@@ -6,6 +6,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include <new>
 
 #include <boost/program_options.hpp>
 
@@ -83,6 +84,8 @@ int mainBody(int argc, char** argv)
         return run(argc, argv);
     } catch (const common::Error& e) {
         std::fprintf(stderr, "report: %s\n", e.what());
+    } catch (const std::bad_alloc&) {
+        return cli::outOfMemory("report");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "report: %s\n", e.what());
     }

@@ -208,8 +208,13 @@ void ExperimentConfig::validate() const
         }
         if (stage.connectionLayers && layout.connectionPairs.empty())
             throw common::Error(label + ".connectionLayers: " + stage.controller + " has no connection layers");
-        if (stage.stopRule && stage.stopRule->generations < 1)
-            throw common::Error(label + ".stopRule.generations: expected >= 1");
+        if (stage.stopRule && (stage.stopRule->generations < 1 || stage.stopRule->generations > 1000000))
+            throw common::Error(label + ".stopRule.generations: expected a whole number in [1, 1000000], got " +
+                                std::to_string(stage.stopRule->generations));
+        // A fitness is PHOTO's [0, 1] or LEARN's touches, at most one per step.
+        if (stage.stopRule && !(std::abs(stage.stopRule->threshold) <= 1e6))
+            throw common::Error(label + ".stopRule.threshold: expected a number in [-1e6, 1e6], got " +
+                                std::to_string(stage.stopRule->threshold));
         if (stage.initialGateBias) {
             const double b = *stage.initialGateBias;
             if (!std::isfinite(b) || b < -controller::kMaxWeight || b > controller::kMaxWeight)

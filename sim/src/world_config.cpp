@@ -1,7 +1,6 @@
 // sim/world_config.cpp: validation and parsing of the world's parameters (SPEC sections 4 and 9).
 #include "sim/world_config.h"
 
-#include <cmath>
 #include <numbers>
 #include <sstream>
 
@@ -28,40 +27,39 @@ std::string formatValue(double value)
     throw common::Error(std::string("world.") + field + " = " + value + ": expected " + expected);
 }
 
-// The comparisons are written so that NaN fails every check.
-void requirePositive(const char* field, double value)
-{
-    if (!(value > 0.0) || !std::isfinite(value)) reject(field, formatValue(value), "> 0");
-}
-
-void requireNonNegative(const char* field, double value)
-{
-    if (!(value >= 0.0) || !std::isfinite(value)) reject(field, formatValue(value), ">= 0");
-}
-
-void requireRange(const char* field, double value, double lo, double hi)
+/// "world.arenaWidth: expected a number in [0.1, 10000] cm, got 1e+39". The comparison fails for NaN too.
+void requireRange(const char* field, double value, double lo, double hi, const char* unit = "")
 {
     if (!(value >= lo && value <= hi)) {
-        reject(field, formatValue(value), "in [" + formatValue(lo) + ", " + formatValue(hi) + "]");
+        throw common::Error(std::string("world.") + field + ": expected a number in [" + formatValue(lo) + ", " +
+                            formatValue(hi) + "]" + (*unit != '\0' ? " " : "") + unit + ", got " + formatValue(value));
     }
 }
 
-void requireAtLeast(const char* field, int value, int lo)
+/// The same for a whole number: "world.physicsSubsteps: expected a whole number in [1, 1000], got 2147483647".
+void requireCount(const char* field, int value, int lo, int hi)
 {
-    if (value < lo) reject(field, std::to_string(value), ">= " + std::to_string(lo));
+    if (value < lo || value > hi) {
+        throw common::Error(std::string("world.") + field + ": expected a whole number in [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "], got " + std::to_string(value));
+    }
 }
 
 } // namespace
 
 void WorldConfig::validate() const
 {
-    requirePositive("arenaWidth", arenaWidth);
-    requirePositive("arenaHeight", arenaHeight);
-    requirePositive("robotRadius", robotRadius);
-    requirePositive("wheelBase", wheelBase);
-    requirePositive("maxWheelSpeed", maxWheelSpeed);
-    requirePositive("controlPeriod", controlPeriod);
-    requireAtLeast("physicsSubsteps", physicsSubsteps, 1);
+    // The ranges are world_config.h's constants, each with its reason; docs/WORLDS.md lists them.
+    requireRange("arenaWidth", arenaWidth, kMinLength, kMaxLength, "cm");
+    requireRange("arenaHeight", arenaHeight, kMinLength, kMaxLength, "cm");
+    requireRange("robotRadius", robotRadius, kMinLength, kMaxLength, "cm");
+    requireRange("wheelBase", wheelBase, kMinLength, kMaxLength, "cm");
+    if (!(maxWheelSpeed > 0.0 && maxWheelSpeed <= kMaxSpeed)) {
+        throw common::Error("world.maxWheelSpeed: expected a number in (0, " + formatValue(kMaxSpeed) + "] cm/s, got " +
+                            formatValue(maxWheelSpeed));
+    }
+    requireRange("controlPeriod", controlPeriod, kMinControlPeriod, kMaxControlPeriod, "s");
+    requireCount("physicsSubsteps", physicsSubsteps, 1, kMaxSolverIterations);
     // Checked after the three fields it depends on, so their own messages come first.
     const double maxSpeed = kBox2dMaxTranslation * physicsSubsteps / controlPeriod;
     if (maxWheelSpeed > maxSpeed) {
@@ -69,32 +67,33 @@ void WorldConfig::validate() const
                "<= " + formatValue(maxSpeed) +
                    " (Box2D moves a body at most 2 cm per physics substep: raise world.physicsSubsteps)");
     }
-    requireAtLeast("velocityIterations", velocityIterations, 1);
-    requireAtLeast("positionIterations", positionIterations, 1);
-    requireAtLeast("haltSteps", haltSteps, 0);
+    requireCount("velocityIterations", velocityIterations, 1, kMaxSolverIterations);
+    requireCount("positionIterations", positionIterations, 1, kMaxSolverIterations);
+    requireCount("haltSteps", haltSteps, 0, kMaxHaltSteps);
 
-    requireAtLeast("obstacleCount", obstacleCount, 0);
-    requirePositive("obstacleMinSide", obstacleMinSide);
-    if (!(obstacleMaxSide >= obstacleMinSide) || !std::isfinite(obstacleMaxSide)) {
+    requireCount("obstacleCount", obstacleCount, 0, kMaxObstacles);
+    requireRange("obstacleMinSide", obstacleMinSide, kMinLength, kMaxLength, "cm");
+    if (!(obstacleMaxSide >= obstacleMinSide)) {
         reject("obstacleMaxSide", formatValue(obstacleMaxSide),
                ">= world.obstacleMinSide (" + formatValue(obstacleMinSide) + ")");
     }
-    requireAtLeast("placementAttempts", placementAttempts, 1);
+    requireRange("obstacleMaxSide", obstacleMaxSide, kMinLength, kMaxLength, "cm");
+    requireCount("placementAttempts", placementAttempts, 1, kMaxPlacementAttempts);
 
-    requirePositive("irRange", irRange);
-    requireRange("irAngle", irAngle, 0.0, std::numbers::pi);
-    requirePositive("lightFalloff", lightFalloff);
-    requireRange("lightSensorOffsetDeg", lightSensorOffsetDeg, 0.0, 90.0);
+    requireRange("irRange", irRange, kMinLength, kMaxLength, "cm");
+    requireRange("irAngle", irAngle, 0.0, std::numbers::pi, "rad");
+    requireRange("lightFalloff", lightFalloff, kMinLength, kMaxLightFalloff, "cm");
+    requireRange("lightSensorOffsetDeg", lightSensorOffsetDeg, 0.0, 90.0, "deg");
 
-    requireNonNegative("lightClearance", lightClearance);
-    requireNonNegative("lightSeparation", lightSeparation);
-    requireNonNegative("robotClearance", robotClearance);
-    requireNonNegative("robotLightDistance", robotLightDistance);
-    requireNonNegative("relocationDistance", relocationDistance);
-    requireNonNegative("touchMargin", touchMargin);
+    requireRange("lightClearance", lightClearance, 0.0, kMaxLength, "cm");
+    requireRange("lightSeparation", lightSeparation, 0.0, kMaxLength, "cm");
+    requireRange("robotClearance", robotClearance, 0.0, kMaxLength, "cm");
+    requireRange("robotLightDistance", robotLightDistance, 0.0, kMaxLength, "cm");
+    requireRange("relocationDistance", relocationDistance, 0.0, kMaxLength, "cm");
+    requireRange("touchMargin", touchMargin, 0.0, kMaxLength, "cm");
 
-    requireNonNegative("sensorNoise", sensorNoise);
-    requireNonNegative("motorNoise", motorNoise);
+    requireRange("sensorNoise", sensorNoise, 0.0, kMaxSensorNoise);
+    requireRange("motorNoise", motorNoise, 0.0, kMaxMotorNoise);
 }
 
 CollisionMode parseCollisionMode(const std::string& text)

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "common/error.h"
+#include "storage/folders.h"
 
 namespace storage {
 
@@ -29,17 +30,6 @@ std::string folderOf(const std::string& path)
     if (slash == std::string::npos) return ".";
     if (slash == 0) return "/";
     return path.substr(0, slash);
-}
-
-/// Makes the rename durable. Some file systems cannot fsync a folder (EINVAL): nothing more can be done there.
-int syncFolder(const std::string& folder)
-{
-    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) return errno;
-    int error = 0;
-    if (::fsync(fd) != 0 && errno != EINVAL) error = errno;
-    ::close(fd);
-    return error;
 }
 
 /// Where a write to `path` lands: `path` itself or, through its chain of symbolic links, the path the last link
@@ -109,9 +99,9 @@ void writeFileAtomic(const std::string& path, const std::string& content)
     }
 
     // The new file is in place; syncing the folder makes the rename itself survive a crash.
-    const int folderError = syncFolder(folderOf(target));
-    if (folderError != 0) {
-        throw common::Error("cannot write " + path + ": " + std::strerror(folderError) +
+    const std::error_code folderError = syncFolder(folderOf(target));
+    if (folderError) {
+        throw common::Error("cannot write " + path + ": " + folderError.message() +
                             " (the file was written, but its folder could not be synced)");
     }
 }

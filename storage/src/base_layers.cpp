@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "controller/paper_layouts.h"
 #include "evolution/operators.h"
 
 namespace storage {
@@ -20,6 +21,32 @@ std::string describeShape(const controller::LayerShape& shape)
     text << shape.inputs << "/" << shape.hidden << "/" << shape.outputs << " " << controller::toString(shape.kind)
          << (shape.bias ? " with bias" : " without bias");
     return text.str();
+}
+
+/// "external input 3" or "output 0 of layer 1 'phototaxis'", as a layer file's `inputs` name a source.
+std::string describeSource(const controller::InputSource& source, const controller::ControllerLayout& layout)
+{
+    if (source.kind == controller::InputSource::Kind::External)
+        return "external input " + std::to_string(source.index);
+    std::string text = "output " + std::to_string(source.index) + " of layer " + std::to_string(source.layer);
+    if (source.layer >= 0 && source.layer < static_cast<int>(layout.layers.size()))
+        text += " '" + layout.layers[static_cast<std::size_t>(source.layer)].name + "'";
+    return text;
+}
+
+/// The conditional input: external, or computed by a higher layer (SPEC A5: L3's output replaces L1's
+/// conditional slot), the only input a paper layout feeds from another layer.
+bool isConditional(const controller::InputSource& source)
+{
+    return source.kind == controller::InputSource::Kind::LayerOutput ||
+           source.index == controller::kConditional;
+}
+
+/// The same input in both wirings: equal, or the conditional in both (a phototaxis layer written from L1-L2-L3,
+/// where L3 feeds its slot 2, fits L1, where the environment does).
+bool sameInput(const controller::InputSource& file, const controller::InputSource& layout)
+{
+    return file == layout || (isConditional(file) && isConditional(layout));
 }
 
 std::string layerNames(const controller::ControllerLayout& layout)
@@ -63,6 +90,18 @@ void checkBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseL
         if (!(it->shape == base.layer.genome.shape) || !(it->shape == base.layer.spec.shape))
             throw common::Error(prefix + "shape " + describeShape(base.layer.genome.shape) + " does not fit " +
                                 controllerName + ", which expects " + describeShape(it->shape));
+        // The layer's weights were evolved for the inputs its file names: wired otherwise, it would run on other
+        // sensors without a word (same shape, so nothing else would catch it).
+        const std::vector<controller::InputSource>& wired = base.layer.spec.inputs;
+        const std::size_t slot = static_cast<std::size_t>(it - layout.layers.begin());
+        for (std::size_t k = 0; k < std::max(wired.size(), it->inputs.size()); ++k) {
+            if (k < wired.size() && k < it->inputs.size() && sameInput(wired[k], it->inputs[k])) continue;
+            throw common::Error(prefix + "input " + std::to_string(k) + " is wired to " +
+                                (k < wired.size() ? describeSource(wired[k], layout) : "nothing") + ", but layer " +
+                                std::to_string(slot) + " of " + controllerName + " takes " +
+                                (k < it->inputs.size() ? describeSource(it->inputs[k], layout) : "nothing") +
+                                " there (a layer file's inputs must be the wiring of the layer it replaces)");
+        }
         for (std::size_t j = 0; j < i; ++j) {
             if (layers[j].layer.spec.name == base.layer.spec.name)
                 throw common::Error(prefix + "given twice (also in " + layers[j].source + ")");

@@ -14,6 +14,7 @@
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -335,7 +336,7 @@ RunState parseCheckpoint(const std::string& text, const ExperimentConfig& experi
 
 RunState loadCheckpoint(const std::string& path, const ExperimentConfig& experiment)
 {
-    return parseCheckpoint(readFile(path), experiment, path);
+    return parseCheckpoint(readUserFile(path, FileKind::Checkpoint), experiment, path);
 }
 
 } // namespace storage

@@ -8,6 +8,7 @@
 #include "json_reader.h"
 #include "storage/atomic_file.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -99,7 +100,7 @@ ControllerFile parseController(const std::string& text, const std::string& sourc
     return controllerFromJson(parseJsonText(text, source), source);
 }
 
-ControllerFile loadController(const std::string& path) { return parseController(readFile(path), path); }
+ControllerFile loadController(const std::string& path) { return parseController(readUserFile(path, FileKind::Controller), path); }
 
 void saveController(const std::string& path, const ControllerFile& file)
 {
@@ -136,7 +137,7 @@ LayerFile parseLayer(const std::string& text, const std::string& source)
     return layerFromJson(parseJsonText(text, source), source);
 }
 
-LayerFile loadLayer(const std::string& path) { return parseLayer(readFile(path), path); }
+LayerFile loadLayer(const std::string& path) { return parseLayer(readUserFile(path, FileKind::Layer), path); }
 
 void saveLayer(const std::string& path, const LayerFile& file) { writeFileAtomic(path, dumpReadable(toJson(file))); }
 

@@ -9,6 +9,7 @@
 #include "storage/presets.h"
 #include "storage/world_file.h"
 #include "storage/world_profile.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -20,7 +21,7 @@ evolution::ExperimentConfig resolveExperiment(const ExperimentSource& source)
     const std::string label = preset ? "--experiment " + source.preset : source.file;
     std::string text;
     try {
-        text = preset ? presetJson(source.preset) : readFile(source.file);
+        text = preset ? presetJson(source.preset) : readUserFile(source.file, FileKind::Experiment);
     } catch (const common::Error& e) {
         throw common::Error((preset ? "--experiment: " : "--config: ") + std::string(e.what()));
     }

@@ -17,6 +17,7 @@
 #include "storage/checkpoint_file.h"
 #include "storage/generations_csv.h"
 #include "storage/output_folder.h"
+#include "storage/folders.h"
 
 namespace storage {
 
@@ -69,7 +70,7 @@ void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& 
 {
     const std::string runDir = runFolderPath(dir, state.run);
     std::error_code ec;
-    fs::create_directories(runDir, ec);
+    createFolders(runDir, ec);
     if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
     CsvReporter csv(recorded, generationsCsvPath(runDir));
     RunFolderReporter files(recorded, runDir);
@@ -207,7 +208,7 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
         // The files the taken-over stages would have written.
         const std::string runDir = runFolderPath(dir, state.run);
         std::error_code ec;
-        fs::create_directories(runDir, ec);
+        createFolders(runDir, ec);
         if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
         for (const StageResult& result : state.finished)
             saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));

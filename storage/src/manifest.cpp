@@ -10,6 +10,7 @@
 #include "storage/atomic_file.h"
 #include "storage/controller_file.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -35,7 +36,7 @@ void checkResumes(const Reader& r, const json& j)
     for (std::size_t i = 0; i < list.size(); ++i) {
         const Object o(r, list[i], item("resumes", i), {"time", "threads", "ranks", "commandLine"});
         asString(r, o.require("time"), o.path("time"));
-        asInt(r, o.require("threads"), o.path("threads"), 1);
+        asInt(r, o.require("threads"), o.path("threads"), 1, 1024);
         // Absent when the resume ran as one process, and in older manifests.
         if (const json* ranks = o.find("ranks")) asInt(r, *ranks, o.path("ranks"), 1);
         readCommandLine(r, o.require("commandLine"), o.path("commandLine"));
@@ -104,7 +105,8 @@ Manifest manifestFromJson(const nlohmann::json& document, const std::string& sou
         if (!end->is_string()) r.fail("endTime", "expected a string or null, got " + describe(*end));
         manifest.endTime = end->get<std::string>();
     }
-    manifest.threads = asInt(r, o.require("threads"), "threads", 1);
+    // --threads' range: the report of a folder starts this many threads for its reference scores.
+    manifest.threads = asInt(r, o.require("threads"), "threads", 1, 1024);
     read(o, "ranks", manifest.ranks, 1);  // absent in manifests written before MPI runs
     manifest.commandLine = readCommandLine(r, o.require("commandLine"), "commandLine");
     if (const json* resumes = o.find("resumes")) {
@@ -122,7 +124,7 @@ void saveManifest(const std::string& dir, const Manifest& manifest)
 Manifest loadManifest(const std::string& dir)
 {
     const std::string path = (std::filesystem::path(dir) / "manifest.json").string();
-    return manifestFromJson(parseJsonText(readFile(path), path), path);
+    return manifestFromJson(parseJsonText(readUserFile(path, FileKind::Manifest), path), path);
 }
 
 } // namespace storage

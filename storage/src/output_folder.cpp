@@ -15,6 +15,7 @@
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/json_text.h"
+#include "storage/folders.h"
 
 namespace storage {
 
@@ -140,7 +141,7 @@ FolderLock prepareOutputFolder(const std::string& dir, bool force)
         // Refused before anything is written, unless a job's lock file says it may be one running there now.
         if (!force && !fs::exists(path / kLockFileName, ec) && !emptyButLeftovers()) throw common::Error(notEmpty);
     }
-    fs::create_directories(path, ec);
+    createFolders(path.string(), ec);
     if (ec) throw common::Error(what + ": cannot create the folder: " + ec.message());
     // The lock comes before anything is written or removed, so two jobs never share the folder; emptiness
     // is judged again under it.

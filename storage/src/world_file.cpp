@@ -7,6 +7,7 @@
 #include "json_reader.h"
 #include "storage/atomic_file.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -33,6 +34,6 @@ sim::WorldConfig parseWorld(const std::string& text, const std::string& source)
     return worldFromJson(parseJsonText(text, source), source);
 }
 
-sim::WorldConfig loadWorld(const std::string& path) { return parseWorld(readFile(path), path); }
+sim::WorldConfig loadWorld(const std::string& path) { return parseWorld(readUserFile(path, FileKind::World), path); }
 
 } // namespace storage

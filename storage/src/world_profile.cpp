@@ -10,6 +10,7 @@
 #include "storage/atomic_file.h"
 #include "storage/json_text.h"
 #include "storage/world_file.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -55,7 +56,7 @@ sim::WorldConfig worldProfile(const std::string& name)
 
 sim::WorldConfig loadWorldFile(const std::string& path)
 {
-    return worldFromJson(parseJsonText(readFile(path), path), path, sim::WorldConfig{});
+    return worldFromJson(parseJsonText(readUserFile(path, FileKind::World), path), path, sim::WorldConfig{});
 }
 
 ResolvedWorld resolveWorld(const std::string& nameOrFile, const std::string& flag)

@@ -20,6 +20,7 @@
 #include "storage/csv.h"
 #include "storage/generations_csv.h"
 #include "storage/output_folder.h"
+#include "storage/folders.h"
 
 namespace study {
 
@@ -128,7 +129,7 @@ PlotResult plotFitness(const std::string& dir)
 
     PlotResult result;
     const fs::path figures = fs::path(dir) / "figures";
-    fs::create_directories(figures, ec);
+    storage::createFolders(figures.string(), ec);
     if (ec) throw common::Error("plot: cannot create " + figures.string() + ": " + ec.message());
     for (const auto& [stage, series] : stages) {
         std::string data = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";

@@ -17,6 +17,7 @@
 #include "evolution/summary.h"
 #include "evolution/trial_score.h"
 #include "storage/controller_file.h"
+#include "storage/folders.h"
 #include "storage/json_text.h"
 #include "study/comparisons.h"
 #include "study/learning_traces.h"
@@ -731,10 +732,18 @@ std::string sensitivityTable(const std::vector<SensitivityRow>& rows, json& out)
 
 // ---------------------------------------------------------------- data and figures
 
+/// storage::createFolders (each new folder fsynced in its parent), its error thrown naming the folder.
+void makeFolders(const fs::path& folder)
+{
+    std::error_code error;
+    if (!storage::createFolders(folder.string(), error))
+        throw common::Error("cannot create " + folder.string() + ": " + error.message());
+}
+
 void copyIfExists(const fs::path& from, const fs::path& to)
 {
     if (!fs::exists(from)) return;
-    fs::create_directories(to.parent_path());
+    makeFolders(to.parent_path());
     fs::copy_file(from, to, fs::copy_options::overwrite_existing);
 }
 
@@ -795,11 +804,13 @@ std::string writeReproductionReport(const ReportOptions& given)
     const StudyPlan plan = loadStudyPlan(given.plan);
     ReportOptions options = given;
     if (!options.seed) options.seed = plan.referenceSeed;
-    if (options.trials < 5) throw common::Error("--trials " + std::to_string(options.trials) + ": expected >= 5");
-    if (options.randomGenomes < 1)
-        throw common::Error("--random-genomes " + std::to_string(options.randomGenomes) + ": expected >= 1");
-    if (options.diagnosticTrials < 5)
-        throw common::Error("--diagnostic-trials " + std::to_string(options.diagnosticTrials) + ": expected >= 5");
+    // Bounded above as analyze task's flags are, so a typo cannot make the report run for days.
+    if (options.trials < 5 || options.trials > 1000000)
+        throw common::Error("--trials " + std::to_string(options.trials) + ": expected 5..1000000");
+    if (options.randomGenomes < 1 || options.randomGenomes > 100000)
+        throw common::Error("--random-genomes " + std::to_string(options.randomGenomes) + ": expected 1..100000");
+    if (options.diagnosticTrials < 5 || options.diagnosticTrials > 1000000)
+        throw common::Error("--diagnostic-trials " + std::to_string(options.diagnosticTrials) + ": expected 5..1000000");
     const Study study = loadStudy(options.study, plan);
     const ReferenceScores refs = scoreReferences(study, options);
     const StudyFolder& e5 = folderOf(study, "layered");
@@ -929,7 +940,7 @@ std::string writeReproductionReport(const ReportOptions& given)
     results["wallTime"] = wall;
 
     const fs::path docs(options.docs);
-    fs::create_directories(docs);
+    makeFolders(docs);
     for (const auto& [name, f] : study.main)
         if (name != "layered") copyJob(f, docs, "main", name == "merging");  // layered is the merging folder
     // A layered variant's controllers too: its ideal-learner diagnostic replays them, so --analysis-only on data/

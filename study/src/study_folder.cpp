@@ -3,12 +3,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <limits>
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/manifest.h"
+#include "storage/user_file.h"
 
 namespace study {
 
@@ -124,7 +126,7 @@ bool studyFolderComplete(const std::string& dir)
     try {
         const Manifest manifest = loadManifest(dir);
         if (manifest.endTime.empty()) return false;
-        const nlohmann::json summary = nlohmann::json::parse(readFile((fs::path(dir) / "summary.json").string()));
+        const nlohmann::json summary = nlohmann::json::parse(readUserFile((fs::path(dir) / "summary.json").string(), FileKind::Summary));
         for (const nlohmann::json& run : summary.at("perRun"))
             if (!run.at("finished").get<bool>()) return false;
         return summary.at("perRun").size() == manifest.runSeeds.size();
@@ -145,7 +147,7 @@ StudyFolder loadStudyFolder(const std::string& dir)
     const std::string summaryPath = (fs::path(dir) / "summary.json").string();
     nlohmann::json summary;
     try {
-        summary = nlohmann::json::parse(readFile(summaryPath));
+        summary = nlohmann::json::parse(readUserFile(summaryPath, FileKind::Summary));
         for (const nlohmann::json& stage : summary.at("stages")) {
             std::vector<SummaryMetric> metrics;
             for (const auto& [name, entry] : stage.at("metrics").items()) {
@@ -157,6 +159,8 @@ StudyFolder loadStudyFolder(const std::string& dir)
         }
     } catch (const common::Error&) {
         throw;
+    } catch (const std::bad_alloc&) {
+        throw;  // the app's "out of memory", not a broken summary
     } catch (const std::exception& e) {
         throw common::Error(summaryPath + ": " + e.what());
     }

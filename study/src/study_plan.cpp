@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 
 namespace study {
 
@@ -194,7 +195,7 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
     return plan;
 }
 
-StudyPlan loadStudyPlan(const std::string& path) { return parseStudyPlan(storage::readFile(path), path); }
+StudyPlan loadStudyPlan(const std::string& path) { return parseStudyPlan(storage::readUserFile(path, storage::FileKind::StudyPlan), path); }
 
 std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool tiny, bool sensitivity)
 {

@@ -307,6 +307,8 @@ TEST_P(EvolveBadInput, FailsWithOneLineAndWritesNothing)
     std::ofstream(dir / "controller.json") << R"({"format": "layered-evolution-controller", "version": 1, "fitness": 0.5})";
     std::ofstream(dir / "layer.json") << R"({"format": "layered-evolution-layer", "version": 1, "name": "avoidance"})";
     std::ofstream(dir / "experiment.json") << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}]})";
+    std::ofstream(dir / "huge.json") << R"({"format": "layered-evolution-layer", "pad": ")";
+    fs::resize_file(dir / "huge.json", 100u << 20);  // sparse: 100 MiB a reader would read, no disk used
     const Result r = run(dir, kEvolve + " " + c.arguments);
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_EQ(count(r.err, '\n'), 1) << r.err;
@@ -381,10 +383,28 @@ INSTANTIATE_TEST_SUITE_P(
                  "stages[1] 'avoidance'.task: world placement: could not place 1000 obstacles"},
         BadInput{"retest-too-many-obstacles", "--experiment layered --set stages.2.retests.0.task.obstacles=1000" + kSmall,
                  "stages[2] 'learning'.retests[0] 'learning'.task: world placement: could not place 1000 obstacles"},
-        BadInput{"light-separation-1e308", "--experiment layered --set world.lightSeparation=1e308" + kSmall,
+        BadInput{"light-separation-9000", "--experiment layered --set world.lightSeparation=9000" + kSmall,
                  "stages[0] 'phototaxis'.task: world placement: could not place the lights"},
-        BadInput{"robot-clearance-1e308", "--experiment layered --set world.robotClearance=1e308" + kSmall,
-                 "world placement: could not place the robot"}),
+        BadInput{"robot-clearance-9000", "--experiment layered --set world.robotClearance=9000" + kSmall,
+                 "world placement: could not place the robot"},
+        // Physical ranges (world_config.h): before them 1e39 was accepted and asserted inside Box2D (exit 134,
+        // a folder left), and 2^31 - 1 substeps or iterations hung the job.
+        // Refused by its size before a byte is read (before: read and parsed whole, about 8 bytes of memory a byte).
+        BadInput{"huge-layer-file", "--experiment layered --base-layers huge.json" + kSmall,
+                 "--base-layers huge.json: 104857600 bytes, more than the 16777216 a layer file may have"},
+        BadInput{"huge-experiment-file", "--config huge.json" + kSmall,
+                 "huge.json: 104857600 bytes, more than the 16777216 an experiment file may have"},
+        BadInput{"arena-width-1e39", "--experiment layered --set world.arenaWidth=1e39" + kSmall,
+                 "world.arenaWidth: expected a number in [0.1, 10000] cm, got 1e+39"},
+        BadInput{"light-separation-1e308", "--experiment layered --set world.lightSeparation=1e308" + kSmall,
+                 "world.lightSeparation: expected a number in [0, 10000] cm, got 1e+308"},
+        BadInput{"substeps-2e31", "--experiment layered --set world.physicsSubsteps=2147483647" + kSmall,
+                 "world.physicsSubsteps: expected a whole number in [1, 1000], got 2147483647"},
+        BadInput{"velocity-iterations-2e31", "--experiment layered --set world.velocityIterations=2147483647" + kSmall,
+                 "world.velocityIterations: expected a whole number in [1, 1000], got 2147483647"},
+        BadInput{"stop-rule-generations-2e31",
+                 "--experiment layered --set 'stages.0.stopRule={\"threshold\": 1, \"generations\": 2147483647}'" + kSmall,
+                 "stopRule.generations: expected a whole number in [1, 1000000], got 2147483647"}),
     [](const ::testing::TestParamInfo<BadInput>& param) {
         std::string name = param.param.name;
         std::replace(name.begin(), name.end(), '-', '_');

@@ -324,7 +324,57 @@ TEST(EvolveCrash, ABrokenManifestIsRefusedNamingTheFile)
     spit(dir / "job" / "manifest.json", manifest.dump());
     outcome = runEvolve(dir, kResume);
     EXPECT_EQ(outcome.status, 2);
-    EXPECT_EQ(outcome.err, "evolve: job/manifest.json: threads: expected an integer in 1..2147483647, got 1e+300\n");
+    EXPECT_EQ(outcome.err, "evolve: job/manifest.json: threads: expected an integer in 1..1024, got 1e+300\n");
+}
+
+// Runs evolve with `args` in `cwd` under a cap on its address space (RLIMIT_AS), so an allocation beyond it
+// fails with std::bad_alloc as it does under a container's or a cluster's memory limit.
+Outcome runEvolveWithMemoryLimit(const fs::path& cwd, const std::vector<std::string>& args, rlim_t bytes)
+{
+    const fs::path errPath = cwd / ".stderr";
+    const pid_t pid = testing_support::startProcess(cwd, EVOLVE_BIN, args, errPath, [bytes] {
+        const rlimit limit{bytes, bytes};
+        if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(122);
+    });
+    int status = 0;
+    waitpid(pid, &status, 0);
+    Outcome outcome;
+    outcome.killed = WIFSIGNALED(status);
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.err = slurp(errPath);
+    return outcome;
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;  // the sanitizers reserve terabytes of address space: no RLIMIT_AS for them
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+TEST(EvolveCrash, RunningOutOfMemoryIsOneLineAndExit2AndWritesNothing)
+{
+    if (kSanitized) GTEST_SKIP() << "RLIMIT_AS does not work under the sanitizers";
+    const fs::path dir = scratch("out-of-memory");
+    // A layer file under the 16 MiB a layer file may have whose parse needs about 500 MB: 5 million empty
+    // objects, each a map of its own. Before, evolve printed "evolve: std::bad_alloc".
+    std::string text = R"({"format": "layered-evolution-layer", "pad": [{})";
+    text.reserve(15u << 20);
+    while (text.size() < (15u << 20)) text += ",{}";
+    text += "]}";
+    spit(dir / "layer.json", text);
+    const Outcome out = runEvolveWithMemoryLimit(
+        dir, {"--experiment", "layered", "--base-layers", "layer.json", "--out", "job", "--quiet"}, rlim_t{256} << 20);
+    EXPECT_FALSE(out.killed) << out.err;
+    EXPECT_EQ(out.status, 2) << out.err;
+    EXPECT_EQ(out.err.rfind("evolve: out of memory (", 0), 0u) << out.err;
+    EXPECT_EQ(out.err.find('\n'), out.err.size() - 1) << "one line: " << out.err;
+    EXPECT_FALSE(fs::exists(dir / "job"));
 }
 
 TEST(EvolveCrash, AFullDiskStopsWithAClearErrorAndKeepsTheLastGoodCheckpoint)

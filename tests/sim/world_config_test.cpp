@@ -1,10 +1,12 @@
 // tests/sim/world_config_test.cpp: WorldConfig::validate, parseCollisionMode, toString.
 #include "sim/world_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -22,7 +24,7 @@ TEST(WorldConfig, MessageNamesFieldValueAndRange)
         config.validate();
         FAIL() << "expected common::Error";
     } catch (const common::Error& e) {
-        EXPECT_STREQ(e.what(), "world.robotRadius = -1: expected > 0");
+        EXPECT_STREQ(e.what(), "world.robotRadius: expected a number in [0.1, 10000] cm, got -1");
     }
 }
 
@@ -42,7 +44,10 @@ TEST_P(WorldConfigRejects, NamesTheField)
         FAIL() << "expected common::Error for " << GetParam().field;
     } catch (const common::Error& e) {
         const std::string message = e.what();
-        EXPECT_EQ(message.rfind("world." + GetParam().field + " = ", 0), 0u) << message;
+        const std::string prefix = "world." + GetParam().field;
+        EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+        EXPECT_TRUE(message.compare(prefix.size(), 2, ": ") == 0 || message.compare(prefix.size(), 3, " = ") == 0)
+            << message;
         EXPECT_NE(message.find("expected"), std::string::npos) << message;
     }
 }
@@ -81,6 +86,76 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"sensorNoise", [](sim::WorldConfig& c) { c.sensorNoise = -0.1; }},
         BadField{"motorNoise", [](sim::WorldConfig& c) { c.motorNoise = std::numeric_limits<double>::infinity(); }}),
     [](const ::testing::TestParamInfo<BadField>& param) { return param.param.field + std::to_string(param.index); });
+
+TEST(WorldConfig, AnArenaSideOf1e39IsRefusedNamingTheFieldAndItsRange)
+{
+    sim::WorldConfig config;
+    config.arenaWidth = 1e39;  // before the bound: accepted, then an assertion inside Box2D (exit 134)
+    try {
+        config.validate();
+        FAIL() << "expected common::Error";
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "world.arenaWidth: expected a number in [0.1, 10000] cm, got 1e+39");
+    }
+}
+
+/// A field, the bounds validate() accepts, and how to set it (ints through a cast).
+struct FieldBounds {
+    std::string field;
+    double lo;
+    double hi;
+    std::function<void(sim::WorldConfig&, double)> set;
+};
+
+class WorldConfigBounds : public ::testing::TestWithParam<FieldBounds> {};
+
+// Both ends accepted, one step beyond each refused with the field's name: the bound is where it says it is.
+TEST_P(WorldConfigBounds, AcceptsBothEndsAndRefusesBeyondThem)
+{
+    const FieldBounds& b = GetParam();
+    const auto check = [&](double value) {
+        sim::WorldConfig config;
+        config.maxWheelSpeed = 0.1;  // so a long control period stays within Box2D's 2 cm a substep
+        b.set(config, value);
+        config.validate();
+    };
+    EXPECT_NO_THROW(check(b.lo)) << b.field;
+    EXPECT_NO_THROW(check(b.hi)) << b.field;
+    for (const double beyond : {b.lo - std::max(1.0, std::abs(b.lo)), b.hi * 2.0 + 1.0, 1e39}) {
+        try {
+            check(beyond);
+            ADD_FAILURE() << b.field << " = " << beyond << " was accepted";
+        } catch (const common::Error& e) {
+            EXPECT_EQ(std::string(e.what()).rfind("world." + b.field + ": expected a ", 0), 0u) << e.what();
+        }
+    }
+}
+
+template <typename T>
+std::function<void(sim::WorldConfig&, double)> setter(T sim::WorldConfig::*member)
+{
+    return [member](sim::WorldConfig& c, double v) {
+        if constexpr (std::is_same_v<T, int>)
+            c.*member = v > 2e9 ? std::numeric_limits<int>::max() : static_cast<int>(v);
+        else
+            c.*member = v;
+    };
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SomeFields, WorldConfigBounds,
+    ::testing::Values(
+        FieldBounds{"arenaWidth", 0.1, 10000.0, setter(&sim::WorldConfig::arenaWidth)},
+        FieldBounds{"robotRadius", 0.1, 10000.0, setter(&sim::WorldConfig::robotRadius)},
+        FieldBounds{"controlPeriod", 0.001, 10.0, setter(&sim::WorldConfig::controlPeriod)},
+        FieldBounds{"physicsSubsteps", 1, 1000, setter(&sim::WorldConfig::physicsSubsteps)},
+        FieldBounds{"velocityIterations", 1, 1000, setter(&sim::WorldConfig::velocityIterations)},
+        FieldBounds{"positionIterations", 1, 1000, setter(&sim::WorldConfig::positionIterations)},
+        FieldBounds{"haltSteps", 0, 1000000, setter(&sim::WorldConfig::haltSteps)},
+        FieldBounds{"placementAttempts", 1, 1000000, setter(&sim::WorldConfig::placementAttempts)},
+        FieldBounds{"lightSeparation", 0.0, 10000.0, setter(&sim::WorldConfig::lightSeparation)},
+        FieldBounds{"sensorNoise", 0.0, 1.0, setter(&sim::WorldConfig::sensorNoise)}),
+    [](const ::testing::TestParamInfo<FieldBounds>& param) { return param.param.field; });
 
 TEST(WorldConfig, MoreSubstepsAllowFasterWheels)
 {

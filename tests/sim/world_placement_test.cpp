@@ -195,7 +195,7 @@ TEST(WorldPlacement, InvalidConfigIsRejectedBeforePlacement)
 {
     sim::WorldConfig c;
     c.irRange = -1.0;
-    EXPECT_EQ(placementError(c), "world.irRange = -1: expected > 0");
+    EXPECT_EQ(placementError(c), "world.irRange: expected a number in [0.1, 10000] cm, got -1");
 }
 
 } // namespace

@@ -71,6 +71,33 @@ TEST(BaseLayers, EachMisfitIsNamed)
     EXPECT_EQ(shapeError.rfind("--base-layers photo.json: layer 'phototaxis': shape ", 0), 0u) << shapeError;
     EXPECT_NE(shapeError.find("does not fit L1, which expects"), std::string::npos) << shapeError;
 
+    // Same name and shape, other sensors: before, it was swapped in and ran on inputs it was not evolved for.
+    BaseLayer rewired = f.base;
+    ASSERT_GE(rewired.layer.spec.inputs.size(), 2u);
+    std::swap(rewired.layer.spec.inputs[0], rewired.layer.spec.inputs[1]);
+    ASSERT_NE(rewired.layer.spec.inputs, f.base.layer.spec.inputs);
+    const std::string wiringError = errorOf(f.experiment, {rewired});
+    EXPECT_EQ(wiringError.rfind("--base-layers photo.json: layer 'phototaxis': input 0 is wired to ", 0), 0u) << wiringError;
+    EXPECT_NE(wiringError.find("but layer 0 of L1 takes"), std::string::npos) << wiringError;
+    EXPECT_THROW(startRunWithBaseLayers(withBaseLayers(f.experiment, {f.base}), 0, {rewired}), common::Error);
+
+    BaseLayer fromAbove = f.base;
+    fromAbove.layer.spec.inputs[0] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 1};
+    const std::string aboveError = errorOf(f.experiment, {fromAbove});
+    EXPECT_NE(aboveError.find("input 0 is wired to output 0 of layer 1, but layer 0 of L1 takes external input 0"),
+              std::string::npos) << aboveError;
+
+    // The conditional slot fed by L3 (the layer as L1-L2-L3 wires it, SPEC A5) is the conditional L1 takes.
+    BaseLayer fromL3 = f.base;
+    ASSERT_EQ(fromL3.layer.spec.inputs[2], (controller::InputSource{controller::InputSource::Kind::External, 8, 0}));
+    fromL3.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 2};
+    EXPECT_EQ(errorOf(f.experiment, {fromL3}), "no error");
+    BaseLayer feedback = f.base;
+    feedback.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::External, 7, 0};
+    EXPECT_NE(errorOf(f.experiment, {feedback}).find("input 2 is wired to external input 7, but layer 0 of L1 takes "
+                                                     "external input 8 there"),
+              std::string::npos);
+
     BaseLayer twice = f.base;
     twice.source = "again.json";
     EXPECT_EQ(errorOf(f.experiment, {f.base, twice}),

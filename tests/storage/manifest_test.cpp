@@ -75,7 +75,7 @@ TEST(Manifest, TypesAreCheckedNamingTheKeyPath)
         j[key] = value;
         return errorOf([&] { storage::manifestFromJson(j, "m.json"); });
     };
-    EXPECT_EQ(errorWith("threads", 1e300), "m.json: threads: expected an integer in 1..2147483647, got 1e+300");
+    EXPECT_EQ(errorWith("threads", 1e300), "m.json: threads: expected an integer in 1..1024, got 1e+300");
     EXPECT_EQ(errorWith("ranks", "two"), "m.json: ranks: expected an integer in 1..2147483647, got \"two\"");
     EXPECT_EQ(errorWith("runSeeds", json::array({-1})), "m.json: runSeeds[0]: expected an unsigned 64-bit integer, got -1");
     EXPECT_EQ(errorWith("commandLine", json::array({"evolve", 3})), "m.json: commandLine[1]: expected a string, got 3");
@@ -90,7 +90,7 @@ TEST(Manifest, TypesAreCheckedNamingTheKeyPath)
     j = good;
     j["resumes"][0]["threads"] = "one";
     EXPECT_EQ(errorOf([&] { storage::manifestFromJson(j, "m.json"); }),
-              "m.json: resumes[0].threads: expected an integer in 1..2147483647, got \"one\"");
+              "m.json: resumes[0].threads: expected an integer in 1..1024, got \"one\"");
     j = good;
     j["baseLayers"] = json::array({json{{"source", "l.json"}}});
     EXPECT_EQ(errorOf([&] { storage::manifestFromJson(j, "m.json"); }), "m.json: baseLayers[0].layer: missing key");

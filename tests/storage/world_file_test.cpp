@@ -46,7 +46,7 @@ TEST(WorldFile, UnknownKeysAndBadValuesNameTheFileAndTheKey)
               "w.json: irRange: expected a number, got \"far\"");
     EXPECT_EQ(errorOf([] { storage::parseWorld("[]", "w.json"); }), "w.json: expected an object, got a list");
     EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"arenaWidth": -1})", "w.json"); }),
-              "w.json: world.arenaWidth = -1: expected > 0");
+              "w.json: world.arenaWidth: expected a number in [0.1, 10000] cm, got -1");
     EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"irRange": )", "w.json"); })
                   .rfind("w.json: not valid JSON (truncated or corrupted?) at byte ", 0),
               0u);

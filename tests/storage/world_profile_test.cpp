@@ -110,7 +110,7 @@ TEST_F(WorldProfileFile, ABadValueIsRefusedNamingFileAndKey)
     const std::string range = write("range.json", R"({"irRange": -1})");
     message = errorOf([&] { storage::resolveWorld(range); });
     EXPECT_NE(message.find(range), std::string::npos) << message;
-    EXPECT_NE(message.find("world.irRange = -1"), std::string::npos) << message;
+    EXPECT_NE(message.find("world.irRange: expected a number in [0.1, 10000] cm, got -1"), std::string::npos) << message;
 
     const std::string syntax = write("syntax.json", R"({"irRange": )");
     message = errorOf([&] { storage::resolveWorld(syntax); });
@@ -216,7 +216,7 @@ TEST(WorldProfiles, WorldSettingsNameAWorldKey)
               std::string::npos);
     EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"world.halt=3"}); }).find("--set world.halt: no such key"),
               std::string::npos);
-    EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"world.haltSteps=-3"}); }).find("world.haltSteps = -3"),
+    EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"world.haltSteps=-3"}); }).find("world.haltSteps: expected a whole number in [0, 1000000], got -3"),
               std::string::npos);
 }
 

@@ -55,4 +55,14 @@ int withStandardOutputChecked(const char* app, int status)
     return 2;
 }
 
+int outOfMemory(const char* app)
+{
+    // fprintf of fixed text: no allocation, so the message is printed even with no memory left.
+    std::fprintf(stderr,
+                 "%s: out of memory (an allocation failed: the input asks for more than the memory this process may use; "
+                 "see the limits of a file's size and of each setting in docs/RELIABILITY.md)\n",
+                 app);
+    return 2;
+}
+
 } // namespace cli

@@ -1,6 +1,7 @@
 // common/error.h: the one exception type for user errors (bad files, flags, configs).
 #pragma once
 
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -14,9 +15,11 @@ public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
-/// Re-throws `e` with `context` prepended ("context: message"), so a parse error carries its path.
+/// Re-throws `e` with `context` prepended ("context: message"), so a parse error carries its path. An
+/// allocation failure stays std::bad_alloc, so the app's main reports it as such ("out of memory").
 [[noreturn]] inline void rethrowWithContext(const std::string& context, const std::exception& e)
 {
+    if (const auto* failed = dynamic_cast<const std::bad_alloc*>(&e)) throw *failed;
     throw Error(context + ": " + e.what());
 }
 

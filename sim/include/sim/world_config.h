@@ -18,33 +18,55 @@ enum class LightMode {
     RelocateOnTouch,  ///< LEARN: a touch is counted, flagged for one step, and both lights move
 };
 
-/// The world's parameters. Lengths in cm, times in s. Defaults are the SPEC's.
+/// The physical ranges WorldConfig::validate() accepts (docs/WORLDS.md, "Ranges", lists them). A length in Box2D
+/// units is a cm here; Box2D stores positions as floats and resolves contacts to b2_linearSlop (0.005 cm), so an
+/// arena side of 10^4 cm still has positions to 0.001 cm (1e39 asserted inside Box2D). Everything else is bounded so
+/// a typo fails with a message instead of hanging a job (iterations and substeps run every control step).
+inline constexpr double kMinLength = 0.1;       ///< cm: 20 linear slops, the smallest shape Box2D resolves well
+inline constexpr double kMaxLength = 10000.0;   ///< cm: the largest arena side, and so any distance in it
+inline constexpr double kMaxSpeed = 10000.0;    ///< cm/s at a command of 1
+inline constexpr double kMinControlPeriod = 0.001;  ///< s
+inline constexpr double kMaxControlPeriod = 10.0;   ///< s
+inline constexpr int kMaxSolverIterations = 1000;   ///< physicsSubsteps, velocityIterations, positionIterations
+inline constexpr int kMaxHaltSteps = 1000000;       ///< task.steps' bound: 10^6 halts for the whole trial
+inline constexpr int kMaxObstacles = 1000;          ///< task.obstacles' bound
+/// Per object; the first object that fails ends placement, so at most 10^6 draws against 10^3 objects.
+inline constexpr int kMaxPlacementAttempts = 1000000;
+inline constexpr double kMaxLightFalloff = 1000000.0;  ///< cm: beyond it the light is flat over any arena
+inline constexpr double kMaxSensorNoise = 1.0;         ///< a reading's whole range [0, 1]
+inline constexpr double kMaxMotorNoise = 2.0;          ///< a wheel command's whole range [-1, 1]
+
+/// The world's parameters. Lengths in cm, times in s. Defaults are the SPEC's; each field's range is in
+/// brackets after its unit (the constants above).
 struct WorldConfig {
-    double arenaWidth = 100.0;        ///< cm [C]
-    double arenaHeight = 100.0;       ///< cm [C]
-    double robotRadius = 2.75;        ///< cm [S] Khepera diameter 55 mm
-    double wheelBase = 5.3;           ///< cm [S]
-    double maxWheelSpeed = 20.0;      ///< cm/s at a command of 1 [C]
-    double controlPeriod = 0.1;       ///< s per control step [C]
-    int physicsSubsteps = 1;          ///< b2World::Step calls per control step, each controlPeriod/substeps
-    int velocityIterations = 8;       ///< Box2D solver iterations
-    int positionIterations = 3;       ///< Box2D solver iterations
+    double arenaWidth = 100.0;        ///< cm [kMinLength, kMaxLength] [C]
+    double arenaHeight = 100.0;       ///< cm [kMinLength, kMaxLength] [C]
+    double robotRadius = 2.75;        ///< cm [kMinLength, kMaxLength] [S] Khepera diameter 55 mm
+    double wheelBase = 5.3;           ///< cm [kMinLength, kMaxLength] [S]
+    double maxWheelSpeed = 20.0;      ///< cm/s at a command of 1, (0, kMaxSpeed] and <= 2 cm per substep [C]
+    double controlPeriod = 0.1;       ///< s per control step [kMinControlPeriod, kMaxControlPeriod] [C]
+    int physicsSubsteps = 1;          ///< b2World::Step calls per control step, each controlPeriod/substeps; 1..1000
+    int velocityIterations = 8;       ///< Box2D solver iterations, 1..1000
+    int positionIterations = 3;       ///< Box2D solver iterations, 1..1000
     bool continuousPhysics = true;    ///< Box2D TOI; off, a robot at 2 cm/step sinks up to ~2 cm into a wall (measured)
     CollisionMode collisionMode = CollisionMode::Stop;
-    int haltSteps = 0;                ///< after a new collision the robot cannot translate for this many steps
+    int haltSteps = 0;                ///< after a new collision the robot cannot translate for this many steps; 0..10^6
 
-    int obstacleCount = 10;           ///< [P] ten rectangles; 0 gives the obstacle-free world. Set from the
-                                      ///< stage's task.obstacles by evolution::runTrial; no world file holds it
-    double obstacleMinSide = 2.0;     ///< cm [C]
-    double obstacleMaxSide = 6.0;     ///< cm [C]
-    int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error
+    int obstacleCount = 10;           ///< [P] 0..kMaxObstacles; ten rectangles; 0 gives the obstacle-free world.
+                                      ///< Set from the stage's task.obstacles by evolution::runTrial; no world
+                                      ///< file holds it
+    double obstacleMinSide = 2.0;     ///< cm [kMinLength, kMaxLength] [C]
+    double obstacleMaxSide = 6.0;     ///< cm [obstacleMinSide, kMaxLength] [C]
+    int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error; 1..10^6
 
-    double irRange = 4.0;             ///< cm from the rim [C]
-    double irAngle = 1.0;             ///< rad, left/right sensor offset from the heading [P]
-    double lightFalloff = 100.0;      ///< d0 in s = max(0, cos θ) / (1 + (d/d0)^2), cm [C]
-    double lightSensorOffsetDeg = 0.0;///< deg, sensors turned ±offset from the heading (A left, B right)
+    double irRange = 4.0;             ///< cm from the rim [kMinLength, kMaxLength] [C]
+    double irAngle = 1.0;             ///< rad, left/right sensor offset from the heading, [0, pi] [P]
+    double lightFalloff = 100.0;      ///< d0 in s = max(0, cos θ) / (1 + (d/d0)^2), cm [kMinLength,
+                                      ///< kMaxLightFalloff] [C]
+    double lightSensorOffsetDeg = 0.0;///< deg, sensors turned ±offset from the heading (A left, B right), [0, 90]
     bool lightOcclusion = true;       ///< a ray from sensor to light blocked by an obstacle or wall gives 0
 
+    // Distances in [0, kMaxLength] cm.
     double lightClearance = 15.0;     ///< cm a light keeps from walls and obstacles [C]
     double lightSeparation = 30.0;    ///< cm between the two lights [C]
     double robotClearance = 1.0;      ///< cm between the robot's rim and walls/obstacles at the start [C]
@@ -52,10 +74,12 @@ struct WorldConfig {
     double relocationDistance = 15.0; ///< cm from the robot's centre to each light after a relocation (LEARN) [C]
     double touchMargin = 2.0;         ///< touch when centre-to-light distance <= robotRadius + touchMargin [C]
 
-    double sensorNoise = 0.0;         ///< uniform noise amplitude added to every sensor reading (clamped to its range)
-    double motorNoise = 0.0;          ///< uniform noise amplitude added to each wheel command
+    double sensorNoise = 0.0;         ///< [0, kMaxSensorNoise] uniform noise amplitude added to every sensor
+                                      ///< reading (clamped to its range)
+    double motorNoise = 0.0;          ///< [0, kMaxMotorNoise] uniform noise amplitude added to each wheel command
 
-    /// Throws common::Error naming the first invalid field and its allowed range.
+    /// Throws common::Error naming the first invalid field and its allowed range:
+    /// "world.arenaWidth: expected a number in [0.1, 10000] cm, got 1e+39".
     void validate() const;
 };
 

@@ -22,7 +22,8 @@ struct BaseLayer {
 std::vector<BaseLayer> loadBaseLayers(const std::vector<std::string>& paths);
 
 /// Checks that every base layer fits the first stage's controller: a layer of the same name exists and
-/// has the same shape. Throws common::Error "--base-layers FILE: layer 'x': ..." naming what was expected.
+/// has the same shape and the same input wiring (its `inputs`, slot by slot; the conditional input counts as
+/// one whether the environment or a higher layer feeds it, SPEC A5). Throws common::Error "--base-layers FILE: layer 'x': ..." naming what was expected.
 /// Two files for one layer are an error too.
 void checkBaseLayers(const evolution::ExperimentConfig& experiment, const std::vector<BaseLayer>& layers);
 

@@ -32,4 +32,8 @@ boost::program_options::typed_value<std::string>* seedValue(const std::string& f
 /// returns, so `evolve --list > /dev/full` is not a success. Flushes std::cout and stdout first.
 int withStandardOutputChecked(const char* app, int status);
 
+/// What every app's main does when an allocation failed (std::bad_alloc, caught before std::exception): one
+/// line on stderr, "APP: out of memory (...)", without allocating, and 2 to return.
+int outOfMemory(const char* app);
+
 } // namespace cli
