@@ -72,7 +72,12 @@ int mainBody(int argc, char** argv)
                 return 2;
             }
         }
-        if (harness.repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+        // Bounded so a typo cannot keep the machine busy for days (a suite at the defaults takes seconds a repeat).
+        if (harness.repeats < 1 || harness.repeats > 1000)
+            throw std::invalid_argument("--repeats " + std::to_string(harness.repeats) + ": expected 1..1000");
+        if (!(harness.minSecondsPerRepeat > 0.0 && harness.minSecondsPerRepeat <= 3600.0))
+            throw std::invalid_argument("--min-time " + std::to_string(harness.minSecondsPerRepeat) +
+                                        ": expected a number of seconds in (0, 3600]");
         if (!profile.empty()) {
             double checksum = 0.0;
             const long steps = bench::profileWorkload(profile, harness.repeats, checksum);
@@ -89,7 +94,7 @@ int mainBody(int argc, char** argv)
         return cli::outOfMemory("bench");
     } catch (const std::exception& e) {
         std::cerr << "bench: " << e.what() << "\n";
-        return 1;
+        return 2;  // bad input, as in every app
     }
     return 0;
 }

@@ -801,9 +801,7 @@ std::string bestLearnerFile(const std::string& dir)
 
 std::string writeReproductionReport(const ReportOptions& given)
 {
-    const StudyPlan plan = loadStudyPlan(given.plan);
     ReportOptions options = given;
-    if (!options.seed) options.seed = plan.referenceSeed;
     // Bounded above as analyze task's flags are, so a typo cannot make the report run for days.
     if (options.trials < 5 || options.trials > 1000000)
         throw common::Error("--trials " + std::to_string(options.trials) + ": expected 5..1000000");
@@ -811,6 +809,8 @@ std::string writeReproductionReport(const ReportOptions& given)
         throw common::Error("--random-genomes " + std::to_string(options.randomGenomes) + ": expected 1..100000");
     if (options.diagnosticTrials < 5 || options.diagnosticTrials > 1000000)
         throw common::Error("--diagnostic-trials " + std::to_string(options.diagnosticTrials) + ": expected 5..1000000");
+    const StudyPlan plan = loadStudyPlan(given.plan);
+    if (!options.seed) options.seed = plan.referenceSeed;
     const Study study = loadStudy(options.study, plan);
     const ReferenceScores refs = scoreReferences(study, options);
     const StudyFolder& e5 = folderOf(study, "layered");

@@ -109,6 +109,18 @@ INSTANTIATE_TEST_SUITE_P(
                            kNegativeSeed}),
     caseName);
 
+// Counts bounded so a typo cannot run for days: before, these were taken and the command ran.
+INSTANTIATE_TEST_SUITE_P(
+    OutOfRange, BadFlag,
+    ::testing::Values(Case{"bench-repeats", BENCH_BIN, "--repeats 2147483647", "--repeats 2147483647: expected 1..1000"},
+                      Case{"bench-min-time", BENCH_BIN, "--min-time nan", "--min-time nan: expected a number of seconds"},
+                      Case{"analyze-report-trials", ANALYZE_BIN, "report --study s --docs d --plan p --trials 2000000000",
+                           "--trials 2000000000: expected 5..1000000"},
+                      Case{"analyze-report-random-genomes", ANALYZE_BIN,
+                           "report --study s --docs d --plan p --random-genomes 2000000000",
+                           "--random-genomes 2000000000: expected 1..100000"}),
+    caseName);
+
 // `git rev-parse --short HEAD` of the source tree, or "" if it is not a git checkout (or there is no git).
 std::string sourceCommit(const fs::path& cwd)
 {
