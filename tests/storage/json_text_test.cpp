@@ -1,6 +1,14 @@
 // tests/storage/json_text_test.cpp: the strict text parse, its nesting limit, the checksum, the readable dump, and hostile input to every parser.
 #include "storage/json_text.h"
 
+#include <fstream>
+#include <new>
+#include <string>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "storage/controller_file.h"
@@ -107,6 +115,48 @@ TEST(HostileInput, DeepNestingIsRefusedBeforeParsing)
     EXPECT_THROW(storage::parseJsonText("[" + sixtyFour + "]", "deep.json"), common::Error);
 }
 
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;  // the sanitizers reserve terabytes of address space: no RLIMIT_AS for them
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// A document too large for the memory the process may have is std::bad_alloc (what an app's main reports as
+// "out of memory"), never an abort: the JSON library's destructor allocates, and a parse that ran out of memory
+// half-way terminated the process from it (SIGABRT), before anything could catch the exception.
+TEST(HostileInput, ADocumentLargerThanTheMemoryLeftIsBadAllocNotAnAbort)
+{
+    if (kSanitized) GTEST_SKIP() << "RLIMIT_AS does not work under the sanitizers";
+    std::string text = "[{}";
+    while (text.size() < (8u << 20)) text += ",{}";  // 2.8 million objects: about 300 MB as a document
+    text += "]";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        // The address space in use now plus 64 MiB: the text fits, its document does not.
+        std::ifstream statm("/proc/self/statm");
+        unsigned long pages = 0;
+        statm >> pages;
+        const rlim_t limit = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{64} << 20);
+        const rlimit cap{limit, limit};
+        if (setrlimit(RLIMIT_AS, &cap) != 0) _exit(10);
+        try {
+            storage::parseJsonText(text, "big.json");
+        } catch (const std::bad_alloc&) {
+            _exit(0);
+        } catch (...) {
+            _exit(11);
+        }
+        _exit(12);  // parsed: the limit did not bite
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_FALSE(WIFSIGNALED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+    // Without the limit the same text parses.
+    EXPECT_EQ(storage::parseJsonText(text, "big.json").size(), (text.size() - 1) / 3);
+}
 
 TEST(Fnv1a64, KnownValues)
 {
