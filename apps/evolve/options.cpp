@@ -180,6 +180,7 @@ ResolvedExperiment resolveExperiment(const Options& options)
     }
     storage::parseExperiment(text, source);  // the file as given must be valid; errors name its line and key
     nlohmann::json document = nlohmann::json::parse(text);
+    if (!preset) storage::resolveLayoutFiles(document, options.config);
 
     if (!options.world.empty()) storage::applyWorld(document, storage::resolveWorld(options.world));
 

@@ -162,7 +162,7 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
         spec.shape.inputs = static_cast<int>(spec.inputs.size());
         try {
             validateShape(spec.shape);
-        } catch (const std::exception& e) {
+        } catch (const common::Error& e) {
             throw common::Error(label + ": " + e.what());
         }
         layout.layers.push_back(std::move(spec));

@@ -10,6 +10,7 @@
 #include "controller/layout_definition.h"
 #include "json_reader.h"
 #include "storage/atomic_file.h"
+#include "storage/user_file.h"
 #include "storage/json_text.h"
 #include "storage/world_profile.h"
 
@@ -81,17 +82,14 @@ json stageJson(const StageConfig& s)
     return stage;
 }
 
-/// A stage's own layout: a file's path (relative to the experiment file's folder when it came from a file) or the
+/// A stage's own layout: a file's path (made relative to the experiment file's folder by resolveLayoutFiles) or the
 /// layout inline, where "format" and "version" may be left out. Errors name the experiment and the key path.
 controller::LayoutDefinition readStageLayout(const Reader& r, const json& j, const std::string& path)
 {
     if (j.is_string()) {
-        std::filesystem::path file = j.get<std::string>();
-        std::error_code error;
-        if (file.is_relative() && std::filesystem::is_regular_file(r.source(), error))
-            file = std::filesystem::path(r.source()).parent_path() / file;
+        const std::filesystem::path file = j.get<std::string>();  // relative to the experiment file: resolveLayoutFiles
         try {
-            const std::string text = readFile(file.string());
+            const std::string text = readUserFile(file.string(), FileKind::Layout);
             parseJsonText(text, file.string());  // the syntax error's line and column
             return controller::parseLayoutDefinition(text, file.string());
         } catch (const common::Error& e) {
@@ -245,6 +243,17 @@ ExperimentConfig recordedExperimentFromJson(const json& document, const std::str
     return readValidated(Reader(source, Writer::Tool, kExperimentKind), document);
 }
 
+void resolveLayoutFiles(json& document, const std::string& experimentFile)
+{
+    if (!document.is_object() || !document.contains("stages") || !document["stages"].is_array()) return;
+    const std::filesystem::path folder = std::filesystem::path(experimentFile).parent_path();
+    for (json& stage : document["stages"]) {
+        if (!stage.is_object() || !stage.contains("layout") || !stage["layout"].is_string()) continue;
+        const std::filesystem::path file = stage["layout"].get<std::string>();
+        if (file.is_relative()) stage["layout"] = (folder / file).lexically_normal().string();
+    }
+}
+
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
 {
     checkNesting(text, source);
@@ -254,6 +263,8 @@ ExperimentConfig parseExperiment(const std::string& text, const std::string& sou
     } catch (const json::exception& e) {
         throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
     }
+    std::error_code error;
+    if (std::filesystem::is_regular_file(source, error)) resolveLayoutFiles(document, source);
     return experimentFromJson(document, source);
 }
 

@@ -27,6 +27,7 @@ evolution::ExperimentConfig resolveExperiment(const ExperimentSource& source)
     }
     parseExperiment(text, label);  // the file as given must be valid; errors name its line and key
     nlohmann::json document = nlohmann::json::parse(text);
+    if (!preset) resolveLayoutFiles(document, source.file);
     // --world NAME|FILE as in evolve: the profile (or file) replaces the experiment's world and its overrides.
     if (!source.world.empty()) applyWorld(document, resolveWorld(source.world, "--world"));
     for (const std::string& setting : source.settings) applySetting(document, setting);

@@ -19,6 +19,7 @@ const char* toString(FileKind kind)
     case FileKind::Manifest: return "manifest";
     case FileKind::Summary: return "summary";
     case FileKind::StudyPlan: return "study plan";
+    case FileKind::Layout: return "layout";
     }
     return "?";
 }

@@ -86,3 +86,11 @@ target_compile_definitions(apps_command_line_tests PRIVATE
   LE_PROJECT_VERSION="${PROJECT_VERSION}"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
+
+# The README's "add a layer" guide end to end (docs/examples/add-a-layer/): evolve, replay, lesion, trace, render,
+# report and analyze task on a layout file of the user's, without C++; seconds (label slow: the release suite only).
+add_test(NAME AddALayer.TheReadmeGuideRunsEndToEnd
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/add_a_layer_check.sh ${CMAKE_BINARY_DIR}/apps
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/add-a-layer)
+set_tests_properties(AddALayer.TheReadmeGuideRunsEndToEnd PROPERTIES LABELS slow TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "the guide runs end to end")

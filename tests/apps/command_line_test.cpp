@@ -183,7 +183,7 @@ std::vector<std::pair<std::string, std::string>> helpCommands()
         {"report", std::string(REPORT_BIN) + " --help"}, {"plot", std::string(PLOT_BIN) + " --help"},
         {"bench", std::string(BENCH_BIN) + " --help"},   {"analyze", std::string(ANALYZE_BIN) + " --help"}};
     // `complete` and `best-learner` take only a folder (analyze --help describes them).
-    for (const char* sub : {"study-plan", "report", "task", "stages", "world", "reference-search"})
+    for (const char* sub : {"study-plan", "report", "task", "stages", "compare", "world", "reference-search"})
         commands.emplace_back(std::string("analyze ") + sub, std::string(ANALYZE_BIN) + " " + sub + " --help");
     return commands;
 }

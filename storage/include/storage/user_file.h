@@ -16,6 +16,7 @@ enum class FileKind {
     Manifest,    ///< `manifest.json`
     Summary,     ///< `summary.json`
     StudyPlan,   ///< `assets/studies/*.json`
+    Layout,      ///< `assets/layouts/*.json`, a stage's "layout": "FILE"
 };
 
 /// "experiment", "layer", ...: how messages name the kind.
