@@ -3,7 +3,7 @@
 # all at once), S2 (the four-layer stack with L4 escape, layered) and S2c (all at once), 10 runs each, their task
 # checks and the layered-against-all-at-once comparisons, into docs/reproduction/stacks/.
 #
-#   scripts/stacks.sh --bin DIR [--out DIR] [--docs DIR] [--threads N] [--tiny]
+#   scripts/stacks.sh --bin DIR [--out DIR] [--docs DIR] [--threads N] [--tiny]   (DIR: build/release/apps or the binaries)
 #
 # The shell only orchestrates: evolution is `evolve`, the task checks `analyze task`, the comparisons
 # `analyze compare`. A complete output folder is kept, an unfinished one resumed. --tiny: 2 runs of 2 generations and
@@ -30,10 +30,11 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ -n "$bin" ] || { echo "stacks.sh: --bin DIR (the folder with evolve and analyze) is required" >&2; exit 2; }
+[ -n "$bin" ] || { echo "stacks.sh: --bin DIR (build/release/apps, or the folder with evolve and analyze) is required" >&2; exit 2; }
 case "$threads" in ''|*[!0-9]*|0) echo "stacks.sh: --threads $threads: expected a positive integer" >&2; exit 2 ;; esac
-evolve=$bin/evolve
-analyze=$bin/analyze
+# A build's apps folder (build/release/apps: evolve/evolve, ...) or a folder of the binaries themselves.
+if [ -d "$bin/evolve" ]; then evolve=$bin/evolve/evolve; analyze=$bin/analyze/analyze
+else evolve=$bin/evolve; analyze=$bin/analyze; fi
 for tool in "$evolve" "$analyze"; do
   [ -x "$tool" ] || { echo "stacks.sh: $tool: not an executable (--bin names the folder with evolve and analyze)" >&2; exit 2; }
 done
@@ -63,10 +64,15 @@ for pair in "${pairs[@]}"; do
   done
 done
 
-# The task checks of both schedules (seed 2026), with run 0's last evolved controller for the mutants of its new layer.
+# The task checks of both schedules (seed 2026), with run 0's last evolved controller for the mutants of its new layer;
+# one already written is kept.
 for pair in "${pairs[@]}"; do
   for experiment in $pair; do
     folder=$out/$experiment
+    if [ -f "$docs/task-check/$experiment.json" ] && [ -f "$docs/task-check/$experiment.txt" ]; then
+      echo "stacks.sh: task check of $experiment: kept (delete $docs/task-check/$experiment.* to redo it)"
+      continue
+    fi
     last=$(( $(ls "$folder/run-000" | grep -c '^stage-[0-9]*-best\.json$') - 1 ))
     "$analyze" task --experiment "$experiment" --evolved "$folder/run-000/stage-$last-best.json" --threads "$threads" \
       --write-json "$docs/task-check/$experiment.json" "${checks[@]}" > "$docs/task-check/$experiment.txt.tmp" ||
@@ -75,7 +81,12 @@ for pair in "${pairs[@]}"; do
   done
 done
 
-# Layered against all at once, the last stage's every shared metric.
+# Layered against all at once: the last stage's fitness, re-test and behaviour.
+metrics=()
+for m in best_fitness retest.learning.mean retest.learning.worst_of_5_mean retest.learning.mean_right_touches \
+         retest.learning.mean_wrong_touches retest.learning.mean_distance best_collisions final_mean; do
+  metrics+=(--metric "$m")
+done
 {
   echo "# Layer stacks: layered against all at once"
   echo
@@ -86,7 +97,7 @@ done
     echo
     echo "## $1 against $2"
     echo
-    "$analyze" compare "$out/$1" "$out/$2"
+    "$analyze" compare "$out/$1" "$out/$2" "${metrics[@]}"
   done
 } > "$docs/comparisons.md.tmp"
 mv "$docs/comparisons.md.tmp" "$docs/comparisons.md"

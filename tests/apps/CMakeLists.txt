@@ -94,3 +94,10 @@ add_test(NAME AddALayer.TheReadmeGuideRunsEndToEnd
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/add-a-layer)
 set_tests_properties(AddALayer.TheReadmeGuideRunsEndToEnd PROPERTIES LABELS slow TIMEOUT 120
   PASS_REGULAR_EXPRESSION "the guide runs end to end")
+
+# The layer-stack study's pipeline (scripts/stacks.sh) on its tiny configuration: the four presets with 2 runs of 2
+# generations, their task checks and the comparison tables, in seconds. So it cannot rot.
+add_test(NAME StacksTiny.PipelineRunsEndToEnd
+  COMMAND bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/scratch/stacks-tiny' && bash '${PROJECT_SOURCE_DIR}/scripts/stacks.sh' --tiny --bin '${CMAKE_BINARY_DIR}/apps' --out '${CMAKE_CURRENT_BINARY_DIR}/scratch/stacks-tiny/out' --docs '${CMAKE_CURRENT_BINARY_DIR}/scratch/stacks-tiny/docs' --threads 2")
+set_tests_properties(StacksTiny.PipelineRunsEndToEnd PROPERTIES LABELS slow TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "stacks.sh: done in")
