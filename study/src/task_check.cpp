@@ -690,34 +690,23 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
                                                                static_cast<std::uint64_t>(g)});
                 if (below.empty()) {
                     layers.push_back(randomReference(newLayout, seed));
-                } else if (newIndex >= 0) {
-                    // A random new layer in its place in the hand-built stack, drawn as the stage draws it.
-                    ReferenceController r;
-                    r.name = "random " + stage.newLayer;
-                    r.layoutName = "custom";
-                    r.layout = layout;
-                    r.genome.layers = below;
-                    common::Rng rng(seed);
-                    controller::LayerGenome& fresh = r.genome.layers[static_cast<std::size_t>(newIndex)];
-                    fresh = evolution::randomLayer(fresh.shape, rng);
-                    for (const controller::Subsumption& gate : layout.subsumptions)
-                        if (config.initialGateBias && gate.layer == newIndex)
-                            evolution::setGateBias(fresh, gate.gateOutput, *config.initialGateBias);
-                    layers.push_back(r);
                 } else {
+                    // A random new layer over the layers below, in its place (the paper's stages: on top), drawn as
+                    // the stage's initial population draws it (StageConfig::initialGateBias).
+                    const controller::ControllerLayout& stack = newIndex >= 0 ? layout : newLayout;
+                    const std::size_t index = newIndex >= 0 ? static_cast<std::size_t>(newIndex) : below.size();
                     ReferenceController r;
                     r.name = "random " + stage.newLayer;
                     r.layoutName = "custom";
-                    r.layout = newLayout;
+                    r.layout = stack;
                     r.genome.layers = below;
+                    r.genome.layers.resize(std::max(below.size(), index + 1));
                     common::Rng rng(seed);
-                    r.genome.layers.push_back(evolution::randomLayer(newLayout.layers.back().shape, rng));
-                    // Drawn as the stage's initial population draws them (StageConfig::initialGateBias).
-                    const auto& initialGateBias = config.initialGateBias;
-                    for (const controller::Subsumption& gate : newLayout.subsumptions) {
-                        if (initialGateBias && gate.layer + 1 == static_cast<int>(newLayout.layers.size()))
-                            evolution::setGateBias(r.genome.layers.back(), gate.gateOutput, *initialGateBias);
-                    }
+                    controller::LayerGenome& fresh = r.genome.layers[index];
+                    fresh = evolution::randomLayer(stack.layers[index].shape, rng);
+                    for (const controller::Subsumption& gate : stack.subsumptions)
+                        if (config.initialGateBias && gate.layer == static_cast<int>(index))
+                            evolution::setGateBias(fresh, gate.gateOutput, *config.initialGateBias);
                     layers.push_back(r);
                 }
             }
