@@ -196,7 +196,7 @@ TEST(ControllerJson, EveryCommittedControllerFileLoadsWithItsRecordedExperiment)
     // Written when every world section held "obstacleCount" (each stage's task.obstacles now): the embedded
     // experiment reads as a recorded one, the key skipped.
     std::vector<std::filesystem::path> files;
-    for (const char* root : {"assets/controllers", "docs/reproduction/data", "tests/fuzz/corpus/controller"}) {
+    for (const char* root : {"assets/controllers", "docs/reproduction/data", "docs/reproduction/stacks/data", "tests/fuzz/corpus/controller"}) {
         for (const auto& entry : std::filesystem::recursive_directory_iterator(std::filesystem::path(LE_SOURCE_DIR) / root)) {
             const std::string name = entry.path().filename().string();
             if (entry.is_regular_file() && entry.path().extension() == ".json" &&

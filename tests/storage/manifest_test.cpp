@@ -99,7 +99,7 @@ TEST(Manifest, TypesAreCheckedNamingTheKeyPath)
 TEST(Manifest, EveryCommittedManifestLoadsAndRewritesByteForByte)
 {
     std::vector<fs::path> manifests;
-    for (const char* root : {"docs/reproduction/data", "tests/fuzz/corpus/manifest"}) {
+    for (const char* root : {"docs/reproduction/data", "docs/reproduction/stacks/data", "tests/fuzz/corpus/manifest"}) {
         for (const auto& entry : fs::recursive_directory_iterator(fs::path(LE_SOURCE_DIR) / root)) {
             if (entry.is_regular_file() && entry.path().extension() == ".json" &&
                 (entry.path().filename() == "manifest.json" || std::string(root).find("fuzz") != std::string::npos)) {
