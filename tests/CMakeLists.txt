@@ -31,3 +31,11 @@ set_tests_properties(Layering.LibrariesIncludeAndLinkOnlyDownwards PROPERTIES LA
 add_test(NAME Layering.AnUpwardIncludeIsFound
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR}/tests/data/layering-bad)
 set_tests_properties(Layering.AnUpwardIncludeIsFound PROPERTIES LABELS fast WILL_FAIL TRUE)
+
+# Every relative link of README.md and docs/**/*.md names a file that exists, and its #anchor a heading there; the
+# second test runs the check on a small tree with two broken links, so the check itself is seen to find them.
+add_test(NAME Links.EveryRelativeLinkOfTheDocsResolves COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-links.sh)
+set_tests_properties(Links.EveryRelativeLinkOfTheDocsResolves PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "links: ok")
+add_test(NAME Links.ABrokenLinkIsFound
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-links.sh ${PROJECT_SOURCE_DIR}/tests/data/links-bad)
+set_tests_properties(Links.ABrokenLinkIsFound PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "links: 2 broken links in 2 pages")

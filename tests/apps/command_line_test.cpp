@@ -217,39 +217,59 @@ TEST(Help, EveryValueHasAPlaceholderThatSaysWhatItIsNotArg)
     }
 }
 
-TEST(Help, EveryFlagOfEveryAppIsInTheReadme)
+// The text of docs/REFERENCE.md's section of an app: from its heading "## `APP`" to the next "## ".
+std::string referenceSection(const std::string& reference, const std::string& app)
 {
-    const std::string readme = testing_support::slurp(fs::path(LE_SOURCE_DIR) / "README.md");
-    ASSERT_FALSE(readme.empty());
-    const fs::path dir = scratch("help-readme");
+    const std::string heading = "\n## `" + app + "`";
+    const std::size_t begin = reference.find(heading);
+    if (begin == std::string::npos) return "";
+    const std::size_t end = reference.find("\n## ", begin + heading.size());
+    return reference.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+
+// The reference stays complete: each flag an app's --help names is in that app's section of docs/REFERENCE.md.
+TEST(Help, EveryFlagOfEveryAppIsInTheReference)
+{
+    const std::string reference = testing_support::slurp(fs::path(LE_SOURCE_DIR) / "docs" / "REFERENCE.md");
+    ASSERT_FALSE(reference.empty());
+    const fs::path dir = scratch("help-reference");
     int flags = 0;
     for (const auto& [name, command] : helpCommands()) {
+        const std::string app = name.substr(0, name.find(' '));  // "analyze task" is documented under analyze
+        const std::string section = referenceSection(reference, app);
+        ASSERT_FALSE(section.empty()) << "docs/REFERENCE.md has no section \"## `" << app << "`\"";
         const Result r = testing_support::runShell(dir, command);
         ASSERT_EQ(r.status, 0) << name << ": " << r.err;
         for (const std::string& flag : flagsIn(r.out)) {
             ++flags;
             bool found = false;
-            for (std::size_t at = readme.find(flag); at != std::string::npos && !found; at = readme.find(flag, at + 1)) {
-                const char next = at + flag.size() < readme.size() ? readme[at + flag.size()] : ' ';
+            for (std::size_t at = section.find(flag); at != std::string::npos && !found; at = section.find(flag, at + 1)) {
+                const char next = at + flag.size() < section.size() ? section[at + flag.size()] : ' ';
                 found = !(std::islower(static_cast<unsigned char>(next)) || std::isdigit(static_cast<unsigned char>(next)) || next == '-');
             }
-            EXPECT_TRUE(found) << name << ": " << flag << " is in its --help but not in README.md";
+            EXPECT_TRUE(found) << name << ": " << flag << " is in its --help but not in docs/REFERENCE.md, section `" << app
+                               << "`";
         }
     }
     EXPECT_GT(flags, 60);
 }
 
 // A table with a blank line in it is two tables to Markdown, and the second, without a header, is not drawn.
-TEST(Readme, EveryTableIsInOnePiece)
+TEST(Docs, EveryTableIsInOnePiece)
 {
-    std::vector<std::string> rows = testing_support::lines(testing_support::slurp(fs::path(LE_SOURCE_DIR) / "README.md"));
-    ASSERT_GT(rows.size(), 100u);
-    for (std::size_t i = 2; i < rows.size(); ++i) {
-        if (!rows[i - 1].empty() || rows[i].rfind("|", 0) != 0 || rows[i - 2].rfind("|", 0) != 0) continue;
-        // A new table starts with its header and the |---| line under it.
-        const bool header = i + 1 < rows.size() && rows[i + 1].rfind("|---", 0) == 0;
-        EXPECT_TRUE(header) << "README.md line " << i + 1 << ": a table row after a blank line that splits its table: "
-                            << rows[i];
+    std::vector<fs::path> pages{fs::path(LE_SOURCE_DIR) / "README.md"};
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(LE_SOURCE_DIR) / "docs"))
+        if (entry.is_regular_file() && entry.path().extension() == ".md") pages.push_back(entry.path());
+    ASSERT_GT(pages.size(), 5u);
+    for (const fs::path& page : pages) {
+        const std::vector<std::string> rows = testing_support::lines(testing_support::slurp(page));
+        for (std::size_t i = 2; i < rows.size(); ++i) {
+            if (!rows[i - 1].empty() || rows[i].rfind("|", 0) != 0 || rows[i - 2].rfind("|", 0) != 0) continue;
+            // A new table starts with its header and the |---| line under it.
+            const bool header = i + 1 < rows.size() && rows[i + 1].rfind("|---", 0) == 0;
+            EXPECT_TRUE(header) << page.string() << " line " << i + 1
+                                << ": a table row after a blank line that splits its table: " << rows[i];
+        }
     }
 }
 

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# tests/cluster/slurm_test.sh EVOLVE SCRATCH: the README's Slurm commands on a one-node Slurm started here.
+# tests/cluster/slurm_test.sh EVOLVE SCRATCH: the Slurm commands of docs/MPI.md on a one-node Slurm started here.
 # Starts munged, slurmctld and slurmd of its own (a private slurm.conf, munge key and ports; no cgroups),
-# then checks that (a) scripts/evolve.sbatch, the script the README shows, under sbatch, (b) srun -n 2 --mpi=pmix
+# then checks that (a) scripts/evolve.sbatch, the script docs/MPI.md shows, under sbatch, (b) srun -n 2 --mpi=pmix
 # evolve, and (c) a job scancel-led after its first checkpoints and resumed with the same script give the files
 # of `evolve --threads 1`, bit for bit (generations.csv without its seconds column). Stops every daemon on exit.
 # Exit 77 (ctest: skipped) with "SKIPPED: slurm cannot start here: REASON" where Slurm cannot start, unless
 # LE_REQUIRE_SLURM=1 (CI), which makes that a failure.
-#   tests/cluster/slurm_test.sh --check-readme   only checks that README.md shows scripts/evolve.sbatch verbatim
+#   tests/cluster/slurm_test.sh --check-docs   only checks that docs/MPI.md shows scripts/evolve.sbatch verbatim
 set -euo pipefail
 source_dir="$(cd "$(dirname "$0")/../.." && pwd)"
 sbatch_script="$source_dir/scripts/evolve.sbatch"
@@ -15,24 +15,24 @@ started=$SECONDS
 say() { echo "slurm_test: [$((SECONDS - started)) s] $*"; }
 fail() { echo "slurm_test: FAILED: $*" >&2; exit 1; }
 
-# The README block after the marker line, between its ```sh fence and the closing fence.
-check_readme() {
+# The docs/MPI.md block after the marker line, between its ```sh fence and the closing fence.
+check_docs() {
   local shown
   shown="$(awk '/^<!-- scripts\/evolve.sbatch, verbatim/ {m = 1; next}
                 m == 1 && /^```/ {m = 2; next}
                 m == 2 && /^```/ {exit}
-                m == 2 {print}' "$source_dir/README.md")"
-  [ -n "$shown" ] || fail "README.md has no '<!-- scripts/evolve.sbatch, verbatim' block"
+                m == 2 {print}' "$source_dir/docs/MPI.md")"
+  [ -n "$shown" ] || fail "docs/MPI.md has no '<!-- scripts/evolve.sbatch, verbatim' block"
   if [ "$shown" != "$(cat "$sbatch_script")" ]; then
     diff <(echo "$shown") "$sbatch_script" | head -20 >&2 || true
-    fail "README.md's sbatch script differs from scripts/evolve.sbatch (above: < README, > file)"
+    fail "docs/MPI.md's sbatch script differs from scripts/evolve.sbatch (above: < docs/MPI.md, > file)"
   fi
-  echo "slurm_test: README.md shows scripts/evolve.sbatch verbatim"
+  echo "slurm_test: docs/MPI.md shows scripts/evolve.sbatch verbatim"
 }
-if [ "${1:-}" = "--check-readme" ]; then check_readme; exit 0; fi
+if [ "${1:-}" = "--check-docs" ]; then check_docs; exit 0; fi
 
 evolve="$(realpath "$1")"; scratch="$2"
-check_readme
+check_docs
 
 skip() {
   if [ "${LE_REQUIRE_SLURM:-0}" = 1 ]; then fail "slurm cannot start here (LE_REQUIRE_SLURM=1): $*"; fi
@@ -193,7 +193,7 @@ job_end() {
     sleep 0.2
   done
 }
-# Submits the README's script with these arguments, on this node's 2 tasks of 1 CPU, and waits: its output in $1.out.
+# Submits the documented script with these arguments, on this node's 2 tasks of 1 CPU, and waits: its output in $1.out.
 sbatch_run() {
   local name=$1 job state
   shift
@@ -203,7 +203,7 @@ sbatch_run() {
   [ "$state" = COMPLETED ] || fail "sbatch scripts/evolve.sbatch $*: job $job $state: $(cat "$name.out")"
 }
 
-# (a) The README's sbatch script on this one node: 2 tasks of 1 CPU, 2 runs, so whole runs per rank.
+# (a) The documented sbatch script on this one node: 2 tasks of 1 CPU, 2 runs, so whole runs per rank.
 export LE_EVOLVE="$evolve"
 sbatch_run sbatch "${tiny[@]}" --runs 2 --out sbatch
 same_results ref sbatch
