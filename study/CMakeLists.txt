@@ -10,6 +10,7 @@ add_library(study
   src/study_plan.cpp
   src/report.cpp
   src/fitness_plot.cpp
+  src/child_process.cpp
   src/task_check.cpp
   src/reference_search.cpp
   src/stage_diagnostics.cpp

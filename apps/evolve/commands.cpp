@@ -118,7 +118,7 @@ ProgressMode progressMode(const Options& options)
 }
 
 int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
-              const ConsoleProgress& progress)
+              const ConsoleProgress& progress, const std::atomic<int>* stopRequest)
 {
     if (!complete) {
         std::fprintf(stderr, "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",
@@ -136,7 +136,17 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
     // are reported and make the exit status 2, after the report is written.
     int status = 0;
     if (!options.noPlot) {
-        const study::PlotResult plot = study::plotFitness(job.dir);
+        // A gnuplot left by a job killed in this phase died with it (study/child_process.h), but may have written
+        // a temporary after the resume's sweep: this job holds the lock and nothing of it writes now, so sweep again.
+        storage::removeStaleTemporaries(job.dir);
+        study::PlotOptions plotting;
+        plotting.stopRequest = stopRequest;
+        const study::PlotResult plot = study::plotFitness(job.dir, plotting);
+        if (plot.interrupted) {
+            // As during a generation: the job is complete, the figures and the report are not; a resume draws them.
+            std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", job.dir.c_str());
+            return 128 + plot.signal;
+        }
         if (plot.failed) {
             std::fprintf(stderr, "evolve: %s\n", plot.message.c_str());
             status = 2;

@@ -1,6 +1,7 @@
 // apps/evolve/commands.h: the steps of an evolve job, shared by the one-process and the MPI entry points.
 #pragma once
 
+#include <atomic>
 #include <exception>
 #include <optional>
 #include <string>
@@ -37,9 +38,10 @@ ProgressMode progressMode(const Options& options);
 
 /// After the runs: the --stop-after-generations message (status 3), or the summary, the manifest's end time,
 /// the figures and the closing lines (status 0; 2 if the figures failed, reported on stderr, the job being
-/// complete). Returns the exit status.
+/// complete). A non-zero `stopRequest` (the SIGINT/SIGTERM handler's) while gnuplot runs kills it and ends the
+/// job as an interrupt: the resume line, status 128 + the signal, no figures or report. Returns the exit status.
 int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
-              const ConsoleProgress& progress);
+              const ConsoleProgress& progress, const std::atomic<int>* stopRequest = nullptr);
 
 /// Prints "evolve: <what>" for an error main caught (boost::program_options errors with "(see --help)").
 void printError(const std::exception& error);

@@ -114,7 +114,7 @@ int runHere(const evolve::Options& options)
         std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", job->dir.c_str());
         return 128 + signal;  // the shell's status for a process ended by the signal
     }
-    return evolve::finishJob(options, *job, states, complete, progress);
+    return evolve::finishJob(options, *job, states, complete, progress, &g_stopSignal);
 }
 
 int mainBody(int argc, char** argv)

@@ -1,4 +1,7 @@
 // apps/plot/main.cpp: `plot DIR` draws DIR/figures/fitness.{png,svg} from DIR/run-*/generations.csv.
+#include <signal.h>
+
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -10,6 +13,32 @@
 #include "study/fitness_plot.h"
 
 namespace {
+
+// The signal that asked plot to stop, 0 if none (the app's one piece of static mutable state: a signal handler
+// can reach nothing else). plotFitness polls it while gnuplot runs.
+std::atomic<int> g_stopSignal{0};
+
+extern "C" void onStopSignal(int signal)
+{
+    int none = 0;
+    if (!g_stopSignal.compare_exchange_strong(none, signal)) {
+        ::signal(signal, SIG_DFL);  // a second signal: stop at once (gnuplot dies with plot)
+        ::raise(signal);
+    }
+}
+
+// SIGINT and SIGTERM end gnuplot and remove its temporaries before plot exits; an ignored signal stays ignored.
+void handleStopSignals()
+{
+    for (const int signal : {SIGINT, SIGTERM}) {
+        struct sigaction old {};
+        if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        struct sigaction action {};
+        action.sa_handler = onStopSignal;
+        sigemptyset(&action.sa_mask);
+        sigaction(signal, &action, nullptr);
+    }
+}
 
 int mainBody(int argc, char** argv)
 {
@@ -27,7 +56,14 @@ int mainBody(int argc, char** argv)
         return 2;
     }
     try {
-        const study::PlotResult result = study::plotFitness(argv[1]);
+        handleStopSignals();
+        study::PlotOptions options;
+        options.stopRequest = &g_stopSignal;
+        const study::PlotResult result = study::plotFitness(argv[1], options);
+        if (result.interrupted) {
+            std::fprintf(stderr, "plot: %s\n", result.message.c_str());
+            return 128 + result.signal;
+        }
         if (result.failed) {
             std::fprintf(stderr, "plot: %s\n", result.message.c_str());
             return 2;

@@ -11,6 +11,20 @@ target_compile_definitions(apps_tests PRIVATE
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
 
+# The figure phase as processes: names from data never run as gnuplot code, gnuplot dies with a killed evolve (and
+# a resume at once ends like an uninterrupted job), SIGINT/SIGTERM during it, a signalled gnuplot, both figures or
+# neither. A fake gnuplot first on PATH plays the slow or failing one; about 10 s.
+le_add_test_suite(apps_figure_tests LABEL fast
+  SOURCES figure_phase_test.cpp
+  LIBS nlohmann_json::nlohmann_json
+)
+add_dependencies(apps_figure_tests evolve plot)
+target_compile_definitions(apps_figure_tests PRIVATE
+  EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  PLOT_BIN="$<TARGET_FILE:plot>"
+  TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+)
+
 # The progress reporter evolve prints with (a reporter plug-in of apps/evolve, tested without the binary).
 le_add_test_suite(console_progress_tests LABEL fast
   SOURCES console_progress_test.cpp

@@ -114,7 +114,7 @@ TEST(PlotFitness, WithoutGnuplotTheDataAndScriptAreStillWritten)
                   expectedDat(rows, stage))
             << "stage " << stage;
     const std::string script = storage::readFile((figures / "fitness.gp").string());
-    EXPECT_NE(script.find("set multiplot layout 1,3 title \"no-gnuplot\"\n"), std::string::npos) << script;
+    EXPECT_NE(script.find("set multiplot layout 1,3 title 'no-gnuplot'\n"), std::string::npos) << script;
     for (const char* title : {"stage 0: phototaxis", "stage 1: avoidance", "stage 2: learning"})
         EXPECT_NE(script.find(title), std::string::npos) << title;
     EXPECT_NE(script.find("min-max over 2 runs"), std::string::npos);
@@ -135,6 +135,55 @@ TEST(PlotFitness, WithGnuplotTheFiguresAreWrittenAndTheDataIsTheSame)
     EXPECT_NE(storage::readFile((figures / "fitness.svg").string()).find("<svg"), std::string::npos);
     EXPECT_FALSE(fs::exists(figures / "fitness.png.tmp"));
     EXPECT_EQ(storage::readFile((figures / "fitness-stage-2.dat").string()), expectedDat(rows, 2));
+}
+
+TEST(PlotFitness, NamesReachGnuplotAsSingleQuotedTextOfSafeCharactersOnly)
+{
+    EXPECT_EQ(gnuplotText("stage 0: phototaxis (L1), 2 runs"), "'stage 0: phototaxis (L1), 2 runs'");
+    EXPECT_EQ(gnuplotText("a_b^c{d}|e~f [g] #1 50% x=y+z*w!? /h"), "'a_b^c{d}|e~f [g] #1 50% x=y+z*w!? /h'");
+    // Everything that could end the string, run a command, expand a macro or escape is replaced.
+    EXPECT_EQ(gnuplotText("`touch x`"), "'?touch x?'");
+    EXPECT_EQ(gnuplotText("$(touch x);'\"\\@m"), "'?(touch x)?\?\?\?\?m'");
+    EXPECT_EQ(gnuplotText("a\nb\rc\td\x01" "e"), "'a?b?c?d?e'");
+    EXPECT_EQ(gnuplotText("<b>&amp;"), "'?b?\?amp?'");
+    // Well-formed UTF-8 letters stay; a malformed or overlong sequence and C1 controls do not.
+    EXPECT_EQ(gnuplotText("Phototaxis \xc3\xbc \xe2\x80\x93 \xf0\x9f\x90\xa2"), "'Phototaxis \xc3\xbc \xe2\x80\x93 \xf0\x9f\x90\xa2'");
+    EXPECT_EQ(gnuplotText("\xc3"), "'?'");
+    EXPECT_EQ(gnuplotText("\xc0\xa7"), "'?\?'");     // an overlong '\''
+    EXPECT_EQ(gnuplotText("\xc2\x85"), "'?\?'");     // U+0085, a C1 newline
+    EXPECT_EQ(gnuplotText("\xed\xa0\x80"), "'?\?\?'");  // a surrogate
+    EXPECT_EQ(gnuplotText(""), "''");
+}
+
+TEST(PlotFitness, TheScriptHoldsNoNameFromDataOutsideSafeSingleQuotes)
+{
+    const fs::path dir = scratch("hostile-names");
+    tinyJob(dir);
+    // A received folder's generations.csv with a stage name that would run a command in a double-quoted string.
+    for (const char* run : {"run-000", "run-001"}) {
+        const fs::path csv = dir / run / "generations.csv";
+        std::string text = storage::readFile(csv.string());
+        for (std::size_t at = text.find(",phototaxis,"); at != std::string::npos; at = text.find(",phototaxis,", at))
+            text.replace(at, 12, ",\"p`touch MARK`$(touch MARK2)\"\"\\\",");
+        storage::writeFileAtomic(csv.string(), text);
+    }
+    {
+        const ScopedPath path("/nonexistent-le-test");
+        plotFitness(dir.string());
+    }
+    const std::string script = storage::readFile((dir / "figures" / "fitness.gp").string());
+    EXPECT_NE(script.find("set title 'stage 0: p?touch MARK?\?(touch MARK2)?\?'\n"), std::string::npos) << script;
+    const std::string body = script.substr(script.find('\n') + 1);  // the first line is a comment with back-quotes
+    EXPECT_EQ(body.find('`'), std::string::npos) << body;
+    EXPECT_EQ(body.find('"'), std::string::npos) << body;
+    EXPECT_EQ(body.find('$'), std::string::npos) << body;
+    std::size_t backslashes = 0, continuations = 0;
+    for (std::size_t i = 0; i < body.size(); ++i)
+        if (body[i] == '\\') {
+            ++backslashes;
+            continuations += i + 1 < body.size() && body[i + 1] == '\n' ? 1 : 0;
+        }
+    EXPECT_EQ(backslashes, continuations) << body;  // only line continuations
 }
 
 TEST(PlotFitness, AFolderWithoutRunsOrWithABadCsvIsAnError)
