@@ -294,12 +294,22 @@ void expectSameOutputs(const fs::path& reference, const fs::path& job)
     }
 }
 
-// A fake gnuplot that records its pid in `pidFile` and then, like a slow gnuplot, keeps writing its parent's
-// figure temporary in its folder until it is killed.
+// A fake gnuplot that records its pid in `pidFile` and then, like a slow gnuplot, keeps writing the PNG temporary
+// it was told to draw (`-e "pngfile='fitness.png.tmp.<pid>'; ..."`) until it is killed.
 std::string slowGnuplot(const fs::path& pidFile)
 {
     return "echo $$ > '" + pidFile.string() + ".tmp'; mv '" + pidFile.string() + ".tmp' '" + pidFile.string() + "'\n" +
-           "while :; do echo partial > \"fitness.png.tmp.$PPID\"; sleep 0.02; done\n";
+           "png=${2#pngfile=\\'}; png=${png%%\\'*}\n"
+           "while :; do echo partial > \"$png\"; sleep 0.02; done\n";
+}
+
+// Whether `folder` holds a PNG temporary (fitness.png.tmp.*).
+bool holdsPngTemporary(const fs::path& folder)
+{
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(folder, ec))
+        if (e.path().filename().string().rfind("fitness.png.tmp.", 0) == 0) return true;
+    return false;
 }
 
 TEST(FigurePhase, GnuplotDiesWithAKilledEvolveAndAResumeAtOnceEndsLikeAnUninterruptedJob)
@@ -313,8 +323,7 @@ TEST(FigurePhase, GnuplotDiesWithAKilledEvolveAndAResumeAtOnceEndsLikeAnUninterr
     const fs::path dir = prepare("killed-in-gnuplot");
     const fs::path pidFile = dir / "gnuplot.pid";
     const Started evolve = start(dir, EVOLVE_BIN, kStart, fakeGnuplot(dir, slowGnuplot(pidFile)));
-    const fs::path temporary = dir / "job" / "figures" / ("fitness.png.tmp." + std::to_string(evolve.pid));
-    ASSERT_TRUE(waitFor([&] { return pidIn(pidFile) > 0 && fs::exists(temporary); })) << slurp(evolve.errPath);
+    ASSERT_TRUE(waitFor([&] { return pidIn(pidFile) > 0 && holdsPngTemporary(dir / "job" / "figures"); })) << slurp(evolve.errPath);
     const pid_t gnuplot = pidIn(pidFile);
     EXPECT_EQ(processGroup(gnuplot), gnuplot);  // its own group: a Ctrl-C reaches evolve, which decides
     kill(evolve.pid, SIGKILL);
@@ -322,7 +331,7 @@ TEST(FigurePhase, GnuplotDiesWithAKilledEvolveAndAResumeAtOnceEndsLikeAnUninterr
     const Ended resumed = runProgram(dir, EVOLVE_BIN, kResume);  // at once, with the real gnuplot
     ASSERT_EQ(resumed.status, 0) << resumed.err;
     EXPECT_TRUE(gone(gnuplot, 2.0)) << "gnuplot outlived its killed evolve";
-    if (!gone(gnuplot, 0.0)) kill(-gnuplot, SIGKILL);
+    if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);  // not to outlive a failed test
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // what an orphan would write now, it has
     expectSameOutputs(refDir / "job", dir / "job");
 }
@@ -343,7 +352,7 @@ TEST(FigurePhase, SigintOrSigtermWhileGnuplotRunsIsAnInterruptWithTheResumeLine)
         EXPECT_NE(ended.err.find("evolve: interrupted: continue with `evolve --resume job`\n"), std::string::npos) << ended.err;
         EXPECT_EQ(ended.err.find("gnuplot"), std::string::npos) << ended.err;
         EXPECT_TRUE(gone(gnuplot, 2.0));
-        if (!gone(gnuplot, 0.0)) kill(-gnuplot, SIGKILL);
+        if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);  // not to outlive a failed test
         EXPECT_EQ(temporariesIn(dir / "job" / "figures"), std::vector<std::string>{});
         EXPECT_FALSE(fs::exists(dir / "job" / "figures" / "fitness.png"));
         EXPECT_FALSE(fs::exists(dir / "job" / "report.html"));
@@ -435,7 +444,7 @@ TEST(FigurePhase, PlotInterruptedWhileGnuplotRunsKeepsTheOldFiguresAndLeavesNoTe
     EXPECT_EQ(ended.status, 130) << ended.err;
     EXPECT_EQ(ended.err, "plot: figures: interrupted by signal 2; no figure was installed\n");
     EXPECT_TRUE(gone(gnuplot, 2.0));
-    if (!gone(gnuplot, 0.0)) kill(-gnuplot, SIGKILL);
+    if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);  // not to outlive a failed test
     EXPECT_EQ(slurp(dir / "job" / "figures" / "fitness.png"), "old png");
     EXPECT_EQ(temporariesIn(dir / "job" / "figures"), std::vector<std::string>{});
 }
