@@ -236,6 +236,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
         if (!name.empty()) title = name + (id.empty() ? "" : " (" + id + (section.empty() ? "" : ", paper section " + section) + ")");
     } catch (const common::Error&) {
         // A folder without a manifest still plots; only the title is poorer.
+    } catch (const nlohmann::json::exception&) {
+        // So does one whose name, id or paperSection is not a string.
     }
     const int runs = static_cast<int>(csvFiles.size());
 
