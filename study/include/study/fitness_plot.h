@@ -10,9 +10,10 @@ namespace study {
 /// What plotFitness did.
 struct PlotResult {
     bool plotted = false;            ///< false: skipped (no gnuplot) or failed; `message` says why
-    /// gnuplot ran and failed, or wrote an incomplete figure (a full disk), or a figure could not be written:
-    /// no figure was installed (any earlier one stays) and no temporary is left; `message` says why. An error
-    /// for the caller (non-zero exit), unlike a missing gnuplot.
+    /// gnuplot could not start, failed or was killed, or wrote an incomplete figure (a full disk), or the pair
+    /// could not be renamed into place: no figure was installed (any earlier pair stays; `message` says
+    /// otherwise in the one case it cannot) and no temporary is left; `message` says why. An error for the
+    /// caller (non-zero exit), unlike a missing gnuplot.
     bool failed = false;
     /// The caller's stop request (PlotOptions::stopRequest) came while gnuplot ran: gnuplot was killed, its
     /// temporaries removed, nothing installed (any earlier figures stay). Not `failed`: the caller stops as it
@@ -42,9 +43,10 @@ std::string gnuplotText(const std::string& text);
 /// Names (stage names, the experiment's name, id and paperSection, the folder name) enter fitness.gp only
 /// through gnuplotText. gnuplot runs without a shell, in its own process group, dying with the calling thread
 /// (study/child_process.h). Its exit status and both figures are checked (a PNG ends with its IEND chunk, an
-/// SVG with </svg>) and flushed, then both are renamed into place together: the pair is new or old, never mixed. Throws common::Error if the folder holds no
-/// generations.csv or one is malformed, or the .dat or .gp cannot be written; a missing gnuplot is not an error
-/// (plotted = false and `message` says so); a failed one sets `failed`.
+/// SVG with </svg>) and flushed, then both are renamed into place together: the pair is new or old (see
+/// docs/RELIABILITY.md for the one exception). Throws common::Error if the folder holds no generations.csv or
+/// one is malformed, or the .dat or .gp cannot be written; a missing gnuplot is not an error (plotted = false
+/// and `message` says so); a failed one sets `failed`, an interrupted one `interrupted`.
 PlotResult plotFitness(const std::string& dir, const PlotOptions& options = {});
 
 } // namespace study
