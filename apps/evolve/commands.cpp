@@ -14,6 +14,7 @@
 #include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
+#include "study/child_process.h"
 #include "study/fitness_plot.h"
 #include "storage/job.h"
 #include "report/page.h"
@@ -122,7 +123,7 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
 {
     if (!complete) {
         std::fprintf(stderr, "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",
-                     options.stopAfterGenerations, job.dir.c_str());
+                     options.stopAfterGenerations, study::shellWord(job.dir).c_str());
         return 3;
     }
     storage::writeSummary(job.dir, job.experiment, states);
@@ -144,7 +145,7 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
         const study::PlotResult plot = study::plotFitness(job.dir, plotting);
         if (plot.interrupted) {
             // As during a generation: the job is complete, the figures and the report are not; a resume draws them.
-            std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", job.dir.c_str());
+            std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", study::shellWord(job.dir).c_str());
             return 128 + plot.signal;
         }
         if (plot.failed) {

@@ -17,6 +17,7 @@
 #include "console_progress.h"
 #include "storage/job.h"
 #include "options.h"
+#include "study/child_process.h"
 #include "study/task_check.h"
 
 #ifdef LE_WITH_MPI
@@ -111,7 +112,7 @@ int runHere(const evolve::Options& options)
     const bool complete = storage::runJob(job->experiment, job->dir, states, run);
     progress.finish();
     if (const int signal = g_stopSignal.load(); signal != 0 && !complete) {
-        std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", job->dir.c_str());
+        std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", study::shellWord(job->dir).c_str());
         return 128 + signal;  // the shell's status for a process ended by the signal
     }
     return evolve::finishJob(options, *job, states, complete, progress, &g_stopSignal);

@@ -11,6 +11,7 @@
 #include "cluster/distributed_job.h"
 #include "cluster/mpi_session.h"
 #include "commands.h"
+#include "study/child_process.h"
 #include "console_progress.h"
 #include "storage/job.h"
 #include "options.h"
@@ -34,7 +35,7 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
         const std::string launcher = std::getenv("SLURM_JOB_ID") != nullptr ? "srun --mpi=pmix" : "mpirun";
         cluster::sayOnTermination("\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
                                   "evolve: every run's checkpoint is its last finished generation: continue with\n"
-                                  "evolve:   " + launcher + " ... evolve --resume " + job->dir + "\n");
+                                  "evolve:   " + launcher + " ... evolve --resume " + study::shellWord(job->dir) + "\n");
         const std::vector<int> own = coordinator.plan(job->experiment, job->dir, states);
         std::vector<evolution::RunState> shown;  // the progress block shows the runs rank 0 takes part in
         for (int i : own) shown.push_back(states[static_cast<std::size_t>(i)]);

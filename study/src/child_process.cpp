@@ -235,6 +235,20 @@ ChildResult runChild(const std::string& executable, const std::vector<std::strin
     return ended(status, std::move(output));
 }
 
+std::string shellWord(const std::string& word)
+{
+    static constexpr const char* kPlain = "_-./+,:=%@";
+    bool plain = !word.empty();
+    for (char c : word) {
+        const bool alphanumeric = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+        if (!alphanumeric && std::strchr(kPlain, c) == nullptr) plain = false;
+    }
+    if (plain) return word;
+    std::string quoted = "'";
+    for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return quoted + "'";
+}
+
 std::string describeEnd(const ChildResult& result)
 {
     switch (result.end) {

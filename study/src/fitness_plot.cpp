@@ -300,7 +300,7 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
     const auto fail = [&](const std::string& why) {
         removeTemporaries();
         result.failed = true;
-        result.message = "figures: " + why + "; no figure was installed (draw them again with `plot " + dir + "`)";
+        result.message = "figures: " + why + "; no figure was installed (draw them again with `plot " + shellWord(dir) + "`)";
         return result;
     };
     // No shell: the arguments are fixed text and this process's pid.
@@ -334,7 +334,7 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
         if (!installed.halfInstalled) return fail(installed.error);
         removeTemporaries();
         result.failed = true;
-        result.message = "figures: " + installed.error + "; the new fitness.png is installed beside the old fitness.svg (draw them again with `plot " + dir + "`)";
+        result.message = "figures: " + installed.error + "; the new fitness.png is installed beside the old fitness.svg (draw them again with `plot " + shellWord(dir) + "`)";
         return result;
     }
     result.files.push_back(png.string());

@@ -235,6 +235,12 @@ TEST(FigureSafety, NamesFromDataNeverRunAsGnuplotCodeAndTheFiguresAreStillDrawn)
     EXPECT_GT(fs::file_size(named / "figures" / "fitness.png"), 1000u);
     EXPECT_NE(slurp(named / "figures" / "fitness.gp").find("title 'dl?touch MARKfolder-bq?\?(touch MARKfolder-sub)?\?\?\?x'"),
               std::string::npos);
+    // A failure names the folder as a shell would read it back: pasting the suggested command runs nothing.
+    const Ended failed = runProgram(dir, PLOT_BIN, {named.filename().string()}, fakeGnuplot(dir, "exit 1\n"));
+    EXPECT_EQ(failed.status, 2);
+    EXPECT_NE(failed.err.find("(draw them again with `plot 'dl`touch MARKfolder-bq`$(touch MARKfolder-sub)\"'\\''\\\nx'`)"),
+              std::string::npos)
+        << failed.err;
     EXPECT_EQ(markers(dir), std::vector<std::string>{});
 }
 

@@ -137,6 +137,22 @@ TEST(ChildProcess, AStopRequestKillsTheChildsWholeGroupAtOnce)
     EXPECT_TRUE(gone(sleeper, 2.0)) << "the grandchild, in the child's group, survived";
 }
 
+TEST(ShellWord, APathIsShownAsItIsOrSingleQuotedSoThatPastingItRunsNothing)
+{
+    EXPECT_EQ(shellWord("job"), "job");
+    EXPECT_EQ(shellWord("results/layered-2026-12-25T02:10:00Z"), "results/layered-2026-12-25T02:10:00Z");
+    EXPECT_EQ(shellWord("my job"), "'my job'");
+    EXPECT_EQ(shellWord("$(touch x)`y`"), "'$(touch x)`y`'");
+    EXPECT_EQ(shellWord("it's"), "'it'\\''s'");
+    EXPECT_EQ(shellWord(""), "''");
+    // What a shell makes of the quoted word is the word itself.
+    const fs::path dir = scratch("shell-word");
+    const std::string hostile = "a'b\"c$(touch x)`touch y`\\\n;&|*";
+    const ChildResult echoed = runChild("/bin/sh", {"-c", "printf %s " + shellWord(hostile)}, dir.string());
+    EXPECT_EQ(echoed.output, hostile);
+    EXPECT_TRUE(fs::is_empty(dir));
+}
+
 TEST(ChildProcess, TheChildHasItsOwnProcessGroupAndDiesWithAKilledParent)
 {
     const fs::path dir = scratch("orphan");

@@ -37,6 +37,11 @@ std::optional<std::string> findOnPath(const std::string& program);
 ChildResult runChild(const std::string& executable, const std::vector<std::string>& args, const std::string& cwd,
                      const std::atomic<int>* stopRequest = nullptr);
 
+/// `word` as a person may paste it into a POSIX shell in a command the tools suggest ("continue with `evolve
+/// --resume DIR`"): as it is if every character is a letter, digit or one of `_-./+,:=%@`, else single-quoted
+/// with each `'` written `'\''`. A folder named `$(...)` is then shown as data, not run when pasted.
+std::string shellWord(const std::string& word);
+
 /// One line for a child that did not exit 0: "exited with status N", "was killed by signal N (Killed)",
 /// "could not be started: <why>", "was stopped by signal N (the stop request)".
 std::string describeEnd(const ChildResult& result);
