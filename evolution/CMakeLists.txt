@@ -7,6 +7,7 @@ add_library(evolution
   src/operators.cpp
   src/ga.cpp
   src/experiment.cpp
+  src/stage_plan.cpp
   src/evaluator.cpp
   src/run.cpp
   src/reference_controllers.cpp

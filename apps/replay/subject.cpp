@@ -9,9 +9,11 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "number.h"
+#include "common/number_text.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
+#include "evolution/stage_plan.h"
+#include "evolution/trial_score.h"
 #include "storage/controller_file.h"
 #include "storage/experiment_file.h"
 #include "storage/world_profile.h"
@@ -43,7 +45,7 @@ Subject fromFile(const std::string& path)
     if (!file.experiment.is_null()) {
         const evolution::ExperimentConfig experiment =
             storage::recordedExperimentFromJson(file.experiment, path + ": experiment");
-        subject.context = evolution::stageContext(experiment, file.task);
+        subject.context = evolution::trialContext(experiment, file.task);
         subject.aggregation = experiment.ga.aggregation;
         subject.worldProfile = experiment.worldProfile;
     } else {
@@ -120,7 +122,7 @@ nlohmann::json numberOrNull(double value)
     return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
-std::string formatDouble(double value) { return shortestNumber(value); }
+std::string formatDouble(double value) { return common::shortestNumber(value); }
 
 // The standard error of the mean trial fitness: the sample standard deviation over sqrt(n); NaN below 2 trials.
 double standardError(const std::vector<evolution::TrialResult>& trials, double mean)

@@ -1,4 +1,4 @@
-// evolution/src/experiment.cpp: stage layouts, validation and the seed hierarchy.
+// evolution/src/experiment.cpp: validation and the seed hierarchy (a stage's wiring is stage_plan.cpp's).
 #include "evolution/experiment.h"
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "evolution/stage_plan.h"
 
 namespace evolution {
 
@@ -107,49 +108,20 @@ const char* toString(Inherit inherit)
 
 bool isStageController(const std::string& name) { return controller::isEmbeddedLayout(name); }
 
-controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options)
-{
-    return controller::embeddedLayoutWithOptions(name, options);
-}
+namespace {
 
+// What validate() checks of a stage, as planStage builds it.
 controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
 {
-    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    controller::ControllerLayout layout = stage.layout ? controller::compileLayout(*stage.layout)
-                                                       : stageControllerLayout(stage.controller, experiment.layoutOptions);
-    if (!stage.connectionLayers) layout.connectionPairs.clear();
-    return layout;
+    return planStage(experiment, stageIndex).layout;
 }
 
-std::vector<controller::ControllerLayout> stageLayouts(const ExperimentConfig& experiment)
+std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex)
 {
-    std::vector<controller::ControllerLayout> layouts;
-    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) layouts.push_back(stageLayout(experiment, s));
-    return layouts;
+    return planStage(experiment, stageIndex).freshGates;
 }
 
-std::vector<bool> stageMutableLayers(const StageConfig& stage, const controller::ControllerLayout& layout)
-{
-    std::vector<bool> mutableLayers;
-    for (const controller::LayerSpec& spec : layout.layers) {
-        const bool frozen = std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) != stage.frozen.end();
-        mutableLayers.push_back(!frozen);
-    }
-    return mutableLayers;
-}
-
-std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex)
-{
-    return stageMutableLayers(experiment.stages[static_cast<std::size_t>(stageIndex)], stageLayout(experiment, stageIndex));
-}
-
-TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task)
-{
-    TrialContext context;
-    context.world = experiment.world;
-    context.task = task;
-    return context;
-}
+} // namespace
 
 void ExperimentConfig::validate() const
 {
@@ -234,24 +206,6 @@ void ExperimentConfig::validate() const
                                 stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
         previous = std::move(layout);
     }
-}
-
-std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex)
-{
-    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    if (stage.inherit == Inherit::Population) return {};
-    const controller::ControllerLayout layout = stageLayout(experiment, stageIndex);
-    controller::ControllerLayout previous;
-    if (stage.inherit == Inherit::Best && stageIndex > 0) previous = stageLayout(experiment, stageIndex - 1);
-    std::vector<controller::Subsumption> gates;
-    for (const controller::Subsumption& gate : layout.subsumptions) {
-        const controller::LayerSpec& spec = layout.layers[static_cast<std::size_t>(gate.layer)];
-        const bool inherited = std::any_of(previous.layers.begin(), previous.layers.end(), [&](const auto& p) {
-            return p.name == spec.name && p.shape == spec.shape;
-        });
-        if (!inherited) gates.push_back(gate);
-    }
-    return gates;
 }
 
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run)

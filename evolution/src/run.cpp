@@ -9,6 +9,7 @@
 #include "common/rng.h"
 #include "evolution/ga.h"
 #include "evolution/operators.h"
+#include "evolution/trial_score.h"
 
 namespace evolution {
 
@@ -22,38 +23,33 @@ const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
     return experiment.stages[static_cast<std::size_t>(stage)];
 }
 
+const StagePlan& planOf(const std::vector<StagePlan>& plans, int stage)
+{
+    return plans[static_cast<std::size_t>(stage)];
+}
+
 } // namespace
 
-std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const RunState& state)
+std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const StagePlan& plan,
+                                              const RunState& state)
 {
-    const int s = state.stage;
-    const StageConfig& stage = stageOf(experiment, s);
-    const ControllerLayout layout = stageLayout(experiment, s);
+    const int s = plan.index;
+    const StageConfig& stage = plan.config;
+    const ControllerLayout& layout = plan.layout;
     const int n = experiment.ga.population;
     if (stage.inherit == Inherit::Population) return state.population;  // carried over by endStage
 
-    const ControllerGenome* parent = nullptr;
-    ControllerLayout parentLayout;
-    if (stage.inherit == Inherit::Best) {
-        parent = &state.finished.back().best;
-        parentLayout = stageLayout(experiment, s - 1);
-    }
+    const ControllerGenome* parent = stage.inherit == Inherit::Best ? &state.finished.back().best : nullptr;
     const std::vector<controller::Subsumption> gates =
-        stage.initialGateBias ? freshGates(experiment, s) : std::vector<controller::Subsumption>{};
+        stage.initialGateBias ? plan.freshGates : std::vector<controller::Subsumption>{};
     std::vector<ControllerGenome> population(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
         common::Rng rng(common::deriveSeed({initSeed(state.seed, s), static_cast<std::uint64_t>(i)}));
         ControllerGenome& genome = population[static_cast<std::size_t>(i)];
-        for (const controller::LayerSpec& spec : layout.layers) {
-            const controller::LayerGenome fresh = randomLayer(spec.shape, rng);  // drawn always: stable streams
-            const controller::LayerGenome* inherited = nullptr;
-            if (parent) {
-                for (std::size_t k = 0; k < parentLayout.layers.size(); ++k) {
-                    if (parentLayout.layers[k].name == spec.name && parentLayout.layers[k].shape == spec.shape)
-                        inherited = &parent->layers[k];
-                }
-            }
-            genome.layers.push_back(inherited ? *inherited : fresh);
+        for (std::size_t k = 0; k < layout.layers.size(); ++k) {
+            const controller::LayerGenome fresh = randomLayer(layout.layers[k].shape, rng);  // drawn always: stable streams
+            const int from = plan.inheritedFrom[k];
+            genome.layers.push_back(parent && from >= 0 ? parent->layers[static_cast<std::size_t>(from)] : fresh);
         }
         for (const controller::Subsumption& gate : gates)
             setGateBias(genome.layers[static_cast<std::size_t>(gate.layer)], gate.gateOutput, *stage.initialGateBias);
@@ -101,18 +97,11 @@ GenerationStats computeStats(const RunState& state, const std::vector<Evaluation
     for (double f : finite) sum += f;
     stats.mean = finite.empty() ? nan : sum / static_cast<double>(finite.size());
     stats.median = median(finite);
-    const std::vector<TrialResult>& trials = evaluations[static_cast<std::size_t>(bestIndex)].trials;
-    for (const TrialResult& t : trials) {
-        stats.bestMeanDistance += t.meanDistance;
-        stats.bestRightTouches += t.rightTouches;
-        stats.bestWrongTouches += t.wrongTouches;
-        stats.bestCollisions += t.collisions;
-    }
-    const double count = static_cast<double>(trials.size());
-    stats.bestMeanDistance /= count;
-    stats.bestRightTouches /= count;
-    stats.bestWrongTouches /= count;
-    stats.bestCollisions /= count;
+    const TrialMeans best = trialMeans(evaluations[static_cast<std::size_t>(bestIndex)].trials);
+    stats.bestMeanDistance = best.distance;
+    stats.bestRightTouches = best.rightTouches;
+    stats.bestWrongTouches = best.wrongTouches;
+    stats.bestCollisions = best.collisions;
     if (!population.empty()) {
         stats.meanConnections.assign(population.front().connectionLayers.size(), 0.0);
         for (const ControllerGenome& genome : population) {
@@ -124,16 +113,12 @@ GenerationStats computeStats(const RunState& state, const std::vector<Evaluation
     return stats;
 }
 
-/// `layout` is the stage's (stepRun's, built once).
-void endStage(const ExperimentConfig& experiment, const ControllerLayout& layout, RunState& state, Evaluator& evaluator,
+void endStage(const ExperimentConfig& experiment, const StagePlan& plan, RunState& state, Evaluator& evaluator,
               Reporter& reporter)
 {
     StageResult result = *state.current;
-    const StageConfig& stage = stageOf(experiment, state.stage);
-    for (int r = 0; r < static_cast<int>(stage.retests.size()); ++r) {
-        result.retests.push_back(runRetest(experiment, layout, result.best, stage.retests[static_cast<std::size_t>(r)],
-                                           state.seed, state.stage, r, evaluator));
-    }
+    for (int r = 0; r < static_cast<int>(plan.retests.size()); ++r)
+        result.retests.push_back(runRetest(experiment, plan, result.best, r, state.seed, evaluator));
     state.finished.push_back(result);
     state.current.reset();
     reporter.onStageEnd(state, result);
@@ -149,26 +134,25 @@ void endStage(const ExperimentConfig& experiment, const ControllerLayout& layout
 // Breeding can change nothing in a stage whose every layer is frozen, with no connection layers to grow, that starts
 // from clones (evolve --base-layers covering the stage's controller): its generations would evaluate N copies
 // of one genome again and again. Such a stage is skipped (README, `--base-layers`).
-bool nothingToEvolve(const StageConfig& stage, const ControllerLayout& layout, const std::vector<ControllerGenome>& population)
+bool nothingToEvolve(const StagePlan& plan, const std::vector<ControllerGenome>& population)
 {
-    if (stage.connectionLayers || population.empty()) return false;
-    for (const bool isMutable : stageMutableLayers(stage, layout))
+    if (plan.config.connectionLayers || population.empty()) return false;
+    for (const bool isMutable : plan.mutableLayers)
         if (isMutable) return false;
     return std::all_of(population.begin(), population.end(), [&](const ControllerGenome& g) { return g == population.front(); });
 }
 
 // Ends such a stage after 0 generations: its result is the genome, scored once on generation 0's trials (what every
 // clone would have scored there); its re-tests run as usual. No generations.csv row: no generation ran.
-void skipStage(const ExperimentConfig& experiment, const ControllerLayout& layout, RunState& state, Evaluator& evaluator,
+void skipStage(const ExperimentConfig& experiment, const StagePlan& plan, RunState& state, Evaluator& evaluator,
                Reporter& reporter)
 {
-    const StageConfig& stage = stageOf(experiment, state.stage);
     std::vector<ControllerGenome> genomes{state.population.front()};
     EvaluationBatch batch;
-    batch.layout = &layout;
+    batch.layout = &plan.layout;
     batch.genomes = &genomes;
     batch.plasticity = experiment.plasticity;
-    batch.context = stageContext(experiment, stage.task);
+    batch.context = plan.context;
     batch.aggregation = experiment.ga.aggregation;
     for (int t = 0; t < experiment.ga.trials; ++t)
         batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, 0, t));
@@ -184,7 +168,7 @@ void skipStage(const ExperimentConfig& experiment, const ControllerLayout& layou
     result.bestTrialSeeds = batch.trialSeeds;
     result.generations = 0;
     state.current = result;
-    endStage(experiment, layout, state, evaluator, reporter);
+    endStage(experiment, plan, state, evaluator, reporter);
 }
 
 } // namespace
@@ -220,14 +204,23 @@ RunState startRun(const ExperimentConfig& experiment, int run)
 bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
 {
     if (state.done(experiment)) return false;
+    return stepRun(experiment, planStages(experiment), state, evaluator, reporter);
+}
+
+bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& plans, RunState& state,
+             Evaluator& evaluator, Reporter& reporter)
+{
+    if (state.done(experiment)) return false;
     const auto start = std::chrono::steady_clock::now();
-    const StageConfig& stage = stageOf(experiment, state.stage);
-    const ControllerLayout layout = stageLayout(experiment, state.stage);
+    const StagePlan& plan = planOf(plans, state.stage);
+    const StageConfig& stage = plan.config;
+    const ControllerLayout& layout = plan.layout;
     // A population already present at generation 0 was carried over by endStage (inherit: population) or
     // set by the caller (a run started from ready-evolved layers); otherwise the stage draws its own.
-    if (state.generation == 0 && state.population.empty()) state.population = initialPopulation(experiment, state);
-    if (state.generation == 0 && nothingToEvolve(stage, layout, state.population)) {
-        skipStage(experiment, layout, state, evaluator, reporter);
+    if (state.generation == 0 && state.population.empty())
+        state.population = initialPopulation(experiment, plan, state);
+    if (state.generation == 0 && nothingToEvolve(plan, state.population)) {
+        skipStage(experiment, plan, state, evaluator, reporter);
         return true;
     }
     reporter.onGenerationStart(state);
@@ -236,7 +229,7 @@ bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& eva
     batch.layout = &layout;
     batch.genomes = &state.population;
     batch.plasticity = experiment.plasticity;
-    batch.context = stageContext(experiment, stage.task);
+    batch.context = plan.context;
     batch.aggregation = experiment.ga.aggregation;
     for (int t = 0; t < experiment.ga.trials; ++t)
         batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, state.generation, t));
@@ -266,45 +259,43 @@ bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& eva
     const bool lastGeneration = state.generation + 1 >= stage.generations ||
                                 (stage.stopRule && state.stopStreak >= stage.stopRule->generations);
 
-    breed(state.population, fitness, layout, stageMutableLayers(stage, layout), stage.connectionLayers, experiment.ga,
+    breed(state.population, fitness, layout, plan.mutableLayers, stage.connectionLayers, experiment.ga,
           breedSeed(state.seed, state.stage, state.generation));
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++state.completedGenerations;
     ++state.generation;
-    if (lastGeneration) endStage(experiment, layout, state, evaluator, reporter);
+    if (lastGeneration) endStage(experiment, plan, state, evaluator, reporter);
     reporter.onGenerationEnd(state, stats);
     return true;
 }
 
 void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
 {
-    while (stepRun(experiment, state, evaluator, reporter)) {
+    const std::vector<StagePlan> plans = planStages(experiment);
+    while (stepRun(experiment, plans, state, evaluator, reporter)) {
     }
 }
 
-RetestResult runRetest(const ExperimentConfig& experiment, const ControllerLayout& layout,
-                       const ControllerGenome& genome, const Retest& retest, std::uint64_t seed, int stage,
-                       int retestIndex, Evaluator& evaluator)
+RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan, const ControllerGenome& genome,
+                       int retestIndex, std::uint64_t seed, Evaluator& evaluator)
 {
+    const RetestPlan& retest = plan.retests[static_cast<std::size_t>(retestIndex)];
     std::vector<ControllerGenome> genomes{genome};
     EvaluationBatch batch;
-    batch.layout = &layout;
+    batch.layout = &plan.layout;
     batch.genomes = &genomes;
     batch.plasticity = experiment.plasticity;
-    batch.context = stageContext(experiment, retest.task);
+    batch.context = retest.context;
     batch.aggregation = Aggregation::Mean;
-    batch.lesioned.assign(layout.layers.size(), false);
-    for (const std::string& name : retest.lesion) {
-        for (std::size_t k = 0; k < layout.layers.size(); ++k)
-            if (layout.layers[k].name == name) batch.lesioned[k] = true;
-    }
-    for (int t = 0; t < retest.trials; ++t) batch.trialSeeds.push_back(retestSeed(seed, stage, retestIndex, t));
+    batch.lesioned = retest.lesioned;
+    for (int t = 0; t < retest.config.trials; ++t)
+        batch.trialSeeds.push_back(retestSeed(seed, plan.index, retestIndex, t));
     std::vector<Evaluation> evaluations;
     evaluator.evaluate(batch, evaluations);
     RetestResult result;
     // scoreTrials' mean is the Mean aggregation the evaluator applied, so it equals evaluations.front().fitness.
     static_cast<TrialScore&>(result) = scoreTrials(evaluations.front().trials, /*fullGroupsOnly=*/true);
-    result.name = retest.name;
+    result.name = retest.config.name;
     return result;
 }
 

@@ -8,9 +8,11 @@
 #include <limits>
 
 #include "common/error.h"
+#include "common/number_text.h"
 #include "common/rng.h"
 #include "controller/layered_controller.h"
 #include "evolution/experiment.h"
+#include "evolution/stage_plan.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/summary.h"
 #include "evolution/task.h"
@@ -35,13 +37,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-std::string fixed(double v, int digits)
-{
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", digits, v);
-    return text;
-}
 
 std::string taskText(const evolution::TaskConfig& task)
 {
@@ -85,7 +80,7 @@ double referenceScore(const std::string& name, const evolution::ExperimentConfig
 {
     const evolution::ReferenceController reference = evolution::referenceController(name);
     const evolution::TrialScore score =
-        study::scoreReference(reference, experiment.plasticity, evolution::stageContext(experiment, stage.task),
+        study::scoreReference(reference, experiment.plasticity, evolution::trialContext(experiment, stage.task),
                                   options.referenceTrials, options.referenceSeed, options.threads);
     return experiment.ga.aggregation == evolution::Aggregation::Min ? score.worstOf5Mean : score.mean;
 }
@@ -133,7 +128,7 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
     evolution::TrialContext context;
     context.task = file.task;
     if (!file.experiment.is_null())
-        context = evolution::stageContext(storage::recordedExperimentFromJson(file.experiment, path + ": experiment"), file.task);
+        context = evolution::trialContext(storage::recordedExperimentFromJson(file.experiment, path + ": experiment"), file.task);
     controller::Controller ctrl = [&] {
         try {
             return controller::Controller::build(file.layout, file.genome, file.plasticity);
@@ -154,7 +149,7 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
         info.fitness = result.fitness;
         const char target = result.target == sim::LightId::A ? 'A' : 'B';
         info.label = prefix + "trial " + std::to_string(t) + " (" + evolution::toString(file.task.kind) +
-                     ", target " + target + ", fitness " + fixed(result.fitness, 3) + ")";
+                     ", target " + target + ", fitness " + common::fixedNumber(result.fitness, 3) + ")";
         json replay = replayJson(recorder.recording(), ctrl, info);
         // Exact: the recorded trial's fitness, bit for bit (both NaN counts as equal).
         if (static_cast<std::size_t>(t) < file.trials.size()) {
@@ -185,7 +180,7 @@ void addReferenceReplays(const std::string& name, int count, std::uint64_t seed,
         info.fitness = result.fitness;
         info.label = "reference " + name + " (" + reference.layoutName + "), trial " + std::to_string(t) +
                      " (learning, target " + (result.target == sim::LightId::A ? "A" : "B") + ", fitness " +
-                     fixed(result.fitness, 3) + ")";
+                     common::fixedNumber(result.fitness, 3) + ")";
         json replay = replayJson(recorder.recording(), ctrl, info);
         replay["source"] = "reference " + name;
         replays.push_back(std::move(replay));

@@ -8,6 +8,7 @@
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
 #include "evolution/operators.h"
+#include "evolution/stage_plan.h"
 
 namespace storage {
 
@@ -76,7 +77,7 @@ std::vector<BaseLayer> loadBaseLayers(const std::vector<std::string>& paths)
 void checkBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseLayer>& layers)
 {
     if (layers.empty()) return;
-    const controller::ControllerLayout layout = stageLayout(experiment, 0);
+    const controller::ControllerLayout layout = planStage(experiment, 0).layout;
     const std::string& controllerName = experiment.stages.front().controller;
     for (std::size_t i = 0; i < layers.size(); ++i) {
         const BaseLayer& base = layers[i];
@@ -133,8 +134,9 @@ RunState startRunWithBaseLayers(const ExperimentConfig& recorded, int run, const
     checkBaseLayers(recorded, layers);
     // The population the run would start from, with the base layers swapped in: the layers not replaced are
     // exactly the ones a run without --base-layers draws. stepRun keeps a population it finds at generation 0.
-    state.population = initialPopulation(recorded, state);
-    const controller::ControllerLayout layout = stageLayout(recorded, 0);
+    const StagePlan plan = planStage(recorded, 0);
+    state.population = initialPopulation(recorded, plan, state);
+    const controller::ControllerLayout& layout = plan.layout;
     for (controller::ControllerGenome& genome : state.population) {
         for (std::size_t k = 0; k < layout.layers.size(); ++k) {
             for (const BaseLayer& base : layers)

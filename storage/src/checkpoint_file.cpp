@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "controller/layered_controller.h"
+#include "evolution/stage_plan.h"
 #include "json_reader.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
@@ -96,7 +97,7 @@ json stageResultJson(const StageResult& s)
             {"retests", retests}};
 }
 
-/// The stage layouts a checkpoint's genomes are checked against, built once (stageLayouts) and indexed by stage.
+/// The stage layouts a checkpoint's genomes are checked against, built once (planStages) and indexed by stage.
 using StageLayouts = std::vector<controller::ControllerLayout>;
 
 /// The genome must fit the stage's layout (shapes); connection pairs are the run's business.
@@ -230,7 +231,8 @@ RunState readState(const Reader& r, const json& j, const ExperimentConfig& exper
     const Object o(r, j, path,
                    {"run", "seed", "stage", "generation", "stopStreak", "evaluations", "population", "current",
                     "finished", version == 1 ? "history" : "completedGenerations"});
-    const StageLayouts layouts = stageLayouts(experiment);
+    StageLayouts layouts;
+    for (StagePlan& plan : planStages(experiment)) layouts.push_back(std::move(plan.layout));
     RunState s;
     s.run = asInt(r, o.require("run"), o.path("run"), 0, experiment.runs - 1);
     s.seed = asUint64(r, o.require("seed"), o.path("seed"));

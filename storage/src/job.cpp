@@ -82,7 +82,8 @@ void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& 
     reporters.add(&files);
     reporters.add(&checkpoint);  // last of the files: a checkpoint never runs ahead of what it describes
     if (options.progress) reporters.add(options.progress);
-    while (!state.done(recorded) && control.claimGeneration()) stepRun(recorded, state, evaluator, reporters);
+    const std::vector<StagePlan> plans = planStages(recorded);
+    while (!state.done(recorded) && control.claimGeneration()) stepRun(recorded, plans, state, evaluator, reporters);
     // A run whose every stage was skipped (nothing to evolve, see stepRun) saw no generation, so no reporter wrote
     // its generations.csv (a header alone) or its checkpoint: written here, it is a finished run like any other.
     if (state.done(recorded) && state.completedGenerations == 0) {

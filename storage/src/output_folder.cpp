@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "evolution/stage_plan.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/json_text.h"
@@ -225,7 +226,7 @@ ControllerFile stageControllerFile(const ExperimentConfig& experiment, const Sta
 {
     const StageConfig& stage = stageOf(experiment, result.stage);
     ControllerFile file;
-    file.layout = stageLayout(experiment, result.stage);
+    file.layout = planStage(experiment, result.stage).layout;
     file.layoutName = stage.controller;
     file.genome = result.best;
     file.frozen = stage.frozen;

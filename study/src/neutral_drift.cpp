@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/ga.h"
+#include "evolution/stage_plan.h"
 #include "study/reference_scores.h"
 
 namespace study {
@@ -21,8 +22,9 @@ std::vector<double> neutralConnectionDrift(const ExperimentConfig& experiment, i
     if (!config.connectionLayers)
         throw common::Error("neutral drift: stage " + std::to_string(stage) + " of '" + experiment.name +
                             "' evolves no connection layers");
-    const controller::ControllerLayout layout = stageLayout(experiment, stage);
-    const std::vector<bool> mutableLayers = stageMutableLayers(config, layout);
+    const StagePlan plan = planStage(experiment, stage);
+    const controller::ControllerLayout& layout = plan.layout;
+    const std::vector<bool>& mutableLayers = plan.mutableLayers;
     const int n = experiment.ga.population;
     std::vector<double> curve(static_cast<std::size_t>(config.generations), 0.0);
     for (int r = 0; r < replicates; ++r) {

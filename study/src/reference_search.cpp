@@ -8,6 +8,7 @@
 
 #include "controller/paper_layouts.h"
 #include "evolution/reference_controllers.h"
+#include "evolution/stage_plan.h"
 #include "study/reference_scores.h"
 
 namespace study {
@@ -49,7 +50,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
                             std::uint64_t seed, int threads)
 {
     const evolution::TrialContext context =
-        evolution::stageContext(experiment, evolution::defaultTask(evolution::TaskKind::Phototaxis, obstacles));
+        evolution::trialContext(experiment, evolution::defaultTask(evolution::TaskKind::Phototaxis, obstacles));
     std::ostringstream out;
     out << "reference search on PHOTO with " << obstacles << " obstacles, " << trials << " trials from deriveSeed({"
         << seed << ", t})\n";
@@ -83,7 +84,7 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     // which shows in LEARN: each candidate is also scored as the oracle (told the target) over the chosen skirting
     // layer, and the candidates are ranked by that oracle's worst-of-5, the ceiling criterion (b) rests on.
     const evolution::TrialContext learn =
-        evolution::stageContext(experiment, evolution::defaultTask(evolution::TaskKind::Learning, obstacles));
+        evolution::trialContext(experiment, evolution::defaultTask(evolution::TaskKind::Learning, obstacles));
     struct SearchRow {
         std::string what;
         double photoMean, photoWorst, learnMean, learnWorst;

@@ -13,6 +13,7 @@
 #include "controller/layered_controller.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/reference_layers.h"
+#include "evolution/stage_plan.h"
 #include "evolution/summary.h"
 #include "evolution/task.h"
 #include "evolution/trial_score.h"
@@ -69,13 +70,14 @@ private:
 };
 
 /// Stages that evolve one new top layer: a one-layer layout, or every layer but the top one frozen.
-bool evolvesNewTopLayer(const evolution::StageConfig& stage, const controller::ControllerLayout& layout)
+bool evolvesNewTopLayer(const evolution::StagePlan& plan)
 {
-    if (layout.layers.size() == 1) return true;
-    if (!layout.connectionPairs.empty()) return false;
-    for (std::size_t i = 0; i + 1 < layout.layers.size(); ++i)
-        if (std::find(stage.frozen.begin(), stage.frozen.end(), layout.layers[i].name) == stage.frozen.end()) return false;
-    return std::find(stage.frozen.begin(), stage.frozen.end(), layout.layers.back().name) == stage.frozen.end();
+    const std::vector<bool>& mutableLayers = plan.mutableLayers;
+    if (mutableLayers.size() == 1) return true;
+    if (!plan.layout.connectionPairs.empty()) return false;
+    for (std::size_t i = 0; i + 1 < mutableLayers.size(); ++i)
+        if (mutableLayers[i]) return false;
+    return mutableLayers.back();
 }
 
 StageRunDiagnostic diagnoseRun(const StudyFolder& folder, int stageIndex, int run, int trials, std::uint64_t seed)
@@ -99,8 +101,7 @@ StageRunDiagnostic diagnoseRun(const StudyFolder& folder, int stageIndex, int ru
     controller::ControllerGenome shadowGenome = file.genome;
     shadowGenome.layers.back() = referenceLayer(file.layout.layers.size() - 1).second;
     const controller::Controller shadow = controller::Controller::build(file.layout, shadowGenome, file.plasticity);
-    const evolution::TrialContext context = evolution::stageContext(
-        folder.experiment, folder.experiment.stages.at(static_cast<std::size_t>(stageIndex)).task);
+    const evolution::TrialContext context = evolution::planStage(folder.experiment, stageIndex).context;
 
     std::vector<evolution::TrialResult> results;
     double distance = 0.0;
@@ -133,10 +134,11 @@ double median(const std::vector<double>& v) { return evolution::summarizeFinite(
 std::vector<StageDiagnostics> diagnoseStages(const StudyFolder& folder, int trials, std::uint64_t seed, int threads)
 {
     std::vector<StageDiagnostics> out;
+    const std::vector<evolution::StagePlan> plans = evolution::planStages(folder.experiment);
     for (std::size_t s = 0; s < folder.experiment.stages.size(); ++s) {
         const evolution::StageConfig& stage = folder.experiment.stages[s];
-        const controller::ControllerLayout layout = evolution::stageLayout(folder.experiment, static_cast<int>(s));
-        if (!evolvesNewTopLayer(stage, layout)) continue;
+        const controller::ControllerLayout& layout = plans[s].layout;
+        if (!evolvesNewTopLayer(plans[s])) continue;
         StageDiagnostics d;
         d.stage = static_cast<int>(s);
         d.name = stage.name;

@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
+#include "evolution/stage_plan.h"
 #include "storage/experiment_file.h"
 #include "evolution/operators.h"
 #include "storage/presets.h"
@@ -24,7 +25,7 @@ namespace {
 controller::ControllerLayout mergingLayout()
 {
     const evolution::ExperimentConfig e = storage::parseExperiment(storage::presetJson("merging-connections"), "preset");
-    return evolution::stageLayout(e, 3);
+    return evolution::planStage(e, 3).layout;
 }
 
 std::vector<controller::ControllerGenome> randomGenomes(const controller::ControllerLayout& layout, int count, std::uint64_t seed)

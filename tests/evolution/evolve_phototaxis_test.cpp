@@ -31,14 +31,15 @@ TEST(EvolvePhototaxis, BestRisesClearlyAboveRandomGenomes)
     const double evolved = state.finished[0].retests[0].mean;
 
     // Random genomes, on the same 100 re-test trials each: the chance level of SPEC 4.2.
-    const controller::ControllerLayout layout = stageLayout(experiment, 0);
+    const StagePlan plan = planStage(experiment, 0);
+    const controller::ControllerLayout& layout = plan.layout;
     common::Rng rng(9);
     double randomSum = 0.0;
     const int randomCount = 30;
     for (int i = 0; i < randomCount; ++i) {
         controller::ControllerGenome genome;
         genome.layers.push_back(randomLayer(layout.layers[0].shape, rng));
-        randomSum += runRetest(experiment, layout, genome, retest, state.seed, 0, 0, *evaluator).mean;
+        randomSum += runRetest(experiment, plan, genome, 0, state.seed, *evaluator).mean;
     }
     const double chance = randomSum / randomCount;
     // Measured with this seed: see the closing note of the evolution issue. "Clearly" = 0.1 above, which is

@@ -98,8 +98,8 @@ TEST(Run, InitialGateBiasSetsOnlyTheNewGatesBias)
     while (state.stage == 0) stepRun(plain, state, *evaluator, none);  // stage 1 inherits stage 0's best
     ASSERT_EQ(state.stage, 1);
     ASSERT_TRUE(state.population.empty());
-    const auto without = initialPopulation(plain, state);
-    const auto with = initialPopulation(gated, state);
+    const auto without = initialPopulation(plain, planStage(plain, 1), state);
+    const auto with = initialPopulation(gated, planStage(gated, 1), state);
     ASSERT_EQ(with.size(), without.size());
     const controller::Subsumption gate = controller::paperLayout(controller::kL1L2Layout).subsumptions.at(0);
     const std::size_t biasGene = static_cast<std::size_t>(gate.gateOutput * 4 + 3);  // 3 IR inputs + bias per output
@@ -110,9 +110,10 @@ TEST(Run, InitialGateBiasSetsOnlyTheNewGatesBias)
         expected.layers[1].synapses[biasGene].weight = -0.5;
         EXPECT_EQ(with[i], expected) << "genome " << i;
     }
-    EXPECT_EQ(freshGates(gated, 0).size(), 0u);
-    EXPECT_EQ(freshGates(gated, 1).size(), 1u);
-    EXPECT_EQ(freshGates(gated, 2).size(), 0u);  // L2 is inherited in the learning stage
+    const std::vector<StagePlan> plans = planStages(gated);
+    EXPECT_EQ(plans[0].freshGates.size(), 0u);
+    EXPECT_EQ(plans[1].freshGates.size(), 1u);
+    EXPECT_EQ(plans[2].freshGates.size(), 0u);  // L2 is inherited in the learning stage
     // Only a fixed layer without hidden units has a gate bias of its own.
     common::Rng rng(7);
     controller::LayerGenome l1 = randomLayer(controller::paperLayout(controller::kL1Layout).layers[0].shape, rng);
@@ -230,7 +231,7 @@ TEST(Run, AStageWithNothingToEvolveIsSkippedAndTheLaterStagesEndAsIfItHadRun)
     experiment.stages[0].retests.push_back({"photo", experiment.stages[0].task, 5, {}});
     auto evaluator = makeSerialEvaluator();
     RunState skipped = startRun(experiment, 0);
-    const controller::ControllerGenome given = initialPopulation(experiment, skipped).front();
+    const controller::ControllerGenome given = initialPopulation(experiment, planStage(experiment, 0), skipped).front();
     skipped.population.assign(static_cast<std::size_t>(experiment.ga.population), given);
     Recorder recorder;
     finishRun(experiment, skipped, *evaluator, recorder);

@@ -20,6 +20,8 @@
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
 #include "evolution/experiment.h"
+#include "evolution/stage_plan.h"
+#include "evolution/trial_score.h"
 #include "storage/experiment_file.h"
 #include "storage/controller_file.h"
 #include "storage/csv.h"
@@ -86,7 +88,7 @@ protected:
         file.genome = random.genome;
         file.experiment = storage::toJson(experiment);
         file.task = evolution::defaultTask(evolution::TaskKind::Phototaxis, 10);
-        const evolution::TrialContext context = evolution::stageContext(experiment, file.task);
+        const evolution::TrialContext context = evolution::trialContext(experiment, file.task);
         const controller::Controller ctrl = controller::Controller::build(file.layout, file.genome, file.plasticity);
         for (std::uint64_t t = 0; t < 5; ++t) {
             file.trialSeeds.push_back(common::deriveSeed({42, 0, 7, t}));

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "evolution/stage_plan.h"
 #include "storage/experiment_file.h"
 #include "storage/manifest.h"
 #include "support/tiny_layered.h"
@@ -25,9 +26,9 @@ struct Fixture {
     Fixture()
     {
         const RunState other = startRun(experiment, 1);
-        const controller::ControllerGenome drawn = initialPopulation(experiment, other).front();
+        const controller::ControllerGenome drawn = initialPopulation(experiment, planStage(experiment, 0), other).front();
         base.source = "photo.json";
-        base.layer.spec = stageLayout(experiment, 0).layers.front();
+        base.layer.spec = planStage(experiment, 0).layout.layers.front();
         base.layer.genome = drawn.layers.front();
         base.layer.provenance = {{"run", 1}};
     }
@@ -116,7 +117,7 @@ TEST(BaseLayers, TheRunStartsFromTheDrawnPopulationWithTheLayerSwappedIn)
     Fixture f;
     const ExperimentConfig recorded = withBaseLayers(f.experiment, {f.base});
     const RunState plain = startRun(recorded, 0);
-    const std::vector<controller::ControllerGenome> drawn = initialPopulation(recorded, plain);
+    const std::vector<controller::ControllerGenome> drawn = initialPopulation(recorded, planStage(recorded, 0), plain);
     const RunState state = startRunWithBaseLayers(recorded, 0, {f.base});
     EXPECT_EQ(state.seed, plain.seed);
     ASSERT_EQ(state.population.size(), drawn.size());

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "evolution/stage_plan.h"
 #include "file_test_support.h"
 
 namespace {
@@ -14,12 +15,12 @@ using namespace storage_test;
 TEST(BatchSettingsJson, RoundTripsEveryFieldBitExactly)
 {
     const ExperimentConfig e = storage::parseExperiment(storage::presetJson("merging-connections"), "preset");
-    const controller::ControllerLayout layout = evolution::stageLayout(e, 3);
+    const controller::ControllerLayout layout = evolution::planStage(e, 3).layout;
     evolution::EvaluationBatch batch;
     batch.layout = &layout;
     batch.plasticity.activity = controller::ActivityConvention::Mapped;
     batch.plasticity.weightScale = 0.1 + 0.2;  // not a short decimal: must come back to the same bits
-    batch.context = evolution::stageContext(e, e.stages[2].task);
+    batch.context = evolution::trialContext(e, e.stages[2].task);
     batch.context.world.sensorNoise = 1.0 / 3.0;
     batch.context.world.collisionMode = sim::CollisionMode::Slide;
     batch.aggregation = evolution::Aggregation::Mean;
@@ -42,7 +43,7 @@ TEST(BatchSettingsJson, RoundTripsEveryFieldBitExactly)
 TEST(BatchSettingsJson, AnUnknownKeyOrAForeignFormatIsRefusedNamingIt)
 {
     const ExperimentConfig e = storage::parseExperiment(storage::presetJson("layered"), "preset");
-    const controller::ControllerLayout layout = evolution::stageLayout(e, 0);
+    const controller::ControllerLayout layout = evolution::planStage(e, 0).layout;
     evolution::EvaluationBatch batch;
     batch.layout = &layout;
     json document = storage::batchSettingsToJson(batch);
@@ -57,10 +58,10 @@ TEST(BatchSettingsJson, AnUnknownKeyOrAForeignFormatIsRefusedNamingIt)
 TEST(BatchSettingsJson, TheObstacleCountIsTheTasksAndAnOlderWorldSectionWithItStillReads)
 {
     const ExperimentConfig e = storage::parseExperiment(storage::presetJson("layered"), "preset");
-    const controller::ControllerLayout layout = evolution::stageLayout(e, 1);
+    const controller::ControllerLayout layout = evolution::planStage(e, 1).layout;
     evolution::EvaluationBatch batch;
     batch.layout = &layout;
-    batch.context = evolution::stageContext(e, e.stages[1].task);
+    batch.context = evolution::trialContext(e, e.stages[1].task);
     json document = storage::batchSettingsToJson(batch);
     EXPECT_FALSE(document["world"].contains("obstacleCount"));
     EXPECT_EQ(document["task"]["obstacles"], 10);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "evolution/evaluator.h"
+#include "evolution/stage_plan.h"
 #include "storage/json_text.h"
 #include "storage/manifest.h"
 #include "file_test_support.h"
@@ -20,7 +21,7 @@ evolution::StageResult randomStageResult(const ExperimentConfig& e, int stage, c
 {
     evolution::StageResult s;
     s.stage = stage;
-    s.best = randomGenome(evolution::stageLayout(e, stage), rng);
+    s.best = randomGenome(evolution::planStage(e, stage).layout, rng);
     s.bestFitness = randomFinite(rng);
     s.finalMean = rng.uniform(-3.0, 3.0);
     for (int i = 0; i < 5; ++i) {
@@ -48,7 +49,7 @@ evolution::RunState randomState(const ExperimentConfig& e, common::Rng& rng)
     state.generation = 42;
     state.stopStreak = 2;
     state.evaluations = 123456789012345;
-    for (int i = 0; i < 30; ++i) state.population.push_back(randomGenome(evolution::stageLayout(e, 3), rng));
+    for (int i = 0; i < 30; ++i) state.population.push_back(randomGenome(evolution::planStage(e, 3).layout, rng));
     state.current = randomStageResult(e, 3, rng);
     for (int s = 0; s < 3; ++s) state.finished.push_back(randomStageResult(e, s, rng));
     state.completedGenerations = 3 * 100 + 42;  // the finished stages' generations, then this stage's

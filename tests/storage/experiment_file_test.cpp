@@ -5,6 +5,7 @@
 
 #include "controller/layout_definition.h"
 #include "evolution/experiment.h"
+#include "evolution/stage_plan.h"
 #include "file_test_support.h"
 
 namespace {
@@ -131,7 +132,7 @@ TEST(ExperimentJson, AStagesLayoutInlineIsRecordedInlineAndRoundTrips)
     EXPECT_EQ(e.stages[0].controller, "my-stack");
     controller::ControllerLayout expected = controller::compileLayout(controller::embeddedLayout("L1+L3"));
     expected.connectionPairs.clear();  // the stage does not evolve connection layers
-    EXPECT_EQ(evolution::stageLayout(e, 0), expected);
+    EXPECT_EQ(evolution::planStage(e, 0).layout, expected);
     const json written = storage::toJson(e);
     EXPECT_EQ(written["stages"][0]["layout"]["name"], "my-stack");
     expectSameExperiment(e, storage::experimentFromJson(written, "written"));

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "evolution/stage_plan.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 
@@ -158,7 +159,7 @@ TEST(Presets, LayeredFreezesLowerLayers)
     EXPECT_EQ(e.stages[1].retests[1].lesion, std::vector<std::string>{"avoidance"});
     EXPECT_EQ(e.stages[2].retests[0].task.kind, evolution::TaskKind::Learning);
     // The frozen names are the paper layouts' layer names.
-    EXPECT_EQ(evolution::stageMutableLayers(e, 2), (std::vector<bool>{false, false, true}));
+    EXPECT_EQ(evolution::planStage(e, 2).mutableLayers, (std::vector<bool>{false, false, true}));
 }
 
 TEST(Presets, MergingExtendsLayered)
@@ -178,7 +179,7 @@ TEST(Presets, MergingExtendsLayered)
     }
     EXPECT_FALSE(preset("merging").stages[3].connectionLayers);
     EXPECT_TRUE(preset("merging-connections").stages[3].connectionLayers);
-    EXPECT_EQ(evolution::stageLayout(preset("merging-connections"), 3).connectionPairs.size(), 2u);
+    EXPECT_EQ(evolution::planStage(preset("merging-connections"), 3).layout.connectionPairs.size(), 2u);
 }
 
 } // namespace

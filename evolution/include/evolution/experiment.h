@@ -60,7 +60,7 @@ struct StageConfig {
     bool connectionLayers = false;          ///< E6b: evolve the layout's connection layers (start empty)
     std::optional<StopRule> stopRule;
     std::vector<Retest> retests;
-    /// A labelled sensitivity choice, never a preset's: the bias weight each gate new in this stage (freshGates)
+    /// A labelled sensitivity choice, never a preset's: the bias weight each gate new in this stage (StagePlan::freshGates)
     /// starts at in every genome of the initial population, its other genes drawn as usual. Empty: drawn like
     /// every weight ([P]). The new layer must be fixed, without hidden units and with a bias input.
     std::optional<double> initialGateBias;
@@ -90,26 +90,6 @@ struct ExperimentConfig {
 
 /// True if `name` is an embedded layout's (controller::isEmbeddedLayout).
 bool isStageController(const std::string& name);
-/// The layout an embedded layout's name stands for, built with `options` (controller::embeddedLayoutWithOptions): the
-/// one place a stage's name becomes a layout. Any other name throws controller::embeddedLayout's common::Error.
-controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options);
-/// The controller layout a stage runs: its own `layout` compiled, or its controller's, with the connection pairs only
-/// if connectionLayers. Callers
-/// that need it more than once compute it once and pass the layout on.
-controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex);
-/// stageLayout of every stage, in order.
-std::vector<controller::ControllerLayout> stageLayouts(const ExperimentConfig& experiment);
-/// mutableLayers[i] = layer i of `layout` (the stage's layout) is not frozen in `stage`.
-std::vector<bool> stageMutableLayers(const StageConfig& stage, const controller::ControllerLayout& layout);
-/// The same for stage `stageIndex`, its layout built by stageLayout.
-std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex);
-/// The world and task of a stage's trials.
-TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task);
-
-/// The subsumption gates of stage `stageIndex`'s layout whose layer starts fresh in that stage (not copied from the
-/// previous stage's best or population, as initialPopulation decides): where StageConfig::initialGateBias applies.
-std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex);
-
 /// Seeds, all derived by hashing (SPEC section 3 "RNG"): results do not depend on order or threads.
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run);
 std::uint64_t trialSeed(std::uint64_t runSeed, int stage, int generation, int trial);

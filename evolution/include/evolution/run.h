@@ -9,6 +9,7 @@
 #include "controller/layered_controller.h"
 #include "evolution/evaluator.h"
 #include "evolution/experiment.h"
+#include "evolution/stage_plan.h"
 #include "evolution/trial_score.h"
 
 namespace evolution {
@@ -104,21 +105,28 @@ RunState startRun(const ExperimentConfig& experiment, int run);
 /// deriveSeed({initSeed(seed, stage), i}); best copies the previous stage's best layers by name (new layers
 /// drawn); population returns state.population. stepRun calls it at generation 0 when state.population is
 /// empty, so a caller may set a starting population of its own (evolve --base-layers does).
-std::vector<controller::ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const RunState& state);
+/// `plan` is stage state.stage's.
+std::vector<controller::ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const StagePlan& plan,
+                                                            const RunState& state);
 
 /// Advances `state` by one generation (starting the stage, evaluating, recording, breeding, ending the
 /// stage when its generations or stop rule are reached). A stage that starts from clones with every layer frozen
 /// and no connection layers (evolve --base-layers) cannot change: it ends at once after 0 generations, its
 /// result the genome scored on generation 0's trials, with its re-tests and no onGenerationStart/End.
 /// Returns false when the run is already done.
+/// `plans` is planStages(experiment), built once by a caller that steps many times.
+bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& plans, RunState& state,
+             Evaluator& evaluator, Reporter& reporter);
+/// The same, planning the stages for this one step.
 bool stepRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter);
 
 /// Runs to the end from `state` (fresh or resumed).
 void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter);
 
-/// Re-tests a genome on `retest.trials` fresh trials seeded from `seedBase`.
-RetestResult runRetest(const ExperimentConfig& experiment, const controller::ControllerLayout& layout,
-                       const controller::ControllerGenome& genome, const Retest& retest, std::uint64_t runSeed,
-                       int stage, int retestIndex, Evaluator& evaluator);
+/// Re-tests a genome of stage `plan` with the stage's re-test `retestIndex`: its trials seeded by
+/// retestSeed(runSeed, plan.index, retestIndex, t), fitness their mean.
+RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan,
+                       const controller::ControllerGenome& genome, int retestIndex, std::uint64_t runSeed,
+                       Evaluator& evaluator);
 
 } // namespace evolution
