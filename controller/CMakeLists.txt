@@ -26,6 +26,7 @@ add_library(controller
   src/network.cpp
   src/connection_layer.cpp
   src/layered_controller.cpp
+  src/subsumption_switch.cpp
   src/paper_layouts.cpp
   src/layout_definition.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_layouts.cpp

@@ -19,7 +19,7 @@
 #include "storage/world_file.h"
 #include "storage/world_profile.h"
 #include "study/folder_comparison.h"
-#include "study/report.h"
+#include "study/reproduction_report.h"
 #include "study/stage_diagnostics.h"
 #include "study/study_folder.h"
 #include "study/study_plan.h"
@@ -51,7 +51,7 @@ const char* kUsage =
 
 int report(int argc, const char* const* argv)
 {
-    study::ReportOptions options;
+    study::ReproductionReportOptions options;
     std::uint64_t seed = 0;
     po::options_description flags("analyze report");
     flags.add_options()

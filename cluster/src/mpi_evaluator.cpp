@@ -22,6 +22,7 @@
 #include "cluster/partition.h"
 #include "cluster/wire.h"
 #include "common/error.h"
+#include "evolution/trial_score.h"
 #include "storage/batch_settings.h"
 
 namespace cluster {

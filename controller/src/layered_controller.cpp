@@ -19,16 +19,6 @@ std::string layerName(const ControllerLayout& layout, int i)
 
 int layerCount(const ControllerLayout& layout) { return static_cast<int>(layout.layers.size()); }
 
-/// The switch over any accessor `outputOf(layer) -> const double*`, so step can use it without a vector.
-template <typename OutputOf>
-int selectDriving(const ControllerLayout& layout, OutputOf outputOf)
-{
-    for (const Subsumption& s : layout.subsumptions) {
-        if (outputOf(s.layer)[s.gateOutput] > s.threshold) return s.layer;
-    }
-    return layout.motorLayer;
-}
-
 /// Activation of upper-net unit `unit` (inputs without bias, then hidden, then outputs).
 double sourceActivation(const LayerShape& shape, const NetworkState& state, int unit)
 {
@@ -266,17 +256,12 @@ ControlOutput step(const Controller& controller, ControllerState& state, std::sp
     }
     ControlOutput out;
     out.drivingLayer =
-        selectDriving(layout, [&](int layer) { return state.layers[static_cast<std::size_t>(layer)].output.data(); });
+        switchDrivingLayer(layout.subsumptions, layout.motorLayer,
+                           [&](int layer) { return state.layers[static_cast<std::size_t>(layer)].output.data(); });
     const Eigen::VectorXd& wheels = state.layers[static_cast<std::size_t>(out.drivingLayer)].output;
     out.left = wheels[0];
     out.right = wheels[1];
     return out;
-}
-
-int selectDrivingLayer(const ControllerLayout& layout, const std::vector<const double*>& outputs)
-{
-    assert(outputs.size() == layout.layers.size());
-    return selectDriving(layout, [&](int layer) { return outputs[static_cast<std::size_t>(layer)]; });
 }
 
 } // namespace controller

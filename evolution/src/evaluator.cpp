@@ -8,6 +8,8 @@
 #include <mutex>
 #include <thread>
 
+#include "evolution/trial_score.h"
+
 namespace evolution {
 
 namespace {

@@ -149,36 +149,4 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
     return result;
 }
 
-double aggregate(const std::vector<TrialResult>& trials, Aggregation aggregation)
-{
-    if (trials.empty()) return std::numeric_limits<double>::quiet_NaN();
-    double sum = 0.0;
-    double worst = std::numeric_limits<double>::infinity();
-    for (const TrialResult& trial : trials) {
-        if (!std::isfinite(trial.fitness)) return std::numeric_limits<double>::quiet_NaN();
-        sum += trial.fitness;
-        worst = std::min(worst, trial.fitness);
-    }
-    return aggregation == Aggregation::Min ? worst : sum / static_cast<double>(trials.size());
-}
-
-double worstOf5Mean(const std::vector<TrialResult>& trials, bool fullGroupsOnly)
-{
-    constexpr std::size_t kGroup = 5;
-    int groups = 0;
-    double sum = 0.0;
-    for (std::size_t begin = 0; begin < trials.size(); begin += kGroup) {
-        const std::size_t end = std::min(begin + kGroup, trials.size());
-        if (fullGroupsOnly && end - begin < kGroup) break;
-        double worst = std::numeric_limits<double>::infinity();
-        for (std::size_t t = begin; t < end; ++t) {
-            if (!std::isfinite(trials[t].fitness)) return std::numeric_limits<double>::quiet_NaN();
-            worst = std::min(worst, trials[t].fitness);
-        }
-        sum += worst;
-        ++groups;
-    }
-    return groups ? sum / groups : std::numeric_limits<double>::quiet_NaN();
-}
-
 } // namespace evolution

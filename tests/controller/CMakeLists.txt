@@ -6,6 +6,7 @@ le_add_test_suite(controller_tests LABEL fast
     network_test.cpp
     connection_layer_test.cpp
     layered_controller_test.cpp
+    subsumption_switch_test.cpp
     paper_layouts_test.cpp
     layout_definition_test.cpp
   LIBS controller::controller

@@ -1,4 +1,4 @@
-// tests/controller/layered_controller_test.cpp: building, the top-down step, connection layers, the switch.
+// tests/controller/layered_controller_test.cpp: building, the top-down step, connection layers, the switch in a step.
 #include "controller/layered_controller.h"
 
 #include <gtest/gtest.h>
@@ -76,31 +76,6 @@ std::string buildError(const ControllerLayout& layout, const ControllerGenome& g
         return e.what();
     }
     return "";
-}
-
-TEST(Switch, ThresholdViaSelectDrivingLayer)
-{
-    const ControllerLayout layout = l1l2Layout();
-    const double l1[2] = {0.1, 0.2};
-    double l2[3] = {0.3, 0.4, 0.49};
-    EXPECT_EQ(selectDrivingLayer(layout, {l1, l2}), 0);
-    l2[2] = 0.51;
-    EXPECT_EQ(selectDrivingLayer(layout, {l1, l2}), 1);
-    l2[2] = 0.5;  // strictly greater than 0.5
-    EXPECT_EQ(selectDrivingLayer(layout, {l1, l2}), 0);
-}
-
-TEST(Switch, FirstFiringSubsumptionWins)
-{
-    ControllerLayout layout = l1l2l3Layout();
-    layout.layers[2].shape.outputs = 3;  // let layer 2 drive too
-    layout.subsumptions = {Subsumption{2, 2, 0.0}, Subsumption{1, 2, 0.5}};
-    const double l1[2] = {0, 0};
-    const double l2[3] = {0, 0, 0.9};
-    double l3[3] = {0, 0, 0.1};
-    EXPECT_EQ(selectDrivingLayer(layout, {l1, l2, l3}), 2);
-    l3[2] = -0.1;
-    EXPECT_EQ(selectDrivingLayer(layout, {l1, l2, l3}), 1);
 }
 
 /// L1 + L2 with hand-set weights: L1 h0 = tanh(bias), o0 = tanh(h0), o1 = -tanh(h0); L2 wheels

@@ -1,4 +1,4 @@
-// tests/evolution/trial_score_test.cpp: scores over trials (evolution/trial_score.h, worstOf5Mean in task.h).
+// tests/evolution/trial_score_test.cpp: scores over trials (evolution/trial_score.h): aggregation, worst-of-5 mean, means.
 #include "evolution/trial_score.h"
 
 #include <cmath>
@@ -55,6 +55,36 @@ TEST(TrialScore, WorstOf5MeanCountsOrDropsAShortLastGroup)
     EXPECT_TRUE(std::isnan(evolution::worstOf5Mean(trials, true)));  // no full group
     trials[0].fitness = std::numeric_limits<double>::quiet_NaN();
     EXPECT_TRUE(std::isnan(evolution::worstOf5Mean(trials, false)));
+}
+
+TEST(TrialScore, AggregateIsTheWorstOrTheMeanAndNanForANonFiniteTrial)
+{
+    std::vector<TrialResult> trials(3);
+    trials[0].fitness = 0.5;
+    trials[1].fitness = 0.25;
+    trials[2].fitness = 1.0;
+    EXPECT_EQ(evolution::aggregate(trials, evolution::Aggregation::Min), 0.25);
+    EXPECT_EQ(evolution::aggregate(trials, evolution::Aggregation::Mean), (0.5 + 0.25 + 1.0) / 3.0);
+    trials[1].fitness = std::numeric_limits<double>::infinity();
+    EXPECT_TRUE(std::isnan(evolution::aggregate(trials, evolution::Aggregation::Min)));
+    EXPECT_TRUE(std::isnan(evolution::aggregate({}, evolution::Aggregation::Mean)));
+}
+
+TEST(TrialScore, TrialMeansAveragesEachRawFigureInTrialOrder)
+{
+    std::vector<TrialResult> trials(4);
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+        trials[i].meanDistance = 0.1 * static_cast<double>(i + 1);
+        trials[i].rightTouches = static_cast<int>(i);
+        trials[i].wrongTouches = 1;
+        trials[i].collisions = static_cast<int>(2 * i);
+    }
+    const evolution::TrialMeans m = evolution::trialMeans(trials);
+    EXPECT_EQ(m.distance, (((0.1 + 0.2) + 0.30000000000000004) + 0.4) / 4.0);  // the sum in order, bit for bit
+    EXPECT_EQ(m.rightTouches, 1.5);
+    EXPECT_EQ(m.wrongTouches, 1.0);
+    EXPECT_EQ(m.collisions, 3.0);
+    EXPECT_TRUE(std::isnan(evolution::trialMeans({}).distance));
 }
 
 } // namespace

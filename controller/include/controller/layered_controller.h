@@ -1,4 +1,4 @@
-// controller/layered_controller.h: one to K networks, wired as data, with the subsumption switch.
+// controller/layered_controller.h: one to K networks, wired as data, their outputs chosen by the subsumption switch.
 #pragma once
 
 #include <string>
@@ -10,6 +10,7 @@
 #include "controller/connection_layer.h"
 #include "controller/genome.h"
 #include "controller/network.h"
+#include "controller/subsumption_switch.h"
 
 namespace controller {
 
@@ -30,16 +31,6 @@ struct LayerSpec {
     std::vector<InputSource> inputs;  ///< one per shape.inputs, in order
 
     bool operator==(const LayerSpec&) const = default;
-};
-
-/// "If layer `layer`'s output `gateOutput` > threshold, its outputs 0 and 1 drive the wheels."
-/// Checked in list order; the first that fires wins. If none fires, `ControllerLayout::motorLayer` drives.
-struct Subsumption {
-    int layer = 1;
-    int gateOutput = 2;
-    double threshold = 0.5;  ///< [P] 0.5 on the tanh output (SPEC A25)
-
-    bool operator==(const Subsumption&) const = default;
 };
 
 /// The whole wiring as data. Layers are indexed bottom-up (0 = lowest); they run top-down so a higher
@@ -120,11 +111,7 @@ ControllerState makeState(const Controller& controller);
 void resetLife(const Controller& controller, ControllerState& state, common::Rng& rng);
 
 /// One step: layers top-down (highest first), connection layers injected into the lower layer before
-/// it runs, then the subsumption switch. `external` has layout().externalInputs entries.
+/// it runs, then the subsumption switch (subsumption_switch.h). `external` has layout().externalInputs entries.
 ControlOutput step(const Controller& controller, ControllerState& state, std::span<const double> external);
-
-/// The pure switch: which layer drives, given every layer's outputs (one pointer per layout layer).
-/// The first subsumption whose gate output > threshold wins; otherwise layout.motorLayer.
-int selectDrivingLayer(const ControllerLayout& layout, const std::vector<const double*>& outputs);
 
 } // namespace controller

@@ -99,12 +99,4 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
 /// has no room for them.
 void checkTrialPlacement(const sim::WorldConfig& world, const TaskConfig& task, std::uint64_t trialSeed);
 
-/// Aggregates trial fitnesses (min or mean). Non-finite values propagate as NaN.
-double aggregate(const std::vector<TrialResult>& trials, Aggregation aggregation);
-
-/// The paper's worst-of-5 fitness as an expectation: the mean over consecutive groups of 5 trials (in order) of
-/// each group's worst. A shorter last group counts as a group unless `fullGroupsOnly`. NaN when there is no group
-/// or a trial is not finite.
-double worstOf5Mean(const std::vector<TrialResult>& trials, bool fullGroupsOnly);
-
 } // namespace evolution

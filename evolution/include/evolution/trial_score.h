@@ -1,4 +1,5 @@
-// evolution/trial_score.h: a controller's score over a set of trials: mean, worst-of-5 mean and raw figures.
+// evolution/trial_score.h: scores over a set of trials: the GA's aggregation (worst of 5 or mean), the worst-of-5
+// mean, per-trial means of the raw figures.
 #pragma once
 
 #include <vector>
@@ -6,6 +7,23 @@
 #include "evolution/task.h"
 
 namespace evolution {
+
+/// Aggregates trial fitnesses (min or mean). Non-finite values propagate as NaN.
+double aggregate(const std::vector<TrialResult>& trials, Aggregation aggregation);
+
+/// The paper's worst-of-5 fitness as an expectation: the mean over consecutive groups of 5 trials (in order) of
+/// each group's worst. A shorter last group counts as a group unless `fullGroupsOnly`. NaN when there is no group
+/// or a trial is not finite.
+double worstOf5Mean(const std::vector<TrialResult>& trials, bool fullGroupsOnly);
+
+/// Per-trial means of a trial set's raw figures, each summed in trial order and divided by the count (NaN for none).
+struct TrialMeans {
+    double distance = 0.0;       ///< cm
+    double rightTouches = 0.0;
+    double wrongTouches = 0.0;
+    double collisions = 0.0;
+};
+TrialMeans trialMeans(const std::vector<TrialResult>& trials);
 
 /// A controller's score over a set of trial results (re-tests, reference controllers, diagnostics).
 struct TrialScore {

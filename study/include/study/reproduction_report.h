@@ -1,4 +1,5 @@
-// study/report.h: `analyze report`: the tables, data and figures of docs/reproduction from the run folders.
+// study/reproduction_report.h: `analyze report`: the study's Markdown and JSON results (docs/reproduction: tables, data,
+// figures) from the run folders; the HTML report of output folders is report/page.h's.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,7 @@
 namespace study {
 
 /// What `analyze report` reads and writes.
-struct ReportOptions {
+struct ReproductionReportOptions {
     std::string study;                  ///< the --out folder of scripts/reproduce.sh (main/, sensitivity/)
     std::string docs;                   ///< where results.md, results.json, data/ and figures/ go
     std::string plan;                   ///< the study plan (assets/studies/reproduction.json): variants and seeds
@@ -25,7 +26,7 @@ struct ReportOptions {
 /// Runs the whole analysis and writes DOCS/results.md, DOCS/results.json, DOCS/data/ (manifests, summaries,
 /// generations.csv of every job) and DOCS/figures/ (each job's fitness.png and .svg). Returns a one-line
 /// message. Throws common::Error naming the missing folder or file.
-std::string writeReproductionReport(const ReportOptions& options);
+std::string writeReproductionReport(const ReproductionReportOptions& options);
 
 /// The run whose stage 2 (E5.3: the layered and merging presets) scored best on its LEARN re-test:
 /// DIR/run-<r>/stage-2-best.json.
