@@ -11,6 +11,7 @@ function(le_add_test_suite name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(controller)
 add_subdirectory(evolution)

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/number_text.h"
 #include "storage/csv.h"
 
 namespace evolve {
@@ -27,14 +28,6 @@ std::string duration(double seconds)
     if (s >= 3600) std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
     else if (s >= 60) std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
     else std::snprintf(buffer, sizeof buffer, "%lds", s);
-    return buffer;
-}
-
-std::string fixed(double value, int decimals)
-{
-    if (!std::isfinite(value)) return storage::formatNumber(value);
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
     return buffer;
 }
 
@@ -149,8 +142,8 @@ void ConsoleProgress::onGenerationEnd(const RunState& state, const GenerationSta
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
         const double eta = elapsed / static_cast<double>(m_doneHere) * static_cast<double>(m_total - m_done);
         std::fprintf(m_out, "run %d stage %d %s gen %d/%d best %s mean %s evals/s %s ETA %s\n", stats.run, stats.stage,
-                     stage.name.c_str(), line.generation, stage.generations - 1, fixed(stats.best, 4).c_str(),
-                     fixed(stats.mean, 4).c_str(), fixed(line.evaluationsPerSecond, 0).c_str(), duration(eta).c_str());
+                     stage.name.c_str(), line.generation, stage.generations - 1, common::fixedOrWord(stats.best, 4).c_str(),
+                     common::fixedOrWord(stats.mean, 4).c_str(), common::fixedOrWord(line.evaluationsPerSecond, 0).c_str(), duration(eta).c_str());
         std::fflush(m_out);
     } else {
         if (state.done(m_experiment)) m_active.erase(stats.run);
@@ -173,9 +166,9 @@ void ConsoleProgress::onStageEnd(const RunState& state, const StageResult& resul
     m_total -= stage.generations - result.generations;
     std::string text = "run " + std::to_string(state.run) + " stage " + std::to_string(result.stage) + " '" + stage.name +
                        "' done after " + std::to_string(result.generations) + " generations: best " +
-                       fixed(result.bestFitness, 4) + ", mean " + fixed(result.finalMean, 4);
+                       common::fixedOrWord(result.bestFitness, 4) + ", mean " + common::fixedOrWord(result.finalMean, 4);
     for (const RetestResult& retest : result.retests)
-        text += "; retest " + retest.name + ": mean " + fixed(retest.mean, 4) + " over " + std::to_string(retest.trials) + " trials";
+        text += "; retest " + retest.name + ": mean " + common::fixedOrWord(retest.mean, 4) + " over " + std::to_string(retest.trials) + " trials";
     m_pendingStageLines[state.run] = text;
 }
 
@@ -219,17 +212,17 @@ std::string ConsoleProgress::runLineText(int run, const RunLine& line, int width
     const std::size_t room = static_cast<std::size_t>(std::max(1, width - 1));
     char buffer[256];
     std::snprintf(buffer, sizeof buffer, "run %3d  stage %d %-12.12s gen %-9s best %8s  mean %8s  %7s evals/s  ETA %s",
-                  run, line.stage, stage.name.c_str(), generation.c_str(), fixed(line.best, 4).c_str(),
-                  fixed(line.mean, 4).c_str(), fixed(line.evaluationsPerSecond, 0).c_str(), eta.c_str());
+                  run, line.stage, stage.name.c_str(), generation.c_str(), common::fixedOrWord(line.best, 4).c_str(),
+                  common::fixedOrWord(line.mean, 4).c_str(), common::fixedOrWord(line.evaluationsPerSecond, 0).c_str(), eta.c_str());
     if (std::string(buffer).size() <= room) return buffer;
     // Narrower: single spaces, and the least telling fields go first (evaluations/s, mean, stage name, ETA, best).
     return fitted({{0, "run " + std::to_string(run)},
                    {0, "stage " + std::to_string(line.stage)},
                    {3, truncated(stage.name, 12)},
                    {0, "gen " + generation},
-                   {1, "best " + fixed(line.best, 4)},
-                   {4, "mean " + fixed(line.mean, 4)},
-                   {5, fixed(line.evaluationsPerSecond, 0) + " evals/s"},
+                   {1, "best " + common::fixedOrWord(line.best, 4)},
+                   {4, "mean " + common::fixedOrWord(line.mean, 4)},
+                   {5, common::fixedOrWord(line.evaluationsPerSecond, 0) + " evals/s"},
                    {2, "ETA " + eta}},
                   room);
 }
@@ -241,7 +234,7 @@ std::string ConsoleProgress::barText(int width) const
     const double eta = m_doneHere > 0 ? elapsed / static_cast<double>(m_doneHere) * static_cast<double>(m_total - m_done)
                                       : std::nan("");
     const std::size_t room = static_cast<std::size_t>(std::max(1, width - 1));
-    const std::string percent = fixed(100.0 * fraction, 0) + "%";
+    const std::string percent = common::fixedOrWord(100.0 * fraction, 0) + "%";
     const std::string count = std::to_string(m_done) + "/" + std::to_string(m_total) + " generations";
     // Longest first; the bar itself shrinks (to 10 cells, then none) only once the words are short.
     const std::string tails[] = {percent + "  " + count + "  elapsed " + duration(elapsed) + "  ETA " + duration(eta),

@@ -3,14 +3,14 @@
 
 #include <cstdio>
 
-#include "number.h"
+#include "common/number_text.h"
 #include "storage/csv.h"
 
 namespace replay {
 
 namespace {
 
-std::string number(double value) { return shortestNumber(value); }
+std::string number(double value) { return common::shortestNumber(value); }
 
 } // namespace
 

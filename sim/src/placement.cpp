@@ -4,23 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <string>
 
 #include "common/error.h"
+#include "common/number_text.h"
 #include "common/rng.h"
 #include "geometry.h"
 
 namespace sim::detail {
 
 namespace {
-
-std::string num(double value)
-{
-    std::ostringstream out;
-    out << value;
-    return out.str();
-}
 
 /// An obstacle with its rotation precomputed, for the many distance checks of rejection sampling
 /// (placement is dominated by them: most light draws fall within 15 cm of some obstacle).
@@ -160,7 +153,7 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
             // The count is the task's: a stage's task.obstacles (replay's --obstacles).
             throw common::Error("world placement: could not place " + std::to_string(config.obstacleCount) +
                                 " obstacles (task.obstacles) of sides up to world.obstacleMaxSide = " +
-                                num(config.obstacleMaxSide) + " cm inside the arena without overlapping each other "
+                                common::significantNumber(config.obstacleMaxSide, 6) + " cm inside the arena without overlapping each other "
                                 "within world.placementAttempts = " + std::to_string(config.placementAttempts) +
                                 " tries per obstacle; lower task.obstacles or world.obstacleMaxSide, or enlarge "
                                 "world.arenaWidth/arenaHeight");
@@ -170,8 +163,8 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else if (auto drawn = tryPlaceLights(config, layout.obstacles, std::nullopt, 0.0, rng)) {
             layout.lights = *drawn;
         } else {
-            failed = "the lights: light A, then light B, both world.lightClearance = " + num(config.lightClearance) +
-                     " cm from walls and obstacles, B world.lightSeparation = " + num(config.lightSeparation) +
+            failed = "the lights: light A, then light B, both world.lightClearance = " + common::significantNumber(config.lightClearance, 6) +
+                     " cm from walls and obstacles, B world.lightSeparation = " + common::significantNumber(config.lightSeparation, 6) +
                      " cm from A (A redrawn " + std::to_string(kPairRounds) + " times); lower world.lightClearance, world.lightSeparation or task.obstacles";
             continue;
         }
@@ -180,9 +173,9 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else if (auto drawn = tryPlaceRobot(config, layout.obstacles, layout.lights, rng)) {
             layout.robot = *drawn;
         } else {
-            failed = "the robot: its centre world.robotRadius = " + num(config.robotRadius) + " cm + world.robotClearance = " +
-                     num(config.robotClearance) + " cm from walls and obstacles and world.robotLightDistance = " +
-                     num(config.robotLightDistance) + " cm from both lights; lower world.robotRadius, world.robotClearance, "
+            failed = "the robot: its centre world.robotRadius = " + common::significantNumber(config.robotRadius, 6) + " cm + world.robotClearance = " +
+                     common::significantNumber(config.robotClearance, 6) + " cm from walls and obstacles and world.robotLightDistance = " +
+                     common::significantNumber(config.robotLightDistance, 6) + " cm from both lights; lower world.robotRadius, world.robotClearance, "
                      "world.robotLightDistance or task.obstacles";
             continue;
         }

@@ -2,9 +2,9 @@
 #include "sim/world_config.h"
 
 #include <numbers>
-#include <sstream>
 
 #include "common/error.h"
+#include "common/number_text.h"
 
 namespace sim {
 
@@ -14,13 +14,8 @@ namespace {
 /// so silently, so a faster robot would be slowed without notice. Mirrored here to keep Box2D out of this file.
 constexpr double kBox2dMaxTranslation = 2.0;
 
-/// Formats a number the way a user typed it (no trailing zeros).
-std::string formatValue(double value)
-{
-    std::ostringstream out;
-    out << value;
-    return out.str();
-}
+/// A number the way a user typed it (no trailing zeros; 6 significant digits, as a default std::ostream).
+std::string formatValue(double value) { return common::significantNumber(value, 6); }
 
 [[noreturn]] void reject(const char* field, const std::string& value, const std::string& expected)
 {

@@ -7,17 +7,11 @@
 #include <limits>
 
 #include "common/error.h"
+#include "common/number_text.h"
 
 namespace storage {
 
-std::string formatNumber(double value)
-{
-    if (std::isnan(value)) return "nan";
-    if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.12g", value);
-    return buffer;
-}
+std::string formatNumber(double value) { return common::significantOrWord(value, 12); }
 
 double parseNumber(const std::string& text, const std::string& where)
 {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "common/number_text.h"
 #include "evolution/summary.h"
 #include "storage/atomic_file.h"
 #include "storage/csv.h"
@@ -200,11 +201,7 @@ std::string summaryText(const ExperimentConfig& experiment, const std::vector<Ru
             if (metric.name != "best_fitness" && metric.name != "final_mean" && metric.name.rfind("retest.", 0) != 0) continue;
             if (metric.name.rfind("retest.", 0) == 0 && !metric.name.ends_with(".mean")) continue;
             const Summary sp = summarizeFinite(metric.perRun);
-            const auto four = [](double v) {
-                char buffer[64];
-                std::snprintf(buffer, sizeof buffer, "%.4f", v);
-                return std::isfinite(v) ? std::string(buffer) : formatNumber(v);
-            };
+            const auto four = [](double v) { return common::fixedOrWord(v, 4); };
             text << "\n    " << metric.name << ": mean " << four(sp.mean) << ", median " << four(sp.median) << ", min "
                  << four(sp.min) << ", max " << four(sp.max) << ", IQR " << four(iqr(sp)) << " (n = " << sp.n << ")";
         }
