@@ -8,9 +8,13 @@ add_library(study
   src/neutral_drift.cpp
   src/learning_traces.cpp
   src/study_plan.cpp
-  src/report.cpp
+  src/reproduction_report.cpp
+  src/reproduction_study.cpp
+  src/reproduction_tables.cpp
   src/fitness_plot.cpp
   src/task_check.cpp
+  src/task_check_criteria.cpp
+  src/task_check_report.cpp
   src/reference_search.cpp
   src/stage_diagnostics.cpp
   src/folder_comparison.cpp

@@ -113,6 +113,13 @@ std::vector<SensitivityVariant> StudyPlan::variantsInTableOrder() const
     return out;
 }
 
+const std::string& StudyPlan::comparisonClaim(const std::string& id) const
+{
+    for (const ComparisonClaim& c : comparisonClaims)
+        if (c.id == id) return c.paper;
+    throw common::Error("study plan '" + name + "': claims.comparisons: no claim for '" + id + "'");
+}
+
 const std::vector<std::string>& StudyPlan::presetsOf(const SensitivityVariant& variant) const
 {
     return variant.presets.empty() ? sensitivityPresets : variant.presets;
@@ -189,6 +196,41 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
     plan.traceTrials = static_cast<int>(traces.integer("trials", 1));
     if (plan.traceTrials > 10000) traces.fail("trials", "expected 1..10000");
     traces.finish();
+
+    ObjectReader claims(top.at("claims"), source, "claims");
+    const json& experimentList = list(claims, "experiments");
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < experimentList.size(); ++i) {
+        ObjectReader r(experimentList[i], source, item("claims.experiments", i));
+        ExperimentClaim c;
+        c.id = r.string("id");
+        c.preset = r.string("preset");
+        c.stage = static_cast<int>(r.integer("stage", 0));
+        if (c.stage > 1000) r.fail("stage", "expected 0..1000");
+        c.task = r.string("task");
+        if (c.task != "photo-free" && c.task != "photo-obstacles" && c.task != "learning" && c.task != "learning-biased")
+            r.fail("task", "expected \"photo-free\", \"photo-obstacles\", \"learning\" or \"learning-biased\", got \"" +
+                               c.task + "\"");
+        c.retest = r.string("retest");
+        c.paper = r.string("paper");
+        if (c.id.empty() || !ids.insert(c.id).second) r.fail("id", "expected a new, non-empty id, got '" + c.id + "'");
+        if (c.preset.empty()) r.fail("preset", "expected a preset name");
+        if (c.retest.empty()) r.fail("retest", "expected a re-test name");
+        r.finish();
+        plan.experimentClaims.push_back(c);
+    }
+    const json& comparisonList = list(claims, "comparisons");
+    ids.clear();
+    for (std::size_t i = 0; i < comparisonList.size(); ++i) {
+        ObjectReader r(comparisonList[i], source, item("claims.comparisons", i));
+        ComparisonClaim c;
+        c.id = r.string("id");
+        c.paper = r.string("paper");
+        if (c.id.empty() || !ids.insert(c.id).second) r.fail("id", "expected a new, non-empty id, got '" + c.id + "'");
+        r.finish();
+        plan.comparisonClaims.push_back(c);
+    }
+    claims.finish();
 
     plan.referenceSeed = static_cast<std::uint64_t>(top.integer("referenceSeed", 0));
     top.finish();

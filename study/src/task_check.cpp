@@ -1,4 +1,5 @@
-// study/src/task_check.cpp: `analyze task`: chance levels, hand-built ceilings, room, evolvability, criteria.
+// study/src/task_check.cpp: `analyze task`: chance levels, hand-built ceilings, room, evolvability, criteria (its
+// criteria and the evolved controllers' stages: task_check_criteria.cpp; JSON and text: task_check_report.cpp).
 #include "study/task_check.h"
 
 #include <algorithm>
@@ -16,6 +17,8 @@
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
 #include "evolution/operators.h"
+#include "evolution/stage_plan.h"
+#include "evolution/trial_score.h"
 #include "storage/world_file.h"
 #include "study/reference_scores.h"
 
@@ -34,7 +37,6 @@ constexpr std::uint64_t kRandomGenomeStream = 0x5241;   // chance level genomes
 constexpr std::uint64_t kNewLayerStream = 0x4e4c;       // evolvability: random new layers
 constexpr std::uint64_t kMutantStream = 0x4d55;         // evolvability: single mutations
 constexpr std::uint64_t kPlacementStream = 0x504c;      // criterion (d)
-constexpr int kPlacementRequired = 100000;              // criterion (d): at least 10^5 layouts and relocations
 
 } // namespace
 
@@ -226,7 +228,7 @@ public:
         for (const auto& [reference, role] : controllers)
             if (!m_cache.count(reference.name + "|" + taskKey(task))) missing.push_back(&reference);
         const std::vector<std::vector<TrialStats>> ran =
-            runAll(missing, m_experiment.plasticity, evolution::stageContext(m_experiment, task), m_options.trials,
+            runAll(missing, m_experiment.plasticity, evolution::trialContext(m_experiment, task), m_options.trials,
                    taskCheckTrialBase(m_options.seed), m_options.threads);
         for (std::size_t i = 0; i < missing.size(); ++i) m_cache[missing[i]->name + "|" + taskKey(task)] = ran[i];
         std::vector<ControllerScore> out;
@@ -305,40 +307,6 @@ LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<b
 
 } // namespace
 
-void TaskCheckOptions::validate() const
-{
-    const auto range = [](const char* flag, long long value, long long lo, long long hi) {
-        if (value < lo || value > hi)
-            throw common::Error(std::string(flag) + " " + std::to_string(value) + ": expected " + std::to_string(lo) +
-                                ".." + std::to_string(hi));
-    };
-    range("--trials", trials, 5, 1000000);
-    range("--threads", threads, 1, 1024);
-    range("--random-genomes", randomGenomes, 1, 100000);
-    range("--random-genome-trials", randomGenomeTrials, 5, 1000000);
-    range("--evolvability-genomes", evolvabilityGenomes, 1, 100000);
-    range("--evolvability-trials", evolvabilityTrials, 5, trials);
-    range("--layouts", placementLayouts, 0, 100000000);
-    range("--mutants", mutants, 1, 100000);
-    range("--mutant-trials", mutantTrials, 5, 1000000);
-    if (!(photoMargin >= 0.0 && photoMargin < 1.0))
-        throw common::Error("--photo-margin " + std::to_string(photoMargin) + ": expected [0, 1)");
-    if (!(learnMargin >= 0.0 && learnMargin < 100.0))
-        throw common::Error("--learn-margin " + std::to_string(learnMargin) + ": expected [0, 100)");
-}
-
-const char* toString(LayerRole role)
-{
-    switch (role) {
-    case LayerRole::Phototaxis: return "phototaxis";
-    case LayerRole::Avoidance: return "avoidance";
-    case LayerRole::Learning: return "learning";
-    case LayerRole::Whole: return "whole";
-    case LayerRole::Layer: return "layer";
-    }
-    return "?";
-}
-
 Room roomOf(const std::vector<ControllerScore>& with, const std::vector<ControllerScore>& without)
 {
     if (without.empty()) throw common::Error("room: expected controllers without the layer");
@@ -363,87 +331,329 @@ Room roomOf(const std::vector<ControllerScore>& with, const std::vector<Controll
     return room;
 }
 
-std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, const sim::PlacementStress& placement)
+namespace {
+
+/// Chance: the stationary robot on the stage's trials and random genomes of the stage's layout.
+void measureChance(StageCheck& stage, Bench& bench, const evolution::ExperimentConfig& experiment,
+                   const evolution::StagePlan& plan, const TaskCheckOptions& options)
 {
-    std::vector<Criterion> out;
-    const auto add = [&out](std::string id, std::string text, double measured, double threshold, bool applicable,
-                            bool pass) {
-        out.push_back({std::move(id), std::move(text), measured, threshold, applicable, applicable && pass});
-    };
-    const auto ofRole = [](const StageCheck& stage, const std::string& role) {
-        std::vector<ControllerScore> picked;
-        for (const ControllerScore& s : stage.ceilings)
-            if (s.role == role) picked.push_back(s);
-        return picked;
-    };
-    const StageCheck* photoObstacles = nullptr;
-    const StageCheck* learning = nullptr;
-    std::vector<const StageCheck*> photo;
-    for (const StageCheck& stage : stages) {
-        if (stage.task.kind == TaskKind::Phototaxis) {
-            photo.push_back(&stage);
-            if (!photoObstacles && stage.task.obstacles > 0 && !ofRole(stage, "L1+L2").empty()) photoObstacles = &stage;
-        } else if (!learning) {
-            learning = &stage;
+    const std::size_t s = static_cast<std::size_t>(plan.index);
+    const controller::ControllerLayout& layout = plan.layout;
+    const TaskConfig& task = plan.config.task;
+    const TrialContext& context = plan.context;
+    stage.stationary = bench.scores({{referenceNamed("stationary"), "stationary"}}, task).front();
+    {
+        std::vector<ReferenceController> randoms;
+        for (int g = 0; g < options.randomGenomes; ++g)
+            randoms.push_back(randomReference(layout, common::deriveSeed({options.seed, kRandomGenomeStream,
+                                                                          static_cast<std::uint64_t>(s),
+                                                                          static_cast<std::uint64_t>(g)})));
+        std::vector<const ReferenceController*> pointers;
+        for (const ReferenceController& r : randoms) pointers.push_back(&r);
+        const auto ran = runAll(pointers, experiment.plasticity, context, options.randomGenomeTrials,
+                                taskCheckTrialBase(options.seed), options.threads);
+        ControllerScore sum;
+        sum.name = "random (" + std::to_string(options.randomGenomes) + " genomes x " +
+                   std::to_string(options.randomGenomeTrials) + " trials)";
+        sum.role = "random";
+        stage.randomBestMean = -std::numeric_limits<double>::infinity();
+        for (const auto& stats : ran) {
+            const ControllerScore one = scoreStats("random", "random", stats);
+            stage.randomBestMean = std::max(stage.randomBestMean, one.mean);
+            sum.trials += one.trials;
+            sum.mean += one.mean;
+            sum.worstOf5 += one.worstOf5;
+            sum.noiseWorstOf5 += one.noiseWorstOf5;
+            sum.noiseMean += one.noiseMean;
+            sum.collisions += one.collisions;
+            sum.blindCollisions += one.blindCollisions;
+            sum.rightTouches += one.rightTouches;
+            sum.wrongTouches += one.wrongTouches;
+            sum.noTouchShare += one.noTouchShare;
+            sum.flippedShare += one.flippedShare;
         }
+        const double g = static_cast<double>(ran.size());
+        for (double* v : {&sum.mean, &sum.worstOf5, &sum.noiseWorstOf5, &sum.noiseMean, &sum.collisions,
+                          &sum.blindCollisions, &sum.rightTouches, &sum.wrongTouches, &sum.noTouchShare,
+                          &sum.flippedShare})
+            *v /= g;
+        stage.random = sum;
     }
-    // (a) room for avoidance: the best hand-built L1+L2 minus the best L1 alone, on PHOTO with obstacles.
-    Room avoidance;
-    if (photoObstacles) avoidance = roomOf(ofRole(*photoObstacles, "L1+L2"), ofRole(*photoObstacles, "L1"));
-    add("a1", "room for avoidance on PHOTO with obstacles (best L1+L2 - best L1), mean >= 0.04", avoidance.mean, 0.04,
-        photoObstacles != nullptr, avoidance.mean >= 0.04);
-    add("a2", "room for avoidance on PHOTO with obstacles, worst-of-5 >= 0.10", avoidance.worstOf5, 0.10,
-        photoObstacles != nullptr, avoidance.worstOf5 >= 0.10);
-    // (b) the learning task: latch and ideal learner in front of the best L1+L2, stationary, seek-one.
-    double latch = 0.0, ideal = 0.0, stationary = 0.0, seekOne = -std::numeric_limits<double>::infinity();
-    if (learning) {
-        for (const ControllerScore& s : learning->ceilings) {
-            if (s.role == "latch") latch = s.worstOf5;
-            if (s.role == "ideal-learner") ideal = s.worstOf5;
-            if (s.role == "seek-one") seekOne = std::max(seekOne, s.worstOf5);
-        }
-        stationary = learning->stationary.worstOf5;
-    }
-    add("b1", "latch in front of the best L1+L2, LEARN worst-of-5 >= 2.5", latch, 2.5, learning != nullptr, latch >= 2.5);
-    add("b2", "ideal learner above the latch, LEARN worst-of-5 difference > 0", ideal - latch, 0.0, learning != nullptr,
-        ideal > latch);
-    add("b3", "stationary robot, LEARN worst-of-5 = 0", stationary, 0.0, learning != nullptr, stationary == 0.0);
-    add("b4", "always seeking one light (that L1+L2 on LEARN), worst-of-5 <= -5", seekOne, -5.0,
-        learning != nullptr, seekOne <= -5.0);
-    // (c) on every PHOTO stage, the stationary robot and random genomes at least 0.2 below the follower (best L1).
-    double gapStationary = std::numeric_limits<double>::infinity();
-    double gapRandom = std::numeric_limits<double>::infinity();
-    for (const StageCheck* stage : photo) {
-        const std::vector<ControllerScore> l1 = ofRole(*stage, "L1");
-        if (l1.empty()) continue;
-        double best = -std::numeric_limits<double>::infinity();
-        for (const ControllerScore& s : l1) best = std::max(best, s.mean);
-        gapStationary = std::min(gapStationary, best - stage->stationary.mean);
-        gapRandom = std::min(gapRandom, best - stage->random.mean);
-    }
-    const bool photoApplicable = std::isfinite(gapStationary);
-    if (!photoApplicable) gapStationary = gapRandom = 0.0;
-    add("c1", "PHOTO: best L1 mean - stationary mean >= 0.2 (smallest over PHOTO stages)", gapStationary, 0.2,
-        photoApplicable, gapStationary >= 0.2);
-    add("c2", "PHOTO: best L1 mean - random genomes' mean >= 0.2 (smallest over PHOTO stages)", gapRandom, 0.2,
-        photoApplicable, gapRandom >= 0.2);
-    // (d) placement.
-    // A failure is a placement a job could not make (it would end the job). A first draw that found no room is
-    // redrawn (a layout from a derived seed, a relocation with the robot distance relaxed) and counted apart as
-    // a retry: since placement retries, the criterion is that no job ends, and the retries are printed beside it.
-    const double failures = static_cast<double>(placement.failures);
-    add("d1", "no placement failure (a job would end) in >= 10^5 layouts and >= 10^5 relocations", failures, 0.0,
-        true, placement.failures == 0 && placement.layouts >= kPlacementRequired &&
-                  placement.relocations >= kPlacementRequired);
-    return out;
 }
 
-bool criteriaPass(const std::vector<Criterion>& criteria)
+/// What a stage's new layer is measured against: the hand-built controllers with it and without it, the controller
+/// without it that random new layers sit on (and its layers), and the new layer's index in a stack of another kind.
+struct Ceilings {
+    std::vector<ControllerScore> with, without;
+    ReferenceController baseline;
+    std::vector<controller::LayerGenome> below;
+    int newIndex = -1;
+};
+
+/// Ceilings: the hand-built controllers of the stage's task, into stage.ceilings.
+Ceilings measureCeilings(StageCheck& stage, Bench& bench, const evolution::ExperimentConfig& experiment,
+                         const evolution::StagePlan& plan)
 {
-    for (const Criterion& c : criteria)
-        if (c.applicable && !c.pass) return false;
-    return true;
+    const evolution::StageConfig& config = plan.config;
+    const controller::ControllerLayout& layout = plan.layout;
+    const TaskConfig& task = config.task;
+    const bool learn = task.kind == TaskKind::Learning;
+    const evolution::Aggregation aggregation = experiment.ga.aggregation;
+    std::vector<ControllerScore> with, without;
+    ReferenceController baseline = referenceNamed("stationary");  // the controller without the new layer
+    std::vector<controller::LayerGenome> below;                     // its layers, under a random new layer
+    if (!learn) {
+        const std::vector<ControllerScore> l1 = bench.scores(l1References(), task);
+        std::vector<ControllerScore> l1l2;
+        if (task.obstacles > 0 || stage.role == LayerRole::Avoidance) l1l2 = bench.scores(l1l2References(), task);
+        stage.ceilings = l1;
+        stage.ceilings.insert(stage.ceilings.end(), l1l2.begin(), l1l2.end());
+        switch (stage.role) {
+        case LayerRole::Avoidance: {
+            with = l1l2;
+            without = l1;
+            std::vector<const ControllerScore*> p;
+            for (const ControllerScore& c : l1) p.push_back(&c);
+            const std::string bestL1 = bestBy(p, aggregation == evolution::Aggregation::Min).name;
+            baseline = referenceNamed(bestL1);
+            below = baseline.genome.layers;
+            break;
+        }
+        case LayerRole::Phototaxis: with = l1; without = {stage.stationary}; break;
+        default: with = stage.ceilings; without = {stage.stationary}; break;
+        }
+    } else {
+        // The best hand-built L1+L2 by its PHOTO-with-obstacles mean, on this task's obstacles.
+        TaskConfig photo = evolution::defaultTask(TaskKind::Phototaxis, task.obstacles);
+        const std::vector<std::pair<ReferenceController, std::string>> candidates = l1l2References();
+        const std::vector<ControllerScore> photoScores = bench.scores(candidates, photo);
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < photoScores.size(); ++i)
+            if (photoScores[i].mean > photoScores[best].mean) best = i;
+        const ReferenceController& l1l2 = candidates[best].first;
+        ReferenceController latch = composed("latch on " + l1l2.name, "L1+L2+L3",
+                                             {l1l2.genome.layers[0], l1l2.genome.layers[1], evolution::latchLayer()});
+        ReferenceController ideal = evolution::withIdealLearner("ideal learner on " + l1l2.name, l1l2.layout, l1l2.genome);
+        ReferenceController oracle = l1l2;
+        oracle.name = "oracle on " + l1l2.name;
+        oracle.conditional = evolution::ConditionalSource::TrueTarget;
+        // The L1s alone also seek light A only; "seek-one" is the L1+L2 the learners sit in front of.
+        std::vector<std::pair<ReferenceController, std::string>> list = l1References();
+        list.push_back({l1l2, "seek-one"});
+        list.push_back({latch, "latch"});
+        list.push_back({ideal, "ideal-learner"});
+        list.push_back({oracle, "oracle"});
+        stage.ceilings = bench.scores(list, task);
+        for (const ControllerScore& c : stage.ceilings) {
+            if (c.role == "seek-one" || c.role == "L1") without.push_back(c);
+            if (c.role == "latch" || c.role == "ideal-learner") with.push_back(c);
+        }
+        without.push_back(stage.stationary);
+        if (stage.role == LayerRole::Learning) {
+            baseline = l1l2;
+            below = l1l2.genome.layers;
+        } else {
+            with = stage.ceilings;  // Whole: everything hand-built but the oracle, against not moving
+            with.erase(std::remove_if(with.begin(), with.end(), [](const ControllerScore& c) { return c.role == "oracle"; }),
+                       with.end());
+            without = {stage.stationary};
+        }
+    }
+    // One new layer of another stack: the stack hand-built from the paper's hand-built layers by name, with and
+    // without (lesioned) the new layer, when every other layer has one.
+    int newIndex = -1;
+    std::vector<bool> newLesioned;
+    if (stage.role == LayerRole::Layer) {
+        for (std::size_t k = 0; k < layout.layers.size(); ++k)
+            if (layout.layers[k].name == stage.newLayer) newIndex = static_cast<int>(k);
+        // The hand-built L1 and L2 are those of the best hand-built L1+L2 on PHOTO with this task's obstacles, as
+        // the learning stage's; L3 is the latch.
+        const TaskConfig photo = evolution::defaultTask(TaskKind::Phototaxis, std::max(task.obstacles, 1));
+        const std::vector<std::pair<ReferenceController, std::string>> candidates = l1l2References();
+        const std::vector<ControllerScore> photoScores = bench.scores(candidates, photo);
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < photoScores.size(); ++i)
+            if (photoScores[i].mean > photoScores[best].mean) best = i;
+        const controller::ControllerGenome& l1l2 = candidates[best].first.genome;
+        const auto handBuilt = [&](const controller::LayerSpec& spec) -> std::optional<controller::LayerGenome> {
+            std::optional<controller::LayerGenome> genome;
+            if (spec.name == controller::kPhototaxisLayer) genome = l1l2.layers[0];
+            if (spec.name == controller::kAvoidanceLayer) genome = l1l2.layers[1];
+            if (spec.name == controller::kLearningLayer) genome = evolution::latchLayer();
+            if (genome && genome->shape != spec.shape) genome.reset();
+            return genome;
+        };
+        std::vector<controller::LayerGenome> stack;
+        bool others = true;
+        bool newOne = false;
+        for (std::size_t k = 0; k < layout.layers.size(); ++k) {
+            std::optional<controller::LayerGenome> genome = handBuilt(layout.layers[k]);
+            if (static_cast<int>(k) == newIndex) {
+                newOne = genome.has_value();
+                if (!genome) {
+                    common::Rng placeholder(1);  // lesioned: never run
+                    genome = evolution::randomLayer(layout.layers[k].shape, placeholder);
+                }
+            } else if (!genome) {
+                others = false;
+                break;
+            }
+            stack.push_back(*genome);
+        }
+        if (others) {
+            const std::string stackName = "hand-built " + config.controller;
+            ReferenceController full;
+            full.name = stackName + " (" + candidates[best].first.name + ")";
+            full.layoutName = "custom";
+            full.layout = layout;
+            full.genome.layers = stack;
+            ReferenceController lesioned = full;
+            lesioned.name = stackName + " without '" + stage.newLayer + "'";
+            newLesioned.assign(layout.layers.size(), false);
+            newLesioned[static_cast<std::size_t>(newIndex)] = true;
+            lesioned.lesioned = newLesioned;
+            std::vector<std::pair<ReferenceController, std::string>> list{{lesioned, "stack-without"}};
+            if (newOne) list.push_back({full, "stack"});
+            const std::vector<ControllerScore> scored = bench.scores(list, task);
+            stage.ceilings.insert(stage.ceilings.end(), scored.begin(), scored.end());
+            without = {scored.front(), stage.stationary};
+            with.clear();
+            if (newOne) with.push_back(scored.back());
+            baseline = lesioned;
+            below = stack;
+        } else {
+            newIndex = -1;  // compared with a robot that does not move, as a whole
+        }
+    }
+    return {with, without, baseline, below, newIndex};
 }
+
+/// Evolvability: random new layers over the layers below, against the controller without the new layer.
+void measureEvolvability(StageCheck& stage, Bench& bench, const evolution::ExperimentConfig& experiment,
+                         const evolution::StagePlan& plan, const TaskCheckOptions& options, const Ceilings& ceilings)
+{
+    const evolution::StageConfig& config = plan.config;
+    const std::size_t s = static_cast<std::size_t>(plan.index);
+    const controller::ControllerLayout& layout = plan.layout;
+    const TaskConfig& task = config.task;
+    const bool learn = task.kind == TaskKind::Learning;
+    const TrialContext& context = plan.context;
+    const evolution::Aggregation aggregation = experiment.ga.aggregation;
+    const std::vector<ControllerScore>& with = ceilings.with;
+    const ReferenceController& baseline = ceilings.baseline;
+    const std::vector<controller::LayerGenome>& below = ceilings.below;
+    const int newIndex = ceilings.newIndex;
+    Evolvability& ev = stage.evolvability;
+    ev.aggregation = evolution::toString(aggregation);
+    ev.margin = learn ? options.learnMargin : options.photoMargin;
+    ev.baseline = baseline.name;
+    ev.randomGenomes = options.evolvabilityGenomes;
+    ev.randomTrials = options.evolvabilityTrials;
+    ev.handBuiltGain = aggregation == evolution::Aggregation::Min ? stage.room.worstOf5 : stage.room.mean;
+    if (with.empty()) {
+        ev.selectionNoise = std::numeric_limits<double>::quiet_NaN();  // nothing hand-built with the layer
+    } else {
+        std::vector<const ControllerScore*> p;
+        for (const ControllerScore& c : with) p.push_back(&c);
+        ev.selectionNoise = noiseOf(bestBy(p, aggregation == evolution::Aggregation::Min), aggregation);
+    }
+    const std::vector<TrialStats>& baseStats = baseline.name == "stationary" ? bench.stats("stationary", task)
+                                                                             : bench.stats(baseline.name, task);
+    const double baseScore = selected(resultsOf(baseStats, options.evolvabilityTrials), aggregation);
+    {
+        std::vector<ReferenceController> layers;
+        const controller::ControllerLayout newLayout =
+            stage.role == LayerRole::Avoidance ? controller::paperLayout("L1+L2")
+            : stage.role == LayerRole::Learning ? controller::paperLayout("L1+L2+L3") : layout;
+        for (int g = 0; g < options.evolvabilityGenomes; ++g) {
+            const std::uint64_t seed = common::deriveSeed({options.seed, kNewLayerStream, static_cast<std::uint64_t>(s),
+                                                           static_cast<std::uint64_t>(g)});
+            if (below.empty()) {
+                layers.push_back(randomReference(newLayout, seed));
+            } else {
+                // A random new layer over the layers below, in its place (the paper's stages: on top), drawn as
+                // the stage's initial population draws it (StageConfig::initialGateBias).
+                const controller::ControllerLayout& stack = newIndex >= 0 ? layout : newLayout;
+                const std::size_t index = newIndex >= 0 ? static_cast<std::size_t>(newIndex) : below.size();
+                ReferenceController r;
+                r.name = "random " + stage.newLayer;
+                r.layoutName = "custom";
+                r.layout = stack;
+                r.genome.layers = below;
+                r.genome.layers.resize(std::max(below.size(), index + 1));
+                common::Rng rng(seed);
+                controller::LayerGenome& fresh = r.genome.layers[index];
+                fresh = evolution::randomLayer(stack.layers[index].shape, rng);
+                for (const controller::Subsumption& gate : stack.subsumptions)
+                    if (config.initialGateBias && gate.layer == static_cast<int>(index))
+                        evolution::setGateBias(fresh, gate.gateOutput, *config.initialGateBias);
+                layers.push_back(r);
+            }
+        }
+        std::vector<const ReferenceController*> pointers;
+        for (const ReferenceController& r : layers) pointers.push_back(&r);
+        const auto ran = runAll(pointers, experiment.plasticity, context, options.evolvabilityTrials,
+                                taskCheckTrialBase(options.seed), options.threads);
+        int beat = 0;
+        ev.randomBestGain = -std::numeric_limits<double>::infinity();
+        for (const auto& stats : ran) {
+            const double gain = selected(resultsOf(stats), aggregation) - baseScore;
+            if (gain > ev.margin) ++beat;
+            ev.randomBestGain = std::max(ev.randomBestGain, gain);
+        }
+        ev.randomBeatShare = static_cast<double>(beat) / static_cast<double>(ran.size());
+    }
+}
+
+/// The mutation test: the stage's evolved controller against single breeding mutations of it.
+void measureMutants(Evolvability& ev, const EvolvedController& evolved, const evolution::ExperimentConfig& experiment,
+                    const evolution::StagePlan& plan, const TaskCheckOptions& options)
+{
+    const storage::ControllerFile& file = evolved.file;
+    const evolution::StageConfig& config = plan.config;
+    const TrialContext& context = plan.context;
+    const evolution::Aggregation aggregation = experiment.ga.aggregation;
+    ev.evolvedSource = evolved.source;
+    ReferenceController original;
+    original.name = "evolved";
+    original.layoutName = "custom";
+    original.layout = file.layout;
+    original.genome = file.genome;
+    std::vector<ReferenceController> all{original};
+    std::vector<bool> mutableInFile;
+    for (const controller::LayerSpec& spec : file.layout.layers)
+        mutableInFile.push_back(std::find(config.frozen.begin(), config.frozen.end(), spec.name) == config.frozen.end());
+    for (int m = 0; m < options.mutants; ++m) {
+        ReferenceController mutant = original;
+        mutant.name = "mutant";
+        common::Rng rng(common::deriveSeed({options.seed, kMutantStream, static_cast<std::uint64_t>(m)}));
+        // One breeding mutation as the GA applies it, redrawn until it changes something (p_m is per field,
+        // so a draw can change nothing).
+        for (int attempt = 0; attempt < 1000 && mutant.genome == original.genome; ++attempt)
+            evolution::mutateGenome(mutant.genome, mutant.layout, mutableInFile, config.connectionLayers,
+                                    experiment.ga, rng);
+        all.push_back(mutant);
+    }
+    std::vector<const ReferenceController*> pointers;
+    for (const ReferenceController& r : all) pointers.push_back(&r);
+    const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials,
+                            taskCheckTrialBase(options.seed), options.threads);
+    const ControllerScore evolvedScore = scoreStats("evolved", "evolved", ran.front());
+    ev.evolved = true;
+    ev.evolvedRetest = selected(evolvedScore, aggregation);
+    ev.evolvedNoise = noiseOf(evolvedScore, aggregation);
+    ev.mutants = options.mutants;
+    int better = 0, worse = 0;
+    for (std::size_t m = 1; m < ran.size(); ++m) {
+        const double diff = selected(resultsOf(ran[m]), aggregation) - ev.evolvedRetest;
+        if (diff > ev.margin) ++better;
+        if (diff < -ev.margin) ++worse;
+    }
+    ev.mutantImproveShare = static_cast<double>(better) / options.mutants;
+    ev.mutantWorseShare = static_cast<double>(worse) / options.mutants;
+}
+
+} // namespace
 
 TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options)
 {
@@ -451,33 +661,15 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
     const auto start = std::chrono::steady_clock::now();
     const evolution::ExperimentConfig& experiment = input.experiment;
     experiment.validate();
-    const evolution::Aggregation aggregation = experiment.ga.aggregation;
     TaskCheck check;
     check.experiment = experiment.name;
     check.world = experiment.world;
     check.options = options;
     Bench bench(experiment, options);
 
-    // Each evolved controller goes with the stage that produced it (its `stage`, if that stage has its layout),
-    // else with the last stage of its layout.
-    std::map<int, std::size_t> evolvedOf;
-    for (std::size_t e = 0; e < input.evolved.size(); ++e) {
-        const storage::ControllerFile& file = input.evolved[e].file;
-        const int n = static_cast<int>(experiment.stages.size());
-        int stage = -1;
-        if (file.stage >= 0 && file.stage < n && experiment.stages[static_cast<std::size_t>(file.stage)].controller == file.layoutName)
-            stage = file.stage;
-        for (int s = n - 1; s >= 0 && stage < 0; --s)
-            if (experiment.stages[static_cast<std::size_t>(s)].controller == file.layoutName) stage = s;
-        if (stage < 0)
-            throw common::Error("--evolved " + input.evolved[e].source + ": its layout '" + file.layoutName +
-                                "' is no stage's controller in experiment '" + experiment.name + "'");
-        if (evolvedOf.count(stage))
-            throw common::Error("--evolved " + input.evolved[e].source + ": stage " + std::to_string(stage) +
-                                " already has an evolved controller (" + input.evolved[evolvedOf[stage]].source + ")");
-        evolvedOf[stage] = e;
-    }
+    const std::map<int, std::size_t> evolvedOf = evolvedStages(input);
 
+    const std::vector<evolution::StagePlan> plans = evolution::planStages(experiment);
     for (std::size_t s = 0; s < experiment.stages.size(); ++s) {
         const evolution::StageConfig& config = experiment.stages[s];
         const int stageIndex = static_cast<int>(s);
@@ -486,284 +678,14 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
         stage.name = config.name;
         stage.layout = config.controller;
         stage.task = config.task;
-        const controller::ControllerLayout layout = evolution::stageLayout(experiment, stageIndex);
-        const std::vector<bool> mutableLayers = evolution::stageMutableLayers(experiment, stageIndex);
-        stage.role = roleOf(layout, mutableLayers, stage.newLayer);
-        const TaskConfig& task = config.task;
-        const bool learn = task.kind == TaskKind::Learning;
-        const TrialContext context = evolution::stageContext(experiment, task);
-
-        // Chance: the stationary robot on the stage's trials and random genomes of the stage's layout.
-        stage.stationary = bench.scores({{referenceNamed("stationary"), "stationary"}}, task).front();
-        {
-            std::vector<ReferenceController> randoms;
-            for (int g = 0; g < options.randomGenomes; ++g)
-                randoms.push_back(randomReference(layout, common::deriveSeed({options.seed, kRandomGenomeStream,
-                                                                              static_cast<std::uint64_t>(s),
-                                                                              static_cast<std::uint64_t>(g)})));
-            std::vector<const ReferenceController*> pointers;
-            for (const ReferenceController& r : randoms) pointers.push_back(&r);
-            const auto ran = runAll(pointers, experiment.plasticity, context, options.randomGenomeTrials,
-                                    taskCheckTrialBase(options.seed), options.threads);
-            ControllerScore sum;
-            sum.name = "random (" + std::to_string(options.randomGenomes) + " genomes x " +
-                       std::to_string(options.randomGenomeTrials) + " trials)";
-            sum.role = "random";
-            stage.randomBestMean = -std::numeric_limits<double>::infinity();
-            for (const auto& stats : ran) {
-                const ControllerScore one = scoreStats("random", "random", stats);
-                stage.randomBestMean = std::max(stage.randomBestMean, one.mean);
-                sum.trials += one.trials;
-                sum.mean += one.mean;
-                sum.worstOf5 += one.worstOf5;
-                sum.noiseWorstOf5 += one.noiseWorstOf5;
-                sum.noiseMean += one.noiseMean;
-                sum.collisions += one.collisions;
-                sum.blindCollisions += one.blindCollisions;
-                sum.rightTouches += one.rightTouches;
-                sum.wrongTouches += one.wrongTouches;
-                sum.noTouchShare += one.noTouchShare;
-                sum.flippedShare += one.flippedShare;
-            }
-            const double g = static_cast<double>(ran.size());
-            for (double* v : {&sum.mean, &sum.worstOf5, &sum.noiseWorstOf5, &sum.noiseMean, &sum.collisions,
-                              &sum.blindCollisions, &sum.rightTouches, &sum.wrongTouches, &sum.noTouchShare,
-                              &sum.flippedShare})
-                *v /= g;
-            stage.random = sum;
-        }
-
-        // Ceilings: the hand-built controllers of the task.
-        std::vector<ControllerScore> with, without;
-        ReferenceController baseline = referenceNamed("stationary");  // the controller without the new layer
-        std::vector<controller::LayerGenome> below;                     // its layers, under a random new layer
-        if (!learn) {
-            const std::vector<ControllerScore> l1 = bench.scores(l1References(), task);
-            std::vector<ControllerScore> l1l2;
-            if (task.obstacles > 0 || stage.role == LayerRole::Avoidance) l1l2 = bench.scores(l1l2References(), task);
-            stage.ceilings = l1;
-            stage.ceilings.insert(stage.ceilings.end(), l1l2.begin(), l1l2.end());
-            switch (stage.role) {
-            case LayerRole::Avoidance: {
-                with = l1l2;
-                without = l1;
-                std::vector<const ControllerScore*> p;
-                for (const ControllerScore& c : l1) p.push_back(&c);
-                const std::string bestL1 = bestBy(p, aggregation == evolution::Aggregation::Min).name;
-                baseline = referenceNamed(bestL1);
-                below = baseline.genome.layers;
-                break;
-            }
-            case LayerRole::Phototaxis: with = l1; without = {stage.stationary}; break;
-            default: with = stage.ceilings; without = {stage.stationary}; break;
-            }
-        } else {
-            // The best hand-built L1+L2 by its PHOTO-with-obstacles mean, on this task's obstacles.
-            TaskConfig photo = evolution::defaultTask(TaskKind::Phototaxis, task.obstacles);
-            const std::vector<std::pair<ReferenceController, std::string>> candidates = l1l2References();
-            const std::vector<ControllerScore> photoScores = bench.scores(candidates, photo);
-            std::size_t best = 0;
-            for (std::size_t i = 1; i < photoScores.size(); ++i)
-                if (photoScores[i].mean > photoScores[best].mean) best = i;
-            const ReferenceController& l1l2 = candidates[best].first;
-            ReferenceController latch = composed("latch on " + l1l2.name, "L1+L2+L3",
-                                                 {l1l2.genome.layers[0], l1l2.genome.layers[1], evolution::latchLayer()});
-            ReferenceController ideal = evolution::withIdealLearner("ideal learner on " + l1l2.name, l1l2.layout, l1l2.genome);
-            ReferenceController oracle = l1l2;
-            oracle.name = "oracle on " + l1l2.name;
-            oracle.conditional = evolution::ConditionalSource::TrueTarget;
-            // The L1s alone also seek light A only; "seek-one" is the L1+L2 the learners sit in front of.
-            std::vector<std::pair<ReferenceController, std::string>> list = l1References();
-            list.push_back({l1l2, "seek-one"});
-            list.push_back({latch, "latch"});
-            list.push_back({ideal, "ideal-learner"});
-            list.push_back({oracle, "oracle"});
-            stage.ceilings = bench.scores(list, task);
-            for (const ControllerScore& c : stage.ceilings) {
-                if (c.role == "seek-one" || c.role == "L1") without.push_back(c);
-                if (c.role == "latch" || c.role == "ideal-learner") with.push_back(c);
-            }
-            without.push_back(stage.stationary);
-            if (stage.role == LayerRole::Learning) {
-                baseline = l1l2;
-                below = l1l2.genome.layers;
-            } else {
-                with = stage.ceilings;  // Whole: everything hand-built but the oracle, against not moving
-                with.erase(std::remove_if(with.begin(), with.end(), [](const ControllerScore& c) { return c.role == "oracle"; }),
-                           with.end());
-                without = {stage.stationary};
-            }
-        }
-        // One new layer of another stack: the stack hand-built from the paper's hand-built layers by name, with and
-        // without (lesioned) the new layer, when every other layer has one.
-        int newIndex = -1;
-        std::vector<bool> newLesioned;
-        if (stage.role == LayerRole::Layer) {
-            for (std::size_t k = 0; k < layout.layers.size(); ++k)
-                if (layout.layers[k].name == stage.newLayer) newIndex = static_cast<int>(k);
-            // The hand-built L1 and L2 are those of the best hand-built L1+L2 on PHOTO with this task's obstacles, as
-            // the learning stage's; L3 is the latch.
-            const TaskConfig photo = evolution::defaultTask(TaskKind::Phototaxis, std::max(task.obstacles, 1));
-            const std::vector<std::pair<ReferenceController, std::string>> candidates = l1l2References();
-            const std::vector<ControllerScore> photoScores = bench.scores(candidates, photo);
-            std::size_t best = 0;
-            for (std::size_t i = 1; i < photoScores.size(); ++i)
-                if (photoScores[i].mean > photoScores[best].mean) best = i;
-            const controller::ControllerGenome& l1l2 = candidates[best].first.genome;
-            const auto handBuilt = [&](const controller::LayerSpec& spec) -> std::optional<controller::LayerGenome> {
-                std::optional<controller::LayerGenome> genome;
-                if (spec.name == controller::kPhototaxisLayer) genome = l1l2.layers[0];
-                if (spec.name == controller::kAvoidanceLayer) genome = l1l2.layers[1];
-                if (spec.name == controller::kLearningLayer) genome = evolution::latchLayer();
-                if (genome && genome->shape != spec.shape) genome.reset();
-                return genome;
-            };
-            std::vector<controller::LayerGenome> stack;
-            bool others = true;
-            bool newOne = false;
-            for (std::size_t k = 0; k < layout.layers.size(); ++k) {
-                std::optional<controller::LayerGenome> genome = handBuilt(layout.layers[k]);
-                if (static_cast<int>(k) == newIndex) {
-                    newOne = genome.has_value();
-                    if (!genome) {
-                        common::Rng placeholder(1);  // lesioned: never run
-                        genome = evolution::randomLayer(layout.layers[k].shape, placeholder);
-                    }
-                } else if (!genome) {
-                    others = false;
-                    break;
-                }
-                stack.push_back(*genome);
-            }
-            if (others) {
-                const std::string stackName = "hand-built " + config.controller;
-                ReferenceController full;
-                full.name = stackName + " (" + candidates[best].first.name + ")";
-                full.layoutName = "custom";
-                full.layout = layout;
-                full.genome.layers = stack;
-                ReferenceController lesioned = full;
-                lesioned.name = stackName + " without '" + stage.newLayer + "'";
-                newLesioned.assign(layout.layers.size(), false);
-                newLesioned[static_cast<std::size_t>(newIndex)] = true;
-                lesioned.lesioned = newLesioned;
-                std::vector<std::pair<ReferenceController, std::string>> list{{lesioned, "stack-without"}};
-                if (newOne) list.push_back({full, "stack"});
-                const std::vector<ControllerScore> scored = bench.scores(list, task);
-                stage.ceilings.insert(stage.ceilings.end(), scored.begin(), scored.end());
-                without = {scored.front(), stage.stationary};
-                with.clear();
-                if (newOne) with.push_back(scored.back());
-                baseline = lesioned;
-                below = stack;
-            } else {
-                newIndex = -1;  // compared with a robot that does not move, as a whole
-            }
-        }
-        stage.room = roomOf(with, without);
-
-        // Evolvability: random new layers over the layers below, against the controller without the new layer.
-        Evolvability& ev = stage.evolvability;
-        ev.aggregation = evolution::toString(aggregation);
-        ev.margin = learn ? options.learnMargin : options.photoMargin;
-        ev.baseline = baseline.name;
-        ev.randomGenomes = options.evolvabilityGenomes;
-        ev.randomTrials = options.evolvabilityTrials;
-        ev.handBuiltGain = aggregation == evolution::Aggregation::Min ? stage.room.worstOf5 : stage.room.mean;
-        if (with.empty()) {
-            ev.selectionNoise = std::numeric_limits<double>::quiet_NaN();  // nothing hand-built with the layer
-        } else {
-            std::vector<const ControllerScore*> p;
-            for (const ControllerScore& c : with) p.push_back(&c);
-            ev.selectionNoise = noiseOf(bestBy(p, aggregation == evolution::Aggregation::Min), aggregation);
-        }
-        const std::vector<TrialStats>& baseStats = baseline.name == "stationary" ? bench.stats("stationary", task)
-                                                                                 : bench.stats(baseline.name, task);
-        const double baseScore = selected(resultsOf(baseStats, options.evolvabilityTrials), aggregation);
-        {
-            std::vector<ReferenceController> layers;
-            const controller::ControllerLayout newLayout =
-                stage.role == LayerRole::Avoidance ? controller::paperLayout("L1+L2")
-                : stage.role == LayerRole::Learning ? controller::paperLayout("L1+L2+L3") : layout;
-            for (int g = 0; g < options.evolvabilityGenomes; ++g) {
-                const std::uint64_t seed = common::deriveSeed({options.seed, kNewLayerStream, static_cast<std::uint64_t>(s),
-                                                               static_cast<std::uint64_t>(g)});
-                if (below.empty()) {
-                    layers.push_back(randomReference(newLayout, seed));
-                } else {
-                    // A random new layer over the layers below, in its place (the paper's stages: on top), drawn as
-                    // the stage's initial population draws it (StageConfig::initialGateBias).
-                    const controller::ControllerLayout& stack = newIndex >= 0 ? layout : newLayout;
-                    const std::size_t index = newIndex >= 0 ? static_cast<std::size_t>(newIndex) : below.size();
-                    ReferenceController r;
-                    r.name = "random " + stage.newLayer;
-                    r.layoutName = "custom";
-                    r.layout = stack;
-                    r.genome.layers = below;
-                    r.genome.layers.resize(std::max(below.size(), index + 1));
-                    common::Rng rng(seed);
-                    controller::LayerGenome& fresh = r.genome.layers[index];
-                    fresh = evolution::randomLayer(stack.layers[index].shape, rng);
-                    for (const controller::Subsumption& gate : stack.subsumptions)
-                        if (config.initialGateBias && gate.layer == static_cast<int>(index))
-                            evolution::setGateBias(fresh, gate.gateOutput, *config.initialGateBias);
-                    layers.push_back(r);
-                }
-            }
-            std::vector<const ReferenceController*> pointers;
-            for (const ReferenceController& r : layers) pointers.push_back(&r);
-            const auto ran = runAll(pointers, experiment.plasticity, context, options.evolvabilityTrials,
-                                    taskCheckTrialBase(options.seed), options.threads);
-            int beat = 0;
-            ev.randomBestGain = -std::numeric_limits<double>::infinity();
-            for (const auto& stats : ran) {
-                const double gain = selected(resultsOf(stats), aggregation) - baseScore;
-                if (gain > ev.margin) ++beat;
-                ev.randomBestGain = std::max(ev.randomBestGain, gain);
-            }
-            ev.randomBeatShare = static_cast<double>(beat) / static_cast<double>(ran.size());
-        }
-        if (evolvedOf.count(stageIndex)) {
-            const storage::ControllerFile& file = input.evolved[evolvedOf.at(stageIndex)].file;
-            ev.evolvedSource = input.evolved[evolvedOf.at(stageIndex)].source;
-            ReferenceController original;
-            original.name = "evolved";
-            original.layoutName = "custom";
-            original.layout = file.layout;
-            original.genome = file.genome;
-            std::vector<ReferenceController> all{original};
-            std::vector<bool> mutableInFile;
-            for (const controller::LayerSpec& spec : file.layout.layers)
-                mutableInFile.push_back(std::find(config.frozen.begin(), config.frozen.end(), spec.name) == config.frozen.end());
-            for (int m = 0; m < options.mutants; ++m) {
-                ReferenceController mutant = original;
-                mutant.name = "mutant";
-                common::Rng rng(common::deriveSeed({options.seed, kMutantStream, static_cast<std::uint64_t>(m)}));
-                // One breeding mutation as the GA applies it, redrawn until it changes something (p_m is per field,
-                // so a draw can change nothing).
-                for (int attempt = 0; attempt < 1000 && mutant.genome == original.genome; ++attempt)
-                    evolution::mutateGenome(mutant.genome, mutant.layout, mutableInFile, config.connectionLayers,
-                                            experiment.ga, rng);
-                all.push_back(mutant);
-            }
-            std::vector<const ReferenceController*> pointers;
-            for (const ReferenceController& r : all) pointers.push_back(&r);
-            const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials,
-                                    taskCheckTrialBase(options.seed), options.threads);
-            const ControllerScore evolvedScore = scoreStats("evolved", "evolved", ran.front());
-            ev.evolved = true;
-            ev.evolvedRetest = selected(evolvedScore, aggregation);
-            ev.evolvedNoise = noiseOf(evolvedScore, aggregation);
-            ev.mutants = options.mutants;
-            int better = 0, worse = 0;
-            for (std::size_t m = 1; m < ran.size(); ++m) {
-                const double diff = selected(resultsOf(ran[m]), aggregation) - ev.evolvedRetest;
-                if (diff > ev.margin) ++better;
-                if (diff < -ev.margin) ++worse;
-            }
-            ev.mutantImproveShare = static_cast<double>(better) / options.mutants;
-            ev.mutantWorseShare = static_cast<double>(worse) / options.mutants;
-        }
+        const evolution::StagePlan& plan = plans[s];
+        stage.role = roleOf(plan.layout, plan.mutableLayers, stage.newLayer);
+        measureChance(stage, bench, experiment, plan, options);
+        const Ceilings ceilings = measureCeilings(stage, bench, experiment, plan);
+        stage.room = roomOf(ceilings.with, ceilings.without);
+        measureEvolvability(stage, bench, experiment, plan, options, ceilings);
+        if (evolvedOf.count(stageIndex))
+            measureMutants(stage.evolvability, input.evolved[evolvedOf.at(stageIndex)], experiment, plan, options);
         check.stages.push_back(stage);
     }
 
@@ -775,158 +697,6 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
     check.criteria = evaluateCriteria(check.stages, check.placement);
     check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return check;
-}
-
-namespace {
-
-nlohmann::json scoreJson(const ControllerScore& s)
-{
-    return {{"name", s.name}, {"role", s.role}, {"trials", s.trials}, {"mean", s.mean}, {"worstOf5", s.worstOf5},
-            {"noiseWorstOf5", s.noiseWorstOf5}, {"noiseMean", s.noiseMean}, {"collisions", s.collisions},
-            {"blindCollisions", s.blindCollisions}, {"rightTouches", s.rightTouches}, {"wrongTouches", s.wrongTouches},
-            {"noTouchShare", s.noTouchShare}, {"flippedShare", s.flippedShare}};
-}
-
-// NaN and infinities have no JSON form; they become null.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-} // namespace
-
-nlohmann::json toJson(const TaskCheck& check)
-{
-    const TaskCheckOptions& o = check.options;
-    nlohmann::json out;
-    out["format"] = "layered-evolution-task-check";
-    out["version"] = 1;
-    out["experiment"] = check.experiment;
-    out["world"] = storage::toJson(check.world);
-    out["options"] = {{"trials", o.trials}, {"seed", o.seed},
-                      {"trialSeeds", "deriveSeed({deriveSeed({seed, 1}), t}), t = 0..trials-1"},
-                      {"randomGenomes", o.randomGenomes}, {"randomGenomeTrials", o.randomGenomeTrials},
-                      {"evolvabilityGenomes", o.evolvabilityGenomes}, {"evolvabilityTrials", o.evolvabilityTrials},
-                      {"layouts", o.placementLayouts}, {"mutants", o.mutants}, {"mutantTrials", o.mutantTrials},
-                      {"photoMargin", o.photoMargin}, {"learnMargin", o.learnMargin}};
-    out["stages"] = nlohmann::json::array();
-    for (const StageCheck& s : check.stages) {
-        nlohmann::json stage;
-        stage["index"] = s.index;
-        stage["name"] = s.name;
-        stage["layout"] = s.layout;
-        stage["task"] = {{"kind", evolution::toString(s.task.kind)}, {"steps", s.task.steps},
-                         {"obstacles", s.task.obstacles}, {"targetAProbability", s.task.targetAProbability}};
-        stage["role"] = toString(s.role);
-        stage["newLayer"] = s.newLayer;
-        stage["stationary"] = scoreJson(s.stationary);
-        stage["random"] = scoreJson(s.random);
-        stage["random"]["bestMean"] = number(s.randomBestMean);
-        stage["ceilings"] = nlohmann::json::array();
-        for (const ControllerScore& c : s.ceilings) stage["ceilings"].push_back(scoreJson(c));
-        stage["room"] = {{"mean", number(s.room.mean)}, {"worstOf5", number(s.room.worstOf5)},
-                         {"bestWithMean", s.room.bestWithMean}, {"bestWithoutMean", s.room.bestWithoutMean},
-                         {"bestWithWorstOf5", s.room.bestWithWorstOf5}, {"bestWithoutWorstOf5", s.room.bestWithoutWorstOf5}};
-        const Evolvability& e = s.evolvability;
-        stage["evolvability"] = {{"aggregation", e.aggregation}, {"margin", e.margin}, {"baseline", e.baseline},
-                                 {"randomGenomes", e.randomGenomes}, {"randomTrials", e.randomTrials},
-                                 {"randomBeatShare", e.randomBeatShare}, {"randomBestGain", number(e.randomBestGain)},
-                                 {"handBuiltGain", number(e.handBuiltGain)}, {"selectionNoise", number(e.selectionNoise)}};
-        if (e.evolved)
-            stage["evolvability"]["evolved"] = {{"file", e.evolvedSource}, {"retest", e.evolvedRetest}, {"noise", e.evolvedNoise},
-                                                {"mutants", e.mutants}, {"improveShare", e.mutantImproveShare},
-                                                {"worseShare", e.mutantWorseShare}};
-        out["stages"].push_back(stage);
-    }
-    const sim::PlacementStress& p = check.placement;
-    out["placement"] = {{"layouts", p.layouts},
-                        {"relocations", p.relocations},
-                        {"layoutRetries", p.layoutRetries},
-                        {"relocationRetries", p.relocationRetries},
-                        {"relocationFallbacks", p.relocationFallbacks},
-                        {"failures", p.failures}};
-    out["criteria"] = nlohmann::json::array();
-    for (const Criterion& c : check.criteria)
-        out["criteria"].push_back({{"id", c.id}, {"text", c.text}, {"measured", number(c.measured)},
-                                   {"threshold", c.threshold}, {"applicable", c.applicable}, {"pass", c.pass}});
-    out["pass"] = criteriaPass(check.criteria);
-    out["seconds"] = check.seconds;
-    return out;
-}
-
-std::string formatTaskCheck(const TaskCheck& check)
-{
-    const TaskCheckOptions& o = check.options;
-    std::ostringstream out;
-    char line[512];
-    out << "task check of experiment '" << check.experiment << "': " << o.trials
-        << " trials per hand-built controller, trial t from deriveSeed({deriveSeed({" << o.seed
-        << ", 1}), t}) (seed " << o.seed << ", as analyze report's reference scores), the same trials for every "
-           "controller of a stage\n";
-    for (const StageCheck& s : check.stages) {
-        const bool learn = s.task.kind == TaskKind::Learning;
-        out << "\nstage " << s.index << " '" << s.name << "': " << s.layout << " on " << evolution::toString(s.task.kind)
-            << ", " << s.task.steps << " steps, " << s.task.obstacles << " obstacles; new layer: "
-            << (s.newLayer.empty() ? std::string("the whole controller") : "'" + s.newLayer + "'") << "\n";
-        std::snprintf(line, sizeof line, "  %-42s %8s %8s %7s %7s %7s", "controller", "mean", "worst5", "sd(w5)",
-                      "coll", "blind");
-        out << line;
-        if (learn) {
-            std::snprintf(line, sizeof line, " %6s %6s %7s %7s", "right", "wrong", "no-tch", "flipA");
-            out << line;
-        }
-        out << "\n";
-        const auto row = [&](const ControllerScore& c) {
-            std::snprintf(line, sizeof line, "  %-42s %8.3f %8.3f %7.3f %7.3f %7.3f", c.name.c_str(), c.mean, c.worstOf5,
-                          c.noiseWorstOf5, c.collisions, c.blindCollisions);
-            out << line;
-            if (learn) {
-                std::snprintf(line, sizeof line, " %6.2f %6.2f %6.1f%% %6.1f%%", c.rightTouches, c.wrongTouches,
-                              100.0 * c.noTouchShare, 100.0 * c.flippedShare);
-                out << line;
-            }
-            out << "\n";
-        };
-        row(s.stationary);
-        row(s.random);
-        for (const ControllerScore& c : s.ceilings) row(c);
-        std::snprintf(line, sizeof line, "  room for %s: mean %+.3f (%s - %s), worst-of-5 %+.3f (%s - %s)\n",
-                      s.newLayer.empty() ? "the controller" : ("'" + s.newLayer + "'").c_str(), s.room.mean,
-                      s.room.bestWithMean.c_str(), s.room.bestWithoutMean.c_str(), s.room.worstOf5,
-                      s.room.bestWithWorstOf5.c_str(), s.room.bestWithoutWorstOf5.c_str());
-        out << line;
-        const Evolvability& e = s.evolvability;
-        std::snprintf(line, sizeof line,
-                      "  evolvability (selection by %s of 5, margin %g): %.0f%% of %d random new layers beat '%s' on the "
-                      "same %d trials (best %+.3f); hand-built gain %+.3f vs selection noise %.3f\n",
-                      e.aggregation == "min" ? "the worst" : "the mean", e.margin, 100.0 * e.randomBeatShare,
-                      e.randomGenomes, e.baseline.c_str(), e.randomTrials, e.randomBestGain, e.handBuiltGain,
-                      e.selectionNoise);
-        out << line;
-        if (e.evolved) {
-            std::snprintf(line, sizeof line,
-                          "  evolved (%s): re-test %.3f over %d trials (noise %.3f); of %d single mutations %.0f%% "
-                          "improve it by more than %g, %.0f%% are worse\n",
-                          e.evolvedSource.c_str(), e.evolvedRetest, o.mutantTrials, e.evolvedNoise, e.mutants, 100.0 * e.mutantImproveShare,
-                          e.margin, 100.0 * e.mutantWorseShare);
-            out << line;
-        }
-    }
-    out << "\n(worst5: the mean over groups of 5 trials of the group's worst; sd(w5): its spread over the groups, the "
-           "selection noise; coll: collisions per trial; blind: of those, begun with all three IR readings 0; right, "
-           "wrong: touches per trial; no-tch: trials without a touch; flipA: target-A trials whose first touch is B)\n";
-    const sim::PlacementStress& p = check.placement;
-    out << "\nplacement (sim::placementStress: corners, centre, against each obstacle, on each light, chains of 8): "
-        << p.failures << " failures in " << p.layouts << " layouts and " << p.relocations
-        << " relocations; first draws retried: " << p.layoutRetries << " layouts (redrawn), " << p.relocationRetries
-        << " relocations (robot distance relaxed), " << p.relocationFallbacks << " kept the first pair\n";
-    out << "\ncriteria of SPEC 4.4 (this is one seed; the criteria ask for three seeds of 500 trials):\n";
-    for (const Criterion& c : check.criteria) {
-        std::snprintf(line, sizeof line, "  %-4s (%s) %s: measured %+.3f\n",
-                      !c.applicable ? "n/a" : c.pass ? "PASS" : "FAIL", c.id.c_str(), c.text.c_str(), c.measured);
-        out << line;
-    }
-    std::snprintf(line, sizeof line, "%s; %.1f s\n", criteriaPass(check.criteria) ? "all applicable criteria pass"
-                                                                               : "some criteria fail", check.seconds);
-    out << line;
-    return out.str();
 }
 
 } // namespace study

@@ -17,6 +17,9 @@ const char* kPlan = R"({
                                {"label": "y", "flags": ["--mutation-rate", "0.1"], "description": "Y"}],
                   "tableOrder": ["y", "x"]},
   "traces": {"seed": 7, "trials": 3},
+  "claims": {"experiments": [{"id": "E1", "preset": "monolithic", "stage": 0, "task": "learning", "retest": "learning",
+                              "paper": "no learning"}],
+             "comparisons": [{"id": "E5.3 vs E1", "paper": "E5.3 > E1"}]},
   "referenceSeed": 9
 })";
 
@@ -50,6 +53,37 @@ TEST(StudyPlan, ParsesJobsVariantsAndSeeds)
     EXPECT_EQ(plan.traceTrials, 3);
     EXPECT_EQ(plan.referenceSeed, 9u);
     EXPECT_EQ(plan.world, "spec-v2");
+}
+
+TEST(StudyPlan, ParsesThePapersClaims)
+{
+    const study::StudyPlan plan = study::parseStudyPlan(kPlan, "plan.json");
+    ASSERT_EQ(plan.experimentClaims.size(), 1u);
+    EXPECT_EQ(plan.experimentClaims[0].id, "E1");
+    EXPECT_EQ(plan.experimentClaims[0].preset, "monolithic");
+    EXPECT_EQ(plan.experimentClaims[0].task, "learning");
+    EXPECT_EQ(plan.experimentClaims[0].paper, "no learning");
+    EXPECT_EQ(plan.comparisonClaim("E5.3 vs E1"), "E5.3 > E1");
+    try {
+        (void)plan.comparisonClaim("E9 vs E1");
+        FAIL();
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "study plan 'p': claims.comparisons: no claim for 'E9 vs E1'");
+    }
+}
+
+TEST(StudyPlan, RefusesABadClaim)
+{
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"task\": \"learning\"", "\"task\": \"photo\"")),
+              "plan.json: claims.experiments[0].task: expected \"photo-free\", \"photo-obstacles\", \"learning\" or "
+              "\"learning-biased\", got \"photo\"");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"stage\": 0", "\"stage\": -1")),
+              "plan.json: claims.experiments[0].stage: expected an integer >= 0");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"E5.3 > E1\"}", "\"paper\": \"E5.3 > E1\"}, {\"id\": \"E5.3 vs E1\", \"paper\": \"\"}")),
+              "plan.json: claims.comparisons[1].id: expected a new, non-empty id, got 'E5.3 vs E1'");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"no learning\"", "\"paper\": \"no learning\", \"note\": 1")),
+              "plan.json: unknown key 'claims.experiments[0].note'");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"claims\"", "\"claim\"")), "plan.json: missing key 'claims'");
 }
 
 TEST(StudyPlan, LinesListTheJobsInRunOrderForTheShell)
@@ -120,6 +154,16 @@ TEST(StudyPlan, TheRepositorysReproductionPlanParses)
     EXPECT_EQ(plan.referenceSeed, 2026u);
     EXPECT_EQ(plan.traceSeed, 2026u);
     EXPECT_EQ(plan.world, "spec-v2");  // the committed reproduction stays in the world it was made in
+    EXPECT_EQ(plan.experimentClaims.size(), 13u);  // E1 to E6b, E2 and E5 by stage
+    EXPECT_EQ(plan.comparisonClaims.size(), 23u);
+    EXPECT_EQ(plan.comparisonClaim("E4 vs E1"), "E4 ≈ E1");
+    // The calibrated study measures the same claims.
+    const study::StudyPlan calibrated =
+        study::loadStudyPlan(std::string(LE_SOURCE_DIR) + "/assets/studies/calibrated.json");
+    ASSERT_EQ(calibrated.experimentClaims.size(), plan.experimentClaims.size());
+    for (std::size_t i = 0; i < plan.experimentClaims.size(); ++i)
+        EXPECT_EQ(calibrated.experimentClaims[i].paper, plan.experimentClaims[i].paper) << i;
+    ASSERT_EQ(calibrated.comparisonClaims.size(), plan.comparisonClaims.size());
 }
 
 } // namespace

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "evolution/reference_controllers.h"
 #include "study/reference_search.h"
+#include "support/tiny_layered.h"
 
 namespace {
 
@@ -158,6 +159,56 @@ TEST(TaskCheckJson, HasTheDocumentedShape)
     EXPECT_EQ(j["criteria"][0]["id"], "a1");
     EXPECT_EQ(j["pass"], true);
     EXPECT_EQ(j["placement"]["layouts"], 100000);
+}
+
+study::EvolvedController evolvedOf(const std::string& layoutName, int stage, const std::string& source)
+{
+    study::EvolvedController e;
+    e.file.layoutName = layoutName;
+    e.file.stage = stage;
+    e.source = source;
+    return e;
+}
+
+std::string evolvedStagesError(const study::TaskCheckInput& input)
+{
+    try {
+        (void)study::evolvedStages(input);
+    } catch (const common::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(TaskCheckEvolved, EachControllerGoesWithItsOwnStageElseTheLastOfItsLayout)
+{
+    study::TaskCheckInput input;
+    input.experiment = testing_support::tinyLayered("check", {});  // L1, L1+L2, L1+L2+L3
+    input.evolved = {evolvedOf("L1+L2+L3", 2, "a.json"), evolvedOf("L1", 7, "b.json"), evolvedOf("L1+L2", 1, "c.json")};
+    const std::map<int, std::size_t> stages = study::evolvedStages(input);
+    EXPECT_EQ(stages, (std::map<int, std::size_t>{{0, 1}, {1, 2}, {2, 0}}));
+    input.evolved.push_back(evolvedOf("L1", 0, "d.json"));
+    EXPECT_EQ(evolvedStagesError(input), "--evolved d.json: stage 0 already has an evolved controller (b.json)");
+    input.evolved = {evolvedOf("mono", 0, "e.json")};
+    EXPECT_EQ(evolvedStagesError(input), "--evolved e.json: its layout 'mono' is no stage's controller in experiment 'check'");
+}
+
+TEST(TaskCheckText, NamesTheStagesAndTheVerdict)
+{
+    study::TaskCheck check;
+    check.experiment = "e";
+    StageCheck stage;
+    stage.index = 0;
+    stage.name = "phototaxis";
+    stage.layout = "L1";
+    stage.newLayer = "phototaxis";
+    stage.stationary = score("stationary", "stationary", 0.1, 0.05);
+    check.stages.push_back(stage);
+    const std::string text = study::formatTaskCheck(check);
+    EXPECT_EQ(text.rfind("task check of experiment 'e': ", 0), 0u) << text;
+    EXPECT_NE(text.find("stage 0 'phototaxis': L1 on "), std::string::npos) << text;
+    EXPECT_NE(text.find("stationary"), std::string::npos) << text;
+    EXPECT_NE(text.find("all applicable criteria pass"), std::string::npos) << text;  // no criterion: none fails
 }
 
 TEST(TaskCheckOptions, RejectsOutOfRangeSizesNamingTheFlag)

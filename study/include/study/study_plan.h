@@ -1,4 +1,5 @@
-// study/study_plan.h: a study's configuration (assets/studies/*.json): its jobs, sensitivity variants and seeds.
+// study/study_plan.h: a study's configuration (assets/studies/*.json): its jobs, sensitivity variants, seeds and the
+// paper's claims its report measures.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +26,23 @@ struct SensitivityVariant {
     std::vector<std::string> presets;
 };
 
+/// One row of the report's paper-versus-measured table: a stage of a main-study preset and what the paper reports.
+struct ExperimentClaim {
+    std::string id;      ///< the SPEC's experiment (and stage), e.g. "E5.2"
+    std::string preset;  ///< the main-study preset it is read from ("layered": the merging folder's first stages)
+    int stage = 0;
+    std::string task;    ///< the reference task of its chance level and ceiling: photo-free, photo-obstacles,
+                         ///< learning or learning-biased
+    std::string retest;  ///< the stage's re-test on its own task
+    std::string paper;   ///< what the paper reports
+};
+
+/// What the paper claims of one of the report's comparisons (the comparison's id, e.g. "E5.3 vs E1").
+struct ComparisonClaim {
+    std::string id;
+    std::string paper;
+};
+
 /// What scripts/reproduce.sh runs and analyze report reads: the one list of jobs, variants and seeds.
 struct StudyPlan {
     std::string name;
@@ -38,6 +56,11 @@ struct StudyPlan {
     std::uint64_t traceSeed = 2026;                ///< replay --seed of the learning-layer traces
     int traceTrials = 10;                          ///< traced LEARN trials (replay --trials, one trace per trial)
     std::uint64_t referenceSeed = 2026;            ///< seed of the reference and diagnostic trials
+    std::vector<ExperimentClaim> experimentClaims; ///< the paper-versus-measured rows, in the table's order
+    std::vector<ComparisonClaim> comparisonClaims; ///< each comparison's claim, by id
+
+    /// The claim of comparison `id`; throws common::Error naming the key claims.comparisons if the plan has none.
+    const std::string& comparisonClaim(const std::string& id) const;
 
     /// The variants in tableOrder.
     std::vector<SensitivityVariant> variantsInTableOrder() const;
@@ -47,7 +70,8 @@ struct StudyPlan {
 
 /// Parses a study plan strictly: every key required (world a non-empty profile name or file), an unknown key is an error; labels and folders unique,
 /// tableOrder a permutation of the labels, a variant's presets a non-empty subset of the sensitivity presets, forkFrom an earlier main folder, tinyVariants in 0..variants,
-/// traceTrials >= 1. Throws common::Error naming SOURCE and the key path.
+/// traceTrials >= 1, claims' ids unique, an experiment claim's task one of the four reference tasks and its stage >= 0.
+/// Throws common::Error naming SOURCE and the key path.
 StudyPlan parseStudyPlan(const std::string& text, const std::string& source);
 
 /// Reads and parses the study plan file PATH.

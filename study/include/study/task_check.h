@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -157,7 +158,12 @@ struct TaskCheckInput {
     std::vector<EvolvedController> evolved;
 };
 
-/// Runs the check. Throws common::Error if an evolved controller's layout matches no stage, or two match one.
+/// The first step of the check: the stage of each evolved controller, as stage -> index into input.evolved. A
+/// controller goes with the stage that produced it (its file's `stage`, if that stage has its layout), else with the
+/// last stage of its layout. Throws common::Error naming the file if its layout is no stage's or two go with one.
+std::map<int, std::size_t> evolvedStages(const TaskCheckInput& input);
+
+/// Runs the check. Throws evolvedStages' common::Error.
 TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options);
 
 /// The check as JSON (analyze task --json): {format, version, experiment, world, options, stages[], placement,
