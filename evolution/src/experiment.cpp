@@ -108,21 +108,6 @@ const char* toString(Inherit inherit)
 
 bool isStageController(const std::string& name) { return controller::isEmbeddedLayout(name); }
 
-namespace {
-
-// What validate() checks of a stage, as planStage builds it.
-controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
-{
-    return planStage(experiment, stageIndex).layout;
-}
-
-std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex)
-{
-    return planStage(experiment, stageIndex).freshGates;
-}
-
-} // namespace
-
 void ExperimentConfig::validate() const
 {
     if (runs < 1 || runs > 100000) {
@@ -145,11 +130,13 @@ void ExperimentConfig::validate() const
         const StageConfig& stage = stages[static_cast<std::size_t>(s)];
         const std::string label = stageLabel(*this, s);
         controller::ControllerLayout layout;
+        StagePlan plan;  // what a run will wire, checked here
         try {
             if (stage.layout && stage.layout->name != stage.controller)
                 throw common::Error("controller \"" + stage.controller + "\" is not its layout's name \"" +
                                     stage.layout->name + "\"");
-            layout = stageLayout(*this, s);
+            plan = planStage(*this, s);
+            layout = plan.layout;
             stage.task.validate();
             for (const Retest& retest : stage.retests) {
                 retest.task.validate();
@@ -186,7 +173,7 @@ void ExperimentConfig::validate() const
             const double b = *stage.initialGateBias;
             if (!std::isfinite(b) || b < -controller::kMaxWeight || b > controller::kMaxWeight)
                 throw common::Error(label + ".initialGateBias = " + std::to_string(b) + ": expected -2..2 (a weight)");
-            const std::vector<controller::Subsumption> gates = freshGates(*this, s);
+            const std::vector<controller::Subsumption>& gates = plan.freshGates;
             if (gates.empty())
                 throw common::Error(label + ".initialGateBias: " + stage.controller +
                                     " has no gated layer that starts fresh in this stage");
