@@ -1,4 +1,4 @@
-// evolution/src/experiment.cpp: stage layouts, validation and the seed hierarchy.
+// evolution/src/experiment.cpp: validation and the seed hierarchy (a stage's wiring is stage_plan.cpp's).
 #include "evolution/experiment.h"
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "evolution/stage_plan.h"
 
 namespace evolution {
 
@@ -107,50 +108,6 @@ const char* toString(Inherit inherit)
 
 bool isStageController(const std::string& name) { return controller::isEmbeddedLayout(name); }
 
-controller::ControllerLayout stageControllerLayout(const std::string& name, const controller::PaperLayoutOptions& options)
-{
-    return controller::embeddedLayoutWithOptions(name, options);
-}
-
-controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
-{
-    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    controller::ControllerLayout layout = stage.layout ? controller::compileLayout(*stage.layout)
-                                                       : stageControllerLayout(stage.controller, experiment.layoutOptions);
-    if (!stage.connectionLayers) layout.connectionPairs.clear();
-    return layout;
-}
-
-std::vector<controller::ControllerLayout> stageLayouts(const ExperimentConfig& experiment)
-{
-    std::vector<controller::ControllerLayout> layouts;
-    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) layouts.push_back(stageLayout(experiment, s));
-    return layouts;
-}
-
-std::vector<bool> stageMutableLayers(const StageConfig& stage, const controller::ControllerLayout& layout)
-{
-    std::vector<bool> mutableLayers;
-    for (const controller::LayerSpec& spec : layout.layers) {
-        const bool frozen = std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) != stage.frozen.end();
-        mutableLayers.push_back(!frozen);
-    }
-    return mutableLayers;
-}
-
-std::vector<bool> stageMutableLayers(const ExperimentConfig& experiment, int stageIndex)
-{
-    return stageMutableLayers(experiment.stages[static_cast<std::size_t>(stageIndex)], stageLayout(experiment, stageIndex));
-}
-
-TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& task)
-{
-    TrialContext context;
-    context.world = experiment.world;
-    context.task = task;
-    return context;
-}
-
 void ExperimentConfig::validate() const
 {
     if (runs < 1 || runs > 100000) {
@@ -173,11 +130,13 @@ void ExperimentConfig::validate() const
         const StageConfig& stage = stages[static_cast<std::size_t>(s)];
         const std::string label = stageLabel(*this, s);
         controller::ControllerLayout layout;
+        StagePlan plan;  // what a run will wire, checked here
         try {
             if (stage.layout && stage.layout->name != stage.controller)
                 throw common::Error("controller \"" + stage.controller + "\" is not its layout's name \"" +
                                     stage.layout->name + "\"");
-            layout = stageLayout(*this, s);
+            plan = planStage(*this, s);
+            layout = plan.layout;
             stage.task.validate();
             for (const Retest& retest : stage.retests) {
                 retest.task.validate();
@@ -214,7 +173,7 @@ void ExperimentConfig::validate() const
             const double b = *stage.initialGateBias;
             if (!std::isfinite(b) || b < -controller::kMaxWeight || b > controller::kMaxWeight)
                 throw common::Error(label + ".initialGateBias = " + std::to_string(b) + ": expected -2..2 (a weight)");
-            const std::vector<controller::Subsumption> gates = freshGates(*this, s);
+            const std::vector<controller::Subsumption>& gates = plan.freshGates;
             if (gates.empty())
                 throw common::Error(label + ".initialGateBias: " + stage.controller +
                                     " has no gated layer that starts fresh in this stage");
@@ -234,24 +193,6 @@ void ExperimentConfig::validate() const
                                 stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
         previous = std::move(layout);
     }
-}
-
-std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex)
-{
-    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    if (stage.inherit == Inherit::Population) return {};
-    const controller::ControllerLayout layout = stageLayout(experiment, stageIndex);
-    controller::ControllerLayout previous;
-    if (stage.inherit == Inherit::Best && stageIndex > 0) previous = stageLayout(experiment, stageIndex - 1);
-    std::vector<controller::Subsumption> gates;
-    for (const controller::Subsumption& gate : layout.subsumptions) {
-        const controller::LayerSpec& spec = layout.layers[static_cast<std::size_t>(gate.layer)];
-        const bool inherited = std::any_of(previous.layers.begin(), previous.layers.end(), [&](const auto& p) {
-            return p.name == spec.name && p.shape == spec.shape;
-        });
-        if (!inherited) gates.push_back(gate);
-    }
-    return gates;
 }
 
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run)
