@@ -15,8 +15,8 @@ fi
 python3 - "${pages[@]}" <<'PY'
 import os, re, sys
 
-def prose(lines):
-    """(line number, text) of the lines outside fenced code blocks, with inline code spans blanked."""
+def outside_fences(lines):
+    """(line number, line) of the lines outside fenced code blocks."""
     fence = None
     for number, line in enumerate(lines, 1):
         marker = re.match(r"^\s*(```+|~~~+)", line)
@@ -27,7 +27,12 @@ def prose(lines):
                 fence = None
             continue
         if fence is None:
-            yield number, re.sub(r"(`+)(.+?)\1", lambda m: " " * len(m.group(0)), line)
+            yield number, line
+
+def prose(lines):
+    """(line number, text) of the lines outside fenced code blocks, with inline code spans blanked."""
+    for number, line in outside_fences(lines):
+        yield number, re.sub(r"(`+)(.+?)\1", lambda m: " " * len(m.group(0)), line)
 
 def anchors(path, cache={}):
     if path not in cache:
@@ -49,17 +54,8 @@ def anchors(path, cache={}):
 
 def prose_with_code(lines):
     """As prose(), but with code spans kept (a heading's `code` is part of its anchor)."""
-    fence = None
-    for number, line in enumerate(lines, 1):
-        marker = re.match(r"^\s*(```+|~~~+)", line)
-        if marker:
-            if fence is None:
-                fence = marker.group(1)[0] * 3
-            elif marker.group(1).startswith(fence):
-                fence = None
-            continue
-        if fence is None:
-            yield number, line.replace("`", "")
+    for number, line in outside_fences(lines):
+        yield number, line.replace("`", "")
 
 broken, checked = 0, 0
 link = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")

@@ -15,7 +15,7 @@ add_custom_target(cli_build_info
   VERBATIM
 )
 
-add_library(cli STATIC src/command_line.cpp src/version.cpp)
+add_library(cli STATIC src/command_line.cpp src/stop_signals.cpp src/version.cpp)
 add_library(cli::cli ALIAS cli)
 target_include_directories(cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cli PUBLIC Boost::program_options PRIVATE common::common)

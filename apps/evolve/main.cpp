@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli/command_line.h"
+#include "cli/stop_signals.h"
 #include "cli/version.h"
 #include "commands.h"
 #include "common/error.h"
@@ -47,17 +48,7 @@ extern "C" void onStopSignal(int signal)
 
 // Killed mid-write a job would leave `<file>.tmp.<pid>` behind, so SIGINT and SIGTERM only ask the job to stop
 // after the generation in progress. A signal the caller ignores (`nohup`, a background job of a script) stays ignored.
-void handleStopSignals()
-{
-    for (const int signal : {SIGINT, SIGTERM}) {
-        struct sigaction old {};
-        if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
-        struct sigaction action {};
-        action.sa_handler = onStopSignal;
-        sigemptyset(&action.sa_mask);
-        sigaction(signal, &action, nullptr);
-    }
-}
+void handleStopSignals() { cli::handleStopSignals(onStopSignal); }
 
 // Several tasks of one launch that cannot talk to each other would be independent jobs writing one folder:
 // `srun -n N evolve` without an MPI plugin, or `mpirun evolve` built without MPI.

@@ -8,6 +8,7 @@
 #include <new>
 
 #include "cli/command_line.h"
+#include "cli/stop_signals.h"
 #include "cli/version.h"
 #include "common/error.h"
 #include "study/fitness_plot.h"
@@ -28,17 +29,7 @@ extern "C" void onStopSignal(int signal)
 }
 
 // SIGINT and SIGTERM end gnuplot and remove its temporaries before plot exits; an ignored signal stays ignored.
-void handleStopSignals()
-{
-    for (const int signal : {SIGINT, SIGTERM}) {
-        struct sigaction old {};
-        if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
-        struct sigaction action {};
-        action.sa_handler = onStopSignal;
-        sigemptyset(&action.sa_mask);
-        sigaction(signal, &action, nullptr);
-    }
-}
+void handleStopSignals() { cli::handleStopSignals(onStopSignal); }
 
 int mainBody(int argc, char** argv)
 {

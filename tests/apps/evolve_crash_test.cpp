@@ -30,6 +30,7 @@
 #include "storage/experiment_file.h"
 #include "storage/checkpoint_file.h"
 #include "storage/output_folder.h"
+#include "support/job_folder.h"
 #include "support/process.h"
 
 namespace {
@@ -124,55 +125,11 @@ fs::path prepare(const std::string& name)
     return dir;
 }
 
-// Every file of a job folder, relative, sorted.
-std::vector<std::string> listing(const fs::path& job)
-{
-    std::vector<std::string> files;
-    for (const fs::directory_entry& entry : fs::recursive_directory_iterator(job))
-        files.push_back(fs::relative(entry.path(), job).string());
-    std::sort(files.begin(), files.end());
-    return files;
-}
-
-// A file's content with its times masked: the manifest's start/end times, resume records and command line,
-// generations.csv's seconds column. Checkpoints hold no time (no per-generation rows): compared byte for byte.
-std::string masked(const fs::path& file)
-{
-    const std::string name = file.filename().string();
-    if (name == "manifest.json") {
-        nlohmann::json manifest = nlohmann::json::parse(slurp(file));
-        // The command line differs only where a test stopped the job with --stop-after-generations.
-        for (const char* key : {"startTime", "endTime", "resumes", "commandLine"}) manifest.erase(key);
-        return manifest.dump(1);
-    }
-    if (name == "generations.csv") return withoutSeconds(file);
-    if (name == "report.html") {
-        // The page's data without the times and command lines it shows (the manifest's, and when it was written).
-        const std::string text = slurp(file);
-        const std::string open = "<script type=\"application/json\" id=\"le-data\">";
-        const std::size_t begin = text.find(open);
-        if (begin == std::string::npos) return text;
-        const std::size_t end = text.find("</script>", begin);
-        nlohmann::json data = nlohmann::json::parse(text.substr(begin + open.size(), end - begin - open.size()));
-        data.erase("generated");
-        for (nlohmann::json& folder : data["folders"])
-            for (const char* key : {"startTime", "endTime", "resumes", "command"}) folder["manifest"].erase(key);
-        return text.substr(0, begin) + data.dump(1) + text.substr(end);
-    }
-    return slurp(file);
-}
-
 // The two job folders hold the same files with the same content (times masked), and every checkpoint
 // loads (its checksum holds).
 void expectSameOutputs(const fs::path& reference, const fs::path& job)
 {
-    const std::vector<std::string> files = listing(reference);
-    ASSERT_EQ(files, listing(job));
-    ASSERT_GT(files.size(), 10u);
-    for (const std::string& file : files) {
-        if (fs::is_directory(reference / file)) continue;
-        EXPECT_EQ(masked(reference / file), masked(job / file)) << file;
-    }
+    testing_support::expectSameFiles(reference, job);
     const evolution::ExperimentConfig experiment = storage::experimentFromJson(
         nlohmann::json::parse(slurp(job / "manifest.json"))["experiment"], "manifest");
     for (const char* run : {"run-000", "run-001"})
@@ -393,7 +350,7 @@ TEST(EvolveCrash, AFullDiskStopsWithAClearErrorAndKeepsTheLastGoodCheckpoint)
     EXPECT_EQ(full.err.find('\n'), full.err.size() - 1) << "one line: " << full.err;
     EXPECT_EQ(slurp(dir / "job" / "run-000" / "checkpoint.json"), before[0]);
     EXPECT_EQ(slurp(dir / "job" / "run-001" / "checkpoint.json"), before[1]);
-    for (const std::string& file : listing(dir / "job"))
+    for (const std::string& file : testing_support::listing(dir / "job"))
         EXPECT_EQ(file.find(".tmp."), std::string::npos) << "a temporary was left: " << file;
     // Once there is room again the job finishes as if nothing had happened.
     const Outcome resumed = runEvolve(dir, kResume);

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/job_folder.h"
 #include "support/process.h"
 
 namespace {
@@ -255,50 +256,6 @@ fs::path prepare(const std::string& name)
     return dir;
 }
 
-// As evolve_crash_test compares folders: every file, relative and sorted, with times masked (the manifest's
-// times, resumes and command line; generations.csv's seconds; the report's data times).
-std::vector<std::string> listing(const fs::path& job)
-{
-    std::vector<std::string> files;
-    for (const fs::directory_entry& entry : fs::recursive_directory_iterator(job)) files.push_back(fs::relative(entry.path(), job).string());
-    std::sort(files.begin(), files.end());
-    return files;
-}
-
-std::string masked(const fs::path& file)
-{
-    const std::string name = file.filename().string();
-    if (name == "manifest.json") {
-        nlohmann::json manifest = nlohmann::json::parse(slurp(file));
-        for (const char* key : {"startTime", "endTime", "resumes", "commandLine"}) manifest.erase(key);
-        return manifest.dump(1);
-    }
-    if (name == "generations.csv") return testing_support::withoutSeconds(file);
-    if (name == "report.html") {
-        const std::string text = slurp(file);
-        const std::string open = "<script type=\"application/json\" id=\"le-data\">";
-        const std::size_t begin = text.find(open);
-        if (begin == std::string::npos) return text;
-        const std::size_t end = text.find("</script>", begin);
-        nlohmann::json data = nlohmann::json::parse(text.substr(begin + open.size(), end - begin - open.size()));
-        data.erase("generated");
-        for (nlohmann::json& folder : data["folders"])
-            for (const char* key : {"startTime", "endTime", "resumes", "command"}) folder["manifest"].erase(key);
-        return text.substr(0, begin) + data.dump(1) + text.substr(end);
-    }
-    return slurp(file);
-}
-
-void expectSameOutputs(const fs::path& reference, const fs::path& job)
-{
-    const std::vector<std::string> files = listing(reference);
-    ASSERT_EQ(files, listing(job));
-    ASSERT_GT(files.size(), 10u);
-    for (const std::string& file : files) {
-        if (fs::is_directory(reference / file)) continue;
-        EXPECT_EQ(masked(reference / file), masked(job / file)) << file;
-    }
-}
 
 // A fake gnuplot that records its pid in `pidFile` and then, like a slow gnuplot, keeps writing the PNG temporary
 // it was told to draw (`-e "pngfile='fitness.png.tmp.<pid>'; ..."`) until it is killed.
@@ -339,7 +296,7 @@ TEST(FigurePhase, GnuplotDiesWithAKilledEvolveAndAResumeAtOnceEndsLikeAnUninterr
     EXPECT_TRUE(gone(gnuplot, 2.0)) << "gnuplot outlived its killed evolve";
     if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);  // not to outlive a failed test
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // what an orphan would write now, it has
-    expectSameOutputs(refDir / "job", dir / "job");
+    testing_support::expectSameFiles(refDir / "job", dir / "job");
 }
 
 TEST(FigurePhase, SigintOrSigtermWhileGnuplotRunsIsAnInterruptWithTheResumeLine)
