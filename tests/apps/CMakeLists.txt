@@ -101,3 +101,8 @@ add_test(NAME StacksTiny.PipelineRunsEndToEnd
   COMMAND bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/scratch/stacks-tiny' && bash '${PROJECT_SOURCE_DIR}/scripts/stacks.sh' --tiny --bin '${CMAKE_BINARY_DIR}/apps' --out '${CMAKE_CURRENT_BINARY_DIR}/scratch/stacks-tiny/out' --docs '${CMAKE_CURRENT_BINARY_DIR}/scratch/stacks-tiny/docs' --threads 2")
 set_tests_properties(StacksTiny.PipelineRunsEndToEnd PROPERTIES LABELS slow TIMEOUT 180
   PASS_REGULAR_EXPRESSION "stacks.sh: done in")
+
+# scripts/install-deps.sh never upgrades an installed package, with fakes of dpkg-query and apt-get.
+add_test(NAME InstallDeps.InstallsOnlyWhatIsMissingAndNeverUpgrades
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/install_deps_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch/install-deps)
+set_tests_properties(InstallDeps.InstallsOnlyWhatIsMissingAndNeverUpgrades PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "install-deps: ok")
