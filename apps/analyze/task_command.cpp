@@ -83,7 +83,7 @@ int taskCommand(int argc, const char* const* argv)
         }
     }
     const study::TaskCheck check = study::runTaskCheck(input, options);
-    if (!writeJson.empty()) storage::writeFileAtomic(writeJson, study::toJson(check).dump(2) + "\n");
+    if (!writeJson.empty()) storage::writeFileAtomic(writeJson, study::toJson(check).dump(2) + "\n", storage::PathOrigin::UserNamed);
     if (vm.count("json"))
         std::printf("%s\n", study::toJson(check).dump(2).c_str());
     else

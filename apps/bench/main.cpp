@@ -22,6 +22,7 @@ void usage(std::ostream& out)
     out << "usage: bench [--json] [--repeats N] [--min-time SECONDS] [--no-tune]\n"
            "       bench --profile control|floor|network [--repeats N]   one workload only, for callgrind\n"
            "       bench --profile hash   a hash of every step of 150 trials (bit-identity check)\n"
+           "       bench --profile solver-substeps|solver-iterations   one trial at the solver-work limit (sim::kMaxSolverWork)\n"
            "       bench --cases [Google Benchmark flags]   the individual sim/controller cases\n"
            "       bench --version   the version and the git commit this build was made from\n";
 }

@@ -538,6 +538,23 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
             sink += stats.checksum;
             steps += stats.steps;
         }
+    } else if (which == "solver-substeps" || which == "solver-iterations") {
+        // One trial of the control workload at a corner of sim::kMaxSolverWork: the passes in substeps
+        // (kMaxSolverWork / 2 × (1 + 1)) or in iterations (2 × (kMaxSolverWork / 4 + kMaxSolverWork / 4): the default
+        // world's wheels need 2 substeps).
+        ControlWorkload control = makeControlWorkload();
+        control.controllers.resize(1);
+        control.seeds.resize(1);
+        sim::WorldConfig& world = control.context.world;
+        const bool substeps = which == "solver-substeps";
+        world.physicsSubsteps = substeps ? sim::kMaxSolverWork / 2 : 2;
+        world.velocityIterations = substeps ? 1 : sim::kMaxSolverWork / 4;
+        world.positionIterations = world.velocityIterations;
+        world.validate();
+        for (int r = 0; r < repeats; ++r) {
+            sink += runControl(control);
+            steps += control.steps();
+        }
     } else if (which == "network") {
         NetworkWorkload network = makeNetworkWorkload();
         for (int r = 0; r < repeats; ++r) {

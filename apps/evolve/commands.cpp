@@ -54,6 +54,7 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     const auto now = std::chrono::system_clock::now();
     PreparedJob job;
     job.dir = options.out.empty() ? storage::defaultOutputFolder(resolved.experiment.name, now) : options.out;
+    if (!options.forkFrom.empty()) storage::checkForkTarget(options.forkFrom, job.dir);  // before anything is removed
     job.lock = storage::prepareOutputFolder(job.dir, options.force);
     if (options.out.empty() && !options.quiet) std::fprintf(stderr, "evolve: writing to %s\n", job.dir.c_str());
 

@@ -53,7 +53,7 @@ int run(int argc, const char* const* argv)
 
     if (!options.tracePath.empty()) {
         try {
-            storage::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()));
+            storage::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()), storage::PathOrigin::UserNamed);
             written["trace"] = options.tracePath;
         } catch (const std::exception& e) {
             common::rethrowWithContext("--trace", e);

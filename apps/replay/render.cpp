@@ -504,7 +504,7 @@ void renderTrial(const TraceRecording& recording, const RenderSettings& settings
     case RenderFormat::Svg: bytes = renderSvg(recording, settings, path); break;
     case RenderFormat::Gif: bytes = renderGif(recording, settings, path); break;
     }
-    storage::writeFileAtomic(path, bytes);
+    storage::writeFileAtomic(path, bytes, storage::PathOrigin::UserNamed);  // --render FILE: the user's path
 }
 
 } // namespace replay

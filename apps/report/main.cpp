@@ -72,8 +72,10 @@ int run(int argc, const char* const* argv)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1 to 1024");
     for (const std::string& dir : dirs)
         if (!std::filesystem::is_directory(dir)) throw common::Error(dir + ": not a folder (expected an evolve output folder)");
+    // A path the user typed is followed like the shell's `>`; the default, inside an output folder, never is.
+    const storage::PathOrigin origin = out.empty() && dirs.size() == 1 ? storage::PathOrigin::JobFolder : storage::PathOrigin::UserNamed;
     if (out.empty()) out = dirs.size() == 1 ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
-    const std::size_t bytes = report::writeReport(dirs, out, options);
+    const std::size_t bytes = report::writeReport(dirs, out, options, origin);
     std::printf("report: %s (%.2f MB)\n", out.c_str(), static_cast<double>(bytes) / 1e6);
     return 0;
 }

@@ -422,10 +422,11 @@ std::string reportHtml(const json& data)
     return html;
 }
 
-std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options)
+std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options,
+                        storage::PathOrigin origin)
 {
     const std::string html = reportHtml(reportData(dirs, options));
-    storage::writeFileAtomic(path, html);
+    storage::writeFileAtomic(path, html, origin);
     return html.size();
 }
 

@@ -104,6 +104,9 @@ std::optional<std::array<Vec2, 2>> tryPlaceLights(const WorldConfig& config, con
     std::array<Vec2, 2> lights{};
     const double c = config.lightClearance;
     if (!(2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight)) return std::nullopt;  // no light fits
+    // No two points of the lights' region are that far apart: failed at once, not after 4000 × placementAttempts
+    // draws (a layout that can place draws exactly as before).
+    if (config.lightSeparation > std::hypot(config.arenaWidth - 2.0 * c, config.arenaHeight - 2.0 * c)) return std::nullopt;
     const std::vector<PreparedRect> rects = prepare(obstacles);
     for (int round = 0; round < kPairRounds; ++round) {
         bool placed = true;

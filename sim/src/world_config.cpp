@@ -69,6 +69,14 @@ void WorldConfig::validate() const
     }
     requireCount("velocityIterations", velocityIterations, 1, kMaxSolverIterations);
     requireCount("positionIterations", positionIterations, 1, kMaxSolverIterations);
+    // Each in range, the three together can still make one control step cost a million solver passes.
+    const long long work = static_cast<long long>(physicsSubsteps) * (velocityIterations + positionIterations);
+    if (work > kMaxSolverWork) {
+        throw common::Error("world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at most " +
+                            std::to_string(kMaxSolverWork) + " solver passes a control step, got " +
+                            std::to_string(physicsSubsteps) + " × (" + std::to_string(velocityIterations) + " + " +
+                            std::to_string(positionIterations) + ") = " + std::to_string(work) + "; lower one of them");
+    }
     requireCount("haltSteps", haltSteps, 0, kMaxHaltSteps);
 
     requireCount("obstacleCount", obstacleCount, 0, kMaxObstacles);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 
 namespace storage {
 
@@ -24,8 +25,8 @@ namespace {
 
 AppendFile::AppendFile(std::string path, std::size_t size) : m_path(std::move(path))
 {
-    const int fd = ::open(m_path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-    if (fd < 0) failWrite(m_path, errno);
+    // Never through a link or into a FIFO planted in the folder: refused by name (openJobFile).
+    const int fd = openJobFile(m_path, O_WRONLY | O_APPEND, "write");
     struct stat info {};
     int error = 0;
     if (::fstat(fd, &info) != 0) error = errno;

@@ -69,20 +69,89 @@ void writeThrough(const std::string& path, const std::string& target, const std:
     if (::close(fd) != 0) failWrite(path, errno);
 }
 
+/// Creates the temporary `temporary` for writing, never through what is already at that name: a stale one of
+/// a killed writer with this pid, or a link planted there, is unlinked (the name, never what it points at) first.
+int createTemporary(const std::string& path, const std::string& temporary)
+{
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY, 0666);
+        if (fd >= 0) return fd;
+        if (errno != EEXIST || attempt > 0) break;
+        if (::unlink(temporary.c_str()) != 0 && errno != ENOENT) break;
+    }
+    failWrite(path, errno);
+}
+
+const char* kindOf(mode_t mode)
+{
+    if (S_ISLNK(mode)) return "a symbolic link";
+    if (S_ISDIR(mode)) return "a folder";
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISSOCK(mode)) return "a socket";
+    if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+    return "not a plain file";
+}
+
+std::string problemOf(const std::string& path, mode_t mode)
+{
+    return path + " is " + kindOf(mode) + ", not a regular file: remove it";
+}
+
 } // namespace
 
-void writeFileAtomic(const std::string& path, const std::string& content)
+std::string notRegularFileProblem(const std::string& path)
 {
-    // A symbolic link stays a link (its target is replaced); a FIFO or a device is written through, never replaced.
-    const std::string target = followLinks(path);
     struct stat info {};
-    if (::stat(target.c_str(), &info) == 0 && !S_ISREG(info.st_mode) && !S_ISDIR(info.st_mode)) {
+    if (::lstat(path.c_str(), &info) != 0 || S_ISREG(info.st_mode)) return "";
+    return problemOf(path, info.st_mode);
+}
+
+int openJobFile(const std::string& path, int flags, const char* verb, unsigned mode)
+{
+    const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, static_cast<mode_t>(mode));
+    if (fd < 0) {
+        const int error = errno;
+        // ELOOP (a link), EISDIR (a folder), ENXIO (a FIFO without a reader): said by what is there.
+        const std::string problem = notRegularFileProblem(path);
+        if (!problem.empty()) throw common::Error(problem);
+        throw common::Error(std::string("cannot ") + verb + " " + path + ": " + std::strerror(error));
+    }
+    struct stat info {};
+    if (::fstat(fd, &info) != 0) {
+        const int error = errno;
+        ::close(fd);
+        throw common::Error(std::string("cannot ") + verb + " " + path + ": " + std::strerror(error));
+    }
+    if (!S_ISREG(info.st_mode)) {
+        ::close(fd);
+        throw common::Error(problemOf(path, info.st_mode));
+    }
+    // O_NONBLOCK only kept the open from waiting on a FIFO; a regular file's reads and writes ignore it.
+    (void)::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    return fd;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& content, PathOrigin origin)
+{
+    // In a job's folder the name itself is replaced, whatever is there: a link is never followed out of the folder.
+    // A path the user named keeps a symbolic link (its target is replaced), and a FIFO or a device is written
+    // through, never replaced.
+    const std::string target = origin == PathOrigin::UserNamed ? followLinks(path) : path;
+    struct stat info {};
+    if (origin == PathOrigin::UserNamed && ::stat(target.c_str(), &info) == 0 && !S_ISREG(info.st_mode) &&
+        !S_ISDIR(info.st_mode)) {
         writeThrough(path, target, content);
         return;
     }
     const std::string temporary = target + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
-    std::FILE* file = std::fopen(temporary.c_str(), "wb");
-    if (file == nullptr) failWrite(path, errno);
+    const int fd = createTemporary(path, temporary);
+    std::FILE* file = ::fdopen(fd, "wb");
+    if (file == nullptr) {
+        const int error = errno;
+        ::close(fd);
+        ::unlink(temporary.c_str());
+        failWrite(path, error);
+    }
 
     // Any failure from here on removes the temporary, so the old file (if any) is all that remains.
     int error = 0;
@@ -106,25 +175,35 @@ void writeFileAtomic(const std::string& path, const std::string& content)
     }
 }
 
-std::string readFile(const std::string& path, std::size_t maxBytes)
+std::string readFile(const std::string& path, std::size_t maxBytes, PathOrigin origin)
 {
-    std::FILE* file = std::fopen(path.c_str(), "rb");
-    if (file == nullptr) throw common::Error("cannot read " + path + ": " + std::strerror(errno));
+    int fd = -1;
+    if (origin == PathOrigin::JobFolder) {
+        fd = openJobFile(path, O_RDONLY, "read");
+    } else {
+        fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
+        if (fd < 0) throw common::Error("cannot read " + path + ": " + std::strerror(errno));
+    }
     std::string content;
     char buffer[65536];
+    int error = 0;
     for (;;) {
-        const std::size_t got = std::fread(buffer, 1, sizeof buffer, file);
-        if (got > maxBytes - content.size()) {
-            std::fclose(file);
+        const ssize_t got = ::read(fd, buffer, sizeof buffer);
+        if (got < 0 && errno == EINTR) continue;
+        // A folder opens fine for reading on Linux; the read then fails with EISDIR.
+        if (got < 0) {
+            error = errno;
+            break;
+        }
+        if (got == 0) break;
+        if (static_cast<std::size_t>(got) > maxBytes - content.size()) {
+            ::close(fd);
             throw common::Error("cannot read " + path + ": larger than " + std::to_string(maxBytes) +
                                 " bytes (no file of this project is)");
         }
-        content.append(buffer, got);
-        if (got < sizeof buffer) break;
+        content.append(buffer, static_cast<std::size_t>(got));
     }
-    // A folder opens fine for reading on Linux; the read then fails with EISDIR.
-    const int error = std::ferror(file) != 0 ? errno : 0;
-    std::fclose(file);
+    ::close(fd);
     if (error != 0) throw common::Error("cannot read " + path + ": " + std::strerror(error));
     return content;
 }

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/error.h"
+#include "storage/atomic_file.h"
 
 namespace storage {
 
@@ -40,8 +41,14 @@ std::string lockFilePath(const std::string& dir) { return (std::filesystem::path
 FolderLock::FolderLock(const std::string& dir, const std::string& what)
 {
     const std::string path = lockFilePath(dir);
-    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) throw common::Error(what + ": cannot open the lock file " + path + ": " + std::strerror(errno));
+    // Opened without following a link, and refused unless a regular file, before anything is truncated: a
+    // `.lock` planted as a link to a file elsewhere would otherwise be emptied.
+    int fd = -1;
+    try {
+        fd = openJobFile(path, O_RDWR | O_CREAT, "open the lock file", 0644);
+    } catch (const common::Error& e) {
+        throw common::Error(what + ": " + e.what());
+    }
     int status;
     do {
         status = flock(fd, LOCK_EX | LOCK_NB);

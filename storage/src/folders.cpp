@@ -2,11 +2,14 @@
 #include "storage/folders.h"
 
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "common/error.h"
 
 namespace storage {
 
@@ -46,6 +49,23 @@ bool createFolders(const std::string& path, std::error_code& error)
         if (error) return false;
     }
     return true;
+}
+
+void createJobSubfolder(const std::string& path)
+{
+    namespace fs = std::filesystem;
+    if (::mkdir(path.c_str(), 0777) == 0) {
+        const std::error_code error = syncFolder(fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string());
+        if (error) throw common::Error("cannot create " + path + ": " + error.message());
+        return;
+    }
+    const int error = errno;
+    struct stat info {};
+    // Checked without following: a link named run-000 must not take the run's files out of the job's folder.
+    if (error != EEXIST || ::lstat(path.c_str(), &info) != 0)
+        throw common::Error("cannot create " + path + ": " + std::strerror(error));
+    if (S_ISLNK(info.st_mode)) throw common::Error(path + " is a symbolic link, not a folder: remove it");
+    if (!S_ISDIR(info.st_mode)) throw common::Error(path + " is a file, not a folder: remove it");
 }
 
 } // namespace storage

@@ -8,7 +8,11 @@
 #include <cstring>
 #include <map>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "common/error.h"
+#include "storage/atomic_file.h"
 #include "storage/csv.h"
 
 namespace storage {
@@ -170,8 +174,14 @@ std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, con
 
 std::size_t generationsCsvFilePrefix(const std::string& path, std::int64_t rows)
 {
-    std::FILE* file = std::fopen(path.c_str(), "rb");
-    if (file == nullptr) throw common::Error("cannot read " + path + ": " + std::strerror(errno));
+    // A run's own file: never read through a link (openJobFile refuses it by name).
+    const int fd = openJobFile(path, O_RDONLY, "read");
+    std::FILE* file = ::fdopen(fd, "rb");
+    if (file == nullptr) {
+        const int error = errno;
+        ::close(fd);
+        throw common::Error("cannot read " + path + ": " + std::strerror(error));
+    }
     RowEnds ends(rows);
     char buffer[65536];
     try {

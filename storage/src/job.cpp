@@ -71,9 +71,7 @@ private:
 void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator, const JobOptions& options, JobControl& control)
 {
     const std::string runDir = runFolderPath(dir, state.run);
-    std::error_code ec;
-    createFolders(runDir, ec);
-    if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
+    createJobSubfolder(runDir);
     CsvReporter csv(recorded, generationsCsvPath(runDir));
     RunFolderReporter files(recorded, runDir);
     CheckpointReporter checkpoint(recorded, checkpointPath(runDir));
@@ -98,9 +96,13 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
 {
     std::vector<RunState> states;
     for (int r = 0; r < recorded.runs; ++r) {
-        const std::string path = checkpointPath(runFolderPath(dir, r));
+        const std::string runDir = runFolderPath(dir, r);
+        const std::string path = checkpointPath(runDir);
         std::error_code ec;
-        if (fs::exists(path, ec)) {
+        // Nothing is read through a link: a run folder or checkpoint that is one is refused by name, not followed
+        // (and a dangling one is not taken for a run that never started).
+        if (fs::is_symlink(fs::symlink_status(runDir, ec))) throw common::Error(runDir + " is a symbolic link, not a folder: remove it");
+        if (fs::exists(fs::symlink_status(path, ec))) {
             RunState state = loadCheckpoint(path, recorded);
             if (state.run != r) throw common::Error(path + ": holds run " + std::to_string(state.run) + ", expected " + std::to_string(r));
             // The checksum only says the file is whole: an edited checkpoint with a recomputed checksum passes it.
@@ -203,7 +205,7 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         state.evaluations = state.completedGenerations * target.ga.population * target.ga.trials;
         // The taken-over stages' rows must be there before anything is written (writeForkedRuns copies them).
         const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, r));
-        generationsCsvPrefix(readFile(sourceCsv), state.completedGenerations, sourceCsv);
+        generationsCsvPrefix(readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder), state.completedGenerations, sourceCsv);
         states.push_back(std::move(state));
     }
     return states;
@@ -215,17 +217,32 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
     for (const RunState& state : states) {
         // The files the taken-over stages would have written.
         const std::string runDir = runFolderPath(dir, state.run);
-        std::error_code ec;
-        createFolders(runDir, ec);
-        if (ec) throw common::Error("cannot create " + runDir + ": " + ec.message());
+        createJobSubfolder(runDir);
         for (const StageResult& result : state.finished)
             saveController(stageBestPath(runDir, result.stage), stageControllerFile(target, result));
         // The taken-over stages' rows, as the source wrote them (the shared stages have the same names).
         const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, state.run));
-        const std::string rows = readFile(sourceCsv);
+        const std::string rows = readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder);
         writeFileAtomic(generationsCsvPath(runDir), rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
     }
+}
+
+void checkForkTarget(const std::string& sourceDir, const std::string& outDir)
+{
+    std::error_code ec;
+    // Resolved through links and `.`/`..` as far as the paths exist, so every spelling of one folder compares equal.
+    const fs::path source = fs::weakly_canonical(fs::absolute(sourceDir, ec), ec).lexically_normal();
+    const fs::path out = fs::weakly_canonical(fs::absolute(outDir, ec), ec).lexically_normal();
+    const auto trimmed = [](const fs::path& p) { return p.has_filename() ? p : p.parent_path(); };
+    const fs::path s = trimmed(source), o = trimmed(out);
+    const std::string flags = "--fork-from " + sourceDir + " and --out " + outDir;
+    if (s == o || fs::equivalent(sourceDir, outDir, ec))
+        throw common::Error(flags + " are the same folder: a fork writes a new job and reads the source's runs as it "
+                                    "goes (with --force the source would be removed first); choose another --out");
+    if (std::mismatch(o.begin(), o.end(), s.begin(), s.end()).first == o.end())
+        throw common::Error("--out " + outDir + " holds the --fork-from folder " + sourceDir +
+                            " (its run folders are the kind --force removes); choose an --out outside it");
 }
 
 std::vector<RunState> forkRuns(const ExperimentConfig& source, const std::string& sourceDir,

@@ -155,7 +155,10 @@ FolderLock prepareOutputFolder(const std::string& dir, bool force)
         const std::string name = entry.path().filename().string();
         const bool ours = (isTopFile(name) && !entry.is_directory(ec)) ||
                           ((name == "figures" || isRunFolderName(name)) && entry.is_directory(ec) && !entry.is_symlink(ec));
+        // A link in one of the job's names is removed itself (never what it points at), so no run writes through it.
+        const bool linkInOurName = (name == "figures" || isRunFolderName(name)) && entry.is_symlink(ec);
         if (ours) fs::remove_all(entry.path(), ec);
+        else if (linkInOurName) fs::remove(entry.path(), ec);
         if (ec) throw common::Error(what + ": cannot remove " + entry.path().string() + ": " + ec.message());
     }
     try {

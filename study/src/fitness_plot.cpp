@@ -39,7 +39,7 @@ struct StageSeries {
 
 void readGenerations(const std::string& path, std::map<int, StageSeries>& stages)
 {
-    for (const GenerationRow& row : parseGenerationsCsv(readFile(path), path)) {
+    for (const GenerationRow& row : parseGenerationsCsv(readFile(path, kMaxReadBytes, PathOrigin::JobFolder), path)) {
         StageSeries& series = stages[row.stage];
         series.name = row.stageName;
         series.byGeneration[row.generation].emplace_back(row.best, row.mean);
@@ -135,8 +135,11 @@ PlotResult plotFitness(const std::string& dir)
 
     PlotResult result;
     const fs::path figures = fs::path(dir) / "figures";
-    storage::createFolders(figures.string(), ec);
-    if (ec) throw common::Error("plot: cannot create " + figures.string() + ": " + ec.message());
+    try {
+        storage::createJobSubfolder(figures.string());  // a link named figures/ is refused, never written through
+    } catch (const common::Error& e) {
+        throw common::Error(std::string("plot: ") + e.what());
+    }
     for (const auto& [stage, series] : stages) {
         std::string data = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
         for (const auto& [generation, values] : series.byGeneration) {

@@ -166,7 +166,7 @@ StudyFolder loadStudyFolder(const std::string& dir)
     }
     for (int r = 0; r < static_cast<int>(folder.manifest.runSeeds.size()); ++r) {
         const std::string path = generationsCsvPath(runFolderPath(dir, r));
-        folder.runs.push_back(parseGenerationsCsv(readFile(path), path));
+        folder.runs.push_back(parseGenerationsCsv(readFile(path, kMaxReadBytes, PathOrigin::JobFolder), path));
     }
     return folder;
 }

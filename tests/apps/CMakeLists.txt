@@ -1,7 +1,7 @@
 # CLI tests: GoogleTest cases that run the built evolve and plot binaries (paths via compile definitions), and
 # one job per folder (evolve_lock_test: a second job against a running one, real processes).
 le_add_test_suite(apps_tests LABEL fast
-  SOURCES evolve_cli_test.cpp evolve_lock_test.cpp
+  SOURCES evolve_cli_test.cpp evolve_lock_test.cpp evolve_links_test.cpp
   LIBS nlohmann_json::nlohmann_json
 )
 add_dependencies(apps_tests evolve plot)

@@ -456,6 +456,15 @@ INSTANTIATE_TEST_SUITE_P(
                  "world.physicsSubsteps: expected a whole number in [1, 1000], got 2147483647"},
         BadInput{"velocity-iterations-2e31", "--experiment layered --set world.velocityIterations=2147483647" + kSmall,
                  "world.velocityIterations: expected a whole number in [1, 1000], got 2147483647"},
+        // Each solver field in range, their product (the work of one control step) not: before, 6 evaluations took
+        // over 60 s. placementAttempts = 10^6 with a separation no arena allows took 24.6 s before its refusal.
+        BadInput{"solver-work-1000-cubed",
+                 "--experiment layered --set world.physicsSubsteps=1000 --set world.velocityIterations=1000 "
+                 "--set world.positionIterations=1000" + kSmall,
+                 "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at most 2000 "
+                 "solver passes a control step, got 1000 × (1000 + 1000) = 2000000"},
+        BadInput{"placement-attempts-1e6", "--experiment layered --set world.placementAttempts=1000000" + kSmall,
+                 "world.placementAttempts: expected a whole number in [1, 100000], got 1000000"},
         BadInput{"stop-rule-generations-2e31",
                  "--experiment layered --set 'stages.0.stopRule={\"threshold\": 1, \"generations\": 2147483647}'" + kSmall,
                  "stopRule.generations: expected a whole number in [1, 1000000], got 2147483647"}),

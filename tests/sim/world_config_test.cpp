@@ -2,6 +2,7 @@
 #include "sim/world_config.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -126,7 +127,11 @@ TEST_P(WorldConfigBounds, AcceptsBothEndsAndRefusesBeyondThem)
             check(beyond);
             ADD_FAILURE() << b.field << " = " << beyond << " was accepted";
         } catch (const common::Error& e) {
-            EXPECT_EQ(std::string(e.what()).rfind("world." + b.field + ": expected a ", 0), 0u) << e.what();
+            // Within its own range, a value can still be refused by the work of a control step, which names it.
+            const std::string message = e.what();
+            EXPECT_TRUE(message.rfind("world." + b.field + ": expected a ", 0) == 0 ||
+                        message.rfind("world.physicsSubsteps × (world.velocityIterations + world.positionIterations)", 0) == 0)
+                << message;
         }
     }
 }
@@ -148,14 +153,43 @@ INSTANTIATE_TEST_SUITE_P(
         FieldBounds{"arenaWidth", 0.1, 10000.0, setter(&sim::WorldConfig::arenaWidth)},
         FieldBounds{"robotRadius", 0.1, 10000.0, setter(&sim::WorldConfig::robotRadius)},
         FieldBounds{"controlPeriod", 0.001, 10.0, setter(&sim::WorldConfig::controlPeriod)},
-        FieldBounds{"physicsSubsteps", 1, 1000, setter(&sim::WorldConfig::physicsSubsteps)},
+        // 181 × (8 + 3) = 1991: the most substeps the default iterations allow (kMaxSolverWork 2000).
+        FieldBounds{"physicsSubsteps", 1, 181, setter(&sim::WorldConfig::physicsSubsteps)},
         FieldBounds{"velocityIterations", 1, 1000, setter(&sim::WorldConfig::velocityIterations)},
         FieldBounds{"positionIterations", 1, 1000, setter(&sim::WorldConfig::positionIterations)},
         FieldBounds{"haltSteps", 0, 1000000, setter(&sim::WorldConfig::haltSteps)},
-        FieldBounds{"placementAttempts", 1, 1000000, setter(&sim::WorldConfig::placementAttempts)},
+        FieldBounds{"placementAttempts", 1, 100000, setter(&sim::WorldConfig::placementAttempts)},
         FieldBounds{"lightSeparation", 0.0, 10000.0, setter(&sim::WorldConfig::lightSeparation)},
         FieldBounds{"sensorNoise", 0.0, 1.0, setter(&sim::WorldConfig::sensorNoise)}),
     [](const ::testing::TestParamInfo<FieldBounds>& param) { return param.param.field; });
+
+// The three solver fields, each within 1..1000, bounded together: 1000 of each made a control step 2·10^6 solver
+// passes (6 evaluations took over 60 s). The message names the fields, the product and the limit.
+TEST(WorldConfig, TheSolverWorkOfAControlStepIsBounded)
+{
+    sim::WorldConfig config;
+    config.maxWheelSpeed = 0.1;
+    config.physicsSubsteps = 1000;
+    config.velocityIterations = 1000;
+    config.positionIterations = 1000;
+    try {
+        config.validate();
+        ADD_FAILURE() << "1000 × (1000 + 1000) was accepted";
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at "
+                               "most 2000 solver passes a control step, got 1000 × (1000 + 1000) = 2000000; lower one of them");
+    }
+    // The limit itself is accepted, by any split: substeps alone, iterations alone, and the presets' 2 × (8 + 3).
+    for (const auto& [substeps, velocity, position] : {std::array{1000, 1, 1}, std::array{1, 1000, 1000}, std::array{2, 8, 3},
+                                                       std::array{100, 12, 8}}) {
+        config.physicsSubsteps = substeps;
+        config.velocityIterations = velocity;
+        config.positionIterations = position;
+        EXPECT_NO_THROW(config.validate()) << substeps << " × (" << velocity << " + " << position << ")";
+    }
+    config.positionIterations = 9;  // 100 × (12 + 9) = 2100
+    EXPECT_THROW(config.validate(), common::Error);
+}
 
 TEST(WorldConfig, MoreSubstepsAllowFasterWheels)
 {

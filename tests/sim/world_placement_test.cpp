@@ -1,4 +1,5 @@
 // tests/sim/world_placement_test.cpp: the placement rules of SPEC section 4 over many seeds, and failures.
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -165,6 +166,20 @@ TEST(WorldPlacement, UnsatisfiableLightSeparationFailsClearly)
     const std::string message = placementError(c);
     EXPECT_NE(message.find("light B"), std::string::npos) << message;
     EXPECT_NE(message.find("world.lightSeparation = 200"), std::string::npos) << message;
+}
+
+// A separation no two points of the lights' region allow (70 x 70 cm: at most 99 cm) fails without a draw, even
+// at the most attempts: before, placementAttempts = 10^6 drew 4·10^9 points over 24.6 s before the same error.
+TEST(WorldPlacement, AnImpossibleLightSeparationFailsAtOnceAtTheMostAttempts)
+{
+    sim::WorldConfig c;
+    c.lightSeparation = 200.0;
+    c.placementAttempts = sim::kMaxPlacementAttempts;
+    const auto start = std::chrono::steady_clock::now();
+    const std::string message = placementError(c);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(message.find("world.lightSeparation = 200"), std::string::npos) << message;
+    EXPECT_LT(seconds, 0.5) << message;
 }
 
 TEST(WorldPlacement, ALightAThatLeavesNoRoomForBIsRedrawn)

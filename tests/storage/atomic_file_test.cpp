@@ -144,26 +144,27 @@ TEST(WriteFileAtomic, AFileWhereTheFolderShouldBeThrowsNamingThePath)
     EXPECT_EQ(folder.entries(), std::vector<std::string>{"run-000"});
 }
 
-TEST(WriteFileAtomic, ASymbolicLinkIsKeptAndItsTargetReplaced)
+// A path the user named (replay --trace FILE): a link is followed, as the shell's `>` would.
+TEST(WriteFileAtomic, AUserNamedSymbolicLinkIsKeptAndItsTargetReplaced)
 {
     const TempFolder folder;
     fs::create_directory(folder.file("elsewhere"));
     storage::writeFileAtomic(folder.file("elsewhere/trace.csv"), "old");
     fs::create_symlink("elsewhere/trace.csv", folder.file("trace.csv"));  // relative, as `ln -s` makes them
     fs::create_symlink(folder.file("trace.csv"), folder.file("link-to-link.csv"));
-    storage::writeFileAtomic(folder.file("link-to-link.csv"), "new");
+    storage::writeFileAtomic(folder.file("link-to-link.csv"), "new", storage::PathOrigin::UserNamed);
     EXPECT_TRUE(fs::is_symlink(folder.file("trace.csv")));
     EXPECT_TRUE(fs::is_symlink(folder.file("link-to-link.csv")));
     EXPECT_EQ(storage::readFile(folder.file("elsewhere/trace.csv")), "new");
     // A dangling link is kept too: the file it names is created.
     fs::create_symlink("elsewhere/new.csv", folder.file("dangling.csv"));
-    storage::writeFileAtomic(folder.file("dangling.csv"), "made");
+    storage::writeFileAtomic(folder.file("dangling.csv"), "made", storage::PathOrigin::UserNamed);
     EXPECT_TRUE(fs::is_symlink(folder.file("dangling.csv")));
     EXPECT_EQ(storage::readFile(folder.file("elsewhere/new.csv")), "made");
     EXPECT_EQ(folder.entries().size(), 4u);  // elsewhere and three links: no temporary
 }
 
-TEST(WriteFileAtomic, AFifoIsWrittenThroughNotReplaced)
+TEST(WriteFileAtomic, AUserNamedFifoIsWrittenThroughNotReplaced)
 {
     const TempFolder folder;
     const std::string fifo = folder.file("trace.fifo");
@@ -187,7 +188,7 @@ TEST(WriteFileAtomic, AFifoIsWrittenThroughNotReplaced)
         }
         ::close(fd);
     });
-    storage::writeFileAtomic(fifo, std::string(200000, 'x'));  // more than a pipe holds: the reader drains it
+    storage::writeFileAtomic(fifo, std::string(200000, 'x'), storage::PathOrigin::UserNamed);  // more than a pipe holds: the reader drains it
     reader.join();
     EXPECT_EQ(received, std::string(200000, 'x'));
     struct stat info {};
@@ -196,7 +197,7 @@ TEST(WriteFileAtomic, AFifoIsWrittenThroughNotReplaced)
     EXPECT_EQ(folder.entries(), std::vector<std::string>{"trace.fifo"});
 }
 
-TEST(WriteFileAtomic, ADeviceIsWrittenThroughNotReplacedAndItsErrorsReported)
+TEST(WriteFileAtomic, AUserNamedDeviceIsWrittenThroughNotReplacedAndItsErrorsReported)
 {
     // Copies of /dev/null (1, 3) and /dev/full (1, 7) in the test's folder: before, as root, the rename replaced
     // the device itself. Making device nodes needs root (CAP_MKNOD).
@@ -204,14 +205,81 @@ TEST(WriteFileAtomic, ADeviceIsWrittenThroughNotReplacedAndItsErrorsReported)
     const std::string null = folder.file("null"), full = folder.file("full");
     if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 || ::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
         GTEST_SKIP() << "cannot make device nodes here (not root)";
-    storage::writeFileAtomic(null, "into the void");
-    EXPECT_EQ(errorOf(full, "x"), "cannot write " + full + ": No space left on device");
+    storage::writeFileAtomic(null, "into the void", storage::PathOrigin::UserNamed);
+    try {
+        storage::writeFileAtomic(full, "x", storage::PathOrigin::UserNamed);
+        ADD_FAILURE() << "no error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot write " + full + ": No space left on device");
+    }
     for (const std::string& device : {null, full}) {
         struct stat info {};
         ASSERT_EQ(::lstat(device.c_str(), &info), 0);
         EXPECT_TRUE(S_ISCHR(info.st_mode)) << device;
     }
     EXPECT_EQ(folder.entries().size(), 2u);
+}
+
+// A file of a job's folder (the default): a link there, to a file outside, is replaced by the new file and what
+// it pointed at is untouched; so is a link to a link, a dangling one, and a FIFO (which would block a writer).
+TEST(WriteFileAtomic, InAJobFolderALinkIsReplacedNeverFollowed)
+{
+    const TempFolder folder;
+    fs::create_directories(folder.file("job"));
+    storage::writeFileAtomic(folder.file("precious.txt"), "precious");
+    fs::create_symlink("../precious.txt", folder.file("job/summary.json"));
+    fs::create_symlink("summary.json", folder.file("job/checkpoint.json"));
+    fs::create_symlink("../nowhere.txt", folder.file("job/manifest.json"));
+    ASSERT_EQ(::mkfifo(folder.file("job/report.html").c_str(), 0600), 0);
+    for (const std::string name : {"summary.json", "checkpoint.json", "manifest.json", "report.html"}) {
+        storage::writeFileAtomic(folder.file("job/" + name), "the job's " + name);
+        struct stat info {};
+        ASSERT_EQ(::lstat(folder.file("job/" + name).c_str(), &info), 0);
+        EXPECT_TRUE(S_ISREG(info.st_mode)) << name;
+        EXPECT_EQ(storage::readFile(folder.file("job/" + name)), "the job's " + name);
+    }
+    EXPECT_EQ(storage::readFile(folder.file("precious.txt")), "precious");
+    EXPECT_FALSE(fs::exists(folder.file("nowhere.txt")));
+    EXPECT_EQ(folder.entries().size(), 2u);  // job/ and precious.txt
+}
+
+// The temporary (`<file>.tmp.<pid>`) is created O_EXCL | O_NOFOLLOW: a link planted at its name (the writer's
+// pid is easy to guess) is removed, never written through, under either origin.
+TEST(WriteFileAtomic, ALinkPlantedAtTheTemporarysNameIsNotFollowed)
+{
+    const TempFolder folder;
+    storage::writeFileAtomic(folder.file("precious.txt"), "precious");
+    const std::string pid = std::to_string(::getpid());
+    for (const storage::PathOrigin origin : {storage::PathOrigin::JobFolder, storage::PathOrigin::UserNamed}) {
+        fs::create_symlink("precious.txt", folder.file("checkpoint.json.tmp." + pid));
+        storage::writeFileAtomic(folder.file("checkpoint.json"), "new", origin);
+        EXPECT_EQ(storage::readFile(folder.file("checkpoint.json")), "new");
+        EXPECT_EQ(storage::readFile(folder.file("precious.txt")), "precious");
+        EXPECT_FALSE(fs::is_symlink(fs::symlink_status(folder.file("checkpoint.json.tmp." + pid))));
+    }
+}
+
+// Reading a job's file never follows a link or opens a FIFO (which would block): each refused by name.
+TEST(ReadFile, InAJobFolderALinkFifoOrFolderIsRefusedByName)
+{
+    const TempFolder folder;
+    storage::writeFileAtomic(folder.file("precious.txt"), "precious");
+    fs::create_symlink("precious.txt", folder.file("link.json"));
+    ASSERT_EQ(::mkfifo(folder.file("fifo.json").c_str(), 0600), 0);
+    fs::create_directory(folder.file("folder.json"));
+    const auto refusal = [&](const std::string& name) {
+        try {
+            storage::readFile(folder.file(name), storage::kMaxReadBytes, storage::PathOrigin::JobFolder);
+        } catch (const common::Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("read");
+    };
+    EXPECT_EQ(refusal("link.json"), folder.file("link.json") + " is a symbolic link, not a regular file: remove it");
+    EXPECT_EQ(refusal("fifo.json"), folder.file("fifo.json") + " is a FIFO, not a regular file: remove it");
+    EXPECT_EQ(refusal("folder.json"), folder.file("folder.json") + " is a folder, not a regular file: remove it");
+    EXPECT_EQ(refusal("missing.json"), "cannot read " + folder.file("missing.json") + ": No such file or directory");
+    EXPECT_EQ(storage::readFile(folder.file("link.json")), "precious");  // a user's path is followed
 }
 
 TEST(ReadFile, AnEndlessDeviceStopsAtTheSizeLimitNamingThePath)

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "storage/atomic_file.h"
+
 namespace report {
 
 /// What goes into a page besides the folders.
@@ -41,7 +43,9 @@ nlohmann::json reportData(const std::vector<std::string>& dirs, const ReportOpti
 /// JSON (every '<' escaped) and the viewer script (assets/report/viewer.js), all inline.
 std::string reportHtml(const nlohmann::json& data);
 
-/// reportData + reportHtml, written to `path` atomically. Returns the file's size in bytes.
-std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options);
+/// reportData + reportHtml, written to `path` atomically (a link at DIR/report.html replaced, never followed;
+/// `origin` UserNamed for a path the user typed, `report -o FILE`). Returns the file's size in bytes.
+std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options,
+                        storage::PathOrigin origin = storage::PathOrigin::JobFolder);
 
 } // namespace report

@@ -28,10 +28,16 @@ inline constexpr double kMaxSpeed = 10000.0;    ///< cm/s at a command of 1
 inline constexpr double kMinControlPeriod = 0.001;  ///< s
 inline constexpr double kMaxControlPeriod = 10.0;   ///< s
 inline constexpr int kMaxSolverIterations = 1000;   ///< physicsSubsteps, velocityIterations, positionIterations
+/// The solver work of one control step, physicsSubsteps × (velocityIterations + positionIterations), at most: the
+/// defaults give 11, the presets 22, the largest any committed world or test uses 44 (4 substeps). Each field
+/// alone up to 1000 made a control step 10^6 times the default's, a job that never ended (docs/DECISIONS.md).
+inline constexpr int kMaxSolverWork = 2000;
 inline constexpr int kMaxHaltSteps = 1000000;       ///< task.steps' bound: 10^6 halts for the whole trial
 inline constexpr int kMaxObstacles = 1000;          ///< task.obstacles' bound
-/// Per object; the first object that fails ends placement, so at most 10^6 draws against 10^3 objects.
-inline constexpr int kMaxPlacementAttempts = 1000000;
+/// Per object, 10 times the default. A light pair is redrawn up to 100 times in each of up to 20 layouts, so a
+/// light that cannot be placed costs 4000 × placementAttempts draws before the error: 10^6 took 24.6 s, 10^5 about 2 s
+/// (a separation no two points of the arena allow fails at once, without a draw).
+inline constexpr int kMaxPlacementAttempts = 100000;
 inline constexpr double kMaxLightFalloff = 1000000.0;  ///< cm: beyond it the light is flat over any arena
 inline constexpr double kMaxSensorNoise = 1.0;         ///< a reading's whole range [0, 1]
 inline constexpr double kMaxMotorNoise = 2.0;          ///< a wheel command's whole range [-1, 1]
@@ -45,7 +51,8 @@ struct WorldConfig {
     double wheelBase = 5.3;           ///< cm [kMinLength, kMaxLength] [S]
     double maxWheelSpeed = 20.0;      ///< cm/s at a command of 1, (0, kMaxSpeed] and <= 2 cm per substep [C]
     double controlPeriod = 0.1;       ///< s per control step [kMinControlPeriod, kMaxControlPeriod] [C]
-    int physicsSubsteps = 1;          ///< b2World::Step calls per control step, each controlPeriod/substeps; 1..1000
+    int physicsSubsteps = 1;          ///< b2World::Step calls per control step, each controlPeriod/substeps; 1..1000,
+                                      ///< and physicsSubsteps × (velocityIterations + positionIterations) <= kMaxSolverWork
     int velocityIterations = 8;       ///< Box2D solver iterations, 1..1000
     int positionIterations = 3;       ///< Box2D solver iterations, 1..1000
     bool continuousPhysics = true;    ///< Box2D TOI; off, a robot at 2 cm/step sinks up to ~2 cm into a wall (measured)
@@ -57,7 +64,7 @@ struct WorldConfig {
                                       ///< file holds it
     double obstacleMinSide = 2.0;     ///< cm [kMinLength, kMaxLength] [C]
     double obstacleMaxSide = 6.0;     ///< cm [obstacleMinSide, kMaxLength] [C]
-    int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error; 1..10^6
+    int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error; 1..10^5
 
     double irRange = 4.0;             ///< cm from the rim [kMinLength, kMaxLength] [C]
     double irAngle = 1.0;             ///< rad, left/right sensor offset from the heading, [0, pi] [P]

@@ -19,7 +19,9 @@ public:
     /// Locks the existing folder `dir`, creating its lock file if needed, and writes this process's pid into
     /// it. `what` names the folder in messages (e.g. "--out results/x"). Throws common::Error
     /// "<what>: in use by another evolve job (pid N)" if another process holds the lock, or naming the OS
-    /// reason if the lock file cannot be opened.
+    /// reason if the lock file cannot be opened; a `.lock` that is not a regular file (a symbolic link, a FIFO, a
+    /// folder) is refused by name before anything is written: "<what>: DIR/.lock is a symbolic link, not a
+    /// regular file: remove it".
     FolderLock(const std::string& dir, const std::string& what);
     FolderLock(FolderLock&& other) noexcept;
     FolderLock& operator=(FolderLock&& other) noexcept;

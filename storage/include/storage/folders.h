@@ -17,4 +17,10 @@ std::error_code syncFolder(const std::string& folder);
 /// false on failure; a folder that already exists is no error.
 bool createFolders(const std::string& path, std::error_code& error);
 
+/// Creates (durably, as createFolders) the folder `path` a job keeps inside its output folder (run-<r>/,
+/// figures/), whose parent exists. What is already there must be a real folder: a symbolic link (which would
+/// take the job's files out of its folder) or a file is refused with common::Error "PATH is a symbolic link,
+/// not a folder: remove it"; other failures throw "cannot create PATH: reason".
+void createJobSubfolder(const std::string& path);
+
 } // namespace storage

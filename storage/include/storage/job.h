@@ -51,6 +51,13 @@ std::vector<evolution::RunState> forkStates(const evolution::ExperimentConfig& s
 void writeForkedRuns(const evolution::ExperimentConfig& target, const std::vector<evolution::RunState>& states,
                      const std::string& sourceDir, const std::string& dir);
 
+/// Refuses a fork whose new folder `outDir` is its source `sourceDir`, by any path (`X`, `./X`, `X/`, a
+/// symbolic link to X: compared after resolving links), or holds it (`--out` a parent of the source, whose
+/// run-<r>/ folders `--force` would remove): common::Error "--fork-from SRC and --out DIR are the same folder"
+/// (or "--out DIR holds the --fork-from folder SRC"). Called before the new folder is touched, so the source job
+/// is never removed by its own fork.
+void checkForkTarget(const std::string& sourceDir, const std::string& outDir);
+
 /// forkStates, then writeForkedRuns into DIR.
 std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& source, const std::string& sourceDir,
                                const evolution::ExperimentConfig& target, int stages, const std::string& dir);
