@@ -42,7 +42,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir)
 {
     std::map<std::string, std::string> files;
     for (const fs::directory_entry& entry : fs::recursive_directory_iterator(dir)) {
-        const std::string name = fs::relative(entry.path(), dir).string();
+        const std::string name = entry.path().lexically_relative(dir).string();  // a link not resolved
         if (entry.is_symlink()) files[name] = "-> " + fs::read_symlink(entry.path()).string();
         else if (entry.is_regular_file()) files[name] = slurp(entry.path());
         else files[name] = "<folder>";
@@ -79,7 +79,7 @@ TEST_F(EvolveLinks, ALockLinkedOutsideIsRefusedByNameAndNothingIsTruncated)
 {
     fs::create_directory(path("job"));
     fs::create_symlink("../precious.txt", path("job/.lock"));
-    for (const std::string& force : {"", " --force"}) {
+    for (const std::string force : {"", " --force"}) {
         const Result r = evolve(m_root, kJob + " --out job" + force);
         EXPECT_NE(r.status, 0);
         EXPECT_NE(r.err.find("job/.lock is a symbolic link, not a regular file: remove it"), std::string::npos) << r.err;
@@ -187,7 +187,9 @@ TEST_F(EvolveLinks, AForkIntoItsOwnFolderIsRefusedBeforeAnythingIsRemoved)
     fs::create_symlink("source", path("alias"));
     const auto before = snapshot(path("source"));
     const std::string fork = kJob + " --no-report --fork-from source";
-    for (const std::string out : {"source", "./source", "source/", "alias", "../links/" + m_root.filename().string() + "/source"}) {
+    const std::vector<std::string> spellings{"source", "./source", "source/", "alias", "../" + m_root.filename().string() + "/source",
+                                             path("source").string()};
+    for (const std::string& out : spellings) {
         SCOPED_TRACE(out);
         const Result r = evolve(m_root, fork + " --out " + out + " --force");
         EXPECT_NE(r.status, 0);
