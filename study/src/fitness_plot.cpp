@@ -198,6 +198,7 @@ PlotResult plotFitness(const std::string& dir)
         result.message = "figures: " + why + "; no figure was installed (draw them again with `plot " + dir + "`)";
         return result;
     };
+    removeTemporaries();  // gnuplot opens its outputs following links: one planted at a temporary's name goes first
     std::string output;
     std::FILE* pipe = popen(command.c_str(), "r");
     if (pipe == nullptr) return fail(std::string("cannot start gnuplot: ") + std::strerror(errno));

@@ -464,7 +464,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at most 2000 "
                  "solver passes a control step, got 1000 × (1000 + 1000) = 2000000"},
         BadInput{"placement-attempts-1e6", "--experiment layered --set world.placementAttempts=1000000" + kSmall,
-                 "world.placementAttempts: expected a whole number in [1, 100000], got 1000000"},
+                 "world.placementAttempts: expected a whole number in [1, 10000], got 1000000"},
         BadInput{"stop-rule-generations-2e31",
                  "--experiment layered --set 'stages.0.stopRule={\"threshold\": 1, \"generations\": 2147483647}'" + kSmall,
                  "stopRule.generations: expected a whole number in [1, 1000000], got 2147483647"}),

@@ -158,7 +158,7 @@ INSTANTIATE_TEST_SUITE_P(
         FieldBounds{"velocityIterations", 1, 1000, setter(&sim::WorldConfig::velocityIterations)},
         FieldBounds{"positionIterations", 1, 1000, setter(&sim::WorldConfig::positionIterations)},
         FieldBounds{"haltSteps", 0, 1000000, setter(&sim::WorldConfig::haltSteps)},
-        FieldBounds{"placementAttempts", 1, 100000, setter(&sim::WorldConfig::placementAttempts)},
+        FieldBounds{"placementAttempts", 1, 10000, setter(&sim::WorldConfig::placementAttempts)},
         FieldBounds{"lightSeparation", 0.0, 10000.0, setter(&sim::WorldConfig::lightSeparation)},
         FieldBounds{"sensorNoise", 0.0, 1.0, setter(&sim::WorldConfig::sensorNoise)}),
     [](const ::testing::TestParamInfo<FieldBounds>& param) { return param.param.field; });

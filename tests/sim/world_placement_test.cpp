@@ -1,6 +1,7 @@
 // tests/sim/world_placement_test.cpp: the placement rules of SPEC section 4 over many seeds, and failures.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -180,6 +181,21 @@ TEST(WorldPlacement, AnImpossibleLightSeparationFailsAtOnceAtTheMostAttempts)
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_NE(message.find("world.lightSeparation = 200"), std::string::npos) << message;
     EXPECT_LT(seconds, 0.5) << message;
+}
+
+// Possible but never drawn: 98.5 cm against the 70 x 70 cm region's 98.99 cm diagonal. Every attempt is spent
+// (4000 × placementAttempts draws), and at the most attempts that still ends within seconds (10^6 took 24.6 s).
+TEST(WorldPlacement, ANearlyImpossibleLightSeparationFailsWithinSecondsAtTheMostAttempts)
+{
+    sim::WorldConfig c;
+    c.lightSeparation = 98.5;
+    c.placementAttempts = sim::kMaxPlacementAttempts;
+    const auto start = std::chrono::steady_clock::now();
+    const std::string message = placementError(c);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("lightSeparation 98.5 cm, %d attempts: refused after %.2f s\n", c.placementAttempts, seconds);
+    EXPECT_NE(message.find("world.lightSeparation = 98.5"), std::string::npos) << message;
+    EXPECT_LT(seconds, 10.0) << "a loaded machine; about 1 s on an idle one";
 }
 
 TEST(WorldPlacement, ALightAThatLeavesNoRoomForBIsRedrawn)

@@ -34,10 +34,11 @@ inline constexpr int kMaxSolverIterations = 1000;   ///< physicsSubsteps, veloci
 inline constexpr int kMaxSolverWork = 2000;
 inline constexpr int kMaxHaltSteps = 1000000;       ///< task.steps' bound: 10^6 halts for the whole trial
 inline constexpr int kMaxObstacles = 1000;          ///< task.obstacles' bound
-/// Per object, 10 times the default. A light pair is redrawn up to 100 times in each of up to 20 layouts, so a
-/// light that cannot be placed costs 4000 × placementAttempts draws before the error: 10^6 took 24.6 s, 10^5 about 2 s
-/// (a separation no two points of the arena allow fails at once, without a draw).
-inline constexpr int kMaxPlacementAttempts = 100000;
+/// Per object: the default, and the most any committed world uses. A light pair is redrawn up to 100 times in each of
+/// up to 20 layouts, so a light that cannot be placed costs 4000 × placementAttempts draws before the error: 10^6
+/// took 24.6 s, 10^5 28 s (a separation 1 cm short of the lights' region's diagonal), 10^4 about 1.5 s. A
+/// separation no two points of the region allow fails at once, without a draw.
+inline constexpr int kMaxPlacementAttempts = 10000;
 inline constexpr double kMaxLightFalloff = 1000000.0;  ///< cm: beyond it the light is flat over any arena
 inline constexpr double kMaxSensorNoise = 1.0;         ///< a reading's whole range [0, 1]
 inline constexpr double kMaxMotorNoise = 2.0;          ///< a wheel command's whole range [-1, 1]
@@ -64,7 +65,7 @@ struct WorldConfig {
                                       ///< file holds it
     double obstacleMinSide = 2.0;     ///< cm [kMinLength, kMaxLength] [C]
     double obstacleMaxSide = 6.0;     ///< cm [obstacleMinSide, kMaxLength] [C]
-    int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error; 1..10^5
+    int placementAttempts = 10000;    ///< rejection-sampling bound per object before a clear error; 1..10^4
 
     double irRange = 4.0;             ///< cm from the rim [kMinLength, kMaxLength] [C]
     double irAngle = 1.0;             ///< rad, left/right sensor offset from the heading, [0, pi] [P]
