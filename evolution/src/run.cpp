@@ -133,7 +133,7 @@ void endStage(const ExperimentConfig& experiment, const StagePlan& plan, RunStat
 
 // Breeding can change nothing in a stage whose every layer is frozen, with no connection layers to grow, that starts
 // from clones (evolve --base-layers covering the stage's controller): its generations would evaluate N copies
-// of one genome again and again. Such a stage is skipped (README, `--base-layers`).
+// of one genome again and again. Such a stage is skipped (docs/REFERENCE.md, `--base-layers`).
 bool nothingToEvolve(const StagePlan& plan, const std::vector<ControllerGenome>& population)
 {
     if (plan.config.connectionLayers || population.empty()) return false;

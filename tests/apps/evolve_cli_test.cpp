@@ -219,7 +219,7 @@ TEST(EvolveCli, BaseLayersReplaceAndFreezeTheFirstStagesLayer)
 TEST(EvolveCli, BaseLayersThatFreezeAWholeStageSkipIt)
 {
     // The first stage's controller is L1 alone: with L1 given, every genome is the same and nothing is mutable,
-    // so the stage is skipped (README, --base-layers) instead of evaluating clones for its generations.
+    // so the stage is skipped (docs/REFERENCE.md, --base-layers) instead of evaluating clones for its generations.
     const fs::path dir = scratch("base-layers-skip");
     ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --out donor --quiet").status, 0);
     const fs::path layer = dir / "donor" / "run-000" / "layer-phototaxis.json";

@@ -26,7 +26,7 @@ using Result = testing_support::ProcessResult;
 const std::string kEvolve = EVOLVE_BIN;
 const std::string kReport = REPORT_BIN;
 
-/// The size a 10-run job's report.html stays under (README, "The report"): 2 replays per run of ~60 kB each.
+/// The size a 10-run job's report.html stays under (docs/REFERENCE.md, `report`): 2 replays per run of ~60 kB each.
 constexpr std::size_t kTenRunPageLimit = 2'000'000;
 
 fs::path scratch(const std::string& name) { return testing_support::freshFolder(TEST_SCRATCH, name); }
