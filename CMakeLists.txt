@@ -68,6 +68,7 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(sim)
+add_subdirectory(strictjson)
 add_subdirectory(controller)
 add_subdirectory(evolution)
 add_subdirectory(storage)

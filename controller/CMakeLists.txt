@@ -32,7 +32,7 @@ add_library(controller
 )
 add_library(controller::controller ALIAS controller)
 target_include_directories(controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(controller PUBLIC common::common Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(controller PUBLIC common::common Eigen3::Eigen PRIVATE strictjson::strictjson)
 le_set_warnings(controller)
 # Lets GCC if-convert and vectorise the tanh loops; no value changes (no fast-math, no FMA contraction).
 target_compile_options(controller PRIVATE -fno-trapping-math)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # scripts/check-layering.sh: the libraries' dependency direction, checked on the sources (run by ctest).
-#   apps -> [cluster ->] [report ->] study -> storage -> evolution -> {controller, sim} -> common
+#   apps -> [cluster ->] [report ->] study -> storage -> evolution -> {controller, sim} -> [strictjson ->] common
+# (strictjson, the one strict JSON reader, sits below controller: its layout files and storage's formats use it)
 # A library may include only its own headers and those of the libraries below it, and its CMake target must
 # link exactly the project libraries it includes (no more, no fewer). Also: Box2D only inside sim/src, and
 # no JSON in the core's public headers. Prints every violation; exits 1 if there is one.
@@ -11,19 +12,20 @@ cd "${1:-$(dirname "$0")/..}"
 # library: the project libraries it may include (besides itself).
 declare -A allowed=(
   [common]=""
+  [strictjson]="common"
   [sim]="common"
-  [controller]="common"
-  [evolution]="common sim controller"
-  [storage]="common sim controller evolution"
-  [study]="common sim controller evolution storage"
-  [cluster]="common sim controller evolution storage"
-  [report]="common sim controller evolution storage study"
+  [controller]="common strictjson"
+  [evolution]="common strictjson sim controller"
+  [storage]="common strictjson sim controller evolution"
+  [study]="common strictjson sim controller evolution storage"
+  [cluster]="common strictjson sim controller evolution storage"
+  [report]="common strictjson sim controller evolution storage study"
 )
 # What each may include transitively through a public link (the CMake targets it must name directly).
-declare -A target=([common]=common::common [sim]=sim::sim [controller]=controller::controller
+declare -A target=([common]=common::common [strictjson]=strictjson::strictjson [sim]=sim::sim [controller]=controller::controller
                    [evolution]=evolution::evolution [storage]=storage::storage [study]=study::study
                    [cluster]=cluster::cluster [report]=report::report)
-libraries="common sim controller evolution storage study cluster report"
+libraries="common strictjson sim controller evolution storage study cluster report"
 failures=0
 fail() { echo "layering: $*"; failures=$((failures + 1)); }
 

@@ -78,7 +78,7 @@ add_library(storage
 add_library(storage::storage ALIAS storage)
 target_include_directories(storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(storage
-  PUBLIC evolution::evolution controller::controller sim::sim common::common nlohmann_json::nlohmann_json
+  PUBLIC evolution::evolution controller::controller sim::sim strictjson::strictjson common::common nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads
 )
 le_set_warnings(storage)

@@ -12,6 +12,7 @@ function(le_add_test_suite name)
 endfunction()
 
 add_subdirectory(sim)
+add_subdirectory(strictjson)
 add_subdirectory(controller)
 add_subdirectory(evolution)
 add_subdirectory(storage)

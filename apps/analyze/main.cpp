@@ -35,7 +35,9 @@ const char* kUsage =
     "                      [--random-genomes N] [--diagnostic-trials N] [--seed S] [--threads N] [--wall-seconds X]\n"
     "       analyze study-plan FILE --out DIR [--tiny] [--no-sensitivity]\n"
     "                                 print the study plan's jobs and traces for scripts/reproduce.sh, one a line\n"
-    "       analyze complete DIR      exit 0 if the evolve output folder DIR has finished, else 1\n"
+    "       analyze complete [--no-figures] DIR\n"
+    "                                 exit 0 if the evolve output folder DIR has finished: its runs, report.html\n"
+    "                                 and figures/ (not with --no-figures); else 1, saying why on stderr\n"
     "       analyze best-learner DIR  print the stage-2-best.json of the layered run with the best LEARN re-test\n"
     "       analyze task --experiment NAME | --config FILE [--set K=V ...] [--evolved FILE] [--json] ...\n"
     "                                 is the task well-posed? (analyze task --help)\n"
@@ -229,9 +231,18 @@ int run(int argc, char** argv)
     if (command == "stages") return stages(argc - 1, argv + 1);
     if (command == "compare") return compare(argc - 1, argv + 1);
     if (command == "reference-search") return analyze::referenceSearchCommand(argc - 1, argv + 1);
-    if (command == "complete" || command == "best-learner") {
+    if (command == "complete") {
+        const bool figures = !(argc == 4 && std::string(argv[2]) == "--no-figures");
+        if (argc != (figures ? 3 : 4))
+            throw common::Error("complete: expected one folder (analyze complete [--no-figures] DIR)");
+        // Why not, on stderr: a script that keeps complete folders can say why it resumes one.
+        const std::string why = study::unfinishedFolder(argv[argc - 1], figures);
+        if (why.empty()) return 0;
+        std::fprintf(stderr, "analyze complete: %s\n", why.c_str());
+        return 1;
+    }
+    if (command == "best-learner") {
         if (argc != 3) throw common::Error(command + ": expected one folder (analyze " + command + " DIR)");
-        if (command == "complete") return study::studyFolderComplete(argv[2]) ? 0 : 1;
         std::printf("%s\n", study::bestLearnerFile(argv[2]).c_str());
         return 0;
     }

@@ -73,7 +73,9 @@ int run(int argc, const char* const* argv)
     for (const std::string& dir : dirs)
         if (!std::filesystem::is_directory(dir)) throw common::Error(dir + ": not a folder (expected an evolve output folder)");
     if (out.empty()) out = dirs.size() == 1 ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
-    const std::size_t bytes = report::writeReport(dirs, out, options);
+    std::vector<std::string> leftOut;
+    const std::size_t bytes = report::writeReport(dirs, out, options, &leftOut);
+    for (const std::string& why : leftOut) std::fprintf(stderr, "report: %s\n", why.c_str());
     std::printf("report: %s (%.2f MB)\n", out.c_str(), static_cast<double>(bytes) / 1e6);
     return 0;
 }

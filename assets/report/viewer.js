@@ -65,8 +65,9 @@
     const root = svg('svg', { width: W, height: H, class: 'chart', viewBox: '0 0 ' + W + ' ' + H }, parent);
     let lo = Infinity, hi = -Infinity, n = 1;
     function take(v) { if (v !== null && isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); } }
+    // s.x: the generation of each point, when a long curve was thinned (page.cpp keptGenerations).
     opt.series.forEach(function (s) {
-      n = Math.max(n, s.values.length);
+      n = Math.max(n, s.x && s.x.length ? s.x[s.x.length - 1] + 1 : s.values.length);
       s.values.forEach(take);
       (s.lo || []).forEach(take);
       (s.hi || []).forEach(take);
@@ -78,6 +79,7 @@
     lo -= pad; hi += pad;
     const X = function (i) { return L + (W - L - R) * (n > 1 ? i / (n - 1) : 0.5); };
     const Y = function (v) { return T + (H - T - B) * (1 - (v - lo) / (hi - lo)); };
+    const at = function (s, i) { return s.x ? s.x[i] : i; };
     svgText(root, 6, 14, opt.title, { 'font-size': 11.5, 'font-weight': 600 });
     svg('rect', { x: L, y: T, width: W - L - R, height: H - T - B, fill: 'none', stroke: '#999' }, root);
     for (let k = 0; k <= 4; ++k) {
@@ -99,12 +101,12 @@
     opt.series.forEach(function (s) {
       if (s.lo && s.hi && s.lo.length) {
         let d = '';
-        s.hi.forEach(function (v, i) { d += (i ? 'L' : 'M') + X(i).toFixed(1) + ',' + Y(v).toFixed(1); });
-        for (let i = s.lo.length - 1; i >= 0; --i) d += 'L' + X(i).toFixed(1) + ',' + Y(s.lo[i]).toFixed(1);
+        s.hi.forEach(function (v, i) { d += (i ? 'L' : 'M') + X(at(s, i)).toFixed(1) + ',' + Y(v).toFixed(1); });
+        for (let i = s.lo.length - 1; i >= 0; --i) d += 'L' + X(at(s, i)).toFixed(1) + ',' + Y(s.lo[i]).toFixed(1);
         svg('path', { d: d + 'Z', fill: s.colour, 'fill-opacity': 0.15, stroke: 'none' }, root);
       }
       let d = '';
-      s.values.forEach(function (v, i) { d += (i ? 'L' : 'M') + X(i).toFixed(1) + ',' + Y(v).toFixed(1); });
+      s.values.forEach(function (v, i) { d += (i ? 'L' : 'M') + X(at(s, i)).toFixed(1) + ',' + Y(v).toFixed(1); });
       svg('path', { d: d, fill: 'none', stroke: s.colour, 'stroke-width': 1.6,
         'stroke-dasharray': s.dash || 'none' }, root);
     });
@@ -140,8 +142,8 @@
         width: 420,
         title: 'stage ' + k + ' ' + st.name + ' (' + st.task + ')',
         series: [
-          { label: 'best (mean of runs; band min–max)', colour: '#2659d9', values: c.best.mean, lo: c.best.min, hi: c.best.max },
-          { label: 'population mean', colour: '#d95f02', values: c.mean.mean, lo: c.mean.min, hi: c.mean.max, dash: '4 2' }],
+          { label: 'best (mean of runs; band min–max)', colour: '#2659d9', values: c.best.mean, lo: c.best.min, hi: c.best.max, x: c.x },
+          { label: 'population mean', colour: '#d95f02', values: c.mean.mean, lo: c.mean.min, hi: c.mean.max, dash: '4 2', x: c.x }],
         hlines: (st.lines || []).map(function (l, i) { return { label: l.label, value: l.value, colour: i ? '#1a9e26' : '#888' }; })
       });
     });
@@ -185,7 +187,7 @@
       html('td', {}, run.seed, r);
       run.stageBest.forEach(function (v) { html('td', {}, fmt(v), r); });
       html('td', { class: 'l' }, run.retests.map(function (x) { return x.name + ' ' + fmt(x.mean) + ' (' + x.trials + ' trials)'; }).join('; '), r);
-      const cell = html('td', { class: 'l' }, run.replays.length ? null : 'none embedded', r);
+      const cell = html('td', { class: 'l' }, run.replays.length ? null : (run.leftOut || 'none embedded'), r);
       run.replays.forEach(function (id) {
         const a = html('a', { class: 'replay-link' }, 'trial ' + data.replays[id].trial, cell);
         a.addEventListener('click', function () { viewer.open(id, 0); document.getElementById('replay').scrollIntoView(); });
@@ -212,7 +214,7 @@
         const st = f.stages[k];
         if (!st) return;
         series.push({ label: folderName(i) + ' ' + st.name, colour: FOLDER_COLOURS[i % FOLDER_COLOURS.length],
-          values: st.curves.best.mean, lo: st.curves.best.min, hi: st.curves.best.max });
+          values: st.curves.best.mean, lo: st.curves.best.min, hi: st.curves.best.max, x: st.curves.x });
       });
       lineChart(box, { title: 'stage ' + k, series: series, width: 420 });
     }
@@ -664,10 +666,15 @@
       manifestSection(main, folder);
       html('h3', {}, 'Fitness per generation', main);
       stageCharts(main, folder);
+      if (folder.stages.some(function (st) { return st.curves.x; }))
+        html('p', { class: 'muted' }, 'A stage of more than ' + 500 + ' generations is drawn through 500 of them: the first, ' +
+          'the last, the best and evenly spaced ones between.', main);
       html('h3', {}, 'Summary over runs', main);
       summaryTable(main, folder);
       html('h3', {}, 'Runs: the final best and its re-tests', main);
       runsTable(main, folder);
+      if (folder.leftOut)
+        html('p', { class: 'muted' }, 'Left out of the replays: ' + folder.leftOut.join('; ') + '.', main);
     });
   }
   if (data.replays.length) {

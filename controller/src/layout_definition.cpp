@@ -1,7 +1,6 @@
-// controller/src/layout_definition.cpp: layout files by signal name, compiled into ControllerLayout.
+// controller/src/layout_definition.cpp: layout files by signal name, read with strictjson (the reader every file
+// format uses), compiled into ControllerLayout.
 #include "controller/layout_definition.h"
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,12 +10,18 @@
 #include "common/error.h"
 #include "controller/paper_layouts.h"
 #include "embedded_layouts.h"
+#include "strictjson/reader.h"
 
 namespace controller {
 
 namespace {
 
-using nlohmann::json;
+using strictjson::json;
+
+/// Bounds checked before anything is sized from a file (compileLayout is finer): more layers or inputs than any
+/// stack can use.
+constexpr std::size_t kMaxLayers = 64;
+constexpr std::size_t kMaxLayerInputs = 1000;
 
 std::string quoted(const std::string& text) { return "'" + text + "'"; }
 
@@ -238,41 +243,10 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
 
 namespace {
 
-/// A strict object: every key known, the required ones present; errors carry the key path.
-class Fields {
-public:
-    Fields(const json& j, std::string path, const std::vector<std::string>& known) : m_json(j), m_path(std::move(path))
-    {
-        if (!j.is_object()) fail("", "expected an object");
-        for (const auto& item : j.items())
-            if (std::find(known.begin(), known.end(), item.key()) == known.end())
-                fail(item.key(), "unknown key; expected one of " + joined(known));
-    }
-    [[noreturn]] void fail(const std::string& key, const std::string& message) const
-    {
-        const std::string where = m_path.empty() ? key : key.empty() ? m_path : m_path + "." + key;
-        throw common::Error((where.empty() ? "" : where + ": ") + message);
-    }
-    const json* find(const std::string& key) const { return m_json.contains(key) ? &m_json.at(key) : nullptr; }
-    const json& at(const std::string& key) const
-    {
-        if (!m_json.contains(key)) fail(key, "missing");
-        return m_json.at(key);
-    }
-    std::string string(const std::string& key) const
-    {
-        const json& v = at(key);
-        if (!v.is_string()) fail(key, "expected a string");
-        return v.get<std::string>();
-    }
-    std::string path(const std::string& key) const { return m_path.empty() ? key : m_path + "." + key; }
+using strictjson::Object;
+using strictjson::Reader;
 
-private:
-    const json& m_json;
-    std::string m_path;
-};
-
-OutputDefinition readOutput(const json& j, const std::string& path)
+OutputDefinition readOutput(const Reader& r, const json& j, const std::string& path)
 {
     OutputDefinition out;
     if (j.is_string()) {
@@ -283,89 +257,78 @@ OutputDefinition readOutput(const json& j, const std::string& path)
         return out;
     }
     if (!j.is_object())
-        throw common::Error(path + ": expected \"wheel.left\", \"wheel.right\", a signal's name or {\"gate\": [LAYER...]}");
-    const Fields o(j, path, {"gate", "threshold"});
+        r.fail(path, "expected \"wheel.left\", \"wheel.right\", a signal's name or {\"gate\": [LAYER...]}, got " +
+                         strictjson::describe(j));
+    const Object o(r, j, path, {"gate", "threshold"});
     out.kind = OutputDefinition::Kind::Gate;
-    const json& over = o.at("gate");
-    if (!over.is_array() || over.empty()) o.fail("gate", "expected a list of the lower layers it subsumes");
-    for (const json& name : over) {
-        if (!name.is_string()) o.fail("gate", "expected layer names");
-        out.over.push_back(name.get<std::string>());
-    }
-    if (const json* threshold = o.find("threshold")) {
-        if (!threshold->is_number()) o.fail("threshold", "expected a number");
-        out.threshold = threshold->get<double>();
-    }
+    const json& over = strictjson::asList(r, o.require("gate"), o.path("gate"), kMaxLayers);
+    if (over.empty()) r.fail(o.path("gate"), "expected a list of the lower layers it subsumes, got []");
+    out.over = strictjson::asStringList(r, over, o.path("gate"), kMaxLayers);
+    strictjson::read(o, "threshold", out.threshold);
     return out;
 }
 
-LayerDefinition readLayer(const json& j, const std::string& path)
+LayerDefinition readLayer(const Reader& r, const json& j, const std::string& path)
 {
-    const Fields o(j, path, {"name", "inputs", "hidden", "outputs", "synapses"});
+    const Object o(r, j, path, {"name", "inputs", "hidden", "outputs", "synapses"});
     LayerDefinition layer;
-    layer.name = o.string("name");
-    const json& inputs = o.at("inputs");
-    if (!inputs.is_array()) o.fail("inputs", "expected a list of signal names");
-    for (const json& input : inputs) {
-        if (!input.is_string()) o.fail("inputs", "expected a list of signal names");
-        layer.inputs.push_back(input.get<std::string>());
-    }
-    const json& hidden = o.at("hidden");
-    if (!hidden.is_number_integer() || hidden.get<long long>() < 0 || hidden.get<long long>() > kMaxUnits)
-        o.fail("hidden", "expected a whole number in [0, " + std::to_string(kMaxUnits) + "]");
-    layer.hidden = hidden.get<int>();
-    const json& outputs = o.at("outputs");
-    if (!outputs.is_array()) o.fail("outputs", "expected a list");
+    layer.name = strictjson::asString(r, o.require("name"), o.path("name"));
+    layer.inputs = strictjson::asStringList(r, o.require("inputs"), o.path("inputs"), kMaxLayerInputs);
+    layer.hidden = strictjson::asInt(r, o.require("hidden"), o.path("hidden"), 0, kMaxUnits);
+    const json& outputs = strictjson::asList(r, o.require("outputs"), o.path("outputs"), kMaxLayerInputs);
     for (std::size_t k = 0; k < outputs.size(); ++k)
-        layer.outputs.push_back(readOutput(outputs[k], o.path("outputs") + "[" + std::to_string(k) + "]"));
+        layer.outputs.push_back(readOutput(r, outputs[k], strictjson::item(o.path("outputs"), k)));
+    const std::string synapses = strictjson::asString(r, o.require("synapses"), o.path("synapses"));
     try {
-        layer.synapses = parseSynapseKind(o.string("synapses"));
+        layer.synapses = parseSynapseKind(synapses);
     } catch (const common::Error& e) {
-        o.fail("synapses", e.what());
+        r.fail(o.path("synapses"), e.what());
     }
     return layer;
 }
 
 } // namespace
 
-LayoutDefinition parseLayoutDefinition(const std::string& text, const std::string& source, bool inlined)
+LayoutDefinition parseLayoutDefinition(const std::string& text, const std::string& source, bool inlined,
+                                       const std::string& path)
 {
-    const std::string prefix = source.empty() ? "" : source + ": ";
-    json document = json::parse(text, nullptr, false);
-    if (document.is_discarded()) throw common::Error(prefix + "not valid JSON");
+    json document = strictjson::parse(text, source);
     if (inlined && document.is_object()) {
         if (!document.contains("format")) document["format"] = kLayoutFormat;
         if (!document.contains("version")) document["version"] = 1;
     }
-    try {
-        const Fields o(document, "", {"format", "version", "name", "description", "layers", "connections"});
-        if (o.string("format") != kLayoutFormat)
-            o.fail("format", "expected \"" + std::string(kLayoutFormat) + "\", got \"" + o.string("format") + "\"");
-        const json& version = o.at("version");
-        if (!version.is_number_integer() || version.get<long long>() != 1) o.fail("version", "expected 1");
-        LayoutDefinition definition;
-        definition.name = o.string("name");
-        const bool safe = definition.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+") ==
-                          std::string::npos;
-        if (!safe || definition.name.empty() || definition.name.size() > 64)
-            o.fail("name", "expected 1 to 64 letters, digits, '_', '-' or '+'");
-        if (o.find("description")) definition.description = o.string("description");
-        const json& layers = o.at("layers");
-        if (!layers.is_array()) o.fail("layers", "expected a list, lowest layer first");
-        for (std::size_t i = 0; i < layers.size(); ++i)
-            definition.layers.push_back(readLayer(layers[i], "layers[" + std::to_string(i) + "]"));
-        if (const json* connections = o.find("connections")) {
-            if (!connections->is_array()) o.fail("connections", "expected a list");
-            for (std::size_t c = 0; c < connections->size(); ++c) {
-                const Fields pair((*connections)[c], "connections[" + std::to_string(c) + "]", {"from", "to"});
-                definition.connections.push_back({pair.string("from"), pair.string("to")});
-            }
+    const Reader r(source);
+    const Object o(r, document, path, {"format", "version", "name", "description", "layers", "connections"});
+    const std::string format = strictjson::asString(r, o.require("format"), o.path("format"));
+    if (format != kLayoutFormat)
+        r.fail(o.path("format"), "expected \"" + std::string(kLayoutFormat) + "\", got " + strictjson::describe(o.require("format")));
+    strictjson::asInt(r, o.require("version"), o.path("version"), 1, 1);
+    LayoutDefinition definition;
+    definition.name = strictjson::asString(r, o.require("name"), o.path("name"));
+    const bool safe = definition.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+") ==
+                      std::string::npos;
+    if (!safe || definition.name.empty() || definition.name.size() > 64)
+        r.fail(o.path("name"), "expected 1 to 64 letters, digits, '_', '-' or '+', got " + strictjson::describe(o.require("name")));
+    strictjson::read(o, "description", definition.description);
+    const json& layers = strictjson::asList(r, o.require("layers"), o.path("layers"), kMaxLayers);
+    for (std::size_t i = 0; i < layers.size(); ++i)
+        definition.layers.push_back(readLayer(r, layers[i], strictjson::item(o.path("layers"), i)));
+    if (const json* connections = o.find("connections")) {
+        const json& list = strictjson::asList(r, *connections, o.path("connections"), kMaxLayers * kMaxLayers);
+        for (std::size_t c = 0; c < list.size(); ++c) {
+            const std::string where = strictjson::item(o.path("connections"), c);
+            const Object pair(r, list[c], where, {"from", "to"});
+            definition.connections.push_back({strictjson::asString(r, pair.require("from"), pair.path("from")),
+                                              strictjson::asString(r, pair.require("to"), pair.path("to"))});
         }
-        compileLayout(definition);
-        return definition;
-    } catch (const common::Error& e) {
-        throw common::Error(prefix + e.what());
     }
+    // compileLayout names layers and fields in its own terms ("layer 'x' input 2"), after the key path here.
+    try {
+        compileLayout(definition);
+    } catch (const common::Error& e) {
+        r.fail(path, e.what());
+    }
+    return definition;
 }
 
 std::string layoutDefinitionText(const LayoutDefinition& definition)

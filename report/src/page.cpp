@@ -56,27 +56,65 @@ std::string joined(const std::vector<std::string>& words)
     return text;
 }
 
-/// Per generation: mean, min and max over runs of `column` of `stage` (runs shorter than the first are skipped
-/// where they have no row).
-json curve(const study::StudyFolder& folder, int stage, double storage::GenerationRow::*column)
+/// Per generation of `stage`: the values over runs of `column` (runs shorter than the first are skipped where they
+/// have no row).
+std::vector<std::vector<double>> perGeneration(const study::StudyFolder& folder, int stage,
+                                               double storage::GenerationRow::*column)
 {
-    std::vector<std::vector<double>> perGeneration;
+    std::vector<std::vector<double>> values;
     for (const std::vector<storage::GenerationRow>& rows : folder.runs) {
         for (const storage::GenerationRow& row : rows) {
             if (row.stage != stage || row.generation < 0) continue;
             const std::size_t g = static_cast<std::size_t>(row.generation);
-            if (perGeneration.size() <= g) perGeneration.resize(g + 1);
-            perGeneration[g].push_back(row.*column);
+            if (values.size() <= g) values.resize(g + 1);
+            values[g].push_back(row.*column);
         }
     }
+    return values;
+}
+
+/// The generation whose mean over runs is highest (the first of equals; 0 if none is finite).
+std::size_t bestGeneration(const std::vector<std::vector<double>>& values)
+{
+    std::size_t best = 0;
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t g = 0; g < values.size(); ++g) {
+        const double mean = evolution::summarize(values[g]).mean;
+        if (std::isfinite(mean) && mean > top) {
+            top = mean;
+            best = g;
+        }
+    }
+    return best;
+}
+
+/// Mean, min and max over runs at each kept generation.
+json curve(const std::vector<std::vector<double>>& values, const std::vector<std::size_t>& kept)
+{
     json mean = json::array(), min = json::array(), max = json::array();
-    for (const std::vector<double>& values : perGeneration) {
-        const evolution::Summary s = evolution::summarize(values);
+    for (std::size_t g : kept) {
+        const evolution::Summary s = evolution::summarize(values[g]);
         mean.push_back(number(s.mean));
         min.push_back(number(s.min));
         max.push_back(number(s.max));
     }
     return {{"mean", mean}, {"min", min}, {"max", max}};
+}
+
+/// A stage's two curves (best and population mean): every generation up to kMaxCurvePoints, else thinned with
+/// keptGenerations, the generations kept listed in "x".
+json stageCurves(const study::StudyFolder& folder, int stage)
+{
+    const std::vector<std::vector<double>> best = perGeneration(folder, stage, &storage::GenerationRow::best);
+    const std::vector<std::vector<double>> mean = perGeneration(folder, stage, &storage::GenerationRow::mean);
+    const std::size_t count = std::max(best.size(), mean.size());
+    std::vector<std::vector<double>> bestAll = best, meanAll = mean;
+    bestAll.resize(count);
+    meanAll.resize(count);
+    const std::vector<std::size_t> kept = keptGenerations(count, {bestGeneration(bestAll), bestGeneration(meanAll)});
+    json curves = {{"best", curve(bestAll, kept)}, {"mean", curve(meanAll, kept)}};
+    if (kept.size() < count) curves["x"] = kept;  // absent: one point per generation, from 0
+    return curves;
 }
 
 /// The score a reference gets on the stage's task, aggregated like the stage's fitness.
@@ -199,6 +237,7 @@ struct LoadedFolder {
 
 json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& options, json& replays)
 {
+    json leftOut = json::array();
     const study::StudyFolder& folder = loaded.study;
     const evolution::ExperimentConfig& experiment = folder.experiment;
     const storage::Manifest& manifest = folder.manifest;
@@ -228,8 +267,7 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         s["name"] = stage.name;
         s["task"] = taskText(stage.task);
         s["generations"] = stage.generations;
-        s["curves"] = {{"best", curve(folder, k, &storage::GenerationRow::best)},
-                       {"mean", curve(folder, k, &storage::GenerationRow::mean)}};
+        s["curves"] = stageCurves(folder, k);
         json lines = json::array();
         if (options.referenceTrials > 0) {
             const std::string how = experiment.ga.aggregation == evolution::Aggregation::Min ? "worst-of-5" : "mean";
@@ -270,6 +308,12 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         char runDir[32];
         std::snprintf(runDir, sizeof runDir, "run-%03zu", r);
         const std::string file = finalBestFile((fs::path(folder.dir) / runDir).string(), stageCount);
+        // Said on the page and by the caller, never dropped in silence.
+        if (file.empty() && options.trialsPerRun > 0) {
+            const std::string why = std::string(runDir) + ": best.json missing (and no stage-N-best.json), so the page has no replay of it";
+            run["leftOut"] = why;
+            leftOut.push_back(why);
+        }
         if (!file.empty() && options.trialsPerRun > 0) {
             const std::string prefix = "folder " + std::to_string(index + 1) + " " + experiment.name + ", run " +
                                        std::to_string(r) + ", final best, ";
@@ -279,6 +323,7 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         runs.push_back(std::move(run));
     }
     f["runs"] = std::move(runs);
+    if (!leftOut.empty()) f["leftOut"] = std::move(leftOut);
     return f;
 }
 
@@ -349,6 +394,23 @@ std::string htmlEscape(const std::string& text)
 }
 
 } // namespace
+
+std::vector<std::size_t> keptGenerations(std::size_t count, const std::vector<std::size_t>& wanted)
+{
+    std::vector<std::size_t> kept;
+    if (count <= kMaxCurvePoints) {
+        for (std::size_t g = 0; g < count; ++g) kept.push_back(g);
+        return kept;
+    }
+    // A uniform subset that includes the first and the last generation, and room for the wanted ones.
+    const std::size_t uniform = kMaxCurvePoints - std::min(wanted.size(), kMaxCurvePoints - 2);
+    for (std::size_t i = 0; i < uniform; ++i) kept.push_back(i * (count - 1) / (uniform - 1));
+    for (std::size_t g : wanted)
+        if (g < count) kept.push_back(g);
+    std::sort(kept.begin(), kept.end());
+    kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+    return kept;
+}
 
 void ReportOptions::validate() const
 {
@@ -422,9 +484,22 @@ std::string reportHtml(const json& data)
     return html;
 }
 
-std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options)
+std::vector<std::string> leftOutRuns(const json& data)
 {
-    const std::string html = reportHtml(reportData(dirs, options));
+    std::vector<std::string> out;
+    if (!data.contains("folders")) return out;
+    for (const json& folder : data.at("folders"))
+        if (folder.contains("leftOut"))
+            for (const json& why : folder.at("leftOut")) out.push_back(folder.value("dir", std::string()) + "/" + why.get<std::string>());
+    return out;
+}
+
+std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options,
+                        std::vector<std::string>* leftOut)
+{
+    const json data = reportData(dirs, options);
+    if (leftOut != nullptr) *leftOut = leftOutRuns(data);
+    const std::string html = reportHtml(data);
     storage::writeFileAtomic(path, html);
     return html.size();
 }

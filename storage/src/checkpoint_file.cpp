@@ -309,7 +309,7 @@ json checkpointToJson(const RunState& state, const ExperimentConfig& experiment)
 
 RunState checkpointFromJson(const json& document, const ExperimentConfig& experiment, const std::string& source)
 {
-    const Reader r(source, Writer::User, kCheckpointKind);
+    const Reader r = fileReader(source, Writer::User, kCheckpointKind);
     const Object o(r, document, "", {"format", "version", "experimentHash", "checksum", "state"});
     const int version = checkFormat(o, kCheckpointFormat, kOldestCheckpointFormatVersion, kCheckpointFormatVersion);
     const json& state = o.require("state");

@@ -54,7 +54,7 @@ json toJson(const ControllerFile& file)
 
 ControllerFile controllerFromJson(const json& document, const std::string& source)
 {
-    const Reader r(source, Writer::User, kControllerKind);
+    const Reader r = fileReader(source, Writer::User, kControllerKind);
     const Object o(r, document, "",
                    {"format", "version", "layout", "layoutName", "genome", "frozen", "plasticity", "experiment", "stage",
                     "task", "fitness", "trialSeeds", "trials"});
@@ -120,7 +120,7 @@ json toJson(const LayerFile& file)
 
 LayerFile layerFromJson(const json& document, const std::string& source)
 {
-    const Reader r(source, Writer::User, kLayerKind);
+    const Reader r = fileReader(source, Writer::User, kLayerKind);
     const Object o(r, document, "", {"format", "version", "name", "shape", "inputs", "synapses", "provenance"});
     checkFormat(o, kLayerFormat, kControllerFormatVersion);
     LayerFile file;

@@ -90,18 +90,14 @@ controller::LayoutDefinition readStageLayout(const Reader& r, const json& j, con
         const std::filesystem::path file = j.get<std::string>();  // relative to the experiment file: resolveLayoutFiles
         try {
             const std::string text = readUserFile(file.string(), FileKind::Layout);
-            parseJsonText(text, file.string());  // the syntax error's line and column
             return controller::parseLayoutDefinition(text, file.string());
         } catch (const common::Error& e) {
             r.fail(path, e.what());
         }
     }
     if (!j.is_object()) r.fail(path, "expected a layout file's path or a layout object, got " + describe(j));
-    try {
-        return controller::parseLayoutDefinition(j.dump(), "", /*inlined=*/true);
-    } catch (const common::Error& e) {
-        r.fail(path, e.what());
-    }
+    // Read by the same strict reader as the rest of the file, its key paths continuing this one's.
+    return controller::parseLayoutDefinition(j.dump(), r.source(), /*inlined=*/true, path);
 }
 
 StageConfig readStage(const Reader& r, const json& j, const std::string& path)
@@ -235,12 +231,19 @@ ExperimentConfig readValidated(const Reader& reader, const json& document)
 
 ExperimentConfig experimentFromJson(const json& document, const std::string& source)
 {
-    return readValidated(Reader(source, Writer::User, kExperimentKind), document);
+    ExperimentConfig experiment = readValidated(fileReader(source, Writer::User, kExperimentKind), document);
+    // A user's first stage is held to it too; only --base-layers, added later (withBaseLayers), freeze all of it.
+    try {
+        checkStageEvolves(experiment, 0);
+    } catch (const common::Error& e) {
+        common::rethrowWithContext(source, e);
+    }
+    return experiment;
 }
 
 ExperimentConfig recordedExperimentFromJson(const json& document, const std::string& source)
 {
-    return readValidated(Reader(source, Writer::Tool, kExperimentKind), document);
+    return readValidated(fileReader(source, Writer::Tool, kExperimentKind), document);
 }
 
 void resolveLayoutFiles(json& document, const std::string& experimentFile)
@@ -256,13 +259,7 @@ void resolveLayoutFiles(json& document, const std::string& experimentFile)
 
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
 {
-    checkNesting(text, source);
-    json document;
-    try {
-        document = json::parse(text);
-    } catch (const json::exception& e) {
-        throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
-    }
+    json document = parseJsonText(text, source);
     std::error_code error;
     if (std::filesystem::is_regular_file(source, error)) resolveLayoutFiles(document, source);
     return experimentFromJson(document, source);
@@ -326,10 +323,10 @@ void applySetting(json& document, const std::string& assignment)
         walked = walked.empty() ? segment : walked + "." + segment;
     }
 
-    checkNesting(text, where);
-    json value = json::parse(text, nullptr, false);
+    // A value that is JSON is held to the rules of a file (nesting, no key twice); anything else is a string.
+    json value = json::accept(text) ? parseJsonText(text, where) : json(text);
     // A string setting stays a string even if it looks like a number or a literal ("name=2").
-    if (value.is_discarded() || (reference->is_string() && !value.is_string())) value = text;
+    if (reference->is_string() && !value.is_string()) value = text;
 
     // Second pass: walk the user's document, creating the objects it left to the defaults. Lists only
     // ever come from the user's document (the defaults' lists are empty), so an index always exists.

@@ -13,45 +13,6 @@ namespace storage::detail {
 
 using namespace evolution;
 
-void Reader::fail(const std::string& path, const std::string& what) const
-{
-    throw common::Error(m_source + ": " + (path.empty() ? "" : path + ": ") + what);
-}
-
-Object::Object(const Reader& reader, const json& j, std::string path, std::initializer_list<const char*> keys)
-    : m_reader(reader), m_json(j), m_path(std::move(path))
-{
-    if (!j.is_object()) m_reader.fail(m_path, "expected an object, got " + describe(j));
-    for (auto it = j.begin(); it != j.end(); ++it) {
-        const std::string& key = it.key();
-        bool known = false;
-        for (const char* k : keys) known = known || key == k;
-        if (known) continue;
-        // At the top of a document, a file of another kind is named as such, not by its first foreign key.
-        if (m_path.empty() && !m_reader.kind().empty()) {
-            const std::string kind = documentKind(j);
-            if (!kind.empty() && kind != m_reader.kind())
-                m_reader.fail("", "this is " + kind + "; expected " + m_reader.kind());
-        }
-        std::string list;
-        for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
-        m_reader.fail(child(m_path, key), "unknown key; expected one of " + list);
-    }
-}
-
-const json* Object::find(const char* key) const
-{
-    const auto it = m_json.find(key);
-    return it == m_json.end() ? nullptr : &*it;
-}
-
-const json& Object::require(const char* key) const
-{
-    const json* value = find(key);
-    if (value == nullptr) m_reader.fail(child(m_path, key), "missing key");
-    return *value;
-}
-
 const char* toString(controller::InputSource::Kind kind)
 {
     return kind == controller::InputSource::Kind::External ? "external" : "layer";
@@ -59,162 +20,12 @@ const char* toString(controller::InputSource::Kind kind)
 
 const char* toString(sim::LightId light) { return light == sim::LightId::A ? "A" : "B"; }
 
-std::string child(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-std::string item(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
-
-/// A short rendering of what was found, for "expected X, got Y".
-std::string describe(const json& j)
-{
-    if (j.is_object()) return "an object";
-    if (j.is_array()) return "a list";
-    if (j.is_null()) return "null";
-    // Only a document built in code can hold these (the parser refuses 1e999); dump() would print null.
-    if (j.is_number_float() && std::isnan(j.get<double>())) return "NaN";
-    if (j.is_number_float() && std::isinf(j.get<double>())) return j.get<double>() > 0 ? "infinity" : "-infinity";
-    std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
-    if (text.size() > 60) text = text.substr(0, 57) + "...";
-    return text;
-}
-
-std::int64_t asInt64(const Reader& r, const json& j, const std::string& path, std::int64_t lo, std::int64_t hi)
-{
-    const std::string expected = "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
-    if (j.is_number_unsigned()) {
-        const auto value = j.get<std::uint64_t>();
-        if (hi < 0 || value > static_cast<std::uint64_t>(hi)) r.fail(path, expected + ", got " + describe(j));
-        return static_cast<std::int64_t>(value);
-    }
-    if (j.is_number_integer()) {
-        const auto value = j.get<std::int64_t>();
-        if (value < lo || value > hi) r.fail(path, expected + ", got " + describe(j));
-        return value;
-    }
-    if (j.is_number_float()) {
-        // 50.0 is accepted as 50; 1.5 and 1e300 are not.
-        const double value = j.get<double>();
-        if (!std::isfinite(value) || value != std::floor(value) || std::fabs(value) >= 9.0e18 ||
-            value < static_cast<double>(lo) || value > static_cast<double>(hi)) {
-            r.fail(path, expected + ", got " + describe(j));
-        }
-        return static_cast<std::int64_t>(value);
-    }
-    r.fail(path, expected + ", got " + describe(j));
-}
-
-int asInt(const Reader& r, const json& j, const std::string& path, int lo, int hi)
-{
-    return static_cast<int>(asInt64(r, j, path, lo, hi));
-}
-
-std::uint64_t asUint64(const Reader& r, const json& j, const std::string& path)
-{
-    if (j.is_number_unsigned()) return j.get<std::uint64_t>();
-    if (j.is_number_integer() && j.get<std::int64_t>() >= 0) return static_cast<std::uint64_t>(j.get<std::int64_t>());
-    r.fail(path, "expected an unsigned 64-bit integer, got " + describe(j));
-}
-
-double asDouble(const Reader& r, const json& j, const std::string& path)
-{
-    if (!j.is_number()) r.fail(path, "expected a number, got " + describe(j));
-    const double value = j.get<double>();
-    if (!std::isfinite(value)) r.fail(path, "expected a finite number, got " + describe(j));
-    return value;
-}
-
-/// JSON has no NaN: a non-finite result is written as null and read back as NaN.
-double asNullableDouble(const Reader& r, const json& j, const std::string& path)
-{
-    if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    if (!j.is_number()) r.fail(path, "expected a number or null, got " + describe(j));
-    return j.get<double>();
-}
-
-bool asBool(const Reader& r, const json& j, const std::string& path)
-{
-    if (!j.is_boolean()) r.fail(path, "expected true or false, got " + describe(j));
-    return j.get<bool>();
-}
-
-std::string asString(const Reader& r, const json& j, const std::string& path)
-{
-    if (!j.is_string()) r.fail(path, "expected a string, got " + describe(j));
-    return j.get<std::string>();
-}
-
-const json& asList(const Reader& r, const json& j, const std::string& path, std::size_t maxEntries)
-{
-    if (!j.is_array()) r.fail(path, "expected a list, got " + describe(j));
-    if (j.size() > maxEntries) {
-        r.fail(path, "expected at most " + std::to_string(maxEntries) + " entries, got " + std::to_string(j.size()));
-    }
-    return j;
-}
-
-std::vector<std::string> asStringList(const Reader& r, const json& j, const std::string& path)
-{
-    std::vector<std::string> out;
-    const json& list = asList(r, j, path, kMaxListEntries);
-    for (std::size_t i = 0; i < list.size(); ++i) out.push_back(asString(r, list[i], item(path, i)));
-    return out;
-}
-
 std::vector<std::uint64_t> asUint64List(const Reader& r, const json& j, const std::string& path)
 {
     std::vector<std::uint64_t> out;
     const json& list = asList(r, j, path, kMaxConnections);
     out.reserve(list.size());
     for (std::size_t i = 0; i < list.size(); ++i) out.push_back(asUint64(r, list[i], item(path, i)));
-    return out;
-}
-
-// Optional fields: an absent key leaves the default in place.
-void read(const Object& o, const char* key, int& out, int lo, int hi)
-{
-    if (const json* j = o.find(key)) out = asInt(o.reader(), *j, o.path(key), lo, hi);
-}
-void read(const Object& o, const char* key, std::int64_t& out)
-{
-    if (const json* j = o.find(key)) {
-        out = asInt64(o.reader(), *j, o.path(key), std::numeric_limits<std::int64_t>::min(),
-                      std::numeric_limits<std::int64_t>::max());
-    }
-}
-void read(const Object& o, const char* key, std::uint64_t& out)
-{
-    if (const json* j = o.find(key)) out = asUint64(o.reader(), *j, o.path(key));
-}
-void read(const Object& o, const char* key, double& out)
-{
-    if (const json* j = o.find(key)) out = asDouble(o.reader(), *j, o.path(key));
-}
-void readNullable(const Object& o, const char* key, double& out)
-{
-    if (const json* j = o.find(key)) out = asNullableDouble(o.reader(), *j, o.path(key));
-}
-void read(const Object& o, const char* key, bool& out)
-{
-    if (const json* j = o.find(key)) out = asBool(o.reader(), *j, o.path(key));
-}
-void read(const Object& o, const char* key, std::string& out)
-{
-    if (const json* j = o.find(key)) out = asString(o.reader(), *j, o.path(key));
-}
-void read(const Object& o, const char* key, std::vector<std::string>& out)
-{
-    if (const json* j = o.find(key)) out = asStringList(o.reader(), *j, o.path(key));
-}
-
-/// "\"a\" or \"b\"", or "one of \"a\", \"b\", \"c\"".
-std::string quotedChoices(const char* const* names, std::size_t count)
-{
-    std::string out = count > 2 ? "one of " : "";
-    for (std::size_t i = 0; i < count; ++i) {
-        if (i > 0) out += count == 2 ? " or " : ", ";
-        // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "\"" + std::string(...).
-        out += '"';
-        out += names[i];
-        out += '"';
-    }
     return out;
 }
 
@@ -235,6 +46,11 @@ std::string formatKind(const std::string& format)
 }
 
 } // namespace
+
+Reader fileReader(std::string source, Writer writer, const char* kind)
+{
+    return Reader(std::move(source), writer, kind, &documentKind);
+}
 
 std::string documentKind(const json& j)
 {
@@ -413,16 +229,6 @@ TaskConfig readTask(const Reader& r, const json& j, const std::string& path)
     read(o, "steps", t.steps);
     read(o, "targetAProbability", t.targetAProbability);
     return t;
-}
-
-/// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest names line and column.
-/// A number beyond a double's range ("1e999") is reported as out_of_range.406, not as a parse_error.
-std::string parseErrorText(const json::exception& e)
-{
-    std::string text = e.what();
-    const std::size_t close = text.find("] ");
-    if (text.rfind("[json.exception", 0) == 0 && close != std::string::npos) text = text.substr(close + 2);
-    return text;
 }
 
 json shapeJson(const controller::LayerShape& s)
@@ -757,32 +563,6 @@ std::vector<TrialResult> readTrials(const Reader& r, const json& j, const std::s
     out.reserve(list.size());
     for (std::size_t i = 0; i < list.size(); ++i) out.push_back(readTrial(r, list[i], item(path, i)));
     return out;
-}
-
-/// Refuses text nested deeper than kMaxJsonDepth, scanning brackets outside strings without parsing. The
-/// parser itself is iterative, but copying, comparing and dumping a document recurse once per level, so
-/// "[[[[...]]]]" of a few hundred kilobytes would otherwise overflow the stack after the parse.
-void checkNesting(const std::string& text, const std::string& source)
-{
-    int depth = 0;
-    bool inString = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (inString) {
-            if (c == '\\') ++i;
-            else if (c == '"') inString = false;
-        } else if (c == '"') {
-            inString = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxJsonDepth) {
-                throw common::Error(source + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
-                                    " levels of lists and objects at byte " + std::to_string(i + 1) +
-                                    " (no file of this project is)");
-            }
-        } else if (c == ']' || c == '}') {
-            --depth;
-        }
-    }
 }
 
 } // namespace storage::detail

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strictjson/reader.h"
+
 #include "controller/genome.h"
 #include "controller/layered_controller.h"
 #include "controller/paper_layouts.h"
@@ -38,44 +40,39 @@ inline constexpr std::size_t kMaxSynapses = 64 * 65 * 2;  // more than any shape
 inline constexpr std::size_t kMaxConnections = 100000;    // per connection layer
 
 // ---- reading with context ------------------------------------------------------------------------
+// The toolkit is strictjson's (the one strict reader, shared with the controller's layout files); storage adds
+// the kinds of its files, so a file of another kind is named as such.
 
-/// Who wrote what is read. A user's file (an experiment, a world profile, --set) is held to today's keys; a file
-/// this tool wrote (a manifest, a controller or layer file, a checkpoint, batch settings) may be older than a
-/// key's retirement, and a retired key in it is skipped (see kObstacleCountKey).
-enum class Writer {
-    User,  ///< a retired key is refused, naming where its value lives now
-    Tool,  ///< a retired key is skipped: its value was never used
-};
+using strictjson::Writer;
+using strictjson::Object;
+using strictjson::child;
+using strictjson::item;
+using strictjson::describe;
+using strictjson::quotedChoices;
+using strictjson::asInt64;
+using strictjson::asInt;
+using strictjson::asUint64;
+using strictjson::asDouble;
+using strictjson::asNullableDouble;
+using strictjson::asBool;
+using strictjson::asString;
+using strictjson::asList;
+using strictjson::asStringList;
+using strictjson::read;
+using strictjson::readNullable;
 
-/// The source being read (a file name, "--set ...") and the error format "SOURCE: path: what".
-class Reader {
-public:
-    explicit Reader(std::string source, Writer writer = Writer::User) : m_source(std::move(source)), m_writer(writer) {}
-    /// `kind`: what the source should be, as documentKind names it ("an experiment file"), so a file of another
-    /// kind is named as such ("this is a controller file; expected an experiment file") rather than by its
-    /// first unknown key.
-    Reader(std::string source, Writer writer, std::string kind)
-        : m_source(std::move(source)), m_writer(writer), m_kind(std::move(kind))
-    {
-    }
+using strictjson::Reader;
 
-    /// Throws common::Error "SOURCE: path: what" (no path part when `path` is empty).
-    [[noreturn]] void fail(const std::string& path, const std::string& what) const;
-
-    const std::string& source() const { return m_source; }
-    Writer writer() const { return m_writer; }
-    const std::string& kind() const { return m_kind; }  ///< empty: not checked
-
-private:
-    std::string m_source;
-    Writer m_writer;
-    std::string m_kind;
-};
 
 /// What kind of file of this project a document is, from its "format" or its keys: "a controller file",
 /// "a layer file", "a checkpoint", "MPI batch settings", "a job's manifest.json", "an experiment file", "a world
 /// profile", "a report's data", "a task check"; empty if it looks like none of them.
 std::string documentKind(const json& j);
+
+/// A reader of `source` that expects `kind` (as documentKind names it, "an experiment file"), so a file of another
+/// kind is named as such ("this is a controller file; expected an experiment file") rather than by its first
+/// unknown key.
+Reader fileReader(std::string source, Writer writer, const char* kind);
 
 /// The kind names documentKind gives, for Reader's `kind`.
 inline constexpr const char* kExperimentKind = "an experiment file";
@@ -93,60 +90,7 @@ inline constexpr const char* kObstacleCountKey = "obstacleCount";
 /// What a user is told of world.obstacleCount (after "SOURCE: world.obstacleCount: " or "--set world.obstacleCount: ").
 inline constexpr const char* kObstacleCountRefused = "not a world key: the obstacle count is each stage's task.obstacles";
 
-/// "path.key", or "key" at the top level.
-std::string child(const std::string& path, const std::string& key);
-/// "path[index]".
-std::string item(const std::string& path, std::size_t index);
-/// A short rendering of what was found, for "expected X, got Y".
-std::string describe(const json& j);
-
-/// An object whose keys were checked against the allowed list on construction (an unknown key fails,
-/// naming the key path and the allowed keys).
-class Object {
-public:
-    Object(const Reader& reader, const json& j, std::string path, std::initializer_list<const char*> keys);
-
-    /// The value at `key`, or nullptr when absent.
-    const json* find(const char* key) const;
-    /// The value at `key`; fails with "missing key" when absent.
-    const json& require(const char* key) const;
-
-    std::string path(const char* key) const { return child(m_path, key); }
-    const std::string& path() const { return m_path; }
-    const Reader& reader() const { return m_reader; }
-
-private:
-    const Reader& m_reader;
-    const json& m_json;
-    std::string m_path;
-};
-
-/// Typed values: a wrong type or a value out of range fails naming the path and what was expected.
-std::int64_t asInt64(const Reader& r, const json& j, const std::string& path, std::int64_t lo, std::int64_t hi);
-int asInt(const Reader& r, const json& j, const std::string& path, int lo = std::numeric_limits<int>::min(),
-          int hi = std::numeric_limits<int>::max());
-std::uint64_t asUint64(const Reader& r, const json& j, const std::string& path);
-/// A finite number.
-double asDouble(const Reader& r, const json& j, const std::string& path);
-/// JSON has no NaN: a non-finite result is written as null and read back as NaN.
-double asNullableDouble(const Reader& r, const json& j, const std::string& path);
-bool asBool(const Reader& r, const json& j, const std::string& path);
-std::string asString(const Reader& r, const json& j, const std::string& path);
-/// A list of at most `maxEntries` entries.
-const json& asList(const Reader& r, const json& j, const std::string& path, std::size_t maxEntries);
-std::vector<std::string> asStringList(const Reader& r, const json& j, const std::string& path);
 std::vector<std::uint64_t> asUint64List(const Reader& r, const json& j, const std::string& path);
-
-// Optional fields: an absent key leaves the default in place.
-void read(const Object& o, const char* key, int& out, int lo = std::numeric_limits<int>::min(),
-          int hi = std::numeric_limits<int>::max());
-void read(const Object& o, const char* key, std::int64_t& out);
-void read(const Object& o, const char* key, std::uint64_t& out);
-void read(const Object& o, const char* key, double& out);
-void readNullable(const Object& o, const char* key, double& out);
-void read(const Object& o, const char* key, bool& out);
-void read(const Object& o, const char* key, std::string& out);
-void read(const Object& o, const char* key, std::vector<std::string>& out);
 
 /// Checks the "format" and "version" keys of a self-describing file.
 void checkFormat(const Object& o, const char* format, int version);
@@ -174,9 +118,6 @@ inline constexpr std::array kLights{sim::LightId::A, sim::LightId::B};
 const char* toString(controller::InputSource::Kind kind);
 const char* toString(sim::LightId light);
 
-/// "\"a\" or \"b\"", or "one of \"a\", \"b\", \"c\"".
-std::string quotedChoices(const char* const* names, std::size_t count);
-
 /// The value of `values` whose toString is the string `j`; anything else fails with "expected \"a\" or \"b\"".
 template <typename E, std::size_t N>
 E asEnum(const Reader& r, const json& j, const std::string& path, const std::array<E, N>& values)
@@ -201,10 +142,6 @@ void readEnum(const Object& o, const char* key, E& out, const std::array<E, N>& 
 
 // ---- text ----------------------------------------------------------------------------------------
 
-/// Refuses text nested deeper than kMaxJsonDepth before it is parsed (errors name `source` and the byte).
-void checkNesting(const std::string& text, const std::string& source);
-/// A JSON library message without its "[json.exception...] " prefix.
-std::string parseErrorText(const json::exception& e);
 
 // ---- sections several formats share (each writer's output is what its reader reads) ---------------
 

@@ -1,19 +1,15 @@
-// storage/src/json_text.cpp: the strict parse, the readable dump, the checksum, finite-or-null.
+// storage/src/json_text.cpp: the strict parse (strictjson's), the readable dump, the checksum, finite-or-null.
 #include "storage/json_text.h"
 
 #include <cmath>
 #include <cstdint>
-#include <new>
 #include <string>
 
-#include "common/error.h"
-#include "json_reader.h"
+#include "strictjson/reader.h"
 
 namespace storage {
 
 using nlohmann::json;
-using detail::checkNesting;
-using detail::parseErrorText;
 
 namespace {
 
@@ -65,67 +61,9 @@ void writeReadable(const json& j, int indent, std::string& out)
     out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + (object ? "}" : "]");
 }
 
-// ---- memory ----------------------------------------------------------------------------------------
-
-/// An upper estimate of the memory json::parse needs for a document, counted by a SAX pass that keeps nothing:
-/// every value 32 bytes (16, and up to as much again of a vector's spare capacity), every object member a map
-/// node (about 96 bytes and its key), every string its bytes, and 16 bytes a value for the stack the library's
-/// destructor flattens a document onto (it allocates, and cannot throw: run out of memory there, the process
-/// aborts instead of reporting).
-class DomBytes : public nlohmann::json_sax<json> {
-public:
-    std::size_t bytes = 0;
-    bool null() override { return value(); }
-    bool boolean(bool) override { return value(); }
-    bool number_integer(number_integer_t) override { return value(); }
-    bool number_unsigned(number_unsigned_t) override { return value(); }
-    bool number_float(number_float_t, const string_t&) override { return value(); }
-    bool string(string_t& text) override { return value(32 + text.size()); }
-    bool binary(binary_t& data) override { return value(32 + data.size()); }
-    bool start_object(std::size_t) override { return value(64); }
-    bool key(string_t& text) override { return add(96 + text.size()); }
-    bool end_object() override { return true; }
-    bool start_array(std::size_t) override { return value(32); }
-    bool end_array() override { return true; }
-    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
-
-private:
-    bool value(std::size_t extra = 0) { return add(32 + 16 + extra); }
-    bool add(std::size_t n)
-    {
-        bytes += n;
-        return true;
-    }
-};
-
-/// Throws std::bad_alloc, before the document is built, if the memory its parse needs cannot be had: once the
-/// library's DOM is half built, running out of memory aborts the process in its destructor. The probe is address
-/// space only (never touched), freed at once; a syntax error is left to the parse that reports it.
-void reserveParseMemory(const std::string& text)
-{
-    DomBytes counter;
-    if (!json::sax_parse(text, &counter, nlohmann::detail::input_format_t::json, false)) return;
-    void* probe = ::operator new(counter.bytes, std::nothrow);
-    if (probe == nullptr) throw std::bad_alloc();
-    ::operator delete(probe);
-}
-
 } // namespace
 
-json parseJsonText(const std::string& text, const std::string& source)
-{
-    checkNesting(text, source);
-    reserveParseMemory(text);
-    try {
-        return json::parse(text);
-    } catch (const json::parse_error& e) {
-        throw common::Error(source + ": not valid JSON (truncated or corrupted?) at byte " + std::to_string(e.byte) +
-                            ": " + parseErrorText(e));
-    } catch (const json::exception& e) {
-        throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
-    }
-}
-
+json parseJsonText(const std::string& text, const std::string& source) { return strictjson::parse(text, source); }
 
 std::uint64_t fnv1a64(const std::string& bytes)
 {

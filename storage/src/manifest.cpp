@@ -66,7 +66,7 @@ nlohmann::json toJson(const Manifest& manifest)
 
 Manifest manifestFromJson(const nlohmann::json& document, const std::string& source)
 {
-    const Reader r(source, Writer::User, kManifestKind);
+    const Reader r = fileReader(source, Writer::User, kManifestKind);
     const Object o(r, document, "",
                    {"format", "formatVersion", "programVersion", "gitCommit", "startTime", "endTime", "threads",
                     "ranks", "commandLine", "resumes", "runSeeds", "baseLayers", "experiment"});

@@ -11,7 +11,9 @@
 #include "evolution/summary.h"
 #include "storage/atomic_file.h"
 #include "storage/csv.h"
+#include "json_reader.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 
 namespace storage {
 
@@ -186,6 +188,112 @@ void writeSummary(const std::string& dir, const ExperimentConfig& experiment, co
 {
     writeFileAtomic((fs::path(dir) / "summary.json").string(), summaryJson(experiment, states).dump(2) + "\n");
     writeFileAtomic((fs::path(dir) / "summary.csv").string(), summaryCsv(experiment, states));
+}
+
+namespace {
+
+using detail::Object;
+using detail::Reader;
+
+double nullable(const Object& o, const char* key)
+{
+    return detail::asNullableDouble(o.reader(), o.require(key), o.path(key));
+}
+
+/// A metric's entry: its spread (checked, not kept: it is recomputed from the runs) and its per-run values.
+SummaryMetric readMetric(const Reader& r, const std::string& name, const nlohmann::json& j, const std::string& path,
+                         int runs)
+{
+    const Object o(r, j, path, {"n", "mean", "median", "min", "max", "q1", "q3", "iqr", "runs"});
+    detail::asInt(r, o.require("n"), o.path("n"), 0, runs);
+    for (const char* key : {"mean", "median", "min", "max", "q1", "q3", "iqr"}) nullable(o, key);
+    const nlohmann::json& values = detail::asList(r, o.require("runs"), o.path("runs"), detail::kMaxRuns);
+    if (values.size() != static_cast<std::size_t>(runs))
+        r.fail(o.path("runs"), "expected " + std::to_string(runs) + " entries (the job's runs), got " +
+                                   std::to_string(values.size()));
+    SummaryMetric metric{name, {}};
+    for (std::size_t i = 0; i < values.size(); ++i)
+        metric.perRun.push_back(detail::asNullableDouble(r, values[i], detail::item(o.path("runs"), i)));
+    return metric;
+}
+
+RetestResult readRetest(const Reader& r, const nlohmann::json& j, const std::string& path)
+{
+    const Object o(r, j, path,
+                   {"name", "mean", "worstOf5Mean", "meanDistance", "meanRightTouches", "meanWrongTouches", "trials"});
+    RetestResult retest;
+    retest.name = detail::asString(r, o.require("name"), o.path("name"));
+    retest.mean = nullable(o, "mean");
+    retest.worstOf5Mean = nullable(o, "worstOf5Mean");
+    retest.meanDistance = nullable(o, "meanDistance");
+    retest.meanRightTouches = nullable(o, "meanRightTouches");
+    retest.meanWrongTouches = nullable(o, "meanWrongTouches");
+    retest.trials = detail::asInt(r, o.require("trials"), o.path("trials"), 0);
+    return retest;
+}
+
+StageResult readRunStage(const Reader& r, const nlohmann::json& j, const std::string& path, int stages)
+{
+    const Object o(r, j, path, {"stage", "bestFitness", "finalMean", "generations", "bestTrials", "retests"});
+    StageResult result;
+    result.stage = detail::asInt(r, o.require("stage"), o.path("stage"), 0, stages - 1);
+    result.bestFitness = nullable(o, "bestFitness");
+    result.finalMean = nullable(o, "finalMean");
+    result.generations = detail::asInt(r, o.require("generations"), o.path("generations"), 0);
+    result.bestTrials = detail::readTrials(r, o.require("bestTrials"), o.path("bestTrials"));
+    const nlohmann::json& retests = detail::asList(r, o.require("retests"), o.path("retests"), detail::kMaxListEntries);
+    for (std::size_t i = 0; i < retests.size(); ++i)
+        result.retests.push_back(readRetest(r, retests[i], detail::item(o.path("retests"), i)));
+    return result;
+}
+
+} // namespace
+
+SummaryFile summaryFromJson(const nlohmann::json& document, const std::string& source)
+{
+    const Reader r(source, detail::Writer::Tool);
+    const Object o(r, document, "", {"experiment", "id", "runs", "stages", "perRun"});
+    SummaryFile file;
+    file.experiment = detail::asString(r, o.require("experiment"), o.path("experiment"));
+    file.id = detail::asString(r, o.require("id"), o.path("id"));
+    file.runs = detail::asInt(r, o.require("runs"), o.path("runs"), 0, static_cast<int>(detail::kMaxRuns));
+    const nlohmann::json& stages = detail::asList(r, o.require("stages"), o.path("stages"), detail::kMaxStages);
+    for (std::size_t s = 0; s < stages.size(); ++s) {
+        const std::string path = detail::item("stages", s);
+        const Object so(r, stages[s], path, {"stage", "name", "metrics"});
+        detail::asInt(r, so.require("stage"), so.path("stage"), static_cast<int>(s), static_cast<int>(s));
+        file.stageNames.push_back(detail::asString(r, so.require("name"), so.path("name")));
+        const nlohmann::json& metrics = so.require("metrics");
+        if (!metrics.is_object()) r.fail(so.path("metrics"), "expected an object, got " + detail::describe(metrics));
+        std::vector<SummaryMetric> stage;
+        for (auto it = metrics.begin(); it != metrics.end(); ++it)
+            stage.push_back(readMetric(r, it.key(), *it, detail::child(so.path("metrics"), it.key()), file.runs));
+        file.metrics.push_back(std::move(stage));
+    }
+    const nlohmann::json& perRun = detail::asList(r, o.require("perRun"), o.path("perRun"), detail::kMaxRuns);
+    if (perRun.size() != static_cast<std::size_t>(file.runs))
+        r.fail("perRun", "expected " + std::to_string(file.runs) + " entries (the job's runs), got " +
+                             std::to_string(perRun.size()));
+    for (std::size_t i = 0; i < perRun.size(); ++i) {
+        const std::string path = detail::item("perRun", i);
+        const Object ro(r, perRun[i], path, {"run", "seed", "finished", "stages"});
+        SummaryRun run;
+        run.run = detail::asInt(r, ro.require("run"), ro.path("run"), 0);
+        run.seed = detail::asUint64(r, ro.require("seed"), ro.path("seed"));
+        run.finished = detail::asBool(r, ro.require("finished"), ro.path("finished"));
+        const nlohmann::json& runStages = detail::asList(r, ro.require("stages"), ro.path("stages"), detail::kMaxStages);
+        for (std::size_t k = 0; k < runStages.size(); ++k)
+            run.stages.push_back(
+                readRunStage(r, runStages[k], detail::item(ro.path("stages"), k), static_cast<int>(stages.size())));
+        file.perRun.push_back(std::move(run));
+    }
+    return file;
+}
+
+SummaryFile loadSummary(const std::string& dir)
+{
+    const std::string path = (fs::path(dir) / "summary.json").string();
+    return summaryFromJson(parseJsonText(readUserFile(path, FileKind::Summary), path), path);
 }
 
 std::string summaryText(const ExperimentConfig& experiment, const std::vector<RunState>& states)

@@ -20,7 +20,7 @@ sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& so
 
 sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source, const sim::WorldConfig& base)
 {
-    sim::WorldConfig world = detail::readWorld(detail::Reader(source, detail::Writer::User, detail::kWorldKind), json, "", base);
+    sim::WorldConfig world = detail::readWorld(detail::fileReader(source, detail::Writer::User, detail::kWorldKind), json, "", base);
     try {
         world.validate();
     } catch (const common::Error& e) {

@@ -3,14 +3,12 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <new>
-#include <limits>
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/manifest.h"
-#include "storage/user_file.h"
+#include "storage/summary_file.h"
 
 namespace study {
 
@@ -20,11 +18,6 @@ using namespace storage;
 namespace fs = std::filesystem;
 
 namespace {
-
-double jsonNumber(const nlohmann::json& value)
-{
-    return value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
 
 /// Days since 1970-01-01 of a civil date (Howard Hinnant's algorithm), so no time zone is involved.
 long long daysFromCivil(long long y, unsigned m, unsigned d)
@@ -121,18 +114,36 @@ double secondsBetween(const std::string& startUtc, const std::string& endUtc)
     return epochSeconds(endUtc) - epochSeconds(startUtc);
 }
 
-bool studyFolderComplete(const std::string& dir)
+std::string unfinishedJob(const std::string& dir)
 {
     try {
         const Manifest manifest = loadManifest(dir);
-        if (manifest.endTime.empty()) return false;
-        const nlohmann::json summary = nlohmann::json::parse(readUserFile((fs::path(dir) / "summary.json").string(), FileKind::Summary));
-        for (const nlohmann::json& run : summary.at("perRun"))
-            if (!run.at("finished").get<bool>()) return false;
-        return summary.at("perRun").size() == manifest.runSeeds.size();
-    } catch (const std::exception&) {
-        return false;
+        if (manifest.endTime.empty()) return dir + ": the job has not finished (manifest.json has no end time)";
+        const SummaryFile summary = loadSummary(dir);
+        for (const SummaryRun& run : summary.perRun)
+            if (!run.finished) return dir + ": run " + std::to_string(run.run) + " has not finished (summary.json)";
+        if (summary.perRun.size() != manifest.runSeeds.size())
+            return dir + ": summary.json has " + std::to_string(summary.perRun.size()) + " runs, manifest.json " +
+                   std::to_string(manifest.runSeeds.size());
+        return "";
+    } catch (const common::Error& e) {
+        return e.what();
     }
+}
+
+bool studyFolderComplete(const std::string& dir) { return unfinishedJob(dir).empty(); }
+
+std::string unfinishedFolder(const std::string& dir, bool figures)
+{
+    if (std::string why = unfinishedJob(dir); !why.empty()) return why;
+    std::error_code ec;
+    // The end of a job writes summary.json and the end time, then the figures, then report.html: a job stopped
+    // in between has finished its runs but not its folder (evolve --resume DIR finishes it).
+    if (figures && !fs::is_directory(fs::path(dir) / "figures", ec))
+        return dir + ": no figures/ (the job stopped before its figures; plot " + dir + " draws them)";
+    if (!fs::is_regular_file(fs::path(dir) / "report.html", ec))
+        return dir + ": no report.html (the job stopped before its report; evolve --resume " + dir + " writes it)";
+    return "";
 }
 
 StudyFolder loadStudyFolder(const std::string& dir)
@@ -143,27 +154,7 @@ StudyFolder loadStudyFolder(const std::string& dir)
     folder.experiment = recordedExperimentFromJson(folder.manifest.experiment, dir + "/manifest.json: experiment");
     if (!folder.manifest.endTime.empty())
         folder.wallSeconds = secondsBetween(folder.manifest.startTime, folder.manifest.endTime);
-
-    const std::string summaryPath = (fs::path(dir) / "summary.json").string();
-    nlohmann::json summary;
-    try {
-        summary = nlohmann::json::parse(readUserFile(summaryPath, FileKind::Summary));
-        for (const nlohmann::json& stage : summary.at("stages")) {
-            std::vector<SummaryMetric> metrics;
-            for (const auto& [name, entry] : stage.at("metrics").items()) {
-                SummaryMetric m{name, {}};
-                for (const nlohmann::json& v : entry.at("runs")) m.perRun.push_back(jsonNumber(v));
-                metrics.push_back(std::move(m));
-            }
-            folder.metrics.push_back(std::move(metrics));
-        }
-    } catch (const common::Error&) {
-        throw;
-    } catch (const std::bad_alloc&) {
-        throw;  // the app's "out of memory", not a broken summary
-    } catch (const std::exception& e) {
-        throw common::Error(summaryPath + ": " + e.what());
-    }
+    folder.metrics = loadSummary(dir).metrics;
     for (int r = 0; r < static_cast<int>(folder.manifest.runSeeds.size()); ++r) {
         const std::string path = generationsCsvPath(runFolderPath(dir, r));
         folder.runs.push_back(parseGenerationsCsv(readFile(path), path));

@@ -8,5 +8,5 @@ le_add_test_suite(controller_tests LABEL fast
     layered_controller_test.cpp
     paper_layouts_test.cpp
     layout_definition_test.cpp
-  LIBS controller::controller
+  LIBS controller::controller nlohmann_json::nlohmann_json
 )

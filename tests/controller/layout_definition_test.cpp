@@ -246,7 +246,7 @@ TEST(LayoutFiles, ValidationNamesTheLayerAndField)
 
     d = stack();
     d["layers"][1]["hidden"] = 65;
-    expectError(d, "layers[1].hidden: expected a whole number in [0, 64]");
+    expectError(d, "layers[1].hidden: expected an integer in 0..64, got 65");
 
     d = stack();
     d["connections"] = {{{"from", "low"}, {"to", "high"}}};
@@ -267,6 +267,37 @@ TEST(LayoutFiles, ValidationNamesTheLayerAndField)
     d = stack();
     d["layers"] = json::array();
     expectError(d, "layers: expected at least one layer");
+}
+
+TEST(LayoutFiles, ReadByTheOneStrictReaderWithFullKeyPaths)
+{
+    // A key given twice is refused (JSON libraries keep one of the two silently).
+    const std::string text = stack().dump();
+    const std::string twice = "{\"name\": \"again\", " + text.substr(1);
+    try {
+        parseLayoutDefinition(twice, "F.json");
+        FAIL() << "expected common::Error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()), "F.json: name: key given twice; expected each key once");
+    }
+    // What was got is named, and an inline layout's paths start where it stands in its file.
+    json d = stack();
+    d["layers"][1]["outputs"] = 3;
+    expectError(d, "F.json: layers[1].outputs: expected a list, got 3");
+    d = stack();
+    d["layers"][0]["inputs"][1] = 7;
+    expectError(d, "F.json: layers[0].inputs[1]: expected a string, got 7");
+    d = stack();
+    d.erase("format");
+    d.erase("version");
+    d["layers"][1]["hidden"] = "two";
+    try {
+        parseLayoutDefinition(d.dump(), "own.json", /*inlined=*/true, "stages[2].layout");
+        FAIL() << "expected common::Error";
+    } catch (const common::Error& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "own.json: stages[2].layout.layers[1].hidden: expected an integer in 0..64, got \"two\"");
+    }
 }
 
 TEST(LayoutFiles, AGateSubsumesEveryLowerWheelLayer)

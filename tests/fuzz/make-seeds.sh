@@ -9,7 +9,7 @@ corpus=tests/fuzz/corpus
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 rm -rf "$corpus"
-mkdir -p "$corpus"/{experiment,setting,controller,layer,checkpoint,manifest}
+mkdir -p "$corpus"/{experiment,setting,controller,layer,checkpoint,manifest,generations,summary,world,layout,study_plan}
 
 # experiment: every preset, plus a small file with every optional key.
 cp assets/experiments/*.json "$corpus/experiment/"
@@ -40,7 +40,23 @@ for preset in monolithic layered merging-connections; do
   for f in "$work/$preset"/run-000/stage-*-best.json; do cp "$f" "$corpus/controller/$preset-$(basename "$f")"; done
   for f in "$work/$preset"/run-000/layer-*.json; do cp "$f" "$corpus/layer/$preset-$(basename "$f")"; done
   cp "$work/$preset/manifest.json" "$corpus/manifest/$preset.json"
+  cp "$work/$preset/run-000/generations.csv" "$corpus/generations/$preset.csv"
+  cp "$work/$preset/summary.json" "$corpus/summary/$preset.json"
 done
+# generations and summary: also a committed 10-run study folder's, and a stage name the CSV rules quote (evolve
+# refuses such a name now; an older folder may hold one).
+cp docs/reproduction/data/main/merging-connections/run-000/generations.csv "$corpus/generations/study-merging-connections.csv"
+cp docs/reproduction/data/main/merging-connections/summary.json "$corpus/summary/study-merging-connections.json"
+python3 - "$corpus/generations" <<'PY'
+import re, sys
+rows = open(sys.argv[1] + "/monolithic.csv").read().splitlines()
+quoted = [rows[0]] + [re.sub(r'^(\d+,\d+,)[^,]*,', r'\1"learn, ""quoted""\n",', row) for row in rows[1:]]
+open(sys.argv[1] + "/quoted-stage-name.csv", "w").write("\n".join(quoted) + "\n")
+PY
+# world, layout and study_plan: the committed files.
+cp assets/worlds/*.json "$corpus/world/"
+cp assets/layouts/*.json "$corpus/layout/"
+cp assets/studies/*.json "$corpus/study_plan/"
 # manifest: also one with base layers and a resume record.
 "$evolve" --experiment layered "${tiny[@]}" --base-layers "$work/layered/run-000/layer-phototaxis.json" \
   --set stages.0.task.steps=10 --set stages.0.retests.0.trials=1 --out "$work/based" --stop-after-generations 1 \

@@ -2,7 +2,9 @@
 // (self-contained, the data cannot break out of its script), and the report app's bad-input lines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -115,6 +117,96 @@ TEST(ReportData, ComparesFoldersWithRankTests)
     }
     EXPECT_TRUE(sawBest);
     EXPECT_EQ(data["folders"][0]["stages"][0]["lines"].size(), 2u);  // chance and ceiling
+}
+
+// A copy of a committed folder, to damage or stretch.
+fs::path copyOf(const std::string& name, const std::string& as)
+{
+    const fs::path dir = testing_support::freshFolder(TEST_SCRATCH, as);
+    fs::copy(kStudy / name, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    return dir;
+}
+
+TEST(ReportData, ARunLeftOutOfTheReplaysIsNamedWithWhy)
+{
+    const fs::path dir = copyOf("merging", "left-out");
+    for (const auto& entry : fs::directory_iterator(dir / "run-003"))
+        if (entry.path().filename().string().ends_with("best.json")) fs::remove(entry.path());
+    report::ReportOptions options;
+    options.trialsPerRun = 1;
+    options.referenceTrials = 0;
+    const nlohmann::json data = report::reportData({dir.string()}, options);
+    const nlohmann::json& folder = data["folders"][0];
+    EXPECT_EQ(data["replays"].size(), 9u);
+    const std::string why = "run-003: best.json missing (and no stage-N-best.json), so the page has no replay of it";
+    EXPECT_EQ(folder["leftOut"], nlohmann::json::array({why}));
+    EXPECT_EQ(folder["runs"][3]["leftOut"], why);
+    EXPECT_FALSE(folder["runs"][2].contains("leftOut"));
+    EXPECT_EQ(report::leftOutRuns(data), std::vector<std::string>{dir.string() + "/" + why});
+    // The app says it on stderr too, and still writes the page.
+    const testing_support::ProcessResult r = testing_support::runShell(
+        dir, std::string(REPORT_BIN) + " --trials 1 --reference-trials 0 " + dir.string() + " -o " + (dir / "r.html").string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "report: " + dir.string() + "/" + why + "\n");
+    EXPECT_TRUE(fs::exists(dir / "r.html"));
+    fs::remove_all(dir);
+}
+
+TEST(ReportData, CurvesKeepTheFirstTheLastTheBestAndAUniformSubset)
+{
+    std::vector<std::size_t> all;
+    for (std::size_t g = 0; g < report::kMaxCurvePoints; ++g) all.push_back(g);
+    EXPECT_EQ(report::keptGenerations(report::kMaxCurvePoints, {3}), all);  // short curves: every point
+    const std::vector<std::size_t> kept = report::keptGenerations(100000, {77777, 12345});
+    EXPECT_LE(kept.size(), report::kMaxCurvePoints);
+    EXPECT_GE(kept.size(), report::kMaxCurvePoints - 2);
+    EXPECT_EQ(kept.front(), 0u);
+    EXPECT_EQ(kept.back(), 99999u);
+    EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+    EXPECT_EQ(std::adjacent_find(kept.begin(), kept.end()), kept.end());  // no point twice
+    EXPECT_TRUE(std::binary_search(kept.begin(), kept.end(), 77777u));
+    EXPECT_TRUE(std::binary_search(kept.begin(), kept.end(), 12345u));
+    EXPECT_EQ(report::keptGenerations(100000, {77777, 12345}), kept);  // deterministic
+    for (std::size_t i = 1; i < kept.size(); ++i) EXPECT_LE(kept[i] - kept[i - 1], 100000u / 400) << i;
+}
+
+TEST(ReportData, ThePageStaysBoundedForAnyJobLength)
+{
+    // monolithic's ten runs stretched to 20000 generations each (the best of all at generation 12345).
+    const fs::path dir = copyOf("monolithic", "long");
+    constexpr int kGenerations = 20000;
+    for (int r = 0; r < 10; ++r) {
+        char run[16];
+        std::snprintf(run, sizeof run, "run-%03d", r);
+        std::string csv = "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
+                          "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds\n";
+        for (int g = 0; g < kGenerations; ++g) {
+            const double best = g == 12345 ? 9.0 : 0.25 + 1e-5 * g + 0.01 * r;
+            csv += std::to_string(r) + ",0,learning," + std::to_string(g) + "," + std::to_string(best) +
+                   ",0.123456789012,0,-1,49.3811329273,0,0,3,0,,150,0.152690828\n";
+        }
+        std::FILE* out = std::fopen((dir / run / "generations.csv").c_str(), "w");
+        ASSERT_NE(out, nullptr);
+        std::fputs(csv.c_str(), out);
+        std::fclose(out);
+    }
+    report::ReportOptions options;
+    options.trialsPerRun = 0;
+    options.referenceTrials = 0;
+    const nlohmann::json data = report::reportData({dir.string()}, options);
+    const nlohmann::json& curves = data["folders"][0]["stages"][0]["curves"];
+    ASSERT_TRUE(curves.contains("x"));
+    EXPECT_LE(curves["x"].size(), report::kMaxCurvePoints);
+    EXPECT_EQ(curves["best"]["mean"].size(), curves["x"].size());
+    EXPECT_EQ(curves["x"].front(), 0);
+    EXPECT_EQ(curves["x"].back(), kGenerations - 1);
+    bool best = false;
+    for (std::size_t i = 0; i < curves["x"].size(); ++i)
+        best = best || (curves["x"][i] == 12345 && curves["best"]["max"][i] == 9.0);
+    EXPECT_TRUE(best) << "the best generation is kept";
+    // The bound kMaxCurvePoints states: a stage's curves within ~65 kB, whatever the generations.
+    EXPECT_LT(curves.dump().size(), 65000u);
+    fs::remove_all(dir);
 }
 
 TEST(ReportData, AFolderThatIsNotAJobIsNamed)

@@ -291,8 +291,43 @@ TEST(ExperimentJson, ValidationErrorsNameTheSource)
 TEST(ExperimentJson, SyntaxErrorNamesTheSourceAndLine)
 {
     const std::string error = errorOf([] { storage::parseExperiment("{\n  \"runs\": 3,\n  \"ga\": {,}\n}", "bad.json"); });
-    EXPECT_EQ(error.rfind("bad.json: not valid JSON: ", 0), 0u) << error;
+    EXPECT_EQ(error.rfind("bad.json: not valid JSON (truncated or corrupted?) at byte ", 0), 0u) << error;
     EXPECT_NE(error.find("line 3"), std::string::npos) << error;
+}
+
+TEST(ExperimentJson, AKeyGivenTwiceIsRefusedNamingItsPath)
+{
+    // The JSON library keeps the last of two silently: a second "elites" or "name" would win unseen.
+    EXPECT_EQ(errorOf([] { storage::parseExperiment(R"({"ga": {"elites": 1, "elites": 2}, "stages": [{}]})", "x.json"); }),
+              "x.json: ga.elites: key given twice; expected each key once");
+    EXPECT_EQ(errorOf([] {
+                  storage::parseExperiment(R"({"stages": [{"name": "a"}, {"name": "b", "generations": 3, "name": "c"}]})",
+                                           "x.json");
+              }),
+              "x.json: stages[1].name: key given twice; expected each key once");
+    // An inline layout is read by the same reader.
+    json doc = presetDocument("layered");
+    const std::string layout = json::parse(ownLayoutText()).dump();
+    const std::string text = R"({"name": "own", "stages": [{"name": "s", "layout": )" + layout.substr(0, layout.size() - 1) +
+                             R"(, "name": "again"}}]})";
+    EXPECT_EQ(errorOf([&] { storage::parseExperiment(text, "own.json"); }),
+              "own.json: stages[0].layout.name: key given twice; expected each key once");
+    // And a --set value that is JSON.
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, R"(stages.0.stopRule={"threshold": 1, "threshold": 2})"); }),
+              "--set stages.0.stopRule: threshold: key given twice; expected each key once");
+}
+
+TEST(ExperimentJson, AUsersFirstStageThatFreezesEveryLayerIsRefused)
+{
+    json doc = presetDocument("layered");
+    doc["stages"][0]["frozen"] = {"phototaxis"};
+    const std::string error = errorOf([&] { storage::experimentFromJson(doc, "x.json"); });
+    EXPECT_EQ(error.rfind("x.json: stages[0] 'phototaxis'.frozen: freezes every layer of L1 (phototaxis), so the stage "
+                          "would evolve nothing", 0),
+              0u)
+        << error;
+    // A recorded experiment may: its first stage's layers were all --base-layers.
+    EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "manifest.json: experiment"); }), "");
 }
 
 TEST(ExperimentJson, SeedKeepsAllSixtyFourBits)

@@ -61,9 +61,16 @@ TEST(WorldFile, TheObstacleCountIsNotAWorldKey)
     EXPECT_EQ(unknown.find("obstacleCount"), std::string::npos) << unknown;  // not among the keys it lists
 }
 
+TEST(WorldFile, AKeyGivenTwiceIsRefused)
+{
+    // The JSON library would keep the second silently; a copied line edited in one place must not win unseen.
+    EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"irRange": 4.5, "arenaWidth": 200, "irRange": 9})", "w.json"); }),
+              "w.json: irRange: key given twice; expected each key once");
+}
+
 TEST(WorldFile, TheExperimentsWorldSectionFollowsTheSameRules)
 {
-    json doc = json::parse(R"({"world": {"irRnage": 4.5}, "stages": [{}]})");
+    json doc = json::parse(R"({"world": {"irRnage": 4.5}, "stages": [{"name": "s"}]})");
     EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }).rfind("x.json: world.irRnage: unknown key; expected one of arenaWidth, ", 0),
               0u);
     doc["world"] = json::parse(R"({"collisionMode": "bounce"})");

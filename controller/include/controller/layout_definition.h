@@ -71,10 +71,13 @@ struct LayoutDefinition {
 /// that do not go down the stack, and shapes beyond kMaxUnits.
 ControllerLayout compileLayout(const LayoutDefinition& definition);
 
-/// Strict parse of a layout file's JSON text (format, version, name, description, layers, connections); errors name
-/// SOURCE and the key path ("FILE: layers[1].outputs[2].gate: ..."). Compiles it, so a returned definition is valid.
-/// `inline`: a stage's layout inside an experiment file, where "format" and "version" may be left out.
-LayoutDefinition parseLayoutDefinition(const std::string& text, const std::string& source, bool inlined = false);
+/// Strict parse of a layout file's JSON text (format, version, name, description, layers, connections) with the
+/// project's one strict reader (strictjson); errors name SOURCE and the key path ("FILE: layers[1].outputs[2].gate:
+/// expected a list, got 3"), or the layer and field compileLayout names. Compiles it, so a returned definition is
+/// valid. `inlined`: a stage's layout inside an experiment file, where "format" and "version" may be left out;
+/// `path`: where the layout stands in SOURCE ("stages[0].layout"), the start of every key path.
+LayoutDefinition parseLayoutDefinition(const std::string& text, const std::string& source, bool inlined = false,
+                                       const std::string& path = "");
 /// The JSON text parseLayoutDefinition reads (compact; storage's writers indent it).
 std::string layoutDefinitionText(const LayoutDefinition& definition);
 

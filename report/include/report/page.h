@@ -1,6 +1,7 @@
 // report/page.h: the self-contained HTML report of one or more evolve output folders (apps/report, evolve).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,7 +42,23 @@ nlohmann::json reportData(const std::vector<std::string>& dirs, const ReportOpti
 /// JSON (every '<' escaped) and the viewer script (assets/report/viewer.js), all inline.
 std::string reportHtml(const nlohmann::json& data);
 
-/// reportData + reportHtml, written to `path` atomically. Returns the file's size in bytes.
-std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options);
+/// At most this many points per curve on the page (a stage's best and population-mean curves, each mean, min and
+/// max over runs): about 20 bytes a number, so a stage's curves take at most ~65 kB of the page whatever the
+/// generations. Every preset's stages (up to 400 generations) are drawn point for point.
+inline constexpr std::size_t kMaxCurvePoints = 500;
+
+/// The generations of a `count`-generation curve the page keeps, in order: all of them when count <=
+/// kMaxCurvePoints; else the first, the last, each of `wanted` (the best ones) and a uniform subset in between,
+/// kMaxCurvePoints in all at most. Deterministic: the same curve always gives the same points.
+std::vector<std::size_t> keptGenerations(std::size_t count, const std::vector<std::size_t>& wanted);
+
+/// "DIR/run-NNN: why" for each run reportData left out of the page's replays (its best.json missing), as the
+/// page says it in the folder's "leftOut".
+std::vector<std::string> leftOutRuns(const nlohmann::json& data);
+
+/// reportData + reportHtml, written to `path` atomically. Returns the file's size in bytes; `leftOut` (if given)
+/// receives leftOutRuns, for the caller to print.
+std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options,
+                        std::vector<std::string>* leftOut = nullptr);
 
 } // namespace report

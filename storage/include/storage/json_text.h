@@ -7,15 +7,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strictjson/reader.h"
+
 namespace storage {
 
-/// Deepest nesting of lists and objects any file of the project may have (the deepest real one, a
-/// controller file's embedded experiment, has 7): deeper text is refused before it is parsed, since the
-/// JSON library's copy, comparison and dump recurse once per level.
-inline constexpr int kMaxJsonDepth = 64;
+/// Deepest nesting of lists and objects any file of the project may have (strictjson::kMaxJsonDepth).
+inline constexpr int kMaxJsonDepth = strictjson::kMaxJsonDepth;
 
-/// Parses JSON text strictly (one document, nesting at most kMaxJsonDepth); a syntax error names SOURCE,
-/// the byte and line, as a truncated or corrupted file would show.
+/// Parses JSON text strictly (strictjson::parse: one document, nesting at most kMaxJsonDepth, no key twice in an
+/// object); a syntax error names SOURCE, the byte and line, as a truncated or corrupted file would show, and a
+/// repeated key its key path.
 nlohmann::json parseJsonText(const std::string& text, const std::string& source);
 
 /// FNV-1a 64-bit hash, the project's checksum.

@@ -34,8 +34,14 @@ struct StudyFolder {
     int generations(int stage) const;
 };
 
-/// True if DIR holds a manifest with an end time and a summary.json whose runs all finished.
+/// Why DIR is not a finished job, or "" if it is: a manifest with an end time and a summary.json whose runs all
+/// finished (its data are complete; figures and report.html are not looked at).
+std::string unfinishedJob(const std::string& dir);
+/// unfinishedJob(DIR).empty().
 bool studyFolderComplete(const std::string& dir);
+/// Why DIR is not a finished folder, or "" if it is: a finished job (unfinishedJob) whose report.html was written,
+/// and its figures/ too unless `figures` is false (for a caller that draws them itself, as scripts/reproduce.sh).
+std::string unfinishedFolder(const std::string& dir, bool figures);
 
 /// Loads DIR (manifest.json, summary.json, run-*/generations.csv). Throws common::Error naming the file.
 StudyFolder loadStudyFolder(const std::string& dir);
