@@ -204,8 +204,8 @@ TEST(ReportData, ThePageStaysBoundedForAnyJobLength)
     for (std::size_t i = 0; i < curves["x"].size(); ++i)
         best = best || (curves["x"][i] == 12345 && curves["best"]["max"][i] == 9.0);
     EXPECT_TRUE(best) << "the best generation is kept";
-    // The bound kMaxCurvePoints states: a stage's curves within ~65 kB, whatever the generations.
-    EXPECT_LT(curves.dump().size(), 65000u);
+    // The bound kMaxCurvePoints states: a stage's curves within ~70 kB, whatever the generations.
+    EXPECT_LT(curves.dump().size(), 70000u);
     fs::remove_all(dir);
 }
 

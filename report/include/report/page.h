@@ -43,8 +43,9 @@ nlohmann::json reportData(const std::vector<std::string>& dirs, const ReportOpti
 std::string reportHtml(const nlohmann::json& data);
 
 /// At most this many points per curve on the page (a stage's best and population-mean curves, each mean, min and
-/// max over runs): about 20 bytes a number, so a stage's curves take at most ~65 kB of the page whatever the
-/// generations. Every preset's stages (up to 400 generations) are drawn point for point.
+/// max over runs): at most 21 bytes a number, so a stage's curves take at most ~70 kB of the page whatever the
+/// generations (10 runs of 10^5 generations: 42 kB, 7.8 MB unthinned). Every preset's stages (up to 400 generations)
+/// are drawn point for point.
 inline constexpr std::size_t kMaxCurvePoints = 500;
 
 /// The generations of a `count`-generation curve the page keeps, in order: all of them when count <=
