@@ -101,8 +101,8 @@ mapfile -t plan_lines <<< "$plan_text"
 # evolve_one DIR ARGS...: run one job into DIR, keep it if complete, resume it if unfinished.
 evolve_one() {
   local dir="$1"; shift
-  # --no-figures: the jobs run with --no-plot, and step 3 draws every folder's figures.
-  if [ -f "$dir/summary.json" ] && "$analyze" complete --no-figures "$dir" >/dev/null 2>&1; then
+  # complete --no-plot: no figures/ needed, since the jobs run with --no-plot and step 3 draws every folder's.
+  if [ -f "$dir/summary.json" ] && "$analyze" complete --no-plot "$dir" >/dev/null 2>&1; then
     echo "== $dir: complete, kept"
     return
   fi
@@ -151,7 +151,7 @@ done
 # 3. Figures, drawn by the project's own plot command from each folder's generations.csv.
 for dir in "$out"/main/* "$out"/sensitivity/*; do
   [ -d "$dir" ] || continue
-  "$analyze" complete --no-figures "$dir" || continue
+  "$analyze" complete --no-plot "$dir" || continue
   "$plot" "$dir" >/dev/null
 done
 

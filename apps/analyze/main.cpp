@@ -35,9 +35,9 @@ const char* kUsage =
     "                      [--random-genomes N] [--diagnostic-trials N] [--seed S] [--threads N] [--wall-seconds X]\n"
     "       analyze study-plan FILE --out DIR [--tiny] [--no-sensitivity]\n"
     "                                 print the study plan's jobs and traces for scripts/reproduce.sh, one a line\n"
-    "       analyze complete [--no-figures] DIR\n"
+    "       analyze complete [--no-plot] DIR\n"
     "                                 exit 0 if the evolve output folder DIR has finished: its runs, report.html\n"
-    "                                 and figures/ (not with --no-figures); else 1, saying why on stderr\n"
+    "                                 and figures/ (not with --no-plot: a job run so); else 1, saying why on stderr\n"
     "       analyze best-learner DIR  print the stage-2-best.json of the layered run with the best LEARN re-test\n"
     "       analyze task --experiment NAME | --config FILE [--set K=V ...] [--evolved FILE] [--json] ...\n"
     "                                 is the task well-posed? (analyze task --help)\n"
@@ -232,9 +232,9 @@ int run(int argc, char** argv)
     if (command == "compare") return compare(argc - 1, argv + 1);
     if (command == "reference-search") return analyze::referenceSearchCommand(argc - 1, argv + 1);
     if (command == "complete") {
-        const bool figures = !(argc == 4 && std::string(argv[2]) == "--no-figures");
+        const bool figures = !(argc == 4 && std::string(argv[2]) == "--no-plot");
         if (argc != (figures ? 3 : 4))
-            throw common::Error("complete: expected one folder (analyze complete [--no-figures] DIR)");
+            throw common::Error("complete: expected one folder (analyze complete [--no-plot] DIR)");
         // Why not, on stderr: a script that keeps complete folders can say why it resumes one.
         const std::string why = study::unfinishedFolder(argv[argc - 1], figures);
         if (why.empty()) return 0;

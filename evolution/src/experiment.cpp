@@ -67,8 +67,6 @@ std::string quoted(const std::string& text)
 // character (line breaks), so a reader that splits on commas and lines gets it right too.
 void checkFieldName(const std::string& field, const std::string& name)
 {
-    // It names the stage in every table, figure and error, and "retest.NAME.mean" in the summary.
-    if (name.empty()) throw common::Error(field + " = \"\": expected a name (it labels the stage's rows, columns and figures)");
     if (std::none_of(name.begin(), name.end(), [](char c) { return c == ',' || c == '"' || isControl(c); })) return;
     throw common::Error(field + " = " + quoted(name) +
                         ": expected a name without commas, double quotes or control characters (it is a CSV field)");
@@ -196,7 +194,6 @@ void ExperimentConfig::validate() const
                 throw common::Error(label + ".frozen: no layer named '" + layerName + "' in " + stage.controller +
                                     " (layers: " + layerNames(layout) + ")");
         }
-        if (s > 0) checkStageEvolves(*this, s);  // the first stage's layers may all be --base-layers
         for (const Retest& retest : stage.retests) {
             for (const std::string& layerName : retest.lesion) {
                 if (!hasLayer(layout, layerName))
@@ -237,18 +234,6 @@ void ExperimentConfig::validate() const
                                 stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
         previous = std::move(layout);
     }
-}
-
-void checkStageEvolves(const ExperimentConfig& experiment, int stageIndex)
-{
-    // A stage evolves its unfrozen layers (and its connection layers): freezing them all, it would evolve nothing.
-    const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    if (stage.connectionLayers) return;
-    const controller::ControllerLayout layout = stageLayout(experiment, stageIndex);
-    for (const controller::LayerSpec& spec : layout.layers)
-        if (std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) == stage.frozen.end()) return;
-    throw common::Error(stageLabel(experiment, stageIndex) + ".frozen: freezes every layer of " + stage.controller + " (" +
-                        layerNames(layout) + "), so the stage would evolve nothing; expected at least one layer left to evolve");
 }
 
 std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex)

@@ -23,9 +23,7 @@ void GaConfig::validate() const
 {
     if (population < 2 || population > 100000 || population % 2 != 0)
         rangeError("population", population, "an even number in 2..100000");
-    // Elites are never mutated: with every genome an elite, nothing would evolve.
-    if (elites < 0 || elites >= population)
-        rangeError("elites", elites, "0..population - 1 (elites are never mutated, so some genome must be)");
+    if (elites < 0 || elites > population) rangeError("elites", elites, "0..population");
     if (trials < 1 || trials > 100000) rangeError("trials", trials, "1..100000");
     if (!(mutationRate >= 0.0 && mutationRate <= 1.0)) rangeError("mutationRate", mutationRate, "[0, 1]");
     if (!(weightSigma >= 0.0 && weightSigma <= 10.0)) rangeError("weightSigma", weightSigma, "[0, 10]");

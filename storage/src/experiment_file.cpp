@@ -1,6 +1,7 @@
 // storage/src/experiment_file.cpp: experiments written with every default and parsed strictly; --set.
 #include "storage/experiment_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -216,6 +217,40 @@ json toJson(const ExperimentConfig& experiment)
 
 namespace {
 
+/// What a new job may not start with, though a recorded one may hold it (a job of an older version, whose files must
+/// still resume and replay; --base-layers, which freeze the first stage's layers they replace): ga.elites not below
+/// the population, an empty stage or re-test name, a stage that freezes every layer of its controller (the layer it
+/// evolves among them) and evolves no connection layers. `experiment` is valid (validate()).
+void checkNewExperiment(const evolution::ExperimentConfig& experiment)
+{
+    // Elites are never mutated: with every genome an elite, nothing would evolve.
+    if (experiment.ga.elites >= experiment.ga.population)
+        throw common::Error("ga.elites = " + std::to_string(experiment.ga.elites) + ": expected 0..population - 1 (" +
+                            std::to_string(experiment.ga.population - 1) +
+                            "): elites are never mutated, so with every genome an elite nothing evolves");
+    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) {
+        const evolution::StageConfig& stage = experiment.stages[static_cast<std::size_t>(s)];
+        const std::string field = "stages[" + std::to_string(s) + "]";
+        // A name labels the stage in every table, figure and error, and a re-test's "retest.NAME.mean".
+        if (stage.name.empty()) throw common::Error(field + ".name: expected a name, got \"\" (it labels the stage's rows and figures)");
+        for (std::size_t k = 0; k < stage.retests.size(); ++k)
+            if (stage.retests[k].name.empty())
+                throw common::Error(field + ".retests[" + std::to_string(k) +
+                                    "].name: expected a name, got \"\" (it labels the re-test's columns)");
+        // A stage evolves its unfrozen layers (and its connection layers): freezing them all, it would evolve nothing.
+        if (stage.connectionLayers) continue;
+        const controller::ControllerLayout layout = evolution::stageLayout(experiment, s);
+        const bool evolves = std::any_of(layout.layers.begin(), layout.layers.end(), [&](const controller::LayerSpec& spec) {
+            return std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) == stage.frozen.end();
+        });
+        std::string names;
+        for (const controller::LayerSpec& spec : layout.layers) names += (names.empty() ? "" : ", ") + spec.name;
+        if (!evolves)
+            throw common::Error(field + " '" + stage.name + "'.frozen: freezes every layer of " + stage.controller + " (" +
+                                names + "), so the stage would evolve nothing; expected at least one layer left to evolve");
+    }
+}
+
 ExperimentConfig readValidated(const Reader& reader, const json& document)
 {
     ExperimentConfig experiment = readExperiment(reader, document);
@@ -232,9 +267,9 @@ ExperimentConfig readValidated(const Reader& reader, const json& document)
 ExperimentConfig experimentFromJson(const json& document, const std::string& source)
 {
     ExperimentConfig experiment = readValidated(fileReader(source, Writer::User, kExperimentKind), document);
-    // A user's first stage is held to it too; only --base-layers, added later (withBaseLayers), freeze all of it.
+    // A new job's rules, which a recorded experiment (recordedExperimentFromJson) need not meet.
     try {
-        checkStageEvolves(experiment, 0);
+        checkNewExperiment(experiment);
     } catch (const common::Error& e) {
         common::rethrowWithContext(source, e);
     }

@@ -1,4 +1,4 @@
-// storage/src/json_reader.cpp: the strict reader and the sections several file formats share.
+// storage/src/json_reader.cpp: the kinds of the project's files and the sections several file formats share.
 #include "json_reader.h"
 
 #include <cmath>

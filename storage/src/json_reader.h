@@ -1,5 +1,6 @@
-// storage/src/json_reader.h: the one strict reader every file format is parsed with (private to storage),
-// and the pieces several formats share (world, task, plasticity, layout options, shapes, genomes, layouts,
+// storage/src/json_reader.h: storage's side of the one strict reader (strictjson, which the controller's layout
+// files use too): the kinds of this project's files, the format and version check, and the pieces several formats
+// share (world, task, plasticity, layout options, shapes, genomes, layouts,
 // trial results). Errors read "SOURCE: key.path: what was expected, got what".
 #pragma once
 

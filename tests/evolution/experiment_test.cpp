@@ -65,55 +65,5 @@ TEST(StageLayouts, MutableLayersFromTheStageAndItsLayout)
     EXPECT_EQ(stageMutableLayers(experiment, 1), (std::vector<bool>{false, true}));
 }
 
-std::string validationError(const ExperimentConfig& experiment)
-{
-    try {
-        experiment.validate();
-    } catch (const common::Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-TEST(ExperimentValidate, RefusesAtStartWhatWouldNeverEvolve)
-{
-    const ExperimentConfig good = testing_support::tinyLayered("refused", {});
-    EXPECT_EQ(validationError(good), "");
-    // Every genome an elite: none is ever mutated.
-    ExperimentConfig e = good;
-    e.ga.elites = e.ga.population;
-    EXPECT_EQ(validationError(e), "ga.elites = 10: expected 0..population - 1 (elites are never mutated, so some genome must be)");
-    e.ga.elites = e.ga.population - 1;
-    EXPECT_EQ(validationError(e), "");
-    // A stage that freezes the layer it evolves (here its every layer) would evolve nothing.
-    e = good;
-    e.stages[2].frozen = {"phototaxis", "avoidance", "learning"};
-    EXPECT_EQ(validationError(e).rfind("stages[2] 'learning'.frozen: freezes every layer of L1+L2+L3 "
-                                       "(phototaxis, avoidance, learning), so the stage would evolve nothing", 0),
-              0u)
-        << validationError(e);
-    // Its connection layers still evolve.
-    e.stages[2].connectionLayers = true;
-    EXPECT_EQ(validationError(e), "");
-    // The first stage's layers may all be --base-layers: validate() leaves it to the reader of a user's file.
-    e = good;
-    e.stages[0].frozen = {"phototaxis"};
-    EXPECT_EQ(validationError(e), "");
-    try {
-        checkStageEvolves(e, 0);
-        FAIL() << "expected common::Error";
-    } catch (const common::Error& error) {
-        EXPECT_EQ(std::string(error.what()).rfind("stages[0] 'phototaxis'.frozen: freezes every layer of L1 (phototaxis)", 0), 0u)
-            << error.what();
-    }
-    // A stage's name labels its rows, figures and errors.
-    e = good;
-    e.stages[0].name = "";
-    EXPECT_EQ(validationError(e), "stages[0].name = \"\": expected a name (it labels the stage's rows, columns and figures)");
-    e = good;
-    e.stages[2].retests[0].name = "";
-    EXPECT_EQ(validationError(e).rfind("stages[2].retests[0].name = \"\": expected a name", 0), 0u) << validationError(e);
-}
-
 } // namespace
 } // namespace evolution

@@ -317,16 +317,46 @@ TEST(ExperimentJson, AKeyGivenTwiceIsRefusedNamingItsPath)
               "--set stages.0.stopRule: threshold: key given twice; expected each key once");
 }
 
-TEST(ExperimentJson, AUsersFirstStageThatFreezesEveryLayerIsRefused)
+TEST(ExperimentJson, WhatANewJobMayNotStartWithIsRefusedInAUsersFile)
 {
+    const auto error = [](const json& doc) { return errorOf([&] { storage::experimentFromJson(doc, "x.json"); }); };
     json doc = presetDocument("layered");
-    doc["stages"][0]["frozen"] = {"phototaxis"};
-    const std::string error = errorOf([&] { storage::experimentFromJson(doc, "x.json"); });
-    EXPECT_EQ(error.rfind("x.json: stages[0] 'phototaxis'.frozen: freezes every layer of L1 (phototaxis), so the stage "
-                          "would evolve nothing", 0),
+    EXPECT_EQ(error(doc), "");
+    // Every genome an elite: none is ever mutated.
+    doc["ga"]["population"] = 10;
+    doc["ga"]["elites"] = 10;
+    EXPECT_EQ(error(doc), "x.json: ga.elites = 10: expected 0..population - 1 (9): elites are never mutated, so with "
+                          "every genome an elite nothing evolves");
+    doc["ga"]["elites"] = 9;
+    EXPECT_EQ(error(doc), "");
+    // A stage that freezes the layer it evolves (here its every layer) would evolve nothing...
+    doc = presetDocument("layered");
+    doc["stages"][2]["frozen"] = {"phototaxis", "avoidance", "learning"};
+    EXPECT_EQ(error(doc).rfind("x.json: stages[2] 'learning'.frozen: freezes every layer of L1+L2+L3 (phototaxis, "
+                               "avoidance, learning), so the stage would evolve nothing",
+                               0),
               0u)
-        << error;
+        << error(doc);
+    // ...unless it evolves connection layers.
+    doc["stages"][2]["connectionLayers"] = true;
+    EXPECT_EQ(error(doc), "");
+    doc = presetDocument("layered");
+    doc["stages"][0]["frozen"] = {"phototaxis"};
+    EXPECT_EQ(error(doc).rfind("x.json: stages[0] 'phototaxis'.frozen: freezes every layer of L1 (phototaxis)", 0), 0u)
+        << error(doc);
     // A recorded experiment may: its first stage's layers were all --base-layers.
+    EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "manifest.json: experiment"); }), "");
+    // A name labels the stage's rows, figures and errors.
+    doc = presetDocument("layered");
+    doc["stages"][1]["name"] = "";
+    EXPECT_EQ(error(doc), "x.json: stages[1].name: expected a name, got \"\" (it labels the stage's rows and figures)");
+    doc = presetDocument("layered");
+    doc["stages"][2]["retests"][0]["name"] = "";
+    EXPECT_EQ(error(doc), "x.json: stages[2].retests[0].name: expected a name, got \"\" (it labels the re-test's columns)");
+    // A job of an older version may hold them all, and must still resume and replay.
+    doc["ga"]["population"] = 10;
+    doc["ga"]["elites"] = 10;
+    doc["stages"][1]["name"] = "";
     EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "manifest.json: experiment"); }), "");
 }
 

@@ -109,11 +109,6 @@ TrialContext stageContext(const ExperimentConfig& experiment, const TaskConfig& 
 /// The subsumption gates of stage `stageIndex`'s layout whose layer starts fresh in that stage (not copied from the
 /// previous stage's best or population, as initialPopulation decides): where StageConfig::initialGateBias applies.
 std::vector<controller::Subsumption> freshGates(const ExperimentConfig& experiment, int stageIndex);
-/// Throws common::Error naming the stage if it would evolve nothing: it freezes every layer of its controller (the
-/// layer it evolves among them) and evolves no connection layers. validate() checks every stage but the first, whose
-/// layers may all be ready-evolved --base-layers (storage::withBaseLayers freezes them); a user's experiment is
-/// checked for the first too (storage::experimentFromJson).
-void checkStageEvolves(const ExperimentConfig& experiment, int stageIndex);
 
 /// Seeds, all derived by hashing (SPEC section 3 "RNG"): results do not depend on order or threads.
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run);
