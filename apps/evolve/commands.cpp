@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <new>
+#include <string>
+#include <vector>
 
 #include <boost/program_options/errors.hpp>
 
@@ -161,7 +163,10 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
         page.program = std::string("evolve ") + cli::programVersion();
         page.threads = std::max(1, job.manifest.threads);
         const std::string path = (std::filesystem::path(job.dir) / "report.html").string();
-        const std::size_t bytes = report::writeReport({job.dir}, path, page);
+        std::vector<std::string> leftOut;
+        const std::size_t bytes =
+            report::writeReport({job.dir}, path, page, storage::PathOrigin::JobFolder, &leftOut);
+        for (const std::string& why : leftOut) std::fprintf(stderr, "evolve: report: %s\n", why.c_str());
         std::printf("report: %s (%.2f MB; open it in any browser, it needs no network)\n", path.c_str(),
                     static_cast<double>(bytes) / 1e6);
     }

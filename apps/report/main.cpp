@@ -75,7 +75,9 @@ int run(int argc, const char* const* argv)
     // A path the user typed is followed like the shell's `>`; the default, inside an output folder, never is.
     const storage::PathOrigin origin = out.empty() && dirs.size() == 1 ? storage::PathOrigin::JobFolder : storage::PathOrigin::UserNamed;
     if (out.empty()) out = dirs.size() == 1 ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
-    const std::size_t bytes = report::writeReport(dirs, out, options, origin);
+    std::vector<std::string> leftOut;
+    const std::size_t bytes = report::writeReport(dirs, out, options, origin, &leftOut);
+    for (const std::string& why : leftOut) std::fprintf(stderr, "report: %s\n", why.c_str());
     std::printf("report: %s (%.2f MB)\n", out.c_str(), static_cast<double>(bytes) / 1e6);
     return 0;
 }

@@ -1,6 +1,7 @@
 // storage/src/experiment_file.cpp: experiments written with every default and parsed strictly; --set.
 #include "storage/experiment_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -90,18 +91,14 @@ controller::LayoutDefinition readStageLayout(const Reader& r, const json& j, con
         const std::filesystem::path file = j.get<std::string>();  // relative to the experiment file: resolveLayoutFiles
         try {
             const std::string text = readUserFile(file.string(), FileKind::Layout);
-            parseJsonText(text, file.string());  // the syntax error's line and column
             return controller::parseLayoutDefinition(text, file.string());
         } catch (const common::Error& e) {
             r.fail(path, e.what());
         }
     }
     if (!j.is_object()) r.fail(path, "expected a layout file's path or a layout object, got " + describe(j));
-    try {
-        return controller::parseLayoutDefinition(j.dump(), "", /*inlined=*/true);
-    } catch (const common::Error& e) {
-        r.fail(path, e.what());
-    }
+    // Read by the same strict reader as the rest of the file, its key paths continuing this one's.
+    return controller::parseLayoutDefinition(j.dump(), r.source(), /*inlined=*/true, path);
 }
 
 StageConfig readStage(const Reader& r, const json& j, const std::string& path)
@@ -220,6 +217,40 @@ json toJson(const ExperimentConfig& experiment)
 
 namespace {
 
+/// What a new job may not start with, though a recorded one may hold it (a job of an older version, whose files must
+/// still resume and replay; --base-layers, which freeze the first stage's layers they replace): ga.elites not below
+/// the population, an empty stage or re-test name, a stage that freezes every layer of its controller (the layer it
+/// evolves among them) and evolves no connection layers. `experiment` is valid (validate()).
+void checkNewExperiment(const evolution::ExperimentConfig& experiment)
+{
+    // Elites are never mutated: with every genome an elite, nothing would evolve.
+    if (experiment.ga.elites >= experiment.ga.population)
+        throw common::Error("ga.elites = " + std::to_string(experiment.ga.elites) + ": expected 0..population - 1 (" +
+                            std::to_string(experiment.ga.population - 1) +
+                            "): elites are never mutated, so with every genome an elite nothing evolves");
+    for (int s = 0; s < static_cast<int>(experiment.stages.size()); ++s) {
+        const evolution::StageConfig& stage = experiment.stages[static_cast<std::size_t>(s)];
+        const std::string field = "stages[" + std::to_string(s) + "]";
+        // A name labels the stage in every table, figure and error, and a re-test's "retest.NAME.mean".
+        if (stage.name.empty()) throw common::Error(field + ".name: expected a name, got \"\" (it labels the stage's rows and figures)");
+        for (std::size_t k = 0; k < stage.retests.size(); ++k)
+            if (stage.retests[k].name.empty())
+                throw common::Error(field + ".retests[" + std::to_string(k) +
+                                    "].name: expected a name, got \"\" (it labels the re-test's columns)");
+        // A stage evolves its unfrozen layers (and its connection layers): freezing them all, it would evolve nothing.
+        if (stage.connectionLayers) continue;
+        const controller::ControllerLayout layout = evolution::stageLayout(experiment, s);
+        const bool evolves = std::any_of(layout.layers.begin(), layout.layers.end(), [&](const controller::LayerSpec& spec) {
+            return std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) == stage.frozen.end();
+        });
+        std::string names;
+        for (const controller::LayerSpec& spec : layout.layers) names += (names.empty() ? "" : ", ") + spec.name;
+        if (!evolves)
+            throw common::Error(field + " '" + stage.name + "'.frozen: freezes every layer of " + stage.controller + " (" +
+                                names + "), so the stage would evolve nothing; expected at least one layer left to evolve");
+    }
+}
+
 ExperimentConfig readValidated(const Reader& reader, const json& document)
 {
     ExperimentConfig experiment = readExperiment(reader, document);
@@ -235,12 +266,19 @@ ExperimentConfig readValidated(const Reader& reader, const json& document)
 
 ExperimentConfig experimentFromJson(const json& document, const std::string& source)
 {
-    return readValidated(Reader(source, Writer::User, kExperimentKind), document);
+    ExperimentConfig experiment = readValidated(fileReader(source, Writer::User, kExperimentKind), document);
+    // A new job's rules, which a recorded experiment (recordedExperimentFromJson) need not meet.
+    try {
+        checkNewExperiment(experiment);
+    } catch (const common::Error& e) {
+        common::rethrowWithContext(source, e);
+    }
+    return experiment;
 }
 
 ExperimentConfig recordedExperimentFromJson(const json& document, const std::string& source)
 {
-    return readValidated(Reader(source, Writer::Tool, kExperimentKind), document);
+    return readValidated(fileReader(source, Writer::Tool, kExperimentKind), document);
 }
 
 void resolveLayoutFiles(json& document, const std::string& experimentFile)
@@ -256,13 +294,7 @@ void resolveLayoutFiles(json& document, const std::string& experimentFile)
 
 ExperimentConfig parseExperiment(const std::string& text, const std::string& source)
 {
-    checkNesting(text, source);
-    json document;
-    try {
-        document = json::parse(text);
-    } catch (const json::exception& e) {
-        throw common::Error(source + ": not valid JSON: " + parseErrorText(e));
-    }
+    json document = parseJsonText(text, source);
     std::error_code error;
     if (std::filesystem::is_regular_file(source, error)) resolveLayoutFiles(document, source);
     return experimentFromJson(document, source);
@@ -326,10 +358,10 @@ void applySetting(json& document, const std::string& assignment)
         walked = walked.empty() ? segment : walked + "." + segment;
     }
 
-    checkNesting(text, where);
-    json value = json::parse(text, nullptr, false);
+    // A value that is JSON is held to the rules of a file (nesting, no key twice); anything else is a string.
+    json value = json::accept(text) ? parseJsonText(text, where) : json(text);
     // A string setting stays a string even if it looks like a number or a literal ("name=2").
-    if (value.is_discarded() || (reference->is_string() && !value.is_string())) value = text;
+    if (reference->is_string() && !value.is_string()) value = text;
 
     // Second pass: walk the user's document, creating the objects it left to the defaults. Lists only
     // ever come from the user's document (the defaults' lists are empty), so an index always exists.

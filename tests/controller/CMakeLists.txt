@@ -9,5 +9,5 @@ le_add_test_suite(controller_tests LABEL fast
     subsumption_switch_test.cpp
     paper_layouts_test.cpp
     layout_definition_test.cpp
-  LIBS controller::controller
+  LIBS controller::controller nlohmann_json::nlohmann_json
 )

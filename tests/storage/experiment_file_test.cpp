@@ -292,8 +292,73 @@ TEST(ExperimentJson, ValidationErrorsNameTheSource)
 TEST(ExperimentJson, SyntaxErrorNamesTheSourceAndLine)
 {
     const std::string error = errorOf([] { storage::parseExperiment("{\n  \"runs\": 3,\n  \"ga\": {,}\n}", "bad.json"); });
-    EXPECT_EQ(error.rfind("bad.json: not valid JSON: ", 0), 0u) << error;
+    EXPECT_EQ(error.rfind("bad.json: not valid JSON (truncated or corrupted?) at byte ", 0), 0u) << error;
     EXPECT_NE(error.find("line 3"), std::string::npos) << error;
+}
+
+TEST(ExperimentJson, AKeyGivenTwiceIsRefusedNamingItsPath)
+{
+    // The JSON library keeps the last of two silently: a second "elites" or "name" would win unseen.
+    EXPECT_EQ(errorOf([] { storage::parseExperiment(R"({"ga": {"elites": 1, "elites": 2}, "stages": [{}]})", "x.json"); }),
+              "x.json: ga.elites: key given twice; expected each key once");
+    EXPECT_EQ(errorOf([] {
+                  storage::parseExperiment(R"({"stages": [{"name": "a"}, {"name": "b", "generations": 3, "name": "c"}]})",
+                                           "x.json");
+              }),
+              "x.json: stages[1].name: key given twice; expected each key once");
+    // An inline layout is read by the same reader.
+    json doc = presetDocument("layered");
+    const std::string layout = json::parse(ownLayoutText()).dump();
+    const std::string text = R"({"name": "own", "stages": [{"name": "s", "layout": )" + layout.substr(0, layout.size() - 1) +
+                             R"(, "name": "again"}}]})";
+    EXPECT_EQ(errorOf([&] { storage::parseExperiment(text, "own.json"); }),
+              "own.json: stages[0].layout.name: key given twice; expected each key once");
+    // And a --set value that is JSON.
+    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, R"(stages.0.stopRule={"threshold": 1, "threshold": 2})"); }),
+              "--set stages.0.stopRule: threshold: key given twice; expected each key once");
+}
+
+TEST(ExperimentJson, WhatANewJobMayNotStartWithIsRefusedInAUsersFile)
+{
+    const auto error = [](const json& doc) { return errorOf([&] { storage::experimentFromJson(doc, "x.json"); }); };
+    json doc = presetDocument("layered");
+    EXPECT_EQ(error(doc), "");
+    // Every genome an elite: none is ever mutated.
+    doc["ga"]["population"] = 10;
+    doc["ga"]["elites"] = 10;
+    EXPECT_EQ(error(doc), "x.json: ga.elites = 10: expected 0..population - 1 (9): elites are never mutated, so with "
+                          "every genome an elite nothing evolves");
+    doc["ga"]["elites"] = 9;
+    EXPECT_EQ(error(doc), "");
+    // A stage that freezes the layer it evolves (here its every layer) would evolve nothing...
+    doc = presetDocument("layered");
+    doc["stages"][2]["frozen"] = {"phototaxis", "avoidance", "learning"};
+    EXPECT_EQ(error(doc).rfind("x.json: stages[2] 'learning'.frozen: freezes every layer of L1+L2+L3 (phototaxis, "
+                               "avoidance, learning), so the stage would evolve nothing",
+                               0),
+              0u)
+        << error(doc);
+    // ...unless it evolves connection layers.
+    doc["stages"][2]["connectionLayers"] = true;
+    EXPECT_EQ(error(doc), "");
+    doc = presetDocument("layered");
+    doc["stages"][0]["frozen"] = {"phototaxis"};
+    EXPECT_EQ(error(doc).rfind("x.json: stages[0] 'phototaxis'.frozen: freezes every layer of L1 (phototaxis)", 0), 0u)
+        << error(doc);
+    // A recorded experiment may: its first stage's layers were all --base-layers.
+    EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "manifest.json: experiment"); }), "");
+    // A name labels the stage's rows, figures and errors.
+    doc = presetDocument("layered");
+    doc["stages"][1]["name"] = "";
+    EXPECT_EQ(error(doc), "x.json: stages[1].name: expected a name, got \"\" (it labels the stage's rows and figures)");
+    doc = presetDocument("layered");
+    doc["stages"][2]["retests"][0]["name"] = "";
+    EXPECT_EQ(error(doc), "x.json: stages[2].retests[0].name: expected a name, got \"\" (it labels the re-test's columns)");
+    // A job of an older version may hold them all, and must still resume and replay.
+    doc["ga"]["population"] = 10;
+    doc["ga"]["elites"] = 10;
+    doc["stages"][1]["name"] = "";
+    EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "manifest.json: experiment"); }), "");
 }
 
 TEST(ExperimentJson, SeedKeepsAllSixtyFourBits)

@@ -1,6 +1,7 @@
 // report/page.h: the self-contained HTML report of one or more evolve output folders (apps/report, evolve).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -43,9 +44,26 @@ nlohmann::json reportData(const std::vector<std::string>& dirs, const ReportOpti
 /// JSON (every '<' escaped) and the viewer script (assets/report/viewer.js), all inline.
 std::string reportHtml(const nlohmann::json& data);
 
+/// At most this many points per curve on the page (a stage's best and population-mean curves, each mean, min and
+/// max over runs): at most 21 bytes a number, so a stage's curves take at most ~70 kB of the page whatever the
+/// generations (10 runs of 10^5 generations: 42 kB, 7.8 MB unthinned). Every preset's stages (up to 400 generations)
+/// are drawn point for point.
+inline constexpr std::size_t kMaxCurvePoints = 500;
+
+/// The generations of a `count`-generation curve the page keeps, in order: all of them when count <=
+/// kMaxCurvePoints; else the first, the last, each of `wanted` (the best ones) and a uniform subset in between,
+/// kMaxCurvePoints in all at most. Deterministic: the same curve always gives the same points.
+std::vector<std::size_t> keptGenerations(std::size_t count, const std::vector<std::size_t>& wanted);
+
+/// "DIR/run-NNN: why" for each run reportData left out of the page's replays (its best.json missing), as the
+/// page says it in the folder's "leftOut".
+std::vector<std::string> leftOutRuns(const nlohmann::json& data);
+
 /// reportData + reportHtml, written to `path` atomically (a link at DIR/report.html replaced, never followed;
-/// `origin` UserNamed for a path the user typed, `report -o FILE`). Returns the file's size in bytes.
+/// `origin` UserNamed for a path the user typed, `report -o FILE`). Returns the file's size in bytes; `leftOut` (if
+/// given) receives leftOutRuns, for the caller to print.
 std::size_t writeReport(const std::vector<std::string>& dirs, const std::string& path, const ReportOptions& options,
-                        storage::PathOrigin origin = storage::PathOrigin::JobFolder);
+                        storage::PathOrigin origin = storage::PathOrigin::JobFolder,
+                        std::vector<std::string>* leftOut = nullptr);
 
 } // namespace report
