@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "controller/layout_definition.h"
+#include "evolution/stage_plan.h"
 #include "json_reader.h"
 #include "storage/atomic_file.h"
 #include "storage/user_file.h"
@@ -239,10 +240,9 @@ void checkNewExperiment(const evolution::ExperimentConfig& experiment)
                                     "].name: expected a name, got \"\" (it labels the re-test's columns)");
         // A stage evolves its unfrozen layers (and its connection layers): freezing them all, it would evolve nothing.
         if (stage.connectionLayers) continue;
-        const controller::ControllerLayout layout = evolution::stageLayout(experiment, s);
-        const bool evolves = std::any_of(layout.layers.begin(), layout.layers.end(), [&](const controller::LayerSpec& spec) {
-            return std::find(stage.frozen.begin(), stage.frozen.end(), spec.name) == stage.frozen.end();
-        });
+        const evolution::StagePlan plan = evolution::planStage(experiment, s);
+        const controller::ControllerLayout& layout = plan.layout;
+        const bool evolves = std::find(plan.mutableLayers.begin(), plan.mutableLayers.end(), true) != plan.mutableLayers.end();
         std::string names;
         for (const controller::LayerSpec& spec : layout.layers) names += (names.empty() ? "" : ", ") + spec.name;
         if (!evolves)
