@@ -2,11 +2,15 @@
 #include "study/study_plan.h"
 
 #include <algorithm>
+#include <climits>
+#include <initializer_list>
 #include <cstdint>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "strictjson/reader.h"
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
@@ -19,88 +23,39 @@ namespace {
 
 using nlohmann::json;
 
-/// Strict access to one JSON object: every key looked up must be there, and finish() refuses the rest.
-class ObjectReader {
+/// One object of the plan through the project's strict reader (strictjson): its keys are checked on construction,
+/// and every value's message names the key path and what was expected.
+class PlanObject {
 public:
-    ObjectReader(const json& j, std::string source, std::string path)
-        : m_json(j), m_source(std::move(source)), m_path(std::move(path))
+    PlanObject(const strictjson::Reader& reader, const json& j, const std::string& path,
+               std::initializer_list<const char*> keys)
+        : m_object(reader, j, path, keys)
     {
-        if (!j.is_object()) fail("expected an object");
     }
 
-    const json& at(const std::string& key)
+    const json& at(const char* key) const { return m_object.require(key); }
+    bool has(const char* key) const { return m_object.find(key) != nullptr; }
+    std::string string(const char* key) const { return strictjson::asString(m_object.reader(), at(key), m_object.path(key)); }
+    std::int64_t integer(const char* key, std::int64_t min, std::int64_t max = INT64_MAX) const
     {
-        m_seen.insert(key);
-        const auto it = m_json.find(key);
-        if (it == m_json.end()) throw common::Error(m_source + ": missing key '" + keyPath(key) + "'");
-        return *it;
+        return strictjson::asInt64(m_object.reader(), at(key), m_object.path(key), min, max);
     }
-
-    bool has(const std::string& key) const { return m_json.contains(key); }
-
-    std::string string(const std::string& key)
+    std::vector<std::string> strings(const char* key) const
     {
-        const json& v = at(key);
-        if (!v.is_string()) fail(key, "expected a string");
-        return v.get<std::string>();
+        return strictjson::asStringList(m_object.reader(), at(key), m_object.path(key));
     }
-
-    std::int64_t integer(const std::string& key, std::int64_t min)
+    const json& list(const char* key) const
     {
-        const json& v = at(key);
-        if (!v.is_number_integer() && !v.is_number_unsigned()) fail(key, "expected an integer");
-        if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)
-                                   : v.get<std::int64_t>() < min)
-            fail(key, "expected an integer >= " + std::to_string(min));
-        return v.get<std::int64_t>();
+        return strictjson::asList(m_object.reader(), at(key), m_object.path(key), kMaxEntries);
     }
-
-    std::vector<std::string> strings(const std::string& key)
-    {
-        const json& v = at(key);
-        if (!v.is_array()) fail(key, "expected a list of strings");
-        std::vector<std::string> out;
-        for (const json& item : v) {
-            if (!item.is_string()) fail(key, "expected a list of strings");
-            out.push_back(item.get<std::string>());
-        }
-        return out;
-    }
-
-    /// Refuses keys not looked up, to catch typos.
-    void finish() const
-    {
-        for (const auto& [key, value] : m_json.items())
-            if (!m_seen.count(key)) throw common::Error(m_source + ": unknown key '" + keyPath(key) + "'");
-    }
-
-    std::string keyPath(const std::string& key) const { return m_path.empty() ? key : m_path + "." + key; }
-
-    [[noreturn]] void fail(const std::string& key, const std::string& what) const
-    {
-        throw common::Error(m_source + ": " + keyPath(key) + ": " + what);
-    }
+    [[noreturn]] void fail(const char* key, const std::string& what) const { m_object.reader().fail(m_object.path(key), what); }
 
 private:
-    [[noreturn]] void fail(const std::string& what) const
-    {
-        throw common::Error(m_source + ": " + (m_path.empty() ? std::string("top level") : m_path) + ": " + what);
-    }
-
-    const json& m_json;
-    std::string m_source;
-    std::string m_path;
-    std::set<std::string> m_seen;
+    static constexpr std::size_t kMaxEntries = 10000;
+    strictjson::Object m_object;
 };
 
-std::string item(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
-
-const json& list(ObjectReader& r, const std::string& key)
-{
-    const json& v = r.at(key);
-    if (!v.is_array()) r.fail(key, "expected a list");
-    return v;
-}
+using strictjson::item;
 
 } // namespace
 
@@ -128,17 +83,19 @@ const std::vector<std::string>& StudyPlan::presetsOf(const SensitivityVariant& v
 StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
 {
     const json root = storage::parseJsonText(text, source);
-    ObjectReader top(root, source, "");
+    const strictjson::Reader reader(source);
+    const PlanObject top(reader, root, "",
+                         {"name", "description", "world", "main", "sensitivity", "traces", "claims", "referenceSeed"});
     StudyPlan plan;
     plan.name = top.string("name");
     plan.description = top.string("description");
     plan.world = top.string("world");
     if (plan.world.empty()) top.fail("world", "expected a world profile name or file");
 
-    const json& mainList = list(top, "main");
+    const json& mainList = top.list("main");
     std::set<std::string> folders;
     for (std::size_t i = 0; i < mainList.size(); ++i) {
-        ObjectReader r(mainList[i], source, item("main", i));
+        const PlanObject r(reader, mainList[i], item("main", i), {"folder", "experiment", "forkFrom"});
         MainJob job;
         job.folder = r.string("folder");
         job.experiment = r.string("experiment");
@@ -149,16 +106,15 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         if (job.folder.empty() || job.folder.find('/') != std::string::npos)
             r.fail("folder", "expected a folder name without '/'");
         if (!folders.insert(job.folder).second) r.fail("folder", "'" + job.folder + "' twice");
-        r.finish();
         plan.main.push_back(job);
     }
 
-    ObjectReader sens(top.at("sensitivity"), source, "sensitivity");
+    const PlanObject sens(reader, top.at("sensitivity"), "sensitivity", {"presets", "tinyVariants", "variants", "tableOrder"});
     plan.sensitivityPresets = sens.strings("presets");
-    const json& variantList = list(sens, "variants");
+    const json& variantList = sens.list("variants");
     std::set<std::string> labels;
     for (std::size_t i = 0; i < variantList.size(); ++i) {
-        ObjectReader r(variantList[i], source, item("sensitivity.variants", i));
+        const PlanObject r(reader, variantList[i], item("sensitivity.variants", i), {"label", "flags", "description", "presets"});
         SensitivityVariant v;
         v.label = r.string("label");
         v.flags = r.strings("flags");
@@ -178,7 +134,6 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         for (const std::string& flag : v.flags)
             if (flag.empty() || flag.find_first_of("\t\n") != std::string::npos)
                 r.fail("flags", "expected non-empty words without tabs or newlines");
-        r.finish();
         plan.variants.push_back(v);
     }
     plan.tableOrder = sens.strings("tableOrder");
@@ -186,27 +141,24 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
     std::sort(sortedOrder.begin(), sortedOrder.end());
     if (sortedOrder != std::vector<std::string>(labels.begin(), labels.end()))
         sens.fail("tableOrder", "expected every variant's label once");
-    plan.tinyVariants = static_cast<int>(sens.integer("tinyVariants", 0));
+    plan.tinyVariants = static_cast<int>(sens.integer("tinyVariants", 0, INT_MAX));
     if (plan.tinyVariants > static_cast<int>(plan.variants.size()))
         sens.fail("tinyVariants", "expected at most " + std::to_string(plan.variants.size()) + " (the variants)");
-    sens.finish();
 
-    ObjectReader traces(top.at("traces"), source, "traces");
+    const PlanObject traces(reader, top.at("traces"), "traces", {"seed", "trials"});
     plan.traceSeed = static_cast<std::uint64_t>(traces.integer("seed", 0));
-    plan.traceTrials = static_cast<int>(traces.integer("trials", 1));
-    if (plan.traceTrials > 10000) traces.fail("trials", "expected 1..10000");
-    traces.finish();
+    plan.traceTrials = static_cast<int>(traces.integer("trials", 1, 10000));
 
-    ObjectReader claims(top.at("claims"), source, "claims");
-    const json& experimentList = list(claims, "experiments");
+    const PlanObject claims(reader, top.at("claims"), "claims", {"experiments", "comparisons"});
+    const json& experimentList = claims.list("experiments");
     std::set<std::string> ids;
     for (std::size_t i = 0; i < experimentList.size(); ++i) {
-        ObjectReader r(experimentList[i], source, item("claims.experiments", i));
+        const PlanObject r(reader, experimentList[i], item("claims.experiments", i),
+                           {"id", "preset", "stage", "task", "retest", "paper"});
         ExperimentClaim c;
         c.id = r.string("id");
         c.preset = r.string("preset");
-        c.stage = static_cast<int>(r.integer("stage", 0));
-        if (c.stage > 1000) r.fail("stage", "expected 0..1000");
+        c.stage = static_cast<int>(r.integer("stage", 0, 1000));
         c.task = r.string("task");
         if (c.task != "photo-free" && c.task != "photo-obstacles" && c.task != "learning" && c.task != "learning-biased")
             r.fail("task", "expected \"photo-free\", \"photo-obstacles\", \"learning\" or \"learning-biased\", got \"" +
@@ -216,24 +168,20 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         if (c.id.empty() || !ids.insert(c.id).second) r.fail("id", "expected a new, non-empty id, got '" + c.id + "'");
         if (c.preset.empty()) r.fail("preset", "expected a preset name");
         if (c.retest.empty()) r.fail("retest", "expected a re-test name");
-        r.finish();
         plan.experimentClaims.push_back(c);
     }
-    const json& comparisonList = list(claims, "comparisons");
+    const json& comparisonList = claims.list("comparisons");
     ids.clear();
     for (std::size_t i = 0; i < comparisonList.size(); ++i) {
-        ObjectReader r(comparisonList[i], source, item("claims.comparisons", i));
+        const PlanObject r(reader, comparisonList[i], item("claims.comparisons", i), {"id", "paper"});
         ComparisonClaim c;
         c.id = r.string("id");
         c.paper = r.string("paper");
         if (c.id.empty() || !ids.insert(c.id).second) r.fail("id", "expected a new, non-empty id, got '" + c.id + "'");
-        r.finish();
         plan.comparisonClaims.push_back(c);
     }
-    claims.finish();
 
     plan.referenceSeed = static_cast<std::uint64_t>(top.integer("referenceSeed", 0));
-    top.finish();
     return plan;
 }
 

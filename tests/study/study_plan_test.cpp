@@ -78,12 +78,14 @@ TEST(StudyPlan, RefusesABadClaim)
               "plan.json: claims.experiments[0].task: expected \"photo-free\", \"photo-obstacles\", \"learning\" or "
               "\"learning-biased\", got \"photo\"");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"stage\": 0", "\"stage\": -1")),
-              "plan.json: claims.experiments[0].stage: expected an integer >= 0");
+              "plan.json: claims.experiments[0].stage: expected an integer in 0..1000, got -1");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"E5.3 > E1\"}", "\"paper\": \"E5.3 > E1\"}, {\"id\": \"E5.3 vs E1\", \"paper\": \"\"}")),
               "plan.json: claims.comparisons[1].id: expected a new, non-empty id, got 'E5.3 vs E1'");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"no learning\"", "\"paper\": \"no learning\", \"note\": 1")),
-              "plan.json: unknown key 'claims.experiments[0].note'");
-    EXPECT_EQ(errorOf(replaced(kPlan, "\"claims\"", "\"claim\"")), "plan.json: missing key 'claims'");
+              "plan.json: claims.experiments[0].note: unknown key; expected one of id, preset, stage, task, retest, paper");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"claims\"", "\"claim\"")),
+              "plan.json: claim: unknown key; expected one of name, description, world, main, sensitivity, traces, claims, "
+              "referenceSeed");
 }
 
 TEST(StudyPlan, LinesListTheJobsInRunOrderForTheShell)
@@ -125,10 +127,15 @@ TEST(StudyPlan, AVariantMayRunOnSomePresetsOnly)
 TEST(StudyPlan, AnUnknownKeyIsAnErrorNamingTheFileAndKey)
 {
     EXPECT_EQ(errorOf(replaced(kPlan, "\"referenceSeed\"", "\"referenceSeeds\": 1, \"referenceSeed\"")),
-              "plan.json: unknown key 'referenceSeeds'");
+              "plan.json: referenceSeeds: unknown key; expected one of name, description, world, main, sensitivity, "
+              "traces, claims, referenceSeed");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"description\": \"X\"", "\"description\": \"X\", \"flag\": []")),
-              "plan.json: unknown key 'sensitivity.variants[0].flag'");
-    EXPECT_EQ(errorOf(replaced(kPlan, "\"trials\": 3", "\"trails\": 3")), "plan.json: missing key 'traces.trials'");
+              "plan.json: sensitivity.variants[0].flag: unknown key; expected one of label, flags, description, presets");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"trials\": 3", "\"trails\": 3")),
+              "plan.json: traces.trails: unknown key; expected one of seed, trials");
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"trials\": 3", "\"seed2\": 3")),
+              "plan.json: traces.seed2: unknown key; expected one of seed, trials");
+    EXPECT_EQ(errorOf(replaced(kPlan, ", \"trials\": 3", "")), "plan.json: traces.trials: missing key");
 }
 
 TEST(StudyPlan, BadValuesAreRefused)
