@@ -23,4 +23,4 @@ bool parseFlags(const po::options_description& flags, int argc, const char* cons
     return false;
 }
 
-} // namespace analyze
+}  // namespace analyze

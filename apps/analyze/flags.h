@@ -11,4 +11,4 @@ bool parseFlags(const boost::program_options::options_description& flags, int ar
                 boost::program_options::variables_map& vm, const char* what,
                 const boost::program_options::positional_options_description& positional = {});
 
-} // namespace analyze
+}  // namespace analyze

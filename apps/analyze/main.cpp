@@ -3,9 +3,9 @@
 // `analyze world` (a world profile and its placement stress count). All logic is in study/, storage/ and sim/.
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
-#include <new>
 
 #include <boost/program_options.hpp>
 
@@ -14,6 +14,7 @@
 #include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
+#include "flags.h"
 #include "sim/placement_stress.h"
 #include "storage/json_text.h"
 #include "storage/world_file.h"
@@ -23,7 +24,6 @@
 #include "study/stage_diagnostics.h"
 #include "study/study_folder.h"
 #include "study/study_plan.h"
-#include "flags.h"
 #include "task_command.h"
 
 namespace {
@@ -56,19 +56,26 @@ int report(int argc, const char* const* argv)
     study::ReproductionReportOptions options;
     std::uint64_t seed = 0;
     po::options_description flags("analyze report");
-    flags.add_options()
-        ("help,h", "this text")
-        ("study", po::value<std::string>(&options.study)->value_name("DIR")->required(), "scripts/reproduce.sh's --out folder")
-        ("docs", po::value<std::string>(&options.docs)->value_name("DIR")->required(), "where results.md, results.json, data/, figures/ go")
-        ("plan", po::value<std::string>(&options.plan)->value_name("FILE")->required(), "the study plan (assets/studies/reproduction.json)")
-        ("traces", po::value<std::string>(&options.traces)->value_name("DIR"), "folder of replay --trace CSVs of --learner")
-        ("learner", po::value<std::string>(&options.learner)->value_name("FILE"), "the traced controller file")
-        ("trials", po::value<int>(&options.trials)->value_name("N"), "fresh trials per reference controller (default 500)")
-        ("random-genomes", po::value<int>(&options.randomGenomes)->value_name("N"), "random genomes per chance level (default 20)")
-        ("diagnostic-trials", po::value<int>(&options.diagnosticTrials)->value_name("N"), "trials of the ideal-learner diagnostic (default 500)")
-        ("seed", cli::seedValue("--seed", &seed), "seed of the reference trials (default: the plan's referenceSeed)")
-        ("threads", po::value<int>(&options.threads)->value_name("N"), "worker threads (default 1)")
-        ("wall-seconds", po::value<double>(&options.wallSeconds)->value_name("X"), "the script's elapsed time, recorded as given");
+    flags.add_options()("help,h", "this text")("study",
+                                               po::value<std::string>(&options.study)->value_name("DIR")->required(),
+                                               "scripts/reproduce.sh's --out folder")(
+        "docs", po::value<std::string>(&options.docs)->value_name("DIR")->required(),
+        "where results.md, results.json, data/, figures/ go")(
+        "plan", po::value<std::string>(&options.plan)->value_name("FILE")->required(),
+        "the study plan (assets/studies/reproduction.json)")("traces",
+                                                             po::value<std::string>(&options.traces)->value_name("DIR"),
+                                                             "folder of replay --trace CSVs of --learner")(
+        "learner", po::value<std::string>(&options.learner)->value_name("FILE"),
+        "the traced controller file")("trials", po::value<int>(&options.trials)->value_name("N"),
+                                      "fresh trials per reference controller (default 500)")(
+        "random-genomes", po::value<int>(&options.randomGenomes)->value_name("N"),
+        "random genomes per chance level (default 20)")("diagnostic-trials",
+                                                        po::value<int>(&options.diagnosticTrials)->value_name("N"),
+                                                        "trials of the ideal-learner diagnostic (default 500)")(
+        "seed", cli::seedValue("--seed", &seed), "seed of the reference trials (default: the plan's referenceSeed)")(
+        "threads", po::value<int>(&options.threads)->value_name("N"),
+        "worker threads (default 1)")("wall-seconds", po::value<double>(&options.wallSeconds)->value_name("X"),
+                                      "the script's elapsed time, recorded as given");
     po::variables_map vm;
     if (analyze::parseFlags(flags, argc, argv, vm, "report")) {
         std::printf("%s", kUsage);
@@ -88,12 +95,10 @@ int studyPlan(int argc, const char* const* argv)
     std::string file;
     std::string out;
     po::options_description flags("analyze study-plan");
-    flags.add_options()
-        ("help,h", "this text")
-        ("file", po::value<std::string>(&file)->value_name("FILE")->required(), "the study plan")
-        ("out", po::value<std::string>(&out)->value_name("DIR")->required(), "scripts/reproduce.sh's --out folder")
-        ("tiny", "only the plan's tinyVariants sensitivity variants")
-        ("no-sensitivity", "no sensitivity jobs");
+    flags.add_options()("help,h", "this text")("file", po::value<std::string>(&file)->value_name("FILE")->required(),
+                                               "the study plan")(
+        "out", po::value<std::string>(&out)->value_name("DIR")->required(), "scripts/reproduce.sh's --out folder")(
+        "tiny", "only the plan's tinyVariants sensitivity variants")("no-sensitivity", "no sensitivity jobs");
     po::positional_options_description positional;
     positional.add("file", 1);
     po::variables_map vm;
@@ -114,13 +119,12 @@ int stages(int argc, const char* const* argv)
     std::uint64_t seed = 2026;
     int threads = 1;
     po::options_description flags("analyze stages");
-    flags.add_options()
-        ("help,h", "this text")
-        ("dir", po::value<std::string>(&dir)->value_name("DIR")->required(), "a finished evolve output folder")
-        ("trials", po::value<int>(&trials)->value_name("N"), "fresh trials per run and stage (default 100)")
-        ("seed", cli::seedValue("--seed", &seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")
-        ("threads", po::value<int>(&threads)->value_name("N"), "worker threads, one run each (default 1)")
-        ("json", "print JSON instead of the tables");
+    flags.add_options()("help,h", "this text")("dir", po::value<std::string>(&dir)->value_name("DIR")->required(),
+                                               "a finished evolve output folder")(
+        "trials", po::value<int>(&trials)->value_name("N"), "fresh trials per run and stage (default 100)")(
+        "seed", cli::seedValue("--seed", &seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")(
+        "threads", po::value<int>(&threads)->value_name("N"),
+        "worker threads, one run each (default 1)")("json", "print JSON instead of the tables");
     po::positional_options_description positional;
     positional.add("dir", 1);
     po::variables_map vm;
@@ -128,8 +132,10 @@ int stages(int argc, const char* const* argv)
         std::printf("%s", kUsage);
         return 0;
     }
-    if (trials < 5 || trials > 1000000) throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
-    if (threads < 1 || threads > 1024) throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
+    if (trials < 5 || trials > 1000000)
+        throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
+    if (threads < 1 || threads > 1024)
+        throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
     const std::vector<study::StageDiagnostics> result =
         study::diagnoseStages(study::loadStudyFolder(dir), trials, seed, threads);
     if (vm.count("json"))
@@ -145,12 +151,12 @@ int compare(int argc, const char* const* argv)
     std::vector<std::string> dirs;
     std::vector<std::string> metrics;
     po::options_description flags("analyze compare");
-    flags.add_options()
-        ("help,h", "this text")
-        ("dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR")->required(), "two finished evolve output folders")
-        ("metric", po::value<std::vector<std::string>>(&metrics)->value_name("NAME")->composing(),
-         "a summary.json metric of both last stages, e.g. retest.learning.mean (repeatable; default: every shared one)")
-        ("json", "print JSON instead of the Markdown table");
+    flags.add_options()("help,h",
+                        "this text")("dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR")->required(),
+                                     "two finished evolve output folders")(
+        "metric", po::value<std::vector<std::string>>(&metrics)->value_name("NAME")->composing(),
+        "a summary.json metric of both last stages, e.g. retest.learning.mean (repeatable; default: every shared one)")(
+        "json", "print JSON instead of the Markdown table");
     po::positional_options_description positional;
     positional.add("dir", 2);
     po::variables_map vm;
@@ -162,10 +168,15 @@ int compare(int argc, const char* const* argv)
     const study::FolderComparison c =
         study::compareFolders(study::loadStudyFolder(dirs[0]), study::loadStudyFolder(dirs[1]), metrics);
     if (vm.count("json")) {
-        nlohmann::json out = {{"a", c.a}, {"b", c.b}, {"stageA", c.stageA}, {"stageB", c.stageB}, {"metrics", nlohmann::json::array()}};
+        nlohmann::json out = {
+            {"a", c.a}, {"b", c.b}, {"stageA", c.stageA}, {"stageB", c.stageB}, {"metrics", nlohmann::json::array()}};
         for (const study::MetricComparison& m : c.metrics)
-            out["metrics"].push_back({{"metric", m.metric}, {"a", m.a}, {"b", m.b}, {"U", m.test.statistic},
-                                      {"p", m.test.pValue}, {"exact", m.test.exact}});
+            out["metrics"].push_back({{"metric", m.metric},
+                                      {"a", m.a},
+                                      {"b", m.b},
+                                      {"U", m.test.statistic},
+                                      {"p", m.test.pValue},
+                                      {"exact", m.test.exact}});
         std::printf("%s\n", storage::dumpReadable(out).c_str());
     } else {
         std::printf("%s", study::formatFolderComparison(c).c_str());
@@ -181,12 +192,13 @@ int world(int argc, const char* const* argv)
     long long layouts = 100000;
     std::uint64_t seed = 1;
     po::options_description flags("analyze world");
-    flags.add_options()
-        ("help,h", "this text")
-        ("world", po::value<std::string>(&name)->value_name("NAME|FILE"), "world profile NAME (compiled in) or profile FILE (default: the presets' default, calibrated)")
-        ("set", po::value<std::vector<std::string>>(&settings)->value_name("world.KEY=VALUE")->composing(), "world.KEY=VALUE over it (repeatable)")
-        ("layouts", po::value<long long>(&layouts)->value_name("N"), "layouts of the placement stress count (default 100000)")
-        ("seed", cli::seedValue("--seed", &seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
+    flags.add_options()("help,h", "this text")(
+        "world", po::value<std::string>(&name)->value_name("NAME|FILE"),
+        "world profile NAME (compiled in) or profile FILE (default: the presets' default, calibrated)")(
+        "set", po::value<std::vector<std::string>>(&settings)->value_name("world.KEY=VALUE")->composing(),
+        "world.KEY=VALUE over it (repeatable)")("layouts", po::value<long long>(&layouts)->value_name("N"),
+                                                "layouts of the placement stress count (default 100000)")(
+        "seed", cli::seedValue("--seed", &seed), "seed of the layouts: layout i uses deriveSeed({S, i}) (default 1)");
     po::variables_map vm;
     if (analyze::parseFlags(flags, argc, argv, vm, "world")) {
         std::printf("%s", kUsage);
@@ -246,11 +258,12 @@ int run(int argc, char** argv)
         std::printf("%s\n", study::bestLearnerFile(argv[2]).c_str());
         return 0;
     }
-    throw common::Error(command.empty()
-                            ? "expected a command: report, study-plan, task, stages, compare, reference-search, world, complete or best-learner "
-                              "(see --help)"
-                            : "unknown command '" + command +
-                                  "': expected report, study-plan, task, stages, compare, reference-search, world, complete or best-learner");
+    throw common::Error(command.empty() ? "expected a command: report, study-plan, task, stages, compare, "
+                                          "reference-search, world, complete or best-learner "
+                                          "(see --help)"
+                                        : "unknown command '" + command +
+                                "': expected report, study-plan, task, stages, compare, reference-search, world, "
+                                "complete or best-learner");
 }
 
 int mainBody(int argc, char** argv)
@@ -265,6 +278,6 @@ int mainBody(int argc, char** argv)
     return 2;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) { return cli::withStandardOutputChecked("analyze", mainBody(argc, argv)); }

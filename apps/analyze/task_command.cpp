@@ -12,8 +12,8 @@
 #include "common/error.h"
 #include "flags.h"
 #include "storage/atomic_file.h"
-#include "storage/experiment_source.h"
 #include "storage/controller_file.h"
+#include "storage/experiment_source.h"
 #include "study/reference_search.h"
 #include "study/task_check.h"
 
@@ -24,14 +24,15 @@ namespace po = boost::program_options;
 namespace {
 
 const char* kTaskUsage =
-    "usage: analyze task --experiment NAME | --config FILE [--world NAME|FILE] [--set KEY.PATH=VALUE ...] [--evolved FILE ...]\n"
+    "usage: analyze task --experiment NAME | --config FILE [--world NAME|FILE] [--set KEY.PATH=VALUE ...] [--evolved "
+    "FILE ...]\n"
     "                    [--json] [--write-json FILE]\n"
     "                    [--trials N] [--seed S] [--threads N] [further sizes below]\n"
     "Per stage: the chance level, the hand-built ceilings, the room the stage leaves its new layer, evolvability;\n"
     "then placement failures and the criteria (a)-(d) of SPEC 4.4, each PASS or FAIL.\n"
     "Exit status: 0 every applicable criterion passes, 1 some fail, 2 bad input.\n";
 
-} // namespace
+}  // namespace
 
 int taskCommand(int argc, const char* const* argv)
 {
@@ -40,36 +41,50 @@ int taskCommand(int argc, const char* const* argv)
     std::vector<std::string> evolved;
     std::string writeJson;
     po::options_description flags("analyze task");
-    flags.add_options()
-        ("help,h", "this text")
-        ("experiment", po::value<std::string>(&source.preset)->value_name("NAME"), "a compiled-in preset (evolve --list)")
-        ("config", po::value<std::string>(&source.file)->value_name("FILE"), "an experiment file (the presets' format)")
-        ("world", po::value<std::string>(&source.world)->value_name("NAME|FILE"),
-         "a world profile NAME or FILE that replaces the experiment's world, before any --set")
-        ("set", po::value<std::vector<std::string>>(&source.settings)->value_name("KEY.PATH=VALUE")->composing(),
-         "KEY.PATH=VALUE as in evolve, e.g. world.haltSteps=50 (repeatable)")
-        ("evolved", po::value<std::vector<std::string>>(&evolved)->value_name("FILE")->composing(),
-         "a controller file (e.g. run-000/stage-1-best.json): the share of its single mutations that improve it "
-         "(repeatable, one per stage)")
-        ("json", "print the check as JSON instead of tables")
-        ("write-json", po::value<std::string>(&writeJson)->value_name("FILE"), "also write the check as JSON to FILE")
-        ("trials", po::value<int>(&options.trials)->value_name("N"), "trials per hand-built controller (default 500)")
-        ("seed", cli::seedValue("--seed", &options.seed), "seed of every trial and draw (default 2026)")
-        ("threads", po::value<int>(&options.threads)->value_name("N"), "worker threads (default 1); results do not depend on it")
-        ("random-genomes", po::value<int>(&options.randomGenomes)->value_name("N"), "chance level: random genomes (default 20)")
-        ("random-genome-trials", po::value<int>(&options.randomGenomeTrials)->value_name("N"), "trials of each (default 100)")
-        ("evolvability-genomes", po::value<int>(&options.evolvabilityGenomes)->value_name("N"), "random new layers (default 50)")
-        ("evolvability-trials", po::value<int>(&options.evolvabilityTrials)->value_name("N"), "trials of each (default 50)")
-        ("layouts", po::value<int>(&options.placementLayouts)->value_name("N"), "placement check: layouts, each with 25 relocations where robots reach (default 100000)")
-        ("mutants", po::value<int>(&options.mutants)->value_name("N"), "single mutations of the --evolved layer (default 50)")
-        ("mutant-trials", po::value<int>(&options.mutantTrials)->value_name("N"), "re-test trials of each mutant (default 100)")
-        ("photo-margin", po::value<double>(&options.photoMargin)->value_name("X"), "PHOTO: beats = better by more than this (default 0.005)")
-        ("learn-margin", po::value<double>(&options.learnMargin)->value_name("X"), "LEARN: beats = better by more than this (default 0.1)");
+    flags.add_options()("help,h", "this text")("experiment", po::value<std::string>(&source.preset)->value_name("NAME"),
+                                               "a compiled-in preset (evolve --list)")(
+        "config", po::value<std::string>(&source.file)->value_name("FILE"), "an experiment file (the presets' format)")(
+        "world", po::value<std::string>(&source.world)->value_name("NAME|FILE"),
+        "a world profile NAME or FILE that replaces the experiment's world, before any --set")(
+        "set", po::value<std::vector<std::string>>(&source.settings)->value_name("KEY.PATH=VALUE")->composing(),
+        "KEY.PATH=VALUE as in evolve, e.g. world.haltSteps=50 (repeatable)")(
+        "evolved", po::value<std::vector<std::string>>(&evolved)->value_name("FILE")->composing(),
+        "a controller file (e.g. run-000/stage-1-best.json): the share of its single mutations that improve it "
+        "(repeatable, one per stage)")("json", "print the check as JSON instead of tables")(
+        "write-json", po::value<std::string>(&writeJson)->value_name("FILE"), "also write the check as JSON to FILE")(
+        "trials", po::value<int>(&options.trials)->value_name("N"), "trials per hand-built controller (default 500)")(
+        "seed", cli::seedValue("--seed", &options.seed),
+        "seed of every trial and draw (default 2026)")("threads", po::value<int>(&options.threads)->value_name("N"),
+                                                       "worker threads (default 1); results do not depend on it")(
+        "random-genomes", po::value<int>(&options.randomGenomes)->value_name("N"),
+        "chance level: random genomes (default 20)")("random-genome-trials",
+                                                     po::value<int>(&options.randomGenomeTrials)->value_name("N"),
+                                                     "trials of each (default 100)")(
+        "evolvability-genomes", po::value<int>(&options.evolvabilityGenomes)->value_name("N"),
+        "random new layers (default 50)")("evolvability-trials",
+                                          po::value<int>(&options.evolvabilityTrials)->value_name("N"),
+                                          "trials of each (default 50)")(
+        "layouts", po::value<int>(&options.placementLayouts)->value_name("N"),
+        "placement check: layouts, each with 25 relocations where robots reach (default 100000)")(
+        "mutants", po::value<int>(&options.mutants)->value_name("N"),
+        "single mutations of the --evolved layer (default 50)")("mutant-trials",
+                                                                po::value<int>(&options.mutantTrials)->value_name("N"),
+                                                                "re-test trials of each mutant (default 100)")(
+        "photo-margin", po::value<double>(&options.photoMargin)->value_name("X"),
+        "PHOTO: beats = better by more than this (default 0.005)")(
+        "learn-margin", po::value<double>(&options.learnMargin)->value_name("X"),
+        "LEARN: beats = better by more than this (default 0.1)");
     po::variables_map vm;
     analyze::parseFlags(flags, argc, argv, vm, "task");
     if (vm.count("help")) {
         std::printf("%s\n", kTaskUsage);
-        std::printf("%s", [&] { std::ostringstream o; o << flags; return o.str(); }().c_str());
+        std::printf("%s",
+                    [&] {
+                        std::ostringstream o;
+                        o << flags;
+                        return o.str();
+                    }()
+                        .c_str());
         return 0;
     }
     options.validate();
@@ -83,7 +98,8 @@ int taskCommand(int argc, const char* const* argv)
         }
     }
     const study::TaskCheck check = study::runTaskCheck(input, options);
-    if (!writeJson.empty()) storage::writeFileAtomic(writeJson, study::toJson(check).dump(2) + "\n", storage::PathOrigin::UserNamed);
+    if (!writeJson.empty())
+        storage::writeFileAtomic(writeJson, study::toJson(check).dump(2) + "\n", storage::PathOrigin::UserNamed);
     if (vm.count("json"))
         std::printf("%s\n", study::toJson(check).dump(2).c_str());
     else
@@ -91,7 +107,7 @@ int taskCommand(int argc, const char* const* argv)
     return study::criteriaPass(check.criteria) ? 0 : 1;
 }
 
-} // namespace analyze
+}  // namespace analyze
 
 namespace analyze {
 
@@ -104,18 +120,19 @@ int referenceSearchCommand(int argc, const char* const* argv)
     int threads = 1;
     std::string writeLayers;
     po::options_description flags("analyze reference-search");
-    flags.add_options()
-        ("help,h", "this text")
-        ("experiment", po::value<std::string>(&source.preset)->value_name("NAME"), "a compiled-in preset whose world is used")
-        ("config", po::value<std::string>(&source.file)->value_name("FILE"), "an experiment file")
-        ("world", po::value<std::string>(&source.world)->value_name("NAME|FILE"), "a world profile NAME or FILE that replaces the experiment's world")
-        ("set", po::value<std::vector<std::string>>(&source.settings)->value_name("KEY.PATH=VALUE")->composing(), "KEY.PATH=VALUE (repeatable)")
-        ("obstacles", po::value<int>(&obstacles)->value_name("N"), "obstacles of the PHOTO task (default 10)")
-        ("trials", po::value<int>(&trials)->value_name("N"), "trials per candidate (default 100)")
-        ("seed", cli::seedValue("--seed", &seed), "seed of the trials (default 777, kept apart from 2026)")
-        ("threads", po::value<int>(&threads)->value_name("N"), "worker threads (default 1)")
-        ("write-layers", po::value<std::string>(&writeLayers)->value_name("DIR"),
-         "instead of searching, write the reference layers as layer files into DIR (assets/layers/reference-*.json)");
+    flags.add_options()("help,h", "this text")("experiment", po::value<std::string>(&source.preset)->value_name("NAME"),
+                                               "a compiled-in preset whose world is used")(
+        "config", po::value<std::string>(&source.file)->value_name("FILE"),
+        "an experiment file")("world", po::value<std::string>(&source.world)->value_name("NAME|FILE"),
+                              "a world profile NAME or FILE that replaces the experiment's world")(
+        "set", po::value<std::vector<std::string>>(&source.settings)->value_name("KEY.PATH=VALUE")->composing(),
+        "KEY.PATH=VALUE (repeatable)")("obstacles", po::value<int>(&obstacles)->value_name("N"),
+                                       "obstacles of the PHOTO task (default 10)")(
+        "trials", po::value<int>(&trials)->value_name("N"), "trials per candidate (default 100)")(
+        "seed", cli::seedValue("--seed", &seed), "seed of the trials (default 777, kept apart from 2026)")(
+        "threads", po::value<int>(&threads)->value_name("N"), "worker threads (default 1)")(
+        "write-layers", po::value<std::string>(&writeLayers)->value_name("DIR"),
+        "instead of searching, write the reference layers as layer files into DIR (assets/layers/reference-*.json)");
     po::variables_map vm;
     analyze::parseFlags(flags, argc, argv, vm, "reference-search");
     if (!writeLayers.empty()) {
@@ -131,12 +148,15 @@ int referenceSearchCommand(int argc, const char* const* argv)
         std::printf("%s", o.str().c_str());
         return 0;
     }
-    if (trials < 5 || trials > 1000000) throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
-    if (obstacles < 0 || obstacles > 1000) throw common::Error("--obstacles " + std::to_string(obstacles) + ": expected 0..1000");
-    if (threads < 1 || threads > 1024) throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
+    if (trials < 5 || trials > 1000000)
+        throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
+    if (obstacles < 0 || obstacles > 1000)
+        throw common::Error("--obstacles " + std::to_string(obstacles) + ": expected 0..1000");
+    if (threads < 1 || threads > 1024)
+        throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
     const evolution::ExperimentConfig experiment = storage::resolveExperiment(source);
     std::printf("%s", study::referenceSearch(experiment, obstacles, trials, seed, threads).c_str());
     return 0;
 }
 
-} // namespace analyze
+}  // namespace analyze

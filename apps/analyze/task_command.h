@@ -10,4 +10,4 @@ int taskCommand(int argc, const char* const* argv);
 /// `analyze reference-search ...`: the search behind the searching and skirting references' weights.
 int referenceSearchCommand(int argc, const char* const* argv);
 
-} // namespace analyze
+}  // namespace analyze

@@ -24,7 +24,7 @@ controller::LayerGenome randomGenome(const controller::LayerShape& shape, common
         s.rule = static_cast<controller::PlasticRule>(rng.below(4));
         s.rateIndex = static_cast<std::uint8_t>(rng.below(4));
         s.plastic = shape.kind == controller::SynapseKind::Plastic ||
-                    (shape.kind == controller::SynapseKind::Hybrid && rng.bernoulli(0.5));
+            (shape.kind == controller::SynapseKind::Hybrid && rng.bernoulli(0.5));
     }
     return g;
 }
@@ -49,13 +49,14 @@ void runNetwork(benchmark::State& bench, const controller::LayerShape& shape)
     const auto pool = inputPool(rng);
     std::size_t t = 0;
     for (auto _ : bench) {
-        controller::step(net, state, std::span<const double>(pool[t++ & 63].data(), static_cast<std::size_t>(shape.inputs)));
+        controller::step(net, state,
+                         std::span<const double>(pool[t++ & 63].data(), static_cast<std::size_t>(shape.inputs)));
         benchmark::DoNotOptimize(state.output.data());
         benchmark::ClobberMemory();
     }
 }
 
-} // namespace
+}  // namespace
 
 /// Mono-9: 8 inputs + bias / 6 / 2, hybrid (about half the 66 synapses plastic).
 static void BM_Mono9HybridStep(benchmark::State& bench)

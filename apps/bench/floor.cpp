@@ -28,7 +28,7 @@ private:
 
 b2Vec2 v2(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
 
-} // namespace
+}  // namespace
 
 FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& s)
 {
@@ -59,7 +59,8 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
         for (const FloorBox& o : trial.obstacles) {
             b2Body* body = world.CreateBody(&staticDef);
             b2PolygonShape shape;
-            shape.SetAsBox(static_cast<float>(o.hx), static_cast<float>(o.hy), v2(o.cx, o.cy), static_cast<float>(o.angle));
+            shape.SetAsBox(static_cast<float>(o.hx), static_cast<float>(o.hy), v2(o.cx, o.cy),
+                           static_cast<float>(o.angle));
             fixture.shape = &shape;
             body->CreateFixture(&fixture);
         }
@@ -97,7 +98,8 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
                 const double c = std::cos(heading + off);
                 const double sn = std::sin(heading + off);
                 ClosestRay ray(robotFixture);
-                world.RayCast(&ray, v2(px + r * c, py + r * sn), v2(px + (r + s.irRange) * c, py + (r + s.irRange) * sn));
+                world.RayCast(&ray, v2(px + r * c, py + r * sn),
+                              v2(px + (r + s.irRange) * c, py + (r + s.irRange) * sn));
                 stats.checksum += static_cast<double>(ray.fraction());
             }
             const double c = std::cos(heading);
@@ -113,7 +115,8 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
                 stats.checksum += static_cast<double>(ray.fraction());
             }
             bool touching = false;
-            for (b2ContactEdge* e = robot->GetContactList(); e; e = e->next) touching = touching || e->contact->IsTouching();
+            for (b2ContactEdge* e = robot->GetContactList(); e; e = e->next)
+                touching = touching || e->contact->IsTouching();
             stats.contactSteps += touching ? 1 : 0;
             ++stats.steps;
         }
@@ -121,4 +124,4 @@ FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& 
     return stats;
 }
 
-} // namespace bench
+}  // namespace bench

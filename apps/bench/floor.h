@@ -14,27 +14,27 @@ struct FloorBox {
 /// One trial's scene and the wheel commands its controller gave (recorded from a real trial).
 struct FloorTrial {
     std::vector<FloorBox> obstacles;
-    std::array<double, 4> lights{};       ///< xA, yA, xB, yB, cm
-    double x = 0.0, y = 0.0, heading = 0.0;  ///< robot start
+    std::array<double, 4> lights{};               ///< xA, yA, xB, yB, cm
+    double x = 0.0, y = 0.0, heading = 0.0;       ///< robot start
     std::vector<std::array<double, 2>> commands;  ///< left, right in [-1, 1], one per control step
 };
 
 /// The numbers the floor shares with the world it stands for (its defaults are spec-v2's; the suite fills
 /// them from the benchmarked world, suite.cpp's floorSettingsOf). Plain numbers: the floor runs none of sim.
 struct FloorSettings {
-    double arena = 100.0;          ///< cm, square
-    double robotRadius = 2.75;     ///< cm
-    double wheelBase = 5.3;        ///< cm
-    double maxWheelSpeed = 20.0;   ///< cm/s
-    double controlPeriod = 0.1;    ///< s
-    int physicsSubsteps = 1;       ///< b2World::Step calls per control step, each of controlPeriod / substeps
+    double arena = 100.0;         ///< cm, square
+    double robotRadius = 2.75;    ///< cm
+    double wheelBase = 5.3;       ///< cm
+    double maxWheelSpeed = 20.0;  ///< cm/s
+    double controlPeriod = 0.1;   ///< s
+    int physicsSubsteps = 1;      ///< b2World::Step calls per control step, each of controlPeriod / substeps
     int velocityIterations = 8;
     int positionIterations = 3;
-    bool continuousPhysics = true; ///< TOI on, as the project
-    double irRange = 4.0;          ///< cm from the rim
-    double irAngle = 1.0;          ///< rad
-    bool lightRays = true;         ///< one ray per light in front of the robot (the world's lightOcclusion)
-    float friction = 10.0f;        ///< sim's kStopFriction (mode `stop`)
+    bool continuousPhysics = true;  ///< TOI on, as the project
+    double irRange = 4.0;           ///< cm from the rim
+    double irAngle = 1.0;           ///< rad
+    bool lightRays = true;          ///< one ray per light in front of the robot (the world's lightOcclusion)
+    float friction = 10.0f;         ///< sim's kStopFriction (mode `stop`)
 };
 
 /// What a floor run did.
@@ -49,4 +49,4 @@ struct FloorStats {
 /// (each light in front of the robot), and steps the world once. No stop rule, no touches, no scoring.
 FloorStats runFloor(const std::vector<FloorTrial>& trials, const FloorSettings& settings);
 
-} // namespace bench
+}  // namespace bench

@@ -30,7 +30,7 @@ double median(std::vector<double> values)
     return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-} // namespace
+}  // namespace
 
 namespace {
 
@@ -59,7 +59,7 @@ void finish(Timing& t, const HarnessConfig& config)
     t.load = loadAverage1();
 }
 
-} // namespace
+}  // namespace
 
 Timing measure(const std::function<long()>& chunk, const HarnessConfig& config)
 {
@@ -101,4 +101,4 @@ double loadAverage1()
     return load;
 }
 
-} // namespace bench
+}  // namespace bench

@@ -13,14 +13,14 @@ struct Timing {
     double cpuNs = 0.0;   ///< process CPU ns per unit (all threads); on a shared machine the repeatable one
     long units = 0;       ///< units timed per repeat
     int repeats = 0;
-    double load = -1.0;   ///< 1-minute load average right after the measurement
+    double load = -1.0;               ///< 1-minute load average right after the measurement
     std::vector<double> cpuSamples;   ///< CPU ns per unit of each repeat, in order
     std::vector<double> wallSamples;  ///< wall ns per unit of each repeat, in order
 };
 
 /// How long and how often to measure.
 struct HarnessConfig {
-    int repeats = 7;             ///< medians over this many repeats
+    int repeats = 7;                    ///< medians over this many repeats
     double minSecondsPerRepeat = 0.15;  ///< each repeat runs whole chunks until at least this much wall time
 };
 
@@ -38,4 +38,4 @@ double medianRatio(const Timing& numerator, const std::vector<const Timing*>& de
 /// The 1-minute load average from /proc/loadavg, or -1 if unreadable.
 double loadAverage1();
 
-} // namespace bench
+}  // namespace bench

@@ -3,12 +3,12 @@
 
 #include <cstring>
 #include <exception>
-#include <stdexcept>
 #include <iomanip>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
-#include <new>
 
 #include "cli/command_line.h"
 #include "cli/version.h"
@@ -22,7 +22,8 @@ void usage(std::ostream& out)
     out << "usage: bench [--json] [--repeats N] [--min-time SECONDS] [--no-tune]\n"
            "       bench --profile control|floor|network [--repeats N]   one workload only, for callgrind\n"
            "       bench --profile hash   a hash of every step of 150 trials (bit-identity check)\n"
-           "       bench --profile solver-substeps|solver-iterations   one trial at the solver-work limit (sim::kMaxSolverWork)\n"
+           "       bench --profile solver-substeps|solver-iterations   one trial at the solver-work limit "
+           "(sim::kMaxSolverWork)\n"
            "       bench --cases [Google Benchmark flags]   the individual sim/controller cases\n"
            "       bench --version   the version and the git commit this build was made from\n";
 }
@@ -100,6 +101,6 @@ int mainBody(int argc, char** argv)
     return 0;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) { return cli::withStandardOutputChecked("bench", mainBody(argc, argv)); }

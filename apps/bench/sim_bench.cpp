@@ -1,6 +1,6 @@
 // apps/bench/sim_bench.cpp: throughput of the world (one control step, one build) and of a bare Box2D floor.
-#include <box2d/box2d.h>
 #include <benchmark/benchmark.h>
+#include <box2d/box2d.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,8 @@ sim::WheelCommand wander(const sim::Readings& r, int k)
 {
     const double turn = 0.3 * std::sin(0.05 * k);
     // Turn away from the nearer side when an obstacle sensor fires.
-    if (r.ir[0] + r.ir[1] + r.ir[2] > 0.0) return r.ir[0] >= r.ir[2] ? sim::WheelCommand{0.8, -0.4} : sim::WheelCommand{-0.4, 0.8};
+    if (r.ir[0] + r.ir[1] + r.ir[2] > 0.0)
+        return r.ir[0] >= r.ir[2] ? sim::WheelCommand{0.8, -0.4} : sim::WheelCommand{-0.4, 0.8};
     return {0.9 - turn, 0.9 + turn};
 }
 
@@ -45,7 +46,8 @@ void BM_WorldControlStep(benchmark::State& state)
             state.ResumeTiming();
         }
     }
-    state.counters["contact_frac"] = benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
+    state.counters["contact_frac"] =
+        benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_WorldControlStep)->ArgName("toi")->Arg(1)->Arg(0);
 
@@ -158,7 +160,8 @@ void BM_Box2dFloorStep(benchmark::State& state)
         contacts += robot->GetContactList() != nullptr && robot->GetContactList()->contact->IsTouching() ? 1 : 0;
         ++k;
     }
-    state.counters["contact_frac"] = benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
+    state.counters["contact_frac"] =
+        benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_Box2dFloorStep)->ArgName("toi")->Arg(1)->Arg(0);
 
@@ -185,4 +188,4 @@ void BM_Box2dFloorBuild(benchmark::State& state)
 }
 BENCHMARK(BM_Box2dFloorBuild);
 
-} // namespace
+}  // namespace

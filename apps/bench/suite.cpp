@@ -5,14 +5,14 @@
 
 #include <array>
 #include <chrono>
-#include <functional>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <iomanip>
 #include <memory>
-#include <stdexcept>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -45,7 +45,8 @@ constexpr int kTrials = 5;
 controller::ControllerGenome randomGenome(const controller::ControllerLayout& layout, common::Rng& rng)
 {
     controller::ControllerGenome genome;
-    for (const controller::LayerSpec& spec : layout.layers) genome.layers.push_back(evolution::randomLayer(spec.shape, rng));
+    for (const controller::LayerSpec& spec : layout.layers)
+        genome.layers.push_back(evolution::randomLayer(spec.shape, rng));
     return genome;
 }
 
@@ -80,7 +81,10 @@ public:
         m_contacts += view.events.collided ? 1 : 0;
         ++m_steps;
     }
-    double contactFraction() const { return m_steps > 0 ? static_cast<double>(m_contacts) / static_cast<double>(m_steps) : 0.0; }
+    double contactFraction() const
+    {
+        return m_steps > 0 ? static_cast<double>(m_contacts) / static_cast<double>(m_steps) : 0.0;
+    }
 
 private:
     std::vector<FloorTrial>& m_trials;
@@ -150,7 +154,8 @@ std::array<GenerationResult, 2> measureGenerations(const Workload& w, const Harn
         p.evaluator = evolution::makeThreadPoolEvaluator(static_cast<int>(k) + 1);
         chunks.push_back([&p] {
             for (int t = 0; t < kTrials; ++t) {
-                p.batch.trialSeeds[static_cast<std::size_t>(t)] = common::deriveSeed({p.generation, static_cast<std::uint64_t>(t)});
+                p.batch.trialSeeds[static_cast<std::size_t>(t)] =
+                    common::deriveSeed({p.generation, static_cast<std::uint64_t>(t)});
             }
             ++p.generation;
             const long before = minorFaults();
@@ -189,7 +194,6 @@ const GenerationResult* find(const Report& report, const std::string& task, int 
     return nullptr;
 }
 
-
 /// (3)'s workload: LEARN with ten obstacles, Mono-9 hybrid genomes (random, as in generation 0), trials run by
 /// runTrial as the evaluators call it (world build included).
 struct ControlWorkload {
@@ -204,7 +208,8 @@ ControlWorkload makeControlWorkload()
 {
     ControlWorkload w;
     common::Rng rng(7);
-    for (int i = 0; i < 8; ++i) w.controllers.push_back(controller::Controller::build(w.layout, randomGenome(w.layout, rng)));
+    for (int i = 0; i < 8; ++i)
+        w.controllers.push_back(controller::Controller::build(w.layout, randomGenome(w.layout, rng)));
     w.context.task = evolution::defaultTask(evolution::TaskKind::Learning, 10);
     w.context.world = benchWorld();
     for (std::uint64_t s = 0; s < 5; ++s) w.seeds.push_back(common::deriveSeed({123, s}));
@@ -265,7 +270,6 @@ NetworkWorkload makeNetworkWorkload()
     return w.state.output[0];
 }
 
-
 /// Hashes the bits of every step's inputs, outputs, pose and events: a change anywhere in sensing, control or
 /// physics changes it. Used to show that hot-path changes leave trials bit-identical.
 class TraceHash : public evolution::StepObserver {
@@ -299,7 +303,7 @@ private:
     std::uint64_t m_hash = 0xcbf29ce484222325ULL;
 };
 
-} // namespace
+}  // namespace
 
 Report runSuite(const HarnessConfig& harness)
 {
@@ -320,21 +324,20 @@ Report runSuite(const HarnessConfig& harness)
     const FloorSettings floorSettings = floorSettingsOf(benchWorld());
     FloorStats floorStats;
     NetworkWorkload network = makeNetworkWorkload();
-    const std::vector<Timing> steps = measureInterleaved(
-        {[&] {
-             sink += runControl(control);
-             return stepsPerChunk;
-         },
-         [&] {
-             floorStats = runFloor(floorTrials, floorSettings);
-             sink += floorStats.checksum;
-             return floorStats.steps;
-         },
-         [&] {
-             sink += runNetwork(network, 10000);
-             return 10000L;
-         }},
-        harness);
+    const std::vector<Timing> steps = measureInterleaved({[&] {
+                                                              sink += runControl(control);
+                                                              return stepsPerChunk;
+                                                          },
+                                                          [&] {
+                                                              floorStats = runFloor(floorTrials, floorSettings);
+                                                              sink += floorStats.checksum;
+                                                              return floorStats.steps;
+                                                          },
+                                                          [&] {
+                                                              sink += runNetwork(network, 10000);
+                                                              return 10000L;
+                                                          }},
+                                                         harness);
     report.controlStep = steps[0];
     report.floorStep = steps[1];
     report.networkStep = steps[2];
@@ -363,12 +366,11 @@ Report runSuite(const HarnessConfig& harness)
         },
         harness);
 
-
     // (4) Generations: population 30 on 5 shared trials, random genomes, 1 and 2 threads.
     const Workload workloads[3] = {
         {"photo_obstacles", controller::kL1L2Layout, evolution::TaskKind::Phototaxis, 10},  // E3
-        {"learning", controller::kMonoLayout, evolution::TaskKind::Learning, 10},            // E1
-        {"photo_free", controller::kL1Layout, evolution::TaskKind::Phototaxis, 0},           // E5.1, for the projection
+        {"learning", controller::kMonoLayout, evolution::TaskKind::Learning, 10},           // E1
+        {"photo_free", controller::kL1Layout, evolution::TaskKind::Phototaxis, 0},          // E5.1, for the projection
     };
     for (const Workload& w : workloads) {
         for (const GenerationResult& g : measureGenerations(w, harness)) report.generations.push_back(g);
@@ -376,7 +378,8 @@ Report runSuite(const HarnessConfig& harness)
     report.checksum = sink;
 
     // (5) Ratios and the projection.
-    report.ratioControlOverFloorPlusNetwork = medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, true);
+    report.ratioControlOverFloorPlusNetwork =
+        medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, true);
     report.ratioControlOverFloorPlusNetworkWall =
         medianRatio(report.controlStep, {&report.floorStep, &report.networkStep}, false);
     const GenerationResult* p1 = find(report, "photo_obstacles", 1);
@@ -390,13 +393,13 @@ Report runSuite(const HarnessConfig& harness)
     report.speedupLearningCpu = 2.0 * l1->timing.cpuNs / l2->timing.cpuNs;
     report.studySteps = kStudyLearnSteps + kStudyPhotoObstacleSteps + kStudyPhotoFreeSteps;
     report.projectedStudySeconds2 = kStudyLearnSteps / l2->robotStepsPerSecond +
-                                    kStudyPhotoObstacleSteps / p2->robotStepsPerSecond +
-                                    kStudyPhotoFreeSteps / f2->robotStepsPerSecond;
-    report.projectedStudySeconds2Cpu = 0.5 * (kStudyLearnSteps / l2->robotStepsPerCpuSecond +
-                                              kStudyPhotoObstacleSteps / p2->robotStepsPerCpuSecond +
-                                              kStudyPhotoFreeSteps / f2->robotStepsPerCpuSecond);
+        kStudyPhotoObstacleSteps / p2->robotStepsPerSecond + kStudyPhotoFreeSteps / f2->robotStepsPerSecond;
+    report.projectedStudySeconds2Cpu = 0.5 *
+        (kStudyLearnSteps / l2->robotStepsPerCpuSecond + kStudyPhotoObstacleSteps / p2->robotStepsPerCpuSecond +
+         kStudyPhotoFreeSteps / f2->robotStepsPerCpuSecond);
     report.floorStudySeconds2 = 0.5 * report.studySteps * report.floorStep.cpuNs * 1e-9;
-    report.floorPlusNetworkStudySeconds2 = 0.5 * report.studySteps * (report.floorStep.cpuNs + report.networkStep.cpuNs) * 1e-9;
+    report.floorPlusNetworkStudySeconds2 =
+        0.5 * report.studySteps * (report.floorStep.cpuNs + report.networkStep.cpuNs) * 1e-9;
     report.studyRatio = report.projectedStudySeconds2 / report.floorStudySeconds2;
     report.studyRatioCpu = report.projectedStudySeconds2Cpu / report.floorStudySeconds2;
     report.loadAfter = loadAverage1();
@@ -408,17 +411,19 @@ void printTable(const Report& r, std::ostream& out)
 {
     out << std::fixed;
     out << "bench: world '" << storage::kDefaultWorldProfile << "', " << r.hardwareThreads
-        << " hardware threads, load average " << std::setprecision(2) << r.loadBefore
-        << " -> " << r.loadAfter << ", medians of " << r.harness.repeats << " repeats (>= "
-        << r.harness.minSecondsPerRepeat << " s each)\n";
-    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time; load = 1-min load\n"
+        << " hardware threads, load average " << std::setprecision(2) << r.loadBefore << " -> " << r.loadAfter
+        << ", medians of " << r.harness.repeats << " repeats (>= " << r.harness.minSecondsPerRepeat << " s each)\n";
+    out << "CPU = process CPU time (the repeatable figure on a shared machine); wall = elapsed time; load = 1-min "
+           "load\n"
            "average after each measurement (above 2 on this 2-core machine, wall figures include waiting)\n\n";
     const auto row = [&](const char* name, const Timing& t, const char* unit) {
-        out << "  " << std::left << std::setw(44) << name << std::right << std::setprecision(1) << std::setw(10) << t.cpuNs
-            << std::setw(12) << t.wallNs << std::setprecision(2) << std::setw(7) << t.load << "  " << unit << "\n";
+        out << "  " << std::left << std::setw(44) << name << std::right << std::setprecision(1) << std::setw(10)
+            << t.cpuNs << std::setw(12) << t.wallNs << std::setprecision(2) << std::setw(7) << t.load << "  " << unit
+            << "\n";
     };
     out << "  " << std::left << std::setw(44) << "per unit" << std::right << std::setw(10) << "CPU ns" << std::setw(12)
-        << "wall ns" << std::setw(7) << "load" << "\n";
+        << "wall ns" << std::setw(7) << "load"
+        << "\n";
     row("(1) floor: bare Box2D step + rays", r.floorStep, "per control step");
     row("    floor: bare b2World build", r.floorBuild, "per trial");
     row("(2) 9-6-2 hybrid network step (Mono-9)", r.networkStep, "forward pass + plastic update");
@@ -429,7 +434,8 @@ void printTable(const Report& r, std::ostream& out)
 
     out << "  " << std::left << std::setw(17) << "generation" << std::setw(10) << "layout" << std::right << std::setw(8)
         << "threads" << std::setw(14) << "steps/s" << std::setw(14) << "steps/CPU-s" << std::setw(10) << "evals/s"
-        << std::setw(14) << "faults/trial" << std::setw(7) << "load" << "\n";
+        << std::setw(14) << "faults/trial" << std::setw(7) << "load"
+        << "\n";
     for (const GenerationResult& g : r.generations) {
         out << "  " << std::left << std::setw(17) << g.task << std::setw(10) << g.layout << std::right << std::setw(8)
             << g.threads << std::setprecision(0) << std::setw(14) << g.robotStepsPerSecond << std::setw(14)
@@ -457,8 +463,8 @@ void printJson(const Report& r, std::ostream& out)
 {
     out << std::setprecision(6) << std::defaultfloat;
     const auto timing = [&](const char* name, const Timing& t, const char* unit, const char* extra = "") {
-        out << "  \"" << name << "\": {\"cpu_ns\": " << t.cpuNs << ", \"wall_ns\": " << t.wallNs << ", \"unit\": \"" << unit
-            << "\", \"units_per_repeat\": " << t.units << ", \"load_average\": " << t.load << extra << "},\n";
+        out << "  \"" << name << "\": {\"cpu_ns\": " << t.cpuNs << ", \"wall_ns\": " << t.wallNs << ", \"unit\": \""
+            << unit << "\", \"units_per_repeat\": " << t.units << ", \"load_average\": " << t.load << extra << "},\n";
     };
     out << "{\n";
     out << "  \"world\": \"" << storage::kDefaultWorldProfile << "\",\n";
@@ -489,8 +495,8 @@ void printJson(const Report& r, std::ostream& out)
             << ", \"trials_per_s\": " << 1e9 * g.trialsPerGeneration / g.timing.wallNs
             << ", \"generation_wall_ms\": " << g.timing.wallNs * 1e-6
             << ", \"generation_cpu_ms\": " << g.timing.cpuNs * 1e-6
-            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial
-            << ", \"load_average\": " << g.timing.load << "}";
+            << ", \"minor_faults_per_trial\": " << g.minorFaultsPerTrial << ", \"load_average\": " << g.timing.load
+            << "}";
         if (firstOfTask) {
             out << ",\n";
         } else {
@@ -515,7 +521,7 @@ void printJson(const Report& r, std::ostream& out)
     out << "}\n";
 }
 
-} // namespace bench
+}  // namespace bench
 
 namespace bench {
 
@@ -579,14 +585,15 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
                 const controller::ControllerLayout layout = controller::paperLayout(name);
                 common::Rng rng(31);
                 for (int g = 0; g < 10; ++g) {
-                    const controller::Controller ctrl = controller::Controller::build(layout, randomGenome(layout, rng));
+                    const controller::Controller ctrl =
+                        controller::Controller::build(layout, randomGenome(layout, rng));
                     for (std::uint64_t seed : control.seeds) {
                         evolution::TrialContext context;
                         context.world = worlds[v];
                         context.task = std::string(name) == controller::kMonoLayout
-                                           ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
-                                           : evolution::defaultTask(evolution::TaskKind::Phototaxis,
-                                                                    std::string(name) == controller::kL1Layout ? 0 : 10);
+                            ? evolution::defaultTask(evolution::TaskKind::Learning, 10)
+                            : evolution::defaultTask(evolution::TaskKind::Phototaxis,
+                                                     std::string(name) == controller::kL1Layout ? 0 : 10);
                         evolution::runTrial(ctrl, context, seed + static_cast<std::uint64_t>(g) + 1000 * v, &hash);
                         steps += context.task.steps;
                     }
@@ -601,4 +608,4 @@ long profileWorkload(const std::string& which, int repeats, double& checksum)
     return steps;
 }
 
-} // namespace bench
+}  // namespace bench

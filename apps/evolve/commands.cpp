@@ -16,14 +16,14 @@
 #include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
-#include "study/child_process.h"
-#include "study/fitness_plot.h"
-#include "storage/job.h"
 #include "report/page.h"
-#include "storage/json_text.h"
 #include "storage/experiment_file.h"
+#include "storage/job.h"
+#include "storage/json_text.h"
 #include "storage/manifest.h"
 #include "storage/summary_file.h"
+#include "study/child_process.h"
+#include "study/fitness_plot.h"
 
 namespace evolve {
 
@@ -64,7 +64,8 @@ std::optional<PreparedJob> prepareNewJob(const Options& options, int threads, in
     storage::Manifest& manifest = job.manifest;
     manifest.experiment = storage::toJson(resolved.experiment);
     manifest.baseLayers = resolved.baseLayers;
-    for (int r = 0; r < resolved.experiment.runs; ++r) manifest.runSeeds.push_back(evolution::runSeed(resolved.experiment.seed, r));
+    for (int r = 0; r < resolved.experiment.runs; ++r)
+        manifest.runSeeds.push_back(evolution::runSeed(resolved.experiment.seed, r));
     manifest.version = cli::programVersion();
     manifest.gitCommit = cli::gitCommit();
     manifest.startTime = storage::utcTimestamp(now);
@@ -107,7 +108,7 @@ PreparedJob prepareResumedJob(const Options& options, int threads, int ranks)
     return job;
 }
 
-} // namespace
+}  // namespace
 
 std::optional<PreparedJob> prepareJob(const Options& options, int threads, int ranks)
 {
@@ -116,16 +117,15 @@ std::optional<PreparedJob> prepareJob(const Options& options, int threads, int r
 
 ProgressMode progressMode(const Options& options)
 {
-    return options.quiet              ? ProgressMode::Quiet
-           : isatty(fileno(stderr)) ? ProgressMode::Terminal
-                                      : ProgressMode::Lines;
+    return options.quiet ? ProgressMode::Quiet : isatty(fileno(stderr)) ? ProgressMode::Terminal : ProgressMode::Lines;
 }
 
 int finishJob(const Options& options, PreparedJob& job, const std::vector<evolution::RunState>& states, bool complete,
               const ConsoleProgress& progress, const std::atomic<int>* stopRequest)
 {
     if (!complete) {
-        std::fprintf(stderr, "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",
+        std::fprintf(stderr,
+                     "evolve: stopped after %d generations (--stop-after-generations); continue with --resume %s\n",
                      options.stopAfterGenerations, study::shellWord(job.dir).c_str());
         return 3;
     }
@@ -148,7 +148,8 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
         const study::PlotResult plot = study::plotFitness(job.dir, plotting);
         if (plot.interrupted) {
             // As during a generation: the job is complete, the figures and the report are not; a resume draws them.
-            std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", study::shellWord(job.dir).c_str());
+            std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n",
+                         study::shellWord(job.dir).c_str());
             return 128 + plot.signal;
         }
         if (plot.failed) {
@@ -164,8 +165,7 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
         page.threads = std::max(1, job.manifest.threads);
         const std::string path = (std::filesystem::path(job.dir) / "report.html").string();
         std::vector<std::string> leftOut;
-        const std::size_t bytes =
-            report::writeReport({job.dir}, path, page, storage::PathOrigin::JobFolder, &leftOut);
+        const std::size_t bytes = report::writeReport({job.dir}, path, page, storage::PathOrigin::JobFolder, &leftOut);
         for (const std::string& why : leftOut) std::fprintf(stderr, "evolve: report: %s\n", why.c_str());
         std::printf("report: %s (%.2f MB; open it in any browser, it needs no network)\n", path.c_str(),
                     static_cast<double>(bytes) / 1e6);
@@ -184,4 +184,4 @@ void printError(const std::exception& error)
         std::fprintf(stderr, "evolve: %s\n", error.what());
 }
 
-} // namespace evolve
+}  // namespace evolve

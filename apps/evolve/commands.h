@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "storage/base_layers.h"
 #include "console_progress.h"
 #include "evolution/experiment.h"
-#include "storage/folder_lock.h"
-#include "storage/output_folder.h"
 #include "evolution/run.h"
 #include "options.h"
+#include "storage/base_layers.h"
+#include "storage/folder_lock.h"
+#include "storage/output_folder.h"
 
 namespace evolve {
 
@@ -46,4 +46,4 @@ int finishJob(const Options& options, PreparedJob& job, const std::vector<evolut
 /// Prints "evolve: <what>" for an error main caught (boost::program_options errors with "(see --help)").
 void printError(const std::exception& error);
 
-} // namespace evolve
+}  // namespace evolve

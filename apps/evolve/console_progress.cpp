@@ -25,9 +25,12 @@ std::string duration(double seconds)
     if (!std::isfinite(seconds) || seconds < 0) return "?";
     const long s = std::lround(seconds);
     char buffer[32];
-    if (s >= 3600) std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-    else if (s >= 60) std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
-    else std::snprintf(buffer, sizeof buffer, "%lds", s);
+    if (s >= 3600)
+        std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+    else if (s >= 60)
+        std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
+    else
+        std::snprintf(buffer, sizeof buffer, "%lds", s);
     return buffer;
 }
 
@@ -59,7 +62,7 @@ std::string fitted(std::vector<std::pair<int, std::string>> fields, std::size_t 
 // A generation as generations.csv numbers it (0-based within its stage), "-" before the first.
 std::string generationText(int generation) { return generation < 0 ? "-" : std::to_string(generation); }
 
-} // namespace
+}  // namespace
 
 ConsoleProgress::ConsoleProgress(const ExperimentConfig& experiment, const std::vector<RunState>& states,
                                  ProgressMode mode, std::FILE* out, int width)
@@ -81,7 +84,8 @@ int ConsoleProgress::remainingGenerations(const RunState& state) const
 {
     int remaining = 0;
     for (int s = state.stage; s < static_cast<int>(m_experiment.stages.size()); ++s)
-        remaining += m_experiment.stages[static_cast<std::size_t>(s)].generations - (s == state.stage ? state.generation : 0);
+        remaining +=
+            m_experiment.stages[static_cast<std::size_t>(s)].generations - (s == state.stage ? state.generation : 0);
     return remaining;
 }
 
@@ -107,9 +111,9 @@ void ConsoleProgress::onEvaluated(const RunState& state, const std::vector<Evalu
         if (std::isfinite(evaluations[g].fitness)) continue;
         ++m_nonFinite;
         if (m_mode == ProgressMode::Quiet) continue;
-        const std::string where = "warning: run " + std::to_string(state.run) + ", stage " + std::to_string(state.stage) +
-                                  " '" + m_experiment.stages[static_cast<std::size_t>(state.stage)].name +
-                                  "', generation " + std::to_string(state.generation) + ", genome " + std::to_string(g);
+        const std::string where = "warning: run " + std::to_string(state.run) + ", stage " +
+            std::to_string(state.stage) + " '" + m_experiment.stages[static_cast<std::size_t>(state.stage)].name +
+            "', generation " + std::to_string(state.generation) + ", genome " + std::to_string(g);
         bool named = false;
         const std::vector<TrialResult>& trials = evaluations[g].trials;
         for (std::size_t t = 0; t < trials.size(); ++t) {
@@ -118,7 +122,8 @@ void ConsoleProgress::onEvaluated(const RunState& state, const std::vector<Evalu
                            storage::formatNumber(trials[t].fitness) + ")");
             named = true;
         }
-        if (!named) printPermanent(where + ": non-finite fitness (" + storage::formatNumber(evaluations[g].fitness) + ")");
+        if (!named)
+            printPermanent(where + ": non-finite fitness (" + storage::formatNumber(evaluations[g].fitness) + ")");
     }
 }
 
@@ -142,12 +147,15 @@ void ConsoleProgress::onGenerationEnd(const RunState& state, const GenerationSta
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
         const double eta = elapsed / static_cast<double>(m_doneHere) * static_cast<double>(m_total - m_done);
         std::fprintf(m_out, "run %d stage %d %s gen %d/%d best %s mean %s evals/s %s ETA %s\n", stats.run, stats.stage,
-                     stage.name.c_str(), line.generation, stage.generations - 1, common::fixedOrWord(stats.best, 4).c_str(),
-                     common::fixedOrWord(stats.mean, 4).c_str(), common::fixedOrWord(line.evaluationsPerSecond, 0).c_str(), duration(eta).c_str());
+                     stage.name.c_str(), line.generation, stage.generations - 1,
+                     common::fixedOrWord(stats.best, 4).c_str(), common::fixedOrWord(stats.mean, 4).c_str(),
+                     common::fixedOrWord(line.evaluationsPerSecond, 0).c_str(), duration(eta).c_str());
         std::fflush(m_out);
     } else {
-        if (state.done(m_experiment)) m_active.erase(stats.run);
-        else m_active[stats.run] = line;
+        if (state.done(m_experiment))
+            m_active.erase(stats.run);
+        else
+            m_active[stats.run] = line;
         redraw(false);
     }
     // onStageEnd comes before the stage's last onGenerationEnd; its line reads better after that generation.
@@ -164,11 +172,12 @@ void ConsoleProgress::onStageEnd(const RunState& state, const StageResult& resul
     std::lock_guard<std::mutex> lock(m_mutex);
     const StageConfig& stage = m_experiment.stages[static_cast<std::size_t>(result.stage)];
     m_total -= stage.generations - result.generations;
-    std::string text = "run " + std::to_string(state.run) + " stage " + std::to_string(result.stage) + " '" + stage.name +
-                       "' done after " + std::to_string(result.generations) + " generations: best " +
-                       common::fixedOrWord(result.bestFitness, 4) + ", mean " + common::fixedOrWord(result.finalMean, 4);
+    std::string text = "run " + std::to_string(state.run) + " stage " + std::to_string(result.stage) + " '" +
+        stage.name + "' done after " + std::to_string(result.generations) + " generations: best " +
+        common::fixedOrWord(result.bestFitness, 4) + ", mean " + common::fixedOrWord(result.finalMean, 4);
     for (const RetestResult& retest : result.retests)
-        text += "; retest " + retest.name + ": mean " + common::fixedOrWord(retest.mean, 4) + " over " + std::to_string(retest.trials) + " trials";
+        text += "; retest " + retest.name + ": mean " + common::fixedOrWord(retest.mean, 4) + " over " +
+            std::to_string(retest.trials) + " trials";
     m_pendingStageLines[state.run] = text;
 }
 
@@ -213,7 +222,8 @@ std::string ConsoleProgress::runLineText(int run, const RunLine& line, int width
     char buffer[256];
     std::snprintf(buffer, sizeof buffer, "run %3d  stage %d %-12.12s gen %-9s best %8s  mean %8s  %7s evals/s  ETA %s",
                   run, line.stage, stage.name.c_str(), generation.c_str(), common::fixedOrWord(line.best, 4).c_str(),
-                  common::fixedOrWord(line.mean, 4).c_str(), common::fixedOrWord(line.evaluationsPerSecond, 0).c_str(), eta.c_str());
+                  common::fixedOrWord(line.mean, 4).c_str(), common::fixedOrWord(line.evaluationsPerSecond, 0).c_str(),
+                  eta.c_str());
     if (std::string(buffer).size() <= room) return buffer;
     // Narrower: single spaces, and the least telling fields go first (evaluations/s, mean, stage name, ETA, best).
     return fitted({{0, "run " + std::to_string(run)},
@@ -231,8 +241,9 @@ std::string ConsoleProgress::barText(int width) const
 {
     const double fraction = m_total > 0 ? static_cast<double>(m_done) / static_cast<double>(m_total) : 1.0;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-    const double eta = m_doneHere > 0 ? elapsed / static_cast<double>(m_doneHere) * static_cast<double>(m_total - m_done)
-                                      : std::nan("");
+    const double eta = m_doneHere > 0
+        ? elapsed / static_cast<double>(m_doneHere) * static_cast<double>(m_total - m_done)
+        : std::nan("");
     const std::size_t room = static_cast<std::size_t>(std::max(1, width - 1));
     const std::string percent = common::fixedOrWord(100.0 * fraction, 0) + "%";
     const std::string count = std::to_string(m_done) + "/" + std::to_string(m_total) + " generations";
@@ -289,4 +300,4 @@ void ConsoleProgress::redraw(bool force)
     std::fflush(m_out);
 }
 
-} // namespace evolve
+}  // namespace evolve

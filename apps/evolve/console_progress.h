@@ -27,8 +27,8 @@ public:
     /// `states` are the runs' starting states (a resumed run's completed generations count as done); `experiment` must
     /// outlive the reporter; output goes to `out` (stderr in evolve). `width`: the columns a live line may take, 0 to
     /// ask the terminal `out` is at each redraw (TIOCGWINSZ, else $COLUMNS, else 80), so a resized window is followed.
-    ConsoleProgress(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states, ProgressMode mode,
-                    std::FILE* out, int width = 0);
+    ConsoleProgress(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states,
+                    ProgressMode mode, std::FILE* out, int width = 0);
 
     void onGenerationStart(const evolution::RunState& state) override;
     /// Prints a warning per non-finite fitness: run, stage, generation, genome index and trial.
@@ -44,12 +44,13 @@ public:
 private:
     struct RunLine {
         int stage = 0;
-        int generation = -1;     ///< generations.csv's `generation` of the stage's last finished one (0-based), -1: none yet
+        int generation =
+            -1;  ///< generations.csv's `generation` of the stage's last finished one (0-based), -1: none yet
         double best = 0.0;
         double mean = 0.0;
         double evaluationsPerSecond = 0.0;
         double secondsPerGeneration = 0.0;
-        int remaining = 0;       ///< generations left in the run
+        int remaining = 0;  ///< generations left in the run
     };
 
     std::string runLineText(int run, const RunLine& line, int width) const;
@@ -67,13 +68,13 @@ private:
     mutable std::mutex m_mutex;
     std::chrono::steady_clock::time_point m_start;
     std::chrono::steady_clock::time_point m_lastDraw;
-    long m_total = 0;         ///< generations in the job (shrinks when a stop rule ends a stage early)
-    long m_done = 0;          ///< generations done, including those before a resume
-    long m_doneHere = 0;      ///< generations done since this reporter was made (for the ETA)
+    long m_total = 0;     ///< generations in the job (shrinks when a stop rule ends a stage early)
+    long m_done = 0;      ///< generations done, including those before a resume
+    long m_doneHere = 0;  ///< generations done since this reporter was made (for the ETA)
     int m_drawnLines = 0;
     int m_nonFinite = 0;
     std::map<int, RunLine> m_active;
     std::map<int, std::string> m_pendingStageLines;  ///< per run: printed after the generation that ended the stage
 };
 
-} // namespace evolve
+}  // namespace evolve

@@ -16,8 +16,8 @@
 #include "commands.h"
 #include "common/error.h"
 #include "console_progress.h"
-#include "storage/job.h"
 #include "options.h"
+#include "storage/job.h"
 #include "study/child_process.h"
 #include "study/task_check.h"
 
@@ -42,7 +42,8 @@ extern "C" void onStopSignal(int signal)
         ::raise(signal);
         return;
     }
-    static const char text[] = "evolve: stopping after the generation in progress (send the signal again to stop at once)\n";
+    static const char text[] =
+        "evolve: stopping after the generation in progress (send the signal again to stop at once)\n";
     [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, text, sizeof text - 1);
 }
 
@@ -103,7 +104,8 @@ int runHere(const evolve::Options& options)
     const bool complete = storage::runJob(job->experiment, job->dir, states, run);
     progress.finish();
     if (const int signal = g_stopSignal.load(); signal != 0 && !complete) {
-        std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n", study::shellWord(job->dir).c_str());
+        std::fprintf(stderr, "evolve: interrupted: continue with `evolve --resume %s`\n",
+                     study::shellWord(job->dir).c_str());
         return 128 + signal;  // the shell's status for a process ended by the signal
     }
     return evolve::finishJob(options, *job, states, complete, progress, &g_stopSignal);
@@ -136,6 +138,6 @@ int mainBody(int argc, char** argv)
     return 2;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) { return cli::withStandardOutputChecked("evolve", mainBody(argc, argv)); }

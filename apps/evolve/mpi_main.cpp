@@ -11,10 +11,10 @@
 #include "cluster/distributed_job.h"
 #include "cluster/mpi_session.h"
 #include "commands.h"
-#include "study/child_process.h"
 #include "console_progress.h"
-#include "storage/job.h"
 #include "options.h"
+#include "storage/job.h"
+#include "study/child_process.h"
 
 namespace evolve {
 
@@ -33,16 +33,19 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
         std::vector<evolution::RunState>& states = job->states;
         // Under Slurm (scancel, --time, a lost node) the way back is srun or the batch script, not mpirun.
         const std::string launcher = std::getenv("SLURM_JOB_ID") != nullptr ? "srun --mpi=pmix" : "mpirun";
-        cluster::sayOnTermination("\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
-                                  "evolve: every run's checkpoint is its last finished generation: continue with\n"
-                                  "evolve:   " + launcher + " ... evolve --resume " + study::shellWord(job->dir) + "\n");
+        cluster::sayOnTermination(
+            "\nevolve: the MPI job is being ended from outside (a rank died, or the job was cancelled);\n"
+            "evolve: every run's checkpoint is its last finished generation: continue with\n"
+            "evolve:   " +
+            launcher + " ... evolve --resume " + study::shellWord(job->dir) + "\n");
         const std::vector<int> own = coordinator.plan(job->experiment, job->dir, states);
         std::vector<evolution::RunState> shown;  // the progress block shows the runs rank 0 takes part in
         for (int i : own) shown.push_back(states[static_cast<std::size_t>(i)]);
         if (!options.quiet) {
             const bool runs = coordinator.distribution() == cluster::Distribution::Runs;
             std::fprintf(stderr, "evolve: %d MPI ranks x %d threads, %s%s\n", session.size(), rankOptions.threads,
-                         runs ? "whole runs per rank (--distribute runs)" : "each generation over all ranks (--distribute genomes)",
+                         runs ? "whole runs per rank (--distribute runs)"
+                              : "each generation over all ranks (--distribute genomes)",
                          runs ? "; progress of rank 0's runs" : "");
         }
         ConsoleProgress progress(job->experiment, shown, progressMode(options), stderr);
@@ -50,7 +53,8 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
         progress.finish();
         const int status = finishJob(options, *job, states, complete, progress);
         const std::string traffic = cluster::trafficSummary(coordinator.traffic());
-        if (!options.quiet && !traffic.empty()) std::fprintf(stderr, "evolve: MPI traffic of rank 0:\n%s", traffic.c_str());
+        if (!options.quiet && !traffic.empty())
+            std::fprintf(stderr, "evolve: MPI traffic of rank 0:\n%s", traffic.c_str());
         coordinator.finish(status);
         return status;
     } catch (const std::exception& e) {
@@ -61,7 +65,7 @@ int coordinate(const cluster::MpiSession& session, const Options& options, const
     }
 }
 
-} // namespace
+}  // namespace
 
 int mpiMain(int argc, char** argv)
 {
@@ -76,14 +80,16 @@ int mpiMain(int argc, char** argv)
     }
     if (options.help || options.version || options.list) {
         if (root)
-            std::printf("%s", options.help      ? options.usage.c_str()
-                              : options.version ? cli::versionText("evolve").c_str()
-                                                : presetList().c_str());
+            std::printf("%s",
+                        options.help          ? options.usage.c_str()
+                            : options.version ? cli::versionText("evolve").c_str()
+                                              : presetList().c_str());
         return 0;
     }
     if (options.check) {
         // The task check runs on one process; under MPI it would be run once per rank.
-        if (root) std::fprintf(stderr, "evolve: --check and --check-only run without mpirun/srun (or use analyze task)\n");
+        if (root)
+            std::fprintf(stderr, "evolve: --check and --check-only run without mpirun/srun (or use analyze task)\n");
         return 2;
     }
     const std::string mismatch = session.disagreement(
@@ -101,4 +107,4 @@ int mpiMain(int argc, char** argv)
     return root ? coordinate(session, options, rankOptions) : cluster::serveJob(session, rankOptions);
 }
 
-} // namespace evolve
+}  // namespace evolve

@@ -8,4 +8,4 @@ namespace evolve {
 /// the same on every rank.
 int mpiMain(int argc, char** argv);
 
-} // namespace evolve
+}  // namespace evolve

@@ -19,8 +19,8 @@
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/presets.h"
-#include "storage/world_profile.h"
 #include "storage/user_file.h"
+#include "storage/world_profile.h"
 
 namespace evolve {
 
@@ -37,62 +37,65 @@ void copyIfGiven(const po::variables_map& vm, const char* name, std::optional<T>
 // "key.path=value" with the value printed as JSON, for the flags that are shorthands for --set.
 std::string assignment(const std::string& path, const nlohmann::json& value) { return path + "=" + value.dump(); }
 
-} // namespace
+}  // namespace
 
 Options parseOptions(int argc, char** argv)
 {
     Options options;
     std::uint64_t seed = 0;
     const unsigned cores = std::thread::hardware_concurrency();
-    po::options_description visible("evolve: evolve the paper's controllers into an output folder\n\n"
-                                    "usage: evolve --experiment NAME | --config FILE | --resume DIR | --list [flags]\n\nflags");
-    visible.add_options()
-        ("help,h", "this text")
-        ("version", cli::kVersionHelp)
-        ("experiment", po::value<std::string>(&options.experiment)->value_name("NAME"), "run a compiled-in preset (see --list)")
-        ("config", po::value<std::string>(&options.config)->value_name("FILE"), "run an experiment file (the presets' format)")
-        ("list", "list the presets with their paper section and description")
-        ("runs", po::value<int>()->value_name("N"), "independent runs (default: the experiment's)")
-        ("seed", cli::seedValue("--seed", &seed), "experiment seed; run r uses a seed derived from (seed, r)")
-        ("threads", po::value<int>(&options.threads)->value_name("N")->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
-         "worker threads (default: all cores; under MPI per rank, default the node's cores shared by its ranks)")
-        ("distribute", po::value<std::string>(&options.distribute)->value_name("MODE")->default_value("auto"),
-         "under mpirun/srun: runs (whole runs per rank), genomes (each generation over all ranks) or auto "
-         "(runs if there are at least as many unfinished runs as ranks)")
-        ("generations", po::value<int>()->value_name("N"), "generations of every stage")
-        ("population", po::value<int>()->value_name("N"), "population size (ga.population)")
-        ("trials", po::value<int>()->value_name("N"), "trials per genome and generation (ga.trials)")
-        ("mutation-rate", po::value<double>()->value_name("P"), "per-field mutation probability (ga.mutationRate)")
-        ("retest-trials", po::value<int>()->value_name("N"), "trials of every stage's re-tests (retests.N.trials)")
-        ("world", po::value<std::string>(&options.world)->value_name("NAME|FILE"),
-         "world profile NAME (assets/worlds/NAME.json, compiled in) or profile FILE: replaces the experiment's world "
-         "(its profile and overrides); --set world.KEY=VALUE still applies on top")
-        ("set", po::value<std::vector<std::string>>(&options.settings)->value_name("KEY.PATH=VALUE")->composing(),
-         "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")
-        ("base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->value_name("FILE...")->multitoken(),
-         "layer files (layer-<name>.json) that replace and freeze the layers of those names in the first stage")
-        ("out", po::value<std::string>(&options.out)->value_name("DIR"), "output folder (default: results/<experiment>-<UTC time>)")
-        ("resume", po::value<std::string>(&options.resume)->value_name("DIR"), "continue the job in DIR from its checkpoints")
-        ("fork-from", po::value<std::string>(&options.forkFrom)->value_name("DIR"),
-         "start each run from the finished job DIR's run after the stages both experiments share (bit for bit what "
-         "a run from scratch gives, without recomputing them)")
-        ("fork-stages", po::value<int>()->value_name("N"), "with --fork-from: take over this many stages (default: all shared but the last)")
-        ("force", "overwrite an existing output folder")
-        ("dry-run", "print the resolved configuration as JSON and exit")
-        ("quiet", "print only errors and the final summary")
-        ("no-plot", "do not draw the figures at the end")
-        ("check", "first run the task check of `analyze task` on the resolved experiment (seed 2026), print it and the "
-                  "criteria, then run the job whatever it found")
-        ("check-only", "run the task check, print it and exit: 0 if every applicable criterion passes, 1 if not")
-        ("check-trials", po::value<int>(&options.checkTrials)->value_name("N")->default_value(500),
-         "trials per hand-built controller of --check / --check-only (below 500 the placement check shrinks with them)")
-        ("no-report", "do not write report.html (the HTML report) at the end");
+    po::options_description visible(
+        "evolve: evolve the paper's controllers into an output folder\n\n"
+        "usage: evolve --experiment NAME | --config FILE | --resume DIR | --list [flags]\n\nflags");
+    visible.add_options()("help,h", "this text")("version", cli::kVersionHelp)(
+        "experiment", po::value<std::string>(&options.experiment)->value_name("NAME"),
+        "run a compiled-in preset (see --list)")("config", po::value<std::string>(&options.config)->value_name("FILE"),
+                                                 "run an experiment file (the presets' format)")(
+        "list", "list the presets with their paper section and description")(
+        "runs", po::value<int>()->value_name("N"), "independent runs (default: the experiment's)")(
+        "seed", cli::seedValue("--seed", &seed), "experiment seed; run r uses a seed derived from (seed, r)")(
+        "threads",
+        po::value<int>(&options.threads)->value_name("N")->default_value(cores == 0 ? 1 : static_cast<int>(cores)),
+        "worker threads (default: all cores; under MPI per rank, default the node's cores shared by its ranks)")(
+        "distribute", po::value<std::string>(&options.distribute)->value_name("MODE")->default_value("auto"),
+        "under mpirun/srun: runs (whole runs per rank), genomes (each generation over all ranks) or auto "
+        "(runs if there are at least as many unfinished runs as ranks)")(
+        "generations", po::value<int>()->value_name("N"), "generations of every stage")(
+        "population", po::value<int>()->value_name("N"), "population size (ga.population)")(
+        "trials", po::value<int>()->value_name("N"), "trials per genome and generation (ga.trials)")(
+        "mutation-rate", po::value<double>()->value_name("P"), "per-field mutation probability (ga.mutationRate)")(
+        "retest-trials", po::value<int>()->value_name("N"), "trials of every stage's re-tests (retests.N.trials)")(
+        "world", po::value<std::string>(&options.world)->value_name("NAME|FILE"),
+        "world profile NAME (assets/worlds/NAME.json, compiled in) or profile FILE: replaces the experiment's world "
+        "(its profile and overrides); --set world.KEY=VALUE still applies on top")(
+        "set", po::value<std::vector<std::string>>(&options.settings)->value_name("KEY.PATH=VALUE")->composing(),
+        "KEY.PATH=VALUE, e.g. stages.0.task.steps=40 (repeatable)")(
+        "base-layers", po::value<std::vector<std::string>>(&options.baseLayers)->value_name("FILE...")->multitoken(),
+        "layer files (layer-<name>.json) that replace and freeze the layers of those names in the first stage")(
+        "out", po::value<std::string>(&options.out)->value_name("DIR"),
+        "output folder (default: results/<experiment>-<UTC time>)")(
+        "resume", po::value<std::string>(&options.resume)->value_name("DIR"),
+        "continue the job in DIR from its checkpoints")(
+        "fork-from", po::value<std::string>(&options.forkFrom)->value_name("DIR"),
+        "start each run from the finished job DIR's run after the stages both experiments share (bit for bit what "
+        "a run from scratch gives, without recomputing them)")(
+        "fork-stages", po::value<int>()->value_name("N"),
+        "with --fork-from: take over this many stages (default: all shared but the last)")(
+        "force", "overwrite an existing output folder")("dry-run", "print the resolved configuration as JSON and exit")(
+        "quiet", "print only errors and the final summary")("no-plot", "do not draw the figures at the end")(
+        "check",
+        "first run the task check of `analyze task` on the resolved experiment (seed 2026), print it and the "
+        "criteria, then run the job whatever it found")(
+        "check-only", "run the task check, print it and exit: 0 if every applicable criterion passes, 1 if not")(
+        "check-trials", po::value<int>(&options.checkTrials)->value_name("N")->default_value(500),
+        "trials per hand-built controller of --check / --check-only (below 500 the placement check shrinks with them)")(
+        "no-report", "do not write report.html (the HTML report) at the end");
     po::options_description hidden;
     std::string kill;
     hidden.add_options()("stop-after-generations", po::value<int>(&options.stopAfterGenerations)->value_name("N"),
-                         "test hook: stop as if killed after N generations")
-        ("kill-rank-after-batches", po::value<std::string>(&kill)->value_name("RANK:N"),
-         "test hook under MPI: RANK:N, rank RANK (> 0) kills itself after receiving N batches");
+                         "test hook: stop as if killed after N generations")(
+        "kill-rank-after-batches", po::value<std::string>(&kill)->value_name("RANK:N"),
+        "test hook under MPI: RANK:N, rank RANK (> 0) kills itself after receiving N batches");
     po::options_description all;
     all.add(visible).add(hidden);
 
@@ -126,14 +129,17 @@ Options parseOptions(int argc, char** argv)
     // JSON has no NaN or infinity: in the --set the flag stands for, NaN would be written as null, and the
     // next setting (or the final parse) would report the broken document as its own error.
     if (options.mutationRate && !std::isfinite(*options.mutationRate))
-        throw common::Error("--mutation-rate " + std::to_string(*options.mutationRate) + ": expected a finite number in [0, 1]");
+        throw common::Error("--mutation-rate " + std::to_string(*options.mutationRate) +
+                            ": expected a finite number in [0, 1]");
     copyIfGiven(vm, "retest-trials", options.retestTrials);
     copyIfGiven(vm, "fork-stages", options.forkStages);
     if (options.help || options.version) return options;
 
-    const int sources = static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
+    const int sources =
+        static_cast<int>(vm.count("experiment") + vm.count("config") + vm.count("list") + vm.count("resume"));
     if (sources != 1)
-        throw common::Error("expected exactly one of --experiment NAME, --config FILE, --resume DIR or --list (see --help)");
+        throw common::Error(
+            "expected exactly one of --experiment NAME, --config FILE, --resume DIR or --list (see --help)");
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1..1024");
     options.threadsGiven = !vm["threads"].defaulted();
@@ -144,24 +150,27 @@ Options parseOptions(int argc, char** argv)
             int rank = 0, batches = 0;
             char extra = 0;
             if (std::sscanf(kill.c_str(), "%d:%d%c", &rank, &batches, &extra) != 2 || rank < 1 || batches < 1)
-                throw common::Error("--kill-rank-after-batches " + kill + ": expected RANK:N with RANK >= 1 and N >= 1");
+                throw common::Error("--kill-rank-after-batches " + kill +
+                                    ": expected RANK:N with RANK >= 1 and N >= 1");
             options.killRank = rank;
             options.killAfterBatches = batches;
         }
     }
     if (vm.count("stop-after-generations") && options.stopAfterGenerations < 1)
-        throw common::Error("--stop-after-generations " + std::to_string(options.stopAfterGenerations) + ": expected >= 1");
+        throw common::Error("--stop-after-generations " + std::to_string(options.stopAfterGenerations) +
+                            ": expected >= 1");
     if (options.forkStages && options.forkFrom.empty()) throw common::Error("--fork-stages needs --fork-from DIR");
     if (!options.forkFrom.empty() && (!options.resume.empty() || !options.baseLayers.empty()))
         throw common::Error("--fork-from cannot be combined with --resume or --base-layers");
     if (!options.resume.empty()) {
         // A resumed job must finish as the uninterrupted one would, so its configuration is the manifest's.
         for (const auto& [name, value] : vm) {
-            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" || name == "no-report" ||
-                                 name == "stop-after-generations" || name == "distribute" ||
-                                 name == "kill-rank-after-batches";
+            const bool allowed = name == "resume" || name == "threads" || name == "quiet" || name == "no-plot" ||
+                name == "no-report" || name == "stop-after-generations" || name == "distribute" ||
+                name == "kill-rank-after-batches";
             if (!allowed && !value.defaulted())
-                throw common::Error("--" + name + " cannot be combined with --resume: the configuration is DIR/manifest.json's "
+                throw common::Error("--" + name +
+                                    " cannot be combined with --resume: the configuration is DIR/manifest.json's "
                                     "(only --threads, --distribute, --quiet, --no-plot and --no-report are allowed)");
         }
     }
@@ -174,7 +183,8 @@ ResolvedExperiment resolveExperiment(const Options& options)
     const std::string source = preset ? "--experiment " + options.experiment : options.config;
     std::string text;
     try {
-        text = preset ? storage::presetJson(options.experiment) : storage::readUserFile(options.config, storage::FileKind::Experiment);
+        text = preset ? storage::presetJson(options.experiment)
+                      : storage::readUserFile(options.config, storage::FileKind::Experiment);
     } catch (const common::Error& e) {
         throw common::Error((preset ? "--experiment: " : "--config: ") + std::string(e.what()));
     }
@@ -199,8 +209,9 @@ ResolvedExperiment resolveExperiment(const Options& options)
             const nlohmann::json& stage = document["stages"][s];
             const std::size_t count = stage.contains("retests") ? stage["retests"].size() : 0;
             for (std::size_t k = 0; k < count; ++k)
-                settings.push_back(assignment("stages." + std::to_string(s) + ".retests." + std::to_string(k) + ".trials",
-                                              *options.retestTrials));
+                settings.push_back(
+                    assignment("stages." + std::to_string(s) + ".retests." + std::to_string(k) + ".trials",
+                               *options.retestTrials));
         }
     }
     settings.insert(settings.end(), options.settings.begin(), options.settings.end());
@@ -240,4 +251,4 @@ std::string presetList()
     return text;
 }
 
-} // namespace evolve
+}  // namespace evolve

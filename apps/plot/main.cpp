@@ -34,8 +34,9 @@ void handleStopSignals() { cli::handleStopSignals(onStopSignal); }
 int mainBody(int argc, char** argv)
 {
     if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
-        std::printf("usage: plot DIR | plot --version\n  draws DIR/figures/fitness.png and .svg (best and mean fitness per\n"
-                    "  generation, averaged over runs, with a min-max band across runs; one panel per stage) with gnuplot\n");
+        std::printf(
+            "usage: plot DIR | plot --version\n  draws DIR/figures/fitness.png and .svg (best and mean fitness per\n"
+            "  generation, averaged over runs, with a min-max band across runs; one panel per stage) with gnuplot\n");
         return 0;
     }
     if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
@@ -72,6 +73,6 @@ int mainBody(int argc, char** argv)
     }
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) { return cli::withStandardOutputChecked("plot", mainBody(argc, argv)); }

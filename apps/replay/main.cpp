@@ -2,15 +2,15 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
-#include <string>
 #include <new>
+#include <string>
 
 #include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
-#include "storage/atomic_file.h"
 #include "options.h"
 #include "render.h"
+#include "storage/atomic_file.h"
 #include "subject.h"
 #include "trace.h"
 
@@ -53,7 +53,8 @@ int run(int argc, const char* const* argv)
 
     if (!options.tracePath.empty()) {
         try {
-            storage::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()), storage::PathOrigin::UserNamed);
+            storage::writeFileAtomic(options.tracePath, replay::traceCsv(recorder->recording()),
+                                     storage::PathOrigin::UserNamed);
             written["trace"] = options.tracePath;
         } catch (const std::exception& e) {
             common::rethrowWithContext("--trace", e);
@@ -62,8 +63,8 @@ int run(int argc, const char* const* argv)
     if (!options.renderPath.empty()) {
         replay::RenderSettings settings;
         settings.size = options.size;
-        settings.title = renderTitle(subject, options.traceTrial,
-                                     outcome.trials[static_cast<std::size_t>(options.traceTrial)]);
+        settings.title =
+            renderTitle(subject, options.traceTrial, outcome.trials[static_cast<std::size_t>(options.traceTrial)]);
         try {
             replay::renderTrial(recorder->recording(), settings, options.renderFormat, options.renderPath);
             written["render"] = options.renderPath;
@@ -100,6 +101,6 @@ int mainBody(int argc, char** argv)
     return 2;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) { return cli::withStandardOutputChecked("replay", mainBody(argc, argv)); }

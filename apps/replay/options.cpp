@@ -37,7 +37,7 @@ void checkRange(const char* flag, long long value, long long lo, long long hi)
     }
 }
 
-} // namespace
+}  // namespace
 
 Options parseOptions(int argc, const char* const* argv)
 {
@@ -53,26 +53,32 @@ Options parseOptions(int argc, const char* const* argv)
     std::uint64_t seed = 0;
     std::string task;
     std::string layout;
-    visible.add_options()
-        ("help,h", "show this help")
-        ("version", cli::kVersionHelp)
-        ("reference", po::value<std::string>(&options.reference)->value_name("NAME"),
-         "a reference controller instead of FILE.json: stationary, random, follower, follower-avoid, learner (the latch), ideal-learner, oracle, follower-skirt, searcher, searcher-avoid, searcher-skirt")
-        ("task", po::value<std::string>(&task)->value_name("KIND"), "new trials of this task: phototaxis or learning")
-        ("obstacles", po::value<int>(&obstacles)->value_name("N"), "obstacles in the new trials (default: 0 for phototaxis, 10 for learning)")
-        ("trials", po::value<int>(&trials)->value_name("N"), "number of new trials (default 5)")
-        ("seed", cli::seedValue("--seed", &seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")
-        ("layout", po::value<std::string>(&layout)->value_name("NAME"), "paper layout of --reference random (default: by task)")
-        ("lesion", po::value<std::vector<std::string>>(&options.lesion)->value_name("LAYER"), "disable a layer by name (repeatable)")
-        ("world", po::value<std::string>()->value_name("NAME|FILE"), "world profile NAME (compiled in) or profile FILE instead of the "
-         "controller's world (default for --reference: spec-v2)")
-        ("set", po::value<std::vector<std::string>>(&options.settings)->value_name("world.KEY=VALUE")->composing(),
-         "world.KEY=VALUE over the world, e.g. world.haltSteps=50 (repeatable)")
-        ("json", po::bool_switch(&options.json), "print a machine-readable summary on stdout")
-        ("trace", po::value<std::string>(&options.tracePath)->value_name("FILE"), "write one CSV row per step of the traced trial")
-        ("trace-trial", po::value<int>(&options.traceTrial)->value_name("K"), "which trial --trace and --render show, 0-based (default 0)")
-        ("render", po::value<std::string>(&options.renderPath)->value_name("FILE"), "draw the traced trial: FILE.png, FILE.svg or FILE.gif")
-        ("size", po::value<int>(&options.size)->value_name("PX"), "rendered image width and height in pixels (default 600)");
+    visible.add_options()("help,h", "show this help")("version", cli::kVersionHelp)(
+        "reference", po::value<std::string>(&options.reference)->value_name("NAME"),
+        "a reference controller instead of FILE.json: stationary, random, follower, follower-avoid, learner (the "
+        "latch), ideal-learner, oracle, follower-skirt, searcher, searcher-avoid, searcher-skirt")(
+        "task", po::value<std::string>(&task)->value_name("KIND"), "new trials of this task: phototaxis or learning")(
+        "obstacles", po::value<int>(&obstacles)->value_name("N"),
+        "obstacles in the new trials (default: 0 for phototaxis, 10 for learning)")(
+        "trials", po::value<int>(&trials)->value_name("N"), "number of new trials (default 5)")(
+        "seed", cli::seedValue("--seed", &seed), "seed of the new trials: trial t uses deriveSeed({S, t}) (default 1)")(
+        "layout", po::value<std::string>(&layout)->value_name("NAME"),
+        "paper layout of --reference random (default: by task)")(
+        "lesion", po::value<std::vector<std::string>>(&options.lesion)->value_name("LAYER"),
+        "disable a layer by name (repeatable)")("world", po::value<std::string>()->value_name("NAME|FILE"),
+                                                "world profile NAME (compiled in) or profile FILE instead of the "
+                                                "controller's world (default for --reference: spec-v2)")(
+        "set", po::value<std::vector<std::string>>(&options.settings)->value_name("world.KEY=VALUE")->composing(),
+        "world.KEY=VALUE over the world, e.g. world.haltSteps=50 (repeatable)")(
+        "json", po::bool_switch(&options.json), "print a machine-readable summary on stdout")(
+        "trace", po::value<std::string>(&options.tracePath)->value_name("FILE"),
+        "write one CSV row per step of the traced trial")("trace-trial",
+                                                          po::value<int>(&options.traceTrial)->value_name("K"),
+                                                          "which trial --trace and --render show, 0-based (default 0)")(
+        "render", po::value<std::string>(&options.renderPath)->value_name("FILE"),
+        "draw the traced trial: FILE.png, FILE.svg or FILE.gif")(
+        "size", po::value<int>(&options.size)->value_name("PX"),
+        "rendered image width and height in pixels (default 600)");
     po::options_description hidden;
     hidden.add_options()("controller", po::value<std::vector<std::string>>()->value_name("FILE"), "");
     po::options_description all;
@@ -134,4 +140,4 @@ Options parseOptions(int argc, const char* const* argv)
     return options;
 }
 
-} // namespace replay
+}  // namespace replay

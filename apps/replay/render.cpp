@@ -27,7 +27,8 @@ struct Colour {
 
 constexpr Colour kLightColours[2]{{0.85, 0.10, 0.10}, {0.10, 0.62, 0.15}};  // A red, B green (the paper's)
 /// Trajectory colour of each driving layer (index; more layers cycle).
-constexpr std::array<Colour, 4> kLayerColours{{{0.15, 0.35, 0.85}, {0.95, 0.55, 0.05}, {0.55, 0.20, 0.70}, {0.2, 0.2, 0.2}}};
+constexpr std::array<Colour, 4> kLayerColours{
+    {{0.15, 0.35, 0.85}, {0.95, 0.55, 0.05}, {0.55, 0.20, 0.70}, {0.2, 0.2, 0.2}}};
 
 Colour layerColour(int layer) { return kLayerColours[static_cast<std::size_t>(layer) % kLayerColours.size()]; }
 
@@ -42,7 +43,7 @@ struct Frame {
 
     Frame(const sim::WorldConfig& world, int imageSize) : size(imageSize)
     {
-        const double band = 0.075 * size;   // title on top, legend at the bottom
+        const double band = 0.075 * size;  // title on top, legend at the bottom
         const double margin = 0.03 * size;
         const double width = size - 2.0 * margin;
         const double height = size - 2.0 * band;
@@ -75,7 +76,8 @@ void drawScene(cairo_t* cr, const Frame& f, const TraceRecording& rec, const Ren
 {
     cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
     cairo_paint(cr);
-    cairo_rectangle(cr, f.x(0.0), f.y(rec.world.arenaHeight), f.len(rec.world.arenaWidth), f.len(rec.world.arenaHeight));
+    cairo_rectangle(cr, f.x(0.0), f.y(rec.world.arenaHeight), f.len(rec.world.arenaWidth),
+                    f.len(rec.world.arenaHeight));
     cairo_set_source_rgb(cr, 0.96, 0.96, 0.94);
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
@@ -86,7 +88,8 @@ void drawScene(cairo_t* cr, const Frame& f, const TraceRecording& rec, const Ren
         cairo_save(cr);
         cairo_translate(cr, f.x(o.centre.x), f.y(o.centre.y));
         cairo_rotate(cr, -o.angle);  // y points down in the image, so angles turn the other way
-        cairo_rectangle(cr, -f.len(o.halfWidth), -f.len(o.halfHeight), f.len(2.0 * o.halfWidth), f.len(2.0 * o.halfHeight));
+        cairo_rectangle(cr, -f.len(o.halfWidth), -f.len(o.halfHeight), f.len(2.0 * o.halfWidth),
+                        f.len(2.0 * o.halfHeight));
         cairo_restore(cr);
         cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
         cairo_fill(cr);
@@ -268,8 +271,8 @@ void drawRobot(cairo_t* cr, const Frame& f, const sim::Pose& pose, double radius
 /// The step counter and the driving layer of an animation frame, on the right of the title band.
 void drawCounter(cairo_t* cr, const Frame& f, const TraceRecording& rec, std::size_t stepCount)
 {
-    const int layer = stepCount == 0 ? (rec.steps.empty() ? 0 : rec.steps[0].drivingLayer)
-                                     : rec.steps[stepCount - 1].drivingLayer;
+    const int layer =
+        stepCount == 0 ? (rec.steps.empty() ? 0 : rec.steps[0].drivingLayer) : rec.steps[stepCount - 1].drivingLayer;
     char text[160];
     std::snprintf(text, sizeof text, "step %zu/%zu  driving: %s", stepCount, rec.steps.size(),
                   rec.layerNames.empty() ? "-" : rec.layerNames[static_cast<std::size_t>(layer)].c_str());
@@ -307,7 +310,8 @@ using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
 std::string renderPng(const TraceRecording& rec, const RenderSettings& settings, const std::string& path)
 {
-    Surface surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, settings.size, settings.size), cairo_surface_destroy);
+    Surface surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, settings.size, settings.size),
+                    cairo_surface_destroy);
     {
         Context cr(cairo_create(surface.get()), cairo_destroy);
         drawPicture(cr.get(), rec, settings, rec.steps.size(), false);
@@ -366,7 +370,8 @@ constexpr GifByteType kTransparent = 255;
 
 int appendGifBytes(GifFileType* gif, const GifByteType* data, int length)
 {
-    static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(data), static_cast<std::size_t>(length));
+    static_cast<std::string*>(gif->UserData)
+        ->append(reinterpret_cast<const char*>(data), static_cast<std::size_t>(length));
     return length;
 }
 
@@ -477,11 +482,13 @@ std::string renderGif(const TraceRecording& rec, const RenderSettings& settings,
 {
     std::string bytes;
     GifWriter writer(bytes, settings.size, path);
-    Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, settings.size, settings.size), cairo_surface_destroy);
+    Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, settings.size, settings.size),
+                    cairo_surface_destroy);
     Context cr(cairo_create(surface.get()), cairo_destroy);
     const std::size_t stride = static_cast<std::size_t>(std::max(1, settings.gifFrameStride));
     // Twice real time: a frame per `stride` steps of controlPeriod seconds, shown for half as long.
-    const int delay = std::max(2, static_cast<int>(std::lround(50.0 * static_cast<double>(stride) * rec.world.controlPeriod)));
+    const int delay =
+        std::max(2, static_cast<int>(std::lround(50.0 * static_cast<double>(stride) * rec.world.controlPeriod)));
     for (std::size_t s = 0;; s = std::min(s + stride, rec.steps.size())) {
         drawPicture(cr.get(), rec, settings, s, true);
         check(cairo_status(cr.get()), path);
@@ -493,7 +500,7 @@ std::string renderGif(const TraceRecording& rec, const RenderSettings& settings,
     return bytes;
 }
 
-} // namespace
+}  // namespace
 
 void renderTrial(const TraceRecording& recording, const RenderSettings& settings, RenderFormat format,
                  const std::string& path)
@@ -507,4 +514,4 @@ void renderTrial(const TraceRecording& recording, const RenderSettings& settings
     storage::writeFileAtomic(path, bytes, storage::PathOrigin::UserNamed);  // --render FILE: the user's path
 }
 
-} // namespace replay
+}  // namespace replay

@@ -10,9 +10,9 @@ namespace replay {
 
 /// What a picture shows besides the recording.
 struct RenderSettings {
-    int size = 600;              ///< image width and height, px
-    std::string title;           ///< one line at the top: task, fitness, controller
-    int gifFrameStride = 2;      ///< a GIF frame every this many control steps
+    int size = 600;          ///< image width and height, px
+    std::string title;       ///< one line at the top: task, fitness, controller
+    int gifFrameStride = 2;  ///< a GIF frame every this many control steps
 };
 
 /// Draws the arena, obstacles, lights (A red, B green, the target ringed), the trajectory coloured by the
@@ -22,4 +22,4 @@ struct RenderSettings {
 void renderTrial(const TraceRecording& recording, const RenderSettings& settings, RenderFormat format,
                  const std::string& path);
 
-} // namespace replay
+}  // namespace replay

@@ -111,8 +111,8 @@ void applyLesions(const Options& options, Subject& subject)
             if (layout.layers[k].name == name) subject.lesioned[k] = found = true;
         }
         if (!found)
-            throw common::Error("--lesion " + name + ": no layer named '" + name + "' in the controller (layers: " +
-                                layerNames(layout) + ")");
+            throw common::Error("--lesion " + name + ": no layer named '" + name +
+                                "' in the controller (layers: " + layerNames(layout) + ")");
     }
     subject.recorded.reset();  // a lesioned controller is a different controller
 }
@@ -134,7 +134,7 @@ double standardError(const std::vector<evolution::TrialResult>& trials, double m
     return std::sqrt(squares / static_cast<double>(n - 1) / static_cast<double>(n));
 }
 
-} // namespace
+}  // namespace
 
 Subject makeSubject(const Options& options)
 {
@@ -170,9 +170,9 @@ Outcome runSubject(const Subject& subject, int observedTrial, evolution::StepObs
 {
     Outcome outcome;
     for (int t = 0; t < static_cast<int>(subject.trialSeeds.size()); ++t) {
-        outcome.trials.push_back(evolution::runReferenceTrial(subject.controller, subject.plasticity, subject.context,
-                                                              subject.trialSeeds[static_cast<std::size_t>(t)],
-                                                              subject.lesioned, t == observedTrial ? observer : nullptr));
+        outcome.trials.push_back(evolution::runReferenceTrial(
+            subject.controller, subject.plasticity, subject.context, subject.trialSeeds[static_cast<std::size_t>(t)],
+            subject.lesioned, t == observedTrial ? observer : nullptr));
     }
     outcome.fitness = evolution::aggregate(outcome.trials, subject.aggregation);
     outcome.mean = evolution::aggregate(outcome.trials, evolution::Aggregation::Mean);
@@ -181,7 +181,7 @@ Outcome runSubject(const Subject& subject, int observedTrial, evolution::StepObs
     if (subject.recorded) {
         const double recorded = *subject.recorded;
         outcome.reproduced = (std::isnan(recorded) && std::isnan(outcome.fitness)) ||
-                             std::bit_cast<std::uint64_t>(recorded) == std::bit_cast<std::uint64_t>(outcome.fitness);
+            std::bit_cast<std::uint64_t>(recorded) == std::bit_cast<std::uint64_t>(outcome.fitness);
     }
     return outcome;
 }
@@ -230,14 +230,14 @@ std::string summaryText(const Subject& subject, const Outcome& outcome)
          << task.obstacles << " obstacles, " << outcome.trials.size() << " trials, "
          << evolution::toString(subject.aggregation) << "\n";
     const std::size_t n = outcome.trials.size();
-    const std::string mean = formatDouble(outcome.mean) + (std::isnan(outcome.standardError)
-                                                               ? std::string()
-                                                               : " ± " + formatDouble(outcome.standardError) + " (standard error)");
+    const std::string mean = formatDouble(outcome.mean) +
+        (std::isnan(outcome.standardError) ? std::string()
+                                           : " ± " + formatDouble(outcome.standardError) + " (standard error)");
     const std::size_t groups = (n + 4) / 5;
     const std::string worstOf5 = formatDouble(outcome.worstOf5Mean) + " (the mean over " + std::to_string(groups) +
-                                 (groups == 1 ? " group" : " groups") + " of 5 trials of each group's worst)";
+        (groups == 1 ? " group" : " groups") + " of 5 trials of each group's worst)";
     const std::string fitness = formatDouble(outcome.fitness) + " (" + evolution::toString(subject.aggregation) +
-                                " over the " + std::to_string(n) + " trials, the file's scoring)";
+        " over the " + std::to_string(n) + " trials, the file's scoring)";
     // With many trials the file's aggregation (the minimum, with the paper's scoring) says more about one unlucky
     // trial than about the controller: the headline is then the mean and the worst-of-5 mean.
     if (n > 5) {
@@ -258,4 +258,4 @@ std::string summaryText(const Subject& subject, const Outcome& outcome)
     return text.str();
 }
 
-} // namespace replay
+}  // namespace replay

@@ -19,13 +19,13 @@ struct Subject {
     std::string source;                         ///< the controller file's path, or "reference NAME"
     evolution::ReferenceController controller;  ///< layout and genome (and its conditional source)
     controller::PlasticityConfig plasticity;
-    evolution::TrialContext context;            ///< world (the file's experiment "world") and task
-    std::string worldProfile;                   ///< the world's profile label (storage/world_profile.h)
+    evolution::TrialContext context;  ///< world (the file's experiment "world") and task
+    std::string worldProfile;         ///< the world's profile label (storage/world_profile.h)
     std::vector<std::uint64_t> trialSeeds;
     evolution::Aggregation aggregation = evolution::Aggregation::Min;  ///< the file's experiment "ga"
-    std::vector<bool> lesioned;                 ///< per layer; empty when nothing is lesioned
-    std::optional<double> recorded;             ///< the file's fitness, when its own trials are re-run unlesioned
-    std::optional<double> fileFitness;          ///< the file's fitness, always (for the summary)
+    std::vector<bool> lesioned;                                        ///< per layer; empty when nothing is lesioned
+    std::optional<double> recorded;     ///< the file's fitness, when its own trials are re-run unlesioned
+    std::optional<double> fileFitness;  ///< the file's fitness, always (for the summary)
 };
 
 /// Builds the subject: loads FILE.json (its experiment's world and aggregation) or the reference, then applies
@@ -35,10 +35,10 @@ Subject makeSubject(const Options& options);
 /// The trials' results and their summaries.
 struct Outcome {
     std::vector<evolution::TrialResult> trials;
-    double fitness = 0.0;        ///< aggregated as the subject says
-    double mean = 0.0;           ///< mean trial fitness
-    double standardError = 0.0;  ///< of `mean`: sample standard deviation / sqrt(trials); NaN below 2 trials
-    double worstOf5Mean = 0.0;   ///< mean over consecutive groups of 5 trials of the group's worst
+    double fitness = 0.0;            ///< aggregated as the subject says
+    double mean = 0.0;               ///< mean trial fitness
+    double standardError = 0.0;      ///< of `mean`: sample standard deviation / sqrt(trials); NaN below 2 trials
+    double worstOf5Mean = 0.0;       ///< mean over consecutive groups of 5 trials of the group's worst
     std::optional<bool> reproduced;  ///< fitness == recorded bit for bit (both NaN counts); unset: nothing to check
 };
 
@@ -51,4 +51,4 @@ nlohmann::json summaryJson(const Subject& subject, const Outcome& outcome);
 /// standard error) and the worst-of-5 mean come first, then the file's aggregation (the minimum, as evolved).
 std::string summaryText(const Subject& subject, const Outcome& outcome);
 
-} // namespace replay
+}  // namespace replay

@@ -12,7 +12,7 @@ namespace {
 
 std::string number(double value) { return common::shortestNumber(value); }
 
-} // namespace
+}  // namespace
 
 std::vector<std::string> traceColumns(const TraceRecording& recording)
 {
@@ -22,8 +22,8 @@ std::vector<std::string> traceColumns(const TraceRecording& recording)
         for (int o = 0; o < recording.layerOutputCounts[k]; ++o)
             columns.push_back(recording.layerNames[k] + "_out" + std::to_string(o));
     for (const std::string& name : recording.layerNames) columns.push_back(name + "_mean_plastic_w");
-    for (const char* name : {"right_touches", "wrong_touches", "collisions", "light_a_x", "light_a_y", "light_b_x",
-                             "light_b_y"})
+    for (const char* name :
+         {"right_touches", "wrong_touches", "collisions", "light_a_x", "light_a_y", "light_b_x", "light_b_y"})
         columns.emplace_back(name);
     return columns;
 }
@@ -36,9 +36,14 @@ std::string traceCsv(const TraceRecording& recording)
     for (std::size_t i = 0; i < columns.size(); ++i) csv += (i ? "," : "") + storage::csvField(columns[i]);
     csv += '\n';
     for (const TraceStep& s : recording.steps) {
-        std::vector<std::string> cells{number(s.step * recording.world.controlPeriod), number(s.pose.x),
-                                       number(s.pose.y), number(s.pose.heading), number(s.left), number(s.right),
-                                       storage::csvField(recording.layerNames[static_cast<std::size_t>(s.drivingLayer)])};
+        std::vector<std::string> cells{
+            number(s.step * recording.world.controlPeriod),
+            number(s.pose.x),
+            number(s.pose.y),
+            number(s.pose.heading),
+            number(s.left),
+            number(s.right),
+            storage::csvField(recording.layerNames[static_cast<std::size_t>(s.drivingLayer)])};
         for (double value : s.external) cells.push_back(number(value));
         for (const std::vector<double>& outputs : s.layerOutputs)
             for (double value : outputs) cells.push_back(number(value));
@@ -56,4 +61,4 @@ std::string traceCsv(const TraceRecording& recording)
     return csv;
 }
 
-} // namespace replay
+}  // namespace replay

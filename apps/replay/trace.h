@@ -19,4 +19,4 @@ std::vector<std::string> traceColumns(const TraceRecording& recording);
 /// Header plus one row per step; numbers in their shortest exact form, a blank cell for a layer without plastic synapses.
 std::string traceCsv(const TraceRecording& recording);
 
-} // namespace replay
+}  // namespace replay

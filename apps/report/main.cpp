@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <thread>
 #include <vector>
-#include <new>
 
 #include <boost/program_options.hpp>
 
@@ -35,17 +35,19 @@ int run(int argc, const char* const* argv)
     report::ReportOptions options;
     options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     po::options_description flags("report");
-    flags.add_options()
-        ("help,h", "this text")
-        ("version", cli::kVersionHelp)
-        ("out,o", po::value<std::string>(&out)->value_name("FILE"), "the HTML file to write")
-        ("trials", po::value<int>(&options.trialsPerRun)->value_name("N"), "replays per run: the final best on its first N trials (default 2)")
-        ("controller", po::value<std::vector<std::string>>(&options.controllers)->value_name("FILE"), "also replay this controller file (repeatable)")
-        ("reference", po::value<std::vector<std::string>>(&options.references)->value_name("NAME"),
-         "also replay this reference controller on fresh learning trials (repeatable; e.g. learner)")
-        ("reference-trials", po::value<int>(&options.referenceTrials)->value_name("N"), "trials per reference for the chance and ceiling lines (default 20; 0: none)")
-        ("threads", po::value<int>(&options.threads)->value_name("N"), "threads for the reference scores (default: all cores)")
-        ("dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR"), "output folders");
+    flags.add_options()("help,h", "this text")("version", cli::kVersionHelp)(
+        "out,o", po::value<std::string>(&out)->value_name("FILE"),
+        "the HTML file to write")("trials", po::value<int>(&options.trialsPerRun)->value_name("N"),
+                                  "replays per run: the final best on its first N trials (default 2)")(
+        "controller", po::value<std::vector<std::string>>(&options.controllers)->value_name("FILE"),
+        "also replay this controller file (repeatable)")(
+        "reference", po::value<std::vector<std::string>>(&options.references)->value_name("NAME"),
+        "also replay this reference controller on fresh learning trials (repeatable; e.g. learner)")(
+        "reference-trials", po::value<int>(&options.referenceTrials)->value_name("N"),
+        "trials per reference for the chance and ceiling lines (default 20; 0: none)")(
+        "threads", po::value<int>(&options.threads)->value_name("N"),
+        "threads for the reference scores (default: all cores)")(
+        "dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR"), "output folders");
     po::positional_options_description positional;
     positional.add("dir", -1);
     po::variables_map vm;
@@ -71,9 +73,11 @@ int run(int argc, const char* const* argv)
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1 to 1024");
     for (const std::string& dir : dirs)
-        if (!std::filesystem::is_directory(dir)) throw common::Error(dir + ": not a folder (expected an evolve output folder)");
+        if (!std::filesystem::is_directory(dir))
+            throw common::Error(dir + ": not a folder (expected an evolve output folder)");
     // A path the user typed is followed like the shell's `>`; the default, inside an output folder, never is.
-    const storage::PathOrigin origin = out.empty() && dirs.size() == 1 ? storage::PathOrigin::JobFolder : storage::PathOrigin::UserNamed;
+    const storage::PathOrigin origin =
+        out.empty() && dirs.size() == 1 ? storage::PathOrigin::JobFolder : storage::PathOrigin::UserNamed;
     if (out.empty()) out = dirs.size() == 1 ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
     std::vector<std::string> leftOut;
     const std::size_t bytes = report::writeReport(dirs, out, options, origin, &leftOut);
@@ -96,6 +100,6 @@ int mainBody(int argc, char** argv)
     return 2;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) { return cli::withStandardOutputChecked("report", mainBody(argc, argv)); }

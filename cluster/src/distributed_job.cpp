@@ -17,9 +17,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
-#include "storage/job.h"
-#include "storage/experiment_file.h"
 #include "storage/checkpoint_file.h"
+#include "storage/experiment_file.h"
+#include "storage/job.h"
 
 namespace cluster {
 
@@ -84,17 +84,18 @@ long long broadcastStatus(const MpiSession& session, long long status)
     return status;
 }
 
-} // namespace
+}  // namespace
 
 Coordinator::Coordinator(const MpiSession& session, Distribution requested, RankOptions options)
     : m_session(session), m_requested(requested), m_options(options)
-{
-}
+{}
 
 Coordinator::~Coordinator()
 {
-    if (m_phase == Phase::Start) cancel(2);     // an exception before plan(): let the others go
-    else if (m_phase == Phase::Planned) fail(2);
+    if (m_phase == Phase::Start)
+        cancel(2);  // an exception before plan(): let the others go
+    else if (m_phase == Phase::Planned)
+        fail(2);
 }
 
 void Coordinator::cancel(int status)
@@ -195,10 +196,7 @@ void Coordinator::fail(int status)
     finish(status);
 }
 
-std::vector<BatchTraffic> Coordinator::traffic() const
-{
-    return m_evaluator ? m_evaluator->traffic() : m_traffic;
-}
+std::vector<BatchTraffic> Coordinator::traffic() const { return m_evaluator ? m_evaluator->traffic() : m_traffic; }
 
 int serveJob(const MpiSession& session, const RankOptions& options)
 {
@@ -209,13 +207,15 @@ int serveJob(const MpiSession& session, const RankOptions& options)
     try {
         const Distribution distribution = parseDistribution(announcement.at("distribution").get<std::string>());
         if (distribution == Distribution::Genomes) {
-            serveEvaluations(session, options.threads, options.killRank == session.rank() ? options.killAfterBatches : 0);
+            serveEvaluations(session, options.threads,
+                             options.killRank == session.rank() ? options.killAfterBatches : 0);
         } else {
             const std::string source = "the job announced by rank 0";
-            const evolution::ExperimentConfig recorded = storage::recordedExperimentFromJson(announcement.at("experiment"), source);
+            const evolution::ExperimentConfig recorded =
+                storage::recordedExperimentFromJson(announcement.at("experiment"), source);
             const std::string dir = announcement.at("dir").get<std::string>();
-            std::vector<evolution::RunState> states =
-                statesFromJson(nlohmann::json::parse(receiveText(session, 0, kStatesTag)), recorded, "the states sent by rank 0");
+            std::vector<evolution::RunState> states = statesFromJson(
+                nlohmann::json::parse(receiveText(session, 0, kStatesTag)), recorded, "the states sent by rank 0");
             storage::JobOptions job;
             job.threads = options.threads;
             job.stopAfterGenerations = options.stopAfterGenerations;
@@ -231,4 +231,4 @@ int serveJob(const MpiSession& session, const RankOptions& options)
     return static_cast<int>(broadcastStatus(session, 0));
 }
 
-} // namespace cluster
+}  // namespace cluster

@@ -29,7 +29,10 @@ namespace cluster {
 
 namespace {
 
-enum Command : long long { kStop = 0, kBatch = 1 };
+enum Command : long long {
+    kStop = 0,
+    kBatch = 1
+};
 constexpr int kHeaderWords = 4;
 
 struct Header {
@@ -79,13 +82,16 @@ std::vector<char> scoreBlock(evolution::Evaluator& evaluator, SubBatch& sub)
 std::string formatBytes(double bytes)
 {
     char text[32];
-    if (bytes >= 1e6) std::snprintf(text, sizeof text, "%.2f MB", bytes / 1e6);
-    else if (bytes >= 1e3) std::snprintf(text, sizeof text, "%.1f kB", bytes / 1e3);
-    else std::snprintf(text, sizeof text, "%.0f B", bytes);
+    if (bytes >= 1e6)
+        std::snprintf(text, sizeof text, "%.2f MB", bytes / 1e6);
+    else if (bytes >= 1e3)
+        std::snprintf(text, sizeof text, "%.1f kB", bytes / 1e3);
+    else
+        std::snprintf(text, sizeof text, "%.0f B", bytes);
     return text;
 }
 
-} // namespace
+}  // namespace
 
 MpiEvaluator::MpiEvaluator(const MpiSession& session, int threads)
     : m_session(session), m_local(evolution::makeThreadPoolEvaluator(threads))
@@ -95,10 +101,7 @@ MpiEvaluator::MpiEvaluator(const MpiSession& session, int threads)
     MPI_Reduce(&mine, &m_totalThreads, 1, MPI_INT, MPI_SUM, 0, session.comm());
 }
 
-MpiEvaluator::~MpiEvaluator()
-{
-    stop();
-}
+MpiEvaluator::~MpiEvaluator() { stop(); }
 
 void MpiEvaluator::stop()
 {
@@ -149,9 +152,10 @@ void MpiEvaluator::evaluate(const evolution::EvaluationBatch& batch, std::vector
     MPI_Scatter(counts.data(), 1, MPI_INT, &ownCount, 1, MPI_INT, 0, comm);
     MPI_Scatterv(packed.bytes().data(), counts.data(), displacements.data(), MPI_CHAR, nullptr, 0, MPI_CHAR, 0, comm);
     const std::int64_t receivers = ranks - 1;
-    traffic.bytesOut = receivers * (kHeaderBytes + static_cast<std::int64_t>(trials * sizeof(std::uint64_t)) +
-                                    static_cast<std::int64_t>(sizeof(int))) +
-                       static_cast<std::int64_t>(packed.bytes().size());
+    traffic.bytesOut = receivers *
+            (kHeaderBytes + static_cast<std::int64_t>(trials * sizeof(std::uint64_t)) +
+             static_cast<std::int64_t>(sizeof(int))) +
+        static_cast<std::int64_t>(packed.bytes().size());
     traffic.settingsBytes = receivers * header.settingsBytes();
 
     // Rank 0's own block; an error is kept until the others have answered.
@@ -171,7 +175,8 @@ void MpiEvaluator::evaluate(const evolution::EvaluationBatch& batch, std::vector
     long long status[2] = {0, 0};
     std::vector<long long> statuses(2 * static_cast<std::size_t>(ranks), 0);
     MPI_Gather(status, 2, MPI_LONG_LONG, statuses.data(), 2, MPI_LONG_LONG, 0, comm);
-    std::vector<int> backCounts(static_cast<std::size_t>(ranks), 0), backDisplacements(static_cast<std::size_t>(ranks), 0);
+    std::vector<int> backCounts(static_cast<std::size_t>(ranks), 0),
+        backDisplacements(static_cast<std::size_t>(ranks), 0);
     int total = 0;
     for (int r = 1; r < ranks; ++r) {
         backDisplacements[static_cast<std::size_t>(r)] = total;
@@ -187,8 +192,9 @@ void MpiEvaluator::evaluate(const evolution::EvaluationBatch& batch, std::vector
     for (int r = 1; r < ranks; ++r) {
         if (statuses[2 * static_cast<std::size_t>(r)] != 0) {
             const char* message = back.data() + backDisplacements[static_cast<std::size_t>(r)];
-            throw common::Error("rank " + std::to_string(r) + ": " +
-                                std::string(message, static_cast<std::size_t>(backCounts[static_cast<std::size_t>(r)])));
+            throw common::Error(
+                "rank " + std::to_string(r) + ": " +
+                std::string(message, static_cast<std::size_t>(backCounts[static_cast<std::size_t>(r)])));
         }
     }
 
@@ -197,9 +203,11 @@ void MpiEvaluator::evaluate(const evolution::EvaluationBatch& batch, std::vector
     for (int r = 0; r < ranks; ++r) {
         const Block block = blockOf(genomes, trials, ranks, r);
         const char* data = r == 0 ? ownResults.data() : back.data() + backDisplacements[static_cast<std::size_t>(r)];
-        const std::size_t size = r == 0 ? ownResults.size() : static_cast<std::size_t>(backCounts[static_cast<std::size_t>(r)]);
+        const std::size_t size =
+            r == 0 ? ownResults.size() : static_cast<std::size_t>(backCounts[static_cast<std::size_t>(r)]);
         if (size != static_cast<std::size_t>(block.items()) * kTrialResultBytes)
-            throw common::Error("rank " + std::to_string(r) + ": sent " + std::to_string(size) + " bytes of results, expected " +
+            throw common::Error("rank " + std::to_string(r) + ": sent " + std::to_string(size) +
+                                " bytes of results, expected " +
                                 std::to_string(static_cast<std::size_t>(block.items()) * kTrialResultBytes));
         ByteReader in(data, size, "results of rank " + std::to_string(r));
         for (int g = block.genomeBegin; g < block.genomeEnd; ++g)
@@ -254,8 +262,10 @@ void serveEvaluations(const MpiSession& session, int threads, int killAfterBatch
             whole.aggregation = settings.aggregation;
             whole.lesioned = settings.lesioned;
             whole.trialSeeds = std::move(seeds);
-            SubBatch sub = subBatch(whole, settings.layout, getGenomes(in, settings.layout, static_cast<std::size_t>(block.genomes())), block);
-            if (!in.atEnd()) throw common::Error("genomes from rank 0: " + std::to_string(in.remaining()) + " bytes left over");
+            SubBatch sub = subBatch(whole, settings.layout,
+                                    getGenomes(in, settings.layout, static_cast<std::size_t>(block.genomes())), block);
+            if (!in.atEnd())
+                throw common::Error("genomes from rank 0: " + std::to_string(in.remaining()) + " bytes left over");
             payload = scoreBlock(*evaluator, sub);
         } catch (const std::exception& e) {
             status[0] = 1;
@@ -264,7 +274,8 @@ void serveEvaluations(const MpiSession& session, int threads, int killAfterBatch
         }
         status[1] = static_cast<long long>(payload.size());
         MPI_Gather(status, 2, MPI_LONG_LONG, nullptr, 2, MPI_LONG_LONG, 0, comm);
-        MPI_Gatherv(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, nullptr, nullptr, nullptr, MPI_CHAR, 0, comm);
+        MPI_Gatherv(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, nullptr, nullptr, nullptr, MPI_CHAR, 0,
+                    comm);
     }
 }
 
@@ -289,7 +300,8 @@ std::string trafficSummary(const std::vector<BatchTraffic>& traffic)
     std::string text;
     for (const auto& [shape, s] : shapes) {
         char line[256];
-        std::snprintf(line, sizeof line, "%d genomes x %d trials (%d batches): %s out, %s back per batch; settings %d times, %s in all\n",
+        std::snprintf(line, sizeof line,
+                      "%d genomes x %d trials (%d batches): %s out, %s back per batch; settings %d times, %s in all\n",
                       -shape.first, shape.second, s.batches, formatBytes(s.out / s.batches).c_str(),
                       formatBytes(s.back / s.batches).c_str(), s.settingsSent, formatBytes(s.settingsBytes).c_str());
         text += line;
@@ -297,4 +309,4 @@ std::string trafficSummary(const std::vector<BatchTraffic>& traffic)
     return text;
 }
 
-} // namespace cluster
+}  // namespace cluster

@@ -30,7 +30,7 @@ extern "C" void onTermination(int signal)
     std::raise(signal);
 }
 
-} // namespace
+}  // namespace
 
 void sayOnTermination(const std::string& message)
 {
@@ -102,11 +102,14 @@ std::string buildFingerprint(const std::string& build)
     const std::uint32_t one = 1;
     unsigned char first = 0;
     std::memcpy(&first, &one, 1);
-    return build + " (" + (first == 1 ? "little" : "big") + "-endian, double 1/3 = 0x" + [&] {
-        char hex[17];
-        std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bits));
-        return std::string(hex);
-    }() + ", int " + std::to_string(sizeof(int)) + " bytes, TrialResult " + std::to_string(sizeof(evolution::TrialResult)) + " bytes)";
+    return build + " (" + (first == 1 ? "little" : "big") + "-endian, double 1/3 = 0x" +
+        [&] {
+            char hex[17];
+            std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bits));
+            return std::string(hex);
+        }() +
+        ", int " + std::to_string(sizeof(int)) + " bytes, TrialResult " +
+        std::to_string(sizeof(evolution::TrialResult)) + " bytes)";
 }
 
 void broadcast(const MpiSession& session, std::string& text)
@@ -117,9 +120,6 @@ void broadcast(const MpiSession& session, std::string& text)
     if (length > 0) MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, 0, session.comm());
 }
 
-void broadcast(const MpiSession& session, long long& value)
-{
-    MPI_Bcast(&value, 1, MPI_LONG_LONG, 0, session.comm());
-}
+void broadcast(const MpiSession& session, long long& value) { MPI_Bcast(&value, 1, MPI_LONG_LONG, 0, session.comm()); }
 
-} // namespace cluster
+}  // namespace cluster

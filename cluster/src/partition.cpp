@@ -16,7 +16,7 @@ void slice(int count, int parts, int part, int& begin, int& end)
     end = begin + base + (part < extra ? 1 : 0);
 }
 
-} // namespace
+}  // namespace
 
 Distribution parseDistribution(const std::string& text)
 {
@@ -63,4 +63,4 @@ std::vector<int> runsOfRank(const std::vector<int>& pendingRuns, int ranks, int 
     return mine;
 }
 
-} // namespace cluster
+}  // namespace cluster

@@ -19,7 +19,8 @@ T ByteReader::get()
 {
     static_assert(std::is_trivially_copyable_v<T>);
     if (remaining() < sizeof(T))
-        throw common::Error(m_what + ": message truncated at byte " + std::to_string(m_offset) + " of " + std::to_string(m_size));
+        throw common::Error(m_what + ": message truncated at byte " + std::to_string(m_offset) + " of " +
+                            std::to_string(m_size));
     T value;
     std::memcpy(&value, m_data + m_offset, sizeof(T));
     m_offset += sizeof(T);
@@ -41,7 +42,7 @@ constexpr std::uint32_t kMaxSynapses = 1u << 20;
 constexpr std::uint32_t kMaxConnections = 1u << 20;
 constexpr std::uint32_t kMaxConnectionLayers = 1024;
 
-} // namespace
+}  // namespace
 
 void putGenomes(ByteWriter& out, const controller::ControllerLayout& layout,
                 const std::vector<controller::ControllerGenome>& genomes, std::size_t begin, std::size_t end)
@@ -88,7 +89,8 @@ std::vector<controller::ControllerGenome> getGenomes(ByteReader& in, const contr
             controller::LayerGenome layer;
             layer.shape = spec.shape;
             const std::uint32_t synapses = in.get<std::uint32_t>();
-            if (synapses > kMaxSynapses) throw common::Error("genome message: " + std::to_string(synapses) + " synapses");
+            if (synapses > kMaxSynapses)
+                throw common::Error("genome message: " + std::to_string(synapses) + " synapses");
             layer.synapses.resize(synapses);
             for (controller::SynapseGene& s : layer.synapses) {
                 s.weight = in.get<double>();
@@ -100,13 +102,15 @@ std::vector<controller::ControllerGenome> getGenomes(ByteReader& in, const contr
             genome.layers.push_back(std::move(layer));
         }
         const std::uint32_t layers = in.get<std::uint32_t>();
-        if (layers > kMaxConnectionLayers) throw common::Error("genome message: " + std::to_string(layers) + " connection layers");
+        if (layers > kMaxConnectionLayers)
+            throw common::Error("genome message: " + std::to_string(layers) + " connection layers");
         genome.connectionLayers.resize(layers);
         for (controller::ConnectionLayer& c : genome.connectionLayers) {
             c.fromLayer = in.get<std::int32_t>();
             c.toLayer = in.get<std::int32_t>();
             const std::uint32_t connections = in.get<std::uint32_t>();
-            if (connections > kMaxConnections) throw common::Error("genome message: " + std::to_string(connections) + " connections");
+            if (connections > kMaxConnections)
+                throw common::Error("genome message: " + std::to_string(connections) + " connections");
             c.connections.resize(connections);
             for (controller::Connection& k : c.connections) {
                 k.source = in.get<std::int32_t>();
@@ -140,4 +144,4 @@ evolution::TrialResult getTrialResult(ByteReader& in)
     return result;
 }
 
-} // namespace cluster
+}  // namespace cluster

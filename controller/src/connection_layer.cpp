@@ -13,8 +13,7 @@ namespace controller {
 void ConnectionMutation::validate() const
 {
     if (!std::isfinite(probability) || probability < 0.0 || probability > 1.0) {
-        throw common::Error("connection mutation probability = " + std::to_string(probability) +
-                            " outside [0, 1]");
+        throw common::Error("connection mutation probability = " + std::to_string(probability) + " outside [0, 1]");
     }
     if (!std::isfinite(addFactor) || addFactor < 0.0 || addFactor * probability > 1.0) {
         throw common::Error("connection mutation addFactor = " + std::to_string(addFactor) +
@@ -25,8 +24,8 @@ void ConnectionMutation::validate() const
     }
 }
 
-void mutateConnections(ConnectionLayer& layer, const ConnectionEndpoints& endpoints,
-                       const ConnectionMutation& mutation, common::Rng& rng)
+void mutateConnections(ConnectionLayer& layer, const ConnectionEndpoints& endpoints, const ConnectionMutation& mutation,
+                       common::Rng& rng)
 {
     mutation.validate();
     const double p = mutation.probability;
@@ -60,4 +59,4 @@ double neutralExpectedSize(double start, int events, const ConnectionMutation& m
     return start * q + mutation.addFactor * (1.0 - q);
 }
 
-} // namespace controller
+}  // namespace controller

@@ -15,4 +15,4 @@ struct EmbeddedLayout {
 /// In the order controller/CMakeLists.txt lists them: the paper's first.
 std::vector<EmbeddedLayout> embeddedLayouts();
 
-} // namespace controller::detail
+}  // namespace controller::detail

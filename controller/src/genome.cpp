@@ -21,10 +21,10 @@ void checkUnitCount(const char* field, int value, int minimum)
 std::string shapeText(const LayerShape& shape)
 {
     return std::to_string(shape.inputs) + (shape.bias ? "+bias" : "") + "/" + std::to_string(shape.hidden) + "/" +
-           std::to_string(shape.outputs);
+        std::to_string(shape.outputs);
 }
 
-} // namespace
+}  // namespace
 
 int synapseCount(const LayerShape& shape)
 {
@@ -68,8 +68,7 @@ void validateGenome(const LayerGenome& genome)
             throw common::Error(where + "rule " + std::to_string(static_cast<int>(g.rule)) + " outside 0..3");
         }
         if (g.rateIndex > 3) {
-            throw common::Error(where + "rateIndex " + std::to_string(static_cast<int>(g.rateIndex)) +
-                                " outside 0..3");
+            throw common::Error(where + "rateIndex " + std::to_string(static_cast<int>(g.rateIndex)) + " outside 0..3");
         }
         if (g.plastic && genome.shape.kind == SynapseKind::Fixed) {
             throw common::Error(where + "type is plastic in a fixed net");
@@ -118,4 +117,4 @@ const char* toString(PlasticRule rule)
     return "?";
 }
 
-} // namespace controller
+}  // namespace controller

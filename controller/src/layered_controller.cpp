@@ -28,7 +28,7 @@ double sourceActivation(const LayerShape& shape, const NetworkState& state, int 
     return state.output[unit - shape.hidden];
 }
 
-} // namespace
+}  // namespace
 
 void ControllerLayout::validate() const
 {
@@ -86,8 +86,8 @@ void ControllerLayout::validate() const
         needsWheels(s.layer, what);
         const int outs = layers[static_cast<std::size_t>(s.layer)].shape.outputs;
         if (s.gateOutput < 0 || s.gateOutput >= outs) {
-            throw common::Error("layout: " + what + " gateOutput " + std::to_string(s.gateOutput) +
-                                " outside [0, " + std::to_string(outs) + ")");
+            throw common::Error("layout: " + what + " gateOutput " + std::to_string(s.gateOutput) + " outside [0, " +
+                                std::to_string(outs) + ")");
         }
         if (!std::isfinite(s.threshold)) throw common::Error("layout: " + what + " threshold is not finite");
     }
@@ -149,8 +149,8 @@ Controller Controller::build(const ControllerLayout& layout, const ControllerGen
         for (std::size_t k = 0; k < spec.inputs.size(); ++k) {
             const InputSource& src = spec.inputs[k];
             const bool isSigned = src.kind == InputSource::Kind::LayerOutput ||
-                                  std::find(layout.signedExternalInputs.begin(), layout.signedExternalInputs.end(),
-                                            src.index) != layout.signedExternalInputs.end();
+                std::find(layout.signedExternalInputs.begin(), layout.signedExternalInputs.end(), src.index) !=
+                    layout.signedExternalInputs.end();
             if (isSigned) signedInputs |= std::uint64_t{1} << k;
         }
         try {
@@ -170,7 +170,8 @@ Controller Controller::build(const ControllerLayout& layout, const ControllerGen
             throw common::Error(what + ": pair not allowed by the layout's connectionPairs");
         }
         for (std::size_t j = 0; j < k; ++j) {
-            if (genome.connectionLayers[j].fromLayer == cl.fromLayer && genome.connectionLayers[j].toLayer == cl.toLayer) {
+            if (genome.connectionLayers[j].fromLayer == cl.fromLayer &&
+                genome.connectionLayers[j].toLayer == cl.toLayer) {
                 throw common::Error(what + ": listed twice");
             }
         }
@@ -210,7 +211,8 @@ ControllerState makeState(const Controller& controller)
 
 void resetLife(const Controller& controller, ControllerState& state, common::Rng& rng)
 {
-    for (std::size_t i = 0; i < controller.networks().size(); ++i) resetLife(controller.networks()[i], state.layers[i], rng);
+    for (std::size_t i = 0; i < controller.networks().size(); ++i)
+        resetLife(controller.networks()[i], state.layers[i], rng);
     std::fill(state.scratch.begin(), state.scratch.end(), 0.0);
 }
 
@@ -240,8 +242,10 @@ ControlOutput step(const Controller& controller, ControllerState& state, std::sp
             const NetworkState& up = state.layers[static_cast<std::size_t>(cl.fromLayer)];
             for (const Connection& conn : cl.connections) {
                 const double v = conn.weight * sourceActivation(upShape, up, conn.source);
-                if (conn.target < lowerHidden) ns.hiddenInjection[conn.target] += v;
-                else ns.outputInjection[conn.target - lowerHidden] += v;
+                if (conn.target < lowerHidden)
+                    ns.hiddenInjection[conn.target] += v;
+                else
+                    ns.outputInjection[conn.target - lowerHidden] += v;
             }
         }
         // Gather the inputs: external values, or outputs of higher layers computed earlier this step.
@@ -249,19 +253,19 @@ ControlOutput step(const Controller& controller, ControllerState& state, std::sp
         for (std::size_t k = 0; k < sources.size(); ++k) {
             const InputSource& src = sources[k];
             state.scratch[k] = src.kind == InputSource::Kind::External
-                                   ? external[src.index]
-                                   : state.layers[static_cast<std::size_t>(src.layer)].output[src.index];
+                ? external[src.index]
+                : state.layers[static_cast<std::size_t>(src.layer)].output[src.index];
         }
         step(net, ns, std::span<const double>(state.scratch.data(), sources.size()));
     }
     ControlOutput out;
-    out.drivingLayer =
-        switchDrivingLayer(layout.subsumptions, layout.motorLayer,
-                           [&](int layer) { return state.layers[static_cast<std::size_t>(layer)].output.data(); });
+    out.drivingLayer = switchDrivingLayer(layout.subsumptions, layout.motorLayer, [&](int layer) {
+        return state.layers[static_cast<std::size_t>(layer)].output.data();
+    });
     const Eigen::VectorXd& wheels = state.layers[static_cast<std::size_t>(out.drivingLayer)].output;
     out.left = wheels[0];
     out.right = wheels[1];
     return out;
 }
 
-} // namespace controller
+}  // namespace controller

@@ -62,7 +62,7 @@ std::vector<std::string> signalsOf(const LayerDefinition& layer)
     return signals;
 }
 
-} // namespace
+}  // namespace
 
 ControllerLayout compileLayout(const LayoutDefinition& definition)
 {
@@ -153,7 +153,8 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
             const int from = source->second;
             if (from == i) throw common::Error(where + ": the layer reads its own output (a cycle)");
             if (from < i)
-                throw common::Error(where + ": reads lower layer " + quoted(layers[static_cast<std::size_t>(from)].name) +
+                throw common::Error(where + ": reads lower layer " +
+                                    quoted(layers[static_cast<std::size_t>(from)].name) +
                                     "; the chain of command is one-way: a layer reads only higher layers' signals");
             const std::string name = signal.substr(dot + 1);
             const auto& signals = signalIndex[static_cast<std::size_t>(from)];
@@ -190,7 +191,8 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
                 throw common::Error(where + ".threshold: expected a number in (-1, 1), the range of a tanh unit");
             std::vector<std::string> lowerWheels;
             for (int j = 0; j < i; ++j)
-                if (hasWheels(layers[static_cast<std::size_t>(j)])) lowerWheels.push_back(layers[static_cast<std::size_t>(j)].name);
+                if (hasWheels(layers[static_cast<std::size_t>(j)]))
+                    lowerWheels.push_back(layers[static_cast<std::size_t>(j)].name);
             for (const std::string& name : out.over) {
                 const auto it = indexOf.find(name);
                 if (it == indexOf.end()) throw common::Error(where + ".over: no layer named " + quoted(name));
@@ -206,7 +208,8 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
             if (over != expected)
                 throw common::Error(where + ".over: " + joined(out.over) +
                                     "; the switch hands the wheels over whichever lower layer would drive, so a gate "
-                                    "subsumes every lower layer with wheels: expected " + joined(lowerWheels));
+                                    "subsumes every lower layer with wheels: expected " +
+                                    joined(lowerWheels));
             layout.subsumptions.push_back(Subsumption{i, static_cast<int>(k), out.threshold});
         }
         if (hasWheels(layer) && gates == 0 && i != motorLayer)
@@ -251,14 +254,18 @@ OutputDefinition readOutput(const Reader& r, const json& j, const std::string& p
     OutputDefinition out;
     if (j.is_string()) {
         const std::string name = j.get<std::string>();
-        if (name == kWheelLeft) out.kind = OutputDefinition::Kind::WheelLeft;
-        else if (name == kWheelRight) out.kind = OutputDefinition::Kind::WheelRight;
-        else out.signal = name;
+        if (name == kWheelLeft)
+            out.kind = OutputDefinition::Kind::WheelLeft;
+        else if (name == kWheelRight)
+            out.kind = OutputDefinition::Kind::WheelRight;
+        else
+            out.signal = name;
         return out;
     }
     if (!j.is_object())
-        r.fail(path, "expected \"wheel.left\", \"wheel.right\", a signal's name or {\"gate\": [LAYER...]}, got " +
-                         strictjson::describe(j));
+        r.fail(path,
+               "expected \"wheel.left\", \"wheel.right\", a signal's name or {\"gate\": [LAYER...]}, got " +
+                   strictjson::describe(j));
     const Object o(r, j, path, {"gate", "threshold"});
     out.kind = OutputDefinition::Kind::Gate;
     const json& over = strictjson::asList(r, o.require("gate"), o.path("gate"), kMaxLayers);
@@ -287,7 +294,7 @@ LayerDefinition readLayer(const Reader& r, const json& j, const std::string& pat
     return layer;
 }
 
-} // namespace
+}  // namespace
 
 LayoutDefinition parseLayoutDefinition(const std::string& text, const std::string& source, bool inlined,
                                        const std::string& path)
@@ -301,14 +308,16 @@ LayoutDefinition parseLayoutDefinition(const std::string& text, const std::strin
     const Object o(r, document, path, {"format", "version", "name", "description", "layers", "connections"});
     const std::string format = strictjson::asString(r, o.require("format"), o.path("format"));
     if (format != kLayoutFormat)
-        r.fail(o.path("format"), "expected \"" + std::string(kLayoutFormat) + "\", got " + strictjson::describe(o.require("format")));
+        r.fail(o.path("format"),
+               "expected \"" + std::string(kLayoutFormat) + "\", got " + strictjson::describe(o.require("format")));
     strictjson::asInt(r, o.require("version"), o.path("version"), 1, 1);
     LayoutDefinition definition;
     definition.name = strictjson::asString(r, o.require("name"), o.path("name"));
-    const bool safe = definition.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+") ==
-                      std::string::npos;
+    const bool safe = definition.name.find_first_not_of(
+                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+") == std::string::npos;
     if (!safe || definition.name.empty() || definition.name.size() > 64)
-        r.fail(o.path("name"), "expected 1 to 64 letters, digits, '_', '-' or '+', got " + strictjson::describe(o.require("name")));
+        r.fail(o.path("name"),
+               "expected 1 to 64 letters, digits, '_', '-' or '+', got " + strictjson::describe(o.require("name")));
     strictjson::read(o, "description", definition.description);
     const json& layers = strictjson::asList(r, o.require("layers"), o.path("layers"), kMaxLayers);
     for (std::size_t i = 0; i < layers.size(); ++i)
@@ -341,18 +350,24 @@ std::string layoutDefinitionText(const LayoutDefinition& definition)
             case OutputDefinition::Kind::WheelLeft: outputs.push_back(kWheelLeft); break;
             case OutputDefinition::Kind::WheelRight: outputs.push_back(kWheelRight); break;
             case OutputDefinition::Kind::Signal: outputs.push_back(out.signal); break;
-            case OutputDefinition::Kind::Gate: outputs.push_back({{"gate", out.over}, {"threshold", out.threshold}}); break;
+            case OutputDefinition::Kind::Gate:
+                outputs.push_back({{"gate", out.over}, {"threshold", out.threshold}});
+                break;
             }
         }
-        layers.push_back({{"name", layer.name}, {"inputs", layer.inputs}, {"hidden", layer.hidden},
-                          {"outputs", outputs}, {"synapses", toString(layer.synapses)}});
+        layers.push_back({{"name", layer.name},
+                          {"inputs", layer.inputs},
+                          {"hidden", layer.hidden},
+                          {"outputs", outputs},
+                          {"synapses", toString(layer.synapses)}});
     }
     json document = {{"format", kLayoutFormat}, {"version", 1}, {"name", definition.name}};
     if (!definition.description.empty()) document["description"] = definition.description;
     document["layers"] = layers;
     if (!definition.connections.empty()) {
         json connections = json::array();
-        for (const ConnectionDefinition& c : definition.connections) connections.push_back({{"from", c.from}, {"to", c.to}});
+        for (const ConnectionDefinition& c : definition.connections)
+            connections.push_back({{"from", c.from}, {"to", c.to}});
         document["connections"] = connections;
     }
     return document.dump();
@@ -382,7 +397,7 @@ const EmbeddedTable& embeddedTable()
     return table;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<std::string> embeddedLayoutNames() { return embeddedTable().names; }
 
@@ -403,4 +418,4 @@ const LayoutDefinition& embeddedLayout(const std::string& name)
                         ", or a layout file (\"layout\": \"FILE\")");
 }
 
-} // namespace controller
+}  // namespace controller

@@ -110,8 +110,7 @@ void refreshEffective(const SynapseMatrix& m, const double* w, double* eff)
 /// w <- clamp(w + rate * Δw, 0, 1) for every plastic synapse with a non-zero rate, and its effective
 /// weight eff = signScale * w for the next step. `scratch` holds at
 /// least as many entries as there are covariance synapses.
-void updateLayer(const SynapseMatrix& m, double* w, double* eff, const double* pre, const double* post,
-                 double* scratch)
+void updateLayer(const SynapseMatrix& m, double* w, double* eff, const double* pre, const double* post, double* scratch)
 {
     const PlasticSynapse* u = m.updates.data();
     for (int i = m.ruleBegin[0]; i < m.ruleBegin[1]; ++i) {
@@ -159,7 +158,7 @@ void mapUnits(const Eigen::VectorXd& units, Eigen::VectorXd& mapped)
     for (Eigen::Index i = 0; i < units.size(); ++i) mapped[i] = 0.5 * (units[i] + 1.0);
 }
 
-} // namespace
+}  // namespace
 
 Network Network::decode(const LayerGenome& genome, const PlasticityConfig& plasticity, std::uint64_t signedInputs)
 {
@@ -251,8 +250,8 @@ void step(const Network& net, NetworkState& state, std::span<const double> input
     if (s.hidden > 0) {
         forwardLayer(state.firstEff.data(), s.hidden, n, state.input.data(), state.hiddenInjection.data(),
                      state.hidden.data());
-        forwardLayer(state.secondEff.data(), s.outputs, s.hidden, state.hidden.data(),
-                     state.outputInjection.data(), state.output.data());
+        forwardLayer(state.secondEff.data(), s.outputs, s.hidden, state.hidden.data(), state.outputInjection.data(),
+                     state.output.data());
     } else {
         forwardLayer(state.firstEff.data(), s.outputs, n, state.input.data(), state.outputInjection.data(),
                      state.output.data());
@@ -316,4 +315,4 @@ std::vector<int> plasticSynapseOffsets(const Network& net, int layer)
     return offsets;
 }
 
-} // namespace controller
+}  // namespace controller

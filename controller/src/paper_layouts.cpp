@@ -29,7 +29,7 @@ LayoutDefinition withOptions(LayoutDefinition definition, const PaperLayoutOptio
     return definition;
 }
 
-} // namespace
+}  // namespace
 
 ControllerLayout embeddedLayoutWithOptions(const std::string& name, const PaperLayoutOptions& options)
 {
@@ -38,9 +38,15 @@ ControllerLayout embeddedLayoutWithOptions(const std::string& name, const PaperL
     return compileLayout(withOptions(embeddedLayout(file), options));
 }
 
-ControllerLayout monoLayout(const PaperLayoutOptions& options) { return embeddedLayoutWithOptions(kMonoLayout, options); }
+ControllerLayout monoLayout(const PaperLayoutOptions& options)
+{
+    return embeddedLayoutWithOptions(kMonoLayout, options);
+}
 ControllerLayout l1Layout(const PaperLayoutOptions& options) { return embeddedLayoutWithOptions(kL1Layout, options); }
-ControllerLayout l1l2Layout(const PaperLayoutOptions& options) { return embeddedLayoutWithOptions(kL1L2Layout, options); }
+ControllerLayout l1l2Layout(const PaperLayoutOptions& options)
+{
+    return embeddedLayoutWithOptions(kL1L2Layout, options);
+}
 ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options)
 {
     return embeddedLayoutWithOptions(kL1L2L3Layout, options);
@@ -58,4 +64,4 @@ ControllerLayout paperLayout(const std::string& name, const PaperLayoutOptions& 
 
 std::vector<std::string> paperLayoutNames() { return {kPaperLayoutNames.begin(), kPaperLayoutNames.end()}; }
 
-} // namespace controller
+}  // namespace controller

@@ -52,4 +52,4 @@ inline double applyDelta(double w, double rate, double delta)
 #endif
 }
 
-} // namespace controller::detail
+}  // namespace controller::detail

@@ -15,8 +15,7 @@ void PlasticityConfig::validate() const
         throw common::Error("plasticity.weightScale = " + std::to_string(weightScale) + " outside (0, 10]");
     }
     if (!std::isfinite(initialWeightMax) || initialWeightMax < 0.0 || initialWeightMax > 1.0) {
-        throw common::Error("plasticity.initialWeightMax = " + std::to_string(initialWeightMax) +
-                            " outside [0, 1]");
+        throw common::Error("plasticity.initialWeightMax = " + std::to_string(initialWeightMax) + " outside [0, 1]");
     }
     if (activity != ActivityConvention::Raw && activity != ActivityConvention::Mapped) {
         throw common::Error("plasticity.activity: expected raw or mapped");
@@ -57,4 +56,4 @@ const char* toString(ActivityConvention convention)
     return "?";
 }
 
-} // namespace controller
+}  // namespace controller

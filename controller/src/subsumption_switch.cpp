@@ -15,4 +15,4 @@ int selectDrivingLayer(const std::vector<Subsumption>& subsumptions, int motorLa
     });
 }
 
-} // namespace controller
+}  // namespace controller

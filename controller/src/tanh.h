@@ -46,4 +46,4 @@ inline double tanh(double x)
     return std::copysign(e / (e + 2.0), x);
 }
 
-} // namespace controller::detail
+}  // namespace controller::detail

@@ -68,13 +68,14 @@ public:
         // Decoded once per genome, up front: microseconds each, against a trial's hundreds.
         std::vector<controller::Controller> controllers;
         controllers.reserve(batch.genomes->size());
-        for (int g = 0; g < static_cast<int>(batch.genomes->size()); ++g) controllers.push_back(buildController(batch, g));
+        for (int g = 0; g < static_cast<int>(batch.genomes->size()); ++g)
+            controllers.push_back(buildController(batch, g));
 
         m_job = [&](int item) {
             const int g = item / trials;
             const int t = item % trials;
-            out[static_cast<std::size_t>(g)].trials[static_cast<std::size_t>(t)] =
-                runTrial(controllers[static_cast<std::size_t>(g)], batch.context, batch.trialSeeds[static_cast<std::size_t>(t)]);
+            out[static_cast<std::size_t>(g)].trials[static_cast<std::size_t>(t)] = runTrial(
+                controllers[static_cast<std::size_t>(g)], batch.context, batch.trialSeeds[static_cast<std::size_t>(t)]);
         };
         {
             std::lock_guard<std::mutex> lock(m_mutex);
@@ -145,7 +146,7 @@ private:
     std::exception_ptr m_error;
 };
 
-} // namespace
+}  // namespace
 
 Evaluation evaluateGenome(const EvaluationBatch& batch, int genomeIndex)
 {
@@ -157,10 +158,7 @@ Evaluation evaluateGenome(const EvaluationBatch& batch, int genomeIndex)
     return evaluation;
 }
 
-std::unique_ptr<Evaluator> makeSerialEvaluator()
-{
-    return std::make_unique<SerialEvaluator>();
-}
+std::unique_ptr<Evaluator> makeSerialEvaluator() { return std::make_unique<SerialEvaluator>(); }
 
 std::unique_ptr<Evaluator> makeThreadPoolEvaluator(int threads)
 {
@@ -168,4 +166,4 @@ std::unique_ptr<Evaluator> makeThreadPoolEvaluator(int threads)
     return std::make_unique<ThreadPoolEvaluator>(threads);
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -79,14 +79,15 @@ void checkFolderName(const std::string& field, const std::string& name)
 {
     const bool safe = std::all_of(name.begin(), name.end(), [](char c) {
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
-               c == '-';
+            c == '-';
     });
     if (safe && (name.empty() || name[0] != '.')) return;
-    throw common::Error(field + " = " + quoted(name) +
-                        ": expected letters, digits, '.', '_' and '-', not starting with '.' (it names the output folder)");
+    throw common::Error(
+        field + " = " + quoted(name) +
+        ": expected letters, digits, '.', '_' and '-', not starting with '.' (it names the output folder)");
 }
 
-} // namespace
+}  // namespace
 
 Inherit parseInherit(const std::string& text)
 {
@@ -147,7 +148,8 @@ void ExperimentConfig::validate() const
             throw common::Error(label + ": " + e.what());
         }
         if (stage.generations < 1 || stage.generations > 1000000)
-            throw common::Error(label + ".generations = " + std::to_string(stage.generations) + ": expected 1..1000000");
+            throw common::Error(label + ".generations = " + std::to_string(stage.generations) +
+                                ": expected 1..1000000");
         for (const std::string& layerName : stage.frozen) {
             if (!hasLayer(layout, layerName))
                 throw common::Error(label + ".frozen: no layer named '" + layerName + "' in " + stage.controller +
@@ -202,13 +204,14 @@ std::uint64_t runSeed(std::uint64_t experimentSeed, int run)
 
 std::uint64_t trialSeed(std::uint64_t seed, int stage, int generation, int trial)
 {
-    return common::deriveSeed({seed, kTrialTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(generation),
-                               static_cast<std::uint64_t>(trial)});
+    return common::deriveSeed({seed, kTrialTag, static_cast<std::uint64_t>(stage),
+                               static_cast<std::uint64_t>(generation), static_cast<std::uint64_t>(trial)});
 }
 
 std::uint64_t breedSeed(std::uint64_t seed, int stage, int generation)
 {
-    return common::deriveSeed({seed, kBreedTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(generation)});
+    return common::deriveSeed(
+        {seed, kBreedTag, static_cast<std::uint64_t>(stage), static_cast<std::uint64_t>(generation)});
 }
 
 std::uint64_t initSeed(std::uint64_t seed, int stage)
@@ -234,7 +237,8 @@ void checkPlacements(const ExperimentConfig& experiment)
         }
         for (int k = 0; k < static_cast<int>(stage.retests.size()); ++k) {
             try {
-                checkTrialPlacement(experiment.world, stage.retests[static_cast<std::size_t>(k)].task, retestSeed(seed, s, k, 0));
+                checkTrialPlacement(experiment.world, stage.retests[static_cast<std::size_t>(k)].task,
+                                    retestSeed(seed, s, k, 0));
             } catch (const common::Error& e) {
                 throw common::Error(stageLabel(experiment, s) + ".retests[" + std::to_string(k) + "] '" +
                                     stage.retests[static_cast<std::size_t>(k)].name + "'.task: " + e.what());
@@ -243,4 +247,4 @@ void checkPlacements(const ExperimentConfig& experiment)
     }
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -53,4 +53,4 @@ BreedingRecord breed(std::vector<controller::ControllerGenome>& population, cons
     return record;
 }
 
-} // namespace evolution
+}  // namespace evolution

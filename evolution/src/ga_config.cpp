@@ -17,7 +17,7 @@ namespace {
     throw common::Error(message.str());
 }
 
-} // namespace
+}  // namespace
 
 void GaConfig::validate() const
 {
@@ -38,9 +38,6 @@ Aggregation parseAggregation(const std::string& text)
     throw common::Error("expected \"min\" or \"mean\", got \"" + text + "\"");
 }
 
-const char* toString(Aggregation aggregation)
-{
-    return aggregation == Aggregation::Min ? "min" : "mean";
-}
+const char* toString(Aggregation aggregation) { return aggregation == Aggregation::Min ? "min" : "mean"; }
 
-} // namespace evolution
+}  // namespace evolution

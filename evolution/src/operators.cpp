@@ -23,7 +23,7 @@ std::uint8_t redrawOther(std::uint8_t current, common::Rng& rng)
     return static_cast<std::uint8_t>((current + offset) % 4);
 }
 
-} // namespace
+}  // namespace
 
 LayerGenome randomLayer(const controller::LayerShape& shape, common::Rng& rng)
 {
@@ -87,8 +87,7 @@ int mutateLayer(LayerGenome& layer, const GaConfig& ga, common::Rng& rng)
 }
 
 void mutateGenome(controller::ControllerGenome& genome, const controller::ControllerLayout& layout,
-                  const std::vector<bool>& mutableLayers, bool mutateConnections, const GaConfig& ga,
-                  common::Rng& rng)
+                  const std::vector<bool>& mutableLayers, bool mutateConnections, const GaConfig& ga, common::Rng& rng)
 {
     assert(genome.layers.size() == layout.layers.size());
     for (std::size_t i = 0; i < genome.layers.size(); ++i) {
@@ -106,4 +105,4 @@ void mutateGenome(controller::ControllerGenome& genome, const controller::Contro
     }
 }
 
-} // namespace evolution
+}  // namespace evolution

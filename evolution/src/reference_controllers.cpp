@@ -39,8 +39,8 @@ LayerShape shapeOf(const controller::ControllerLayout& layout, int index)
     return layout.layers[static_cast<std::size_t>(index)].shape;
 }
 
-ReferenceController make(const std::string& name, const std::string& layoutName,
-                         std::vector<LayerGenome> layers, ConditionalSource conditional = ConditionalSource::Task)
+ReferenceController make(const std::string& name, const std::string& layoutName, std::vector<LayerGenome> layers,
+                         ConditionalSource conditional = ConditionalSource::Task)
 {
     ReferenceController reference;
     reference.name = name;
@@ -51,12 +51,12 @@ ReferenceController make(const std::string& name, const std::string& layoutName,
     return reference;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<std::string> referenceControllerNames()
 {
-    return {"stationary", "random", "follower", "follower-avoid", "learner", "ideal-learner", "oracle",
-            "follower-skirt", "searcher", "searcher-avoid", "searcher-skirt"};
+    return {"stationary", "random",         "follower", "follower-avoid", "learner",       "ideal-learner",
+            "oracle",     "follower-skirt", "searcher", "searcher-avoid", "searcher-skirt"};
 }
 
 std::string defaultRandomLayout(const TaskConfig& task)
@@ -82,13 +82,14 @@ LayerGenome followerLayer()
     // The light weight 1 (not 2) keeps the suppressed unit's residual small; the output gains were chosen from a
     // scan over 50 PHOTO-free trials (left gain 1 or 2, offset 0.8..2, bias 0..0.5, light weight 1..2).
     // The conditional weights also work for the latch's ~0.05 / ~0.9 instead of 0 / 1.
-    return fixedLayer(shapeOf(controller::l1Layout(), 0), {
-        1.0, 0.0, -2.0, 0.0,   // h1: target-A signal
-        0.0, 1.0, 2.0, -2.0,   // h2: target-B signal
-        0.0, 0.0, 0.0, 2.0,    // h3: constant
-        2.0, 2.0, 1.6,         // left wheel
-        0.0, 0.0, 2.0,         // right wheel
-    });
+    return fixedLayer(shapeOf(controller::l1Layout(), 0),
+                      {
+                          1.0, 0.0, -2.0, 0.0,  // h1: target-A signal
+                          0.0, 1.0, 2.0, -2.0,  // h2: target-B signal
+                          0.0, 0.0, 0.0, 2.0,   // h3: constant
+                          2.0, 2.0, 1.6,        // left wheel
+                          0.0, 0.0, 2.0,        // right wheel
+                      });
 }
 
 LayerGenome avoidanceReflexLayer()
@@ -102,11 +103,12 @@ LayerGenome avoidanceReflexLayer()
     // trapped the robot along them and in corners (50 trials, seed 777: PHOTO-free 0.924 against L1 alone's
     // 0.946; turning left gives 0.947). Forward or backward biases, gains of 1, a gate bias of +-0.5 and
     // "away from the nearer side" all scored lower or no better over 50 PHOTO-obs trials.
-    return fixedLayer(shapeOf(controller::l1l2Layout(), 1), {
-        -2.0, -2.0, -2.0, 0.0,  // left wheel: backwards near anything
-        2.0, 2.0, 2.0, 0.0,     // right wheel: forwards near anything
-        2.0, 2.0, 2.0, 0.0,     // subsume gate
-    });
+    return fixedLayer(shapeOf(controller::l1l2Layout(), 1),
+                      {
+                          -2.0, -2.0, -2.0, 0.0,  // left wheel: backwards near anything
+                          2.0, 2.0, 2.0, 0.0,     // right wheel: forwards near anything
+                          2.0, 2.0, 2.0, 0.0,     // subsume gate
+                      });
 }
 
 LayerGenome latchLayer()
@@ -116,11 +118,12 @@ LayerGenome latchLayer()
     // Under raw activities F(1, h1) > 0 exactly when h1 > 0.5, so w is bistable: near 0 it decays, and after a
     // wrong touch (f = -1, one contact 1: h1 = tanh(4 + w) ~ 1) it jumps to ~1 and holds h1 = tanh(w) ~ 0.75.
     // A right touch (f = +1) gives h1 = tanh(w), so it never switches the latch. Output tanh(2 h1): ~0, then ~0.9.
-    LayerGenome layer = fixedLayer(shapeOf(controller::l1l2l3Layout(), 2), {
-        -2.0, 2.0, 2.0, 0.0,  // h1 (the bias synapse is made plastic below)
-        0.0, 0.0, 0.0, 0.0,   // h2: unused
-        2.0, 0.0,             // output
-    });
+    LayerGenome layer = fixedLayer(shapeOf(controller::l1l2l3Layout(), 2),
+                                   {
+                                       -2.0, 2.0, 2.0, 0.0,  // h1 (the bias synapse is made plastic below)
+                                       0.0, 0.0, 0.0, 0.0,   // h2: unused
+                                       2.0, 0.0,             // output
+                                   });
     SynapseGene& bias = layer.synapses[3];
     bias.plastic = true;
     bias.weight = 0.0;
@@ -134,7 +137,8 @@ ReferenceController referenceController(const std::string& name, std::uint64_t s
 {
     if (name == "stationary") {
         // All weights 0: both wheels read tanh(0) = 0 every step.
-        return make(name, controller::kL1Layout, {fixedLayer(shapeOf(controller::l1Layout(), 0), std::vector<double>(18, 0.0))});
+        return make(name, controller::kL1Layout,
+                    {fixedLayer(shapeOf(controller::l1Layout(), 0), std::vector<double>(18, 0.0))});
     }
     if (name == "random") {
         ReferenceController reference = make(name, randomLayout, {});
@@ -145,20 +149,25 @@ ReferenceController referenceController(const std::string& name, std::uint64_t s
     }
     if (name == "follower") return make(name, controller::kL1Layout, {followerLayer()});
     if (name == "follower-avoid") return make(name, controller::kL1L2Layout, {followerLayer(), avoidanceReflexLayer()});
-    if (name == "learner") return make(name, controller::kL1L2L3Layout, {followerLayer(), avoidanceReflexLayer(), latchLayer()});
+    if (name == "learner")
+        return make(name, controller::kL1L2L3Layout, {followerLayer(), avoidanceReflexLayer(), latchLayer()});
     if (name == "ideal-learner") {
         // SPEC section 7's ideal learner in front of the follower and the reflex: no layer 3; the conditional
         // input is set by the last-touch rule, exactly 0 or 1 (the latch only reaches ~0.05 / ~0.9).
-        return make(name, controller::kL1L2Layout, {followerLayer(), avoidanceReflexLayer()}, ConditionalSource::LastTouch);
+        return make(name, controller::kL1L2Layout, {followerLayer(), avoidanceReflexLayer()},
+                    ConditionalSource::LastTouch);
     }
     // [C] SPEC section 7's oracle: told the target through the conditional input, also in LEARN where the task
     // gives 0.
     if (name == "oracle")
-        return make(name, controller::kL1L2Layout, {followerLayer(), avoidanceReflexLayer()}, ConditionalSource::TrueTarget);
+        return make(name, controller::kL1L2Layout, {followerLayer(), avoidanceReflexLayer()},
+                    ConditionalSource::TrueTarget);
     if (name == "follower-skirt") return make(name, controller::kL1L2Layout, {followerLayer(), skirtingLayer()});
     if (name == "searcher") return make(name, controller::kL1Layout, {searchingFollowerLayer()});
-    if (name == "searcher-avoid") return make(name, controller::kL1L2Layout, {searchingFollowerLayer(), avoidanceReflexLayer()});
-    if (name == "searcher-skirt") return make(name, controller::kL1L2Layout, {searchingFollowerLayer(), skirtingLayer()});
+    if (name == "searcher-avoid")
+        return make(name, controller::kL1L2Layout, {searchingFollowerLayer(), avoidanceReflexLayer()});
+    if (name == "searcher-skirt")
+        return make(name, controller::kL1L2Layout, {searchingFollowerLayer(), skirtingLayer()});
     std::ostringstream message;
     message << "reference controller '" << name << "': expected one of";
     const std::vector<std::string> names = referenceControllerNames();
@@ -172,10 +181,11 @@ ReferenceController withIdealLearner(const std::string& name, const controller::
     bool reads = false;
     for (const controller::LayerSpec& spec : layout.layers)
         for (const controller::InputSource& source : spec.inputs)
-            reads = reads || (source.kind == controller::InputSource::Kind::External &&
-                              source.index == controller::kConditional);
+            reads = reads ||
+                (source.kind == controller::InputSource::Kind::External && source.index == controller::kConditional);
     if (!reads)
-        throw common::Error(name + ": no layer reads the external conditional input, so an ideal learner in front "
+        throw common::Error(name +
+                            ": no layer reads the external conditional input, so an ideal learner in front "
                             "of it changes nothing (expected a layout like L1 or L1+L2)");
     ReferenceController reference;
     reference.name = name;
@@ -187,8 +197,8 @@ ReferenceController withIdealLearner(const std::string& name, const controller::
 }
 
 TrialResult runReferenceTrial(const ReferenceController& reference, const controller::PlasticityConfig& plasticity,
-                              const TrialContext& context, std::uint64_t trialSeed,
-                              const std::vector<bool>& lesioned, StepObserver* observer)
+                              const TrialContext& context, std::uint64_t trialSeed, const std::vector<bool>& lesioned,
+                              StepObserver* observer)
 {
     const controller::Controller ctrl =
         controller::Controller::build(reference.layout, reference.genome, plasticity, lesioned);
@@ -197,4 +207,4 @@ TrialResult runReferenceTrial(const ReferenceController& reference, const contro
     return runTrial(ctrl, withSource, trialSeed, observer);
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -26,7 +26,7 @@ controller::LayerGenome fixedLayer(const controller::LayerShape& shape, const st
     return layer;
 }
 
-} // namespace
+}  // namespace
 
 controller::LayerGenome searchingFollowerLayer(const SearchingParams& p)
 {
@@ -36,13 +36,15 @@ controller::LayerGenome searchingFollowerLayer(const SearchingParams& p)
     // circle of ~1.8 cm radius, where the follower's -0.36 / 0.96 turns at 0.3 v_max on ~1.2 cm. With the target
     // ahead (s = 0.5) left rises to ~0.86 and the robot curves in as the follower does. Chosen by
     // `analyze reference-search` out of 24 candidates (searchingCandidates()) on seed 777, docs/TASK_CHECK.md.
-    return fixedLayer(controller::paperLayout("L1").layers[0].shape, {
-        1.0, 0.0, -2.0, 0.0,   // h1: target-A signal
-        0.0, 1.0, 2.0, -2.0,   // h2: target-B signal
-        0.0, 0.0, 0.0, 2.0,    // h3: constant
-        p.gain, p.gain, p.offset,   // left wheel
-        0.0, 0.0, p.right,          // right wheel
-    }, "searching follower");
+    return fixedLayer(controller::paperLayout("L1").layers[0].shape,
+                      {
+                          1.0, 0.0, -2.0, 0.0,       // h1: target-A signal
+                          0.0, 1.0, 2.0, -2.0,       // h2: target-B signal
+                          0.0, 0.0, 0.0, 2.0,        // h3: constant
+                          p.gain, p.gain, p.offset,  // left wheel
+                          0.0, 0.0, p.right,         // right wheel
+                      },
+                      "searching follower");
 }
 
 controller::LayerGenome skirtingLayer(const SkirtingParams& p)
@@ -53,11 +55,13 @@ controller::LayerGenome skirtingLayer(const SkirtingParams& p)
     // L1 takes over again as soon as the sensors clear: it skirts instead of turning on the spot. The default
     // (left = tanh(2 l - 2 c - 2 r + 0.6), right the mirror, gate tanh(2 (l + c + r) + 0.5)) was chosen by
     // `analyze reference-search` out of 72 candidates (skirtingCandidates()) on seed 777, docs/TASK_CHECK.md.
-    return fixedLayer(controller::paperLayout("L1+L2").layers[1].shape, {
-        p.side, -p.centre, -p.side, p.forward,   // left wheel
-        -p.side, p.centre, p.side, p.forward,    // right wheel
-        p.gate, p.gate, p.gate, p.gateBias,      // subsume gate
-    }, "skirting layer");
+    return fixedLayer(controller::paperLayout("L1+L2").layers[1].shape,
+                      {
+                          p.side, -p.centre, -p.side, p.forward,  // left wheel
+                          -p.side, p.centre, p.side, p.forward,   // right wheel
+                          p.gate, p.gate, p.gate, p.gateBias,     // subsume gate
+                      },
+                      "skirting layer");
 }
 
 std::vector<SearchingParams> searchingCandidates()
@@ -96,4 +100,4 @@ std::string describe(const SkirtingParams& p)
     return out.str();
 }
 
-} // namespace evolution
+}  // namespace evolution

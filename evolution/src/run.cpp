@@ -28,10 +28,10 @@ const StagePlan& planOf(const std::vector<StagePlan>& plans, int stage)
     return plans[static_cast<std::size_t>(stage)];
 }
 
-} // namespace
+}  // namespace
 
 std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experiment, const StagePlan& plan,
-                                              const RunState& state)
+                                                const RunState& state)
 {
     const int s = plan.index;
     const StageConfig& stage = plan.config;
@@ -47,7 +47,8 @@ std::vector<ControllerGenome> initialPopulation(const ExperimentConfig& experime
         common::Rng rng(common::deriveSeed({initSeed(state.seed, s), static_cast<std::uint64_t>(i)}));
         ControllerGenome& genome = population[static_cast<std::size_t>(i)];
         for (std::size_t k = 0; k < layout.layers.size(); ++k) {
-            const controller::LayerGenome fresh = randomLayer(layout.layers[k].shape, rng);  // drawn always: stable streams
+            const controller::LayerGenome fresh =
+                randomLayer(layout.layers[k].shape, rng);  // drawn always: stable streams
             const int from = plan.inheritedFrom[k];
             genome.layers.push_back(parent && from >= 0 ? parent->layers[static_cast<std::size_t>(from)] : fresh);
         }
@@ -87,8 +88,10 @@ GenerationStats computeStats(const RunState& state, const std::vector<Evaluation
     stats.generation = state.generation;
     std::vector<double> finite;
     for (const Evaluation& e : evaluations) {
-        if (std::isfinite(e.fitness)) finite.push_back(e.fitness);
-        else ++stats.nonFinite;
+        if (std::isfinite(e.fitness))
+            finite.push_back(e.fitness);
+        else
+            ++stats.nonFinite;
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     stats.best = finite.empty() ? nan : *std::max_element(finite.begin(), finite.end());
@@ -127,7 +130,7 @@ void endStage(const ExperimentConfig& experiment, const StagePlan& plan, RunStat
     state.stopStreak = 0;
     // An incremental next stage carries this population on; any other starts afresh.
     const bool carry = state.stage < static_cast<int>(experiment.stages.size()) &&
-                       stageOf(experiment, state.stage).inherit == Inherit::Population;
+        stageOf(experiment, state.stage).inherit == Inherit::Population;
     if (!carry) state.population.clear();
 }
 
@@ -139,7 +142,8 @@ bool nothingToEvolve(const StagePlan& plan, const std::vector<ControllerGenome>&
     if (plan.config.connectionLayers || population.empty()) return false;
     for (const bool isMutable : plan.mutableLayers)
         if (isMutable) return false;
-    return std::all_of(population.begin(), population.end(), [&](const ControllerGenome& g) { return g == population.front(); });
+    return std::all_of(population.begin(), population.end(),
+                       [&](const ControllerGenome& g) { return g == population.front(); });
 }
 
 // Ends such a stage after 0 generations: its result is the genome, scored once on generation 0's trials (what every
@@ -154,8 +158,7 @@ void skipStage(const ExperimentConfig& experiment, const StagePlan& plan, RunSta
     batch.plasticity = experiment.plasticity;
     batch.context = plan.context;
     batch.aggregation = experiment.ga.aggregation;
-    for (int t = 0; t < experiment.ga.trials; ++t)
-        batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, 0, t));
+    for (int t = 0; t < experiment.ga.trials; ++t) batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, 0, t));
     std::vector<Evaluation> evaluations;
     evaluator.evaluate(batch, evaluations);
     state.evaluations += static_cast<std::int64_t>(batch.trialSeeds.size());
@@ -171,7 +174,7 @@ void skipStage(const ExperimentConfig& experiment, const StagePlan& plan, RunSta
     endStage(experiment, plan, state, evaluator, reporter);
 }
 
-} // namespace
+}  // namespace
 
 void ReporterList::onGenerationStart(const RunState& state)
 {
@@ -254,10 +257,12 @@ bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& p
     current.generations = state.generation + 1;
     state.current = current;
 
-    if (stage.stopRule && stats.best >= stage.stopRule->threshold) ++state.stopStreak;
-    else state.stopStreak = 0;
+    if (stage.stopRule && stats.best >= stage.stopRule->threshold)
+        ++state.stopStreak;
+    else
+        state.stopStreak = 0;
     const bool lastGeneration = state.generation + 1 >= stage.generations ||
-                                (stage.stopRule && state.stopStreak >= stage.stopRule->generations);
+        (stage.stopRule && state.stopStreak >= stage.stopRule->generations);
 
     breed(state.population, fitness, layout, plan.mutableLayers, stage.connectionLayers, experiment.ga,
           breedSeed(state.seed, state.stage, state.generation));
@@ -272,8 +277,7 @@ bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& p
 void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& evaluator, Reporter& reporter)
 {
     const std::vector<StagePlan> plans = planStages(experiment);
-    while (stepRun(experiment, plans, state, evaluator, reporter)) {
-    }
+    while (stepRun(experiment, plans, state, evaluator, reporter)) {}
 }
 
 RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan, const ControllerGenome& genome,
@@ -299,4 +303,4 @@ RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan
     return result;
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -10,9 +10,9 @@ namespace {
 controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int stageIndex)
 {
     const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
-    controller::ControllerLayout layout = stage.layout ? controller::compileLayout(*stage.layout)
-                                                       : controller::embeddedLayoutWithOptions(stage.controller,
-                                                                                               experiment.layoutOptions);
+    controller::ControllerLayout layout = stage.layout
+        ? controller::compileLayout(*stage.layout)
+        : controller::embeddedLayoutWithOptions(stage.controller, experiment.layoutOptions);
     if (!stage.connectionLayers) layout.connectionPairs.clear();
     return layout;
 }
@@ -59,7 +59,7 @@ StagePlan makePlan(const ExperimentConfig& experiment, int stageIndex, controlle
     return plan;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<StagePlan> planStages(const ExperimentConfig& experiment)
 {
@@ -86,4 +86,4 @@ TrialContext trialContext(const ExperimentConfig& experiment, const TaskConfig& 
     return context;
 }
 
-} // namespace evolution
+}  // namespace evolution

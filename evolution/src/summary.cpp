@@ -45,4 +45,4 @@ Summary summarizeFinite(const std::vector<double>& values)
 
 double iqr(const Summary& summary) { return summary.q3 - summary.q1; }
 
-} // namespace evolution
+}  // namespace evolution

@@ -20,7 +20,7 @@ constexpr std::uint64_t kTargetStream = 1;
 constexpr std::uint64_t kWorldStream = 2;
 constexpr std::uint64_t kLifeStream = 3;
 
-} // namespace
+}  // namespace
 
 void TaskConfig::validate() const
 {
@@ -44,10 +44,7 @@ TaskKind parseTaskKind(const std::string& text)
     throw common::Error("expected \"phototaxis\" or \"learning\", got \"" + text + "\"");
 }
 
-const char* toString(TaskKind kind)
-{
-    return kind == TaskKind::Phototaxis ? "phototaxis" : "learning";
-}
+const char* toString(TaskKind kind) { return kind == TaskKind::Phototaxis ? "phototaxis" : "learning"; }
 
 TaskConfig defaultTask(TaskKind kind, int obstacles)
 {
@@ -149,4 +146,4 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
     return result;
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -11,7 +11,7 @@ namespace {
 constexpr std::array<const char*, controller::kExternalInputCount> kExternalNames{
     "light_a", "light_b", "ir_left", "ir_centre", "ir_right", "contact_a", "contact_b", "feedback", "conditional"};
 
-} // namespace
+}  // namespace
 
 const char* externalInputName(int index)
 {
@@ -47,7 +47,8 @@ void TraceRecorder::onStep(const StepView& view)
     step.left = view.output.left;
     step.right = view.output.right;
     step.drivingLayer = view.output.drivingLayer;
-    for (int i = 0; i < controller::kExternalInputCount; ++i) step.external[static_cast<std::size_t>(i)] = view.external[i];
+    for (int i = 0; i < controller::kExternalInputCount; ++i)
+        step.external[static_cast<std::size_t>(i)] = view.external[i];
     const std::vector<controller::Network>& networks = m_controller->networks();
     for (std::size_t k = 0; k < networks.size(); ++k) {
         const controller::NetworkState& state = view.state->layers[k];
@@ -60,8 +61,9 @@ void TraceRecorder::onStep(const StepView& view)
         for (int i : controller::plasticSynapseOffsets(networks[k], 1)) plastic.push_back(state.secondEff(i));
         step.plasticWeights.push_back(std::move(plastic));
         if (m_recording.weights.size() == k) {
-            m_recording.weights.push_back({std::vector<double>(state.firstEff.data(), state.firstEff.data() + state.firstEff.size()),
-                                           std::vector<double>(state.secondEff.data(), state.secondEff.data() + state.secondEff.size())});
+            m_recording.weights.push_back(
+                {std::vector<double>(state.firstEff.data(), state.firstEff.data() + state.firstEff.size()),
+                 std::vector<double>(state.secondEff.data(), state.secondEff.data() + state.secondEff.size())});
         }
         step.meanPlasticWeight.push_back(controller::meanPlasticWeight(networks[k], state));
     }
@@ -73,4 +75,4 @@ void TraceRecorder::onStep(const StepView& view)
     m_recording.steps.push_back(std::move(step));
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -76,4 +76,4 @@ TrialScore scoreTrials(const std::vector<TrialResult>& trials, bool fullGroupsOn
     return score;
 }
 
-} // namespace evolution
+}  // namespace evolution

@@ -12,11 +12,13 @@
 #include "common/rng.h"
 #include "controller/layered_controller.h"
 #include "evolution/experiment.h"
-#include "evolution/stage_plan.h"
 #include "evolution/reference_controllers.h"
+#include "evolution/stage_plan.h"
 #include "evolution/summary.h"
 #include "evolution/task.h"
 #include "evolution/trace.h"
+#include "report/replay_data.h"
+#include "report_assets.h"
 #include "storage/atomic_file.h"
 #include "storage/controller_file.h"
 #include "storage/experiment_file.h"
@@ -26,8 +28,6 @@
 #include "study/rank_tests.h"
 #include "study/reference_scores.h"
 #include "study/study_folder.h"
-#include "report/replay_data.h"
-#include "report_assets.h"
 
 namespace report {
 
@@ -41,7 +41,7 @@ json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 std::string taskText(const evolution::TaskConfig& task)
 {
     return std::string(evolution::toString(task.kind)) + ", " + std::to_string(task.obstacles) + " obstacles, " +
-           std::to_string(task.steps) + " steps";
+        std::to_string(task.steps) + " steps";
 }
 
 std::string joined(const std::vector<std::string>& words)
@@ -119,7 +119,7 @@ double referenceScore(const std::string& name, const evolution::ExperimentConfig
     const evolution::ReferenceController reference = evolution::referenceController(name);
     const evolution::TrialScore score =
         study::scoreReference(reference, experiment.plasticity, evolution::trialContext(experiment, stage.task),
-                                  options.referenceTrials, options.referenceSeed, options.threads);
+                              options.referenceTrials, options.referenceSeed, options.threads);
     return experiment.ga.aggregation == evolution::Aggregation::Min ? score.worstOf5Mean : score.mean;
 }
 
@@ -142,8 +142,13 @@ json summaryRow(const std::string& name, const std::vector<double>& values)
     for (double v : values)
         if (std::isfinite(v)) finite.push_back(v);
     const evolution::Summary s = evolution::summarize(finite);
-    return {{"metric", name}, {"n", s.n}, {"mean", number(s.mean)}, {"median", number(s.median)},
-            {"min", number(s.min)}, {"max", number(s.max)}, {"iqr", number(s.q3 - s.q1)}};
+    return {{"metric", name},
+            {"n", s.n},
+            {"mean", number(s.mean)},
+            {"median", number(s.median)},
+            {"min", number(s.min)},
+            {"max", number(s.max)},
+            {"iqr", number(s.q3 - s.q1)}};
 }
 
 /// The controller file a run's replays use: best.json, or the last stage's best if best.json is missing.
@@ -166,7 +171,8 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
     evolution::TrialContext context;
     context.task = file.task;
     if (!file.experiment.is_null())
-        context = evolution::trialContext(storage::recordedExperimentFromJson(file.experiment, path + ": experiment"), file.task);
+        context = evolution::trialContext(storage::recordedExperimentFromJson(file.experiment, path + ": experiment"),
+                                          file.task);
     controller::Controller ctrl = [&] {
         try {
             return controller::Controller::build(file.layout, file.genome, file.plasticity);
@@ -186,8 +192,8 @@ void addReplays(const std::string& path, int folder, int run, const std::string&
         info.seed = seed;
         info.fitness = result.fitness;
         const char target = result.target == sim::LightId::A ? 'A' : 'B';
-        info.label = prefix + "trial " + std::to_string(t) + " (" + evolution::toString(file.task.kind) +
-                     ", target " + target + ", fitness " + common::fixedNumber(result.fitness, 3) + ")";
+        info.label = prefix + "trial " + std::to_string(t) + " (" + evolution::toString(file.task.kind) + ", target " +
+            target + ", fitness " + common::fixedNumber(result.fitness, 3) + ")";
         json replay = replayJson(recorder.recording(), ctrl, info);
         // Exact: the recorded trial's fitness, bit for bit (both NaN counts as equal).
         if (static_cast<std::size_t>(t) < file.trials.size()) {
@@ -211,14 +217,15 @@ void addReferenceReplays(const std::string& name, int count, std::uint64_t seed,
     for (int t = 0; t < count; ++t) {
         const std::uint64_t trialSeed = common::deriveSeed({seed, static_cast<std::uint64_t>(t)});
         evolution::TraceRecorder recorder(ctrl);
-        const evolution::TrialResult result = evolution::runReferenceTrial(reference, {}, context, trialSeed, {}, &recorder);
+        const evolution::TrialResult result =
+            evolution::runReferenceTrial(reference, {}, context, trialSeed, {}, &recorder);
         ReplayInfo info;
         info.trial = t;
         info.seed = trialSeed;
         info.fitness = result.fitness;
         info.label = "reference " + name + " (" + reference.layoutName + "), trial " + std::to_string(t) +
-                     " (learning, target " + (result.target == sim::LightId::A ? "A" : "B") + ", fitness " +
-                     common::fixedNumber(result.fitness, 3) + ")";
+            " (learning, target " + (result.target == sim::LightId::A ? "A" : "B") + ", fitness " +
+            common::fixedNumber(result.fitness, 3) + ")";
         json replay = replayJson(recorder.recording(), ctrl, info);
         replay["source"] = "reference " + name;
         replays.push_back(std::move(replay));
@@ -249,12 +256,18 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
                 if (word.is_string()) command.push_back(word.get<std::string>());
         resumes.push_back({{"time", r.value("time", std::string())}, {"command", joined(command)}});
     }
-    f["manifest"] = {{"experiment", experiment.name},       {"id", experiment.id},
-                     {"paperSection", experiment.paperSection}, {"description", experiment.description},
-                     {"jobSeed", std::to_string(experiment.seed)}, {"runSeeds", runSeeds},
-                     {"commit", manifest.gitCommit},        {"version", manifest.version},
-                     {"command", joined(manifest.commandLine)}, {"startTime", manifest.startTime},
-                     {"endTime", manifest.endTime},         {"resumes", resumes}};
+    f["manifest"] = {{"experiment", experiment.name},
+                     {"id", experiment.id},
+                     {"paperSection", experiment.paperSection},
+                     {"description", experiment.description},
+                     {"jobSeed", std::to_string(experiment.seed)},
+                     {"runSeeds", runSeeds},
+                     {"commit", manifest.gitCommit},
+                     {"version", manifest.version},
+                     {"command", joined(manifest.commandLine)},
+                     {"startTime", manifest.startTime},
+                     {"endTime", manifest.endTime},
+                     {"resumes", resumes}};
     json stages = json::array();
     for (int k = 0; k < static_cast<int>(experiment.stages.size()); ++k) {
         const evolution::StageConfig& stage = experiment.stages[static_cast<std::size_t>(k)];
@@ -266,14 +279,17 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         json lines = json::array();
         if (options.referenceTrials > 0) {
             const std::string how = experiment.ga.aggregation == evolution::Aggregation::Min ? "worst-of-5" : "mean";
-            lines.push_back({{"label", "chance (stationary, " + how + ")"}, {"value", number(loaded.chance[static_cast<std::size_t>(k)])}});
-            lines.push_back({{"label", "ceiling (oracle, " + how + ")"}, {"value", number(referenceScore("oracle", experiment, stage, options))}});
+            lines.push_back({{"label", "chance (stationary, " + how + ")"},
+                             {"value", number(loaded.chance[static_cast<std::size_t>(k)])}});
+            lines.push_back({{"label", "ceiling (oracle, " + how + ")"},
+                             {"value", number(referenceScore("oracle", experiment, stage, options))}});
         }
         s["lines"] = std::move(lines);
         json summary = json::array();
         if (static_cast<std::size_t>(k) < folder.metrics.size())
             for (const storage::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(k)])
-                if (!endsWith(m.name, ".trials") && m.name != "generations") summary.push_back(summaryRow(m.name, m.perRun));
+                if (!endsWith(m.name, ".trials") && m.name != "generations")
+                    summary.push_back(summaryRow(m.name, m.perRun));
         s["summary"] = std::move(summary);
         stages.push_back(std::move(s));
     }
@@ -305,13 +321,14 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
         const std::string file = finalBestFile((fs::path(folder.dir) / runDir).string(), stageCount);
         // Said on the page and by the caller, never dropped in silence.
         if (file.empty() && options.trialsPerRun > 0) {
-            const std::string why = std::string(runDir) + ": best.json missing (and no stage-N-best.json), so the page has no replay of it";
+            const std::string why =
+                std::string(runDir) + ": best.json missing (and no stage-N-best.json), so the page has no replay of it";
             run["leftOut"] = why;
             leftOut.push_back(why);
         }
         if (!file.empty() && options.trialsPerRun > 0) {
             const std::string prefix = "folder " + std::to_string(index + 1) + " " + experiment.name + ", run " +
-                                       std::to_string(r) + ", final best, ";
+                std::to_string(r) + ", final best, ";
             addReplays(file, index, static_cast<int>(r), prefix, options.trialsPerRun, replays, &ids);
         }
         run["replays"] = std::move(ids);
@@ -333,10 +350,11 @@ json comparisonJson(const std::vector<LoadedFolder>& folders)
         std::vector<std::string> names;
         for (const storage::SummaryMetric& m : folders[0].study.metrics[k]) {
             const bool wanted = m.name == "best_fitness" || m.name == "final_mean" ||
-                                (m.name.rfind("retest.", 0) == 0 && endsWith(m.name, ".mean"));
+                (m.name.rfind("retest.", 0) == 0 && endsWith(m.name, ".mean"));
             if (!wanted) continue;
             bool everywhere = true;
-            for (const LoadedFolder& f : folders) everywhere = everywhere && findMetric(f.study, static_cast<int>(k), m.name);
+            for (const LoadedFolder& f : folders)
+                everywhere = everywhere && findMetric(f.study, static_cast<int>(k), m.name);
             if (everywhere) names.push_back(m.name);
         }
         for (const std::string& name : names) {
@@ -359,7 +377,8 @@ json comparisonJson(const std::vector<LoadedFolder>& folders)
                     cell["p"] = number(test.pValue);
                 }
                 const double chance = k < folders[i].chance.size() ? folders[i].chance[k] : std::nan("");
-                if (std::isfinite(chance) && !values.empty()) cell["wilcoxonP"] = number(study::wilcoxonSignedRank(values, chance).pValue);
+                if (std::isfinite(chance) && !values.empty())
+                    cell["wilcoxonP"] = number(study::wilcoxonSignedRank(values, chance).pValue);
                 cells.push_back(std::move(cell));
             }
             row["folders"] = std::move(cells);
@@ -367,10 +386,11 @@ json comparisonJson(const std::vector<LoadedFolder>& folders)
         }
     }
     return {{"rows", rows},
-            {"note", "Mann-Whitney U (two-sided) compares each folder's runs with the first folder's; U counts the "
-                     "pairs in which this folder's run is higher. The Wilcoxon signed-rank test (two-sided) compares "
-                     "a folder's runs with its stage's chance level (the stationary robot), when the page has one. "
-                     "p < 0.05 in bold; no correction for multiple tests."}};
+            {"note",
+             "Mann-Whitney U (two-sided) compares each folder's runs with the first folder's; U counts the "
+             "pairs in which this folder's run is higher. The Wilcoxon signed-rank test (two-sided) compares "
+             "a folder's runs with its stage's chance level (the stationary robot), when the page has one. "
+             "p < 0.05 in bold; no correction for multiple tests."}};
 }
 
 std::string htmlEscape(const std::string& text)
@@ -388,7 +408,7 @@ std::string htmlEscape(const std::string& text)
     return out;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<std::size_t> keptGenerations(std::size_t count, const std::vector<std::size_t>& wanted)
 {
@@ -433,16 +453,17 @@ json reportData(const std::vector<std::string>& dirs, const ReportOptions& optio
     data["format"] = "layered-evolution-report";
     data["version"] = 1;
     data["program"] = options.program;
-    data["generated"] = options.generated.empty() ? storage::utcTimestamp(std::chrono::system_clock::now())
-                                                  : options.generated;
+    data["generated"] =
+        options.generated.empty() ? storage::utcTimestamp(std::chrono::system_clock::now()) : options.generated;
     std::string title;
     for (const LoadedFolder& f : folders)
         title += (title.empty() ? "" : " vs ") + f.study.experiment.name +
-                 (f.study.experiment.id.empty() ? "" : " (" + f.study.experiment.id + ")");
+            (f.study.experiment.id.empty() ? "" : " (" + f.study.experiment.id + ")");
     data["title"] = (folders.size() > 1 ? "Comparison: " : "Report: ") + title;
     json replays = json::array();
     json list = json::array();
-    for (std::size_t i = 0; i < folders.size(); ++i) list.push_back(folderJson(folders[i], static_cast<int>(i), options, replays));
+    for (std::size_t i = 0; i < folders.size(); ++i)
+        list.push_back(folderJson(folders[i], static_cast<int>(i), options, replays));
     data["folders"] = std::move(list);
     data["comparison"] = folders.size() > 1 ? comparisonJson(folders) : json(nullptr);
     for (const std::string& path : options.controllers)
@@ -461,8 +482,10 @@ std::string reportHtml(const json& data)
     std::string escaped;
     escaped.reserve(text.size());
     for (char c : text) {
-        if (c == '<') escaped += "\\u003c";
-        else escaped += c;
+        if (c == '<')
+            escaped += "\\u003c";
+        else
+            escaped += c;
     }
     std::string html;
     html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
@@ -485,7 +508,8 @@ std::vector<std::string> leftOutRuns(const json& data)
     if (!data.contains("folders")) return out;
     for (const json& folder : data.at("folders"))
         if (folder.contains("leftOut"))
-            for (const json& why : folder.at("leftOut")) out.push_back(folder.value("dir", std::string()) + "/" + why.get<std::string>());
+            for (const json& why : folder.at("leftOut"))
+                out.push_back(folder.value("dir", std::string()) + "/" + why.get<std::string>());
     return out;
 }
 
@@ -499,4 +523,4 @@ std::size_t writeReport(const std::vector<std::string>& dirs, const std::string&
     return html.size();
 }
 
-} // namespace report
+}  // namespace report

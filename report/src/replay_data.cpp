@@ -27,7 +27,7 @@ std::string inputLabel(const controller::ControllerLayout& layout, const control
     return layout.layers[static_cast<std::size_t>(source.layer)].name + ".out" + std::to_string(source.index);
 }
 
-} // namespace
+}  // namespace
 
 nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller::Controller& ctrl,
                           const ReplayInfo& info)
@@ -46,12 +46,14 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
     r["steps"] = steps.size();
     r["scale"] = kValueScale;
     r["poseScale"] = kPoseScale;
-    r["world"] = {{"width", rec.world.arenaWidth},           {"height", rec.world.arenaHeight},
-                  {"robotRadius", rec.world.robotRadius},    {"touchRadius", rec.world.robotRadius + rec.world.touchMargin},
-                  {"irAngle", rec.world.irAngle},            {"irRange", rec.world.irRange}};
+    r["world"] = {
+        {"width", rec.world.arenaWidth},        {"height", rec.world.arenaHeight},
+        {"robotRadius", rec.world.robotRadius}, {"touchRadius", rec.world.robotRadius + rec.world.touchMargin},
+        {"irAngle", rec.world.irAngle},         {"irRange", rec.world.irRange}};
     json obstacles = json::array();
     for (const sim::Obstacle& o : rec.obstacles)
-        obstacles.push_back({rounded(o.centre.x), rounded(o.centre.y), rounded(o.halfWidth), rounded(o.halfHeight), rounded(o.angle)});
+        obstacles.push_back(
+            {rounded(o.centre.x), rounded(o.centre.y), rounded(o.halfWidth), rounded(o.halfHeight), rounded(o.angle)});
     r["obstacles"] = std::move(obstacles);
     r["start"] = {rounded(rec.start.x), rounded(rec.start.y), rounded(rec.start.heading)};
     r["startLights"] = {point(rec.startLights[0]), point(rec.startLights[1])};
@@ -137,7 +139,8 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
                 plasticIndex[static_cast<std::size_t>(m)].push_back(offset);
                 json series = json::array();
                 for (const evolution::TraceStep& s : steps)
-                    series.push_back(p < s.plasticWeights[k].size() ? quantise(s.plasticWeights[k][p], kValueScale) : 0);
+                    series.push_back(p < s.plasticWeights[k].size() ? quantise(s.plasticWeights[k][p], kValueScale)
+                                                                    : 0);
                 plastic.push_back({{"m", m}, {"i", offset}, {"w", std::move(series)}});
                 ++p;
             }
@@ -151,7 +154,8 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
                 for (const evolution::TraceStep& s : steps) {
                     const std::vector<double>& values = (s.*member)[k];
                     series.push_back(static_cast<std::size_t>(u) < values.size()
-                                         ? quantise(values[static_cast<std::size_t>(u)], kValueScale) : 0);
+                                         ? quantise(values[static_cast<std::size_t>(u)], kValueScale)
+                                         : 0);
                 }
                 units[key].push_back(std::move(series));
             }
@@ -174,4 +178,4 @@ nlohmann::json replayJson(const evolution::TraceRecording& rec, const controller
     return r;
 }
 
-} // namespace report
+}  // namespace report

@@ -6,4 +6,4 @@ namespace report::detail {
 const char* viewerJs();   ///< assets/report/viewer.js
 const char* viewerCss();  ///< assets/report/viewer.css
 
-} // namespace report::detail
+}  // namespace report::detail

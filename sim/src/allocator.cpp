@@ -18,4 +18,4 @@ void configureAllocator()
 #endif
 }
 
-} // namespace sim
+}  // namespace sim

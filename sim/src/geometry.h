@@ -45,7 +45,7 @@ inline double distanceToRectangle(Vec2 p, const Obstacle& r)
     const double s = std::sin(r.angle);
     const double dx = p.x - r.centre.x;
     const double dy = p.y - r.centre.y;
-    const double lx = c * dx + s * dy;   // p in the rectangle's own frame
+    const double lx = c * dx + s * dy;  // p in the rectangle's own frame
     const double ly = -s * dx + c * dy;
     const double ox = std::max(std::abs(lx) - r.halfWidth, 0.0);
     const double oy = std::max(std::abs(ly) - r.halfHeight, 0.0);
@@ -65,11 +65,13 @@ inline bool rectanglesOverlap(const Obstacle& a, const Obstacle& b)
     const double dy = b.centre.y - a.centre.y;
     for (const auto& u : axes) {
         // Projection radius of a rectangle with axes (c, s), (-s, c) onto u.
-        const double ra = a.halfWidth * std::abs(ca * u[0] + sa * u[1]) + a.halfHeight * std::abs(-sa * u[0] + ca * u[1]);
-        const double rb = b.halfWidth * std::abs(cb * u[0] + sb * u[1]) + b.halfHeight * std::abs(-sb * u[0] + cb * u[1]);
+        const double ra =
+            a.halfWidth * std::abs(ca * u[0] + sa * u[1]) + a.halfHeight * std::abs(-sa * u[0] + ca * u[1]);
+        const double rb =
+            b.halfWidth * std::abs(cb * u[0] + sb * u[1]) + b.halfHeight * std::abs(-sb * u[0] + cb * u[1]);
         if (std::abs(dx * u[0] + dy * u[1]) - ra - rb > 0.0) return false;
     }
     return true;
 }
 
-} // namespace sim::detail
+}  // namespace sim::detail

@@ -52,7 +52,7 @@ bool farFrom(Vec2 p, Vec2 q, double d)
     return dx * dx + dy * dy >= d * d;
 }
 
-} // namespace
+}  // namespace
 
 std::optional<std::vector<Obstacle>> tryPlaceObstacles(const WorldConfig& config, common::Rng& rng)
 {
@@ -99,7 +99,8 @@ std::optional<std::array<Vec2, 2>> tryPlaceLights(const WorldConfig& config, con
     if (!(2.0 * c < config.arenaWidth && 2.0 * c < config.arenaHeight)) return std::nullopt;  // no light fits
     // No two points of the lights' region are that far apart: failed at once, not after 4000 × placementAttempts
     // draws (a layout that can place draws exactly as before).
-    if (config.lightSeparation > std::hypot(config.arenaWidth - 2.0 * c, config.arenaHeight - 2.0 * c)) return std::nullopt;
+    if (config.lightSeparation > std::hypot(config.arenaWidth - 2.0 * c, config.arenaHeight - 2.0 * c))
+        return std::nullopt;
     const std::vector<PreparedRect> rects = prepare(obstacles);
     for (int round = 0; round < kPairRounds; ++round) {
         bool placed = true;
@@ -108,7 +109,7 @@ std::optional<std::array<Vec2, 2>> tryPlaceLights(const WorldConfig& config, con
             for (int attempt = 0; attempt < config.placementAttempts && !ok; ++attempt) {
                 const Vec2 p{rng.uniform(c, config.arenaWidth - c), rng.uniform(c, config.arenaHeight - c)};
                 ok = (i == 0 || farFrom(p, lights[0], config.lightSeparation)) &&
-                     (!robot || farFrom(p, *robot, robotDistance)) && clearOf(p, rects, c);
+                    (!robot || farFrom(p, *robot, robotDistance)) && clearOf(p, rects, c);
                 if (ok) lights[static_cast<std::size_t>(i)] = p;
             }
             if (ok) continue;
@@ -128,8 +129,8 @@ std::optional<Pose> tryPlaceRobot(const WorldConfig& config, const std::vector<O
     for (int attempt = 0; attempt < config.placementAttempts; ++attempt) {
         const Vec2 p{rng.uniform(rim, config.arenaWidth - rim), rng.uniform(rim, config.arenaHeight - rim)};
         const bool ok = 2.0 * rim < config.arenaWidth && 2.0 * rim < config.arenaHeight &&
-                        farFrom(p, lights[0], config.robotLightDistance) &&
-                        farFrom(p, lights[1], config.robotLightDistance) && clearOf(p, rects, rim);
+            farFrom(p, lights[0], config.robotLightDistance) && farFrom(p, lights[1], config.robotLightDistance) &&
+            clearOf(p, rects, rim);
         if (ok) return Pose{p.x, p.y, wrapAngle(rng.uniform(0.0, 2.0 * std::numbers::pi))};
     }
     return std::nullopt;
@@ -156,8 +157,10 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
             // The count is the task's: a stage's task.obstacles (replay's --obstacles).
             throw common::Error("world placement: could not place " + std::to_string(config.obstacleCount) +
                                 " obstacles (task.obstacles) of sides up to world.obstacleMaxSide = " +
-                                common::significantNumber(config.obstacleMaxSide, 6) + " cm inside the arena without overlapping each other "
-                                "within world.placementAttempts = " + std::to_string(config.placementAttempts) +
+                                common::significantNumber(config.obstacleMaxSide, 6) +
+                                " cm inside the arena without overlapping each other "
+                                "within world.placementAttempts = " +
+                                std::to_string(config.placementAttempts) +
                                 " tries per obstacle; lower task.obstacles or world.obstacleMaxSide, or enlarge "
                                 "world.arenaWidth/arenaHeight");
         }
@@ -166,9 +169,12 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else if (auto drawn = tryPlaceLights(config, layout.obstacles, std::nullopt, 0.0, rng)) {
             layout.lights = *drawn;
         } else {
-            failed = "the lights: light A, then light B, both world.lightClearance = " + common::significantNumber(config.lightClearance, 6) +
-                     " cm from walls and obstacles, B world.lightSeparation = " + common::significantNumber(config.lightSeparation, 6) +
-                     " cm from A (A redrawn " + std::to_string(kPairRounds) + " times); lower world.lightClearance, world.lightSeparation or task.obstacles";
+            failed = "the lights: light A, then light B, both world.lightClearance = " +
+                common::significantNumber(config.lightClearance, 6) +
+                " cm from walls and obstacles, B world.lightSeparation = " +
+                common::significantNumber(config.lightSeparation, 6) + " cm from A (A redrawn " +
+                std::to_string(kPairRounds) +
+                " times); lower world.lightClearance, world.lightSeparation or task.obstacles";
             continue;
         }
         if (robot) {
@@ -176,10 +182,12 @@ Layout placeLayout(const WorldConfig& config, std::uint64_t seed, const std::opt
         } else if (auto drawn = tryPlaceRobot(config, layout.obstacles, layout.lights, rng)) {
             layout.robot = *drawn;
         } else {
-            failed = "the robot: its centre world.robotRadius = " + common::significantNumber(config.robotRadius, 6) + " cm + world.robotClearance = " +
-                     common::significantNumber(config.robotClearance, 6) + " cm from walls and obstacles and world.robotLightDistance = " +
-                     common::significantNumber(config.robotLightDistance, 6) + " cm from both lights; lower world.robotRadius, world.robotClearance, "
-                     "world.robotLightDistance or task.obstacles";
+            failed = "the robot: its centre world.robotRadius = " + common::significantNumber(config.robotRadius, 6) +
+                " cm + world.robotClearance = " + common::significantNumber(config.robotClearance, 6) +
+                " cm from walls and obstacles and world.robotLightDistance = " +
+                common::significantNumber(config.robotLightDistance, 6) +
+                " cm from both lights; lower world.robotRadius, world.robotClearance, "
+                "world.robotLightDistance or task.obstacles";
             continue;
         }
         return layout;
@@ -218,4 +226,4 @@ Relocation relocateLights(const WorldConfig& config, const std::vector<Obstacle>
     return out;
 }
 
-} // namespace sim::detail
+}  // namespace sim::detail

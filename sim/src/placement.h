@@ -70,4 +70,4 @@ struct Relocation {
 Relocation relocateLights(const WorldConfig& config, const std::vector<Obstacle>& obstacles, Vec2 robot,
                           const std::array<Vec2, 2>& fallback, common::Rng& rng);
 
-} // namespace sim::detail
+}  // namespace sim::detail

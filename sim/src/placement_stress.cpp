@@ -29,7 +29,7 @@ Vec2 againstObstacle(const Obstacle& o, int side, double radius, const WorldConf
     return {std::clamp(x, radius, config.arenaWidth - radius), std::clamp(y, radius, config.arenaHeight - radius)};
 }
 
-} // namespace
+}  // namespace
 
 PlacementStress placementStress(const WorldConfig& config, long long layouts, std::uint64_t seed)
 {
@@ -52,7 +52,8 @@ PlacementStress placementStress(const WorldConfig& config, long long layouts, st
         common::Rng sides(common::deriveSeed({layoutSeed, 4}));
         auto relocate = [&](Vec2 robot) {
             ++out.relocations;
-            const detail::Relocation moved = detail::relocateLights(config, layout.obstacles, robot, layout.lights, rng);
+            const detail::Relocation moved =
+                detail::relocateLights(config, layout.obstacles, robot, layout.lights, rng);
             if (moved.retries > detail::kRelocationLevels) {
                 ++out.relocationFallbacks;
             } else if (moved.retries > 0) {
@@ -75,4 +76,4 @@ PlacementStress placementStress(const WorldConfig& config, long long layouts, st
     return out;
 }
 
-} // namespace sim
+}  // namespace sim

@@ -64,8 +64,10 @@ constexpr double kRayMargin = 0.01;
 {
     const double p[2] = {static_cast<double>(a.x), static_cast<double>(a.y)};
     const double d[2] = {static_cast<double>(b.x) - p[0], static_cast<double>(b.y) - p[1]};
-    const double lo[2] = {static_cast<double>(box.lowerBound.x) - kRayMargin, static_cast<double>(box.lowerBound.y) - kRayMargin};
-    const double hi[2] = {static_cast<double>(box.upperBound.x) + kRayMargin, static_cast<double>(box.upperBound.y) + kRayMargin};
+    const double lo[2] = {static_cast<double>(box.lowerBound.x) - kRayMargin,
+                          static_cast<double>(box.lowerBound.y) - kRayMargin};
+    const double hi[2] = {static_cast<double>(box.upperBound.x) + kRayMargin,
+                          static_cast<double>(box.upperBound.y) + kRayMargin};
     // The segment's own box first: most misses end here, without a division.
     for (int k = 0; k < 2; ++k) {
         if (std::max(p[k], p[k] + d[k]) < lo[k] || std::min(p[k], p[k] + d[k]) > hi[k]) return true;
@@ -106,8 +108,7 @@ class ClosestHit : public b2RayCastCallback {
 public:
     explicit ClosestHit(const b2Fixture* ignore) : m_ignore(ignore) {}
 
-    float ReportFixture(b2Fixture* fixture, const b2Vec2& /*point*/, const b2Vec2& /*normal*/,
-                        float fraction) override
+    float ReportFixture(b2Fixture* fixture, const b2Vec2& /*point*/, const b2Vec2& /*normal*/, float fraction) override
     {
         if (fixture == m_ignore) return -1.0f;
         m_hit = true;
@@ -155,20 +156,17 @@ Pose advanceArc(const Pose& p, double v, double w, double dt)
     const double sinc = std::abs(half) < 1e-6 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
     const double chord = v * dt * sinc;
     const double direction = p.heading + half;
-    return {p.x + chord * std::cos(direction), p.y + chord * std::sin(direction), detail::wrapAngle(p.heading + w * dt)};
+    return {p.x + chord * std::cos(direction), p.y + chord * std::sin(direction),
+            detail::wrapAngle(p.heading + w * dt)};
 }
 
-} // namespace
+}  // namespace
 
 struct World::Impl {
     Impl(const WorldConfig& cfg, std::uint64_t seed, const TrialSetup& trial)
-        : config(cfg),
-          setup(trial),
-          relocationRng(common::deriveSeed({seed, kRelocationStream})),
-          noiseRng(common::deriveSeed({seed, kNoiseStream})),
-          world(b2Vec2(0.0f, 0.0f))
-    {
-    }
+        : config(cfg), setup(trial), relocationRng(common::deriveSeed({seed, kRelocationStream})),
+          noiseRng(common::deriveSeed({seed, kNoiseStream})), world(b2Vec2(0.0f, 0.0f))
+    {}
 
     WorldConfig config;
     TrialSetup setup;
@@ -192,7 +190,7 @@ struct World::Impl {
         const b2Fixture* fixture = nullptr;
         b2Vec2 normal;  // b2WorldManifold normal, from the polygon (fixture A) to the robot (fixture B)
     };
-    std::vector<StaticFixture> statics;   // every wall and obstacle fixture, in creation order
+    std::vector<StaticFixture> statics;        // every wall and obstacle fixture, in creation order
     std::vector<const StaticFixture*> around;  // those within IR reach + kNearMargin + kAroundReach of aroundCentre
     b2Vec2 aroundCentre{0.0f, 0.0f};
     bool aroundValid = false;
@@ -204,8 +202,8 @@ struct World::Impl {
     std::vector<Obstacle> obstacles;
     std::array<Vec2, 2> lights{};
     std::array<Vec2, 2> firstLights{};  // the trial's first pair: a relocation's last resort
-    Pose pose;  // in double; the body holds its float copy
-    double distanceToTarget = 0.0;  // from pose to the target light, kept up to date with both
+    Pose pose;                          // in double; the body holds its float copy
+    double distanceToTarget = 0.0;      // from pose to the target light, kept up to date with both
 
     int steps = 0;
     int rightTouches = 0;
@@ -246,7 +244,9 @@ void World::Impl::buildBodies()
         const double w = config.arenaWidth;
         const double h = config.arenaHeight;
         const double t = 0.5 * kWallThickness;
-        const struct { double cx, cy, hx, hy; } boxes[4] = {
+        const struct {
+            double cx, cy, hx, hy;
+        } boxes[4] = {
             {-t, 0.5 * h, t, 0.5 * h + 2 * t},     // left
             {w + t, 0.5 * h, t, 0.5 * h + 2 * t},  // right
             {0.5 * w, -t, 0.5 * w + 2 * t, t},     // bottom
@@ -264,8 +264,8 @@ void World::Impl::buildBodies()
         b2BodyDef def;
         b2Body* body = world.CreateBody(&def);
         b2PolygonShape shape;
-        shape.SetAsBox(static_cast<float>(o.halfWidth), static_cast<float>(o.halfHeight),
-                       toB2(o.centre.x, o.centre.y), static_cast<float>(o.angle));
+        shape.SetAsBox(static_cast<float>(o.halfWidth), static_cast<float>(o.halfHeight), toB2(o.centre.x, o.centre.y),
+                       static_cast<float>(o.angle));
         staticFixture.shape = &shape;
         body->CreateFixture(&staticFixture);
     }
@@ -289,7 +289,8 @@ void World::Impl::buildBodies()
         if (b->GetType() != b2_staticBody) continue;
         for (b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext()) {
             assert(f->GetType() == b2Shape::e_polygon);
-            statics.push_back({f, static_cast<const b2PolygonShape*>(f->GetShape()), &b->GetTransform(), f->GetAABB(0)});
+            statics.push_back(
+                {f, static_cast<const b2PolygonShape*>(f->GetShape()), &b->GetTransform(), f->GetAABB(0)});
         }
     }
     around.reserve(statics.size());
@@ -597,9 +598,9 @@ StepEvents World::step(WheelCommand command)
         // (hypot only when the squared distance cannot decide: it almost always can.)
         const double ex = static_cast<double>(p.x) - target.x;
         const double ey = static_cast<double>(p.y) - target.y;
-        const bool free = !touching && (detail::certainlyShorter(ex, ey, kFreeMotionTolerance) ||
-                                        (!detail::certainlyLonger(ex, ey, kFreeMotionTolerance) &&
-                                         std::hypot(ex, ey) <= kFreeMotionTolerance));
+        const bool free = !touching &&
+            (detail::certainlyShorter(ex, ey, kFreeMotionTolerance) ||
+             (!detail::certainlyLonger(ex, ey, kFreeMotionTolerance) && std::hypot(ex, ey) <= kFreeMotionTolerance));
         if (free) {
             // Box2D did not act: keep the exact double pose and put the body on it.
             w.pose = target;
@@ -629,7 +630,8 @@ StepEvents World::step(WheelCommand command)
     // is not touched, and a target within reach wins the comparison.
     w.distanceToTarget = detail::distance(centre, w.lights[target]);
     const bool otherFar = detail::certainlyLonger(centre.x - w.lights[other].x, centre.y - w.lights[other].y, reach);
-    const double dOther = otherFar ? std::numeric_limits<double>::infinity() : detail::distance(centre, w.lights[other]);
+    const double dOther =
+        otherFar ? std::numeric_limits<double>::infinity() : detail::distance(centre, w.lights[other]);
     const double dA = target == 0 ? w.distanceToTarget : dOther;
     const double dB = target == 0 ? dOther : w.distanceToTarget;
     w.pendingContact = {0.0, 0.0};
@@ -646,7 +648,8 @@ StepEvents World::step(WheelCommand command)
             }
             w.pendingContact[static_cast<std::size_t>(events.touchedLight)] = 1.0;
             w.pendingFeedback = events.correct ? 1.0 : -1.0;
-            const detail::Relocation moved = detail::relocateLights(c, w.obstacles, centre, w.firstLights, w.relocationRng);
+            const detail::Relocation moved =
+                detail::relocateLights(c, w.obstacles, centre, w.firstLights, w.relocationRng);
             w.lights = moved.lights;
             w.placementRetries += moved.retries;
             ++w.lightMoves;
@@ -688,4 +691,4 @@ int World::lightMoves() const { return m_impl->lightMoves; }
 
 int World::placementRetries() const { return m_impl->placementRetries; }
 
-} // namespace sim
+}  // namespace sim

@@ -35,12 +35,12 @@ void requireRange(const char* field, double value, double lo, double hi, const c
 void requireCount(const char* field, int value, int lo, int hi)
 {
     if (value < lo || value > hi) {
-        throw common::Error(std::string("world.") + field + ": expected a whole number in [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "], got " + std::to_string(value));
+        throw common::Error(std::string("world.") + field + ": expected a whole number in [" + std::to_string(lo) +
+                            ", " + std::to_string(hi) + "], got " + std::to_string(value));
     }
 }
 
-} // namespace
+}  // namespace
 
 void WorldConfig::validate() const
 {
@@ -67,10 +67,11 @@ void WorldConfig::validate() const
     // Each in range, the three together can still make one control step cost a million solver passes.
     const long long work = static_cast<long long>(physicsSubsteps) * (velocityIterations + positionIterations);
     if (work > kMaxSolverWork) {
-        throw common::Error("world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at most " +
-                            std::to_string(kMaxSolverWork) + " solver passes a control step, got " +
-                            std::to_string(physicsSubsteps) + " × (" + std::to_string(velocityIterations) + " + " +
-                            std::to_string(positionIterations) + ") = " + std::to_string(work) + "; lower one of them");
+        throw common::Error(
+            "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at most " +
+            std::to_string(kMaxSolverWork) + " solver passes a control step, got " + std::to_string(physicsSubsteps) +
+            " × (" + std::to_string(velocityIterations) + " + " + std::to_string(positionIterations) +
+            ") = " + std::to_string(work) + "; lower one of them");
     }
     requireCount("haltSteps", haltSteps, 0, kMaxHaltSteps);
 
@@ -115,4 +116,4 @@ const char* toString(CollisionMode mode)
     return "?";
 }
 
-} // namespace sim
+}  // namespace sim

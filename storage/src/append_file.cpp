@@ -21,7 +21,7 @@ namespace {
     throw common::Error("cannot write " + path + ": " + std::strerror(error));
 }
 
-} // namespace
+}  // namespace
 
 AppendFile::AppendFile(std::string path, std::size_t size) : m_path(std::move(path))
 {
@@ -29,9 +29,12 @@ AppendFile::AppendFile(std::string path, std::size_t size) : m_path(std::move(pa
     const int fd = openJobFile(m_path, O_WRONLY | O_APPEND, "write");
     struct stat info {};
     int error = 0;
-    if (::fstat(fd, &info) != 0) error = errno;
-    else if (static_cast<std::size_t>(info.st_size) < size) error = EINVAL;  // the caller measured another file
-    else if (static_cast<std::size_t>(info.st_size) > size && ::ftruncate(fd, static_cast<off_t>(size)) != 0) error = errno;
+    if (::fstat(fd, &info) != 0)
+        error = errno;
+    else if (static_cast<std::size_t>(info.st_size) < size)
+        error = EINVAL;  // the caller measured another file
+    else if (static_cast<std::size_t>(info.st_size) > size && ::ftruncate(fd, static_cast<off_t>(size)) != 0)
+        error = errno;
     if (error == 0 && ::fsync(fd) != 0) error = errno;
     if (error != 0) {
         ::close(fd);
@@ -45,8 +48,7 @@ AppendFile::~AppendFile() { close(); }
 
 AppendFile::AppendFile(AppendFile&& other) noexcept
     : m_path(std::move(other.m_path)), m_fd(std::exchange(other.m_fd, -1)), m_size(other.m_size)
-{
-}
+{}
 
 AppendFile& AppendFile::operator=(AppendFile&& other) noexcept
 {
@@ -89,4 +91,4 @@ void AppendFile::append(const std::string& text)
     m_size += text.size();
 }
 
-} // namespace storage
+}  // namespace storage

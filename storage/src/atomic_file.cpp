@@ -97,7 +97,7 @@ std::string problemOf(const std::string& path, mode_t mode)
     return path + " is " + kindOf(mode) + ", not a regular file: remove it";
 }
 
-} // namespace
+}  // namespace
 
 std::string notRegularFileProblem(const std::string& path)
 {
@@ -108,7 +108,8 @@ std::string notRegularFileProblem(const std::string& path)
 
 int openJobFile(const std::string& path, int flags, const char* verb, unsigned mode)
 {
-    const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, static_cast<mode_t>(mode));
+    const int fd =
+        ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, static_cast<mode_t>(mode));
     if (fd < 0) {
         const int error = errno;
         // ELOOP (a link), EISDIR (a folder), ENXIO (a FIFO without a reader): said by what is there.
@@ -208,4 +209,4 @@ std::string readFile(const std::string& path, std::size_t maxBytes, PathOrigin o
     return content;
 }
 
-} // namespace storage
+}  // namespace storage

@@ -27,8 +27,7 @@ std::string describeShape(const controller::LayerShape& shape)
 /// "external input 3" or "output 0 of layer 1 'phototaxis'", as a layer file's `inputs` name a source.
 std::string describeSource(const controller::InputSource& source, const controller::ControllerLayout& layout)
 {
-    if (source.kind == controller::InputSource::Kind::External)
-        return "external input " + std::to_string(source.index);
+    if (source.kind == controller::InputSource::Kind::External) return "external input " + std::to_string(source.index);
     std::string text = "output " + std::to_string(source.index) + " of layer " + std::to_string(source.layer);
     if (source.layer >= 0 && source.layer < static_cast<int>(layout.layers.size()))
         text += " '" + layout.layers[static_cast<std::size_t>(source.layer)].name + "'";
@@ -39,8 +38,7 @@ std::string describeSource(const controller::InputSource& source, const controll
 /// conditional slot), the only input a paper layout feeds from another layer.
 bool isConditional(const controller::InputSource& source)
 {
-    return source.kind == controller::InputSource::Kind::LayerOutput ||
-           source.index == controller::kConditional;
+    return source.kind == controller::InputSource::Kind::LayerOutput || source.index == controller::kConditional;
 }
 
 /// The same input in both wirings: equal, or the conditional in both (a phototaxis layer written from L1-L2-L3,
@@ -57,7 +55,7 @@ std::string layerNames(const controller::ControllerLayout& layout)
     return names;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<BaseLayer> loadBaseLayers(const std::vector<std::string>& paths)
 {
@@ -68,7 +66,8 @@ std::vector<BaseLayer> loadBaseLayers(const std::vector<std::string>& paths)
         } catch (const common::Error& e) {
             const std::string message = e.what();
             // loadLayer's messages already name the file; add the flag so the user knows where it came from.
-            throw common::Error("--base-layers " + (message.find(path) == std::string::npos ? path + ": " : "") + message);
+            throw common::Error("--base-layers " + (message.find(path) == std::string::npos ? path + ": " : "") +
+                                message);
         }
     }
     return layers;
@@ -82,9 +81,9 @@ void checkBaseLayers(const ExperimentConfig& experiment, const std::vector<BaseL
     for (std::size_t i = 0; i < layers.size(); ++i) {
         const BaseLayer& base = layers[i];
         const std::string prefix = "--base-layers " + base.source + ": layer '" + base.layer.spec.name + "': ";
-        const auto it = std::find_if(layout.layers.begin(), layout.layers.end(), [&](const controller::LayerSpec& spec) {
-            return spec.name == base.layer.spec.name;
-        });
+        const auto it =
+            std::find_if(layout.layers.begin(), layout.layers.end(),
+                         [&](const controller::LayerSpec& spec) { return spec.name == base.layer.spec.name; });
         if (it == layout.layers.end())
             throw common::Error(prefix + "no layer of that name in the first stage's controller " + controllerName +
                                 " (layers: " + layerNames(layout) + ")");
@@ -153,4 +152,4 @@ nlohmann::json toJson(const std::vector<BaseLayer>& layers)
     return json;
 }
 
-} // namespace storage
+}  // namespace storage

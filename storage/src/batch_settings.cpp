@@ -14,7 +14,7 @@ namespace {
 
 constexpr const char* kBatchFormat = "layered-evolution-batch";
 
-} // namespace
+}  // namespace
 
 nlohmann::json batchSettingsToJson(const EvaluationBatch& batch)
 {
@@ -42,8 +42,9 @@ BatchSettings batchSettingsFromJson(const nlohmann::json& document, const std::s
     settings.context.task = readTask(r, o.require("task"), "task");
     settings.aggregation = asEnum(r, o.require("aggregation"), "aggregation", kAggregations);
     const json& lesioned = asList(r, o.require("lesioned"), "lesioned", kMaxListEntries);
-    for (std::size_t i = 0; i < lesioned.size(); ++i) settings.lesioned.push_back(asBool(r, lesioned[i], item("lesioned", i)));
+    for (std::size_t i = 0; i < lesioned.size(); ++i)
+        settings.lesioned.push_back(asBool(r, lesioned[i], item("lesioned", i)));
     return settings;
 }
 
-} // namespace storage
+}  // namespace storage

@@ -122,9 +122,9 @@ void checkCompletedGenerations(const Reader& r, const RunState& s)
     std::int64_t rows = s.generation;
     for (const StageResult& result : s.finished) rows += result.generations;
     if (s.completedGenerations != rows) {
-        r.fail("state.completedGenerations", "expected " + std::to_string(rows) +
-                                                 " (the finished stages' generations plus state.generation), got " +
-                                                 std::to_string(s.completedGenerations));
+        r.fail("state.completedGenerations",
+               "expected " + std::to_string(rows) + " (the finished stages' generations plus state.generation), got " +
+                   std::to_string(s.completedGenerations));
     }
 }
 
@@ -136,8 +136,9 @@ void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& 
 {
     const int stages = static_cast<int>(experiment.stages.size());
     if (s.finished.size() != static_cast<std::size_t>(s.stage)) {
-        r.fail("state.finished", "expected " + std::to_string(s.stage) + " entries (one per stage before state.stage " +
-                                     std::to_string(s.stage) + "), got " + std::to_string(s.finished.size()));
+        r.fail("state.finished",
+               "expected " + std::to_string(s.stage) + " entries (one per stage before state.stage " +
+                   std::to_string(s.stage) + "), got " + std::to_string(s.finished.size()));
     }
     for (std::size_t i = 0; i < s.finished.size(); ++i) {
         if (s.finished[i].stage != static_cast<int>(i)) {
@@ -147,36 +148,39 @@ void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& 
     }
     if (s.stage == stages) {
         if (s.generation != 0 || s.current || !s.population.empty()) {
-            r.fail("state", "a finished run (stage " + std::to_string(stages) +
-                                ") has generation 0, no current result and no population");
+            r.fail("state",
+                   "a finished run (stage " + std::to_string(stages) +
+                       ") has generation 0, no current result and no population");
         }
         checkCompletedGenerations(r, s);
         return;
     }
     const StageConfig& stage = experiment.stages[static_cast<std::size_t>(s.stage)];
     if (s.generation >= stage.generations) {
-        r.fail("state.generation", "expected 0.." + std::to_string(stage.generations - 1) + " (stage " +
-                                       std::to_string(s.stage) + " has " + std::to_string(stage.generations) +
-                                       " generations), got " + std::to_string(s.generation));
+        r.fail("state.generation",
+               "expected 0.." + std::to_string(stage.generations - 1) + " (stage " + std::to_string(s.stage) + " has " +
+                   std::to_string(stage.generations) + " generations), got " + std::to_string(s.generation));
     }
     const std::size_t population = static_cast<std::size_t>(experiment.ga.population);
     const bool carried = stage.inherit == Inherit::Population;
     if (s.population.size() != population && !(s.population.empty() && s.generation == 0 && !carried)) {
-        r.fail("state.population", "expected " + std::to_string(population) + " genomes (ga.population)" +
-                                       (s.generation == 0 && !carried ? " or none" : "") + ", got " +
-                                       std::to_string(s.population.size()));
+        r.fail("state.population",
+               "expected " + std::to_string(population) + " genomes (ga.population)" +
+                   (s.generation == 0 && !carried ? " or none" : "") + ", got " + std::to_string(s.population.size()));
     }
     if (s.current.has_value() != (s.generation > 0)) {
-        r.fail("state.current", s.generation > 0 ? "missing after generation " + std::to_string(s.generation - 1)
-                                                 : "expected null before the stage's first generation");
+        r.fail("state.current",
+               s.generation > 0 ? "missing after generation " + std::to_string(s.generation - 1)
+                                : "expected null before the stage's first generation");
     }
     if (s.current && s.current->stage != s.stage) {
-        r.fail("state.current.stage", "expected " + std::to_string(s.stage) + " (state.stage), got " +
-                                          std::to_string(s.current->stage));
+        r.fail("state.current.stage",
+               "expected " + std::to_string(s.stage) + " (state.stage), got " + std::to_string(s.current->stage));
     }
     if (stage.stopRule && s.stopStreak > s.generation) {
-        r.fail("state.stopStreak", "expected at most " + std::to_string(s.generation) + " (the generations run), got " +
-                                       std::to_string(s.stopStreak));
+        r.fail("state.stopStreak",
+               "expected at most " + std::to_string(s.generation) + " (the generations run), got " +
+                   std::to_string(s.stopStreak));
     }
     checkCompletedGenerations(r, s);
 }
@@ -184,9 +188,9 @@ void checkResumable(const Reader& r, const RunState& s, const ExperimentConfig& 
 StageResult readStageResult(const Reader& r, const json& j, const std::string& path, const ExperimentConfig& experiment,
                             const StageLayouts& layouts)
 {
-    const Object o(r, j, path,
-                   {"stage", "best", "bestFitness", "finalMean", "bestTrials", "bestTrialSeeds", "generations",
-                    "retests"});
+    const Object o(
+        r, j, path,
+        {"stage", "best", "bestFitness", "finalMean", "bestTrials", "bestTrialSeeds", "generations", "retests"});
     StageResult s;
     s.stage = asInt(r, o.require("stage"), o.path("stage"), 0, static_cast<int>(experiment.stages.size()) - 1);
     s.best = readGenome(r, o.require("best"), o.path("best"));
@@ -255,7 +259,8 @@ RunState readState(const Reader& r, const json& j, const ExperimentConfig& exper
         s.finished.push_back(readStageResult(r, finished[i], item(o.path("finished"), i), experiment, layouts));
     }
     if (version == 1) {
-        const json& history = asList(r, o.require("history"), o.path("history"), std::numeric_limits<std::size_t>::max());
+        const json& history =
+            asList(r, o.require("history"), o.path("history"), std::numeric_limits<std::size_t>::max());
         for (std::size_t i = 0; i < history.size(); ++i) (void)readStats(r, history[i], item(o.path("history"), i));
         s.completedGenerations = static_cast<std::int64_t>(history.size());
     } else {
@@ -273,7 +278,7 @@ std::string hex64(std::uint64_t value)
     return text;
 }
 
-} // namespace
+}  // namespace
 
 namespace {
 
@@ -296,7 +301,7 @@ std::string experimentHash(const ExperimentConfig& experiment)
     return hex64(fnv1a64(document.dump()));
 }
 
-} // namespace
+}  // namespace
 
 json checkpointToJson(const RunState& state, const ExperimentConfig& experiment)
 {
@@ -341,4 +346,4 @@ RunState loadCheckpoint(const std::string& path, const ExperimentConfig& experim
     return parseCheckpoint(readUserFile(path, FileKind::Checkpoint), experiment, path);
 }
 
-} // namespace storage
+}  // namespace storage

@@ -11,8 +11,7 @@ using namespace evolution;
 
 CheckpointReporter::CheckpointReporter(const ExperimentConfig& experiment, std::string path)
     : m_experiment(experiment), m_path(std::move(path))
-{
-}
+{}
 
 void CheckpointReporter::onGenerationEnd(const RunState& state, const GenerationStats& stats)
 {
@@ -20,4 +19,4 @@ void CheckpointReporter::onGenerationEnd(const RunState& state, const Generation
     saveCheckpoint(m_path, state, m_experiment);
 }
 
-} // namespace storage
+}  // namespace storage

@@ -19,7 +19,7 @@ namespace {
 constexpr const char* kControllerFormat = "layered-evolution-controller";
 constexpr const char* kLayerFormat = "layered-evolution-layer";
 
-} // namespace
+}  // namespace
 
 json toJson(const controller::ControllerLayout& layout) { return layoutJson(layout); }
 
@@ -56,8 +56,8 @@ ControllerFile controllerFromJson(const json& document, const std::string& sourc
 {
     const Reader r = fileReader(source, Writer::User, kControllerKind);
     const Object o(r, document, "",
-                   {"format", "version", "layout", "layoutName", "genome", "frozen", "plasticity", "experiment", "stage",
-                    "task", "fitness", "trialSeeds", "trials"});
+                   {"format", "version", "layout", "layoutName", "genome", "frozen", "plasticity", "experiment",
+                    "stage", "task", "fitness", "trialSeeds", "trials"});
     checkFormat(o, kControllerFormat, kControllerFormatVersion);
     ControllerFile file;
     file.layout = readLayout(r, o.require("layout"), "layout");
@@ -89,8 +89,9 @@ ControllerFile controllerFromJson(const json& document, const std::string& sourc
     if (const json* t = o.find("trialSeeds")) file.trialSeeds = asUint64List(r, *t, "trialSeeds");
     if (const json* t = o.find("trials")) file.trials = readTrials(r, *t, "trials");
     if (file.trials.size() != file.trialSeeds.size()) {
-        r.fail("trials", "expected " + std::to_string(file.trialSeeds.size()) + " entries (one per trial seed), got " +
-                             std::to_string(file.trials.size()));
+        r.fail("trials",
+               "expected " + std::to_string(file.trialSeeds.size()) + " entries (one per trial seed), got " +
+                   std::to_string(file.trials.size()));
     }
     return file;
 }
@@ -100,7 +101,10 @@ ControllerFile parseController(const std::string& text, const std::string& sourc
     return controllerFromJson(parseJsonText(text, source), source);
 }
 
-ControllerFile loadController(const std::string& path) { return parseController(readUserFile(path, FileKind::Controller), path); }
+ControllerFile loadController(const std::string& path)
+{
+    return parseController(readUserFile(path, FileKind::Controller), path);
+}
 
 void saveController(const std::string& path, const ControllerFile& file)
 {
@@ -141,4 +145,4 @@ LayerFile loadLayer(const std::string& path) { return parseLayer(readUserFile(pa
 
 void saveLayer(const std::string& path, const LayerFile& file) { writeFileAtomic(path, dumpReadable(toJson(file))); }
 
-} // namespace storage
+}  // namespace storage

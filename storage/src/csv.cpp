@@ -66,7 +66,8 @@ std::vector<std::string> splitCsvLine(const std::string& line, const std::string
         } else {
             while (i < line.size() && line[i] != ',') {
                 if (line[i] == '"')
-                    throw common::Error(where + ": a quote inside an unquoted field (column " + std::to_string(i + 1) + ")");
+                    throw common::Error(where + ": a quote inside an unquoted field (column " + std::to_string(i + 1) +
+                                        ")");
                 field += line[i++];
             }
         }
@@ -94,12 +95,11 @@ std::vector<CsvRecord> readCsvRecords(const std::string& text, const std::string
         }
         std::string record = text.substr(start, end - start);
         if (!record.empty() && record.back() == '\r') record.pop_back();
-        if (!record.empty())
-            records.push_back({line, splitCsvLine(record, source + ":" + std::to_string(line))});
+        if (!record.empty()) records.push_back({line, splitCsvLine(record, source + ":" + std::to_string(line))});
         line += breaks + 1;
         start = end + 1;
     }
     return records;
 }
 
-} // namespace storage
+}  // namespace storage

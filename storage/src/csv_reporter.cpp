@@ -14,8 +14,7 @@ using namespace evolution;
 
 CsvReporter::CsvReporter(const ExperimentConfig& experiment, std::string path)
     : m_experiment(experiment), m_path(std::move(path))
-{
-}
+{}
 
 void CsvReporter::open(const RunState& state)
 {
@@ -31,7 +30,8 @@ void CsvReporter::open(const RunState& state)
         keep = generationsCsvFilePrefix(m_path, state.completedGenerations);
     } catch (const common::Error& e) {
         if (std::string(e.what()).rfind("cannot read ", 0) == 0) throw;
-        throw common::Error(std::string(e.what()) + " (the generations its run's checkpoint records); the run cannot be continued");
+        throw common::Error(std::string(e.what()) +
+                            " (the generations its run's checkpoint records); the run cannot be continued");
     }
     m_file = AppendFile(m_path, keep);
 }
@@ -48,4 +48,4 @@ void CsvReporter::onGenerationEnd(const RunState& state, const GenerationStats& 
     m_file.append(generationsCsvRow(m_experiment, stats) + "\n");
 }
 
-} // namespace storage
+}  // namespace storage

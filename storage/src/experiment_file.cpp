@@ -12,8 +12,8 @@
 #include "evolution/stage_plan.h"
 #include "json_reader.h"
 #include "storage/atomic_file.h"
-#include "storage/user_file.h"
 #include "storage/json_text.h"
+#include "storage/user_file.h"
 #include "storage/world_profile.h"
 
 namespace storage {
@@ -25,16 +25,20 @@ namespace {
 
 json gaJson(const GaConfig& ga)
 {
-    return {{"population", ga.population},     {"elites", ga.elites},
-            {"trials", ga.trials},             {"aggregation", toString(ga.aggregation)},
-            {"mutationRate", ga.mutationRate}, {"weightSigma", ga.weightSigma},
+    return {{"population", ga.population},
+            {"elites", ga.elites},
+            {"trials", ga.trials},
+            {"aggregation", toString(ga.aggregation)},
+            {"mutationRate", ga.mutationRate},
+            {"weightSigma", ga.weightSigma},
             {"connectionAddFactor", ga.connectionAddFactor}};
 }
 
 GaConfig readGa(const Reader& r, const json& j, const std::string& path)
 {
-    const Object o(r, j, path,
-                   {"population", "elites", "trials", "aggregation", "mutationRate", "weightSigma", "connectionAddFactor"});
+    const Object o(
+        r, j, path,
+        {"population", "elites", "trials", "aggregation", "mutationRate", "weightSigma", "connectionAddFactor"});
     GaConfig ga;
     read(o, "population", ga.population);
     read(o, "elites", ga.elites);
@@ -69,15 +73,15 @@ json stageJson(const StageConfig& s)
     json stopRule = nullptr;
     if (s.stopRule) stopRule = {{"threshold", s.stopRule->threshold}, {"generations", s.stopRule->generations}};
     json stage = {{"name", s.name},
-            {"controller", s.controller},
-            {"task", taskJson(s.task)},
-            {"generations", s.generations},
-            {"inherit", toString(s.inherit)},
-            {"frozen", s.frozen},
-            {"connectionLayers", s.connectionLayers},
-            {"stopRule", stopRule},
-            {"initialGateBias", s.initialGateBias ? json(*s.initialGateBias) : json(nullptr)},
-            {"retests", retests}};
+                  {"controller", s.controller},
+                  {"task", taskJson(s.task)},
+                  {"generations", s.generations},
+                  {"inherit", toString(s.inherit)},
+                  {"frozen", s.frozen},
+                  {"connectionLayers", s.connectionLayers},
+                  {"stopRule", stopRule},
+                  {"initialGateBias", s.initialGateBias ? json(*s.initialGateBias) : json(nullptr)},
+                  {"retests", retests}};
     // Inline, so a manifest reads back without the file; absent (not null) for an embedded layout, so the experiments
     // and checkpoint hashes of jobs from before layout files are unchanged.
     if (s.layout) stage["layout"] = json::parse(controller::layoutDefinitionText(*s.layout));
@@ -115,16 +119,18 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
         std::string named = s.controller;
         read(o, "controller", named);
         if (named != s.controller)
-            r.fail(o.path("controller"), "\"" + named + "\" names another layout than \"layout\" (\"" +
-                                             s.controller + "\"); give one of them");
+            r.fail(o.path("controller"),
+                   "\"" + named + "\" names another layout than \"layout\" (\"" + s.controller +
+                       "\"); give one of them");
     } else {
         read(o, "controller", s.controller);
         if (!isStageController(s.controller)) {
             std::string names;
             for (const std::string& name : controller::embeddedLayoutNames())
                 names += (names.empty() ? "\"" : ", \"") + name + "\"";
-            r.fail(o.path("controller"), "expected one of " + names + " (assets/layouts/), or a \"layout\" of the stage's own, got \"" +
-                                             s.controller + "\"");
+            r.fail(o.path("controller"),
+                   "expected one of " + names + " (assets/layouts/), or a \"layout\" of the stage's own, got \"" +
+                       s.controller + "\"");
         }
     }
     if (const json* task = o.find("task")) s.task = readTask(r, *task, o.path("task"));
@@ -146,7 +152,8 @@ StageConfig readStage(const Reader& r, const json& j, const std::string& path)
     }
     if (const json* retests = o.find("retests")) {
         const json& list = asList(r, *retests, o.path("retests"), kMaxListEntries);
-        for (std::size_t i = 0; i < list.size(); ++i) s.retests.push_back(readRetest(r, list[i], item(o.path("retests"), i)));
+        for (std::size_t i = 0; i < list.size(); ++i)
+            s.retests.push_back(readRetest(r, list[i], item(o.path("retests"), i)));
     }
     return s;
 }
@@ -177,14 +184,14 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
         for (auto it = every.begin(); it != every.end(); ++it) {
             const std::string& key = it.key();
             if (world == nullptr || !world->is_object() || !world->contains(key))
-                r.fail(child("world", key), "missing key: a world from a file (worldProfile \"" + e.worldProfile +
-                                                "\") lists every key");
+                r.fail(child("world", key),
+                       "missing key: a world from a file (worldProfile \"" + e.worldProfile + "\") lists every key");
         }
     } else {
         std::string names;
         for (const WorldProfile& p : worldProfiles()) names += (names.empty() ? "" : ", ") + p.name;
-        r.fail("worldProfile", "expected an embedded world profile (" + names + ") or \"file:PATH\", got \"" +
-                                   e.worldProfile + "\"");
+        r.fail("worldProfile",
+               "expected an embedded world profile (" + names + ") or \"file:PATH\", got \"" + e.worldProfile + "\"");
     }
     e.world = world ? readWorld(r, *world, "world", base) : base;
     if (const json* p = o.find("plasticity")) e.plasticity = readPlasticity(r, *p, "plasticity");
@@ -196,7 +203,7 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
     return e;
 }
 
-} // namespace
+}  // namespace
 
 json toJson(const ExperimentConfig& experiment)
 {
@@ -233,7 +240,8 @@ void checkNewExperiment(const evolution::ExperimentConfig& experiment)
         const evolution::StageConfig& stage = experiment.stages[static_cast<std::size_t>(s)];
         const std::string field = "stages[" + std::to_string(s) + "]";
         // A name labels the stage in every table, figure and error, and a re-test's "retest.NAME.mean".
-        if (stage.name.empty()) throw common::Error(field + ".name: expected a name, got \"\" (it labels the stage's rows and figures)");
+        if (stage.name.empty())
+            throw common::Error(field + ".name: expected a name, got \"\" (it labels the stage's rows and figures)");
         for (std::size_t k = 0; k < stage.retests.size(); ++k)
             if (stage.retests[k].name.empty())
                 throw common::Error(field + ".retests[" + std::to_string(k) +
@@ -242,12 +250,14 @@ void checkNewExperiment(const evolution::ExperimentConfig& experiment)
         if (stage.connectionLayers) continue;
         const evolution::StagePlan plan = evolution::planStage(experiment, s);
         const controller::ControllerLayout& layout = plan.layout;
-        const bool evolves = std::find(plan.mutableLayers.begin(), plan.mutableLayers.end(), true) != plan.mutableLayers.end();
+        const bool evolves =
+            std::find(plan.mutableLayers.begin(), plan.mutableLayers.end(), true) != plan.mutableLayers.end();
         std::string names;
         for (const controller::LayerSpec& spec : layout.layers) names += (names.empty() ? "" : ", ") + spec.name;
         if (!evolves)
-            throw common::Error(field + " '" + stage.name + "'.frozen: freezes every layer of " + stage.controller + " (" +
-                                names + "), so the stage would evolve nothing; expected at least one layer left to evolve");
+            throw common::Error(field + " '" + stage.name + "'.frozen: freezes every layer of " + stage.controller +
+                                " (" + names +
+                                "), so the stage would evolve nothing; expected at least one layer left to evolve");
     }
 }
 
@@ -262,7 +272,7 @@ ExperimentConfig readValidated(const Reader& reader, const json& document)
     return experiment;
 }
 
-} // namespace
+}  // namespace
 
 ExperimentConfig experimentFromJson(const json& document, const std::string& source)
 {
@@ -335,7 +345,8 @@ void applySetting(json& document, const std::string& assignment)
         const std::string here = walked.empty() ? "the top level" : walked;
         if (segment.empty()) throw common::Error(where + ": empty key segment");
         if (reference->is_object()) {
-            if (walked == "world" && segment == kObstacleCountKey) throw common::Error(where + ": " + kObstacleCountRefused);
+            if (walked == "world" && segment == kObstacleCountKey)
+                throw common::Error(where + ": " + kObstacleCountRefused);
             if (!reference->contains(segment)) {
                 std::string keys;
                 for (auto it = reference->begin(); it != reference->end(); ++it) {
@@ -377,4 +388,4 @@ void applySetting(json& document, const std::string& assignment)
     *target = std::move(value);
 }
 
-} // namespace storage
+}  // namespace storage

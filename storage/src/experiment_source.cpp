@@ -7,9 +7,9 @@
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
 #include "storage/presets.h"
+#include "storage/user_file.h"
 #include "storage/world_file.h"
 #include "storage/world_profile.h"
-#include "storage/user_file.h"
 
 namespace storage {
 
@@ -37,4 +37,4 @@ evolution::ExperimentConfig resolveExperiment(const ExperimentSource& source)
     return experiment;
 }
 
-} // namespace storage
+}  // namespace storage

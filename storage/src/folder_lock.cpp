@@ -34,7 +34,7 @@ std::string holderPid(int fd)
     return "";
 }
 
-} // namespace
+}  // namespace
 
 std::string lockFilePath(const std::string& dir) { return (std::filesystem::path(dir) / kLockFileName).string(); }
 
@@ -58,7 +58,8 @@ FolderLock::FolderLock(const std::string& dir, const std::string& what)
         const std::string pid = error == EWOULDBLOCK ? holderPid(fd) : "";
         close(fd);
         if (error != EWOULDBLOCK) throw common::Error(what + ": cannot lock " + path + ": " + std::strerror(error));
-        throw common::Error(what + ": in use by another evolve job (" + (pid.empty() ? "pid unknown" : "pid " + pid) + ")");
+        throw common::Error(what + ": in use by another evolve job (" + (pid.empty() ? "pid unknown" : "pid " + pid) +
+                            ")");
     }
     const std::string pid = std::to_string(getpid()) + "\n";
     if (ftruncate(fd, 0) != 0 || pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
@@ -92,4 +93,4 @@ void FolderLock::release() noexcept
     m_fd = -1;
 }
 
-} // namespace storage
+}  // namespace storage

@@ -55,7 +55,8 @@ void createJobSubfolder(const std::string& path)
 {
     namespace fs = std::filesystem;
     if (::mkdir(path.c_str(), 0777) == 0) {
-        const std::error_code error = syncFolder(fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string());
+        const std::error_code error =
+            syncFolder(fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string());
         if (error) throw common::Error("cannot create " + path + ": " + error.message());
         return;
     }
@@ -68,4 +69,4 @@ void createJobSubfolder(const std::string& path)
     if (!S_ISDIR(info.st_mode)) throw common::Error(path + " is a file, not a folder: remove it");
 }
 
-} // namespace storage
+}  // namespace storage

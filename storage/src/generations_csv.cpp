@@ -51,7 +51,7 @@ std::vector<std::string> splitOnSemicolons(const std::string& text)
     }
 }
 
-} // namespace
+}  // namespace
 
 std::string generationsCsvHeader()
 {
@@ -67,8 +67,8 @@ std::string generationsCsvRow(const ExperimentConfig& experiment, const Generati
         connections += formatNumber(c);
     }
     const std::string stageName = stats.stage >= 0 && stats.stage < static_cast<int>(experiment.stages.size())
-                                      ? experiment.stages[static_cast<std::size_t>(stats.stage)].name
-                                      : std::string();
+        ? experiment.stages[static_cast<std::size_t>(stats.stage)].name
+        : std::string();
     // Appended field by field: GCC 12 warns (-Wrestrict, a false positive) on "literal" + temporary string.
     std::string row;
     const auto field = [&row](const std::string& text) {
@@ -118,7 +118,8 @@ public:
             m_end = m_offset + take;
         }
         for (; i < size && m_complete < m_wanted; ++i) {
-            if (data[i] == '"') m_quoted = !m_quoted;
+            if (data[i] == '"')
+                m_quoted = !m_quoted;
             else if (data[i] == '\n' && !m_quoted) {
                 ++m_complete;
                 m_end = m_offset + i + 1;
@@ -135,8 +136,8 @@ public:
     {
         if (m_offset < header().size()) failHeader(source);
         if (m_complete < m_wanted) {
-            throw common::Error(source + ": holds " + std::to_string(m_complete) + " complete rows, expected at least " +
-                                std::to_string(m_wanted));
+            throw common::Error(source + ": holds " + std::to_string(m_complete) +
+                                " complete rows, expected at least " + std::to_string(m_wanted));
         }
         return m_end;
     }
@@ -163,7 +164,7 @@ private:
     std::string m_first;       ///< the first header-length bytes, for the message
 };
 
-} // namespace
+}  // namespace
 
 std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source)
 {
@@ -231,4 +232,4 @@ std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const st
     return rows;
 }
 
-} // namespace storage
+}  // namespace storage

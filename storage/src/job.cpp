@@ -10,14 +10,14 @@
 
 #include "common/error.h"
 #include "storage/atomic_file.h"
+#include "storage/checkpoint_file.h"
 #include "storage/checkpoint_reporter.h"
+#include "storage/controller_file.h"
 #include "storage/csv_reporter.h"
 #include "storage/experiment_file.h"
-#include "storage/controller_file.h"
-#include "storage/checkpoint_file.h"
+#include "storage/folders.h"
 #include "storage/generations_csv.h"
 #include "storage/output_folder.h"
-#include "storage/folders.h"
 
 namespace storage {
 
@@ -30,7 +30,8 @@ namespace {
 // What the workers share: the stop hook's counter, the first error, and the stop flag it raises.
 class JobControl {
 public:
-    JobControl(int stopAfter, const std::atomic<int>* stopRequest) : m_stopAfter(stopAfter), m_stopRequest(stopRequest) {}
+    JobControl(int stopAfter, const std::atomic<int>* stopRequest) : m_stopAfter(stopAfter), m_stopRequest(stopRequest)
+    {}
 
     /// Claims one generation; false once the job must stop.
     bool claimGeneration()
@@ -68,7 +69,8 @@ private:
 };
 
 // One run to its end (or until the job stops), with its own file reporters.
-void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator, const JobOptions& options, JobControl& control)
+void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator,
+            const JobOptions& options, JobControl& control)
 {
     const std::string runDir = runFolderPath(dir, state.run);
     createJobSubfolder(runDir);
@@ -90,7 +92,7 @@ void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& 
     }
 }
 
-} // namespace
+}  // namespace
 
 std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers,
                                       const std::string& dir)
@@ -102,16 +104,19 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
         std::error_code ec;
         // Nothing is read through a link: a run folder or checkpoint that is one is refused by name, not followed
         // (and a dangling one is not taken for a run that never started).
-        if (fs::is_symlink(fs::symlink_status(runDir, ec))) throw common::Error(runDir + " is a symbolic link, not a folder: remove it");
+        if (fs::is_symlink(fs::symlink_status(runDir, ec)))
+            throw common::Error(runDir + " is a symbolic link, not a folder: remove it");
         if (fs::exists(fs::symlink_status(path, ec))) {
             RunState state = loadCheckpoint(path, recorded);
-            if (state.run != r) throw common::Error(path + ": holds run " + std::to_string(state.run) + ", expected " + std::to_string(r));
+            if (state.run != r)
+                throw common::Error(path + ": holds run " + std::to_string(state.run) + ", expected " +
+                                    std::to_string(r));
             // The checksum only says the file is whole: an edited checkpoint with a recomputed checksum passes it.
             if (state.seed != evolution::runSeed(recorded.seed, r))
                 throw common::Error(path + ": state.seed = " + std::to_string(state.seed) + ": expected " +
-                                    std::to_string(evolution::runSeed(recorded.seed, r)) + ", run " + std::to_string(r) +
-                                    "'s seed from the experiment's seed " + std::to_string(recorded.seed) +
-                                    " in manifest.json");
+                                    std::to_string(evolution::runSeed(recorded.seed, r)) + ", run " +
+                                    std::to_string(r) + "'s seed from the experiment's seed " +
+                                    std::to_string(recorded.seed) + " in manifest.json");
             // With base layers the first stage starts from a population built before its first generation.
             if (!baseLayers.empty() && state.stage == 0 && state.population.empty())
                 throw common::Error(path + ": state.population: expected " + std::to_string(recorded.ga.population) +
@@ -162,7 +167,7 @@ std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b, co
     return path + " (" + a.dump() + " in the source, " + b.dump() + " here)";
 }
 
-} // namespace
+}  // namespace
 
 std::vector<RunState> forkStates(const ExperimentConfig& source, const std::string& sourceDir,
                                  const ExperimentConfig& target, int stages)
@@ -174,18 +179,20 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         const nlohmann::json a = toJson(source), b = toJson(target);
         std::string difference;
         for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
-            if (difference.empty()) difference = firstDifference(a.value(key, nlohmann::json()), b.value(key, nlohmann::json()), key);
+            if (difference.empty())
+                difference = firstDifference(a.value(key, nlohmann::json()), b.value(key, nlohmann::json()), key);
         if (difference.empty()) difference = firstDifference(a["stages"][0], b["stages"][0], "stages.0");
         throw common::Error(what + "nothing to take over: the experiments differ at " + difference +
                             "; a fork takes over the leading stages of a job with the same seed, runs, ga, world, "
                             "plasticity and layoutOptions, up to the first stage that differs");
     }
     if (limit == 0)
-        throw common::Error(what + "nothing to take over: the new experiment has " + std::to_string(target.stages.size()) +
+        throw common::Error(what + "nothing to take over: the new experiment has " +
+                            std::to_string(target.stages.size()) +
                             " stage(s), all of them the source's, and a fork leaves at least its last stage to run");
     if (stages < 1 || stages > limit)
-        throw common::Error(what + "--fork-stages " + std::to_string(stages) + ": expected 1.." + std::to_string(limit) +
-                            " (the experiments share " + std::to_string(shared) +
+        throw common::Error(what + "--fork-stages " + std::to_string(stages) + ": expected 1.." +
+                            std::to_string(limit) + " (the experiments share " + std::to_string(shared) +
                             " stage(s), and a fork leaves at least the new experiment's last stage to run)");
     std::vector<RunState> states;
     for (int r = 0; r < target.runs; ++r) {
@@ -206,7 +213,8 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         state.evaluations = state.completedGenerations * target.ga.population * target.ga.trials;
         // The taken-over stages' rows must be there before anything is written (writeForkedRuns copies them).
         const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, r));
-        generationsCsvPrefix(readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder), state.completedGenerations, sourceCsv);
+        generationsCsvPrefix(readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder), state.completedGenerations,
+                             sourceCsv);
         states.push_back(std::move(state));
     }
     return states;
@@ -224,7 +232,8 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
         // The taken-over stages' rows, as the source wrote them (the shared stages have the same names).
         const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, state.run));
         const std::string rows = readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder);
-        writeFileAtomic(generationsCsvPath(runDir), rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
+        writeFileAtomic(generationsCsvPath(runDir),
+                        rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
     }
 }
@@ -239,8 +248,9 @@ void checkForkTarget(const std::string& sourceDir, const std::string& outDir)
     const fs::path s = trimmed(source), o = trimmed(out);
     const std::string flags = "--fork-from " + sourceDir + " and --out " + outDir;
     if (s == o || fs::equivalent(sourceDir, outDir, ec))
-        throw common::Error(flags + " are the same folder: a fork writes a new job and reads the source's runs as it "
-                                    "goes (with --force the source would be removed first); choose another --out");
+        throw common::Error(flags +
+                            " are the same folder: a fork writes a new job and reads the source's runs as it "
+                            "goes (with --force the source would be removed first); choose another --out");
     if (std::mismatch(o.begin(), o.end(), s.begin(), s.end()).first == o.end())
         throw common::Error("--out " + outDir + " holds the --fork-from folder " + sourceDir +
                             " (its run folders are the kind --force removes); choose an --out outside it");
@@ -290,7 +300,8 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
         }
         for (std::thread& worker : workers) worker.join();
     } else {
-        const std::unique_ptr<Evaluator> evaluator = threads > 1 ? makeThreadPoolEvaluator(threads) : makeSerialEvaluator();
+        const std::unique_ptr<Evaluator> evaluator =
+            threads > 1 ? makeThreadPoolEvaluator(threads) : makeSerialEvaluator();
         for (RunState* state : pending) {
             if (control.stopped()) break;
             try {
@@ -306,4 +317,4 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
     return true;
 }
 
-} // namespace storage
+}  // namespace storage

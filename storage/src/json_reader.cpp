@@ -45,7 +45,7 @@ std::string formatKind(const std::string& format)
     return "";
 }
 
-} // namespace
+}  // namespace
 
 Reader fileReader(std::string source, Writer writer, const char* kind)
 {
@@ -62,25 +62,25 @@ std::string documentKind(const json& j)
     return "";
 }
 
-void checkFormat(const Object& o, const char* format, int version)
-{
-    checkFormat(o, format, version, version);
-}
+void checkFormat(const Object& o, const char* format, int version) { checkFormat(o, format, version, version); }
 
 int checkFormat(const Object& o, const char* format, int oldest, int newest)
 {
     const json& f = o.require("format");
     if (!f.is_string() || f.get_ref<const std::string&>() != format) {
         const std::string kind = f.is_string() ? formatKind(f.get<std::string>()) : "";
-        if (!kind.empty() && o.path().empty()) o.reader().fail("", "this is " + kind + "; expected " + formatKind(format));
-        o.reader().fail(o.path("format"), "expected \"" + std::string(format) + "\", got " + describe(f) +
-                                              " (not a file of this kind)");
+        if (!kind.empty() && o.path().empty())
+            o.reader().fail("", "this is " + kind + "; expected " + formatKind(format));
+        o.reader().fail(o.path("format"),
+                        "expected \"" + std::string(format) + "\", got " + describe(f) + " (not a file of this kind)");
     }
     const int got = asInt(o.reader(), o.require("version"), o.path("version"));
     if (got < oldest || got > newest) {
-        const std::string versions = oldest == newest ? "version " + std::to_string(newest)
-                                                      : "versions " + std::to_string(oldest) + " to " + std::to_string(newest);
-        o.reader().fail(o.path("version"), "unsupported version " + std::to_string(got) + "; this build reads " + versions);
+        const std::string versions = oldest == newest
+            ? "version " + std::to_string(newest)
+            : "versions " + std::to_string(oldest) + " to " + std::to_string(newest);
+        o.reader().fail(o.path("version"),
+                        "unsupported version " + std::to_string(got) + "; this build reads " + versions);
     }
     return got;
 }
@@ -129,13 +129,34 @@ sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& pa
         world = &withoutObstacleCount;
     }
     const Object o(r, *world, path,
-                   {"arenaWidth",      "arenaHeight",       "robotRadius",       "wheelBase",
-                    "maxWheelSpeed",   "controlPeriod",     "physicsSubsteps",   "velocityIterations",
-                    "positionIterations", "continuousPhysics", "collisionMode",  "haltSteps",
-                    "obstacleMinSide", "obstacleMaxSide",   "placementAttempts",
-                    "irRange",         "irAngle",           "lightFalloff",      "lightSensorOffsetDeg",
-                    "lightOcclusion",  "lightClearance",    "lightSeparation",   "robotClearance",
-                    "robotLightDistance", "relocationDistance", "touchMargin", "sensorNoise",    "motorNoise"});
+                   {"arenaWidth",
+                    "arenaHeight",
+                    "robotRadius",
+                    "wheelBase",
+                    "maxWheelSpeed",
+                    "controlPeriod",
+                    "physicsSubsteps",
+                    "velocityIterations",
+                    "positionIterations",
+                    "continuousPhysics",
+                    "collisionMode",
+                    "haltSteps",
+                    "obstacleMinSide",
+                    "obstacleMaxSide",
+                    "placementAttempts",
+                    "irRange",
+                    "irAngle",
+                    "lightFalloff",
+                    "lightSensorOffsetDeg",
+                    "lightOcclusion",
+                    "lightClearance",
+                    "lightSeparation",
+                    "robotClearance",
+                    "robotLightDistance",
+                    "relocationDistance",
+                    "touchMargin",
+                    "sensorNoise",
+                    "motorNoise"});
     sim::WorldConfig w = base;  // a profile's values, which the keys given override
     read(o, "arenaWidth", w.arenaWidth);
     read(o, "arenaHeight", w.arenaHeight);
@@ -170,9 +191,8 @@ sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& pa
 
 json plasticityJson(const controller::PlasticityConfig& p)
 {
-    return {{"activity", toString(p.activity)},
-            {"weightScale", p.weightScale},
-            {"initialWeightMax", p.initialWeightMax}};
+    return {
+        {"activity", toString(p.activity)}, {"weightScale", p.weightScale}, {"initialWeightMax", p.initialWeightMax}};
 }
 
 controller::PlasticityConfig readPlasticity(const Reader& r, const json& j, const std::string& path)
@@ -271,8 +291,9 @@ std::vector<controller::InputSource> readInputs(const Reader& r, const json& j, 
 {
     const json& list = asList(r, j, path, kMaxListEntries);
     if (list.size() != static_cast<std::size_t>(shape.inputs)) {
-        r.fail(path, "expected " + std::to_string(shape.inputs) + " entries (one per shape input), got " +
-                         std::to_string(list.size()));
+        r.fail(path,
+               "expected " + std::to_string(shape.inputs) + " entries (one per shape input), got " +
+                   std::to_string(list.size()));
     }
     std::vector<controller::InputSource> out;
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -291,8 +312,10 @@ void readLayerSpecFields(const Object& o, controller::LayerSpec& spec)
 {
     read(o, "name", spec.name);
     spec.shape = readShape(o.reader(), o.require("shape"), o.path("shape"));
-    if (const json* inputs = o.find("inputs")) spec.inputs = readInputs(o.reader(), *inputs, o.path("inputs"), spec.shape);
-    else if (spec.shape.inputs != 0) o.reader().fail(o.path("inputs"), "missing key");
+    if (const json* inputs = o.find("inputs"))
+        spec.inputs = readInputs(o.reader(), *inputs, o.path("inputs"), spec.shape);
+    else if (spec.shape.inputs != 0)
+        o.reader().fail(o.path("inputs"), "missing key");
 }
 
 json synapseJson(const controller::SynapseGene& g)
@@ -455,8 +478,9 @@ json layoutJson(const controller::ControllerLayout& layout)
 
 controller::ControllerLayout readLayout(const Reader& r, const json& j, const std::string& path)
 {
-    const Object o(r, j, path,
-                   {"externalInputs", "motorLayer", "layers", "subsumptions", "connectionPairs", "signedExternalInputs"});
+    const Object o(
+        r, j, path,
+        {"externalInputs", "motorLayer", "layers", "subsumptions", "connectionPairs", "signedExternalInputs"});
     controller::ControllerLayout layout;
     read(o, "externalInputs", layout.externalInputs, 0, 1000);
     read(o, "motorLayer", layout.motorLayer);
@@ -507,8 +531,9 @@ void checkGenomeFitsLayout(const Reader& r, const controller::ControllerGenome& 
                            const controller::ControllerLayout& layout, const std::string& path, bool checkPairs)
 {
     if (genome.layers.size() != layout.layers.size()) {
-        r.fail(child(path, "layers"), "expected " + std::to_string(layout.layers.size()) + " layers (the layout's), got " +
-                                          std::to_string(genome.layers.size()));
+        r.fail(child(path, "layers"),
+               "expected " + std::to_string(layout.layers.size()) + " layers (the layout's), got " +
+                   std::to_string(genome.layers.size()));
     }
     for (std::size_t i = 0; i < genome.layers.size(); ++i) {
         if (!(genome.layers[i].shape == layout.layers[i].shape)) {
@@ -520,7 +545,8 @@ void checkGenomeFitsLayout(const Reader& r, const controller::ControllerGenome& 
     for (std::size_t i = 0; i < genome.connectionLayers.size(); ++i) {
         const auto& c = genome.connectionLayers[i];
         bool allowed = false;
-        for (const auto& [from, to] : layout.connectionPairs) allowed = allowed || (from == c.fromLayer && to == c.toLayer);
+        for (const auto& [from, to] : layout.connectionPairs)
+            allowed = allowed || (from == c.fromLayer && to == c.toLayer);
         if (!allowed) {
             r.fail(item(child(path, "connectionLayers"), i),
                    "the layout allows no connection layer from layer " + std::to_string(c.fromLayer) + " to layer " +
@@ -531,9 +557,9 @@ void checkGenomeFitsLayout(const Reader& r, const controller::ControllerGenome& 
 
 json trialJson(const TrialResult& t)
 {
-    return {{"fitness", finiteOrNull(t.fitness)},       {"meanDistance", finiteOrNull(t.meanDistance)},
-            {"rightTouches", t.rightTouches},           {"wrongTouches", t.wrongTouches},
-            {"collisions", t.collisions},               {"target", toString(t.target)}};
+    return {{"fitness", finiteOrNull(t.fitness)}, {"meanDistance", finiteOrNull(t.meanDistance)},
+            {"rightTouches", t.rightTouches},     {"wrongTouches", t.wrongTouches},
+            {"collisions", t.collisions},         {"target", toString(t.target)}};
 }
 
 TrialResult readTrial(const Reader& r, const json& j, const std::string& path)
@@ -565,4 +591,4 @@ std::vector<TrialResult> readTrials(const Reader& r, const json& j, const std::s
     return out;
 }
 
-} // namespace storage::detail
+}  // namespace storage::detail

@@ -44,26 +44,25 @@ inline constexpr std::size_t kMaxConnections = 100000;    // per connection laye
 // The toolkit is strictjson's (the one strict reader, shared with the controller's layout files); storage adds
 // the kinds of its files, so a file of another kind is named as such.
 
-using strictjson::Writer;
-using strictjson::Object;
-using strictjson::child;
-using strictjson::item;
-using strictjson::describe;
-using strictjson::quotedChoices;
-using strictjson::asInt64;
-using strictjson::asInt;
-using strictjson::asUint64;
-using strictjson::asDouble;
-using strictjson::asNullableDouble;
 using strictjson::asBool;
-using strictjson::asString;
+using strictjson::asDouble;
+using strictjson::asInt;
+using strictjson::asInt64;
 using strictjson::asList;
+using strictjson::asNullableDouble;
+using strictjson::asString;
 using strictjson::asStringList;
+using strictjson::asUint64;
+using strictjson::child;
+using strictjson::describe;
+using strictjson::item;
+using strictjson::Object;
+using strictjson::quotedChoices;
 using strictjson::read;
 using strictjson::readNullable;
+using strictjson::Writer;
 
 using strictjson::Reader;
-
 
 /// What kind of file of this project a document is, from its "format" or its keys: "a controller file",
 /// "a layer file", "a checkpoint", "MPI batch settings", "a job's manifest.json", "an experiment file", "a world
@@ -89,7 +88,8 @@ inline constexpr const char* kBatchKind = "MPI batch settings";
 /// replaced by the task's count), so readWorld skips it in a Writer::Tool file and refuses it in a user's.
 inline constexpr const char* kObstacleCountKey = "obstacleCount";
 /// What a user is told of world.obstacleCount (after "SOURCE: world.obstacleCount: " or "--set world.obstacleCount: ").
-inline constexpr const char* kObstacleCountRefused = "not a world key: the obstacle count is each stage's task.obstacles";
+inline constexpr const char* kObstacleCountRefused =
+    "not a world key: the obstacle count is each stage's task.obstacles";
 
 std::vector<std::uint64_t> asUint64List(const Reader& r, const json& j, const std::string& path);
 
@@ -104,14 +104,16 @@ int checkFormat(const Object& o, const char* format, int oldest, int newest);
 
 inline constexpr std::array kTaskKinds{evolution::TaskKind::Phototaxis, evolution::TaskKind::Learning};
 inline constexpr std::array kAggregations{evolution::Aggregation::Min, evolution::Aggregation::Mean};
-inline constexpr std::array kInherits{evolution::Inherit::None, evolution::Inherit::Population, evolution::Inherit::Best};
+inline constexpr std::array kInherits{evolution::Inherit::None, evolution::Inherit::Population,
+                                      evolution::Inherit::Best};
 inline constexpr std::array kCollisionModes{sim::CollisionMode::Stop, sim::CollisionMode::Slide};
 inline constexpr std::array kActivities{controller::ActivityConvention::Raw, controller::ActivityConvention::Mapped};
 inline constexpr std::array kSynapseKinds{controller::SynapseKind::Fixed, controller::SynapseKind::Plastic,
                                           controller::SynapseKind::Hybrid};
 inline constexpr std::array kRules{controller::PlasticRule::Hebb, controller::PlasticRule::Postsynaptic,
                                    controller::PlasticRule::Presynaptic, controller::PlasticRule::Covariance};
-inline constexpr std::array kInputKinds{controller::InputSource::Kind::External, controller::InputSource::Kind::LayerOutput};
+inline constexpr std::array kInputKinds{controller::InputSource::Kind::External,
+                                        controller::InputSource::Kind::LayerOutput};
 inline constexpr std::array kLights{sim::LightId::A, sim::LightId::B};
 
 /// The file spellings of the two enums whose libraries have none ("external"/"layer", "A"/"B"); the others
@@ -142,7 +144,6 @@ void readEnum(const Object& o, const char* key, E& out, const std::array<E, N>& 
 }
 
 // ---- text ----------------------------------------------------------------------------------------
-
 
 // ---- sections several formats share (each writer's output is what its reader reads) ---------------
 
@@ -194,4 +195,4 @@ evolution::TrialResult readTrial(const Reader& r, const json& j, const std::stri
 json trialsJson(const std::vector<evolution::TrialResult>& trials);
 std::vector<evolution::TrialResult> readTrials(const Reader& r, const json& j, const std::string& path);
 
-} // namespace storage::detail
+}  // namespace storage::detail

@@ -61,7 +61,7 @@ void writeReadable(const json& j, int indent, std::string& out)
     out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + (object ? "}" : "]");
 }
 
-} // namespace
+}  // namespace
 
 json parseJsonText(const std::string& text, const std::string& source) { return strictjson::parse(text, source); }
 
@@ -85,4 +85,4 @@ std::string dumpReadable(const json& document)
 
 json finiteOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
-} // namespace storage
+}  // namespace storage

@@ -43,7 +43,7 @@ void checkResumes(const Reader& r, const json& j)
     }
 }
 
-} // namespace
+}  // namespace
 
 nlohmann::json toJson(const Manifest& manifest)
 {
@@ -72,13 +72,15 @@ Manifest manifestFromJson(const nlohmann::json& document, const std::string& sou
                     "ranks", "commandLine", "resumes", "runSeeds", "baseLayers", "experiment"});
     const json& format = o.require("format");
     if (!format.is_string() || format.get_ref<const std::string&>() != kManifestFormat) {
-        r.fail("format", "expected \"" + std::string(kManifestFormat) + "\", got " + describe(format) +
-                             " (not a file of this kind)");
+        r.fail("format",
+               "expected \"" + std::string(kManifestFormat) + "\", got " + describe(format) +
+                   " (not a file of this kind)");
     }
     const int version = asInt(r, o.require("formatVersion"), "formatVersion");
     if (version != kManifestFormatVersion) {
-        r.fail("formatVersion", "unsupported version " + std::to_string(version) + "; this build reads version " +
-                                    std::to_string(kManifestFormatVersion));
+        r.fail("formatVersion",
+               "unsupported version " + std::to_string(version) + "; this build reads version " +
+                   std::to_string(kManifestFormatVersion));
     }
     Manifest manifest;
     // Kept as written: whoever resumes parses it with experimentFromJson (errors naming "...: experiment").
@@ -127,4 +129,4 @@ Manifest loadManifest(const std::string& dir)
     return manifestFromJson(parseJsonText(readUserFile(path, FileKind::Manifest), path), path);
 }
 
-} // namespace storage
+}  // namespace storage

@@ -15,8 +15,8 @@
 #include "evolution/stage_plan.h"
 #include "storage/atomic_file.h"
 #include "storage/experiment_file.h"
-#include "storage/json_text.h"
 #include "storage/folders.h"
+#include "storage/json_text.h"
 
 namespace storage {
 
@@ -46,20 +46,20 @@ const StageConfig& stageOf(const ExperimentConfig& experiment, int stage)
     return experiment.stages[static_cast<std::size_t>(stage)];
 }
 
-} // namespace
+}  // namespace
 
 std::string utcTimestamp(std::chrono::system_clock::time_point time)
 {
     const std::tm p = utcParts(time);
     return std::to_string(p.tm_year + 1900) + "-" + twoDigits(p.tm_mon + 1) + "-" + twoDigits(p.tm_mday) + "T" +
-           twoDigits(p.tm_hour) + ":" + twoDigits(p.tm_min) + ":" + twoDigits(p.tm_sec) + "Z";
+        twoDigits(p.tm_hour) + ":" + twoDigits(p.tm_min) + ":" + twoDigits(p.tm_sec) + "Z";
 }
 
 std::string defaultOutputFolder(const std::string& experimentName, std::chrono::system_clock::time_point time)
 {
     const std::tm p = utcParts(time);
     return "results/" + experimentName + "-" + std::to_string(p.tm_year + 1900) + twoDigits(p.tm_mon + 1) +
-           twoDigits(p.tm_mday) + "-" + twoDigits(p.tm_hour) + twoDigits(p.tm_min) + twoDigits(p.tm_sec);
+        twoDigits(p.tm_mday) + "-" + twoDigits(p.tm_hour) + twoDigits(p.tm_min) + twoDigits(p.tm_sec);
 }
 
 namespace {
@@ -80,13 +80,16 @@ bool endsWith(const std::string& name, const std::string& suffix)
 }
 
 // run-000, run-001, ... (runFolderPath's names: at least three digits).
-bool isRunFolderName(const std::string& name) { return startsWith(name, "run-") && name.size() >= 7 && digitsFrom(name, 4); }
+bool isRunFolderName(const std::string& name)
+{
+    return startsWith(name, "run-") && name.size() >= 7 && digitsFrom(name, 4);
+}
 
 // The files a job writes at the top of its folder (besides run-<r>/ and figures/).
 bool isTopFile(const std::string& name)
 {
     return name == "manifest.json" || name == "summary.json" || name == "summary.csv" || name == "report.html" ||
-           name == kWriteProbe;
+        name == kWriteProbe;
 }
 
 // The files of a run folder (RunFolderReporter, CsvReporter, CheckpointReporter).
@@ -104,7 +107,8 @@ bool isRunFile(const std::string& name)
 bool isFigureFile(const std::string& name)
 {
     if (name == "fitness.png" || name == "fitness.svg" || name == "fitness.gp") return true;
-    return startsWith(name, "fitness-stage-") && endsWith(name, ".dat") && digitsFrom(name.substr(14, name.size() - 18), 0);
+    return startsWith(name, "fitness-stage-") && endsWith(name, ".dat") &&
+        digitsFrom(name.substr(14, name.size() - 18), 0);
 }
 
 // "<file>.tmp.<digits>" (writeFileAtomic's temporary) whose <file> `isOurs`.
@@ -122,14 +126,15 @@ bool isStartLeftover(const std::string& name)
     return name == kLockFileName || name == kWriteProbe || isTemporaryOf(name, isTopFile);
 }
 
-} // namespace
+}  // namespace
 
 FolderLock prepareOutputFolder(const std::string& dir, bool force)
 {
     std::error_code ec;
     const fs::path path(dir);
     const std::string what = "--out " + dir;
-    const std::string notEmpty = what + ": folder exists and is not empty; use --resume DIR to continue it or --force to overwrite";
+    const std::string notEmpty =
+        what + ": folder exists and is not empty; use --resume DIR to continue it or --force to overwrite";
     // A folder holding only what a killed job's first milliseconds left (lock, probe, a manifest's temporary) is
     // as good as empty: that job never started.
     const auto emptyButLeftovers = [&] {
@@ -155,11 +160,13 @@ FolderLock prepareOutputFolder(const std::string& dir, bool force)
     for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
         const std::string name = entry.path().filename().string();
         const bool ours = (isTopFile(name) && !entry.is_directory(ec)) ||
-                          ((name == "figures" || isRunFolderName(name)) && entry.is_directory(ec) && !entry.is_symlink(ec));
+            ((name == "figures" || isRunFolderName(name)) && entry.is_directory(ec) && !entry.is_symlink(ec));
         // A link in one of the job's names is removed itself (never what it points at), so no run writes through it.
         const bool linkInOurName = (name == "figures" || isRunFolderName(name)) && entry.is_symlink(ec);
-        if (ours) fs::remove_all(entry.path(), ec);
-        else if (linkInOurName) fs::remove(entry.path(), ec);
+        if (ours)
+            fs::remove_all(entry.path(), ec);
+        else if (linkInOurName)
+            fs::remove(entry.path(), ec);
         if (ec) throw common::Error(what + ": cannot remove " + entry.path().string() + ": " + ec.message());
     }
     try {
@@ -181,8 +188,10 @@ void checkResumable(const std::string& dir)
         if (!isStartLeftover(entry.path().filename().string())) leftoversOnly = false;
     if (ec) throw common::Error("--resume " + dir + ": cannot list the folder: " + ec.message());
     if (leftoversOnly)
-        throw common::Error("--resume " + dir + ": nothing to continue: the job that made this folder was stopped before "
-                            "it wrote its manifest.json; start it again with --out " + dir);
+        throw common::Error("--resume " + dir +
+                            ": nothing to continue: the job that made this folder was stopped before "
+                            "it wrote its manifest.json; start it again with --out " +
+                            dir);
     throw common::Error("--resume " + dir + ": no manifest.json: not the output folder of an evolve job");
 }
 
@@ -245,8 +254,7 @@ ControllerFile stageControllerFile(const ExperimentConfig& experiment, const Sta
 
 RunFolderReporter::RunFolderReporter(const ExperimentConfig& experiment, std::string runDir)
     : m_experiment(experiment), m_runDir(std::move(runDir))
-{
-}
+{}
 
 void RunFolderReporter::onStageEnd(const RunState& state, const StageResult& result)
 {
@@ -258,11 +266,14 @@ void RunFolderReporter::onStageEnd(const RunState& state, const StageResult& res
         LayerFile layer;
         layer.spec = file.layout.layers[k];
         layer.genome = file.genome.layers[k];
-        layer.provenance = {{"experiment", m_experiment.name}, {"run", state.run},     {"runSeed", state.seed},
-                            {"stage", result.stage},           {"stageName", stageOf(m_experiment, result.stage).name},
+        layer.provenance = {{"experiment", m_experiment.name},
+                            {"run", state.run},
+                            {"runSeed", state.seed},
+                            {"stage", result.stage},
+                            {"stageName", stageOf(m_experiment, result.stage).name},
                             {"fitness", finiteOrNull(result.bestFitness)}};
         saveLayer((fs::path(m_runDir) / ("layer-" + layer.spec.name + ".json")).string(), layer);
     }
 }
 
-} // namespace storage
+}  // namespace storage

@@ -8,8 +8,6 @@
 
 namespace storage {
 
-
-
 const std::vector<Preset>& presets()
 {
     // Built once on first use and never changed: immutable data, not mutable state.
@@ -31,4 +29,4 @@ const std::string& presetJson(const std::string& name)
     throw common::Error("no preset named '" + name + "'; known presets: " + names);
 }
 
-} // namespace storage
+}  // namespace storage

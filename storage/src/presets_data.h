@@ -13,4 +13,4 @@ std::vector<Preset> embeddedPresets();
 /// Every assets/worlds/*.json file as (file stem, text), in the order CMake lists them.
 std::vector<Preset> embeddedWorlds();
 
-} // namespace storage::detail
+}  // namespace storage::detail

@@ -10,9 +10,9 @@
 
 #include "common/number_text.h"
 #include "evolution/summary.h"
+#include "json_reader.h"
 #include "storage/atomic_file.h"
 #include "storage/csv.h"
-#include "json_reader.h"
 #include "storage/json_text.h"
 #include "storage/user_file.h"
 
@@ -51,12 +51,17 @@ nlohmann::json number(double value) { return finiteOrNull(value); }
 // The key order is nlohmann's (sorted), so the order of this list does not reach the file.
 nlohmann::json summaryEntry(const Summary& summary)
 {
-    return {{"n", summary.n},           {"mean", number(summary.mean)}, {"median", number(summary.median)},
-            {"min", number(summary.min)}, {"max", number(summary.max)}, {"q1", number(summary.q1)},
-            {"q3", number(summary.q3)},   {"iqr", number(iqr(summary))}};
+    return {{"n", summary.n},
+            {"mean", number(summary.mean)},
+            {"median", number(summary.median)},
+            {"min", number(summary.min)},
+            {"max", number(summary.max)},
+            {"q1", number(summary.q1)},
+            {"q3", number(summary.q3)},
+            {"iqr", number(iqr(summary))}};
 }
 
-} // namespace
+}  // namespace
 
 std::vector<std::vector<SummaryMetric>> summaryMetrics(const ExperimentConfig& experiment,
                                                        const std::vector<RunState>& states)
@@ -77,8 +82,9 @@ std::vector<std::vector<SummaryMetric>> summaryMetrics(const ExperimentConfig& e
         add("best_fitness", [](const StageResult& r) { return r.bestFitness; });
         add("final_mean", [](const StageResult& r) { return r.finalMean; });
         add("generations", [](const StageResult& r) { return static_cast<double>(r.generations); });
-        add("best_mean_distance",
-            [](const StageResult& r) { return meanOf(r.bestTrials, [](const TrialResult& t) { return t.meanDistance; }); });
+        add("best_mean_distance", [](const StageResult& r) {
+            return meanOf(r.bestTrials, [](const TrialResult& t) { return t.meanDistance; });
+        });
         add("best_right_touches", [](const StageResult& r) {
             return meanOf(r.bestTrials, [](const TrialResult& t) { return static_cast<double>(t.rightTouches); });
         });
@@ -94,13 +100,16 @@ std::vector<std::vector<SummaryMetric>> summaryMetrics(const ExperimentConfig& e
                 return k < r.retests.size() ? &r.retests[k] : nullptr;
             };
             add(prefix + "mean", [&](const StageResult& r) { return retest(r) ? retest(r)->mean : nan; });
-            add(prefix + "worst_of_5_mean", [&](const StageResult& r) { return retest(r) ? retest(r)->worstOf5Mean : nan; });
-            add(prefix + "mean_distance", [&](const StageResult& r) { return retest(r) ? retest(r)->meanDistance : nan; });
+            add(prefix + "worst_of_5_mean",
+                [&](const StageResult& r) { return retest(r) ? retest(r)->worstOf5Mean : nan; });
+            add(prefix + "mean_distance",
+                [&](const StageResult& r) { return retest(r) ? retest(r)->meanDistance : nan; });
             add(prefix + "mean_right_touches",
                 [&](const StageResult& r) { return retest(r) ? retest(r)->meanRightTouches : nan; });
             add(prefix + "mean_wrong_touches",
                 [&](const StageResult& r) { return retest(r) ? retest(r)->meanWrongTouches : nan; });
-            add(prefix + "trials", [&](const StageResult& r) { return retest(r) ? static_cast<double>(retest(r)->trials) : nan; });
+            add(prefix + "trials",
+                [&](const StageResult& r) { return retest(r) ? static_cast<double>(retest(r)->trials) : nan; });
         }
         stages.push_back(std::move(metrics));
     }
@@ -175,7 +184,7 @@ std::string summaryCsv(const ExperimentConfig& experiment, const std::vector<Run
         for (const SummaryMetric& metric : metrics[s]) {
             const Summary spread = summarizeFinite(metric.perRun);
             text += std::to_string(s) + "," + csvField(experiment.stages[s].name) + "," + csvField(metric.name) + "," +
-                    std::to_string(spread.n);
+                std::to_string(spread.n);
             for (double v : {spread.mean, spread.median, spread.min, spread.max, spread.q1, spread.q3, iqr(spread)})
                 (text += ',') += formatNumber(v);
             for (double v : metric.perRun) (text += ',') += formatNumber(v);
@@ -210,8 +219,8 @@ SummaryMetric readMetric(const Reader& r, const std::string& name, const nlohman
     for (const char* key : {"mean", "median", "min", "max", "q1", "q3", "iqr"}) nullable(o, key);
     const nlohmann::json& values = detail::asList(r, o.require("runs"), o.path("runs"), detail::kMaxRuns);
     if (values.size() != static_cast<std::size_t>(runs))
-        r.fail(o.path("runs"), "expected " + std::to_string(runs) + " entries (the job's runs), got " +
-                                   std::to_string(values.size()));
+        r.fail(o.path("runs"),
+               "expected " + std::to_string(runs) + " entries (the job's runs), got " + std::to_string(values.size()));
     SummaryMetric metric{name, {}};
     for (std::size_t i = 0; i < values.size(); ++i)
         metric.perRun.push_back(detail::asNullableDouble(r, values[i], detail::item(o.path("runs"), i)));
@@ -248,7 +257,7 @@ StageResult readRunStage(const Reader& r, const nlohmann::json& j, const std::st
     return result;
 }
 
-} // namespace
+}  // namespace
 
 SummaryFile summaryFromJson(const nlohmann::json& document, const std::string& source)
 {
@@ -273,8 +282,9 @@ SummaryFile summaryFromJson(const nlohmann::json& document, const std::string& s
     }
     const nlohmann::json& perRun = detail::asList(r, o.require("perRun"), o.path("perRun"), detail::kMaxRuns);
     if (perRun.size() != static_cast<std::size_t>(file.runs))
-        r.fail("perRun", "expected " + std::to_string(file.runs) + " entries (the job's runs), got " +
-                             std::to_string(perRun.size()));
+        r.fail("perRun",
+               "expected " + std::to_string(file.runs) + " entries (the job's runs), got " +
+                   std::to_string(perRun.size()));
     for (std::size_t i = 0; i < perRun.size(); ++i) {
         const std::string path = detail::item("perRun", i);
         const Object ro(r, perRun[i], path, {"run", "seed", "finished", "stages"});
@@ -282,7 +292,8 @@ SummaryFile summaryFromJson(const nlohmann::json& document, const std::string& s
         run.run = detail::asInt(r, ro.require("run"), ro.path("run"), 0);
         run.seed = detail::asUint64(r, ro.require("seed"), ro.path("seed"));
         run.finished = detail::asBool(r, ro.require("finished"), ro.path("finished"));
-        const nlohmann::json& runStages = detail::asList(r, ro.require("stages"), ro.path("stages"), detail::kMaxStages);
+        const nlohmann::json& runStages =
+            detail::asList(r, ro.require("stages"), ro.path("stages"), detail::kMaxStages);
         for (std::size_t k = 0; k < runStages.size(); ++k)
             run.stages.push_back(
                 readRunStage(r, runStages[k], detail::item(ro.path("stages"), k), static_cast<int>(stages.size())));
@@ -306,7 +317,8 @@ std::string summaryText(const ExperimentConfig& experiment, const std::vector<Ru
     for (std::size_t s = 0; s < metrics.size(); ++s) {
         text << "  stage " << s << " '" << experiment.stages[s].name << "':";
         for (const SummaryMetric& metric : metrics[s]) {
-            if (metric.name != "best_fitness" && metric.name != "final_mean" && metric.name.rfind("retest.", 0) != 0) continue;
+            if (metric.name != "best_fitness" && metric.name != "final_mean" && metric.name.rfind("retest.", 0) != 0)
+                continue;
             if (metric.name.rfind("retest.", 0) == 0 && !metric.name.ends_with(".mean")) continue;
             const Summary sp = summarizeFinite(metric.perRun);
             const auto four = [](double v) { return common::fixedOrWord(v, 4); };
@@ -318,4 +330,4 @@ std::string summaryText(const ExperimentConfig& experiment, const std::vector<Ru
     return text.str();
 }
 
-} // namespace storage
+}  // namespace storage

@@ -43,10 +43,11 @@ std::string readUserFile(const std::string& path, FileKind kind)
     struct stat info {};
     // Only a regular file's size is known beforehand; a missing file is readFile's "cannot read" message.
     if (::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) && static_cast<std::size_t>(info.st_size) > limit) {
-        throw common::Error(path + ": " + std::to_string(info.st_size) + " bytes, more than the " + std::to_string(limit) +
-                            (kind == FileKind::Experiment ? " an " : " a ") + toString(kind) + " file may have");
+        throw common::Error(path + ": " + std::to_string(info.st_size) + " bytes, more than the " +
+                            std::to_string(limit) + (kind == FileKind::Experiment ? " an " : " a ") + toString(kind) +
+                            " file may have");
     }
     return readFile(path, limit, inJobFolder ? PathOrigin::JobFolder : PathOrigin::UserNamed);
 }
 
-} // namespace storage
+}  // namespace storage

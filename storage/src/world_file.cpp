@@ -20,7 +20,8 @@ sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& so
 
 sim::WorldConfig worldFromJson(const nlohmann::json& json, const std::string& source, const sim::WorldConfig& base)
 {
-    sim::WorldConfig world = detail::readWorld(detail::fileReader(source, detail::Writer::User, detail::kWorldKind), json, "", base);
+    sim::WorldConfig world =
+        detail::readWorld(detail::fileReader(source, detail::Writer::User, detail::kWorldKind), json, "", base);
     try {
         world.validate();
     } catch (const common::Error& e) {
@@ -36,4 +37,4 @@ sim::WorldConfig parseWorld(const std::string& text, const std::string& source)
 
 sim::WorldConfig loadWorld(const std::string& path) { return parseWorld(readUserFile(path, FileKind::World), path); }
 
-} // namespace storage
+}  // namespace storage

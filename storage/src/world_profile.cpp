@@ -9,8 +9,8 @@
 #include "presets_data.h"
 #include "storage/atomic_file.h"
 #include "storage/json_text.h"
-#include "storage/world_file.h"
 #include "storage/user_file.h"
+#include "storage/world_file.h"
 
 namespace storage {
 
@@ -23,7 +23,7 @@ std::string knownNames()
     return names;
 }
 
-} // namespace
+}  // namespace
 
 const std::vector<WorldProfile>& worldProfiles()
 {
@@ -31,7 +31,8 @@ const std::vector<WorldProfile>& worldProfiles()
     static const std::vector<WorldProfile> all = [] {
         std::vector<WorldProfile> list;
         for (const Preset& p : detail::embeddedWorlds()) list.push_back({p.name, p.json});
-        std::sort(list.begin(), list.end(), [](const WorldProfile& a, const WorldProfile& b) { return a.name < b.name; });
+        std::sort(list.begin(), list.end(),
+                  [](const WorldProfile& a, const WorldProfile& b) { return a.name < b.name; });
         return list;
     }();
     return all;
@@ -110,4 +111,4 @@ sim::WorldConfig applyWorldSettings(const sim::WorldConfig& world, const std::ve
                          sim::WorldConfig{});
 }
 
-} // namespace storage
+}  // namespace storage

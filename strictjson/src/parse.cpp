@@ -23,8 +23,10 @@ void checkNesting(const std::string& text, const std::string& prefix)
     for (std::size_t i = 0; i < text.size(); ++i) {
         const char c = text[i];
         if (inString) {
-            if (c == '\\') ++i;
-            else if (c == '"') inString = false;
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                inString = false;
         } else if (c == '"') {
             inString = true;
         } else if (c == '[' || c == '{') {
@@ -127,7 +129,7 @@ std::string libraryText(const json::exception& e)
     return end == std::string::npos ? what : what.substr(end + 2);
 }
 
-} // namespace
+}  // namespace
 
 json parse(const std::string& text, const std::string& source)
 {
@@ -148,11 +150,11 @@ json parse(const std::string& text, const std::string& source)
     try {
         return json::parse(text);
     } catch (const json::parse_error& e) {
-        throw common::Error(prefix + "not valid JSON (truncated or corrupted?) at byte " + std::to_string(e.byte) + ": " +
-                            libraryText(e));
+        throw common::Error(prefix + "not valid JSON (truncated or corrupted?) at byte " + std::to_string(e.byte) +
+                            ": " + libraryText(e));
     } catch (const json::exception& e) {
         throw common::Error(prefix + "not valid JSON: " + libraryText(e));
     }
 }
 
-} // namespace strictjson
+}  // namespace strictjson

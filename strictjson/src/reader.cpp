@@ -199,4 +199,4 @@ std::string quotedChoices(const char* const* names, std::size_t count)
     return out;
 }
 
-} // namespace strictjson
+}  // namespace strictjson

@@ -18,7 +18,7 @@ namespace study {
 
 namespace {
 
-constexpr int kPollMilliseconds = 20;         // how often a stop request and the child's end are looked at
+constexpr int kPollMilliseconds = 20;          // how often a stop request and the child's end are looked at
 constexpr std::size_t kMaxOutput = 64 * 1024;  // of the child's output kept
 
 // What the child reports through its close-on-exec pipe when its set-up or exec fails: the step and errno.
@@ -47,7 +47,8 @@ constexpr const char* kSteps[] = {"cannot start", "cannot open /dev/null for", "
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     const int null = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     if (null < 0) failed(1);
-    if (::dup2(null, STDIN_FILENO) < 0 || ::dup2(output, STDOUT_FILENO) < 0 || ::dup2(output, STDERR_FILENO) < 0) failed(0);
+    if (::dup2(null, STDIN_FILENO) < 0 || ::dup2(output, STDOUT_FILENO) < 0 || ::dup2(output, STDERR_FILENO) < 0)
+        failed(0);
     if (::chdir(cwd) != 0) failed(2);
     // Nothing else of the parent's (an MPI socket, a file a library left open) reaches the program; where the
     // kernel lacks close_range, only the close-on-exec ones (the folder lock among them) are closed.
@@ -77,8 +78,7 @@ public:
     int reap()
     {
         int status = 0;
-        while (::waitpid(m_pid, &status, 0) < 0 && errno == EINTR) {
-        }
+        while (::waitpid(m_pid, &status, 0) < 0 && errno == EINTR) {}
         m_pid = -1;
         return status;
     }
@@ -128,7 +128,7 @@ ChildResult ended(int status, std::string output)
     return result;
 }
 
-} // namespace
+}  // namespace
 
 std::optional<std::string> findOnPath(const std::string& program)
 {
@@ -178,7 +178,8 @@ ChildResult runChild(const std::string& executable, const std::vector<std::strin
         result.error = std::string("cannot start ") + executable + ": " + std::strerror(errno);
         return result;
     }
-    if (pid == 0) childSetup(parent, executable.c_str(), argv.data(), cwd.c_str(), reportWrite.get(), outputWrite.get());
+    if (pid == 0)
+        childSetup(parent, executable.c_str(), argv.data(), cwd.c_str(), reportWrite.get(), outputWrite.get());
     ChildGuard child(pid);
     ::setpgid(pid, pid);  // also here, so the group exists before any kill below (one of the two calls wins)
     reportWrite.close();
@@ -186,8 +187,7 @@ ChildResult runChild(const std::string& executable, const std::vector<std::strin
 
     SetupFailure failure{};
     ssize_t got;
-    while ((got = ::read(reportRead.get(), &failure, sizeof failure)) < 0 && errno == EINTR) {
-    }
+    while ((got = ::read(reportRead.get(), &failure, sizeof failure)) < 0 && errno == EINTR) {}
     if (got == static_cast<ssize_t>(sizeof failure)) {
         child.reap();
         result.error = std::string(kSteps[failure.step]) + " " + executable + ": " + std::strerror(failure.error);
@@ -198,7 +198,8 @@ ChildResult runChild(const std::string& executable, const std::vector<std::strin
     // first line is shown); a stop request is seen within one poll period.
     std::string output;
     const auto keep = [&output](const char* bytes, ssize_t n) {
-        if (n > 0 && output.size() < kMaxOutput) output.append(bytes, std::min(static_cast<std::size_t>(n), kMaxOutput - output.size()));
+        if (n > 0 && output.size() < kMaxOutput)
+            output.append(bytes, std::min(static_cast<std::size_t>(n), kMaxOutput - output.size()));
     };
     char buffer[4096];
     bool open = true;
@@ -256,11 +257,13 @@ std::string describeEnd(const ChildResult& result)
     case ChildResult::End::Exited: return "exited with status " + std::to_string(result.code);
     case ChildResult::End::Signalled: {
         const char* name = ::strsignal(result.code);
-        return "was killed by signal " + std::to_string(result.code) + (name != nullptr ? std::string(" (") + name + ")" : "");
+        return "was killed by signal " + std::to_string(result.code) +
+            (name != nullptr ? std::string(" (") + name + ")" : "");
     }
-    case ChildResult::End::Interrupted: return "was stopped by signal " + std::to_string(result.code) + " (the stop request)";
+    case ChildResult::End::Interrupted:
+        return "was stopped by signal " + std::to_string(result.code) + " (the stop request)";
     }
     return "ended";
 }
 
-} // namespace study
+}  // namespace study

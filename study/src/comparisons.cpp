@@ -44,7 +44,7 @@ Comparison makeComparison(std::string id, std::string claim, std::string measure
     return c;
 }
 
-} // namespace
+}  // namespace
 
 Comparison compareSamples(std::string id, std::string claim, std::string measure, const std::vector<double>& a,
                           const std::vector<double>& b, Expectation expectation)
@@ -88,4 +88,4 @@ Comparison compareToValue(std::string id, std::string claim, std::string measure
     return c;
 }
 
-} // namespace study
+}  // namespace study

@@ -12,8 +12,8 @@
 #include <system_error>
 
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -22,9 +22,9 @@
 #include "evolution/summary.h"
 #include "storage/atomic_file.h"
 #include "storage/csv.h"
+#include "storage/folders.h"
 #include "storage/generations_csv.h"
 #include "storage/output_folder.h"
-#include "storage/folders.h"
 #include "study/child_process.h"
 
 namespace study {
@@ -57,7 +57,10 @@ std::size_t printableUtf8(const std::string& text, std::size_t i)
 {
     const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
     const unsigned char lead = byte(i);
-    const std::size_t length = lead >= 0xf0 && lead <= 0xf4 ? 4 : lead >= 0xe0 ? 3 : lead >= 0xc2 && lead < 0xe0 ? 2 : 0;
+    const std::size_t length = lead >= 0xf0 && lead <= 0xf4 ? 4
+        : lead >= 0xe0                                      ? 3
+        : lead >= 0xc2 && lead < 0xe0                       ? 2
+                                                            : 0;
     if (length == 0 || i + length > text.size()) return 0;
     unsigned long code = lead & (length == 2 ? 0x1f : length == 3 ? 0x0f : 0x07);
     for (std::size_t k = 1; k < length; ++k) {
@@ -69,7 +72,7 @@ std::size_t printableUtf8(const std::string& text, std::size_t i)
     return length;
 }
 
-} // namespace
+}  // namespace
 
 std::string gnuplotText(const std::string& text)
 {
@@ -110,12 +113,15 @@ std::string panels(const std::map<int, StageSeries>& stages, int runs)
         const int generations = series.byGeneration.empty() ? 1 : series.byGeneration.rbegin()->first + 1;
         text += "set xtics " + std::to_string(std::max(1, generations / 5)) + "\n";
         text += "set title " + gnuplotText("stage " + std::to_string(stage) + ": " + series.name) + "\n";
-        text += "plot " + data + " using 1:4:5 with filledcurves fc rgb '#1f4e9c' fs transparent solid 0.18 noborder title " +
-                gnuplotText("best, " + band) + ", \\\n";
-        text += "     " + data + " using 1:7:8 with filledcurves fc rgb '#c0392b' fs transparent solid 0.18 noborder title " +
-                gnuplotText("mean, " + band) + ", \\\n";
+        text += "plot " + data +
+            " using 1:4:5 with filledcurves fc rgb '#1f4e9c' fs transparent solid 0.18 noborder title " +
+            gnuplotText("best, " + band) + ", \\\n";
+        text += "     " + data +
+            " using 1:7:8 with filledcurves fc rgb '#c0392b' fs transparent solid 0.18 noborder title " +
+            gnuplotText("mean, " + band) + ", \\\n";
         text += "     " + data + " using 1:3 with lines lw 2 lc rgb '#1f4e9c' title 'best (averaged over runs)', \\\n";
-        text += "     " + data + " using 1:6 with lines lw 2 lc rgb '#c0392b' title 'population mean (averaged over runs)'\n";
+        text += "     " + data +
+            " using 1:6 with lines lw 2 lc rgb '#c0392b' title 'population mean (averaged over runs)'\n";
     }
     return text;
 }
@@ -128,11 +134,11 @@ bool isWholeFigure(const std::string& name, const std::string& bytes)
         static constexpr char kSignature[] = "\x89PNG\r\n\x1a\n";
         static constexpr char kEnd[] = "\0\0\0\0IEND\xae\x42\x60\x82";
         return bytes.size() > 20 && bytes.compare(0, 8, kSignature, 8) == 0 &&
-               bytes.compare(bytes.size() - 12, 12, kEnd, 12) == 0;
+            bytes.compare(bytes.size() - 12, 12, kEnd, 12) == 0;
     }
     const std::size_t end = bytes.find_last_not_of(" \t\r\n");
     return bytes.find("<svg") != std::string::npos && end != std::string::npos && end >= 5 &&
-           bytes.compare(end - 5, 6, "</svg>") == 0;
+        bytes.compare(end - 5, 6, "</svg>") == 0;
 }
 
 // "" once `path`'s content is on disk (fsync), else why not.
@@ -165,7 +171,8 @@ struct InstallOutcome {
 // leaves the new first beside the old second, and the old first as a temporary a resume removes; a resume draws
 // both again. On a file system without RENAME_EXCHANGE the first is renamed over the old one, which then
 // cannot be put back: halfInstalled says so if the second fails.
-InstallOutcome installPair(const fs::path& firstNew, const fs::path& first, const fs::path& secondNew, const fs::path& second)
+InstallOutcome installPair(const fs::path& firstNew, const fs::path& first, const fs::path& secondNew,
+                           const fs::path& second)
 {
     InstallOutcome outcome;
     // A link, folder or device where the first goes would be swapped out and then removed: refused. (A rename over
@@ -175,7 +182,11 @@ InstallOutcome installPair(const fs::path& firstNew, const fs::path& first, cons
         outcome.error = "cannot install " + first.string() + ": it exists and is not a regular file";
         return outcome;
     }
-    enum class Old { Swapped, Absent, Replaced } old = Old::Swapped;
+    enum class Old {
+        Swapped,
+        Absent,
+        Replaced
+    } old = Old::Swapped;
     if (::renameat2(AT_FDCWD, firstNew.c_str(), AT_FDCWD, first.c_str(), RENAME_EXCHANGE) != 0) {
         const int error = errno;
         const bool noOld = error == ENOENT && ::access(firstNew.c_str(), F_OK) == 0;
@@ -191,9 +202,10 @@ InstallOutcome installPair(const fs::path& firstNew, const fs::path& first, cons
     }
     if (::rename(secondNew.c_str(), second.c_str()) != 0) {
         const int error = errno;
-        const bool undone = old == Old::Swapped  ? ::renameat2(AT_FDCWD, firstNew.c_str(), AT_FDCWD, first.c_str(), RENAME_EXCHANGE) == 0
-                            : old == Old::Absent ? ::rename(first.c_str(), firstNew.c_str()) == 0
-                                                 : false;
+        const bool undone = old == Old::Swapped
+            ? ::renameat2(AT_FDCWD, firstNew.c_str(), AT_FDCWD, first.c_str(), RENAME_EXCHANGE) == 0
+            : old == Old::Absent ? ::rename(first.c_str(), firstNew.c_str()) == 0
+                                 : false;
         outcome.error = "cannot install " + second.string() + ": " + std::strerror(error);
         outcome.halfInstalled = !undone;
         return outcome;
@@ -204,7 +216,7 @@ InstallOutcome installPair(const fs::path& firstNew, const fs::path& first, cons
     return outcome;
 }
 
-} // namespace
+}  // namespace
 
 PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
 {
@@ -233,7 +245,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
         const std::string name = manifest.experiment.value("name", std::string());
         const std::string id = manifest.experiment.value("id", std::string());
         const std::string section = manifest.experiment.value("paperSection", std::string());
-        if (!name.empty()) title = name + (id.empty() ? "" : " (" + id + (section.empty() ? "" : ", paper section " + section) + ")");
+        if (!name.empty())
+            title = name + (id.empty() ? "" : " (" + id + (section.empty() ? "" : ", paper section " + section) + ")");
     } catch (const common::Error&) {
         // A folder without a manifest still plots; only the title is poorer.
     } catch (const nlohmann::json::exception&) {
@@ -249,7 +262,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
         throw common::Error(std::string("plot: ") + e.what());
     }
     for (const auto& [stage, series] : stages) {
-        std::string data = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
+        std::string data = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 "
+                           "mean_q1 mean_q3\n";
         for (const auto& [generation, values] : series.byGeneration) {
             std::vector<double> best, mean;
             for (const auto& [b, m] : values) {
@@ -271,8 +285,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
 
     const int count = static_cast<int>(stages.size());
     const int width = 480 * std::min(count, 3), height = 360 * ((count + 2) / 3);
-    const std::string layout = "set multiplot layout " + std::to_string((count + 2) / 3) + "," + std::to_string(std::min(count, 3)) +
-                               " title " + gnuplotText(title) + "\n";
+    const std::string layout = "set multiplot layout " + std::to_string((count + 2) / 3) + "," +
+        std::to_string(std::min(count, 3)) + " title " + gnuplotText(title) + "\n";
     // The output names are variables, so the script run by hand draws fitness.png and .svg, and plot has gnuplot
     // write to temporaries; both are checked whole and then renamed into place together.
     std::string script = "# fitness.gp: written by evolve/plot; run in this folder with `gnuplot fitness.gp`.\n"
@@ -280,9 +294,11 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
                          "if (!exists('svgfile')) svgfile = 'fitness.svg'\n"
                          "set datafile missing 'nan'\nset key bottom right font ',8'\nset grid\n"
                          "set xlabel 'generation'\nset ylabel 'fitness'\n";
-    script += "set terminal pngcairo noenhanced size " + std::to_string(width) + "," + std::to_string(height) + " font 'Sans,10'\n";
+    script += "set terminal pngcairo noenhanced size " + std::to_string(width) + "," + std::to_string(height) +
+        " font 'Sans,10'\n";
     script += "set output pngfile\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
-    script += "set terminal svg noenhanced size " + std::to_string(width) + "," + std::to_string(height) + " font 'Sans,10'\n";
+    script += "set terminal svg noenhanced size " + std::to_string(width) + "," + std::to_string(height) +
+        " font 'Sans,10'\n";
     script += "set output svgfile\n" + layout + panels(stages, runs) + "unset multiplot\nset output\n";
     const std::string scriptPath = (figures / "fitness.gp").string();
     writeFileAtomic(scriptPath, script);
@@ -290,7 +306,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
 
     const std::optional<std::string> gnuplot = findOnPath("gnuplot");
     if (!gnuplot) {
-        result.message = "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " + figures.string() + ")";
+        result.message =
+            "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " + figures.string() + ")";
         return result;
     }
     // gnuplot writes writeFileAtomic's temporary names, so a killed job's are removed by the next --resume.
@@ -303,13 +320,15 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
     const auto fail = [&](const std::string& why) {
         removeTemporaries();
         result.failed = true;
-        result.message = "figures: " + why + "; no figure was installed (draw them again with `plot " + shellWord(dir) + "`)";
+        result.message =
+            "figures: " + why + "; no figure was installed (draw them again with `plot " + shellWord(dir) + "`)";
         return result;
     };
     removeTemporaries();  // gnuplot opens its outputs following links: one planted at a temporary's name goes first
     // No shell: the arguments are fixed text and this process's pid.
-    const ChildResult run = runChild(*gnuplot, {"-e", "pngfile='fitness.png" + suffix + "'; svgfile='fitness.svg" + suffix + "'", "fitness.gp"},
-                                     figures.string(), options.stopRequest);
+    const ChildResult run = runChild(
+        *gnuplot, {"-e", "pngfile='fitness.png" + suffix + "'; svgfile='fitness.svg" + suffix + "'", "fitness.gp"},
+        figures.string(), options.stopRequest);
     if (run.end == ChildResult::End::Interrupted) {
         removeTemporaries();
         result.interrupted = true;
@@ -322,7 +341,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
         return fail("gnuplot " + describeEnd(run) + (first.empty() ? "" : ": " + first));
     }
     for (const fs::path& written : {pngTemporary, svgTemporary}) {
-        const std::string name = written.filename().string().substr(0, written.filename().string().size() - suffix.size());
+        const std::string name =
+            written.filename().string().substr(0, written.filename().string().size() - suffix.size());
         std::string bytes;
         try {
             bytes = readFile(written.string());
@@ -330,7 +350,8 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
             return fail("gnuplot wrote no " + name + " (" + e.what() + ")");
         }
         if (!isWholeFigure(name, bytes))
-            return fail("gnuplot's " + name + " is incomplete (" + std::to_string(bytes.size()) + " bytes; a full disk?)");
+            return fail("gnuplot's " + name + " is incomplete (" + std::to_string(bytes.size()) +
+                        " bytes; a full disk?)");
         if (const std::string why = syncFile(written.string()); !why.empty()) return fail(why);
     }
     // Both are whole and on disk: both are installed or neither (installPair).
@@ -338,7 +359,9 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
         if (!installed.halfInstalled) return fail(installed.error);
         removeTemporaries();
         result.failed = true;
-        result.message = "figures: " + installed.error + "; the new fitness.png is installed beside the old fitness.svg (draw them again with `plot " + shellWord(dir) + "`)";
+        result.message = "figures: " + installed.error +
+            "; the new fitness.png is installed beside the old fitness.svg (draw them again with `plot " +
+            shellWord(dir) + "`)";
         return result;
     }
     result.files.push_back(png.string());
@@ -348,4 +371,4 @@ PlotResult plotFitness(const std::string& dir, const PlotOptions& options)
     return result;
 }
 
-} // namespace study
+}  // namespace study

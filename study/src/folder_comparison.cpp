@@ -26,7 +26,8 @@ FolderComparison compareFolders(const StudyFolder& a, const StudyFolder& b, cons
     if (names.empty()) {
         for (const storage::SummaryMetric& m : a.metrics[static_cast<std::size_t>(lastA)]) {
             const auto& other = b.metrics[static_cast<std::size_t>(lastB)];
-            if (std::any_of(other.begin(), other.end(), [&](const storage::SummaryMetric& o) { return o.name == m.name; }))
+            if (std::any_of(other.begin(), other.end(),
+                            [&](const storage::SummaryMetric& o) { return o.name == m.name; }))
                 names.push_back(m.name);
         }
     }
@@ -51,19 +52,20 @@ std::string summaryText(const std::vector<double>& values)
     return text;
 }
 
-} // namespace
+}  // namespace
 
 std::string formatFolderComparison(const FolderComparison& c)
 {
     std::string out = "| metric (last stages: '" + c.stageA + "' of " + c.experimentA + ", '" + c.stageB + "' of " +
-                      c.experimentB + ") | " + c.experimentA + " median [q1, q3] (runs) | " + c.experimentB +
-                      " median [q1, q3] (runs) | U | p (two-sided) |\n|---|---|---|---|---|\n";
+        c.experimentB + ") | " + c.experimentA + " median [q1, q3] (runs) | " + c.experimentB +
+        " median [q1, q3] (runs) | U | p (two-sided) |\n|---|---|---|---|---|\n";
     for (const MetricComparison& m : c.metrics) {
         char tail[96];
-        std::snprintf(tail, sizeof tail, " | %g | %.3g%s |\n", m.test.statistic, m.test.pValue, m.test.exact ? "" : " (normal)");
+        std::snprintf(tail, sizeof tail, " | %g | %.3g%s |\n", m.test.statistic, m.test.pValue,
+                      m.test.exact ? "" : " (normal)");
         out += "| `" + m.metric + "` | " + summaryText(m.a) + " | " + summaryText(m.b) + tail;
     }
     return out;
 }
 
-} // namespace study
+}  // namespace study

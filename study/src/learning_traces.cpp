@@ -36,7 +36,7 @@ void finish(OutputPhase& phase)
     }
 }
 
-} // namespace
+}  // namespace
 
 LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvTexts,
                                             const std::vector<std::string>& sources, const std::string& outputColumn)
@@ -54,18 +54,23 @@ LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvT
             if (!column.count(name)) throw common::Error(source + ": trace has no column '" + name + "'");
         // A row holds the output computed this step, from inputs that show the previous step's touch; a touch
         // counted in row i therefore first reaches the learning layer in row i + 1.
-        enum class Phase { Default, AfterWrong, AfterRight } phase = Phase::Default;
+        enum class Phase {
+            Default,
+            AfterWrong,
+            AfterRight
+        } phase = Phase::Default;
         int right = 0;
         int wrong = 0;
-        double atWrong = 0.0;       // the output in the row of the first wrong touch (not yet sensed)
+        double atWrong = 0.0;  // the output in the row of the first wrong touch (not yet sensed)
         bool firstWrongSeen = false;
-        int switchCheckIn = 0;      // rows left in the window after the first wrong touch
+        int switchCheckIn = 0;  // rows left in the window after the first wrong touch
         double windowMax = -std::numeric_limits<double>::infinity();
         int lineNumber = 1;
         while (std::getline(in, line)) {
             ++lineNumber;
             if (line.empty()) continue;
-            const std::vector<std::string> cells = storage::splitCsvLine(line, source + ":" + std::to_string(lineNumber));
+            const std::vector<std::string> cells =
+                storage::splitCsvLine(line, source + ":" + std::to_string(lineNumber));
             if (cells.size() != header.size())
                 throw common::Error(source + ":" + std::to_string(lineNumber) + ": expected " +
                                     std::to_string(header.size()) + " fields, got " + std::to_string(cells.size()));
@@ -113,4 +118,4 @@ LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvT
     return analysis;
 }
 
-} // namespace study
+}  // namespace study

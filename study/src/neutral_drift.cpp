@@ -53,4 +53,4 @@ std::vector<double> neutralConnectionDrift(const ExperimentConfig& experiment, i
     return curve;
 }
 
-} // namespace study
+}  // namespace study

@@ -8,7 +8,6 @@
 
 namespace study {
 
-
 namespace {
 
 // Mid-ranks (1-based) of values, and the tie-correction sum of t^3 - t over tie groups.
@@ -33,12 +32,9 @@ std::vector<double> midRanks(const std::vector<double>& values, double& tieSum)
 }
 
 // Standard normal two-sided tail.
-double twoSidedNormal(double z)
-{
-    return std::erfc(std::fabs(z) / std::sqrt(2.0));
-}
+double twoSidedNormal(double z) { return std::erfc(std::fabs(z) / std::sqrt(2.0)); }
 
-} // namespace
+}  // namespace
 
 TestResult mannWhitneyU(const std::vector<double>& a, const std::vector<double>& b)
 {
@@ -88,7 +84,8 @@ TestResult mannWhitneyU(const std::vector<double>& a, const std::vector<double>&
         const double deviation = std::fabs(u - meanU);
         double tail = 0.0;
         for (int k = 0; k <= maxU; ++k) {
-            if (std::fabs(static_cast<double>(k) - meanU) >= deviation - 1e-9) tail += counts[static_cast<std::size_t>(k)];
+            if (std::fabs(static_cast<double>(k) - meanU) >= deviation - 1e-9)
+                tail += counts[static_cast<std::size_t>(k)];
         }
         result.pValue = std::min(1.0, tail / total);
         result.exact = true;
@@ -136,12 +133,14 @@ TestResult wilcoxonSignedRank(const std::vector<double>& x, double mu)
         std::vector<double> counts(static_cast<std::size_t>(maxSum + 1), 0.0);
         counts[0] = 1.0;
         for (int r = 1; r <= n; ++r)
-            for (int s = maxSum; s >= r; --s) counts[static_cast<std::size_t>(s)] += counts[static_cast<std::size_t>(s - r)];
+            for (int s = maxSum; s >= r; --s)
+                counts[static_cast<std::size_t>(s)] += counts[static_cast<std::size_t>(s - r)];
         const double total = std::ldexp(1.0, n);
         const double deviation = std::fabs(wPlus - meanW);
         double tail = 0.0;
         for (int s = 0; s <= maxSum; ++s)
-            if (std::fabs(static_cast<double>(s) - meanW) >= deviation - 1e-9) tail += counts[static_cast<std::size_t>(s)];
+            if (std::fabs(static_cast<double>(s) - meanW) >= deviation - 1e-9)
+                tail += counts[static_cast<std::size_t>(s)];
         result.pValue = std::min(1.0, tail / total);
         result.exact = true;
         return result;
@@ -156,4 +155,4 @@ TestResult wilcoxonSignedRank(const std::vector<double>& x, double mu)
     return result;
 }
 
-} // namespace study
+}  // namespace study

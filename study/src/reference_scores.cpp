@@ -37,7 +37,8 @@ ReferenceController randomReference(const controller::ControllerLayout& layout, 
     reference.layoutName = "custom";
     reference.layout = layout;
     common::Rng rng(seed);
-    for (const controller::LayerSpec& spec : layout.layers) reference.genome.layers.push_back(randomLayer(spec.shape, rng));
+    for (const controller::LayerSpec& spec : layout.layers)
+        reference.genome.layers.push_back(randomLayer(spec.shape, rng));
     for (const auto& [from, to] : layout.connectionPairs) {
         controller::ConnectionLayer empty;
         empty.fromLayer = from;
@@ -47,4 +48,4 @@ ReferenceController randomReference(const controller::ControllerLayout& layout, 
     return reference;
 }
 
-} // namespace study
+}  // namespace study

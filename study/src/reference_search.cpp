@@ -44,7 +44,7 @@ void table(std::ostringstream& out, const char* title, std::vector<Row> rows)
     out << "  chosen: " << rows.front().what << "\n";
 }
 
-} // namespace
+}  // namespace
 
 std::string referenceSearch(const evolution::ExperimentConfig& experiment, int obstacles, int trials,
                             std::uint64_t seed, int threads)
@@ -55,21 +55,23 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     out << "reference search on PHOTO with " << obstacles << " obstacles, " << trials << " trials from deriveSeed({"
         << seed << ", t})\n";
     const auto score = [&](const evolution::ReferenceController& reference) {
-        const evolution::TrialScore s = scoreReference(reference, experiment.plasticity, context, trials, seed, threads);
+        const evolution::TrialScore s =
+            scoreReference(reference, experiment.plasticity, context, trials, seed, threads);
         return std::make_pair(s.mean, s.worstOf5Mean);
     };
     {
         const auto [m, w] = score(evolution::referenceController("follower"));
         const auto [m2, w2] = score(evolution::referenceController("follower-avoid"));
         char line[256];
-        std::snprintf(line, sizeof line, "  for scale: follower mean %.4f worst-of-5 %.4f; follower-avoid %.4f / %.4f\n",
-                      m, w, m2, w2);
+        std::snprintf(line, sizeof line,
+                      "  for scale: follower mean %.4f worst-of-5 %.4f; follower-avoid %.4f / %.4f\n", m, w, m2, w2);
         out << line;
     }
     std::vector<Row> rows;
     std::vector<evolution::SkirtingParams> skirting = evolution::skirtingCandidates();
     for (const evolution::SkirtingParams& p : skirting) {
-        const auto [m, w] = score(custom(controller::kL1L2Layout, {evolution::followerLayer(), evolution::skirtingLayer(p)}));
+        const auto [m, w] =
+            score(custom(controller::kL1L2Layout, {evolution::followerLayer(), evolution::skirtingLayer(p)}));
         rows.push_back({evolution::describe(p), m, w});
     }
     const std::vector<Row> skirtRows = rows;
@@ -99,8 +101,10 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     {
         const auto [lm, lw] = oracleOf(evolution::followerLayer());
         char line[256];
-        std::snprintf(line, sizeof line, "  for scale: the oracle on the follower and that layer, LEARN mean %.3f "
-                      "worst-of-5 %.3f\n", lm, lw);
+        std::snprintf(line, sizeof line,
+                      "  for scale: the oracle on the follower and that layer, LEARN mean %.3f "
+                      "worst-of-5 %.3f\n",
+                      lm, lw);
         out << line;
     }
     for (const evolution::SearchingParams& p : evolution::searchingCandidates()) {
@@ -111,7 +115,8 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
     std::stable_sort(searchRows.begin(), searchRows.end(),
                      [](const SearchRow& a, const SearchRow& b) { return a.learnWorst > b.learnWorst; });
     out << "searching follower (" << searchRows.size()
-        << " candidates; PHOTO as L1 alone, LEARN as the oracle over that layer; best first by the LEARN worst-of-5):\n";
+        << " candidates; PHOTO as L1 alone, LEARN as the oracle over that layer; best first by the LEARN "
+           "worst-of-5):\n";
     for (const SearchRow& r : searchRows) {
         char line[256];
         std::snprintf(line, sizeof line, "  %-40s PHOTO %.4f / %.4f  LEARN oracle %.3f / %.3f\n", r.what.c_str(),
@@ -131,8 +136,9 @@ std::vector<std::pair<std::string, storage::LayerFile>> referenceLayerFiles()
         storage::LayerFile layer;
         layer.spec = spec;
         layer.genome = std::move(genome);
-        layer.provenance = {{"reference", reference},
-                            {"source", "hand-built: evolution/reference_controllers.cpp, evolution/reference_layers.cpp"}};
+        layer.provenance = {
+            {"reference", reference},
+            {"source", "hand-built: evolution/reference_controllers.cpp, evolution/reference_layers.cpp"}};
         return layer;
     };
     // L1 is wired as in L1 and L1+L2 (conditional from the external input); in L1+L2+L3 evolve rewires nothing,
@@ -140,10 +146,11 @@ std::vector<std::pair<std::string, storage::LayerFile>> referenceLayerFiles()
     return {
         {"reference-follower.json", file(l1.layers[0], evolution::followerLayer(), "follower")},
         {"reference-searcher.json", file(l1.layers[0], evolution::searchingFollowerLayer(), "searcher")},
-        {"reference-avoidance-reflex.json", file(l1l2.layers[1], evolution::avoidanceReflexLayer(), "avoidance reflex")},
+        {"reference-avoidance-reflex.json",
+         file(l1l2.layers[1], evolution::avoidanceReflexLayer(), "avoidance reflex")},
         {"reference-skirting.json", file(l1l2.layers[1], evolution::skirtingLayer(), "skirting")},
         {"reference-latch.json", file(full.layers[2], evolution::latchLayer(), "latch")},
     };
 }
 
-} // namespace study
+}  // namespace study

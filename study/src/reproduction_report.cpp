@@ -58,14 +58,14 @@ std::string learningLayerSection(const ReproductionReportOptions& options, const
        << a.trials << " traced LEARN trials (replay --trace, seed " << plan.traceSeed << ").\n\n";
     md << "| phase | steps | layer-3 output mean | min | max |\n|---|---|---|---|---|\n";
     const auto phase = [&](const char* name, const OutputPhase& p) {
-        md << "| " << name << " | " << p.steps << " | " << figureText(p.mean) << " | " << figureText(p.min) << " | " << figureText(p.max)
-           << " |\n";
+        md << "| " << name << " | " << p.steps << " | " << figureText(p.mean) << " | " << figureText(p.min) << " | "
+           << figureText(p.max) << " |\n";
     };
     phase("default (before the first touch)", a.beforeFirstTouch);
     phase("after a wrong touch (until the next touch)", a.afterWrongTouch);
     phase("after a right touch (until the next touch)", a.afterRightTouch);
-    md << "\nTrials with a wrong touch: " << a.trialsWithWrongTouch << " of " << a.trials
-       << "; in " << a.switched << " of them the output went from below 0.5 to above 0.5 within 10 steps of the "
+    md << "\nTrials with a wrong touch: " << a.trialsWithWrongTouch << " of " << a.trials << "; in " << a.switched
+       << " of them the output went from below 0.5 to above 0.5 within 10 steps of the "
        << "first wrong touch. Touches: " << a.rightTouches << " right, " << a.wrongTouches << " wrong.\n\n";
     // The layer's genome: which synapses are plastic, with which rule.
     const controller::LayerGenome& layer = file.genome.layers[static_cast<std::size_t>(l3)];
@@ -89,21 +89,31 @@ std::string learningLayerSection(const ReproductionReportOptions& options, const
         std::string value;
         if (g.plastic) {
             value = std::string(g.sign > 0 ? "+" : "−") + " · " + ruleNames[static_cast<int>(g.rule)] + " · " +
-                    figureText(controller::kLearningRates[g.rateIndex], 1);
+                figureText(controller::kLearningRates[g.rateIndex], 1);
         } else {
             value = figureText(g.weight);
         }
         md << "| " << name << " | " << (g.plastic ? "plastic" : "fixed") << " | " << value << " |\n";
-        genes.push_back({{"synapse", name}, {"plastic", g.plastic}, {"weight", g.weight}, {"sign", g.sign},
-                         {"rule", ruleNames[static_cast<int>(g.rule)]}, {"rate", controller::kLearningRates[g.rateIndex]}});
+        genes.push_back({{"synapse", name},
+                         {"plastic", g.plastic},
+                         {"weight", g.weight},
+                         {"sign", g.sign},
+                         {"rule", ruleNames[static_cast<int>(g.rule)]},
+                         {"rate", controller::kLearningRates[g.rateIndex]}});
     }
     const auto phaseJson = [](const OutputPhase& p) {
         return json{{"steps", p.steps}, {"mean", number(p.mean)}, {"min", number(p.min)}, {"max", number(p.max)}};
     };
-    out = {{"controller", options.learner}, {"trials", a.trials}, {"trialsWithWrongTouch", a.trialsWithWrongTouch},
-           {"switched", a.switched}, {"rightTouches", a.rightTouches}, {"wrongTouches", a.wrongTouches},
-           {"beforeFirstTouch", phaseJson(a.beforeFirstTouch)}, {"afterWrongTouch", phaseJson(a.afterWrongTouch)},
-           {"afterRightTouch", phaseJson(a.afterRightTouch)}, {"genome", genes}};
+    out = {{"controller", options.learner},
+           {"trials", a.trials},
+           {"trialsWithWrongTouch", a.trialsWithWrongTouch},
+           {"switched", a.switched},
+           {"rightTouches", a.rightTouches},
+           {"wrongTouches", a.wrongTouches},
+           {"beforeFirstTouch", phaseJson(a.beforeFirstTouch)},
+           {"afterWrongTouch", phaseJson(a.afterWrongTouch)},
+           {"afterRightTouch", phaseJson(a.afterRightTouch)},
+           {"genome", genes}};
     return md.str();
 }
 
@@ -128,7 +138,8 @@ void copyJob(const StudyFolder& f, const fs::path& docs, const std::string& grou
 {
     const std::string name = fs::path(f.dir).filename().string();
     const fs::path data = docs / "data" / group / name;
-    for (const char* file : {"manifest.json", "summary.json", "summary.csv"}) copyIfExists(fs::path(f.dir) / file, data / file);
+    for (const char* file : {"manifest.json", "summary.json", "summary.csv"})
+        copyIfExists(fs::path(f.dir) / file, data / file);
     for (int r = 0; r < static_cast<int>(f.runs.size()); ++r) {
         const fs::path run = fs::path(runFolderPath(f.dir, r));
         copyIfExists(run / "generations.csv", data / run.filename() / "generations.csv");
@@ -142,7 +153,7 @@ void copyJob(const StudyFolder& f, const fs::path& docs, const std::string& grou
         copyIfExists(fs::path(f.dir) / "figures" / (std::string("fitness") + ext), docs / "figures" / (prefix + ext));
 }
 
-} // namespace
+}  // namespace
 
 std::string bestLearnerFile(const std::string& dir)
 {
@@ -163,7 +174,8 @@ std::string writeReproductionReport(const ReproductionReportOptions& given)
     if (options.randomGenomes < 1 || options.randomGenomes > 100000)
         throw common::Error("--random-genomes " + std::to_string(options.randomGenomes) + ": expected 1..100000");
     if (options.diagnosticTrials < 5 || options.diagnosticTrials > 1000000)
-        throw common::Error("--diagnostic-trials " + std::to_string(options.diagnosticTrials) + ": expected 5..1000000");
+        throw common::Error("--diagnostic-trials " + std::to_string(options.diagnosticTrials) +
+                            ": expected 5..1000000");
     const StudyPlan plan = loadStudyPlan(given.plan);
     if (!options.seed) options.seed = plan.referenceSeed;
     const ReproductionStudy study = loadReproductionStudy(options.study, plan);
@@ -173,14 +185,16 @@ std::string writeReproductionReport(const ReproductionReportOptions& given)
     const StudyFolder& e6b = study.folder("merging-connections");
     const std::vector<double> neutral = neutralConnectionDrift(e6b.experiment, 3, 100, *options.seed);
     const std::vector<Comparison> comparisons = mainComparisons(study, refs, diagnostic, neutral);
-    const std::vector<Comparison> blocks = e1Blocks(study.folder("monolithic"), plan.comparisonClaim("E1 mean population vs 0"));
+    const std::vector<Comparison> blocks =
+        e1Blocks(study.folder("monolithic"), plan.comparisonClaim("E1 mean population vs 0"));
 
     json results;
     std::ostringstream md;
     md << "# Reproduction results (generated)\n\n"
           "Written by `analyze report` (scripts/reproduce.sh) from the run folders; do not edit by hand. "
           "Fitness: PHOTO f = 1 − mean distance / arena diagonal (higher is better), LEARN f = right − wrong touches. "
-          "Re-tests: each run's final best on 500 fresh trials (mean, and the mean over groups of 5 of the group's worst). "
+          "Re-tests: each run's final best on 500 fresh trials (mean, and the mean over groups of 5 of the group's "
+          "worst). "
           "Success: re-test mean ≥ chance + ½ (ceiling − chance). Tests two-sided, α = 0.05.\n\n";
     json table;
     md << "## Paper versus measured\n\n" << experimentTable(study, refs, table) << "\n";
@@ -203,7 +217,8 @@ std::string writeReproductionReport(const ReproductionReportOptions& given)
     results["e1Blocks"] = blockList;
 
     json drift;
-    md << "\n### E6b connection layers against neutral drift (SPEC section 6)\n\n" << connectionDriftTable(e6b, neutral, drift);
+    md << "\n### E6b connection layers against neutral drift (SPEC section 6)\n\n"
+       << connectionDriftTable(e6b, neutral, drift);
     results["connectionDrift"] = drift;
 
     json refJson;
@@ -233,7 +248,8 @@ std::string writeReproductionReport(const ReproductionReportOptions& given)
     results["idealLearnerDiagnostic"] = diagJson;
 
     json learning;
-    md << "\n## The learning layer of one evolved controller (paper 3.2.4)\n\n" << learningLayerSection(options, plan, learning);
+    md << "\n## The learning layer of one evolved controller (paper 3.2.4)\n\n"
+       << learningLayerSection(options, plan, learning);
     results["learningLayer"] = learning;
 
     // E5 is read from the merging job's stages 0-2, and the merging-connections job took them over from it
@@ -244,11 +260,12 @@ std::string writeReproductionReport(const ReproductionReportOptions& given)
     for (int s = 0; s < 3; ++s)
         for (const char* metric : {"best_fitness", "final_mean"})
             identical = identical && study.folder("merging-connections").metric(s, metric) == e5.metric(s, metric);
-    md << (identical ? "E5 is read from the E6a job's stages 0-2 (the layered preset's three stages, same seeds); the "
-                       "E6b job took these stages over (`evolve --fork-from`, bit for bit what running them again gives: "
-                       "test JobFork.ForkedRunsEndBitForBitWhereARunFromScratchEnds). Every run's stage 0-2 best and "
-                       "final mean are equal in both jobs, so E6a and E6b start from the same E5.3 bests.\n"
-                     : "**Not identical**: the two merging jobs' first three stages differ.\n");
+    md << (identical
+               ? "E5 is read from the E6a job's stages 0-2 (the layered preset's three stages, same seeds); the "
+                 "E6b job took these stages over (`evolve --fork-from`, bit for bit what running them again gives: "
+                 "test JobFork.ForkedRunsEndBitForBitWhereARunFromScratchEnds). Every run's stage 0-2 best and "
+                 "final mean are equal in both jobs, so E6a and E6b start from the same E5.3 bests.\n"
+               : "**Not identical**: the two merging jobs' first three stages differ.\n");
     results["e6StartsFromE5"] = identical;
 
     const std::vector<SensitivityRow> rows = sensitivityRows(study, options);
@@ -277,4 +294,4 @@ std::string writeReproductionReport(const ReproductionReportOptions& given)
     return "wrote " + (docs / "results.md").string() + ", results.json, data/ and figures/";
 }
 
-} // namespace study
+}  // namespace study

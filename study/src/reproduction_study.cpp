@@ -26,10 +26,10 @@ namespace {
 
 // Salts of the report's own streams, all derived from the plan's referenceSeed: they only keep the streams apart
 // and are matched by nothing outside this file (changing one changes every table, as a new seed would).
-constexpr std::uint64_t kReferenceTrialsSalt = 1;     // the reference controllers' trials
-constexpr std::uint64_t kDiagnosticTrialsSalt = 2;    // the ideal-learner diagnostic's trials
-constexpr std::uint64_t kRandomGenomeSalt = 77;       // random genome g of a chance level
-constexpr std::uint64_t kRandomGenomeTrialsSalt = 78; // random genome g's trials
+constexpr std::uint64_t kReferenceTrialsSalt = 1;      // the reference controllers' trials
+constexpr std::uint64_t kDiagnosticTrialsSalt = 2;     // the ideal-learner diagnostic's trials
+constexpr std::uint64_t kRandomGenomeSalt = 77;        // random genome g of a chance level
+constexpr std::uint64_t kRandomGenomeTrialsSalt = 78;  // random genome g's trials
 
 /// Random genomes of a stage's layout: the mean over genomes of their scores on trials / 5 trials each.
 TrialScore randomGenomeScore(const ExperimentConfig& experiment, int stage, const TaskConfig& task,
@@ -40,13 +40,12 @@ TrialScore randomGenomeScore(const ExperimentConfig& experiment, int stage, cons
     TrialScore total;
     total.mean = total.worstOf5Mean = total.meanDistance = total.meanRightTouches = total.meanWrongTouches = 0.0;
     for (int g = 0; g < options.randomGenomes; ++g) {
-        const ReferenceController random =
-            randomReference(
-                layout, common::deriveSeed({*options.seed, kRandomGenomeSalt, static_cast<std::uint64_t>(g)}));
-        const TrialScore s = scoreReference(random, experiment.plasticity, trialContext(experiment, task), trials,
-                                            common::deriveSeed({*options.seed, kRandomGenomeTrialsSalt,
-                                                                static_cast<std::uint64_t>(g)}),
-                                            options.threads);
+        const ReferenceController random = randomReference(
+            layout, common::deriveSeed({*options.seed, kRandomGenomeSalt, static_cast<std::uint64_t>(g)}));
+        const TrialScore s =
+            scoreReference(random, experiment.plasticity, trialContext(experiment, task), trials,
+                           common::deriveSeed({*options.seed, kRandomGenomeTrialsSalt, static_cast<std::uint64_t>(g)}),
+                           options.threads);
         total.trials += s.trials;
         total.mean += s.mean / options.randomGenomes;
         total.worstOf5Mean += s.worstOf5Mean / options.randomGenomes;
@@ -86,15 +85,17 @@ SensitivityRow sensitivityRow(const std::string& label, const std::string& what,
     const Comparison c53 = compareSamples("", "", "", e5.metric(2, mean), e1.metric(0, mean), Expectation::Greater);
     row.pE53vsE1 = c53.result.pValue;
     row.e53BeatsE1 = c53.agrees;
-    row.idealEvolved = summarize(meansOf(idealLearnerDiagnostic(e5, std::max(5, options.diagnosticTrials / 5), options))).median;
-    row.idealCeiling = scoreReference(referenceController("ideal-learner"), e5.experiment.plasticity,
-                                      trialContext(e5.experiment, referenceTask("learning")), std::max(5, options.trials / 5),
-                                      common::deriveSeed({*options.seed, kReferenceTrialsSalt}), options.threads)
-                           .mean;
+    row.idealEvolved =
+        summarize(meansOf(idealLearnerDiagnostic(e5, std::max(5, options.diagnosticTrials / 5), options))).median;
+    row.idealCeiling =
+        scoreReference(referenceController("ideal-learner"), e5.experiment.plasticity,
+                       trialContext(e5.experiment, referenceTask("learning")), std::max(5, options.trials / 5),
+                       common::deriveSeed({*options.seed, kReferenceTrialsSalt}), options.threads)
+            .mean;
     return row;
 }
 
-} // namespace
+}  // namespace
 
 std::string mainFolderName(const std::string& preset) { return preset == "layered" ? "merging" : preset; }
 
@@ -103,7 +104,8 @@ ReproductionStudy loadReproductionStudy(const std::string& dir, const StudyPlan&
     ReproductionStudy study;
     study.plan = plan;
     const fs::path mainDir = fs::path(dir) / "main";
-    if (!fs::is_directory(mainDir)) throw common::Error("--study " + dir + ": no main/ folder (run scripts/reproduce.sh)");
+    if (!fs::is_directory(mainDir))
+        throw common::Error("--study " + dir + ": no main/ folder (run scripts/reproduce.sh)");
     for (const ExperimentClaim& row : plan.experimentClaims) {
         if (study.main.count(row.preset)) continue;
         const fs::path job = mainDir / mainFolderName(row.preset);
@@ -140,8 +142,8 @@ std::string chanceKey(const std::string& preset, int stage) { return preset + "/
 
 const std::vector<std::string>& referenceNames()
 {
-    static const std::vector<std::string> names{"stationary", "follower", "follower-avoid", "learner", "ideal-learner",
-                                                "oracle"};
+    static const std::vector<std::string> names{"stationary", "follower",      "follower-avoid",
+                                                "learner",    "ideal-learner", "oracle"};
     return names;
 }
 
@@ -155,9 +157,9 @@ ReferenceScores scoreReferences(const ReproductionStudy& study, const Reproducti
             // The learners replace the conditional input, so in PHOTO (no feedback) they ignore the task's target.
             if (task.kind == TaskKind::Phototaxis && (name == "learner" || name == "ideal-learner")) continue;
             const ReferenceController reference = referenceController(name);
-            scores.byTask[key][name] = scoreReference(reference, base.plasticity, trialContext(base, task), options.trials,
-                                                      common::deriveSeed({*options.seed, kReferenceTrialsSalt}),
-                                                      options.threads);
+            scores.byTask[key][name] =
+                scoreReference(reference, base.plasticity, trialContext(base, task), options.trials,
+                               common::deriveSeed({*options.seed, kReferenceTrialsSalt}), options.threads);
         }
     }
     for (const ExperimentClaim& row : study.plan.experimentClaims) {
@@ -176,15 +178,17 @@ std::string ceilingName(const std::string& task)
     return "ideal-learner";
 }
 
-std::vector<TrialScore> idealLearnerDiagnostic(const StudyFolder& layered, int trials, const ReproductionReportOptions& options)
+std::vector<TrialScore> idealLearnerDiagnostic(const StudyFolder& layered, int trials,
+                                               const ReproductionReportOptions& options)
 {
     std::vector<TrialScore> perRun;
     for (int r = 0; r < static_cast<int>(layered.runs.size()); ++r) {
         const std::string path = stageBestPath(runFolderPath(layered.dir, r), 1);
         const ControllerFile file = loadController(path);
         const ReferenceController ideal = withIdealLearner(path, file.layout, file.genome);
-        perRun.push_back(scoreReference(ideal, file.plasticity, trialContext(layered.experiment, referenceTask("learning")),
-                                        trials, common::deriveSeed({*options.seed, kDiagnosticTrialsSalt}), options.threads));
+        perRun.push_back(scoreReference(ideal, file.plasticity,
+                                        trialContext(layered.experiment, referenceTask("learning")), trials,
+                                        common::deriveSeed({*options.seed, kDiagnosticTrialsSalt}), options.threads));
     }
     return perRun;
 }
@@ -253,14 +257,15 @@ std::vector<Comparison> mainComparisons(const ReproductionStudy& study, const Re
 
     const std::string photoObs = retestMetric("photo-obstacles", "mean");
     const std::string photoFree = retestMetric("photo-free", "mean");
-    out.push_back(compareSamples("E1d vs E1c", claim("E1d vs E1c"), "re-test mean (each on its own task)", e1d.metric(0, photoFree),
-                                 e1c.metric(0, photoObs), Expectation::Greater));
-    out.push_back(compareToValue("E1c vs chance", claim("E1c vs chance"), "re-test mean; chance = random Mono-9 genomes",
-                                 e1c.metric(0, photoObs), refs.chance.at(chanceKey("monolithic-phototaxis-obstacles", 0)).mean,
+    out.push_back(compareSamples("E1d vs E1c", claim("E1d vs E1c"), "re-test mean (each on its own task)",
+                                 e1d.metric(0, photoFree), e1c.metric(0, photoObs), Expectation::Greater));
+    out.push_back(compareToValue("E1c vs chance", claim("E1c vs chance"),
+                                 "re-test mean; chance = random Mono-9 genomes", e1c.metric(0, photoObs),
+                                 refs.chance.at(chanceKey("monolithic-phototaxis-obstacles", 0)).mean,
                                  Expectation::NotDifferent));
-    out.push_back(compareToValue("E1d vs chance", claim("E1d vs chance"), "re-test mean; chance = random Mono-9 genomes",
-                                 e1d.metric(0, photoFree), refs.chance.at(chanceKey("monolithic-phototaxis", 0)).mean,
-                                 Expectation::Greater));
+    out.push_back(compareToValue("E1d vs chance", claim("E1d vs chance"),
+                                 "re-test mean; chance = random Mono-9 genomes", e1d.metric(0, photoFree),
+                                 refs.chance.at(chanceKey("monolithic-phototaxis", 0)).mean, Expectation::Greater));
 
     const int e2Last0 = lastGeneration(e2, 0);
     const int e2Last1 = lastGeneration(e2, 1);
@@ -271,9 +276,8 @@ std::vector<Comparison> mainComparisons(const ReproductionStudy& study, const Re
     out.push_back(comparePaired("E2 remains low", claim("E2 remains low"), "best fitness: gen 199; gen 99",
                                 e2.atGeneration(1, e2Last1, "best"), e2.atGeneration(0, e2Last0, "best"),
                                 Expectation::Less));
-    out.push_back(comparePaired("E2 re-test", claim("E2 re-test"),
-                                "PHOTO-free re-test mean: gen-199 best; gen-99 best", e2.metric(1, photoFree),
-                                e2.metric(0, photoFree), Expectation::Less));
+    out.push_back(comparePaired("E2 re-test", claim("E2 re-test"), "PHOTO-free re-test mean: gen-199 best; gen-99 best",
+                                e2.metric(1, photoFree), e2.metric(0, photoFree), Expectation::Less));
 
     out.push_back(comparePaired("E5.2 vs L1 alone", claim("E5.2 vs L1 alone"),
                                 "PHOTO-obs re-test mean: L1+L2; L1 (avoidance lesioned)", e5.metric(1, photoObs),
@@ -283,9 +287,9 @@ std::vector<Comparison> mainComparisons(const ReproductionStudy& study, const Re
     out.push_back(comparePaired("E5.2 early rise", claim("E5.2 early rise"), "mean fitness: gen 5; gen 0",
                                 e5.atGeneration(1, std::min(5, e5Last1), "mean"), e5.atGeneration(1, 0, "mean"),
                                 Expectation::Greater));
-    out.push_back(comparePaired("E5.2 no later rise", claim("E5.2 no later rise"),
-                                "mean fitness: last gen; gen 5", e5.atGeneration(1, e5Last1, "mean"),
-                                e5.atGeneration(1, std::min(5, e5Last1), "mean"), Expectation::NotGreater));
+    out.push_back(comparePaired("E5.2 no later rise", claim("E5.2 no later rise"), "mean fitness: last gen; gen 5",
+                                e5.atGeneration(1, e5Last1, "mean"), e5.atGeneration(1, std::min(5, e5Last1), "mean"),
+                                Expectation::NotGreater));
     const int e5Last2 = lastGeneration(e5, 2);
     out.push_back(comparePaired("E5.3 plateau", claim("E5.3 plateau"), "mean fitness: last gen; gen 30",
                                 e5.atGeneration(2, e5Last2, "mean"), e5.atGeneration(2, std::min(30, e5Last2), "mean"),
@@ -299,10 +303,11 @@ std::vector<Comparison> mainComparisons(const ReproductionStudy& study, const Re
         const int last = lastGeneration(*e6, 3);
         out.push_back(comparePaired(id + " vs its gen 0", claim(id + " vs its gen 0"),
                                     "mean fitness: mean of the last 10 gens; gen 0",
-                                    e6->blockMean(3, std::max(0, last - 9), last, "mean"), e6->atGeneration(3, 0, "mean"),
-                                    Expectation::NotGreater));
+                                    e6->blockMean(3, std::max(0, last - 9), last, "mean"),
+                                    e6->atGeneration(3, 0, "mean"), Expectation::NotGreater));
         out.push_back(comparePaired(id + " early fall", claim(id + " early fall"),
-                                    "mean fitness: mean of gens 1-5; gen 0", e6->blockMean(3, std::min(1, last), std::min(5, last), "mean"),
+                                    "mean fitness: mean of gens 1-5; gen 0",
+                                    e6->blockMean(3, std::min(1, last), std::min(5, last), "mean"),
                                     e6->atGeneration(3, 0, "mean"), Expectation::Less));
         out.push_back(comparePaired(id + " re-test vs E5.3", claim(id + " re-test vs E5.3"),
                                     "LEARN re-test mean: after merging; the seed (E5.3 best)", e6->metric(3, mean),
@@ -311,11 +316,12 @@ std::vector<Comparison> mainComparisons(const ReproductionStudy& study, const Re
     out.push_back(compareSamples("E6b vs E6a", claim("E6b vs E6a"), "LEARN re-test mean", e6b.metric(3, mean),
                                  e6a.metric(3, mean), Expectation::NotDifferent));
     const int last = lastGeneration(e6b, 3);
-    out.push_back(compareToValue("E6b size vs neutral drift", claim("E6b size vs neutral drift"),
-                                 "mean connections per layer at the last gen; value = neutral-drift control",
-                                 connectionSizes(e6b, 3, last),
-                                 neutral.empty() ? kNan : neutral[static_cast<std::size_t>(std::min<int>(last, static_cast<int>(neutral.size()) - 1))],
-                                 Expectation::Less));
+    out.push_back(compareToValue(
+        "E6b size vs neutral drift", claim("E6b size vs neutral drift"),
+        "mean connections per layer at the last gen; value = neutral-drift control", connectionSizes(e6b, 3, last),
+        neutral.empty() ? kNan
+                        : neutral[static_cast<std::size_t>(std::min<int>(last, static_cast<int>(neutral.size()) - 1))],
+        Expectation::Less));
     return out;
 }
 
@@ -326,9 +332,9 @@ std::vector<Comparison> e1Blocks(const StudyFolder& e1, const std::string& claim
     const int block = std::max(1, std::min(10, generations));
     for (int first = 0; first < generations; first += block) {
         const int lastInBlock = std::min(first + block - 1, generations - 1);
-        out.push_back(compareToValue("gens " + std::to_string(first) + "-" + std::to_string(lastInBlock),
-                                     claim, "per-run mean of the population mean",
-                                     e1.blockMean(0, first, lastInBlock, "mean"), 0.0, Expectation::NotDifferent));
+        out.push_back(compareToValue("gens " + std::to_string(first) + "-" + std::to_string(lastInBlock), claim,
+                                     "per-run mean of the population mean", e1.blockMean(0, first, lastInBlock, "mean"),
+                                     0.0, Expectation::NotDifferent));
     }
     return out;
 }
@@ -361,4 +367,4 @@ std::vector<SensitivityRow> sensitivityRows(const ReproductionStudy& study, cons
     return rows;
 }
 
-} // namespace study
+}  // namespace study

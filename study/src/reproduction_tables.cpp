@@ -19,9 +19,12 @@ namespace {
 // The project's one finite-or-null rule, under the short name this file's writers use.
 json number(double v) { return storage::finiteOrNull(v); }
 
-} // namespace
+}  // namespace
 
-std::string figureText(double value, int digits) { return std::isfinite(value) ? common::fixedNumber(value, digits) : "–"; }
+std::string figureText(double value, int digits)
+{
+    return std::isfinite(value) ? common::fixedNumber(value, digits) : "–";
+}
 
 std::string pValueText(double p)
 {
@@ -36,24 +39,36 @@ std::string medianIqr(const Summary& s, int digits)
 
 json summaryJson(const Summary& s)
 {
-    return {{"n", s.n}, {"mean", number(s.mean)}, {"median", number(s.median)}, {"q1", number(s.q1)},
-            {"q3", number(s.q3)}, {"min", number(s.min)}, {"max", number(s.max)}};
+    return {{"n", s.n},           {"mean", number(s.mean)}, {"median", number(s.median)}, {"q1", number(s.q1)},
+            {"q3", number(s.q3)}, {"min", number(s.min)},   {"max", number(s.max)}};
 }
 
 json scoreJson(const TrialScore& s)
 {
-    return {{"trials", s.trials}, {"mean", number(s.mean)}, {"worstOf5Mean", number(s.worstOf5Mean)},
-            {"meanDistance", number(s.meanDistance)}, {"meanRightTouches", number(s.meanRightTouches)},
+    return {{"trials", s.trials},
+            {"mean", number(s.mean)},
+            {"worstOf5Mean", number(s.worstOf5Mean)},
+            {"meanDistance", number(s.meanDistance)},
+            {"meanRightTouches", number(s.meanRightTouches)},
             {"meanWrongTouches", number(s.meanWrongTouches)}};
 }
 
 json comparisonJson(const Comparison& c)
 {
-    json j{{"id", c.id}, {"claim", c.claim}, {"measure", c.measure}, {"test", c.test},
-           {"expectation", toString(c.expectation)}, {"a", summaryJson(c.a)}, {"statistic", number(c.result.statistic)},
-           {"p", number(c.result.pValue)}, {"exact", c.result.exact}, {"agrees", c.agrees}};
-    if (c.b.n > 0) j["b"] = summaryJson(c.b);
-    else j["mu"] = number(c.mu);
+    json j{{"id", c.id},
+           {"claim", c.claim},
+           {"measure", c.measure},
+           {"test", c.test},
+           {"expectation", toString(c.expectation)},
+           {"a", summaryJson(c.a)},
+           {"statistic", number(c.result.statistic)},
+           {"p", number(c.result.pValue)},
+           {"exact", c.result.exact},
+           {"agrees", c.agrees}};
+    if (c.b.n > 0)
+        j["b"] = summaryJson(c.b);
+    else
+        j["mu"] = number(c.mu);
     return j;
 }
 
@@ -61,8 +76,9 @@ std::string comparisonRow(const Comparison& c)
 {
     std::ostringstream row;
     row << "| " << c.id << " | " << c.claim << " | " << c.measure << " | " << medianIqr(c.a) << " | "
-        << (c.b.n > 0 ? medianIqr(c.b) : figureText(c.mu)) << " | " << c.test << (c.result.exact ? " (exact)" : " (normal)")
-        << " | " << pValueText(c.result.pValue) << " | " << (c.agrees ? "yes" : "**no**") << " |\n";
+        << (c.b.n > 0 ? medianIqr(c.b) : figureText(c.mu)) << " | " << c.test
+        << (c.result.exact ? " (exact)" : " (normal)") << " | " << pValueText(c.result.pValue) << " | "
+        << (c.agrees ? "yes" : "**no**") << " |\n";
     return row.str();
 }
 
@@ -90,14 +106,24 @@ std::string experimentTable(const ReproductionStudy& study, const ReferenceScore
         int successes = 0;
         for (double v : retests) successes += successful(v, chance.mean, ceiling.mean) ? 1 : 0;
         md << "| " << row.id << " | " << row.paper << " | " << medianIqr(best) << " | " << medianIqr(mean) << " | "
-           << figureText(retest.median) << " [" << figureText(retest.min) << ", " << figureText(retest.max) << "] | " << figureText(worst.median)
-           << " | " << figureText(chance.mean) << " (w5 " << figureText(chance.worstOf5Mean) << ") | " << figureText(ceiling.mean) << " (w5 "
-           << figureText(ceiling.worstOf5Mean) << ", " << ceilingRef << ") | " << successes << "/" << retests.size() << " |\n";
-        out.push_back({{"id", row.id}, {"preset", row.preset}, {"stage", row.stage}, {"task", row.task},
-                       {"paper", row.paper}, {"finalBest", summaryJson(best)}, {"finalMean", summaryJson(mean)},
-                       {"retestMean", summaryJson(retest)}, {"retestWorstOf5Mean", summaryJson(worst)},
-                       {"retestMeanPerRun", retests}, {"chance", scoreJson(chance)}, {"ceilingReference", ceilingRef},
-                       {"ceiling", scoreJson(ceiling)}, {"successes", successes},
+           << figureText(retest.median) << " [" << figureText(retest.min) << ", " << figureText(retest.max) << "] | "
+           << figureText(worst.median) << " | " << figureText(chance.mean) << " (w5 " << figureText(chance.worstOf5Mean)
+           << ") | " << figureText(ceiling.mean) << " (w5 " << figureText(ceiling.worstOf5Mean) << ", " << ceilingRef
+           << ") | " << successes << "/" << retests.size() << " |\n";
+        out.push_back({{"id", row.id},
+                       {"preset", row.preset},
+                       {"stage", row.stage},
+                       {"task", row.task},
+                       {"paper", row.paper},
+                       {"finalBest", summaryJson(best)},
+                       {"finalMean", summaryJson(mean)},
+                       {"retestMean", summaryJson(retest)},
+                       {"retestWorstOf5Mean", summaryJson(worst)},
+                       {"retestMeanPerRun", retests},
+                       {"chance", scoreJson(chance)},
+                       {"ceilingReference", ceilingRef},
+                       {"ceiling", scoreJson(ceiling)},
+                       {"successes", successes},
                        {"runs", static_cast<int>(retests.size())}});
     }
     return md.str();
@@ -106,7 +132,7 @@ std::string experimentTable(const ReproductionStudy& study, const ReferenceScore
 std::string referenceTable(const ReferenceScores& refs, json& out)
 {
     std::ostringstream md;
-    md << "| task | " ;
+    md << "| task | ";
     for (const std::string& name : referenceNames()) md << name << " | ";
     md << "\n|---|";
     for (std::size_t i = 0; i < referenceNames().size(); ++i) md << "---|";
@@ -137,8 +163,8 @@ std::string chanceTable(const ReproductionStudy& study, const ReferenceScores& r
     for (const ExperimentClaim& row : study.plan.experimentClaims) {
         const TrialScore& s = refs.chance.at(chanceKey(row.preset, row.stage));
         md << "| " << row.id << " (" << row.preset << " stage " << row.stage << ") | " << row.task << " | "
-           << figureText(s.mean) << " / " << figureText(s.worstOf5Mean) << " | " << figureText(s.meanRightTouches, 2) << " / " << figureText(s.meanWrongTouches, 2)
-           << " |\n";
+           << figureText(s.mean) << " / " << figureText(s.worstOf5Mean) << " | " << figureText(s.meanRightTouches, 2)
+           << " / " << figureText(s.meanWrongTouches, 2) << " |\n";
         out[chanceKey(row.preset, row.stage)] = scoreJson(s);
     }
     return md.str();
@@ -147,7 +173,8 @@ std::string chanceTable(const ReproductionStudy& study, const ReferenceScores& r
 std::string diagnosticTable(const StudyFolder& e5, const std::vector<TrialScore>& diagnostic, json& out)
 {
     std::ostringstream md;
-    md << "| run | L1+L2 PHOTO-obs re-test | evolved L3: LEARN re-test mean (right / wrong) | ideal learner in front of "
+    md << "| run | L1+L2 PHOTO-obs re-test | evolved L3: LEARN re-test mean (right / wrong) | ideal learner in front "
+          "of "
           "the same L1+L2: mean (right / wrong) | worst-of-5 mean: evolved / ideal |\n|---|---|---|---|---|\n";
     out = json::array();
     const std::vector<double>& photo = e5.metric(1, retestMetric("photo-obstacles", "mean"));
@@ -157,9 +184,10 @@ std::string diagnosticTable(const StudyFolder& e5, const std::vector<TrialScore>
     const std::vector<double>& wrong = e5.metric(2, retestMetric("learning", "mean_wrong_touches"));
     for (std::size_t r = 0; r < diagnostic.size(); ++r) {
         const TrialScore& d = diagnostic[r];
-        md << "| " << r << " | " << figureText(photo[r]) << " | " << figureText(learn[r], 2) << " (" << figureText(right[r], 2) << " / "
-           << figureText(wrong[r], 2) << ") | " << figureText(d.mean, 2) << " (" << figureText(d.meanRightTouches, 2) << " / " << figureText(d.meanWrongTouches, 2)
-           << ") | " << figureText(learnW[r], 2) << " / " << figureText(d.worstOf5Mean, 2) << " |\n";
+        md << "| " << r << " | " << figureText(photo[r]) << " | " << figureText(learn[r], 2) << " ("
+           << figureText(right[r], 2) << " / " << figureText(wrong[r], 2) << ") | " << figureText(d.mean, 2) << " ("
+           << figureText(d.meanRightTouches, 2) << " / " << figureText(d.meanWrongTouches, 2) << ") | "
+           << figureText(learnW[r], 2) << " / " << figureText(d.worstOf5Mean, 2) << " |\n";
         out.push_back({{"run", r}, {"evolvedMean", number(learn[r])}, {"ideal", scoreJson(d)}});
     }
     return md.str();
@@ -194,17 +222,20 @@ std::string connectionDriftTable(const StudyFolder& e6b, const std::vector<doubl
     const double pm = e6b.experiment.ga.mutationRate;
     const double factor = e6b.experiment.ga.connectionAddFactor;
     std::ostringstream md;
-    md << "| generation | measured mean size per layer: median over runs [IQR] | neutral-drift control (random fitness, "
+    md << "| generation | measured mean size per layer: median over runs [IQR] | neutral-drift control (random "
+          "fitness, "
           "100 replicates) | 5 (1 − (1 − p_m)^g), every generation a mutation |\n|---|---|---|---|\n";
     out = json::array();
     for (int g : {0, 10, 25, 50, last}) {
         if (g > last) continue;
         const Summary measured = summarize(connectionSizes(e6b, 3, g));
-        md << "| " << g << " | " << medianIqr(measured, 2) << " | " << figureText(neutral[static_cast<std::size_t>(g)], 2)
-           << " | " << figureText(neutralExpected(pm, factor, g), 2) << " |\n";
-        out.push_back({{"generation", g}, {"measured", summaryJson(measured)},
-                         {"neutralControl", number(neutral[static_cast<std::size_t>(g)])},
-                         {"neutralFormula", neutralExpected(pm, factor, g)}});
+        md << "| " << g << " | " << medianIqr(measured, 2) << " | "
+           << figureText(neutral[static_cast<std::size_t>(g)], 2) << " | "
+           << figureText(neutralExpected(pm, factor, g), 2) << " |\n";
+        out.push_back({{"generation", g},
+                       {"measured", summaryJson(measured)},
+                       {"neutralControl", number(neutral[static_cast<std::size_t>(g)])},
+                       {"neutralFormula", neutralExpected(pm, factor, g)}});
     }
     return md.str();
 }
@@ -217,19 +248,30 @@ std::string sensitivityTable(const std::vector<SensitivityRow>& rows, json& out)
           "ideal-learner ceiling |\n|---|---|---|---|---|---|---|---|---|---|\n";
     out = json::array();
     for (const SensitivityRow& r : rows) {
-        md << "| " << r.label << ": " << r.what << " | " << r.runsE1 << " / " << r.runsE5 << " | " << figureText(r.e1Retest, 2)
-           << " | " << r.e1BlocksZero << "/" << r.e1Blocks << (r.e1AtZero ? " yes" : " **no**") << " | " << figureText(r.e51)
-           << " | " << figureText(r.e52) << " vs " << figureText(r.e52Lesion) << " (" << pValueText(r.pE52) << ")"
-           << (r.e52BeatsL1 ? " yes" : " **no**") << " | " << figureText(r.e53, 2) << " | " << pValueText(r.pE53vsE1)
-           << (r.e53BeatsE1 ? " yes" : " **no**") << " | " << figureText(r.idealEvolved, 2) << " | " << figureText(r.idealCeiling, 2)
-           << " |\n";
-        out.push_back({{"variant", r.label}, {"what", r.what}, {"runsE1", r.runsE1}, {"runsE5", r.runsE5},
-                       {"e1RetestMedian", number(r.e1Retest)}, {"e1BlocksAtZero", r.e1BlocksZero},
-                       {"e1Blocks", r.e1Blocks}, {"e51RetestMedian", number(r.e51)}, {"e52RetestMedian", number(r.e52)},
-                       {"e52LesionMedian", number(r.e52Lesion)}, {"pE52", number(r.pE52)},
-                       {"e53RetestMedian", number(r.e53)}, {"pE53vsE1", number(r.pE53vsE1)},
-                       {"idealOnEvolvedL1L2Median", number(r.idealEvolved)}, {"idealCeiling", number(r.idealCeiling)},
-                       {"e53BeatsE1", r.e53BeatsE1}, {"e1AtZero", r.e1AtZero}, {"e52BeatsL1", r.e52BeatsL1}});
+        md << "| " << r.label << ": " << r.what << " | " << r.runsE1 << " / " << r.runsE5 << " | "
+           << figureText(r.e1Retest, 2) << " | " << r.e1BlocksZero << "/" << r.e1Blocks
+           << (r.e1AtZero ? " yes" : " **no**") << " | " << figureText(r.e51) << " | " << figureText(r.e52) << " vs "
+           << figureText(r.e52Lesion) << " (" << pValueText(r.pE52) << ")" << (r.e52BeatsL1 ? " yes" : " **no**")
+           << " | " << figureText(r.e53, 2) << " | " << pValueText(r.pE53vsE1) << (r.e53BeatsE1 ? " yes" : " **no**")
+           << " | " << figureText(r.idealEvolved, 2) << " | " << figureText(r.idealCeiling, 2) << " |\n";
+        out.push_back({{"variant", r.label},
+                       {"what", r.what},
+                       {"runsE1", r.runsE1},
+                       {"runsE5", r.runsE5},
+                       {"e1RetestMedian", number(r.e1Retest)},
+                       {"e1BlocksAtZero", r.e1BlocksZero},
+                       {"e1Blocks", r.e1Blocks},
+                       {"e51RetestMedian", number(r.e51)},
+                       {"e52RetestMedian", number(r.e52)},
+                       {"e52LesionMedian", number(r.e52Lesion)},
+                       {"pE52", number(r.pE52)},
+                       {"e53RetestMedian", number(r.e53)},
+                       {"pE53vsE1", number(r.pE53vsE1)},
+                       {"idealOnEvolvedL1L2Median", number(r.idealEvolved)},
+                       {"idealCeiling", number(r.idealCeiling)},
+                       {"e53BeatsE1", r.e53BeatsE1},
+                       {"e1AtZero", r.e1AtZero},
+                       {"e52BeatsL1", r.e52BeatsL1}});
     }
     return md.str();
 }
@@ -254,4 +296,4 @@ std::string wallTimeTable(const ReproductionStudy& study, double scriptSeconds, 
     return md.str();
 }
 
-} // namespace study
+}  // namespace study

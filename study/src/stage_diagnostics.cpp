@@ -41,8 +41,7 @@ class ShadowObserver : public evolution::StepObserver {
 public:
     ShadowObserver(const controller::Controller& shadow, std::uint64_t trialSeed)
         : m_shadow(shadow), m_state(controller::makeState(shadow)), m_trialSeed(trialSeed)
-    {
-    }
+    {}
     void onStart(const sim::World&) override
     {
         common::Rng rng(common::deriveSeed({m_trialSeed, kShadowLifeStream}));
@@ -129,7 +128,7 @@ StageRunDiagnostic diagnoseRun(const StudyFolder& folder, int stageIndex, int ru
 
 double median(const std::vector<double>& v) { return evolution::summarizeFinite(v).median; }
 
-} // namespace
+}  // namespace
 
 std::vector<StageDiagnostics> diagnoseStages(const StudyFolder& folder, int trials, std::uint64_t seed, int threads)
 {
@@ -177,8 +176,8 @@ std::string formatStageDiagnostics(const std::vector<StageDiagnostics>& stages)
     for (const StageDiagnostics& s : stages) {
         out << "stage " << s.stage << " '" << s.name << "' (" << s.layout << "), new layer '" << s.newLayer
             << "' against the hand-built '" << s.reference << "'\n";
-        std::snprintf(line, sizeof line, "  %4s %9s %9s %9s %9s %9s %8s %8s %8s\n", "run", "best", "pop mean",
-                      "worst", "re mean", "re w5", "drives", "ref drv", "wheel d");
+        std::snprintf(line, sizeof line, "  %4s %9s %9s %9s %9s %9s %8s %8s %8s\n", "run", "best", "pop mean", "worst",
+                      "re mean", "re w5", "drives", "ref drv", "wheel d");
         out << line;
         std::vector<double> cols[8];
         for (const StageRunDiagnostic& r : s.runs) {
@@ -186,13 +185,14 @@ std::string formatStageDiagnostics(const std::vector<StageDiagnostics>& stages)
                           r.mean, r.worst, r.retestMean, r.retestWorstOf5, r.drivenShare, r.referenceDrivenShare,
                           r.wheelDistance);
             out << line;
-            const double values[8] = {r.best, r.mean, r.worst, r.retestMean, r.retestWorstOf5, r.drivenShare,
-                                      r.referenceDrivenShare, r.wheelDistance};
+            const double values[8] = {
+                r.best,         r.mean, r.worst, r.retestMean, r.retestWorstOf5, r.drivenShare, r.referenceDrivenShare,
+                r.wheelDistance};
             for (int k = 0; k < 8; ++k) cols[k].push_back(values[k]);
         }
-        std::snprintf(line, sizeof line, "  %4s %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f %8.3f %8.3f\n", "med", median(cols[0]),
-                      median(cols[1]), median(cols[2]), median(cols[3]), median(cols[4]), median(cols[5]),
-                      median(cols[6]), median(cols[7]));
+        std::snprintf(line, sizeof line, "  %4s %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f %8.3f %8.3f\n", "med",
+                      median(cols[0]), median(cols[1]), median(cols[2]), median(cols[3]), median(cols[4]),
+                      median(cols[5]), median(cols[6]), median(cols[7]));
         out << line;
     }
     out << "(best, pop mean, worst: the stage's last generation; re mean, re w5: the stage best on fresh trials of its "
@@ -216,10 +216,14 @@ nlohmann::json toJson(const std::vector<StageDiagnostics>& stages)
                             {"drivenShare", storage::finiteOrNull(r.drivenShare)},
                             {"referenceDrivenShare", storage::finiteOrNull(r.referenceDrivenShare)},
                             {"wheelDistance", storage::finiteOrNull(r.wheelDistance)}});
-        out.push_back({{"stage", s.stage}, {"name", s.name}, {"layout", s.layout}, {"newLayer", s.newLayer},
-                       {"reference", s.reference}, {"runs", runs}});
+        out.push_back({{"stage", s.stage},
+                       {"name", s.name},
+                       {"layout", s.layout},
+                       {"newLayer", s.newLayer},
+                       {"reference", s.reference},
+                       {"runs", runs}});
     }
     return out;
 }
 
-} // namespace study
+}  // namespace study

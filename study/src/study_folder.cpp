@@ -40,7 +40,7 @@ double epochSeconds(const std::string& stamp)
                                h * 3600 + mi * 60 + s);
 }
 
-} // namespace
+}  // namespace
 
 const std::vector<double>& StudyFolder::metric(int stage, const std::string& name) const
 {
@@ -61,7 +61,7 @@ double columnOf(const GenerationRow& row, const std::string& column)
     throw common::Error("generations.csv column '" + column + "': expected best, mean or worst");
 }
 
-} // namespace
+}  // namespace
 
 std::vector<double> StudyFolder::atGeneration(int stage, int generation, const std::string& column) const
 {
@@ -124,7 +124,7 @@ std::string unfinishedJob(const std::string& dir)
             if (!run.finished) return dir + ": run " + std::to_string(run.run) + " has not finished (summary.json)";
         if (summary.perRun.size() != manifest.runSeeds.size())
             return dir + ": summary.json has " + std::to_string(summary.perRun.size()) + " runs, manifest.json " +
-                   std::to_string(manifest.runSeeds.size());
+                std::to_string(manifest.runSeeds.size());
         return "";
     } catch (const common::Error& e) {
         return e.what();
@@ -162,4 +162,4 @@ StudyFolder loadStudyFolder(const std::string& dir)
     return folder;
 }
 
-} // namespace study
+}  // namespace study

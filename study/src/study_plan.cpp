@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <climits>
-#include <initializer_list>
 #include <cstdint>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 
@@ -30,12 +30,14 @@ public:
     PlanObject(const strictjson::Reader& reader, const json& j, const std::string& path,
                std::initializer_list<const char*> keys)
         : m_object(reader, j, path, keys)
-    {
-    }
+    {}
 
     const json& at(const char* key) const { return m_object.require(key); }
     bool has(const char* key) const { return m_object.find(key) != nullptr; }
-    std::string string(const char* key) const { return strictjson::asString(m_object.reader(), at(key), m_object.path(key)); }
+    std::string string(const char* key) const
+    {
+        return strictjson::asString(m_object.reader(), at(key), m_object.path(key));
+    }
     std::int64_t integer(const char* key, std::int64_t min, std::int64_t max = INT64_MAX) const
     {
         return strictjson::asInt64(m_object.reader(), at(key), m_object.path(key), min, max);
@@ -48,7 +50,10 @@ public:
     {
         return strictjson::asList(m_object.reader(), at(key), m_object.path(key), kMaxEntries);
     }
-    [[noreturn]] void fail(const char* key, const std::string& what) const { m_object.reader().fail(m_object.path(key), what); }
+    [[noreturn]] void fail(const char* key, const std::string& what) const
+    {
+        m_object.reader().fail(m_object.path(key), what);
+    }
 
 private:
     static constexpr std::size_t kMaxEntries = 10000;
@@ -57,7 +62,7 @@ private:
 
 using strictjson::item;
 
-} // namespace
+}  // namespace
 
 std::vector<SensitivityVariant> StudyPlan::variantsInTableOrder() const
 {
@@ -101,7 +106,8 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         job.experiment = r.string("experiment");
         if (r.has("forkFrom")) {
             job.forkFrom = r.string("forkFrom");
-            if (!folders.count(job.forkFrom)) r.fail("forkFrom", "'" + job.forkFrom + "' is not an earlier main folder");
+            if (!folders.count(job.forkFrom))
+                r.fail("forkFrom", "'" + job.forkFrom + "' is not an earlier main folder");
         }
         if (job.folder.empty() || job.folder.find('/') != std::string::npos)
             r.fail("folder", "expected a folder name without '/'");
@@ -109,12 +115,14 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         plan.main.push_back(job);
     }
 
-    const PlanObject sens(reader, top.at("sensitivity"), "sensitivity", {"presets", "tinyVariants", "variants", "tableOrder"});
+    const PlanObject sens(reader, top.at("sensitivity"), "sensitivity",
+                          {"presets", "tinyVariants", "variants", "tableOrder"});
     plan.sensitivityPresets = sens.strings("presets");
     const json& variantList = sens.list("variants");
     std::set<std::string> labels;
     for (std::size_t i = 0; i < variantList.size(); ++i) {
-        const PlanObject r(reader, variantList[i], item("sensitivity.variants", i), {"label", "flags", "description", "presets"});
+        const PlanObject r(reader, variantList[i], item("sensitivity.variants", i),
+                           {"label", "flags", "description", "presets"});
         SensitivityVariant v;
         v.label = r.string("label");
         v.flags = r.strings("flags");
@@ -160,9 +168,11 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
         c.preset = r.string("preset");
         c.stage = static_cast<int>(r.integer("stage", 0, 1000));
         c.task = r.string("task");
-        if (c.task != "photo-free" && c.task != "photo-obstacles" && c.task != "learning" && c.task != "learning-biased")
-            r.fail("task", "expected \"photo-free\", \"photo-obstacles\", \"learning\" or \"learning-biased\", got \"" +
-                               c.task + "\"");
+        if (c.task != "photo-free" && c.task != "photo-obstacles" && c.task != "learning" &&
+            c.task != "learning-biased")
+            r.fail("task",
+                   "expected \"photo-free\", \"photo-obstacles\", \"learning\" or \"learning-biased\", got \"" +
+                       c.task + "\"");
         c.retest = r.string("retest");
         c.paper = r.string("paper");
         if (c.id.empty() || !ids.insert(c.id).second) r.fail("id", "expected a new, non-empty id, got '" + c.id + "'");
@@ -185,7 +195,10 @@ StudyPlan parseStudyPlan(const std::string& text, const std::string& source)
     return plan;
 }
 
-StudyPlan loadStudyPlan(const std::string& path) { return parseStudyPlan(storage::readUserFile(path, storage::FileKind::StudyPlan), path); }
+StudyPlan loadStudyPlan(const std::string& path)
+{
+    return parseStudyPlan(storage::readUserFile(path, storage::FileKind::StudyPlan), path);
+}
 
 std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool tiny, bool sensitivity)
 {
@@ -211,4 +224,4 @@ std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool t
     return lines.str();
 }
 
-} // namespace study
+}  // namespace study

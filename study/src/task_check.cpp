@@ -33,12 +33,12 @@ using evolution::TrialResult;
 namespace {
 
 // Seed-stream tags (beside trial t = deriveSeed({seed, t})), so adding one part never moves another's draws.
-constexpr std::uint64_t kRandomGenomeStream = 0x5241;   // chance level genomes
-constexpr std::uint64_t kNewLayerStream = 0x4e4c;       // evolvability: random new layers
-constexpr std::uint64_t kMutantStream = 0x4d55;         // evolvability: single mutations
-constexpr std::uint64_t kPlacementStream = 0x504c;      // criterion (d)
+constexpr std::uint64_t kRandomGenomeStream = 0x5241;  // chance level genomes
+constexpr std::uint64_t kNewLayerStream = 0x4e4c;      // evolvability: random new layers
+constexpr std::uint64_t kMutantStream = 0x4d55;        // evolvability: single mutations
+constexpr std::uint64_t kPlacementStream = 0x504c;     // criterion (d)
 
-} // namespace
+}  // namespace
 
 std::uint64_t taskCheckTrialBase(std::uint64_t seed)
 {
@@ -93,7 +93,8 @@ TrialStats runStats(const ReferenceController& reference, const controller::Plas
 {
     StatsObserver observer(context.task.kind == TaskKind::Learning);
     TrialStats stats;
-    stats.result = evolution::runReferenceTrial(reference, plasticity, context, trialSeed, reference.lesioned, &observer);
+    stats.result =
+        evolution::runReferenceTrial(reference, plasticity, context, trialSeed, reference.lesioned, &observer);
     stats.blindCollisions = observer.blind;
     stats.firstTouch = observer.firstTouch;
     return stats;
@@ -101,17 +102,18 @@ TrialStats runStats(const ReferenceController& reference, const controller::Plas
 
 /// Each controller on trials 0..trials-1 (seeds deriveSeed({seed, t})), all (controller, trial) pairs in parallel.
 std::vector<std::vector<TrialStats>> runAll(const std::vector<const ReferenceController*>& controllers,
-                                            const controller::PlasticityConfig& plasticity,
-                                            const TrialContext& context, int trials, std::uint64_t seed, int threads)
+                                            const controller::PlasticityConfig& plasticity, const TrialContext& context,
+                                            int trials, std::uint64_t seed, int threads)
 {
-    std::vector<std::vector<TrialStats>> out(controllers.size(), std::vector<TrialStats>(static_cast<std::size_t>(trials)));
+    std::vector<std::vector<TrialStats>> out(controllers.size(),
+                                             std::vector<TrialStats>(static_cast<std::size_t>(trials)));
     const int n = static_cast<int>(controllers.size()) * trials;
     parallelFor(n, threads, [&](int i) {
         const int c = i / trials;
         const int t = i % trials;
-        out[static_cast<std::size_t>(c)][static_cast<std::size_t>(t)] = runStats(
-            *controllers[static_cast<std::size_t>(c)], plasticity, context,
-            common::deriveSeed({seed, static_cast<std::uint64_t>(t)}));
+        out[static_cast<std::size_t>(c)][static_cast<std::size_t>(t)] =
+            runStats(*controllers[static_cast<std::size_t>(c)], plasticity, context,
+                     common::deriveSeed({seed, static_cast<std::uint64_t>(t)}));
     });
     return out;
 }
@@ -208,7 +210,8 @@ ReferenceController composed(const std::string& name, const std::string& layoutN
 std::string taskKey(const TaskConfig& task)
 {
     std::ostringstream key;
-    key << evolution::toString(task.kind) << '/' << task.steps << '/' << task.obstacles << '/' << task.targetAProbability;
+    key << evolution::toString(task.kind) << '/' << task.steps << '/' << task.obstacles << '/'
+        << task.targetAProbability;
     return key.str();
 }
 
@@ -217,8 +220,7 @@ class Bench {
 public:
     Bench(const evolution::ExperimentConfig& experiment, const TaskCheckOptions& options)
         : m_experiment(experiment), m_options(options)
-    {
-    }
+    {}
 
     /// Scores of `controllers` on `task` (cached by controller name and task).
     std::vector<ControllerScore> scores(const std::vector<std::pair<ReferenceController, std::string>>& controllers,
@@ -269,10 +271,7 @@ std::vector<std::pair<ReferenceController, std::string>> l1l2References()
     return out;
 }
 
-ReferenceController referenceNamed(const std::string& name)
-{
-    return evolution::referenceController(name);
-}
+ReferenceController referenceNamed(const std::string& name) { return evolution::referenceController(name); }
 
 LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<bool>& mutableLayers, std::string& layer)
 {
@@ -305,7 +304,7 @@ LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<b
     return LayerRole::Layer;
 }
 
-} // namespace
+}  // namespace
 
 Room roomOf(const std::vector<ControllerScore>& with, const std::vector<ControllerScore>& without)
 {
@@ -345,16 +344,17 @@ void measureChance(StageCheck& stage, Bench& bench, const evolution::ExperimentC
     {
         std::vector<ReferenceController> randoms;
         for (int g = 0; g < options.randomGenomes; ++g)
-            randoms.push_back(randomReference(layout, common::deriveSeed({options.seed, kRandomGenomeStream,
-                                                                          static_cast<std::uint64_t>(s),
-                                                                          static_cast<std::uint64_t>(g)})));
+            randoms.push_back(
+                randomReference(layout,
+                                common::deriveSeed({options.seed, kRandomGenomeStream, static_cast<std::uint64_t>(s),
+                                                    static_cast<std::uint64_t>(g)})));
         std::vector<const ReferenceController*> pointers;
         for (const ReferenceController& r : randoms) pointers.push_back(&r);
         const auto ran = runAll(pointers, experiment.plasticity, context, options.randomGenomeTrials,
                                 taskCheckTrialBase(options.seed), options.threads);
         ControllerScore sum;
         sum.name = "random (" + std::to_string(options.randomGenomes) + " genomes x " +
-                   std::to_string(options.randomGenomeTrials) + " trials)";
+            std::to_string(options.randomGenomeTrials) + " trials)";
         sum.role = "random";
         stage.randomBestMean = -std::numeric_limits<double>::infinity();
         for (const auto& stats : ran) {
@@ -373,9 +373,9 @@ void measureChance(StageCheck& stage, Bench& bench, const evolution::ExperimentC
             sum.flippedShare += one.flippedShare;
         }
         const double g = static_cast<double>(ran.size());
-        for (double* v : {&sum.mean, &sum.worstOf5, &sum.noiseWorstOf5, &sum.noiseMean, &sum.collisions,
-                          &sum.blindCollisions, &sum.rightTouches, &sum.wrongTouches, &sum.noTouchShare,
-                          &sum.flippedShare})
+        for (double* v :
+             {&sum.mean, &sum.worstOf5, &sum.noiseWorstOf5, &sum.noiseMean, &sum.collisions, &sum.blindCollisions,
+              &sum.rightTouches, &sum.wrongTouches, &sum.noTouchShare, &sum.flippedShare})
             *v /= g;
         stage.random = sum;
     }
@@ -401,7 +401,7 @@ Ceilings measureCeilings(StageCheck& stage, Bench& bench, const evolution::Exper
     const evolution::Aggregation aggregation = experiment.ga.aggregation;
     std::vector<ControllerScore> with, without;
     ReferenceController baseline = referenceNamed("stationary");  // the controller without the new layer
-    std::vector<controller::LayerGenome> below;                     // its layers, under a random new layer
+    std::vector<controller::LayerGenome> below;                   // its layers, under a random new layer
     if (!learn) {
         const std::vector<ControllerScore> l1 = bench.scores(l1References(), task);
         std::vector<ControllerScore> l1l2;
@@ -419,8 +419,14 @@ Ceilings measureCeilings(StageCheck& stage, Bench& bench, const evolution::Exper
             below = baseline.genome.layers;
             break;
         }
-        case LayerRole::Phototaxis: with = l1; without = {stage.stationary}; break;
-        default: with = stage.ceilings; without = {stage.stationary}; break;
+        case LayerRole::Phototaxis:
+            with = l1;
+            without = {stage.stationary};
+            break;
+        default:
+            with = stage.ceilings;
+            without = {stage.stationary};
+            break;
         }
     } else {
         // The best hand-built L1+L2 by its PHOTO-with-obstacles mean, on this task's obstacles.
@@ -433,7 +439,8 @@ Ceilings measureCeilings(StageCheck& stage, Bench& bench, const evolution::Exper
         const ReferenceController& l1l2 = candidates[best].first;
         ReferenceController latch = composed("latch on " + l1l2.name, "L1+L2+L3",
                                              {l1l2.genome.layers[0], l1l2.genome.layers[1], evolution::latchLayer()});
-        ReferenceController ideal = evolution::withIdealLearner("ideal learner on " + l1l2.name, l1l2.layout, l1l2.genome);
+        ReferenceController ideal =
+            evolution::withIdealLearner("ideal learner on " + l1l2.name, l1l2.layout, l1l2.genome);
         ReferenceController oracle = l1l2;
         oracle.name = "oracle on " + l1l2.name;
         oracle.conditional = evolution::ConditionalSource::TrueTarget;
@@ -454,8 +461,9 @@ Ceilings measureCeilings(StageCheck& stage, Bench& bench, const evolution::Exper
             below = l1l2.genome.layers;
         } else {
             with = stage.ceilings;  // Whole: everything hand-built but the oracle, against not moving
-            with.erase(std::remove_if(with.begin(), with.end(), [](const ControllerScore& c) { return c.role == "oracle"; }),
-                       with.end());
+            with.erase(
+                std::remove_if(with.begin(), with.end(), [](const ControllerScore& c) { return c.role == "oracle"; }),
+                with.end());
             without = {stage.stationary};
         }
     }
@@ -557,17 +565,18 @@ void measureEvolvability(StageCheck& stage, Bench& bench, const evolution::Exper
         for (const ControllerScore& c : with) p.push_back(&c);
         ev.selectionNoise = noiseOf(bestBy(p, aggregation == evolution::Aggregation::Min), aggregation);
     }
-    const std::vector<TrialStats>& baseStats = baseline.name == "stationary" ? bench.stats("stationary", task)
-                                                                             : bench.stats(baseline.name, task);
+    const std::vector<TrialStats>& baseStats =
+        baseline.name == "stationary" ? bench.stats("stationary", task) : bench.stats(baseline.name, task);
     const double baseScore = selected(resultsOf(baseStats, options.evolvabilityTrials), aggregation);
     {
         std::vector<ReferenceController> layers;
-        const controller::ControllerLayout newLayout =
-            stage.role == LayerRole::Avoidance ? controller::paperLayout("L1+L2")
-            : stage.role == LayerRole::Learning ? controller::paperLayout("L1+L2+L3") : layout;
+        const controller::ControllerLayout newLayout = stage.role == LayerRole::Avoidance
+            ? controller::paperLayout("L1+L2")
+            : stage.role == LayerRole::Learning ? controller::paperLayout("L1+L2+L3")
+                                                : layout;
         for (int g = 0; g < options.evolvabilityGenomes; ++g) {
-            const std::uint64_t seed = common::deriveSeed({options.seed, kNewLayerStream, static_cast<std::uint64_t>(s),
-                                                           static_cast<std::uint64_t>(g)});
+            const std::uint64_t seed = common::deriveSeed(
+                {options.seed, kNewLayerStream, static_cast<std::uint64_t>(s), static_cast<std::uint64_t>(g)});
             if (below.empty()) {
                 layers.push_back(randomReference(newLayout, seed));
             } else {
@@ -622,7 +631,8 @@ void measureMutants(Evolvability& ev, const EvolvedController& evolved, const ev
     std::vector<ReferenceController> all{original};
     std::vector<bool> mutableInFile;
     for (const controller::LayerSpec& spec : file.layout.layers)
-        mutableInFile.push_back(std::find(config.frozen.begin(), config.frozen.end(), spec.name) == config.frozen.end());
+        mutableInFile.push_back(std::find(config.frozen.begin(), config.frozen.end(), spec.name) ==
+                                config.frozen.end());
     for (int m = 0; m < options.mutants; ++m) {
         ReferenceController mutant = original;
         mutant.name = "mutant";
@@ -630,14 +640,14 @@ void measureMutants(Evolvability& ev, const EvolvedController& evolved, const ev
         // One breeding mutation as the GA applies it, redrawn until it changes something (p_m is per field,
         // so a draw can change nothing).
         for (int attempt = 0; attempt < 1000 && mutant.genome == original.genome; ++attempt)
-            evolution::mutateGenome(mutant.genome, mutant.layout, mutableInFile, config.connectionLayers,
-                                    experiment.ga, rng);
+            evolution::mutateGenome(mutant.genome, mutant.layout, mutableInFile, config.connectionLayers, experiment.ga,
+                                    rng);
         all.push_back(mutant);
     }
     std::vector<const ReferenceController*> pointers;
     for (const ReferenceController& r : all) pointers.push_back(&r);
-    const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials,
-                            taskCheckTrialBase(options.seed), options.threads);
+    const auto ran = runAll(pointers, file.plasticity, context, options.mutantTrials, taskCheckTrialBase(options.seed),
+                            options.threads);
     const ControllerScore evolvedScore = scoreStats("evolved", "evolved", ran.front());
     ev.evolved = true;
     ev.evolvedRetest = selected(evolvedScore, aggregation);
@@ -653,7 +663,7 @@ void measureMutants(Evolvability& ev, const EvolvedController& evolved, const ev
     ev.mutantWorseShare = static_cast<double>(worse) / options.mutants;
 }
 
-} // namespace
+}  // namespace
 
 TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options)
 {
@@ -691,12 +701,13 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
 
     sim::WorldConfig world = experiment.world;
     world.obstacleCount = 0;
-    for (const evolution::StageConfig& stage : experiment.stages) world.obstacleCount = std::max(world.obstacleCount, stage.task.obstacles);
-    check.placement = sim::placementStress(world, options.placementLayouts,
-                                           common::deriveSeed({options.seed, kPlacementStream}));
+    for (const evolution::StageConfig& stage : experiment.stages)
+        world.obstacleCount = std::max(world.obstacleCount, stage.task.obstacles);
+    check.placement =
+        sim::placementStress(world, options.placementLayouts, common::deriveSeed({options.seed, kPlacementStream}));
     check.criteria = evaluateCriteria(check.stages, check.placement);
     check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return check;
 }
 
-} // namespace study
+}  // namespace study

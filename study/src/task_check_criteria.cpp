@@ -18,7 +18,7 @@ namespace {
 
 constexpr int kPlacementRequired = 100000;  // criterion (d): at least 10^5 layouts and relocations
 
-} // namespace
+}  // namespace
 
 void TaskCheckOptions::validate() const
 {
@@ -95,12 +95,13 @@ std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, c
         }
         stationary = learning->stationary.worstOf5;
     }
-    add("b1", "latch in front of the best L1+L2, LEARN worst-of-5 >= 2.5", latch, 2.5, learning != nullptr, latch >= 2.5);
+    add("b1", "latch in front of the best L1+L2, LEARN worst-of-5 >= 2.5", latch, 2.5, learning != nullptr,
+        latch >= 2.5);
     add("b2", "ideal learner above the latch, LEARN worst-of-5 difference > 0", ideal - latch, 0.0, learning != nullptr,
         ideal > latch);
     add("b3", "stationary robot, LEARN worst-of-5 = 0", stationary, 0.0, learning != nullptr, stationary == 0.0);
-    add("b4", "always seeking one light (that L1+L2 on LEARN), worst-of-5 <= -5", seekOne, -5.0,
-        learning != nullptr, seekOne <= -5.0);
+    add("b4", "always seeking one light (that L1+L2 on LEARN), worst-of-5 <= -5", seekOne, -5.0, learning != nullptr,
+        seekOne <= -5.0);
     // (c) on every PHOTO stage, the stationary robot and random genomes at least 0.2 below the follower (best L1).
     double gapStationary = std::numeric_limits<double>::infinity();
     double gapRandom = std::numeric_limits<double>::infinity();
@@ -123,9 +124,9 @@ std::vector<Criterion> evaluateCriteria(const std::vector<StageCheck>& stages, c
     // redrawn (a layout from a derived seed, a relocation with the robot distance relaxed) and counted apart as
     // a retry: since placement retries, the criterion is that no job ends, and the retries are printed beside it.
     const double failures = static_cast<double>(placement.failures);
-    add("d1", "no placement failure (a job would end) in >= 10^5 layouts and >= 10^5 relocations", failures, 0.0,
-        true, placement.failures == 0 && placement.layouts >= kPlacementRequired &&
-                  placement.relocations >= kPlacementRequired);
+    add("d1", "no placement failure (a job would end) in >= 10^5 layouts and >= 10^5 relocations", failures, 0.0, true,
+        placement.failures == 0 && placement.layouts >= kPlacementRequired &&
+            placement.relocations >= kPlacementRequired);
     return out;
 }
 
@@ -144,7 +145,8 @@ std::map<int, std::size_t> evolvedStages(const TaskCheckInput& input)
         const storage::ControllerFile& file = input.evolved[e].file;
         const int n = static_cast<int>(experiment.stages.size());
         int stage = -1;
-        if (file.stage >= 0 && file.stage < n && experiment.stages[static_cast<std::size_t>(file.stage)].controller == file.layoutName)
+        if (file.stage >= 0 && file.stage < n &&
+            experiment.stages[static_cast<std::size_t>(file.stage)].controller == file.layoutName)
             stage = file.stage;
         for (int s = n - 1; s >= 0 && stage < 0; --s)
             if (experiment.stages[static_cast<std::size_t>(s)].controller == file.layoutName) stage = s;
@@ -159,4 +161,4 @@ std::map<int, std::size_t> evolvedStages(const TaskCheckInput& input)
     return evolvedOf;
 }
 
-} // namespace study
+}  // namespace study

@@ -65,8 +65,9 @@ TEST(AnalyzeTaskCli, EvolvedControllerGetsItsMutationTestAndTheJsonFile)
 {
     const fs::path dir = scratch("task-evolved");
     const std::string shipped = std::string(LE_ASSETS_DIR) + "/controllers/layered-seed1-run0.json";
-    const Result r = run(dir, kAnalyze + " task" + kShort + kSmall + " --mutants 4 --mutant-trials 5 --evolved " +
-                                  shipped + " --write-json check.json");
+    const Result r = run(dir,
+                         kAnalyze + " task" + kShort + kSmall + " --mutants 4 --mutant-trials 5 --evolved " + shipped +
+                             " --write-json check.json");
     ASSERT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.out.find("evolved (" + shipped + ")"), std::string::npos) << r.out;
     const nlohmann::json j = nlohmann::json::parse(testing_support::slurp(dir / "check.json"));
@@ -74,7 +75,8 @@ TEST(AnalyzeTaskCli, EvolvedControllerGetsItsMutationTestAndTheJsonFile)
     const nlohmann::json& evolved = j["stages"][2]["evolvability"]["evolved"];  // the shipped file is stage 2's
     EXPECT_EQ(evolved["mutants"], 4);
     EXPECT_EQ(evolved["file"], shipped);
-    const Result twice = run(dir, kAnalyze + " task --experiment layered --evolved " + shipped + " --evolved " + shipped);
+    const Result twice =
+        run(dir, kAnalyze + " task --experiment layered --evolved " + shipped + " --evolved " + shipped);
     EXPECT_EQ(twice.status, 2);
     EXPECT_NE(twice.err.find("already has an evolved controller"), std::string::npos) << twice.err;
 }
@@ -86,7 +88,8 @@ TEST(AnalyzeTaskCli, WorldFileReplacesTheWorldBeforeTheSettings)
         std::ofstream out(dir / "world.json");
         out << "{\"haltSteps\": 50, \"irRange\": 8}\n";
     }
-    const Result r = run(dir, kAnalyze + " task" + kShort + kSmall + " --world world.json --set world.irRange=6 --json");
+    const Result r =
+        run(dir, kAnalyze + " task" + kShort + kSmall + " --world world.json --set world.irRange=6 --json");
     ASSERT_EQ(r.status, 1) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["world"]["haltSteps"], 50);
@@ -105,11 +108,11 @@ TEST(AnalyzeTaskCli, WorldFileReplacesTheWorldBeforeTheSettings)
 TEST(AnalyzeTaskCli, BadInputGetsOneLineAndExitTwo)
 {
     const fs::path dir = scratch("task-bad");
-    for (const std::string& args : {std::string(" task --experiment layered --trials 3"),
-                                    std::string(" task --experiment layered --set world.nope=1"),
-                                    std::string(" task --experiment nosuch"), std::string(" task --config missing.json"),
-                                    std::string(" task --experiment layered --evolved missing.json"),
-                                    std::string(" task --experiment layered --config x.json")}) {
+    for (const std::string& args :
+         {std::string(" task --experiment layered --trials 3"),
+          std::string(" task --experiment layered --set world.nope=1"), std::string(" task --experiment nosuch"),
+          std::string(" task --config missing.json"), std::string(" task --experiment layered --evolved missing.json"),
+          std::string(" task --experiment layered --config x.json")}) {
         const Result r = run(dir, kAnalyze + args);
         EXPECT_EQ(r.status, 2) << args << ": " << r.out;
         EXPECT_EQ(testing_support::lines(r.err).size(), 1u) << args << ": " << r.err;
@@ -128,4 +131,4 @@ TEST(EvolveCheckCli, CheckOnlyPrintsTheCheckAndWritesNothing)
     EXPECT_EQ(bad.status, 2);
 }
 
-} // namespace
+}  // namespace

@@ -23,7 +23,10 @@ namespace fs = std::filesystem;
 
 using Result = testing_support::ProcessResult;
 
-fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "command-line", name); }
+fs::path scratch(const std::string& name)
+{
+    return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "command-line", name);
+}
 
 std::string seedError(const std::string& text)
 {
@@ -46,9 +49,10 @@ TEST(ParseSeed, TakesEveryWholeNumberOfSixtyFourBits)
 TEST(ParseSeed, RefusesNegativeOutOfRangeAndNonNumbersNamingTheFlagAndTheRange)
 {
     EXPECT_EQ(seedError("-1"), "--seed -1: expected a whole number from 0 to 18446744073709551615");
-    for (const char* bad : {"18446744073709551616", "99999999999999999999", "123456789012345678901", "", "+5", " 5", "5 ",
-                            "1e3", "0x10", "seven"})
-        EXPECT_EQ(seedError(bad), "--seed " + std::string(bad) + ": expected a whole number from 0 to 18446744073709551615")
+    for (const char* bad : {"18446744073709551616", "99999999999999999999", "123456789012345678901", "", "+5", " 5",
+                            "5 ", "1e3", "0x10", "seven"})
+        EXPECT_EQ(seedError(bad),
+                  "--seed " + std::string(bad) + ": expected a whole number from 0 to 18446744073709551615")
             << bad;
 }
 
@@ -87,7 +91,8 @@ std::string caseName(const ::testing::TestParamInfo<Case>& param)
 INSTANTIATE_TEST_SUITE_P(
     Abbreviated, BadFlag,
     ::testing::Values(
-        Case{"evolve-generation", EVOLVE_BIN, "--experiment layered --generation 5 --out out", "unrecognised option '--generation'"},
+        Case{"evolve-generation", EVOLVE_BIN, "--experiment layered --generation 5 --out out",
+             "unrecognised option '--generation'"},
         Case{"evolve-gen", EVOLVE_BIN, "--experiment layered --gen 5 --dry-run", "unrecognised option '--gen'"},
         Case{"replay-trial", REPLAY_BIN, "--reference random --trial 2", "unrecognised option '--trial'"},
         Case{"report-trial", REPORT_BIN, "--trial 2 out", "unrecognised option '--trial'"},
@@ -103,31 +108,35 @@ const std::string kNegativeSeed = "--seed -1: expected a whole number from 0 to 
 
 INSTANTIATE_TEST_SUITE_P(
     NegativeSeed, BadFlag,
-    ::testing::Values(Case{"evolve", EVOLVE_BIN, "--experiment layered --seed -1 --out out", kNegativeSeed},
-                      Case{"replay", REPLAY_BIN, "--reference random --seed -1", kNegativeSeed},
-                      Case{"analyze-report", ANALYZE_BIN, "report --study s --docs d --plan p --seed -1", kNegativeSeed},
-                      Case{"analyze-world", ANALYZE_BIN, "world --layouts 10 --seed -1", kNegativeSeed},
-                      Case{"analyze-task", ANALYZE_BIN, "task --experiment layered --trials 5 --seed -1", kNegativeSeed},
-                      Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trials 5 --seed -1",
-                           kNegativeSeed}),
+    ::testing::Values(
+        Case{"evolve", EVOLVE_BIN, "--experiment layered --seed -1 --out out", kNegativeSeed},
+        Case{"replay", REPLAY_BIN, "--reference random --seed -1", kNegativeSeed},
+        Case{"analyze-report", ANALYZE_BIN, "report --study s --docs d --plan p --seed -1", kNegativeSeed},
+        Case{"analyze-world", ANALYZE_BIN, "world --layouts 10 --seed -1", kNegativeSeed},
+        Case{"analyze-task", ANALYZE_BIN, "task --experiment layered --trials 5 --seed -1", kNegativeSeed},
+        Case{"analyze-reference-search", ANALYZE_BIN, "reference-search --experiment layered --trials 5 --seed -1",
+             kNegativeSeed}),
     caseName);
 
 // Counts bounded so a typo cannot run for days: before, these were taken and the command ran.
-INSTANTIATE_TEST_SUITE_P(
-    OutOfRange, BadFlag,
-    ::testing::Values(Case{"bench-repeats", BENCH_BIN, "--repeats 2147483647", "--repeats 2147483647: expected 1..1000"},
-                      Case{"bench-min-time", BENCH_BIN, "--min-time nan", "--min-time nan: expected a number of seconds"},
-                      Case{"analyze-report-trials", ANALYZE_BIN, "report --study s --docs d --plan p --trials 2000000000",
-                           "--trials 2000000000: expected 5..1000000"},
-                      Case{"analyze-report-random-genomes", ANALYZE_BIN,
-                           "report --study s --docs d --plan p --random-genomes 2000000000",
-                           "--random-genomes 2000000000: expected 1..100000"}),
-    caseName);
+INSTANTIATE_TEST_SUITE_P(OutOfRange, BadFlag,
+                         ::testing::Values(Case{"bench-repeats", BENCH_BIN, "--repeats 2147483647",
+                                                "--repeats 2147483647: expected 1..1000"},
+                                           Case{"bench-min-time", BENCH_BIN, "--min-time nan",
+                                                "--min-time nan: expected a number of seconds"},
+                                           Case{"analyze-report-trials", ANALYZE_BIN,
+                                                "report --study s --docs d --plan p --trials 2000000000",
+                                                "--trials 2000000000: expected 5..1000000"},
+                                           Case{"analyze-report-random-genomes", ANALYZE_BIN,
+                                                "report --study s --docs d --plan p --random-genomes 2000000000",
+                                                "--random-genomes 2000000000: expected 1..100000"}),
+                         caseName);
 
 // `git rev-parse --short HEAD` of the source tree, or "" if it is not a git checkout (or there is no git).
 std::string sourceCommit(const fs::path& cwd)
 {
-    const Result r = testing_support::runShell(cwd, "git -C '" + std::string(LE_SOURCE_DIR) + "' rev-parse --short HEAD");
+    const Result r =
+        testing_support::runShell(cwd, "git -C '" + std::string(LE_SOURCE_DIR) + "' rev-parse --short HEAD");
     if (r.status != 0) return "";
     std::string commit = r.out;
     while (!commit.empty() && (commit.back() == '\n' || commit.back() == ' ')) commit.pop_back();
@@ -142,8 +151,9 @@ TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
     const fs::path dir = scratch("version-" + app);  // one each: ctest runs the cases side by side
     const std::string commit = sourceCommit(dir);
     if (commit.empty()) GTEST_SKIP() << LE_SOURCE_DIR << " is not a git checkout";
-    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN}, {"replay", REPLAY_BIN}, {"report", REPORT_BIN},
-                                                      {"plot", PLOT_BIN},     {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN},
+                                                      {"report", REPORT_BIN},   {"plot", PLOT_BIN},
+                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
     const Result r = testing_support::runShell(dir, binaries.at(app) + " --version");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.rfind(app + " " + LE_PROJECT_VERSION + " (commit " + commit, 0), 0u) << r.out;
@@ -151,7 +161,8 @@ TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
     EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryApp, Version, ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
+INSTANTIATE_TEST_SUITE_P(EveryApp, Version,
+                         ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
 
 class FullStandardOutput : public ::testing::TestWithParam<const char*> {};
 
@@ -161,8 +172,9 @@ TEST_P(FullStandardOutput, IsAnErrorWithOneLineNotASuccess)
     const std::string app = GetParam();
     if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
     const fs::path dir = scratch("full-" + app);
-    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN}, {"replay", REPLAY_BIN}, {"report", REPORT_BIN},
-                                                      {"plot", PLOT_BIN},     {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN},
+                                                      {"report", REPORT_BIN},   {"plot", PLOT_BIN},
+                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
     for (const char* flags : {"--version", "--help"}) {
         const Result r = testing_support::runShell(dir, "(" + binaries.at(app) + " " + flags + " > /dev/full)");
         EXPECT_EQ(r.status, 2) << flags << ": " << r.err;
@@ -195,8 +207,9 @@ std::vector<std::string> flagsIn(const std::string& text)
     for (std::size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at + 2)) {
         if (at > 0 && (std::isalnum(static_cast<unsigned char>(text[at - 1])) || text[at - 1] == '-')) continue;
         std::size_t end = at + 2;
-        while (end < text.size() && (std::islower(static_cast<unsigned char>(text[end])) ||
-                                     std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '-'))
+        while (end < text.size() &&
+               (std::islower(static_cast<unsigned char>(text[end])) ||
+                std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '-'))
             ++end;
         const std::string flag = text.substr(at, end - at);
         if (flag.size() > 2 && std::find(flags.begin(), flags.end(), flag) == flags.end()) flags.push_back(flag);
@@ -243,12 +256,14 @@ TEST(Help, EveryFlagOfEveryAppIsInTheReference)
         for (const std::string& flag : flagsIn(r.out)) {
             ++flags;
             bool found = false;
-            for (std::size_t at = section.find(flag); at != std::string::npos && !found; at = section.find(flag, at + 1)) {
+            for (std::size_t at = section.find(flag); at != std::string::npos && !found;
+                 at = section.find(flag, at + 1)) {
                 const char next = at + flag.size() < section.size() ? section[at + flag.size()] : ' ';
-                found = !(std::islower(static_cast<unsigned char>(next)) || std::isdigit(static_cast<unsigned char>(next)) || next == '-');
+                found = !(std::islower(static_cast<unsigned char>(next)) ||
+                          std::isdigit(static_cast<unsigned char>(next)) || next == '-');
             }
-            EXPECT_TRUE(found) << name << ": " << flag << " is in its --help but not in docs/REFERENCE.md, section `" << app
-                               << "`";
+            EXPECT_TRUE(found) << name << ": " << flag << " is in its --help but not in docs/REFERENCE.md, section `"
+                               << app << "`";
         }
     }
     EXPECT_GT(flags, 60);
@@ -273,4 +288,4 @@ TEST(Docs, EveryTableIsInOnePiece)
     }
 }
 
-} // namespace
+}  // namespace

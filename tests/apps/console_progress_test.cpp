@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -161,8 +161,10 @@ TEST(ConsoleProgress, NoLiveLineIsLongerThanTheTerminalIsWide)
         // What matters survives down to 40 columns: the run, the stage and the generation.
         if (width >= 40) {
             EXPECT_NE(std::find_if(lines.begin(), lines.end(),
-                                   [](const std::string& l) { return l.rfind("run ", 0) == 0 && l.find(" 98 ") != std::string::npos &&
-                                                                     l.find("gen 999/999") != std::string::npos; }),
+                                   [](const std::string& l) {
+                                       return l.rfind("run ", 0) == 0 && l.find(" 98 ") != std::string::npos &&
+                                           l.find("gen 999/999") != std::string::npos;
+                                   }),
                       lines.end())
                 << "width " << width;
         }
@@ -204,4 +206,4 @@ TEST(ConsoleProgress, CountsGenerationsAsGenerationsCsvDoes)
     }
 }
 
-} // namespace
+}  // namespace

@@ -47,9 +47,10 @@ TEST(EvolveCli, ListShowsEveryPresetWithItsSection)
 {
     const Result r = run(scratch("list"), kEvolve + " --list");
     ASSERT_EQ(r.status, 0) << r.err;
-    for (const char* name : {"incremental", "layered", "merging", "merging-connections", "modularised", "modularised-learning",
-                             "monolithic", "monolithic-biased", "monolithic-phototaxis", "monolithic-phototaxis-obstacles",
-                             "stack-l1l3-layered", "stack-l1l3-all-at-once", "stack-escape-layered", "stack-escape-all-at-once"})
+    for (const char* name :
+         {"incremental", "layered", "merging", "merging-connections", "modularised", "modularised-learning",
+          "monolithic", "monolithic-biased", "monolithic-phototaxis", "monolithic-phototaxis-obstacles",
+          "stack-l1l3-layered", "stack-l1l3-all-at-once", "stack-escape-layered", "stack-escape-all-at-once"})
         EXPECT_NE(r.out.find(std::string(name) + " "), std::string::npos) << name;
     EXPECT_NE(r.out.find("3.2.4"), std::string::npos);
     const std::vector<std::string> rows = lines(r.out);
@@ -62,15 +63,18 @@ TEST(EvolveCli, ListShowsEveryPresetWithItsSection)
         fields >> name >> id;
         ids.push_back(id);
     }
-    EXPECT_EQ(ids, (std::vector<std::string>{"E1", "E1b", "E1c", "E1d", "E2", "E3", "E4", "E5", "E6a", "E6b", "S1", "S1c",
-                                             "S2", "S2c"}));
+    EXPECT_EQ(ids,
+              (std::vector<std::string>{"E1", "E1b", "E1c", "E1d", "E2", "E3", "E4", "E5", "E6a", "E6b", "S1", "S1c",
+                                        "S2", "S2c"}));
 }
 
 TEST(EvolveCli, DryRunPrintsTheResolvedConfigurationAndWritesNothing)
 {
     const fs::path dir = scratch("dry-run");
-    const Result r = run(dir, kEvolve + " --experiment layered --generations 7 --runs 3 --set ga.mutationRate=0.02"
-                                        " --set stages.1.task.steps=33 --dry-run");
+    const Result r = run(dir,
+                         kEvolve +
+                             " --experiment layered --generations 7 --runs 3 --set ga.mutationRate=0.02"
+                             " --set stages.1.task.steps=33 --dry-run");
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json config = nlohmann::json::parse(r.out);
     EXPECT_EQ(config["runs"], 3);
@@ -112,8 +116,9 @@ TEST(EvolveCli, TinyJobWritesTheWholeOutputFolderContract)
     // The commit of the build, as --version prints it ("evolve 0.1.0 (commit C)").
     const Result version = run(dir, kEvolve + " --version");
     ASSERT_EQ(version.status, 0) << version.err;
-    EXPECT_EQ(version.out, "evolve " + manifest["programVersion"].get<std::string>() + " (commit " +
-                               manifest["gitCommit"].get<std::string>() + ")\n");
+    EXPECT_EQ(version.out,
+              "evolve " + manifest["programVersion"].get<std::string>() + " (commit " +
+                  manifest["gitCommit"].get<std::string>() + ")\n");
     EXPECT_TRUE(manifest["startTime"].is_string());
     EXPECT_TRUE(manifest["endTime"].is_string());
     EXPECT_EQ(manifest["threads"], 2);
@@ -153,9 +158,11 @@ TEST(EvolveCli, TinyJobWritesTheWholeOutputFolderContract)
 TEST(EvolveCli, WithoutOutAJobGetsANewFolderUnderResults)
 {
     const fs::path dir = scratch("default-out");
-    const Result r = run(dir, kEvolve + " --experiment layered --runs 1 --population 6 --trials 1 --no-plot --set "
-                                        "'stages=[{\"name\": \"p\", \"controller\": \"L1\", \"generations\": 1, "
-                                        "\"task\": {\"kind\": \"phototaxis\", \"steps\": 20, \"obstacles\": 0}}]'");
+    const Result r = run(dir,
+                         kEvolve +
+                             " --experiment layered --runs 1 --population 6 --trials 1 --no-plot --set "
+                             "'stages=[{\"name\": \"p\", \"controller\": \"L1\", \"generations\": 1, "
+                             "\"task\": {\"kind\": \"phototaxis\", \"steps\": 20, \"obstacles\": 0}}]'");
     ASSERT_EQ(r.status, 0) << r.err;
     ASSERT_TRUE(fs::is_directory(dir / "results"));
     const fs::directory_entry job = *fs::directory_iterator(dir / "results");
@@ -176,9 +183,11 @@ TEST(EvolveCli, ResumeAfterAnInterruptionFinishesLikeAnUninterruptedJob)
     const Result resumed = run(dir, kEvolve + " --resume cut --threads 2 --quiet --no-plot");
     ASSERT_EQ(resumed.status, 0) << resumed.err;
     for (const char* runDir : {"run-000", "run-001"}) {
-        EXPECT_EQ(withoutSeconds(dir / "whole" / runDir / "generations.csv"), withoutSeconds(dir / "cut" / runDir / "generations.csv"));
+        EXPECT_EQ(withoutSeconds(dir / "whole" / runDir / "generations.csv"),
+                  withoutSeconds(dir / "cut" / runDir / "generations.csv"));
         EXPECT_EQ(slurp(dir / "whole" / runDir / "best.json"), slurp(dir / "cut" / runDir / "best.json"));
-        EXPECT_EQ(slurp(dir / "whole" / runDir / "layer-learning.json"), slurp(dir / "cut" / runDir / "layer-learning.json"));
+        EXPECT_EQ(slurp(dir / "whole" / runDir / "layer-learning.json"),
+                  slurp(dir / "cut" / runDir / "layer-learning.json"));
     }
     EXPECT_EQ(slurp(dir / "whole" / "summary.json"), slurp(dir / "cut" / "summary.json"));
     EXPECT_EQ(readJson(dir / "cut" / "manifest.json")["resumes"].size(), 1u);
@@ -188,12 +197,15 @@ TEST(EvolveCli, RunsSideBySideGiveTheSameResultsAsOneAfterAnother)
 {
     const fs::path dir = scratch("threads");
     ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 3 --threads 1 --out serial --quiet").status, 0);
-    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 3 --threads 2 --out side-by-side --quiet").status, 0);  // 3 runs >= 2 threads
-    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 3 --threads 4 --out pool --quiet").status, 0);  // 3 runs < 4: thread pool
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 3 --threads 2 --out side-by-side --quiet").status,
+              0);  // 3 runs >= 2 threads
+    ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 3 --threads 4 --out pool --quiet").status,
+              0);  // 3 runs < 4: thread pool
     for (const char* other : {"side-by-side", "pool"}) {
         for (const char* runDir : {"run-000", "run-001", "run-002"}) {
             EXPECT_EQ(withoutSeconds(dir / "serial" / runDir / "generations.csv"),
-                      withoutSeconds(dir / other / runDir / "generations.csv")) << other << " " << runDir;
+                      withoutSeconds(dir / other / runDir / "generations.csv"))
+                << other << " " << runDir;
             EXPECT_EQ(slurp(dir / "serial" / runDir / "best.json"), slurp(dir / other / runDir / "best.json")) << other;
         }
         EXPECT_EQ(slurp(dir / "serial" / "summary.csv"), slurp(dir / other / "summary.csv")) << other;
@@ -205,12 +217,14 @@ TEST(EvolveCli, BaseLayersReplaceAndFreezeTheFirstStagesLayer)
     const fs::path dir = scratch("base-layers");
     ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --out donor --quiet").status, 0);
     const fs::path layer = dir / "donor" / "run-000" / "layer-phototaxis.json";
-    const Result r = run(dir, kEvolve + kTiny + " --runs 1 --out child --quiet --seed 99 --base-layers " + layer.string());
+    const Result r =
+        run(dir, kEvolve + kTiny + " --runs 1 --out child --quiet --seed 99 --base-layers " + layer.string());
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json donor = readJson(layer);
     const nlohmann::json best = readJson(dir / "child" / "run-000" / "stage-0-best.json");
     EXPECT_EQ(best["frozen"], nlohmann::json::array({"phototaxis"}));
-    EXPECT_EQ(readJson(dir / "child" / "manifest.json")["experiment"]["stages"][0]["frozen"], nlohmann::json::array({"phototaxis"}));
+    EXPECT_EQ(readJson(dir / "child" / "manifest.json")["experiment"]["stages"][0]["frozen"],
+              nlohmann::json::array({"phototaxis"}));
     EXPECT_EQ(readJson(dir / "child" / "manifest.json")["baseLayers"].size(), 1u);
     // The frozen layer goes through the whole job unchanged (the final controller's phototaxis layer).
     EXPECT_EQ(readJson(dir / "child" / "run-000" / "layer-phototaxis.json")["synapses"], donor["synapses"]);
@@ -228,7 +242,8 @@ TEST(EvolveCli, BaseLayersThatFreezeAWholeStageSkipIt)
     EXPECT_NE(r.err.find("run 0 stage 0 'phototaxis' done after 0 generations"), std::string::npos) << r.err;
     std::vector<int> rowsPerStage(3, 0);
     const std::vector<std::string> rows = lines(slurp(dir / "child" / "run-000" / "generations.csv"));
-    for (std::size_t i = 1; i < rows.size(); ++i) ++rowsPerStage.at(static_cast<std::size_t>(std::stoi(rows[i].substr(rows[i].find(',') + 1))));
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        ++rowsPerStage.at(static_cast<std::size_t>(std::stoi(rows[i].substr(rows[i].find(',') + 1))));
     EXPECT_EQ(rowsPerStage, (std::vector<int>{0, 2, 2}));
     // The stage's result is the given layer, scored and re-tested as usual.
     const nlohmann::json donor = readJson(layer);
@@ -243,7 +258,8 @@ TEST(EvolveCli, BaseLayersThatFreezeAWholeStageSkipIt)
     // A resume of the finished job changes nothing; the same job again gives the same files.
     const Result again = run(dir, kEvolve + kTiny + " --runs 1 --out child2 --seed 99 --base-layers " + layer.string());
     ASSERT_EQ(again.status, 0) << again.err;
-    for (const char* file : {"run-000/stage-0-best.json", "run-000/best.json", "summary.csv", "run-000/checkpoint.json"})
+    for (const char* file :
+         {"run-000/stage-0-best.json", "run-000/best.json", "summary.csv", "run-000/checkpoint.json"})
         EXPECT_EQ(slurp(dir / "child" / file), slurp(dir / "child2" / file)) << file;
     EXPECT_EQ(withoutSeconds(dir / "child" / "run-000" / "generations.csv"),
               withoutSeconds(dir / "child2" / "run-000" / "generations.csv"));
@@ -302,7 +318,8 @@ std::vector<std::string> temporariesIn(const fs::path& folder)
 {
     std::vector<std::string> found;
     for (const fs::directory_entry& e : fs::directory_iterator(folder))
-        if (e.path().filename().string().find(".tmp") != std::string::npos) found.push_back(e.path().filename().string());
+        if (e.path().filename().string().find(".tmp") != std::string::npos)
+            found.push_back(e.path().filename().string());
     return found;
 }
 
@@ -321,7 +338,8 @@ TEST(EvolveCli, FiguresOnAFullDiskFailWithAnErrorAndInstallNothing)
     const Result plot = run(dir, full + kPlot + " job");
     EXPECT_EQ(plot.status, 2) << plot.out;
     EXPECT_EQ(plot.err.rfind("plot: figures: ", 0), 0u) << plot.err;
-    EXPECT_NE(plot.err.find("no figure was installed (draw them again with `plot job`)"), std::string::npos) << plot.err;
+    EXPECT_NE(plot.err.find("no figure was installed (draw them again with `plot job`)"), std::string::npos)
+        << plot.err;
     EXPECT_EQ(count(plot.err, '\n'), 1) << plot.err;
     EXPECT_EQ(slurp(figures / "fitness.png"), png);  // the last good figures stay
     EXPECT_EQ(slurp(figures / "fitness.svg"), svg);
@@ -355,10 +373,12 @@ TEST_P(EvolveBadInput, FailsWithOneLineAndWritesNothing)
     const BadInput& c = GetParam();
     const fs::path dir = scratch(std::string("bad-") + c.name);
     std::ofstream(dir / "malformed.json") << "{\"name\": \"x\",\n \"runs\": 2,,\n}";
-    std::ofstream(dir / "unknown-key.json") << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}], "colour": 1})";
+    std::ofstream(dir / "unknown-key.json")
+        << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}], "colour": 1})";
     std::ofstream(dir / "bad-layer.json") << R"({"format": "layered-evolution-layer", "name": "avoidance"})";
     std::ofstream(dir / "bad-world.json") << R"({"irRange": 4, "iRange": 3})";
-    std::ofstream(dir / "controller.json") << R"({"format": "layered-evolution-controller", "version": 1, "fitness": 0.5})";
+    std::ofstream(dir / "controller.json")
+        << R"({"format": "layered-evolution-controller", "version": 1, "fitness": 0.5})";
     std::ofstream(dir / "layer.json") << R"({"format": "layered-evolution-layer", "version": 1, "name": "avoidance"})";
     std::ofstream(dir / "experiment.json") << R"({"name": "x", "stages": [{"name": "p", "controller": "L1"}]})";
     std::ofstream(dir / "huge.json") << R"({"format": "layered-evolution-layer", "pad": ")";
@@ -396,11 +416,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"zero-threads", "--experiment layered --threads 0 --out out", "--threads"},
         BadInput{"zero-generations", "--experiment layered --generations 0 --out out", "generations"},
         BadInput{"missing-layer-file", "--experiment layered --base-layers nolayer.json" + kSmall, "nolayer.json"},
-        BadInput{"malformed-layer-file", "--experiment layered --base-layers bad-layer.json" + kSmall, "bad-layer.json"},
+        BadInput{"malformed-layer-file", "--experiment layered --base-layers bad-layer.json" + kSmall,
+                 "bad-layer.json"},
         BadInput{"unwritable-out", "--experiment layered --generations 1 --population 6 --trials 1 --out /dev/null/out",
                  "/dev/null/out"},
-        BadInput{"unknown-world", "--experiment layered --world spec-v3" + kSmall, "--world spec-v3: neither an embedded"},
-        BadInput{"bad-world-file", "--experiment layered --world bad-world.json" + kSmall, "bad-world.json: iRange: unknown key"},
+        BadInput{"unknown-world", "--experiment layered --world spec-v3" + kSmall,
+                 "--world spec-v3: neither an embedded"},
+        BadInput{"bad-world-file", "--experiment layered --world bad-world.json" + kSmall,
+                 "bad-world.json: iRange: unknown key"},
         BadInput{"resume-with-world", "--resume . --world spec-v2", "--world"},
         BadInput{"resume-with-flags", "--resume . --runs 3", "--runs"},
         BadInput{"resume-missing", "--resume nofolder", "nofolder"},
@@ -419,15 +442,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "controller.json: this is a controller file; expected a layer file"},
         // Names written into the CSVs (stage and re-test names) and the default folder (the experiment's):
         // refused at validation, before the job runs and writes CSVs a reader splits wrongly.
-        BadInput{"stage-name-comma", "--experiment layered --set 'stages.0.name=photo,taxis'" + kSmall,
-                 "stages[0].name = \"photo,taxis\": expected a name without commas, double quotes or control characters"},
+        BadInput{
+            "stage-name-comma", "--experiment layered --set 'stages.0.name=photo,taxis'" + kSmall,
+            "stages[0].name = \"photo,taxis\": expected a name without commas, double quotes or control characters"},
         BadInput{"stage-name-quote", "--experiment layered --set 'stages.1.name=say \"hi\"'" + kSmall,
                  "stages[1].name = \"say \"hi\"\": expected a name without commas"},
         BadInput{"stage-name-newline", "--experiment layered --set 'stages.2.name=two\nlines'" + kSmall,
                  "stages[2].name = \"two\\nlines\": expected a name without commas"},
         BadInput{"retest-name-comma", "--experiment layered --set 'stages.1.retests.1.name=a,b'" + kSmall,
                  "stages[1].retests[1].name = \"a,b\""},
-        BadInput{"unsafe-experiment-name", "--experiment layered --set name=../../escaped --generations 1 --population 6 --trials 1",
+        BadInput{"unsafe-experiment-name",
+                 "--experiment layered --set name=../../escaped --generations 1 --population 6 --trials 1",
                  "name = \"../../escaped\": expected letters, digits, '.', '_' and '-', not starting with '.'"},
         BadInput{"hidden-experiment-name", "--experiment layered --set name=.hidden" + kSmall, "name = \".hidden\""},
         // Worlds that can never be placed: refused by a trial placement of every task before the folder exists.
@@ -435,7 +460,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "stages[0] 'phototaxis'.task: world placement: could not place the robot"},
         BadInput{"too-many-obstacles", "--experiment layered --set stages.1.task.obstacles=1000" + kSmall,
                  "stages[1] 'avoidance'.task: world placement: could not place 1000 obstacles"},
-        BadInput{"retest-too-many-obstacles", "--experiment layered --set stages.2.retests.0.task.obstacles=1000" + kSmall,
+        BadInput{"retest-too-many-obstacles",
+                 "--experiment layered --set stages.2.retests.0.task.obstacles=1000" + kSmall,
                  "stages[2] 'learning'.retests[0] 'learning'.task: world placement: could not place 1000 obstacles"},
         BadInput{"light-separation-9000", "--experiment layered --set world.lightSeparation=9000" + kSmall,
                  "stages[0] 'phototaxis'.task: world placement: could not place the lights"},
@@ -460,13 +486,15 @@ INSTANTIATE_TEST_SUITE_P(
         // over 60 s. placementAttempts = 10^6 with a separation no arena allows took 24.6 s before its refusal.
         BadInput{"solver-work-1000-cubed",
                  "--experiment layered --set world.physicsSubsteps=1000 --set world.velocityIterations=1000 "
-                 "--set world.positionIterations=1000" + kSmall,
+                 "--set world.positionIterations=1000" +
+                     kSmall,
                  "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at most 2000 "
                  "solver passes a control step, got 1000 × (1000 + 1000) = 2000000"},
         BadInput{"placement-attempts-1e6", "--experiment layered --set world.placementAttempts=1000000" + kSmall,
                  "world.placementAttempts: expected a whole number in [1, 10000], got 1000000"},
         BadInput{"stop-rule-generations-2e31",
-                 "--experiment layered --set 'stages.0.stopRule={\"threshold\": 1, \"generations\": 2147483647}'" + kSmall,
+                 "--experiment layered --set 'stages.0.stopRule={\"threshold\": 1, \"generations\": 2147483647}'" +
+                     kSmall,
                  "stopRule.generations: expected a whole number in [1, 1000000], got 2147483647"}),
     [](const ::testing::TestParamInfo<BadInput>& param) {
         std::string name = param.param.name;
@@ -513,8 +541,10 @@ TEST(EvolveCli, ANonEmptyOutputFolderIsRefusedUnlessForced)
     std::ofstream(dir / "out" / "notes.txt") << "keep me";
     const Result refused = run(dir, kEvolve + kTiny + " --runs 1 --out out");
     EXPECT_EQ(refused.status, 2);
-    EXPECT_NE(refused.err.find("--out out: folder exists and is not empty; use --resume DIR to continue it or --force to overwrite"),
-              std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find(
+                  "--out out: folder exists and is not empty; use --resume DIR to continue it or --force to overwrite"),
+              std::string::npos)
+        << refused.err;
     EXPECT_FALSE(fs::exists(dir / "out" / "manifest.json"));
     const Result forced = run(dir, kEvolve + kTiny + " --runs 1 --out out --force --quiet");
     EXPECT_EQ(forced.status, 0) << forced.err;
@@ -527,11 +557,14 @@ TEST(EvolveCli, AnUnsafeExperimentNameWritesNothingOutsideResults)
     // Before, results/<name>-<time> with name "../../escaped" was a folder beside the working directory.
     const fs::path dir = scratch("unsafe-name");
     fs::create_directories(dir / "work");
-    const Result r = run(dir / "work", kEvolve + " --experiment layered --set name=../../escaped --generations 1 --population 6"
-                                                 " --trials 1 --no-plot --no-report --quiet");
+    const Result r = run(dir / "work",
+                         kEvolve +
+                             " --experiment layered --set name=../../escaped --generations 1 --population 6"
+                             " --trials 1 --no-plot --no-report --quiet");
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("evolve: --experiment layered with the command line's settings: name = \"../../escaped\""),
-              std::string::npos) << r.err;
+              std::string::npos)
+        << r.err;
     for (const fs::path& folder : {dir, dir / "work"})
         for (const fs::directory_entry& e : fs::directory_iterator(folder))
             EXPECT_EQ(e.path().filename().string().find("escaped"), std::string::npos) << e.path();
@@ -547,7 +580,8 @@ TEST(EvolveCli, ForceRemovesOnlyWhatAJobWrote)
     fs::create_directories(dir / "out" / "run-notes");
     testing_support::spit(dir / "out" / "run-notes" / "todo.txt", "keep me");
     testing_support::spit(dir / "out" / "data.tmp.1", "keep me too");
-    testing_support::spit(dir / "out" / "run-000" / "notes.tmp.2", "mine? no: inside a run folder, which --force replaces");
+    testing_support::spit(dir / "out" / "run-000" / "notes.tmp.2",
+                          "mine? no: inside a run folder, which --force replaces");
     testing_support::spit(dir / "out" / "manifest.json.tmp.12345", "a killed writer's temporary");
     testing_support::spit(dir / "out" / "run-7", "a file, not a run folder");
     const Result forced = run(dir, kEvolve + kTiny + " --runs 1 --out out --force --quiet");
@@ -572,8 +606,9 @@ TEST(EvolveCli, ARefusedForkLeavesNothingAndSaysWhy)
         EXPECT_FALSE(fs::exists(dir / "out")) << flags << ": a refused fork leaves no folder (it left a manifest)";
     };
     // Before: "can take over 0 stage(s) (the experiments share 0), asked for 0", after the manifest was written.
-    expectRefused("--fork-from source --seed 99",
-                  "evolve: --fork-from source: nothing to take over: the experiments differ at seed (1 in the source, 99 here)");
+    expectRefused(
+        "--fork-from source --seed 99",
+        "evolve: --fork-from source: nothing to take over: the experiments differ at seed (1 in the source, 99 here)");
     expectRefused("--fork-from source --set stages.0.task.steps=41",
                   "nothing to take over: the experiments differ at stages.0.task.steps (40 in the source, 41 here)");
     expectRefused("--fork-from source --fork-stages 3",
@@ -587,4 +622,4 @@ TEST(EvolveCli, ARefusedForkLeavesNothingAndSaysWhy)
     EXPECT_EQ(slurp(dir / "out" / "run-000" / "best.json"), slurp(dir / "source" / "run-000" / "best.json"));
 }
 
-} // namespace
+}  // namespace

@@ -13,8 +13,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -27,8 +27,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "storage/experiment_file.h"
 #include "storage/checkpoint_file.h"
+#include "storage/experiment_file.h"
 #include "storage/output_folder.h"
 #include "support/job_folder.h"
 #include "support/process.h"
@@ -42,7 +42,10 @@ using testing_support::slurp;
 using testing_support::spit;
 using testing_support::withoutSeconds;
 
-fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "crash", name); }
+fs::path scratch(const std::string& name)
+{
+    return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "crash", name);
+}
 
 // A small two-stage experiment (L1 phototaxis, then L2 avoidance over the frozen L1, inherit best): 2 runs
 // side by side on 2 threads, 12 generations a stage of 6 genomes x 2 trials of 40 steps, small re-tests.
@@ -114,8 +117,8 @@ Outcome runEvolve(const fs::path& cwd, const std::vector<std::string>& args, con
 
 // The job of a test: its experiment file and the command lines of a new job and of a resume. The same
 // relative paths in every test folder, so the manifests' command lines agree.
-const std::vector<std::string> kStart{"--config", "experiment.json", "--out", "job", "--threads", "2",
-                                      "--quiet",  "--no-plot",       "--force"};
+const std::vector<std::string> kStart{"--config", "experiment.json", "--out",     "job",    "--threads",
+                                      "2",        "--quiet",         "--no-plot", "--force"};
 const std::vector<std::string> kResume{"--resume", "job", "--threads", "2", "--quiet", "--no-plot"};
 
 fs::path prepare(const std::string& name)
@@ -130,8 +133,8 @@ fs::path prepare(const std::string& name)
 void expectSameOutputs(const fs::path& reference, const fs::path& job)
 {
     testing_support::expectSameFiles(reference, job);
-    const evolution::ExperimentConfig experiment = storage::experimentFromJson(
-        nlohmann::json::parse(slurp(job / "manifest.json"))["experiment"], "manifest");
+    const evolution::ExperimentConfig experiment =
+        storage::experimentFromJson(nlohmann::json::parse(slurp(job / "manifest.json"))["experiment"], "manifest");
     for (const char* run : {"run-000", "run-001"})
         EXPECT_NO_THROW(storage::loadCheckpoint((job / run / "checkpoint.json").string(), experiment)) << run;
 }
@@ -144,7 +147,8 @@ struct Reference {
 
 Reference reference()
 {
-    const fs::path dir = prepare(std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "-reference");
+    const fs::path dir =
+        prepare(std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "-reference");
     const auto start = std::chrono::steady_clock::now();
     const Outcome outcome = runEvolve(dir, kStart);
     Reference r;
@@ -184,13 +188,14 @@ TEST(EvolveCrash, KilledAtRandomPointsAndResumedEndsLikeAnUninterruptedJob)
     std::sort(targets.begin(), targets.end());
     std::uniform_real_distribution<double> part(0.0, 1.0);
     std::vector<KillPlan> plans;
-    plans.push_back({nullptr, std::chrono::microseconds(static_cast<long long>(
-                                   part(rng) * 0.05 * static_cast<double>(ref.duration.count())))});
+    plans.push_back({nullptr,
+                     std::chrono::microseconds(
+                         static_cast<long long>(part(rng) * 0.05 * static_cast<double>(ref.duration.count())))});
     for (const int target : targets) {
         const fs::path job = dir / "job";
         plans.push_back({[job, target] { return finishedGenerations(job) >= target; },
-                         std::chrono::microseconds(static_cast<long long>(
-                             part(rng) * static_cast<double>(generationTime.count())))});
+                         std::chrono::microseconds(
+                             static_cast<long long>(part(rng) * static_cast<double>(generationTime.count())))});
     }
     int kills = 0, resumes = 0;
     for (std::size_t attempt = 0; attempt < plans.size(); ++attempt) {
@@ -275,7 +280,8 @@ TEST(EvolveCrash, ABrokenManifestIsRefusedNamingTheFile)
     spit(dir / "job" / "manifest.json", good.substr(0, good.size() - 20));
     Outcome outcome = runEvolve(dir, kResume);
     EXPECT_EQ(outcome.status, 2);
-    EXPECT_NE(outcome.err.find("job/manifest.json: not valid JSON (truncated or corrupted?) at byte "), std::string::npos)
+    EXPECT_NE(outcome.err.find("job/manifest.json: not valid JSON (truncated or corrupted?) at byte "),
+              std::string::npos)
         << outcome.err;
     nlohmann::json manifest = nlohmann::json::parse(good);
     manifest["threads"] = 1e300;  // get<int>() would cast it without a range check
@@ -374,8 +380,10 @@ public:
     ~UnwritableFolder()
     {
         if (!m_done) return;
-        if (geteuid() != 0) fs::permissions(m_folder, fs::perms::owner_all, fs::perm_options::replace);
-        else setImmutable(false);
+        if (geteuid() != 0)
+            fs::permissions(m_folder, fs::perms::owner_all, fs::perm_options::replace);
+        else
+            setImmutable(false);
     }
     UnwritableFolder(const UnwritableFolder&) = delete;
     UnwritableFolder& operator=(const UnwritableFolder&) = delete;
@@ -437,7 +445,7 @@ TEST(EvolveCrash, ResumeRemovesTheTemporariesAKilledWriterLeft)
     stoppedJob(dir, 3);
     spit(dir / "job" / "manifest.json.tmp.99999", "{\"half");
     spit(dir / "job" / "run-000" / "checkpoint.json.tmp.12345", "{\"format\": \"layered-evo");
-    spit(dir / "job" / "run-000" / "notes.tmp.txt", "mine");  // not a temporary of ours: kept
+    spit(dir / "job" / "run-000" / "notes.tmp.txt", "mine");    // not a temporary of ours: kept
     spit(dir / "job" / "run-000" / "notes.tmp.2", "mine too");  // named like one, but of no file a job writes
     spit(dir / "job" / "data.tmp.7", "and mine");
     const Outcome outcome = runEvolve(dir, kResume);
@@ -551,16 +559,21 @@ TEST(EvolveCrash, WhatAJobKilledBeforeItsManifestLeavesIsStartedAgainWithAClearM
 {
     // What a job killed in its first milliseconds leaves: its lock, the write probe (or its temporary), a
     // manifest's temporary. Before, --resume said "cannot read job/manifest.json" and --out "folder not empty".
-    const std::vector<std::vector<std::string>> leftovers{
-        {".lock"}, {".lock", "manifest.json.tmp.4242"}, {".lock", ".evolve-write-test.tmp.4242"}, {".lock", ".evolve-write-test"}, {}};
+    const std::vector<std::vector<std::string>> leftovers{{".lock"},
+                                                          {".lock", "manifest.json.tmp.4242"},
+                                                          {".lock", ".evolve-write-test.tmp.4242"},
+                                                          {".lock", ".evolve-write-test"},
+                                                          {}};
     for (const std::vector<std::string>& files : leftovers) {
         const fs::path dir = prepare("killed-at-start");
         fs::create_directories(dir / "job");
-        for (const std::string& file : files) spit(dir / "job" / file, file == ".lock" ? "4242\n" : "{\"format\": \"lay");
+        for (const std::string& file : files)
+            spit(dir / "job" / file, file == ".lock" ? "4242\n" : "{\"format\": \"lay");
         const Outcome resumed = runEvolve(dir, kResume);
         EXPECT_EQ(resumed.status, 2) << resumed.err;
-        EXPECT_EQ(resumed.err, "evolve: --resume job: nothing to continue: the job that made this folder was stopped before it "
-                               "wrote its manifest.json; start it again with --out job\n");
+        EXPECT_EQ(resumed.err,
+                  "evolve: --resume job: nothing to continue: the job that made this folder was stopped before it "
+                  "wrote its manifest.json; start it again with --out job\n");
         const Outcome again = runEvolve(dir, startWithoutForce());
         EXPECT_EQ(again.status, 0) << again.err;
         EXPECT_TRUE(fs::exists(dir / "job" / "summary.json"));
@@ -593,10 +606,11 @@ TEST(EvolveCrash, AJobKilledInItsFirstMillisecondsIsResumedOrStartedAgainToTheSa
         const Outcome killed = runEvolve(dir, startWithoutForce(), plan);
         const bool started = fs::exists(dir / "job" / "manifest.json");
         const Outcome finished = runEvolve(dir, started ? kResume : startWithoutForce());
-        ASSERT_EQ(finished.status, 0) << "killed after " << delay.count() << " us (" << (killed.killed ? "killed" : "ended")
-                                      << ", manifest " << (started ? "written" : "not written") << "): " << finished.err;
+        ASSERT_EQ(finished.status, 0) << "killed after " << delay.count() << " us ("
+                                      << (killed.killed ? "killed" : "ended") << ", manifest "
+                                      << (started ? "written" : "not written") << "): " << finished.err;
         expectSameOutputs(ref.job, dir / "job");
     }
 }
 
-} // namespace
+}  // namespace

@@ -33,9 +33,15 @@ const std::string kJob =
     " --runs 1 --threads 1 --quiet --no-plot";
 const std::string kPrecious = "precious: not the job's\n";
 
-fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "links", name); }
+fs::path scratch(const std::string& name)
+{
+    return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "links", name);
+}
 
-Result evolve(const fs::path& cwd, const std::string& args) { return testing_support::runShell(cwd, "'" + kEvolve + "'" + args); }
+Result evolve(const fs::path& cwd, const std::string& args)
+{
+    return testing_support::runShell(cwd, "'" + kEvolve + "'" + args);
+}
 
 // Every file under `dir` with its content (links as "-> target"), to see that a refused job changed nothing.
 std::map<std::string, std::string> snapshot(const fs::path& dir)
@@ -43,9 +49,12 @@ std::map<std::string, std::string> snapshot(const fs::path& dir)
     std::map<std::string, std::string> files;
     for (const fs::directory_entry& entry : fs::recursive_directory_iterator(dir)) {
         const std::string name = entry.path().lexically_relative(dir).string();  // a link not resolved
-        if (entry.is_symlink()) files[name] = "-> " + fs::read_symlink(entry.path()).string();
-        else if (entry.is_regular_file()) files[name] = slurp(entry.path());
-        else files[name] = "<folder>";
+        if (entry.is_symlink())
+            files[name] = "-> " + fs::read_symlink(entry.path()).string();
+        else if (entry.is_regular_file())
+            files[name] = slurp(entry.path());
+        else
+            files[name] = "<folder>";
     }
     return files;
 }
@@ -82,7 +91,8 @@ TEST_F(EvolveLinks, ALockLinkedOutsideIsRefusedByNameAndNothingIsTruncated)
     for (const std::string force : {"", " --force"}) {
         const Result r = evolve(m_root, kJob + " --out job" + force);
         EXPECT_NE(r.status, 0);
-        EXPECT_NE(r.err.find("job/.lock is a symbolic link, not a regular file: remove it"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("job/.lock is a symbolic link, not a regular file: remove it"), std::string::npos)
+            << r.err;
         EXPECT_EQ(precious(), kPrecious);
         EXPECT_FALSE(fs::exists(path("job/manifest.json")));
     }
@@ -96,7 +106,9 @@ TEST_F(EvolveLinks, ALockLinkedOutsideIsRefusedOnResume)
     fs::create_symlink("../precious.txt", path("job/.lock"));
     const Result r = evolve(m_root, " --resume job --quiet --no-plot");
     EXPECT_NE(r.status, 0);
-    EXPECT_NE(r.err.find("--resume job: job/.lock is a symbolic link, not a regular file: remove it"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--resume job: job/.lock is a symbolic link, not a regular file: remove it"),
+              std::string::npos)
+        << r.err;
     EXPECT_EQ(precious(), kPrecious);
     auto after = snapshot(path("job"));
     after.erase(".lock");
@@ -132,7 +144,8 @@ TEST_F(EvolveLinks, AGenerationsCsvOrCheckpointLinkedOutsideIsRefusedOnResume)
         fs::create_symlink("../../outside-" + file, path(dir + "/run-000/" + file));
         const Result r = evolve(m_root, " --resume " + dir + " --quiet --no-plot --no-report");
         EXPECT_NE(r.status, 0);
-        EXPECT_NE(r.err.find(dir + "/run-000/" + file + " is a symbolic link, not a regular file: remove it"), std::string::npos)
+        EXPECT_NE(r.err.find(dir + "/run-000/" + file + " is a symbolic link, not a regular file: remove it"),
+                  std::string::npos)
             << r.err;
         EXPECT_EQ(slurp(outside), copy);
         EXPECT_TRUE(fs::is_symlink(path(dir + "/run-000/" + file)));
@@ -156,7 +169,8 @@ TEST_F(EvolveLinks, ARunFolderLinkedOutsideIsRefusedOnResume)
 TEST_F(EvolveLinks, WholeFileWritesReplaceALinkAndNeverFollowIt)
 {
     stoppedJob("job");
-    for (const std::string file : {"summary.json", "report.html"}) fs::create_symlink("../precious.txt", path("job/" + file));
+    for (const std::string file : {"summary.json", "report.html"})
+        fs::create_symlink("../precious.txt", path("job/" + file));
     const Result r = evolve(m_root, " --resume job --quiet --no-plot");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(precious(), kPrecious);
@@ -187,22 +201,28 @@ TEST_F(EvolveLinks, AForkIntoItsOwnFolderIsRefusedBeforeAnythingIsRemoved)
     fs::create_symlink("source", path("alias"));
     const auto before = snapshot(path("source"));
     const std::string fork = kJob + " --no-report --fork-from source";
-    const std::vector<std::string> spellings{"source", "./source", "source/", "alias", "../" + m_root.filename().string() + "/source",
+    const std::vector<std::string> spellings{"source",
+                                             "./source",
+                                             "source/",
+                                             "alias",
+                                             "../" + m_root.filename().string() + "/source",
                                              path("source").string()};
     for (const std::string& out : spellings) {
         SCOPED_TRACE(out);
         const Result r = evolve(m_root, fork + " --out " + out + " --force");
         EXPECT_NE(r.status, 0);
-        EXPECT_NE(r.err.find("--fork-from source and --out " + out + " are the same folder"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("--fork-from source and --out " + out + " are the same folder"), std::string::npos)
+            << r.err;
         EXPECT_EQ(snapshot(path("source")), before);
     }
     // A folder that holds the source: --force there would remove the source's run folders' parent's contents.
     fs::create_directory(path("holder"));
     fs::rename(path("source"), path("holder/run-000"));
-    const Result r = evolve(m_root, fork.substr(0, fork.rfind(" --fork-from")) + " --fork-from holder/run-000 --out holder --force");
+    const Result r =
+        evolve(m_root, fork.substr(0, fork.rfind(" --fork-from")) + " --fork-from holder/run-000 --out holder --force");
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find("--out holder holds the --fork-from folder holder/run-000"), std::string::npos) << r.err;
     EXPECT_EQ(snapshot(path("holder/run-000")), before);
 }
 
-} // namespace
+}  // namespace

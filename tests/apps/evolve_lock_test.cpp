@@ -28,15 +28,24 @@ namespace fs = std::filesystem;
 using testing_support::slurp;
 using Result = testing_support::ProcessResult;
 
-fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "lock", name); }
+fs::path scratch(const std::string& name)
+{
+    return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "lock", name);
+}
 
 Result run(const fs::path& cwd, const std::string& command) { return testing_support::runShell(cwd, command); }
 
 const std::string kEvolve = EVOLVE_BIN;
 // A small one-stage job of 6 generations, long enough to be caught running, short enough to finish in seconds.
-const std::vector<std::string> kJob{"--experiment", "monolithic-phototaxis", "--generations", "6", "--population", "6",
-                                    "--trials", "2", "--set", "stages.0.task.steps=40", "--set",
-                                    "stages.0.retests.0.trials=5", "--threads", "1", "--quiet", "--no-plot", "--no-report"};
+const std::vector<std::string> kJob{"--experiment",  "monolithic-phototaxis",
+                                    "--generations", "6",
+                                    "--population",  "6",
+                                    "--trials",      "2",
+                                    "--set",         "stages.0.task.steps=40",
+                                    "--set",         "stages.0.retests.0.trials=5",
+                                    "--threads",     "1",
+                                    "--quiet",       "--no-plot",
+                                    "--no-report"};
 
 std::string joined(const std::vector<std::string>& args)
 {
@@ -144,7 +153,8 @@ TEST(EvolveLock, ASecondJobOnTheOutputFolderOfARunningOneIsRefusedAndWritesNothi
     std::vector<std::string> first = kJob;
     first.insert(first.end(), {"--seed", "1", "--out", "job"});
     // Running: it holds the lock (or, built without one, has written its manifest).
-    StoppedJob job(dir, first, [&](pid_t pid) { return holdsLock(dir / "job", pid) || fs::exists(dir / "job" / "manifest.json"); });
+    StoppedJob job(dir, first,
+                   [&](pid_t pid) { return holdsLock(dir / "job", pid) || fs::exists(dir / "job" / "manifest.json"); });
     ASSERT_TRUE(job.started());
     const auto before = snapshot(dir / "job");
 
@@ -169,9 +179,7 @@ TEST(EvolveLock, ASecondResumeOfARunningJobIsRefusedAndAKilledJobsLockDoesNotBlo
     start.insert(start.end(), {"--out", "job", "--stop-after-generations", "2"});
     const Result stopped = run(dir, kEvolve + joined(start));
     ASSERT_EQ(stopped.status, 3) << stopped.err;
-    const auto resumes = [&] {
-        return nlohmann::json::parse(slurp(dir / "job" / "manifest.json"))["resumes"].size();
-    };
+    const auto resumes = [&] { return nlohmann::json::parse(slurp(dir / "job" / "manifest.json"))["resumes"].size(); };
 
     const std::vector<std::string> resume{"--resume", "job", "--quiet", "--no-plot", "--no-report"};
     // Running: it has recorded its resume (under its lock).
@@ -192,4 +200,4 @@ TEST(EvolveLock, ASecondResumeOfARunningJobIsRefusedAndAKilledJobsLockDoesNotBlo
     EXPECT_EQ(slurp(dir / "job" / ".lock"), "");  // no holder once the job has ended
 }
 
-} // namespace
+}  // namespace

@@ -30,7 +30,10 @@ using testing_support::lines;
 using testing_support::slurp;
 using testing_support::spit;
 
-fs::path scratch(const std::string& name) { return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "figure-phase", name); }
+fs::path scratch(const std::string& name)
+{
+    return testing_support::freshFolder(fs::path(TEST_SCRATCH) / "figure-phase", name);
+}
 
 // A small two-stage job (2 runs of 3 generations a stage, 6 genomes x 2 trials of 40 steps): seconds.
 nlohmann::json experiment()
@@ -102,7 +105,8 @@ Ended wait(const Started& started)
     return ended;
 }
 
-Ended runProgram(const fs::path& cwd, const std::string& program, const std::vector<std::string>& args, const fs::path& pathFirst = {})
+Ended runProgram(const fs::path& cwd, const std::string& program, const std::vector<std::string>& args,
+                 const fs::path& pathFirst = {})
 {
     return wait(start(cwd, program, args, pathFirst));
 }
@@ -153,7 +157,8 @@ std::vector<std::string> temporariesIn(const fs::path& folder)
 {
     std::vector<std::string> found;
     for (const fs::directory_entry& e : fs::directory_iterator(folder))
-        if (e.path().filename().string().find(".tmp") != std::string::npos) found.push_back(e.path().filename().string());
+        if (e.path().filename().string().find(".tmp") != std::string::npos)
+            found.push_back(e.path().filename().string());
     return found;
 }
 
@@ -171,7 +176,7 @@ std::string hostile(const std::string& tag)
 {
     const std::string m = "MARK" + tag;
     return "x`touch " + m + "-bq`$(touch " + m + "-sub)\"; system(\"touch " + m + "-dq\"); \"'; system('touch " + m +
-           "-sq'); '\\\n`touch " + m + "-nl`@" + m;
+        "-sq'); '\\\n`touch " + m + "-nl`@" + m;
 }
 
 // The same for a stage name, which evolve holds to no commas, double quotes or control characters (a CSV field).
@@ -194,14 +199,16 @@ TEST(FigureSafety, NamesFromDataNeverRunAsGnuplotCodeAndTheFiguresAreStillDrawn)
     config["stages"][0]["name"] = hostileStage("stage");
     spit(dir / "experiment.json", config.dump(1));
     const std::string setName = "stages.1.name=" + nlohmann::json(hostileStage("set")).dump();
-    const Ended evolve = runProgram(dir, EVOLVE_BIN, {"--config", "experiment.json", "--set", setName, "--out", "job", "--quiet",
-                                                      "--no-report"});
+    const Ended evolve = runProgram(
+        dir, EVOLVE_BIN, {"--config", "experiment.json", "--set", setName, "--out", "job", "--quiet", "--no-report"});
     ASSERT_EQ(evolve.status, 0) << evolve.err;
     EXPECT_EQ(markers(dir), std::vector<std::string>{});
     const fs::path figures = dir / "job" / "figures";
     EXPECT_GT(fs::file_size(figures / "fitness.png"), 1000u);
     const std::string script = slurp(figures / "fitness.gp");
-    EXPECT_NE(script.find("set title 'stage 0: x?touch MARKstage-bq?\?(touch MARKstage-sub)?\? system(?touch MARKstage-sq?)? ?\?\?touch MARKstage-bs?\?MARKstage'"), std::string::npos)
+    EXPECT_NE(script.find("set title 'stage 0: x?touch MARKstage-bq?\?(touch MARKstage-sub)?\? system(?touch "
+                          "MARKstage-sq?)? ?\?\?touch MARKstage-bs?\?MARKstage'"),
+              std::string::npos)
         << script;
 
     // A received folder's generations.csv with the stage names edited: plot, and a resume, which draws again.
@@ -215,7 +222,8 @@ TEST(FigureSafety, NamesFromDataNeverRunAsGnuplotCodeAndTheFiguresAreStillDrawn)
         std::string text = slurp(csv);
         const std::string from = "," + hostileStage("stage") + ",", to = "," + csvField(hostile("csv")) + ",";
         int replaced = 0;
-        for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()), ++replaced)
+        for (std::size_t at = text.find(from); at != std::string::npos;
+             at = text.find(from, at + to.size()), ++replaced)
             text.replace(at, from.size(), to);
         EXPECT_EQ(replaced, 3) << run;  // stage 0's generations
         spit(csv, text);
@@ -234,19 +242,22 @@ TEST(FigureSafety, NamesFromDataNeverRunAsGnuplotCodeAndTheFiguresAreStillDrawn)
     const Ended folder = runProgram(dir, PLOT_BIN, {named.filename().string()});
     ASSERT_EQ(folder.status, 0) << folder.err;
     EXPECT_GT(fs::file_size(named / "figures" / "fitness.png"), 1000u);
-    EXPECT_NE(slurp(named / "figures" / "fitness.gp").find("title 'dl?touch MARKfolder-bq?\?(touch MARKfolder-sub)?\?\?\?x'"),
-              std::string::npos);
+    EXPECT_NE(
+        slurp(named / "figures" / "fitness.gp").find("title 'dl?touch MARKfolder-bq?\?(touch MARKfolder-sub)?\?\?\?x'"),
+        std::string::npos);
     // A failure names the folder as a shell would read it back: pasting the suggested command runs nothing.
     const Ended failed = runProgram(dir, PLOT_BIN, {named.filename().string()}, fakeGnuplot(dir, "exit 1\n"));
     EXPECT_EQ(failed.status, 2);
-    EXPECT_NE(failed.err.find("(draw them again with `plot 'dl`touch MARKfolder-bq`$(touch MARKfolder-sub)\"'\\''\\\nx'`)"),
-              std::string::npos)
+    EXPECT_NE(
+        failed.err.find("(draw them again with `plot 'dl`touch MARKfolder-bq`$(touch MARKfolder-sub)\"'\\''\\\nx'`)"),
+        std::string::npos)
         << failed.err;
     EXPECT_EQ(markers(dir), std::vector<std::string>{});
 }
 
 // The arguments of a job with figures and a report, the same relative paths in every folder.
-const std::vector<std::string> kStart{"--config", "experiment.json", "--out", "job", "--threads", "2", "--quiet", "--force"};
+const std::vector<std::string> kStart{"--config", "experiment.json", "--out",  "job", "--threads",
+                                      "2",        "--quiet",         "--force"};
 const std::vector<std::string> kResume{"--resume", "job", "--threads", "2", "--quiet"};
 
 fs::path prepare(const std::string& name)
@@ -256,14 +267,13 @@ fs::path prepare(const std::string& name)
     return dir;
 }
 
-
 // A fake gnuplot that records its pid in `pidFile` and then, like a slow gnuplot, keeps writing the PNG temporary
 // it was told to draw (`-e "pngfile='fitness.png.tmp.<pid>'; ..."`) until it is killed.
 std::string slowGnuplot(const fs::path& pidFile)
 {
     return "echo $$ > '" + pidFile.string() + ".tmp'; mv '" + pidFile.string() + ".tmp' '" + pidFile.string() + "'\n" +
-           "png=${2#pngfile=\\'}; png=${png%%\\'*}\n"
-           "while :; do echo partial > \"$png\"; sleep 0.02; done\n";
+        "png=${2#pngfile=\\'}; png=${png%%\\'*}\n"
+        "while :; do echo partial > \"$png\"; sleep 0.02; done\n";
 }
 
 // Whether `folder` holds a PNG temporary (fitness.png.tmp.*).
@@ -286,7 +296,8 @@ TEST(FigurePhase, GnuplotDiesWithAKilledEvolveAndAResumeAtOnceEndsLikeAnUninterr
     const fs::path dir = prepare("killed-in-gnuplot");
     const fs::path pidFile = dir / "gnuplot.pid";
     const Started evolve = start(dir, EVOLVE_BIN, kStart, fakeGnuplot(dir, slowGnuplot(pidFile)));
-    ASSERT_TRUE(waitFor([&] { return pidIn(pidFile) > 0 && holdsPngTemporary(dir / "job" / "figures"); })) << slurp(evolve.errPath);
+    ASSERT_TRUE(waitFor([&] { return pidIn(pidFile) > 0 && holdsPngTemporary(dir / "job" / "figures"); }))
+        << slurp(evolve.errPath);
     const pid_t gnuplot = pidIn(pidFile);
     EXPECT_EQ(processGroup(gnuplot), gnuplot);  // its own group: a Ctrl-C reaches evolve, which decides
     kill(evolve.pid, SIGKILL);
@@ -294,7 +305,7 @@ TEST(FigurePhase, GnuplotDiesWithAKilledEvolveAndAResumeAtOnceEndsLikeAnUninterr
     const Ended resumed = runProgram(dir, EVOLVE_BIN, kResume);  // at once, with the real gnuplot
     ASSERT_EQ(resumed.status, 0) << resumed.err;
     EXPECT_TRUE(gone(gnuplot, 2.0)) << "gnuplot outlived its killed evolve";
-    if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);  // not to outlive a failed test
+    if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);              // not to outlive a failed test
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // what an orphan would write now, it has
     testing_support::expectSameFiles(refDir / "job", dir / "job");
 }
@@ -312,7 +323,8 @@ TEST(FigurePhase, SigintOrSigtermWhileGnuplotRunsIsAnInterruptWithTheResumeLine)
         kill(-evolve.pid, signal);  // to the whole process group, as a Ctrl-C or a job control kill
         const Ended ended = wait(evolve);
         EXPECT_EQ(ended.status, 128 + signal) << ended.err;
-        EXPECT_NE(ended.err.find("evolve: interrupted: continue with `evolve --resume job`\n"), std::string::npos) << ended.err;
+        EXPECT_NE(ended.err.find("evolve: interrupted: continue with `evolve --resume job`\n"), std::string::npos)
+            << ended.err;
         EXPECT_EQ(ended.err.find("gnuplot"), std::string::npos) << ended.err;
         EXPECT_TRUE(gone(gnuplot, 2.0));
         if (!gone(gnuplot, 0.0)) kill(gnuplot, SIGKILL);  // not to outlive a failed test
@@ -347,12 +359,14 @@ TEST(FigurePhase, AGnuplotKilledByASignalIsReportedAsSuchAndItsExitStatusAsSuch)
     const fs::path dir = jobWithOldFigures("signalled");
     const Ended killed = runProgram(dir, PLOT_BIN, {"job"}, fakeGnuplot(dir, "echo drawing\nkill -KILL $$\n"));
     EXPECT_EQ(killed.status, 2);
-    EXPECT_EQ(killed.err, "plot: figures: gnuplot was killed by signal 9 (Killed): drawing; no figure was installed "
-                          "(draw them again with `plot job`)\n");
+    EXPECT_EQ(killed.err,
+              "plot: figures: gnuplot was killed by signal 9 (Killed): drawing; no figure was installed "
+              "(draw them again with `plot job`)\n");
     const Ended exited = runProgram(dir, PLOT_BIN, {"job"}, fakeGnuplot(dir, "echo 'line 1: bad'\nexit 3\n"));
     EXPECT_EQ(exited.status, 2);
-    EXPECT_EQ(exited.err, "plot: figures: gnuplot exited with status 3: line 1: bad; no figure was installed "
-                          "(draw them again with `plot job`)\n");
+    EXPECT_EQ(exited.err,
+              "plot: figures: gnuplot exited with status 3: line 1: bad; no figure was installed "
+              "(draw them again with `plot job`)\n");
     EXPECT_EQ(slurp(dir / "job" / "figures" / "fitness.png"), "old png");
     EXPECT_EQ(slurp(dir / "job" / "figures" / "fitness.svg"), "old svg");
     EXPECT_EQ(temporariesIn(dir / "job" / "figures"), std::vector<std::string>{});
@@ -365,12 +379,17 @@ TEST(FigurePhase, BothFiguresAreInstalledTogetherOrNeitherIs)
     const fs::path figures = dir / "job" / "figures";
     // gnuplot draws a whole PNG but the SVG is cut short (a full disk after the first figure): neither is installed.
     const std::string real = realGnuplot(dir);
-    const Ended cut = runProgram(dir, PLOT_BIN, {"job"},
-                                 fakeGnuplot(dir, "'" + real + "' \"$@\" || exit\nfor f in fitness.svg.tmp.*; do head -c 100 \"$f\" > \"$f.x\"; "
-                                                  "mv \"$f.x\" \"$f\"; done\n"));
+    const Ended cut =
+        runProgram(dir, PLOT_BIN, {"job"},
+                   fakeGnuplot(dir,
+                               "'" + real +
+                                   "' \"$@\" || exit\nfor f in fitness.svg.tmp.*; do head -c 100 \"$f\" > \"$f.x\"; "
+                                   "mv \"$f.x\" \"$f\"; done\n"));
     EXPECT_EQ(cut.status, 2);
-    EXPECT_NE(cut.err.find("plot: figures: gnuplot's fitness.svg is incomplete (100 bytes; a full disk?); no figure was installed"),
-              std::string::npos)
+    EXPECT_NE(
+        cut.err.find(
+            "plot: figures: gnuplot's fitness.svg is incomplete (100 bytes; a full disk?); no figure was installed"),
+        std::string::npos)
         << cut.err;
     EXPECT_EQ(slurp(figures / "fitness.png"), "old png");
     EXPECT_EQ(slurp(figures / "fitness.svg"), "old svg");
@@ -381,8 +400,9 @@ TEST(FigurePhase, BothFiguresAreInstalledTogetherOrNeitherIs)
     fs::create_directories(figures / "fitness.svg" / "keep");
     const Ended blocked = runProgram(dir, PLOT_BIN, {"job"});
     EXPECT_EQ(blocked.status, 2);
-    EXPECT_EQ(blocked.err, "plot: figures: cannot install " + (fs::path("job") / "figures" / "fitness.svg").string() +
-                               ": Is a directory; no figure was installed (draw them again with `plot job`)\n");
+    EXPECT_EQ(blocked.err,
+              "plot: figures: cannot install " + (fs::path("job") / "figures" / "fitness.svg").string() +
+                  ": Is a directory; no figure was installed (draw them again with `plot job`)\n");
     EXPECT_EQ(slurp(figures / "fitness.png"), "old png");
     EXPECT_EQ(temporariesIn(figures), std::vector<std::string>{});
 
@@ -412,4 +432,4 @@ TEST(FigurePhase, PlotInterruptedWhileGnuplotRunsKeepsTheOldFiguresAndLeavesNoTe
     EXPECT_EQ(temporariesIn(dir / "job" / "figures"), std::vector<std::string>{});
 }
 
-} // namespace
+}  // namespace

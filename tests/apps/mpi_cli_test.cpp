@@ -32,7 +32,8 @@ const std::string kEvolve = EVOLVE_BIN;
 // rather than by cross-memory attach, which containers without ptrace rights refuse.
 std::string mpirun(int ranks)
 {
-    std::string line = "timeout 120 " + std::string(MPIEXEC_BIN) + " --oversubscribe --mca btl_vader_single_copy_mechanism none";
+    std::string line =
+        "timeout 120 " + std::string(MPIEXEC_BIN) + " --oversubscribe --mca btl_vader_single_copy_mechanism none";
     if (geteuid() == 0) line += " --allow-run-as-root";
     return line + " -n " + std::to_string(ranks) + " ";
 }
@@ -73,7 +74,7 @@ TEST(MpiCli, TwoRanksSplittingEachGenerationGiveTheOneProcessFilesBitForBit)
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("2 MPI ranks x 1 threads, each generation over all ranks"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("6 genomes x 2 trials (6 batches)"), std::string::npos) << r.err;  // the traffic summary
-    EXPECT_EQ(occurrences(r.out, "results: ranks"), 1) << r.out;  // only rank 0 reports
+    EXPECT_EQ(occurrences(r.out, "results: ranks"), 1) << r.out;                            // only rank 0 reports
     expectSameResults(dir / "single", dir / "ranks", 1);
     const nlohmann::json manifest = nlohmann::json::parse(slurp(dir / "ranks" / "manifest.json"));
     EXPECT_EQ(manifest["ranks"], 2);
@@ -84,11 +85,13 @@ TEST(MpiCli, ThreeRanksGiveTheSameFilesWithWholeRunsOrSplitGenerations)
 {
     const fs::path dir = scratch("three-ranks");
     ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 3 --threads 1 --out single --quiet").status, 0);
-    const Result runs = run(dir, mpirun(3) + kEvolve + kTiny + " --runs 3 --threads 1 --out runs");  // auto: 3 runs >= 3 ranks
+    const Result runs =
+        run(dir, mpirun(3) + kEvolve + kTiny + " --runs 3 --threads 1 --out runs");  // auto: 3 runs >= 3 ranks
     ASSERT_EQ(runs.status, 0) << runs.err;
     EXPECT_NE(runs.err.find("whole runs per rank"), std::string::npos) << runs.err;
     expectSameResults(dir / "single", dir / "runs", 3);
-    const Result genomes = run(dir, mpirun(3) + kEvolve + kTiny + " --runs 3 --threads 2 --distribute genomes --out genomes --quiet");
+    const Result genomes =
+        run(dir, mpirun(3) + kEvolve + kTiny + " --runs 3 --threads 2 --distribute genomes --out genomes --quiet");
     ASSERT_EQ(genomes.status, 0) << genomes.err;
     expectSameResults(dir / "single", dir / "genomes", 3);
 }
@@ -107,7 +110,8 @@ TEST(MpiCli, ADeadRankFailsTheJobFastWithAMessageAndResumeFinishesIt)
     const fs::path dir = scratch("dead-rank");
     ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 1 --threads 1 --out single --quiet").status, 0);
     // Rank 1 kills itself (SIGKILL) on the 5th batch: stage 1, generation 1.
-    const Result dead = run(dir, mpirun(2) + kEvolve + kTiny + " --runs 1 --threads 1 --out cut --quiet --kill-rank-after-batches 1:5");
+    const Result dead =
+        run(dir, mpirun(2) + kEvolve + kTiny + " --runs 1 --threads 1 --out cut --quiet --kill-rank-after-batches 1:5");
     EXPECT_NE(dead.status, 0);
     EXPECT_LT(dead.seconds, 60.0);  // failed, not hung (the timeout is 120 s)
     EXPECT_NE(dead.err.find("evolve: the MPI job is being ended from outside"), std::string::npos) << dead.err;
@@ -126,14 +130,16 @@ TEST(MpiCli, AStoppedRunLevelJobResumesOnAnotherRankCountAndMatches)
     const fs::path dir = scratch("stop-resume");
     ASSERT_EQ(run(dir, kEvolve + kTiny + " --runs 2 --threads 1 --out single --quiet").status, 0);
     // Whole runs on 2 ranks, each stopping after 2 generations; then 3 ranks split the remaining generations.
-    const Result stopped = run(dir, mpirun(2) + kEvolve + kTiny + " --runs 2 --threads 1 --out cut --stop-after-generations 2");
+    const Result stopped =
+        run(dir, mpirun(2) + kEvolve + kTiny + " --runs 2 --threads 1 --out cut --stop-after-generations 2");
     EXPECT_EQ(stopped.status, 3) << stopped.err;
     EXPECT_EQ(occurrences(stopped.err, "continue with --resume cut"), 1) << stopped.err;
     for (const char* run : {"run-000", "run-001"})
         EXPECT_EQ(lines(slurp(dir / "cut" / run / "generations.csv")).size(), 1u + 2) << run;
     const Result resumed = run(dir, mpirun(3) + kEvolve + " --resume cut --threads 1 --no-plot");
     ASSERT_EQ(resumed.status, 0) << resumed.err;
-    EXPECT_NE(resumed.err.find("each generation over all ranks"), std::string::npos) << resumed.err;  // 2 runs < 3 ranks
+    EXPECT_NE(resumed.err.find("each generation over all ranks"), std::string::npos)
+        << resumed.err;  // 2 runs < 3 ranks
     expectSameResults(dir / "single", dir / "cut", 2);
     const nlohmann::json manifest = nlohmann::json::parse(slurp(dir / "cut" / "manifest.json"));
     EXPECT_EQ(manifest["resumes"][0]["ranks"], 3);
@@ -155,4 +161,4 @@ TEST(MpiCli, BadInputUnderMpirunIsReportedOnceAndEveryRankExitsWithTwo)
     EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
-} // namespace
+}  // namespace

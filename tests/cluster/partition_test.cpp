@@ -26,7 +26,8 @@ TEST(BlockOf, EveryItemOfEveryShapeIsCoveredExactlyOnce)
     for (int ranks = 1; ranks <= 9; ++ranks)
         for (int genomes : {1, 2, 5, 6, 30, 31})
             for (int trials : {1, 2, 5, 500})
-                for (int c : coverage(genomes, trials, ranks)) ASSERT_EQ(c, 1) << genomes << "x" << trials << " on " << ranks;
+                for (int c : coverage(genomes, trials, ranks))
+                    ASSERT_EQ(c, 1) << genomes << "x" << trials << " on " << ranks;
 }
 
 TEST(BlockOf, APopulationIsSplitByGenomesIntoBlocksDifferingByAtMostOne)
@@ -84,4 +85,4 @@ TEST(ParseDistribution, AnUnknownModeNamesTheFlagAndTheChoices)
     }
 }
 
-} // namespace
+}  // namespace

@@ -14,9 +14,9 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "evolution/experiment.h"
+#include "evolution/operators.h"
 #include "evolution/stage_plan.h"
 #include "storage/experiment_file.h"
-#include "evolution/operators.h"
 #include "storage/presets.h"
 
 namespace {
@@ -24,16 +24,19 @@ namespace {
 // The merging stage: three layers (fixed, plastic and hybrid synapses) and connection layers.
 controller::ControllerLayout mergingLayout()
 {
-    const evolution::ExperimentConfig e = storage::parseExperiment(storage::presetJson("merging-connections"), "preset");
+    const evolution::ExperimentConfig e =
+        storage::parseExperiment(storage::presetJson("merging-connections"), "preset");
     return evolution::planStage(e, 3).layout;
 }
 
-std::vector<controller::ControllerGenome> randomGenomes(const controller::ControllerLayout& layout, int count, std::uint64_t seed)
+std::vector<controller::ControllerGenome> randomGenomes(const controller::ControllerLayout& layout, int count,
+                                                        std::uint64_t seed)
 {
     common::Rng rng(seed);
     std::vector<controller::ControllerGenome> genomes(static_cast<std::size_t>(count));
     for (std::size_t g = 0; g < genomes.size(); ++g) {
-        for (const controller::LayerSpec& spec : layout.layers) genomes[g].layers.push_back(evolution::randomLayer(spec.shape, rng));
+        for (const controller::LayerSpec& spec : layout.layers)
+            genomes[g].layers.push_back(evolution::randomLayer(spec.shape, rng));
         for (const auto& [from, to] : layout.connectionPairs) {
             controller::ConnectionLayer c;
             c.fromLayer = from;
@@ -82,8 +85,8 @@ TEST(WireGenomes, SizeIsWeightsAsDoublesPlusFourBytesOfDiscreteGenes)
     for (const controller::LayerGenome& l : genomes[0].layers) synapses += l.synapses.size();
     cluster::ByteWriter out;
     cluster::putGenomes(out, layout, genomes, 0, 1);
-    const std::size_t expected = layout.layers.size() * 4 + synapses * cluster::kSynapseBytes + 4 +
-                                 layout.connectionPairs.size() * 12;
+    const std::size_t expected =
+        layout.layers.size() * 4 + synapses * cluster::kSynapseBytes + 4 + layout.connectionPairs.size() * 12;
     EXPECT_EQ(out.bytes().size(), expected);
 }
 
@@ -93,7 +96,9 @@ TEST(WireGenomes, AGenomeWhoseShapeIsNotTheLayoutsIsRefused)
     std::vector<controller::ControllerGenome> genomes = randomGenomes(layout, 2, 5);
     genomes[1].layers[1].shape.hidden += 1;
     cluster::ByteWriter out;
-    EXPECT_NE(errorOf([&] { cluster::putGenomes(out, layout, genomes, 0, 2); }).find("genome 1, layer '" + layout.layers[1].name + "'"),
+    EXPECT_NE(errorOf([&] {
+                  cluster::putGenomes(out, layout, genomes, 0, 2);
+              }).find("genome 1, layer '" + layout.layers[1].name + "'"),
               std::string::npos);
 }
 
@@ -104,7 +109,8 @@ TEST(WireGenomes, ATruncatedMessageFailsNamingWhatWasRead)
     cluster::ByteWriter out;
     cluster::putGenomes(out, layout, genomes, 0, 2);
     cluster::ByteReader in(out.bytes().data(), out.bytes().size() - 3, "genomes from rank 0");
-    EXPECT_NE(errorOf([&] { cluster::getGenomes(in, layout, 2); }).find("genomes from rank 0: message truncated"), std::string::npos);
+    EXPECT_NE(errorOf([&] { cluster::getGenomes(in, layout, 2); }).find("genomes from rank 0: message truncated"),
+              std::string::npos);
 }
 
 TEST(WireTrialResults, RoundTripBitForBitIncludingNaN)
@@ -135,4 +141,4 @@ TEST(WireTrialResults, RoundTripBitForBitIncludingNaN)
     EXPECT_TRUE(in.atEnd());
 }
 
-} // namespace
+}  // namespace

@@ -62,4 +62,4 @@ TEST(NumberText, ScientificIsPrintfsExponentForm)
     EXPECT_EQ(common::scientificNumber(1.0e-12, 1), "1.0e-12");
 }
 
-} // namespace
+}  // namespace

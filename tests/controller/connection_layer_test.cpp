@@ -80,7 +80,8 @@ TEST(ConnectionMutation, RatesOfDeletePerturbAdd)
         // Survivors keep their order and end-points (which are unique in `before`).
         std::size_t j = 0;
         for (const Connection& c : before.connections) {
-            if (j < l.connections.size() && l.connections[j].source == c.source && l.connections[j].target == c.target) {
+            if (j < l.connections.size() && l.connections[j].source == c.source &&
+                l.connections[j].target == c.target) {
                 if (l.connections[j].weight != c.weight) perturbed += 1;
                 ++j;
             }
@@ -172,5 +173,5 @@ TEST(ConnectionMutation, NeutralSizeDriftsToFive)
     EXPECT_NEAR(variance, 5.0, 1.0);
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

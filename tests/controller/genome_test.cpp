@@ -129,5 +129,5 @@ TEST(Genome, KindAndRuleNamesRoundTrip)
     EXPECT_THROW(parsePlasticRule("oja"), common::Error);
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

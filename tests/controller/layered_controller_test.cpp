@@ -17,7 +17,7 @@
 // (Test instrumentation only; Eigen allocates through malloc, but step uses no Eigen temporaries.)
 namespace {
 std::atomic<long> gNewCalls{0};
-}
+}  // namespace
 // GCC flags free() on a pointer from a replaced operator new as a mismatch; here the pair is ours.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
@@ -332,7 +332,8 @@ TEST(ControllerLife, EqualSeedsGiveEqualStatesAndTrajectories)
     const ControllerLayout layout = l1l2l3Layout();
     common::Rng gen(31);
     ControllerGenome g = randomGenome(layout, gen);
-    g.connectionLayers = {ConnectionLayer{2, 1, {Connection{5, 1, 0.7}}}, ConnectionLayer{1, 0, {Connection{2, 4, -1.1}}}};
+    g.connectionLayers = {ConnectionLayer{2, 1, {Connection{5, 1, 0.7}}},
+                          ConnectionLayer{1, 0, {Connection{2, 4, -1.1}}}};
     const Controller ctrl = Controller::build(layout, g);
     ControllerState a = makeState(ctrl);
     ControllerState b = makeState(ctrl);
@@ -362,7 +363,8 @@ TEST(ControllerStep, DoesNotAllocate)
     const ControllerLayout layout = l1l2l3Layout();
     common::Rng gen(8);
     ControllerGenome g = randomGenome(layout, gen);
-    g.connectionLayers = {ConnectionLayer{2, 1, {Connection{5, 1, 0.7}}}, ConnectionLayer{1, 0, {Connection{2, 4, -1.1}}}};
+    g.connectionLayers = {ConnectionLayer{2, 1, {Connection{5, 1, 0.7}}},
+                          ConnectionLayer{1, 0, {Connection{2, 4, -1.1}}}};
     const Controller ctrl = Controller::build(layout, g);
     const long beforeMake = gNewCalls.load();
     ControllerState st = makeState(ctrl);
@@ -376,5 +378,5 @@ TEST(ControllerStep, DoesNotAllocate)
     EXPECT_TRUE(std::isfinite(sum));
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

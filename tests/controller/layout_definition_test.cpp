@@ -23,13 +23,15 @@ InputSource external(int index) { return InputSource{InputSource::Kind::External
 
 LayerSpec phototaxisLayer()
 {
-    return LayerSpec{kPhototaxisLayer, LayerShape{3, 3, 2, SynapseKind::Fixed, true},
+    return LayerSpec{kPhototaxisLayer,
+                     LayerShape{3, 3, 2, SynapseKind::Fixed, true},
                      {external(kLightA), external(kLightB), external(kConditional)}};
 }
 
 LayerSpec avoidanceLayer(const PaperLayoutOptions& options)
 {
-    return LayerSpec{kAvoidanceLayer, LayerShape{3, options.l2Hidden, 3, SynapseKind::Fixed, options.l2Bias},
+    return LayerSpec{kAvoidanceLayer,
+                     LayerShape{3, options.l2Hidden, 3, SynapseKind::Fixed, options.l2Bias},
                      {external(kIrLeft), external(kIrCentre), external(kIrRight)}};
 }
 
@@ -38,7 +40,8 @@ ControllerLayout monoLayout(const PaperLayoutOptions& options)
     ControllerLayout layout;
     layout.externalInputs = kExternalInputCount;
     const int slot7 = options.monoConditionalInFeedbackSlot ? kConditional : kFeedback;
-    layout.layers.push_back(LayerSpec{kMonoLayer, LayerShape{8, 6, 2, options.monoKind, true},
+    layout.layers.push_back(LayerSpec{kMonoLayer,
+                                      LayerShape{8, 6, 2, options.monoKind, true},
                                       {external(kLightA), external(kLightB), external(kIrLeft), external(kIrCentre),
                                        external(kIrRight), external(kContactA), external(kContactB), external(slot7)}});
     return layout;
@@ -65,13 +68,14 @@ ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options)
 {
     ControllerLayout layout = legacy::l1l2Layout(options);
     layout.layers[0].inputs[2] = InputSource{InputSource::Kind::LayerOutput, 0, 2};
-    layout.layers.push_back(LayerSpec{kLearningLayer, LayerShape{3, 2, 1, options.l3Kind, true},
+    layout.layers.push_back(LayerSpec{kLearningLayer,
+                                      LayerShape{3, 2, 1, options.l3Kind, true},
                                       {external(kFeedback), external(kContactA), external(kContactB)}});
     layout.connectionPairs = {{2, 1}, {1, 0}};
     return layout;
 }
 
-} // namespace legacy
+}  // namespace legacy
 
 std::vector<PaperLayoutOptions> everyOption()
 {
@@ -312,11 +316,12 @@ TEST(LayoutFiles, AGateSubsumesEveryLowerWheelLayer)
         {"name": "c", "inputs": ["ir.right", "stable"], "hidden": 0,
          "outputs": ["wheel.left", "wheel.right", {"gate": ["b"]}], "synapses": "fixed"}
       ]})");
-    expectError(d, "layer 'c' output 2 (gate).over: b; the switch hands the wheels over whichever lower layer would "
-                   "drive, so a gate subsumes every lower layer with wheels: expected a, b");
+    expectError(d,
+                "layer 'c' output 2 (gate).over: b; the switch hands the wheels over whichever lower layer would "
+                "drive, so a gate subsumes every lower layer with wheels: expected a, b");
     d["layers"][2]["outputs"][2]["gate"] = {"b", "a"};
     EXPECT_EQ(errorOf(d), "");
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

@@ -88,14 +88,17 @@ TEST(NetworkDecode, NoHiddenLayerIsInputToOutputByOutputUnit)
     const double in[3] = {0.0, 1.0, 0.0};
     step(net, st, in);
     for (int o = 0; o < 3; ++o)
-        EXPECT_NEAR(st.output[o], std::tanh(g.synapses[std::size_t(o * 4 + 1)].weight + g.synapses[std::size_t(o * 4 + 3)].weight), kTol);
+        EXPECT_NEAR(st.output[o],
+                    std::tanh(g.synapses[std::size_t(o * 4 + 1)].weight + g.synapses[std::size_t(o * 4 + 3)].weight),
+                    kTol);
 }
 
 TEST(NetworkState, MeanPlasticWeightAveragesThePlasticMagnitudes)
 {
     LayerGenome g;
     g.shape = LayerShape{1, 0, 2, SynapseKind::Hybrid, true};
-    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 0), fixedGene(0.5), fixedGene(-0.5), plasticGene(PlasticRule::Hebb, -1, 0)};
+    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 0), fixedGene(0.5), fixedGene(-0.5),
+                  plasticGene(PlasticRule::Hebb, -1, 0)};
     const Network net = Network::decode(g);
     NetworkState st = makeState(net);
     st.firstW(0, 0) = 0.25;
@@ -112,7 +115,8 @@ TEST(NetworkState, PlasticSynapseOffsetsAreColumnMajorPositions)
     // 1 input + bias to 2 outputs; genes by target then source: (out0, in), (out0, bias), (out1, in), (out1, bias).
     LayerGenome g;
     g.shape = LayerShape{1, 0, 2, SynapseKind::Hybrid, true};
-    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 0), fixedGene(0.5), fixedGene(-0.5), plasticGene(PlasticRule::Hebb, -1, 0)};
+    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 0), fixedGene(0.5), fixedGene(-0.5),
+                  plasticGene(PlasticRule::Hebb, -1, 0)};
     const Network net = Network::decode(g);
     // (row 0, col 0) -> 0 and (row 1, col 1) -> 1 * 2 + 1 = 3; no second synapse layer.
     EXPECT_EQ(plasticSynapseOffsets(net, 0), (std::vector<int>{0, 3}));
@@ -306,15 +310,15 @@ TEST(NetworkStep, MatchesScalarRulesOnARandomNetwork)
         for (int h = 0; h < 3; ++h) {
             for (int i = 0; i < 5; ++i) {
                 const SynapseGene& s = g.synapses[std::size_t(h * 5 + i)];
-                EXPECT_EQ(st.firstW(h, i), plasticUpdate(s.rule, kLearningRates[s.rateIndex], w1(h, i), st.input[i],
-                                                         st.hidden[h]));
+                EXPECT_EQ(st.firstW(h, i),
+                          plasticUpdate(s.rule, kLearningRates[s.rateIndex], w1(h, i), st.input[i], st.hidden[h]));
             }
         }
         for (int o = 0; o < 2; ++o) {
             for (int h = 0; h < 3; ++h) {
                 const SynapseGene& s = g.synapses[std::size_t(15 + o * 3 + h)];
-                EXPECT_EQ(st.secondW(o, h), plasticUpdate(s.rule, kLearningRates[s.rateIndex], w2(o, h),
-                                                          st.hidden[h], st.output[o]));
+                EXPECT_EQ(st.secondW(o, h),
+                          plasticUpdate(s.rule, kLearningRates[s.rateIndex], w2(o, h), st.hidden[h], st.output[o]));
             }
         }
     }
@@ -325,8 +329,9 @@ TEST(NetworkLife, ResetDrawsOnePerSynapseInGeneOrder)
     LayerGenome g;
     g.shape = LayerShape{1, 2, 1, SynapseKind::Hybrid, true};
     // genes: h0 (in, bias), h1 (in, bias), o (h0, h1); plastic ones: 0, 3, 5
-    g.synapses = {plasticGene(PlasticRule::Hebb, 1, 1), fixedGene(0.4), fixedGene(-0.4),
-                  plasticGene(PlasticRule::Covariance, 1, 1), fixedGene(1.0), plasticGene(PlasticRule::Presynaptic, -1, 2)};
+    g.synapses = {
+        plasticGene(PlasticRule::Hebb, 1, 1),       fixedGene(0.4), fixedGene(-0.4),
+        plasticGene(PlasticRule::Covariance, 1, 1), fixedGene(1.0), plasticGene(PlasticRule::Presynaptic, -1, 2)};
     PlasticityConfig cfg;
     cfg.initialWeightMax = 0.1;
     const Network net = Network::decode(g, cfg);
@@ -416,7 +421,11 @@ Network latchNet(std::uint8_t rateIndex)
     return Network::decode(g);
 }
 
-enum class Touch { None, Right, Wrong };
+enum class Touch {
+    None,
+    Right,
+    Wrong
+};
 
 /// One life with the target A: a right touch is contact A + feedback +1 on one step, a wrong touch
 /// contact B + feedback -1; every other step is all zeros. Returns the output per step.
@@ -489,5 +498,5 @@ TEST(Latch, RightTouchesAloneNeverSwitchIt)
     }
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

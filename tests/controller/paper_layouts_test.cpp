@@ -146,5 +146,5 @@ TEST(PaperLayouts, RandomControllersBuildAndStayInRange)
     }
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

@@ -136,5 +136,5 @@ TEST(PlasticityConfig, ValidateNamesTheField)
     }
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

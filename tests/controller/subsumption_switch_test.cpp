@@ -42,5 +42,5 @@ TEST(Switch, NoSubsumptionFiringLeavesTheMotorLayerDriving)
     EXPECT_EQ(selectDrivingLayer({}, 1, {l1, l2}), 1);
 }
 
-} // namespace
-} // namespace controller
+}  // namespace
+}  // namespace controller

@@ -48,5 +48,5 @@ TEST(EvolvePhototaxis, BestRisesClearlyAboveRandomGenomes)
     std::printf("evolved L1 re-test mean %.4f, random genomes %.4f\n", evolved, chance);
 }
 
-} // namespace
-} // namespace evolution
+}  // namespace
+}  // namespace evolution

@@ -24,5 +24,5 @@ TEST(StageControllers, TheListIsTheEmbeddedLayoutsThePaperLayoutsFirst)
     EXPECT_FALSE(isStageController(""));
 }
 
-} // namespace
-} // namespace evolution
+}  // namespace
+}  // namespace evolution

@@ -38,7 +38,8 @@ TEST(Breed, ElitesClonesAndMutationCounts)
     std::vector<ControllerGenome> population = randomPopulation(layout, 30, 7);
     const std::vector<ControllerGenome> before = population;
     std::vector<double> fitness(30);
-    for (int i = 0; i < 30; ++i) fitness[static_cast<std::size_t>(i)] = static_cast<double>((i * 7) % 30);  // a permutation
+    for (int i = 0; i < 30; ++i)
+        fitness[static_cast<std::size_t>(i)] = static_cast<double>((i * 7) % 30);  // a permutation
     GaConfig ga;
     ga.mutationRate = 0.5;  // so every mutated genome really changes
     const BreedingRecord record = breed(population, fitness, layout, {true}, false, ga, 99);
@@ -84,8 +85,9 @@ TEST(Breed, FrozenLayersStayByteIdentical)
     bool layer1Changed = false;
     for (const ControllerGenome& genome : population) {
         ASSERT_EQ(genome.layers[0].synapses.size(), frozen.synapses.size());
-        EXPECT_EQ(0, std::memcmp(genome.layers[0].synapses.data(), frozen.synapses.data(),
-                                 frozen.synapses.size() * sizeof(controller::SynapseGene)));
+        EXPECT_EQ(0,
+                  std::memcmp(genome.layers[0].synapses.data(), frozen.synapses.data(),
+                              frozen.synapses.size() * sizeof(controller::SynapseGene)));
         layer1Changed = layer1Changed || genome.layers[1] != population[0].layers[1];
     }
     EXPECT_TRUE(layer1Changed);
@@ -144,5 +146,5 @@ TEST(RandomLayer, FixedNetsPinTheTypeGene)
     for (const auto& gene : plastic.synapses) EXPECT_TRUE(gene.plastic);
 }
 
-} // namespace
-} // namespace evolution
+}  // namespace
+}  // namespace evolution

@@ -23,7 +23,8 @@ double meanFitness(const ReferenceController& reference, const evolution::TaskCo
     context.task = task;
     double sum = 0.0;
     for (int t = 0; t < trials; ++t)
-        sum += evolution::runReferenceTrial(reference, {}, context, common::deriveSeed({seed, static_cast<std::uint64_t>(t)}))
+        sum += evolution::runReferenceTrial(reference, {}, context,
+                                            common::deriveSeed({seed, static_cast<std::uint64_t>(t)}))
                    .fitness;
     return sum / trials;
 }
@@ -164,7 +165,8 @@ TEST(ReferenceControllers, OracleIsToldTheTrueTargetOnEveryStep)
     int targetsB = 0;
     for (std::uint64_t t = 0; t < 10; ++t) {
         Check check;
-        const TrialResult result = evolution::runReferenceTrial(oracle, {}, context, common::deriveSeed({4, t}), {}, &check);
+        const TrialResult result =
+            evolution::runReferenceTrial(oracle, {}, context, common::deriveSeed({4, t}), {}, &check);
         EXPECT_EQ(check.mismatches, 0) << "trial " << t;
         EXPECT_EQ(check.steps, context.task.steps);
         EXPECT_EQ(check.target, result.target);
@@ -184,8 +186,9 @@ TEST(ReferenceControllers, OracleEqualsFollowerAvoidInPhototaxis)
     for (std::uint64_t t = 0; t < 5; ++t) {
         const std::uint64_t seed = common::deriveSeed({4, t});
         EXPECT_EQ(evolution::runReferenceTrial(oracle, {}, context, seed).fitness,
-                  evolution::runReferenceTrial(plain, {}, context, seed).fitness) << "trial " << t;
+                  evolution::runReferenceTrial(plain, {}, context, seed).fitness)
+            << "trial " << t;
     }
 }
 
-} // namespace
+}  // namespace

@@ -16,9 +16,15 @@ namespace {
 // A small three-stage layered experiment: the paper's schedule at a test's scale.
 ExperimentConfig tinyLayered(int generations = 3)
 {
-    return testing_support::tinyLayered("tiny-layered", {.seed = 42, .runs = 1, .population = 10, .trials = 3,
-                                                         .generations = generations, .steps = 60, .learningSteps = 80,
-                                                         .retestTrials = 10});
+    return testing_support::tinyLayered("tiny-layered",
+                                        {.seed = 42,
+                                         .runs = 1,
+                                         .population = 10,
+                                         .trials = 3,
+                                         .generations = generations,
+                                         .steps = 60,
+                                         .learningSteps = 80,
+                                         .retestTrials = 10});
 }
 
 class Recorder : public Reporter {
@@ -331,5 +337,5 @@ TEST(Task, ExternalInputsFollowTheDocumentedOrder)
     EXPECT_EQ(learn[controller::kConditional], 0.0);  // LEARN does not tell the target
 }
 
-} // namespace
-} // namespace evolution
+}  // namespace
+}  // namespace evolution

@@ -37,7 +37,8 @@ TEST(StagePlan, AnEmbeddedControllerIsBuiltWithTheExperimentsLayoutOptions)
         (void)planStage(oneStage("L2", options), 0);
         FAIL();
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("layout \"L2\": expected one of \"mono\", \"mono-conditional\", \"L1\"", 0), 0U)
+        EXPECT_EQ(
+            std::string(e.what()).rfind("layout \"L2\": expected one of \"mono\", \"mono-conditional\", \"L1\"", 0), 0U)
             << e.what();
     }
 }
@@ -125,5 +126,5 @@ TEST(StagePlan, TrialContextsAndRetestsComeFromTheStage)
     EXPECT_EQ(other.world.arenaWidth, 123.0);
 }
 
-} // namespace
-} // namespace evolution
+}  // namespace
+}  // namespace evolution

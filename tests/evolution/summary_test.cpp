@@ -43,5 +43,5 @@ TEST(SummarizeFinite, DropsNanAndInfinitiesAndCountsTheRest)
     EXPECT_TRUE(std::isnan(iqr(none)));
 }
 
-} // namespace
-} // namespace evolution
+}  // namespace
+}  // namespace evolution

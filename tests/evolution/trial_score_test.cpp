@@ -33,7 +33,7 @@ TEST(TrialScore, ScoreTrialsKeepsTheCallersRuleForAShortLastGroupAndAveragesTheR
     const evolution::TrialScore s = evolution::scoreTrials(trials, /*fullGroupsOnly=*/true);  // a re-test's rule
     EXPECT_EQ(s.trials, 7);
     EXPECT_EQ(s.mean, evolution::aggregate(trials, evolution::Aggregation::Mean));  // the evaluator's value, exactly
-    EXPECT_DOUBLE_EQ(s.worstOf5Mean, 1.0);  // {9,2} dropped
+    EXPECT_DOUBLE_EQ(s.worstOf5Mean, 1.0);                                          // {9,2} dropped
     EXPECT_DOUBLE_EQ(s.meanDistance, 30.0);
     EXPECT_DOUBLE_EQ(s.meanRightTouches, 3.0);
     EXPECT_DOUBLE_EQ(s.meanWrongTouches, 4.0 / 7.0);
@@ -87,4 +87,4 @@ TEST(TrialScore, TrialMeansAveragesEachRawFigureInTrialOrder)
     EXPECT_TRUE(std::isnan(evolution::trialMeans({}).distance));
 }
 
-} // namespace
+}  // namespace

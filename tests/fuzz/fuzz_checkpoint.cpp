@@ -8,24 +8,38 @@
 #include <memory>
 
 #include "evolution/evaluator.h"
-#include "storage/json_text.h"
-#include "storage/experiment_file.h"
-#include "storage/checkpoint_file.h"
-#include "storage/presets.h"
 #include "evolution/run.h"
 #include "fuzz_common.h"
+#include "storage/checkpoint_file.h"
+#include "storage/experiment_file.h"
+#include "storage/json_text.h"
+#include "storage/presets.h"
 
 namespace {
 
 // Keep in step with tests/fuzz/make-seeds.sh.
-constexpr const char* kSettings[] = {
-    "runs=1", "ga.population=4", "ga.elites=2", "ga.trials=1",
-    "stages.0.generations=2", "stages.1.generations=2", "stages.2.generations=2", "stages.3.generations=2",
-    "stages.0.task.steps=8", "stages.1.task.steps=8", "stages.2.task.steps=8", "stages.3.task.steps=8",
-    "stages.0.retests.0.trials=1", "stages.1.retests.0.trials=1", "stages.1.retests.1.trials=1",
-    "stages.2.retests.0.trials=1", "stages.3.retests.0.trials=1",
-    "stages.0.retests.0.task.steps=8", "stages.1.retests.0.task.steps=8", "stages.1.retests.1.task.steps=8",
-    "stages.2.retests.0.task.steps=8", "stages.3.retests.0.task.steps=8"};
+constexpr const char* kSettings[] = {"runs=1",
+                                     "ga.population=4",
+                                     "ga.elites=2",
+                                     "ga.trials=1",
+                                     "stages.0.generations=2",
+                                     "stages.1.generations=2",
+                                     "stages.2.generations=2",
+                                     "stages.3.generations=2",
+                                     "stages.0.task.steps=8",
+                                     "stages.1.task.steps=8",
+                                     "stages.2.task.steps=8",
+                                     "stages.3.task.steps=8",
+                                     "stages.0.retests.0.trials=1",
+                                     "stages.1.retests.0.trials=1",
+                                     "stages.1.retests.1.trials=1",
+                                     "stages.2.retests.0.trials=1",
+                                     "stages.3.retests.0.trials=1",
+                                     "stages.0.retests.0.task.steps=8",
+                                     "stages.1.retests.0.task.steps=8",
+                                     "stages.1.retests.1.task.steps=8",
+                                     "stages.2.retests.0.task.steps=8",
+                                     "stages.3.retests.0.task.steps=8"};
 
 const evolution::ExperimentConfig& experiment()
 {
@@ -49,11 +63,10 @@ void continueRun(evolution::RunState state)
 {
     const std::unique_ptr<evolution::Evaluator> evaluator = evolution::makeSerialEvaluator();
     evolution::Reporter nothing;
-    for (int g = 0; g < 2 && evolution::stepRun(experiment(), state, *evaluator, nothing); ++g) {
-    }
+    for (int g = 0; g < 2 && evolution::stepRun(experiment(), state, *evaluator, nothing); ++g) {}
 }
 
-} // namespace
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -69,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     document["checksum"] = hex64(storage::fnv1a64(document["state"].dump()));
     // The hash a checkpoint of this experiment records (its recipe is checkpoint_file.cpp's).
     document["experimentHash"] = storage::checkpointToJson(evolution::RunState{}, experiment()).at("experimentHash");
-    if (!fuzz::accepts([&] { state = storage::checkpointFromJson(document, experiment(), "checkpoint.json"); })) return 0;
+    if (!fuzz::accepts([&] { state = storage::checkpointFromJson(document, experiment(), "checkpoint.json"); }))
+        return 0;
     continueRun(state);
     return 0;
 }

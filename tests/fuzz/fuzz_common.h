@@ -42,4 +42,4 @@ bool accepts(Body&& body)
     }
 }
 
-} // namespace fuzz
+}  // namespace fuzz

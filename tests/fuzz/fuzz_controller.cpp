@@ -4,11 +4,11 @@
 #include <cmath>
 #include <vector>
 
-#include "controller/layered_controller.h"
 #include "common/rng.h"
-#include "storage/experiment_file.h"
-#include "storage/controller_file.h"
+#include "controller/layered_controller.h"
 #include "fuzz_common.h"
+#include "storage/controller_file.h"
+#include "storage/experiment_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -16,8 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!fuzz::accepts([&] { file = storage::parseController(fuzz::text(data, size), "fuzz.json"); })) return 0;
 
     controller::Controller ctrl;
-    fuzz::require(fuzz::accepts([&] { ctrl = controller::Controller::build(file.layout, file.genome, file.plasticity); }),
-                  "an accepted controller does not build");
+    fuzz::require(
+        fuzz::accepts([&] { ctrl = controller::Controller::build(file.layout, file.genome, file.plasticity); }),
+        "an accepted controller does not build");
     controller::ControllerState state = controller::makeState(ctrl);
     common::Rng rng(size);
     controller::resetLife(ctrl, state, rng);

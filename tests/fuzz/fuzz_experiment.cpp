@@ -1,8 +1,8 @@
 // tests/fuzz/fuzz_experiment.cpp: libFuzzer target for experiment files (evolve --config).
 // Property: parseExperiment accepts or throws common::Error; what it accepts writes back (toJson) to a
 // document that parses to the same configuration.
-#include "storage/experiment_file.h"
 #include "fuzz_common.h"
+#include "storage/experiment_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

@@ -1,8 +1,8 @@
 // tests/fuzz/fuzz_generations.cpp: libFuzzer target for generations.csv, what plot, report, analyze and a resume
 // (its prefix) read. Property: the parse accepts or throws common::Error; an accepted row lies in the bounds a job
 // writes; the prefix of the rows it accepted is no longer than the text.
-#include "storage/generations_csv.h"
 #include "fuzz_common.h"
+#include "storage/generations_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

@@ -6,9 +6,9 @@
 
 #include "common/rng.h"
 #include "controller/network.h"
-#include "storage/experiment_file.h"
-#include "storage/controller_file.h"
 #include "fuzz_common.h"
+#include "storage/controller_file.h"
+#include "storage/experiment_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!fuzz::accepts([&] { file = storage::parseLayer(fuzz::text(data, size), "fuzz.json"); })) return 0;
 
     controller::Network net;
-    fuzz::require(fuzz::accepts([&] { net = controller::Network::decode(file.genome); }), "an accepted layer does not decode");
+    fuzz::require(fuzz::accepts([&] { net = controller::Network::decode(file.genome); }),
+                  "an accepted layer does not decode");
     controller::NetworkState state = controller::makeState(net);
     common::Rng rng(size);
     controller::resetLife(net, state, rng);

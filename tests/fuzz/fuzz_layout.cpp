@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::require(fuzz::accepts([&] { controller::compileLayout(definition); }), "an accepted layout compiles");
     controller::LayoutDefinition again;
     fuzz::require(fuzz::accepts([&] {
-                      again = controller::parseLayoutDefinition(controller::layoutDefinitionText(definition), "written");
+                      again =
+                          controller::parseLayoutDefinition(controller::layoutDefinitionText(definition), "written");
                   }),
                   "the layout reads back");
     fuzz::require(again == definition, "the layout round-trips");

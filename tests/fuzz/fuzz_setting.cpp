@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "fuzz_common.h"
 #include "storage/experiment_file.h"
 #include "storage/presets.h"
-#include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

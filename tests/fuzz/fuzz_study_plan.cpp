@@ -1,8 +1,8 @@
 // tests/fuzz/fuzz_study_plan.cpp: libFuzzer target for a study plan (assets/studies/*.json, analyze study-plan).
 // Property: the parse accepts or throws common::Error; an accepted plan lists its jobs for scripts/reproduce.sh
 // and orders its variants without an error.
-#include "study/study_plan.h"
 #include "fuzz_common.h"
+#include "study/study_plan.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

@@ -1,9 +1,9 @@
 // tests/fuzz/fuzz_summary.cpp: libFuzzer target for summary.json, what report, analyze and the study read back.
 // Property: reading it accepts or throws common::Error; what it accepts has one value per run in every metric and
 // one perRun entry per run.
+#include "fuzz_common.h"
 #include "storage/json_text.h"
 #include "storage/summary_file.h"
-#include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

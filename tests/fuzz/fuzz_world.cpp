@@ -1,8 +1,8 @@
 // tests/fuzz/fuzz_world.cpp: libFuzzer target for a world file (evolve --world FILE, assets/worlds/*.json).
 // Property: the parse accepts or throws common::Error; an accepted world validates and writes back (toJson) to
 // the same world.
-#include "storage/world_file.h"
 #include "fuzz_common.h"
+#include "storage/world_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

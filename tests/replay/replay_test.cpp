@@ -20,13 +20,13 @@
 #include "common/rng.h"
 #include "controller/paper_layouts.h"
 #include "evolution/experiment.h"
+#include "evolution/reference_controllers.h"
 #include "evolution/stage_plan.h"
+#include "evolution/task.h"
 #include "evolution/trial_score.h"
-#include "storage/experiment_file.h"
 #include "storage/controller_file.h"
 #include "storage/csv.h"
-#include "evolution/reference_controllers.h"
-#include "evolution/task.h"
+#include "storage/experiment_file.h"
 #include "support/process.h"
 
 namespace {
@@ -42,7 +42,8 @@ protected:
     {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
         // The pid too: other checkouts' test runs on this machine use the same temporary folder.
-        m_dir = fs::path(::testing::TempDir()) / (std::string("replay_") + info->name() + "_" + std::to_string(::getpid()));
+        m_dir =
+            fs::path(::testing::TempDir()) / (std::string("replay_") + info->name() + "_" + std::to_string(::getpid()));
         fs::remove_all(m_dir);
         fs::create_directories(m_dir);
     }
@@ -80,7 +81,8 @@ protected:
         experiment.stages[0].controller = controller::kL1L2Layout;
         experiment.world.arenaWidth = 120.0;
         experiment.world.maxWheelSpeed = 15.0;
-        const evolution::ReferenceController random = evolution::referenceController("random", 11, controller::kL1L2Layout);
+        const evolution::ReferenceController random =
+            evolution::referenceController("random", 11, controller::kL1L2Layout);
 
         storage::ControllerFile file;
         file.layout = random.layout;
@@ -187,8 +189,10 @@ TEST_F(ReplayTest, EvolvedControllerReplaysExactly)
 #ifdef EVOLVE_BINARY
     // End to end: a tiny evolve run, then replay of the controller file it saved.
     const std::string out = path("run");
-    const Result e = runBinary(EVOLVE_BINARY, "--experiment layered --runs 1 --generations 1 --population 4 --set ga.elites=1 "
-                                              "--threads 1 --quiet --no-plot --out " + quote(out));
+    const Result e = runBinary(EVOLVE_BINARY,
+                               "--experiment layered --runs 1 --generations 1 --population 4 --set ga.elites=1 "
+                               "--threads 1 --quiet --no-plot --out " +
+                                   quote(out));
     ASSERT_EQ(e.status, 0) << e.err;
     int replayed = 0;
     for (const auto& entry : fs::recursive_directory_iterator(out)) {
@@ -298,12 +302,38 @@ TEST_F(ReplayTest, TraceHasOneRowPerStepAndTheDocumentedHeader)
     ASSERT_EQ(r.status, 0) << r.err;
     const std::vector<std::string> rows = lines(read(csv));
     ASSERT_EQ(rows.size(), 401u);  // header + 400 LEARN steps
-    const std::vector<std::string> expected{
-        "time", "x", "y", "heading", "left", "right", "driving_layer", "light_a", "light_b", "ir_left", "ir_centre",
-        "ir_right", "contact_a", "contact_b", "feedback", "conditional", "phototaxis_out0", "phototaxis_out1",
-        "avoidance_out0", "avoidance_out1", "avoidance_out2", "learning_out0", "phototaxis_mean_plastic_w",
-        "avoidance_mean_plastic_w", "learning_mean_plastic_w", "right_touches", "wrong_touches", "collisions",
-        "light_a_x", "light_a_y", "light_b_x", "light_b_y"};
+    const std::vector<std::string> expected{"time",
+                                            "x",
+                                            "y",
+                                            "heading",
+                                            "left",
+                                            "right",
+                                            "driving_layer",
+                                            "light_a",
+                                            "light_b",
+                                            "ir_left",
+                                            "ir_centre",
+                                            "ir_right",
+                                            "contact_a",
+                                            "contact_b",
+                                            "feedback",
+                                            "conditional",
+                                            "phototaxis_out0",
+                                            "phototaxis_out1",
+                                            "avoidance_out0",
+                                            "avoidance_out1",
+                                            "avoidance_out2",
+                                            "learning_out0",
+                                            "phototaxis_mean_plastic_w",
+                                            "avoidance_mean_plastic_w",
+                                            "learning_mean_plastic_w",
+                                            "right_touches",
+                                            "wrong_touches",
+                                            "collisions",
+                                            "light_a_x",
+                                            "light_a_y",
+                                            "light_b_x",
+                                            "light_b_y"};
     EXPECT_EQ(split(rows[0]), expected);
     const std::vector<std::string> first = split(rows[1]);
     ASSERT_EQ(first.size(), expected.size());
@@ -376,20 +406,25 @@ TEST_F(ReplayTest, ManyTrialsHeadlineTheMeanWithItsStandardErrorAndTheWorstOf5Me
     // trials (the file's aggregation) comes after them, labelled as such.
     const std::vector<std::string> out = lines(text.out);
     ASSERT_GE(out.size(), 4u) << text.out;
-    EXPECT_EQ(out[1], "mean         " + shortest(summary["mean"].get<double>()) + " ± " +
-                          shortest(summary["standardError"].get<double>()) + " (standard error)")
+    EXPECT_EQ(out[1],
+              "mean         " + shortest(summary["mean"].get<double>()) + " ± " +
+                  shortest(summary["standardError"].get<double>()) + " (standard error)")
         << text.out;
-    EXPECT_EQ(out[2].rfind("worst-of-5   " + shortest(summary["worstOf5Mean"].get<double>()) + " (the mean over 10 groups", 0), 0u)
+    EXPECT_EQ(out[2].rfind(
+                  "worst-of-5   " + shortest(summary["worstOf5Mean"].get<double>()) + " (the mean over 10 groups", 0),
+              0u)
         << text.out;
     EXPECT_EQ(out[3].rfind("fitness      " + shortest(*std::min_element(fitness.begin(), fitness.end())) +
-                               " (min over the 50 trials", 0),
+                               " (min over the 50 trials",
+                           0),
               0u)
         << text.out;
 }
 
 TEST_F(ReplayTest, NamesEveryFileItWrote)
 {
-    const std::string args = "--reference learner --task learning --trials 2 --trace-trial 1 --trace t.csv --render r.svg";
+    const std::string args =
+        "--reference learner --task learning --trials 2 --trace-trial 1 --trace t.csv --render r.svg";
     const Result text = replay(args);
     ASSERT_EQ(text.status, 0) << text.err;
     EXPECT_NE(text.out.find("\ntrace: t.csv (trial 1)\n"), std::string::npos) << text.out;
@@ -411,8 +446,8 @@ TEST_F(ReplayTest, LearnerLatchesAfterItsFirstWrongTouch)
     // Seed 1, trial 35 of LEARN in spec-v2 (the trial was picked there): the learner touches the wrong light
     // several times (measured: 12).
     const std::string csv = path("trace.csv");
-    const Result r = replay("--reference learner --task learning --trials 36 --trace-trial 35 --world spec-v2 --trace " +
-                            quote(csv));
+    const Result r = replay(
+        "--reference learner --task learning --trials 36 --trace-trial 35 --world spec-v2 --trace " + quote(csv));
     ASSERT_EQ(r.status, 0) << r.err;
     const std::vector<std::string> rows = lines(read(csv));
     ASSERT_EQ(rows.size(), 401u);
@@ -483,7 +518,8 @@ TEST_F(ReplayTest, GifFramesAreTheChangedRectangleOnly)
     // After the first (whole) frame, each frame covers only what changed: the robot's neighbourhood, the trail
     // and the step counter, with unchanged pixels transparent.
     const std::string gif = path("trial.gif");
-    const Result r = replay(quote(std::string(ASSETS_DIR) + "/controllers/layered-seed1-run0.json") + " --render " + quote(gif));
+    const Result r =
+        replay(quote(std::string(ASSETS_DIR) + "/controllers/layered-seed1-run0.json") + " --render " + quote(gif));
     ASSERT_EQ(r.status, 0) << r.err;
     int error = 0;
     GifFileType* file = DGifOpenFileName(gif.c_str(), &error);
@@ -510,10 +546,7 @@ TEST_F(ReplayTest, GifFramesAreTheChangedRectangleOnly)
 
 // ---- bad input: exit 2, one line naming the culprit, no partial file ---------------------------
 
-TEST_F(ReplayTest, MissingFile)
-{
-    expectBadInput(replay(quote(path("nope.json"))), "nope.json");
-}
+TEST_F(ReplayTest, MissingFile) { expectBadInput(replay(quote(path("nope.json"))), "nope.json"); }
 
 TEST_F(ReplayTest, MalformedJson)
 {
@@ -548,10 +581,12 @@ TEST_F(ReplayTest, WrongGeneCount)
 
 TEST_F(ReplayTest, AFileOfAnotherKindIsNamedAsSuch)
 {
-    write(path("layer.json"), R"({"format": "layered-evolution-layer", "version": 1, "name": "avoidance", "shape": {}})");
+    write(path("layer.json"),
+          R"({"format": "layered-evolution-layer", "version": 1, "name": "avoidance", "shape": {}})");
     expectBadInput(replay(quote(path("layer.json"))), "layer.json: this is a layer file; expected a controller file");
     write(path("experiment.json"), R"({"name": "x", "stages": []})");
-    expectBadInput(replay(quote(path("experiment.json"))), "experiment.json: this is an experiment file; expected a controller file");
+    expectBadInput(replay(quote(path("experiment.json"))),
+                   "experiment.json: this is an experiment file; expected a controller file");
 }
 
 TEST_F(ReplayTest, UnknownLesionLayer)
@@ -561,10 +596,7 @@ TEST_F(ReplayTest, UnknownLesionLayer)
     EXPECT_NE(r.err.find("phototaxis"), std::string::npos) << r.err;  // lists the layers there are
 }
 
-TEST_F(ReplayTest, UnknownReference)
-{
-    expectBadInput(replay("--reference genius"), "genius");
-}
+TEST_F(ReplayTest, UnknownReference) { expectBadInput(replay("--reference genius"), "genius"); }
 
 TEST_F(ReplayTest, UnsupportedRenderExtension)
 {
@@ -600,8 +632,11 @@ TEST_F(ReplayTest, TraceAndRenderKeepASymbolicLinkAndWriteItsTarget)
 TEST_F(ReplayTest, TraceIntoAFifoIsWrittenThroughIt)
 {
     ASSERT_EQ(::mkfifo(path("trace.fifo").c_str(), 0600), 0);
-    const Result r = runBinary("/bin/sh", "-c " + quote("timeout 10 cat trace.fifo > got.csv & " + quote(REPLAY_BINARY) +
-                                                       " --reference follower --trials 1 --trace trace.fifo; status=$?; wait; exit $status"));
+    const Result r =
+        runBinary("/bin/sh",
+                  "-c " +
+                      quote("timeout 10 cat trace.fifo > got.csv & " + quote(REPLAY_BINARY) +
+                            " --reference follower --trials 1 --trace trace.fifo; status=$?; wait; exit $status"));
     ASSERT_EQ(r.status, 0) << r.err;
     struct stat info {};
     ASSERT_EQ(::lstat(path("trace.fifo").c_str(), &info), 0);
@@ -617,7 +652,8 @@ TEST_F(ReplayTest, RenderIntoADeviceWritesThroughItAndReportsItsError)
         GTEST_SKIP() << "cannot make device nodes here (not root)";
     const Result r = replay("--reference follower --trials 1 --render null.png");
     EXPECT_EQ(r.status, 0) << r.err;
-    expectBadInput(replay("--reference follower --trials 1 --trace full.csv"), "--trace: cannot write full.csv: No space left on device");
+    expectBadInput(replay("--reference follower --trials 1 --trace full.csv"),
+                   "--trace: cannot write full.csv: No space left on device");
     for (const char* device : {"null.png", "full.csv"}) {
         struct stat info {};
         ASSERT_EQ(::lstat(path(device).c_str(), &info), 0);
@@ -643,7 +679,8 @@ TEST_F(ReplayTest, LayerNamesInTheTraceAreQuotedByTheCsvRules)
     const std::vector<std::string>& header = records[0].fields;
     EXPECT_NE(std::find(header.begin(), header.end(), "avoid,ance_out0"), header.end());
     EXPECT_NE(std::find(header.begin(), header.end(), "avoid,ance_mean_plastic_w"), header.end());
-    for (const storage::CsvRecord& record : records) EXPECT_EQ(record.fields.size(), header.size()) << "line " << record.line;
+    for (const storage::CsvRecord& record : records)
+        EXPECT_EQ(record.fields.size(), header.size()) << "line " << record.line;
 }
 
 TEST_F(ReplayTest, BadFlags)
@@ -665,4 +702,4 @@ TEST_F(ReplayTest, TraceTrialWithoutTraceOrRenderIsRefused)
     EXPECT_EQ(traced.status, 0) << traced.err;
 }
 
-} // namespace
+}  // namespace

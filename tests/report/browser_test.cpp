@@ -43,9 +43,10 @@ struct Page {
 /// (timers run, so the page's self-test can play the replay). Fails the test if Chromium cannot run.
 Page open(const fs::path& dir, const fs::path& file, const std::string& fragment, int virtualMs = 4000)
 {
-    const Result r = run(dir, "chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=profile "
-                              "--enable-logging=stderr --v=0 --virtual-time-budget=" + std::to_string(virtualMs) +
-                              " --dump-dom 'file://" + file.string() + fragment + "'");
+    const Result r = run(dir,
+                         "chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=profile "
+                         "--enable-logging=stderr --v=0 --virtual-time-budget=" +
+                             std::to_string(virtualMs) + " --dump-dom 'file://" + file.string() + fragment + "'");
     EXPECT_EQ(r.status, 0) << r.err;
     return {r.out, r.err};
 }
@@ -136,9 +137,10 @@ void expectWorkingPage(const fs::path& dir, const fs::path& html, int minCharts)
     EXPECT_NE(page.dom.find("id=\"le-arena\""), std::string::npos);
 
     const fs::path png = dir / (html.stem().string() + ".png");
-    const Result shot = run(dir, "chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=profile "
-                                 "--hide-scrollbars --window-size=1280,1600 --virtual-time-budget=1000 --screenshot='" +
-                                 png.string() + "' 'file://" + html.string() + "' 2>/dev/null");
+    const Result shot = run(dir,
+                            "chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=profile "
+                            "--hide-scrollbars --window-size=1280,1600 --virtual-time-budget=1000 --screenshot='" +
+                                png.string() + "' 'file://" + html.string() + "' 2>/dev/null");
     ASSERT_EQ(shot.status, 0);
     const Picture p = picture(png);
     EXPECT_EQ(p.width, 1280);
@@ -175,7 +177,8 @@ TEST(ReportBrowser, EvolveLeavesAWorkingReportOfASmallJob)
 {
     // The "done when" command.
     const fs::path dir = scratch("small");
-    const Result r = run(dir, kEvolve + " --experiment layered --runs 2 --generations 10 --threads 2 --quiet --no-plot --out job");
+    const Result r =
+        run(dir, kEvolve + " --experiment layered --runs 2 --generations 10 --threads 2 --quiet --no-plot --out job");
     ASSERT_EQ(r.status, 0) << r.err;
     expectWorkingPage(dir, dir / "job" / "report.html", 3 * 2);
 }
@@ -201,9 +204,11 @@ TEST(ReportBrowser, ATenRunJobsPageStaysUnderItsStatedSize)
 {
     const fs::path dir = scratch("ten");
     // Full-length trials (the page's size depends on them), one generation and tiny re-tests (it does not).
-    const Result r = run(dir, kEvolve + " --experiment layered --runs 10 --generations 1 --threads 2 --quiet --no-plot"
-                              " --set stages.0.retests.0.trials=5 --set stages.1.retests.0.trials=5"
-                              " --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5 --out job");
+    const Result r = run(dir,
+                         kEvolve +
+                             " --experiment layered --runs 10 --generations 1 --threads 2 --quiet --no-plot"
+                             " --set stages.0.retests.0.trials=5 --set stages.1.retests.0.trials=5"
+                             " --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5 --out job");
     ASSERT_EQ(r.status, 0) << r.err;
     const std::size_t size = fs::file_size(dir / "job" / "report.html");
     EXPECT_LT(size, kTenRunPageLimit);
@@ -211,4 +216,4 @@ TEST(ReportBrowser, ATenRunJobsPageStaysUnderItsStatedSize)
     RecordProperty("report_html_bytes", std::to_string(size));
 }
 
-} // namespace
+}  // namespace

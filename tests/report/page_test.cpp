@@ -31,10 +31,13 @@ const fs::path kStudy = fs::path(ASSETS_DIR) / ".." / "docs" / "reproduction" / 
 
 TEST(ReportHtml, IsSelfContainedWithAPolicyThatForbidsTheNetwork)
 {
-    const std::string html = report::reportHtml({{"title", "t"}, {"folders", nlohmann::json::array()}, {"replays", nlohmann::json::array()}});
+    const std::string html = report::reportHtml(
+        {{"title", "t"}, {"folders", nlohmann::json::array()}, {"replays", nlohmann::json::array()}});
     EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
-    EXPECT_NE(html.find("content=\"default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:\""),
-              std::string::npos);
+    EXPECT_NE(
+        html.find(
+            "content=\"default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:\""),
+        std::string::npos);
     EXPECT_EQ(html.find("src=\"http"), std::string::npos);
     EXPECT_EQ(html.find("href=\"http"), std::string::npos);
     EXPECT_NE(html.find("id=\"le-data\""), std::string::npos);
@@ -42,8 +45,9 @@ TEST(ReportHtml, IsSelfContainedWithAPolicyThatForbidsTheNetwork)
 
 TEST(ReportHtml, TheDataCannotCloseItsScript)
 {
-    const std::string html = report::reportHtml(
-        {{"title", "</script><script>alert(1)</script>"}, {"folders", nlohmann::json::array()}, {"replays", nlohmann::json::array()}});
+    const std::string html = report::reportHtml({{"title", "</script><script>alert(1)</script>"},
+                                                 {"folders", nlohmann::json::array()},
+                                                 {"replays", nlohmann::json::array()}});
     EXPECT_EQ(count(html, "</script>"), 2u);  // the data's and the viewer's own
     EXPECT_NE(html.find("\\u003c/script>"), std::string::npos);
     EXPECT_NE(html.find("<title>&lt;/script&gt;"), std::string::npos);
@@ -59,7 +63,8 @@ TEST(ReplayJson, RecordsEveryStepOfALearningTrial)
     const evolution::TrialResult result = evolution::runTrial(ctrl, context, 7, &recorder);
     const nlohmann::json r = report::replayJson(recorder.recording(), ctrl, {"x", 0, 0, 0, 7, result.fitness});
     ASSERT_EQ(r["steps"], 400);
-    for (const char* key : {"x", "y", "heading", "left", "right", "driving", "collided"}) EXPECT_EQ(r[key].size(), 400u) << key;
+    for (const char* key : {"x", "y", "heading", "left", "right", "driving", "collided"})
+        EXPECT_EQ(r[key].size(), 400u) << key;
     ASSERT_EQ(r["ext"].size(), 9u);
     EXPECT_EQ(r["ext"][0].size(), 400u);
     ASSERT_EQ(r["layers"].size(), 3u);
@@ -68,8 +73,9 @@ TEST(ReplayJson, RecordsEveryStepOfALearningTrial)
         EXPECT_EQ(L["units"]["input"].size(), L["inputs"].get<std::size_t>());
         EXPECT_EQ(L["units"]["output"].size(), L["outputs"].get<std::size_t>());
         EXPECT_EQ(L["units"]["hidden"].size(), L["hidden"].get<std::size_t>());
-        EXPECT_EQ(L["plastic"].size(), controller::plasticSynapseOffsets(ctrl.networks()[k], 0).size() +
-                                           controller::plasticSynapseOffsets(ctrl.networks()[k], 1).size());
+        EXPECT_EQ(L["plastic"].size(),
+                  controller::plasticSynapseOffsets(ctrl.networks()[k], 0).size() +
+                      controller::plasticSynapseOffsets(ctrl.networks()[k], 1).size());
     }
     EXPECT_FALSE(r["layers"][2]["plastic"].empty());  // the latch is hybrid
     int touches = 0;
@@ -86,10 +92,12 @@ TEST(ReportData, ReplaysAreExactReRunsOfTheSavedControllers)
     report::ReportOptions options;
     options.trialsPerRun = 1;
     options.referenceTrials = 0;
-    const nlohmann::json data = report::reportData({(kStudy / "merging").string()}, options);  // the one with controller files
+    const nlohmann::json data =
+        report::reportData({(kStudy / "merging").string()}, options);  // the one with controller files
     ASSERT_EQ(data["folders"].size(), 1u);
     ASSERT_EQ(data["replays"].size(), 10u);
-    for (const nlohmann::json& replay : data["replays"]) EXPECT_TRUE(replay["reproduced"].get<bool>()) << replay["label"];
+    for (const nlohmann::json& replay : data["replays"])
+        EXPECT_TRUE(replay["reproduced"].get<bool>()) << replay["label"];
     EXPECT_TRUE(data["comparison"].is_null());
     const nlohmann::json& stage = data["folders"][0]["stages"][0];
     EXPECT_EQ(stage["curves"]["best"]["mean"].size(), 100u);
@@ -101,8 +109,8 @@ TEST(ReportData, ComparesFoldersWithRankTests)
     report::ReportOptions options;
     options.trialsPerRun = 0;
     options.referenceTrials = 10;
-    const nlohmann::json data = report::reportData(
-        {(kStudy / "monolithic").string(), (kStudy / "monolithic-biased").string()}, options);
+    const nlohmann::json data =
+        report::reportData({(kStudy / "monolithic").string(), (kStudy / "monolithic-biased").string()}, options);
     ASSERT_TRUE(data["comparison"].is_object());
     bool sawBest = false;
     for (const nlohmann::json& row : data["comparison"]["rows"]) {
@@ -144,8 +152,10 @@ TEST(ReportData, ARunLeftOutOfTheReplaysIsNamedWithWhy)
     EXPECT_FALSE(folder["runs"][2].contains("leftOut"));
     EXPECT_EQ(report::leftOutRuns(data), std::vector<std::string>{dir.string() + "/" + why});
     // The app says it on stderr too, and still writes the page.
-    const testing_support::ProcessResult r = testing_support::runShell(
-        dir, std::string(REPORT_BIN) + " --trials 1 --reference-trials 0 " + dir.string() + " -o " + (dir / "r.html").string());
+    const testing_support::ProcessResult r =
+        testing_support::runShell(dir,
+                                  std::string(REPORT_BIN) + " --trials 1 --reference-trials 0 " + dir.string() +
+                                      " -o " + (dir / "r.html").string());
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "report: " + dir.string() + "/" + why + "\n");
     EXPECT_TRUE(fs::exists(dir / "r.html"));
@@ -178,12 +188,13 @@ TEST(ReportData, ThePageStaysBoundedForAnyJobLength)
     for (int r = 0; r < 10; ++r) {
         char run[16];
         std::snprintf(run, sizeof run, "run-%03d", r);
-        std::string csv = "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
-                          "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds\n";
+        std::string csv =
+            "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
+            "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds\n";
         for (int g = 0; g < kGenerations; ++g) {
             const double best = g == 12345 ? 9.0 : 0.25 + 1e-5 * g + 0.01 * r;
             csv += std::to_string(r) + ",0,learning," + std::to_string(g) + "," + std::to_string(best) +
-                   ",0.123456789012,0,-1,49.3811329273,0,0,3,0,,150,0.152690828\n";
+                ",0.123456789012,0,-1,49.3811329273,0,0,3,0,,150,0.152690828\n";
         }
         std::FILE* out = std::fopen((dir / run / "generations.csv").c_str(), "w");
         ASSERT_NE(out, nullptr);
@@ -251,8 +262,10 @@ TEST(ReportApp, BadInputGetsOneLineNamingTheCulprit)
 TEST(ReportApp, WritesTheFileItNames)
 {
     const fs::path dir = testing_support::freshFolder(TEST_SCRATCH, "writes");
-    const testing_support::ProcessResult r = testing_support::runShell(
-        dir, std::string(REPORT_BIN) + " '" + (kStudy / "modularised").string() + "' --trials 0 --reference-trials 0 -o page.html");
+    const testing_support::ProcessResult r =
+        testing_support::runShell(dir,
+                                  std::string(REPORT_BIN) + " '" + (kStudy / "modularised").string() +
+                                      "' --trials 0 --reference-trials 0 -o page.html");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("page.html"), std::string::npos);
     EXPECT_TRUE(fs::exists(dir / "page.html"));
@@ -260,4 +273,4 @@ TEST(ReportApp, WritesTheFileItNames)
         EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
-} // namespace
+}  // namespace

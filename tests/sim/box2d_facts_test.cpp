@@ -57,4 +57,4 @@ TEST(Box2dFacts, ZeroStepUpdatesContactsWithoutMoving)
     EXPECT_EQ(ball->GetPosition().x, 2.0f);
 }
 
-} // namespace
+}  // namespace

@@ -73,4 +73,4 @@ TEST(PlacementStress, IsDeterministic)
     EXPECT_EQ(a.layoutRetries, b.layoutRetries);
 }
 
-} // namespace
+}  // namespace

@@ -57,35 +57,35 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 INSTANTIATE_TEST_SUITE_P(
     EachField, WorldConfigRejects,
-    ::testing::Values(
-        BadField{"arenaWidth", [](sim::WorldConfig& c) { c.arenaWidth = 0.0; }},
-        BadField{"arenaHeight", [](sim::WorldConfig& c) { c.arenaHeight = kNaN; }},
-        BadField{"robotRadius", [](sim::WorldConfig& c) { c.robotRadius = -2.0; }},
-        BadField{"wheelBase", [](sim::WorldConfig& c) { c.wheelBase = 0.0; }},
-        BadField{"maxWheelSpeed", [](sim::WorldConfig& c) { c.maxWheelSpeed = -1.0; }},
-        // 25 cm/s would move 2.5 cm in one Box2D step, past b2_maxTranslation.
-        BadField{"maxWheelSpeed", [](sim::WorldConfig& c) { c.maxWheelSpeed = 25.0; }},
-        BadField{"controlPeriod", [](sim::WorldConfig& c) { c.controlPeriod = 0.0; }},
-        BadField{"physicsSubsteps", [](sim::WorldConfig& c) { c.physicsSubsteps = 0; }},
-        BadField{"velocityIterations", [](sim::WorldConfig& c) { c.velocityIterations = 0; }},
-        BadField{"positionIterations", [](sim::WorldConfig& c) { c.positionIterations = 0; }},
-        BadField{"haltSteps", [](sim::WorldConfig& c) { c.haltSteps = -1; }},
-        BadField{"obstacleCount", [](sim::WorldConfig& c) { c.obstacleCount = -3; }},
-        BadField{"obstacleMinSide", [](sim::WorldConfig& c) { c.obstacleMinSide = 0.0; }},
-        BadField{"obstacleMaxSide", [](sim::WorldConfig& c) { c.obstacleMaxSide = 1.0; }},
-        BadField{"placementAttempts", [](sim::WorldConfig& c) { c.placementAttempts = 0; }},
-        BadField{"irRange", [](sim::WorldConfig& c) { c.irRange = 0.0; }},
-        BadField{"irAngle", [](sim::WorldConfig& c) { c.irAngle = 4.0; }},
-        BadField{"lightFalloff", [](sim::WorldConfig& c) { c.lightFalloff = -100.0; }},
-        BadField{"lightSensorOffsetDeg", [](sim::WorldConfig& c) { c.lightSensorOffsetDeg = 91.0; }},
-        BadField{"lightClearance", [](sim::WorldConfig& c) { c.lightClearance = -1.0; }},
-        BadField{"lightSeparation", [](sim::WorldConfig& c) { c.lightSeparation = kNaN; }},
-        BadField{"robotClearance", [](sim::WorldConfig& c) { c.robotClearance = -0.5; }},
-        BadField{"robotLightDistance", [](sim::WorldConfig& c) { c.robotLightDistance = -1.0; }},
-        BadField{"relocationDistance", [](sim::WorldConfig& c) { c.relocationDistance = -1.0; }},
-        BadField{"touchMargin", [](sim::WorldConfig& c) { c.touchMargin = -0.1; }},
-        BadField{"sensorNoise", [](sim::WorldConfig& c) { c.sensorNoise = -0.1; }},
-        BadField{"motorNoise", [](sim::WorldConfig& c) { c.motorNoise = std::numeric_limits<double>::infinity(); }}),
+    ::testing::Values(BadField{"arenaWidth", [](sim::WorldConfig& c) { c.arenaWidth = 0.0; }},
+                      BadField{"arenaHeight", [](sim::WorldConfig& c) { c.arenaHeight = kNaN; }},
+                      BadField{"robotRadius", [](sim::WorldConfig& c) { c.robotRadius = -2.0; }},
+                      BadField{"wheelBase", [](sim::WorldConfig& c) { c.wheelBase = 0.0; }},
+                      BadField{"maxWheelSpeed", [](sim::WorldConfig& c) { c.maxWheelSpeed = -1.0; }},
+                      // 25 cm/s would move 2.5 cm in one Box2D step, past b2_maxTranslation.
+                      BadField{"maxWheelSpeed", [](sim::WorldConfig& c) { c.maxWheelSpeed = 25.0; }},
+                      BadField{"controlPeriod", [](sim::WorldConfig& c) { c.controlPeriod = 0.0; }},
+                      BadField{"physicsSubsteps", [](sim::WorldConfig& c) { c.physicsSubsteps = 0; }},
+                      BadField{"velocityIterations", [](sim::WorldConfig& c) { c.velocityIterations = 0; }},
+                      BadField{"positionIterations", [](sim::WorldConfig& c) { c.positionIterations = 0; }},
+                      BadField{"haltSteps", [](sim::WorldConfig& c) { c.haltSteps = -1; }},
+                      BadField{"obstacleCount", [](sim::WorldConfig& c) { c.obstacleCount = -3; }},
+                      BadField{"obstacleMinSide", [](sim::WorldConfig& c) { c.obstacleMinSide = 0.0; }},
+                      BadField{"obstacleMaxSide", [](sim::WorldConfig& c) { c.obstacleMaxSide = 1.0; }},
+                      BadField{"placementAttempts", [](sim::WorldConfig& c) { c.placementAttempts = 0; }},
+                      BadField{"irRange", [](sim::WorldConfig& c) { c.irRange = 0.0; }},
+                      BadField{"irAngle", [](sim::WorldConfig& c) { c.irAngle = 4.0; }},
+                      BadField{"lightFalloff", [](sim::WorldConfig& c) { c.lightFalloff = -100.0; }},
+                      BadField{"lightSensorOffsetDeg", [](sim::WorldConfig& c) { c.lightSensorOffsetDeg = 91.0; }},
+                      BadField{"lightClearance", [](sim::WorldConfig& c) { c.lightClearance = -1.0; }},
+                      BadField{"lightSeparation", [](sim::WorldConfig& c) { c.lightSeparation = kNaN; }},
+                      BadField{"robotClearance", [](sim::WorldConfig& c) { c.robotClearance = -0.5; }},
+                      BadField{"robotLightDistance", [](sim::WorldConfig& c) { c.robotLightDistance = -1.0; }},
+                      BadField{"relocationDistance", [](sim::WorldConfig& c) { c.relocationDistance = -1.0; }},
+                      BadField{"touchMargin", [](sim::WorldConfig& c) { c.touchMargin = -0.1; }},
+                      BadField{"sensorNoise", [](sim::WorldConfig& c) { c.sensorNoise = -0.1; }},
+                      BadField{"motorNoise",
+                               [](sim::WorldConfig& c) { c.motorNoise = std::numeric_limits<double>::infinity(); }}),
     [](const ::testing::TestParamInfo<BadField>& param) { return param.param.field + std::to_string(param.index); });
 
 TEST(WorldConfig, AnArenaSideOf1e39IsRefusedNamingTheFieldAndItsRange)
@@ -129,8 +129,9 @@ TEST_P(WorldConfigBounds, AcceptsBothEndsAndRefusesBeyondThem)
         } catch (const common::Error& e) {
             // Within its own range, a value can still be refused by the work of a control step, which names it.
             const std::string message = e.what();
-            EXPECT_TRUE(message.rfind("world." + b.field + ": expected a ", 0) == 0 ||
-                        message.rfind("world.physicsSubsteps × (world.velocityIterations + world.positionIterations)", 0) == 0)
+            EXPECT_TRUE(
+                message.rfind("world." + b.field + ": expected a ", 0) == 0 ||
+                message.rfind("world.physicsSubsteps × (world.velocityIterations + world.positionIterations)", 0) == 0)
                 << message;
         }
     }
@@ -149,18 +150,17 @@ std::function<void(sim::WorldConfig&, double)> setter(T sim::WorldConfig::*membe
 
 INSTANTIATE_TEST_SUITE_P(
     SomeFields, WorldConfigBounds,
-    ::testing::Values(
-        FieldBounds{"arenaWidth", 0.1, 10000.0, setter(&sim::WorldConfig::arenaWidth)},
-        FieldBounds{"robotRadius", 0.1, 10000.0, setter(&sim::WorldConfig::robotRadius)},
-        FieldBounds{"controlPeriod", 0.001, 10.0, setter(&sim::WorldConfig::controlPeriod)},
-        // 181 × (8 + 3) = 1991: the most substeps the default iterations allow (kMaxSolverWork 2000).
-        FieldBounds{"physicsSubsteps", 1, 181, setter(&sim::WorldConfig::physicsSubsteps)},
-        FieldBounds{"velocityIterations", 1, 1000, setter(&sim::WorldConfig::velocityIterations)},
-        FieldBounds{"positionIterations", 1, 1000, setter(&sim::WorldConfig::positionIterations)},
-        FieldBounds{"haltSteps", 0, 1000000, setter(&sim::WorldConfig::haltSteps)},
-        FieldBounds{"placementAttempts", 1, 10000, setter(&sim::WorldConfig::placementAttempts)},
-        FieldBounds{"lightSeparation", 0.0, 10000.0, setter(&sim::WorldConfig::lightSeparation)},
-        FieldBounds{"sensorNoise", 0.0, 1.0, setter(&sim::WorldConfig::sensorNoise)}),
+    ::testing::Values(FieldBounds{"arenaWidth", 0.1, 10000.0, setter(&sim::WorldConfig::arenaWidth)},
+                      FieldBounds{"robotRadius", 0.1, 10000.0, setter(&sim::WorldConfig::robotRadius)},
+                      FieldBounds{"controlPeriod", 0.001, 10.0, setter(&sim::WorldConfig::controlPeriod)},
+                      // 181 × (8 + 3) = 1991: the most substeps the default iterations allow (kMaxSolverWork 2000).
+                      FieldBounds{"physicsSubsteps", 1, 181, setter(&sim::WorldConfig::physicsSubsteps)},
+                      FieldBounds{"velocityIterations", 1, 1000, setter(&sim::WorldConfig::velocityIterations)},
+                      FieldBounds{"positionIterations", 1, 1000, setter(&sim::WorldConfig::positionIterations)},
+                      FieldBounds{"haltSteps", 0, 1000000, setter(&sim::WorldConfig::haltSteps)},
+                      FieldBounds{"placementAttempts", 1, 10000, setter(&sim::WorldConfig::placementAttempts)},
+                      FieldBounds{"lightSeparation", 0.0, 10000.0, setter(&sim::WorldConfig::lightSeparation)},
+                      FieldBounds{"sensorNoise", 0.0, 1.0, setter(&sim::WorldConfig::sensorNoise)}),
     [](const ::testing::TestParamInfo<FieldBounds>& param) { return param.param.field; });
 
 // The three solver fields, each within 1..1000, bounded together: 1000 of each made a control step 2·10^6 solver
@@ -176,12 +176,13 @@ TEST(WorldConfig, TheSolverWorkOfAControlStepIsBounded)
         config.validate();
         ADD_FAILURE() << "1000 × (1000 + 1000) was accepted";
     } catch (const common::Error& e) {
-        EXPECT_STREQ(e.what(), "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at "
-                               "most 2000 solver passes a control step, got 1000 × (1000 + 1000) = 2000000; lower one of them");
+        EXPECT_STREQ(e.what(),
+                     "world.physicsSubsteps × (world.velocityIterations + world.positionIterations): expected at "
+                     "most 2000 solver passes a control step, got 1000 × (1000 + 1000) = 2000000; lower one of them");
     }
     // The limit itself is accepted, by any split: substeps alone, iterations alone, and the presets' 2 × (8 + 3).
-    for (const auto& [substeps, velocity, position] : {std::array{1000, 1, 1}, std::array{1, 1000, 1000}, std::array{2, 8, 3},
-                                                       std::array{100, 12, 8}}) {
+    for (const auto& [substeps, velocity, position] :
+         {std::array{1000, 1, 1}, std::array{1, 1000, 1000}, std::array{2, 8, 3}, std::array{100, 12, 8}}) {
         config.physicsSubsteps = substeps;
         config.velocityIterations = velocity;
         config.positionIterations = position;
@@ -220,4 +221,4 @@ TEST(CollisionMode, RejectsUnknownText)
     }
 }
 
-} // namespace
+}  // namespace

@@ -87,7 +87,8 @@ TEST(WorldPlacement, ConstraintsHoldForAThousandSeeds)
             ASSERT_LE(l.x, c.arenaWidth - c.lightClearance);
             ASSERT_GE(l.y, c.lightClearance);
             ASSERT_LE(l.y, c.arenaHeight - c.lightClearance);
-            for (const auto& o : obstacles) ASSERT_GE(simtest::distanceToRect(l, o), c.lightClearance) << "seed " << seed;
+            for (const auto& o : obstacles)
+                ASSERT_GE(simtest::distanceToRect(l, o), c.lightClearance) << "seed " << seed;
         }
         ASSERT_GE(std::hypot(lights[0].x - lights[1].x, lights[0].y - lights[1].y), c.lightSeparation);
         const sim::Pose p = world.pose();
@@ -229,4 +230,4 @@ TEST(WorldPlacement, InvalidConfigIsRejectedBeforePlacement)
     EXPECT_EQ(placementError(c), "world.irRange: expected a number in [0.1, 10000] cm, got -1");
 }
 
-} // namespace
+}  // namespace

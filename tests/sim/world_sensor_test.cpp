@@ -132,7 +132,8 @@ TEST(WorldSenseLight, AngledLightFollowsTheFormula)
 {
     const sim::WorldConfig config = emptyArena();
     const sim::Pose p{30.0, 40.0, 0.5};
-    const sim::Vec2 sensor{p.x + config.robotRadius * std::cos(p.heading), p.y + config.robotRadius * std::sin(p.heading)};
+    const sim::Vec2 sensor{p.x + config.robotRadius * std::cos(p.heading),
+                           p.y + config.robotRadius * std::sin(p.heading)};
     const double theta = 40.0 * kPi / 180.0;
     const sim::Vec2 a{sensor.x + 25.0 * std::cos(p.heading + theta), sensor.y + 25.0 * std::sin(p.heading + theta)};
     const sim::Vec2 b{sensor.x + 60.0 * std::cos(p.heading - 1.2), sensor.y + 60.0 * std::sin(p.heading - 1.2)};
@@ -210,4 +211,4 @@ TEST(WorldSenseNoise, NoiseStaysInRangeAndIsSeeded)
     EXPECT_GT(maxDiff, 0.05);
 }
 
-} // namespace
+}  // namespace

@@ -90,4 +90,4 @@ TEST(WorldInvariants, WithoutContinuousPhysicsTheRobotSinksIn)
     }
 }
 
-} // namespace
+}  // namespace

@@ -201,7 +201,7 @@ TEST(WorldCollision, HaltStepsBlockTranslationAfterANewCollision)
     const double xHit = again.pose().x;
     int still = 0;
     for (int k = 0; k < 6; ++k) {
-        again.step({-1.0, -1.0});  // reverse: away from the wall, allowed by the `stop` rule
+        again.step({-1.0, -1.0});                             // reverse: away from the wall, allowed by the `stop` rule
         if (std::abs(again.pose().x - xHit) < 0.01) ++still;  // the solver may still ease it out of its slop
     }
     EXPECT_EQ(still, 3);
@@ -267,9 +267,9 @@ TEST(WorldTouch, LearnCountsRightTouchPulsesAndRelocates)
 TEST(WorldTouch, LearnWrongTouchGivesNegativeFeedback)
 {
     const sim::WorldConfig config = emptyArena();
-    sim::World world(config, 3,
-                     scene({50.0, 50.0, 0.0}, {56.0, 50.0}, {50.0, 85.0}, {}, sim::LightMode::RelocateOnTouch,
-                           sim::LightId::B));
+    sim::World world(
+        config, 3,
+        scene({50.0, 50.0, 0.0}, {56.0, 50.0}, {50.0, 85.0}, {}, sim::LightMode::RelocateOnTouch, sim::LightId::B));
     const sim::StepEvents e = world.step({1.0, 1.0});
     ASSERT_TRUE(e.touched);
     EXPECT_FALSE(e.correct);
@@ -422,4 +422,4 @@ TEST(WorldDeterminism, GoldenTrajectoryHash)
     EXPECT_GT(world.collisions(), 0);  // the trajectory exercises the contact path, not only free motion
 }
 
-} // namespace
+}  // namespace

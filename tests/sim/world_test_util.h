@@ -22,8 +22,8 @@ inline sim::WorldConfig emptyArena()
 
 /// A scene with the given robot pose, lights and obstacles (no random draws for them).
 inline sim::TrialSetup scene(sim::Pose robot, sim::Vec2 lightA = {80.0, 80.0}, sim::Vec2 lightB = {80.0, 20.0},
-                             std::vector<sim::Obstacle> obstacles = {},
-                             sim::LightMode mode = sim::LightMode::Static, sim::LightId target = sim::LightId::A)
+                             std::vector<sim::Obstacle> obstacles = {}, sim::LightMode mode = sim::LightMode::Static,
+                             sim::LightId target = sim::LightId::A)
 {
     sim::TrialSetup setup;
     setup.target = target;
@@ -81,4 +81,4 @@ inline void hashPose(std::uint64_t& hash, const sim::Pose& p)
     fnv1a(hash, &p.heading, sizeof p.heading);
 }
 
-} // namespace simtest
+}  // namespace simtest

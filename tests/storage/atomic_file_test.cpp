@@ -188,7 +188,8 @@ TEST(WriteFileAtomic, AUserNamedFifoIsWrittenThroughNotReplaced)
         }
         ::close(fd);
     });
-    storage::writeFileAtomic(fifo, std::string(200000, 'x'), storage::PathOrigin::UserNamed);  // more than a pipe holds: the reader drains it
+    storage::writeFileAtomic(fifo, std::string(200000, 'x'),
+                             storage::PathOrigin::UserNamed);  // more than a pipe holds: the reader drains it
     reader.join();
     EXPECT_EQ(received, std::string(200000, 'x'));
     struct stat info {};
@@ -203,7 +204,8 @@ TEST(WriteFileAtomic, AUserNamedDeviceIsWrittenThroughNotReplacedAndItsErrorsRep
     // the device itself. Making device nodes needs root (CAP_MKNOD).
     const TempFolder folder;
     const std::string null = folder.file("null"), full = folder.file("full");
-    if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 || ::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+        ::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
         GTEST_SKIP() << "cannot make device nodes here (not root)";
     storage::writeFileAtomic(null, "into the void", storage::PathOrigin::UserNamed);
     try {
@@ -288,7 +290,8 @@ TEST(ReadFile, AnEndlessDeviceStopsAtTheSizeLimitNamingThePath)
         storage::readFile("/dev/zero", 1000000);
         FAIL() << "no error";
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), "cannot read /dev/zero: larger than 1000000 bytes (no file of this project is)");
+        EXPECT_EQ(std::string(e.what()),
+                  "cannot read /dev/zero: larger than 1000000 bytes (no file of this project is)");
     }
 }
 
@@ -327,4 +330,4 @@ TEST(ReadFile, ReadsLargeBinaryContentExactly)
     EXPECT_EQ(storage::readFile(folder.file("blob")), content);
 }
 
-} // namespace
+}  // namespace

@@ -21,12 +21,21 @@ namespace fs = std::filesystem;
 
 // The layered schedule's first stage (L1, layer "phototaxis") and a phototaxis layer drawn by another run.
 struct Fixture {
-    ExperimentConfig experiment = testing_support::tinyLayered("tiny-base", {.seed = 3, .runs = 1, .population = 6, .trials = 2, .generations = 2, .steps = 30, .learningSteps = 40, .retestTrials = 5});
+    ExperimentConfig experiment = testing_support::tinyLayered("tiny-base",
+                                                               {.seed = 3,
+                                                                .runs = 1,
+                                                                .population = 6,
+                                                                .trials = 2,
+                                                                .generations = 2,
+                                                                .steps = 30,
+                                                                .learningSteps = 40,
+                                                                .retestTrials = 5});
     BaseLayer base;
     Fixture()
     {
         const RunState other = startRun(experiment, 1);
-        const controller::ControllerGenome drawn = initialPopulation(experiment, planStage(experiment, 0), other).front();
+        const controller::ControllerGenome drawn =
+            initialPopulation(experiment, planStage(experiment, 0), other).front();
         base.source = "photo.json";
         base.layer.spec = planStage(experiment, 0).layout.layers.front();
         base.layer.genome = drawn.layers.front();
@@ -78,7 +87,8 @@ TEST(BaseLayers, EachMisfitIsNamed)
     std::swap(rewired.layer.spec.inputs[0], rewired.layer.spec.inputs[1]);
     ASSERT_NE(rewired.layer.spec.inputs, f.base.layer.spec.inputs);
     const std::string wiringError = errorOf(f.experiment, {rewired});
-    EXPECT_EQ(wiringError.rfind("--base-layers photo.json: layer 'phototaxis': input 0 is wired to ", 0), 0u) << wiringError;
+    EXPECT_EQ(wiringError.rfind("--base-layers photo.json: layer 'phototaxis': input 0 is wired to ", 0), 0u)
+        << wiringError;
     EXPECT_NE(wiringError.find("but layer 0 of L1 takes"), std::string::npos) << wiringError;
     EXPECT_THROW(startRunWithBaseLayers(withBaseLayers(f.experiment, {f.base}), 0, {rewired}), common::Error);
 
@@ -86,7 +96,8 @@ TEST(BaseLayers, EachMisfitIsNamed)
     fromAbove.layer.spec.inputs[0] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 1};
     const std::string aboveError = errorOf(f.experiment, {fromAbove});
     EXPECT_NE(aboveError.find("input 0 is wired to output 0 of layer 1, but layer 0 of L1 takes external input 0"),
-              std::string::npos) << aboveError;
+              std::string::npos)
+        << aboveError;
 
     // The conditional slot fed by L3 (the layer as L1-L2-L3 wires it, SPEC A5) is the conditional L1 takes.
     BaseLayer fromL3 = f.base;
@@ -95,8 +106,9 @@ TEST(BaseLayers, EachMisfitIsNamed)
     EXPECT_EQ(errorOf(f.experiment, {fromL3}), "no error");
     BaseLayer feedback = f.base;
     feedback.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::External, 7, 0};
-    EXPECT_NE(errorOf(f.experiment, {feedback}).find("input 2 is wired to external input 7, but layer 0 of L1 takes "
-                                                     "external input 8 there"),
+    EXPECT_NE(errorOf(f.experiment, {feedback})
+                  .find("input 2 is wired to external input 7, but layer 0 of L1 takes "
+                        "external input 8 there"),
               std::string::npos);
 
     BaseLayer twice = f.base;
@@ -125,7 +137,8 @@ TEST(BaseLayers, TheRunStartsFromTheDrawnPopulationWithTheLayerSwappedIn)
     for (std::size_t g = 0; g < drawn.size(); ++g) {
         EXPECT_EQ(state.population[g].layers.front(), f.base.layer.genome) << g;
         EXPECT_FALSE(drawn[g].layers.front() == f.base.layer.genome) << g;  // run 0 drew other genes
-        for (std::size_t k = 1; k < drawn[g].layers.size(); ++k) EXPECT_EQ(state.population[g].layers[k], drawn[g].layers[k]);
+        for (std::size_t k = 1; k < drawn[g].layers.size(); ++k)
+            EXPECT_EQ(state.population[g].layers[k], drawn[g].layers[k]);
     }
     // Without base layers it is startRun itself (the population is drawn by the run loop).
     EXPECT_EQ(startRunWithBaseLayers(recorded, 0, {}).population, plain.population);
@@ -174,5 +187,5 @@ TEST(BaseLayers, LoadNamesTheFlagAndTheFile)
     fs::remove_all(dir);
 }
 
-} // namespace
-} // namespace storage
+}  // namespace
+}  // namespace storage

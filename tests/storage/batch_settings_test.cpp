@@ -48,11 +48,14 @@ TEST(BatchSettingsJson, AnUnknownKeyOrAForeignFormatIsRefusedNamingIt)
     batch.layout = &layout;
     json document = storage::batchSettingsToJson(batch);
     document["world"]["arenaWidht"] = 3;
-    EXPECT_NE(errorOf([&] { storage::batchSettingsFromJson(document, "from rank 0"); }).find("from rank 0: world.arenaWidht: unknown key"),
+    EXPECT_NE(errorOf([&] {
+                  storage::batchSettingsFromJson(document, "from rank 0");
+              }).find("from rank 0: world.arenaWidht: unknown key"),
               std::string::npos);
     document = storage::batchSettingsToJson(batch);
     document["format"] = "something-else";
-    EXPECT_NE(errorOf([&] { storage::batchSettingsFromJson(document, "from rank 0"); }).find("format"), std::string::npos);
+    EXPECT_NE(errorOf([&] { storage::batchSettingsFromJson(document, "from rank 0"); }).find("format"),
+              std::string::npos);
 }
 
 TEST(BatchSettingsJson, TheObstacleCountIsTheTasksAndAnOlderWorldSectionWithItStillReads)
@@ -73,4 +76,4 @@ TEST(BatchSettingsJson, TheObstacleCountIsTheTasksAndAnOlderWorldSectionWithItSt
     EXPECT_EQ(storage::batchSettingsToJson(again), storage::batchSettingsToJson(batch));
 }
 
-} // namespace
+}  // namespace

@@ -7,9 +7,9 @@
 
 #include "evolution/evaluator.h"
 #include "evolution/stage_plan.h"
+#include "file_test_support.h"
 #include "storage/json_text.h"
 #include "storage/manifest.h"
-#include "file_test_support.h"
 
 namespace {
 
@@ -34,9 +34,9 @@ evolution::StageResult randomStageResult(const ExperimentConfig& e, int stage, c
         s.bestTrialSeeds.push_back(rng.nextU64());
     }
     s.generations = 100;
-    s.retests.push_back({{randomFinite(rng), randomFinite(rng), randomFinite(rng), randomFinite(rng),
-                          randomFinite(rng), 500},
-                         "learning"});  // the TrialScore (mean, worstOf5Mean, ..., trials), then the name
+    s.retests.push_back(
+        {{randomFinite(rng), randomFinite(rng), randomFinite(rng), randomFinite(rng), randomFinite(rng), 500},
+         "learning"});  // the TrialScore (mean, worstOf5Mean, ..., trials), then the name
     return s;
 }
 
@@ -102,7 +102,10 @@ void expectSameState(const evolution::RunState& a, const evolution::RunState& b)
 
 class CheckpointJson : public ::testing::Test {
 protected:
-    void SetUp() override { m_path = tempPath("checkpoint-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name())); }
+    void SetUp() override
+    {
+        m_path = tempPath("checkpoint-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    }
     void TearDown() override { std::filesystem::remove(m_path); }
 
     ExperimentConfig m_experiment =
@@ -190,7 +193,8 @@ TEST_F(CheckpointJson, HeaderHoldsHexHashes)
     std::snprintf(expected, sizeof expected, "%016llx",
                   static_cast<unsigned long long>(storage::fnv1a64(experimentWithoutProfile.dump())));
     EXPECT_EQ(j["experimentHash"], std::string(expected));
-    std::snprintf(expected, sizeof expected, "%016llx", static_cast<unsigned long long>(storage::fnv1a64(j["state"].dump())));
+    std::snprintf(expected, sizeof expected, "%016llx",
+                  static_cast<unsigned long long>(storage::fnv1a64(j["state"].dump())));
     EXPECT_EQ(j["checksum"], std::string(expected));
     EXPECT_EQ(j["format"], "layered-evolution-checkpoint");
     EXPECT_EQ(j["version"], storage::kCheckpointFormatVersion);
@@ -200,7 +204,9 @@ class ResumableCheckpoint : public ::testing::Test {
 protected:
     std::string errorFor(const evolution::RunState& state) const
     {
-        return errorOf([&] { storage::checkpointFromJson(storage::checkpointToJson(state, m_experiment), m_experiment, "ck.json"); });
+        return errorOf([&] {
+            storage::checkpointFromJson(storage::checkpointToJson(state, m_experiment), m_experiment, "ck.json");
+        });
     }
 
     ExperimentConfig m_experiment =
@@ -208,16 +214,14 @@ protected:
     common::Rng m_rng{5};
 };
 
-TEST_F(ResumableCheckpoint, AConsistentStateIsAccepted)
-{
-    EXPECT_EQ(errorFor(randomState(m_experiment, m_rng)), "");
-}
+TEST_F(ResumableCheckpoint, AConsistentStateIsAccepted) { EXPECT_EQ(errorFor(randomState(m_experiment, m_rng)), ""); }
 
 TEST_F(ResumableCheckpoint, FinishedStagesMustBeTheEarlierOnesInOrder)
 {
     evolution::RunState state = randomState(m_experiment, m_rng);
     state.finished.pop_back();
-    EXPECT_EQ(errorFor(state), "ck.json: state.finished: expected 3 entries (one per stage before state.stage 3), got 2");
+    EXPECT_EQ(errorFor(state),
+              "ck.json: state.finished: expected 3 entries (one per stage before state.stage 3), got 2");
     state = randomState(m_experiment, m_rng);
     state.stage = 1;  // the population is still stage 3's: the stage's layout is checked first
     state.finished.resize(1);
@@ -254,8 +258,9 @@ TEST_F(ResumableCheckpoint, ACountOfGenerationsThatDoesNotAddUpIsRefused)
     // generations.csv is cut back to this count on resume: a wrong one would cut off or keep rows.
     evolution::RunState state = randomState(m_experiment, m_rng);
     state.completedGenerations = 341;
-    EXPECT_EQ(errorFor(state), "ck.json: state.completedGenerations: expected 342 (the finished stages' generations "
-                               "plus state.generation), got 341");
+    EXPECT_EQ(errorFor(state),
+              "ck.json: state.completedGenerations: expected 342 (the finished stages' generations "
+              "plus state.generation), got 341");
 }
 
 TEST_F(CheckpointJson, HoldsNoPerGenerationRowsSoItsSizeDoesNotGrowWithTheRun)
@@ -313,4 +318,4 @@ TEST(CheckpointWrittenBefore, ObstacleCountWasRetiredStillResumesAndFinishesAsTh
     EXPECT_EQ(rewritten["state"]["completedGenerations"], 6);
 }
 
-} // namespace
+}  // namespace

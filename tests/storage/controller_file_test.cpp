@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "storage/json_text.h"
 #include "file_test_support.h"
+#include "storage/json_text.h"
 
 namespace {
 
@@ -125,19 +125,24 @@ TEST(ControllerJson, BadGenesAndMismatchesAreRefused)
               "c.json: genome.layers[0].synapses[3].rate: expected one of 0, 0.3, 0.7, 1, got 0.5");
     EXPECT_EQ(errorWith("/genome/layers/0/synapses/3/weight", 2.5),
               "c.json: genome.layers[0].synapses[3].weight: expected a number in [-2, 2], got 2.5");
-    EXPECT_EQ(errorWith("/genome/layers/0/synapses/3/sign", 0), "c.json: genome.layers[0].synapses[3].sign: expected -1 or 1, got 0");
-    EXPECT_EQ(errorWith("/genome/layers/0/synapses/3/rule", "oja"),
-              "c.json: genome.layers[0].synapses[3].rule: expected one of \"hebb\", \"post\", \"pre\", \"cov\", got \"oja\"");
+    EXPECT_EQ(errorWith("/genome/layers/0/synapses/3/sign", 0),
+              "c.json: genome.layers[0].synapses[3].sign: expected -1 or 1, got 0");
+    EXPECT_EQ(
+        errorWith("/genome/layers/0/synapses/3/rule", "oja"),
+        "c.json: genome.layers[0].synapses[3].rule: expected one of \"hebb\", \"post\", \"pre\", \"cov\", got \"oja\"");
     EXPECT_NE(errorWith("/genome/layers/0/synapses/3/plastic", true).find("c.json: genome.layers[0]: synapse 3"),
               std::string::npos);
     // A file of another kind of this project is named as such; any other format as what it is.
-    EXPECT_EQ(errorWith("/format", "layered-evolution-checkpoint"), "c.json: this is a checkpoint; expected a controller file");
-    EXPECT_EQ(errorWith("/format", "layered-evolution-gizmo"),
-              "c.json: format: expected \"layered-evolution-controller\", got \"layered-evolution-gizmo\" (not a file of "
-              "this kind)");
+    EXPECT_EQ(errorWith("/format", "layered-evolution-checkpoint"),
+              "c.json: this is a checkpoint; expected a controller file");
+    EXPECT_EQ(
+        errorWith("/format", "layered-evolution-gizmo"),
+        "c.json: format: expected \"layered-evolution-controller\", got \"layered-evolution-gizmo\" (not a file of "
+        "this kind)");
     EXPECT_EQ(errorWith("/version", 2), "c.json: version: unsupported version 2; this build reads version 1");
     EXPECT_EQ(errorWith("/frozen/0", "learnin"), "c.json: frozen[0]: no layer named 'learnin' in the layout");
-    EXPECT_EQ(errorWith("/genome/connectionLayers/0/connections", json::array({{{"source", 99}, {"target", 0}, {"weight", 1}}})),
+    EXPECT_EQ(errorWith("/genome/connectionLayers/0/connections",
+                        json::array({{{"source", 99}, {"target", 0}, {"weight", 1}}})),
               "c.json: genome.connectionLayers[0].connections[0].source: expected an integer in 0..5, got 99");
     EXPECT_EQ(errorWith("/genome/connectionLayers/0/fromLayer", 0),
               "c.json: genome.connectionLayers[0]: the layout allows no connection layer from layer 0 to layer 1");
@@ -196,11 +201,14 @@ TEST(ControllerJson, EveryCommittedControllerFileLoadsWithItsRecordedExperiment)
     // Written when every world section held "obstacleCount" (each stage's task.obstacles now): the embedded
     // experiment reads as a recorded one, the key skipped.
     std::vector<std::filesystem::path> files;
-    for (const char* root : {"assets/controllers", "docs/reproduction/data", "docs/reproduction/stacks/data", "tests/fuzz/corpus/controller"}) {
-        for (const auto& entry : std::filesystem::recursive_directory_iterator(std::filesystem::path(LE_SOURCE_DIR) / root)) {
+    for (const char* root : {"assets/controllers", "docs/reproduction/data", "docs/reproduction/stacks/data",
+                             "tests/fuzz/corpus/controller"}) {
+        for (const auto& entry :
+             std::filesystem::recursive_directory_iterator(std::filesystem::path(LE_SOURCE_DIR) / root)) {
             const std::string name = entry.path().filename().string();
             if (entry.is_regular_file() && entry.path().extension() == ".json" &&
-                (name == "best.json" || name.find("-best.json") != std::string::npos || std::string(root) == "assets/controllers"))
+                (name == "best.json" || name.find("-best.json") != std::string::npos ||
+                 std::string(root) == "assets/controllers"))
                 files.push_back(entry.path());
         }
     }
@@ -211,9 +219,10 @@ TEST(ControllerJson, EveryCommittedControllerFileLoadsWithItsRecordedExperiment)
         ASSERT_NO_THROW(file = storage::loadController(path.string()));
         ASSERT_FALSE(file.experiment.is_null());
         ExperimentConfig experiment;
-        ASSERT_NO_THROW(experiment = storage::recordedExperimentFromJson(file.experiment, path.string() + ": experiment"));
+        ASSERT_NO_THROW(experiment =
+                            storage::recordedExperimentFromJson(file.experiment, path.string() + ": experiment"));
         EXPECT_FALSE(storage::toJson(experiment)["world"].contains("obstacleCount"));
     }
 }
 
-} // namespace
+}  // namespace

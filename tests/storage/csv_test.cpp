@@ -105,5 +105,5 @@ TEST(CsvNumber, RejectsAnythingElseNamingWhere)
     }
 }
 
-} // namespace
-} // namespace storage
+}  // namespace
+}  // namespace storage

@@ -34,8 +34,8 @@ TEST(ExperimentJson, EveryFieldRoundTrips)
     const ExperimentConfig back = storage::parseExperiment(text, "unusual.json");
     expectSameExperiment(e, back);
     // Nothing still has its default: a field toJson forgot would have come back as the default.
-    expectSameExperiment(back, storage::experimentFromJson(json::parse(storage::dumpReadable(storage::toJson(back))),
-                                                              "readable"));
+    expectSameExperiment(
+        back, storage::experimentFromJson(json::parse(storage::dumpReadable(storage::toJson(back))), "readable"));
 }
 
 TEST(ExperimentJson, WritesEveryFieldWithDefaults)
@@ -59,7 +59,7 @@ TEST(ExperimentJson, MissingStepsTakeTheKindsDefault)
         {"name": "a", "controller": "L1+L2+L3", "task": {"kind": "learning"},
          "retests": [{"name": "r", "task": {"kind": "phototaxis", "obstacles": 0}}]},
         {"name": "b", "controller": "L1+L2+L3", "inherit": "best", "task": {"kind": "learning", "steps": 50}}]})",
-                                                          "steps.json");
+                                                        "steps.json");
     EXPECT_EQ(e.stages[0].task.steps, 400);
     EXPECT_EQ(e.stages[0].task.obstacles, 10);
     EXPECT_EQ(e.stages[0].retests[0].task.steps, 200);
@@ -93,20 +93,23 @@ TEST(ExperimentJson, InitialGateBiasIsOptionalAndChecked)
     EXPECT_EQ(*storage::experimentFromJson(written, "written").stages[1].initialGateBias, -0.5);
 
     doc["stages"][1]["initialGateBias"] = 2.5;
-    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); }).find("initialGateBias = 2.5"), std::string::npos);
+    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); }).find("initialGateBias = 2.5"),
+              std::string::npos);
     doc["stages"][1]["initialGateBias"] = "open";
     EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); }).find("stages[1].initialGateBias"),
               std::string::npos);
     // The phototaxis stage (L1) has no gate; the learning stage's new L3 has none either.
     doc["stages"][1]["initialGateBias"] = nullptr;
     doc["stages"][0]["initialGateBias"] = 0.5;
-    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); })
-                  .find("no gated layer that starts fresh in this stage"),
+    EXPECT_NE(errorOf([&] {
+                  storage::experimentFromJson(doc, "g.json");
+              }).find("no gated layer that starts fresh in this stage"),
               std::string::npos);
     doc["stages"][0]["initialGateBias"] = nullptr;
     doc["stages"][2]["initialGateBias"] = 0.5;
-    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "g.json"); })
-                  .find("no gated layer that starts fresh in this stage"),
+    EXPECT_NE(errorOf([&] {
+                  storage::experimentFromJson(doc, "g.json");
+              }).find("no gated layer that starts fresh in this stage"),
               std::string::npos);
 }
 
@@ -137,8 +140,9 @@ TEST(ExperimentJson, AStagesLayoutInlineIsRecordedInlineAndRoundTrips)
     EXPECT_EQ(written["stages"][0]["layout"]["name"], "my-stack");
     expectSameExperiment(e, storage::experimentFromJson(written, "written"));
     // An embedded layout's stage writes no "layout" key: experiments (and checkpoint hashes) as before layout files.
-    EXPECT_FALSE(storage::toJson(storage::parseExperiment(storage::presetJson("layered"), "layered"))["stages"][0]
-                     .contains("layout"));
+    EXPECT_FALSE(
+        storage::toJson(storage::parseExperiment(storage::presetJson("layered"), "layered"))["stages"][0].contains(
+            "layout"));
 }
 
 TEST(ExperimentJson, AStagesLayoutFileIsReadRelativeToTheExperimentFile)
@@ -202,8 +206,9 @@ TEST(ExperimentJson, FrozenAndInheritNameTheLayersOfAnyStack)
         storage::experimentFromJson(document, "own.json");
         FAIL();
     } catch (const common::Error& e) {
-        EXPECT_NE(std::string(e.what()).find("frozen: no layer named 'avoidance' in my-stack (layers: phototaxis, learning)"),
-                  std::string::npos)
+        EXPECT_NE(
+            std::string(e.what()).find("frozen: no layer named 'avoidance' in my-stack (layers: phototaxis, learning)"),
+            std::string::npos)
             << e.what();
     }
 }
@@ -212,12 +217,14 @@ TEST(ExperimentJson, UnknownKeyNamesThePath)
 {
     json doc = presetDocument("layered");
     doc["stages"][1]["task"]["kindd"] = "learning";
-    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "layered.json"); }),
-              "layered.json: stages[1].task.kindd: unknown key; expected one of kind, steps, obstacles, targetAProbability");
+    EXPECT_EQ(
+        errorOf([&] { storage::experimentFromJson(doc, "layered.json"); }),
+        "layered.json: stages[1].task.kindd: unknown key; expected one of kind, steps, obstacles, targetAProbability");
     doc = presetDocument("layered");
     doc["gaa"] = json::object();
-    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "layered.json"); }).rfind(
-                  "layered.json: gaa: unknown key; expected one of name, id, ", 0),
+    EXPECT_EQ(errorOf([&] {
+                  storage::experimentFromJson(doc, "layered.json");
+              }).rfind("layered.json: gaa: unknown key; expected one of name, id, ", 0),
               0u);
 }
 
@@ -238,13 +245,15 @@ TEST(ExperimentJson, WrongTypesNameThePathAndWhatWasExpected)
               "x.json: stages[0].task.kind: expected \"phototaxis\" or \"learning\", got \"foo\"");
     EXPECT_EQ(parseWith("/stages/1/inherit", 1),
               "x.json: stages[1].inherit: expected one of \"none\", \"population\", \"best\", got 1");
-    EXPECT_EQ(parseWith("/world/lightOcclusion", "yes"), "x.json: world.lightOcclusion: expected true or false, got \"yes\"");
+    EXPECT_EQ(parseWith("/world/lightOcclusion", "yes"),
+              "x.json: world.lightOcclusion: expected true or false, got \"yes\"");
     EXPECT_EQ(parseWith("/world/irRange", "4"), "x.json: world.irRange: expected a number, got \"4\"");
     EXPECT_EQ(parseWith("/ga/mutationRate", std::numeric_limits<double>::quiet_NaN()),
               "x.json: ga.mutationRate: expected a finite number, got NaN");
     EXPECT_EQ(parseWith("/ga/mutationRate", std::numeric_limits<double>::infinity()),
               "x.json: ga.mutationRate: expected a finite number, got infinity");
-    EXPECT_EQ(parseWith("/stages/1/frozen", "phototaxis"), "x.json: stages[1].frozen: expected a list, got \"phototaxis\"");
+    EXPECT_EQ(parseWith("/stages/1/frozen", "phototaxis"),
+              "x.json: stages[1].frozen: expected a list, got \"phototaxis\"");
     EXPECT_EQ(parseWith("/stages/1/frozen/0", 3), "x.json: stages[1].frozen[0]: expected a string, got 3");
     EXPECT_EQ(parseWith("/seed", -1), "x.json: seed: expected an unsigned 64-bit integer, got -1");
     EXPECT_EQ(parseWith("/stages/0/controller", "L2"),
@@ -291,7 +300,8 @@ TEST(ExperimentJson, ValidationErrorsNameTheSource)
 
 TEST(ExperimentJson, SyntaxErrorNamesTheSourceAndLine)
 {
-    const std::string error = errorOf([] { storage::parseExperiment("{\n  \"runs\": 3,\n  \"ga\": {,}\n}", "bad.json"); });
+    const std::string error =
+        errorOf([] { storage::parseExperiment("{\n  \"runs\": 3,\n  \"ga\": {,}\n}", "bad.json"); });
     EXPECT_EQ(error.rfind("bad.json: not valid JSON (truncated or corrupted?) at byte ", 0), 0u) << error;
     EXPECT_NE(error.find("line 3"), std::string::npos) << error;
 }
@@ -299,18 +309,19 @@ TEST(ExperimentJson, SyntaxErrorNamesTheSourceAndLine)
 TEST(ExperimentJson, AKeyGivenTwiceIsRefusedNamingItsPath)
 {
     // The JSON library keeps the last of two silently: a second "elites" or "name" would win unseen.
-    EXPECT_EQ(errorOf([] { storage::parseExperiment(R"({"ga": {"elites": 1, "elites": 2}, "stages": [{}]})", "x.json"); }),
-              "x.json: ga.elites: key given twice; expected each key once");
+    EXPECT_EQ(
+        errorOf([] { storage::parseExperiment(R"({"ga": {"elites": 1, "elites": 2}, "stages": [{}]})", "x.json"); }),
+        "x.json: ga.elites: key given twice; expected each key once");
     EXPECT_EQ(errorOf([] {
-                  storage::parseExperiment(R"({"stages": [{"name": "a"}, {"name": "b", "generations": 3, "name": "c"}]})",
-                                           "x.json");
+                  storage::parseExperiment(
+                      R"({"stages": [{"name": "a"}, {"name": "b", "generations": 3, "name": "c"}]})", "x.json");
               }),
               "x.json: stages[1].name: key given twice; expected each key once");
     // An inline layout is read by the same reader.
     json doc = presetDocument("layered");
     const std::string layout = json::parse(ownLayoutText()).dump();
-    const std::string text = R"({"name": "own", "stages": [{"name": "s", "layout": )" + layout.substr(0, layout.size() - 1) +
-                             R"(, "name": "again"}}]})";
+    const std::string text = R"({"name": "own", "stages": [{"name": "s", "layout": )" +
+        layout.substr(0, layout.size() - 1) + R"(, "name": "again"}}]})";
     EXPECT_EQ(errorOf([&] { storage::parseExperiment(text, "own.json"); }),
               "own.json: stages[0].layout.name: key given twice; expected each key once");
     // And a --set value that is JSON.
@@ -326,8 +337,9 @@ TEST(ExperimentJson, WhatANewJobMayNotStartWithIsRefusedInAUsersFile)
     // Every genome an elite: none is ever mutated.
     doc["ga"]["population"] = 10;
     doc["ga"]["elites"] = 10;
-    EXPECT_EQ(error(doc), "x.json: ga.elites = 10: expected 0..population - 1 (9): elites are never mutated, so with "
-                          "every genome an elite nothing evolves");
+    EXPECT_EQ(error(doc),
+              "x.json: ga.elites = 10: expected 0..population - 1 (9): elites are never mutated, so with "
+              "every genome an elite nothing evolves");
     doc["ga"]["elites"] = 9;
     EXPECT_EQ(error(doc), "");
     // A stage that freezes the layer it evolves (here its every layer) would evolve nothing...
@@ -353,7 +365,8 @@ TEST(ExperimentJson, WhatANewJobMayNotStartWithIsRefusedInAUsersFile)
     EXPECT_EQ(error(doc), "x.json: stages[1].name: expected a name, got \"\" (it labels the stage's rows and figures)");
     doc = presetDocument("layered");
     doc["stages"][2]["retests"][0]["name"] = "";
-    EXPECT_EQ(error(doc), "x.json: stages[2].retests[0].name: expected a name, got \"\" (it labels the re-test's columns)");
+    EXPECT_EQ(error(doc),
+              "x.json: stages[2].retests[0].name: expected a name, got \"\" (it labels the re-test's columns)");
     // A job of an older version may hold them all, and must still resume and replay.
     doc["ga"]["population"] = 10;
     doc["ga"]["elites"] = 10;
@@ -375,11 +388,14 @@ TEST(ExperimentJson, AUsersWorldObstacleCountIsRefusedSayingItIsTheTasks)
     json doc = presetDocument("layered");
     doc["world"] = {{"haltSteps", 3}, {"obstacleCount", 10}};
     const std::string refused = "not a world key: the obstacle count is each stage's task.obstacles";
-    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "mine.json"); }), "mine.json: world.obstacleCount: " + refused);
-    EXPECT_EQ(errorOf([&] { storage::parseExperiment(doc.dump(), "mine.json"); }), "mine.json: world.obstacleCount: " + refused);
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "mine.json"); }),
+              "mine.json: world.obstacleCount: " + refused);
+    EXPECT_EQ(errorOf([&] { storage::parseExperiment(doc.dump(), "mine.json"); }),
+              "mine.json: world.obstacleCount: " + refused);
     json set = presetDocument("layered");
     const json before = set;
-    EXPECT_EQ(errorOf([&] { storage::applySetting(set, "world.obstacleCount=5"); }), "--set world.obstacleCount: " + refused);
+    EXPECT_EQ(errorOf([&] { storage::applySetting(set, "world.obstacleCount=5"); }),
+              "--set world.obstacleCount: " + refused);
     EXPECT_EQ(set, before);
 }
 
@@ -395,7 +411,10 @@ TEST(ExperimentJson, ARecordedWorldObstacleCountIsSkipped)
     EXPECT_EQ(storage::toJson(recorded), storage::toJson(today));
     // Any other unknown key is still refused in a recorded experiment.
     doc["world"]["obstacleCuont"] = 10;
-    EXPECT_EQ(errorOf([&] { storage::recordedExperimentFromJson(doc, "m.json"); }).rfind("m.json: world.obstacleCuont: unknown key", 0), 0u);
+    EXPECT_EQ(errorOf([&] {
+                  storage::recordedExperimentFromJson(doc, "m.json");
+              }).rfind("m.json: world.obstacleCuont: unknown key", 0),
+              0u);
 }
 
 // ---- settings ------------------------------------------------------------------------------------
@@ -452,4 +471,4 @@ TEST(ApplySetting, UnknownPathsAreErrors)
     EXPECT_EQ(doc, before);
 }
 
-} // namespace
+}  // namespace

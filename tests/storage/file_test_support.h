@@ -5,8 +5,8 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -26,9 +26,8 @@
 
 namespace storage_test {
 
-using nlohmann::json;
 using evolution::ExperimentConfig;
-
+using nlohmann::json;
 
 /// The error message of `f`, or "" if it did not throw common::Error.
 template <typename F>
@@ -51,7 +50,8 @@ inline bool sameValue(double a, double b) { return sameBits(a, b) || (std::isnan
 
 inline std::string tempPath(const std::string& name)
 {
-    return (std::filesystem::temp_directory_path() / ("le-json-io-" + std::to_string(::getpid()) + "-" + name)).string();
+    return (std::filesystem::temp_directory_path() / ("le-json-io-" + std::to_string(::getpid()) + "-" + name))
+        .string();
 }
 
 /// A finite double with random bits (every exponent, subnormals included).
@@ -78,7 +78,7 @@ inline controller::LayerGenome randomLayer(const controller::LayerShape& shape, 
     for (int i = 0; i < controller::synapseCount(shape); ++i) {
         controller::SynapseGene g;
         g.plastic = shape.kind == controller::SynapseKind::Plastic ||
-                    (shape.kind == controller::SynapseKind::Hybrid && rng.bernoulli(0.5));
+            (shape.kind == controller::SynapseKind::Hybrid && rng.bernoulli(0.5));
         g.weight = randomWeight(rng);
         g.sign = rng.bernoulli(0.5) ? 1 : -1;
         g.rule = static_cast<controller::PlasticRule>(rng.below(4));
@@ -100,9 +100,9 @@ inline controller::ControllerGenome randomGenome(const controller::ControllerLay
         const auto ends = controller::connectionEndpoints(layout, from, to);
         const auto count = rng.below(7);
         for (std::uint64_t k = 0; k < count; ++k) {
-            c.connections.push_back(controller::Connection{static_cast<int>(rng.below(static_cast<std::uint64_t>(ends.sourceUnits))),
-                                                           static_cast<int>(rng.below(static_cast<std::uint64_t>(ends.targetUnits))),
-                                                           randomWeight(rng)});
+            c.connections.push_back(controller::Connection{
+                static_cast<int>(rng.below(static_cast<std::uint64_t>(ends.sourceUnits))),
+                static_cast<int>(rng.below(static_cast<std::uint64_t>(ends.targetUnits))), randomWeight(rng)});
         }
         genome.connectionLayers.push_back(c);
     }
@@ -123,7 +123,8 @@ inline void expectSameGenome(const controller::ControllerGenome& a, const contro
     for (std::size_t l = 0; l < a.connectionLayers.size(); ++l) {
         ASSERT_EQ(a.connectionLayers[l].connections.size(), b.connectionLayers[l].connections.size());
         for (std::size_t i = 0; i < a.connectionLayers[l].connections.size(); ++i) {
-            EXPECT_TRUE(sameBits(a.connectionLayers[l].connections[i].weight, b.connectionLayers[l].connections[i].weight));
+            EXPECT_TRUE(
+                sameBits(a.connectionLayers[l].connections[i].weight, b.connectionLayers[l].connections[i].weight));
         }
     }
 }
@@ -273,5 +274,4 @@ inline ExperimentConfig unusualExperiment()
 
 inline json presetDocument(const std::string& name) { return json::parse(storage::presetJson(name)); }
 
-
-} // namespace storage_test
+}  // namespace storage_test

@@ -46,7 +46,8 @@ TEST(FolderLock, ALockLinkedOutsideIsRefusedByNameAndItsTargetKept)
     const fs::path root = freshFolder("link");
     fs::create_symlink("../precious.txt", root / "job/.lock");
     EXPECT_EQ(lockError(root / "job"),
-              "--out " + (root / "job").string() + ": " + (root / "job/.lock").string() + " is a symbolic link, not a regular file: remove it");
+              "--out " + (root / "job").string() + ": " + (root / "job/.lock").string() +
+                  " is a symbolic link, not a regular file: remove it");
     EXPECT_EQ(slurp(root / "precious.txt"), "precious");
     // A dangling link is not created through either.
     fs::remove(root / "job/.lock");
@@ -88,7 +89,8 @@ TEST(AppendFile, ALinkOrFifoIsRefusedByName)
         storage::AppendFile file((root / "job/generations.csv").string(), 0);
         ADD_FAILURE() << "opened";
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), (root / "job/generations.csv").string() + " is a symbolic link, not a regular file: remove it");
+        EXPECT_EQ(std::string(e.what()),
+                  (root / "job/generations.csv").string() + " is a symbolic link, not a regular file: remove it");
     }
     EXPECT_EQ(slurp(root / "precious.txt"), "precious");  // not cut to 0 bytes
     ASSERT_EQ(::mkfifo((root / "job/fifo.csv").c_str(), 0600), 0);
@@ -109,7 +111,8 @@ TEST(CreateJobSubfolder, MakesTheFolderAndRefusesALinkOrAFileInItsPlace)
         storage::createJobSubfolder((root / "job/run-001").string());
         ADD_FAILURE() << "accepted a link";
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), (root / "job/run-001").string() + " is a symbolic link, not a folder: remove it");
+        EXPECT_EQ(std::string(e.what()),
+                  (root / "job/run-001").string() + " is a symbolic link, not a folder: remove it");
     }
     std::ofstream(root / "job/figures") << "a file";
     EXPECT_THROW(storage::createJobSubfolder((root / "job/figures").string()), common::Error);
@@ -117,4 +120,4 @@ TEST(CreateJobSubfolder, MakesTheFolderAndRefusesALinkOrAFileInItsPlace)
     fs::remove_all(root);
 }
 
-} // namespace
+}  // namespace

@@ -63,4 +63,4 @@ TEST(SyncFolder, SyncsAFolderAndNamesWhatIsMissing)
     fs::remove_all(root);
 }
 
-} // namespace
+}  // namespace

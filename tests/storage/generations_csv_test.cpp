@@ -3,8 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 #include <limits>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -87,7 +87,8 @@ TEST(GenerationsCsvPrefix, AFileIsReadInPiecesWithTheSameResult)
     for (int g = 0; g < 1200; ++g) rows.push_back(stats(1, g, g / 7.0));
     const std::string text = generationsCsv(experiment, rows) + "4,1,partial";
     ASSERT_GT(text.size(), 65536u * 1.5);
-    const std::string path = (std::filesystem::temp_directory_path() / ("le-generations-csv-" + std::to_string(getpid()))).string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("le-generations-csv-" + std::to_string(getpid()))).string();
     writeFileAtomic(path, text);
     for (const std::int64_t n : {0, 1, 500, 1199, 1200})
         EXPECT_EQ(generationsCsvFilePrefix(path, n), generationsCsvPrefix(text, n, path)) << n << " rows";
@@ -98,7 +99,8 @@ TEST(GenerationsCsvPrefix, AFileIsReadInPiecesWithTheSameResult)
 
 TEST(GenerationsCsvWriter, AStageNameIsQuotedOnlyWhenItNeedsIt)
 {
-    EXPECT_EQ(generationsCsvRow(twoStages("a, \"b\""), stats(1, 0, 1)), "4,1,\"a, \"\"b\"\"\",0,1,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5");
+    EXPECT_EQ(generationsCsvRow(twoStages("a, \"b\""), stats(1, 0, 1)),
+              "4,1,\"a, \"\"b\"\"\",0,1,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5");
     EXPECT_EQ(generationsCsvRow(twoStages("x"), stats(5, 0, 1)).substr(0, 6), "4,5,,0");  // unknown stage: no name
 }
 
@@ -178,5 +180,5 @@ TEST(GenerationsCsvReader, IndicesOutsideWhatAJobWritesAreRefusedBeforeTheyAreCa
     EXPECT_EQ(readerMessage("99999,999,999999,1,1,1,\n"), "no error");
 }
 
-} // namespace
-} // namespace storage
+}  // namespace
+}  // namespace storage

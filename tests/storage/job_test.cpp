@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "file_test_support.h"
 #include "storage/atomic_file.h"
 #include "storage/checkpoint_file.h"
-#include "file_test_support.h"
 #include "storage/output_folder.h"
 #include "support/tiny_layered.h"
 
@@ -25,10 +25,16 @@ namespace fs = std::filesystem;
 // A small layered experiment with a merging stage (E6a's shape); `connections` makes it E6b's.
 ExperimentConfig tinyMerging(bool connections)
 {
-    ExperimentConfig experiment = testing_support::tinyLayered(
-        connections ? "tiny-merging-connections" : "tiny-merging",
-        {.seed = 7, .runs = 2, .population = 8, .trials = 2, .generations = 2, .steps = 30, .learningSteps = 40,
-         .retestTrials = 5});
+    ExperimentConfig experiment =
+        testing_support::tinyLayered(connections ? "tiny-merging-connections" : "tiny-merging",
+                                     {.seed = 7,
+                                      .runs = 2,
+                                      .population = 8,
+                                      .trials = 2,
+                                      .generations = 2,
+                                      .steps = 30,
+                                      .learningSteps = 40,
+                                      .retestTrials = 5});
     StageConfig merge = experiment.stages.back();
     merge.name = "merging";
     merge.frozen.clear();
@@ -92,7 +98,8 @@ TEST(JobFork, ForkedRunsEndBitForBitWhereARunFromScratchEnds)
         const RunState& y = fromScratch[r];
         // The rows taken over from SRC and the rows run after them: the same file as from scratch, times apart.
         const std::string run = "run-00" + std::to_string(r);
-        EXPECT_EQ(withoutSeconds(forkedDir / run / "generations.csv"), withoutSeconds(scratchDir / run / "generations.csv"))
+        EXPECT_EQ(withoutSeconds(forkedDir / run / "generations.csv"),
+                  withoutSeconds(scratchDir / run / "generations.csv"))
             << run;
         EXPECT_EQ(x.completedGenerations, y.completedGenerations);
         EXPECT_EQ(x.evaluations, y.evaluations);
@@ -120,9 +127,15 @@ TEST(JobFork, RefusesMoreStagesThanShared)
 // One stage of many short generations: 4 genomes, 1 trial of 5 steps.
 ExperimentConfig manyGenerations(int generations)
 {
-    ExperimentConfig experiment = testing_support::tinyLayered(
-        "many-generations", {.seed = 3, .runs = 1, .population = 4, .trials = 1, .generations = generations, .steps = 5,
-                             .learningSteps = 5, .retestTrials = 5});
+    ExperimentConfig experiment = testing_support::tinyLayered("many-generations",
+                                                               {.seed = 3,
+                                                                .runs = 1,
+                                                                .population = 4,
+                                                                .trials = 1,
+                                                                .generations = generations,
+                                                                .steps = 5,
+                                                                .learningSteps = 5,
+                                                                .retestTrials = 5});
     experiment.stages.resize(1);
     experiment.stages[0].retests.clear();
     return experiment;
@@ -147,7 +160,10 @@ private:
     std::vector<std::int64_t> m_at;
 };
 
-std::size_t lineCount(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+std::size_t lineCount(const std::string& text)
+{
+    return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
 
 TEST(JobFiles, TheCheckpointDoesNotGrowWithTheGenerationsAndGenerationsCsvOnlyGrowsByAppends)
 {
@@ -208,11 +224,16 @@ TEST(JobFiles, AGenerationsCsvThatCannotBeContinuedIsRefusedNamingIt)
     };
     // Fewer rows than the checkpoint records: rows were lost, and appending would leave a gap.
     writeFileAtomic(csv, rows.substr(0, rows.rfind('\n', rows.size() - 2) + 1));
-    EXPECT_EQ(resumeError(), csv + ": holds 4 complete rows, expected at least 5 (the generations its run's checkpoint "
-                                   "records); the run cannot be continued");
+    EXPECT_EQ(resumeError(),
+              csv +
+                  ": holds 4 complete rows, expected at least 5 (the generations its run's checkpoint "
+                  "records); the run cannot be continued");
     // Another header (a file of another version): rows of this one would not fit under it.
     writeFileAtomic(csv, "run,stage,generation,best\n" + rows.substr(rows.find('\n') + 1));
-    EXPECT_EQ(resumeError().rfind(csv + ": the first line is not this version's generations.csv header, got 'run,stage,generation,best'", 0), 0u);
+    EXPECT_EQ(
+        resumeError().rfind(
+            csv + ": the first line is not this version's generations.csv header, got 'run,stage,generation,best'", 0),
+        0u);
     fs::remove(csv);
     EXPECT_EQ(resumeError(), "cannot read " + csv + ": No such file or directory");
     // Nothing was written: the checkpoint still says 5.
@@ -238,5 +259,5 @@ TEST(JobFiles, ACheckpointWhoseRunSeedContradictsTheManifestIsRefused)
                   ", run 0's seed from the experiment's seed " + std::to_string(experiment.seed) + " in manifest.json");
 }
 
-} // namespace
-} // namespace storage
+}  // namespace
+}  // namespace storage

@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "storage/controller_file.h"
-#include "storage/checkpoint_file.h"
 #include "file_test_support.h"
+#include "storage/checkpoint_file.h"
+#include "storage/controller_file.h"
 
 namespace {
 
@@ -37,11 +37,15 @@ TEST(HostileInput, AbsurdSizesAreRefusedNamingTheFieldAndTheRange)
               "x.json: stages[2] 'learning'.generations = 2000000000: expected 1..1000000");
     doc = presetDocument("layered");
     doc["stages"][0]["retests"][0]["trials"] = 1000000000;
-    EXPECT_NE(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }).find("'photo-free'.trials: expected 1..1000000"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf([&] { storage::experimentFromJson(doc, "x.json"); }).find("'photo-free'.trials: expected 1..1000000"),
+        std::string::npos);
     doc = presetDocument("layered");
     doc["stages"][0]["task"]["steps"] = 1e12;
-    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }).rfind("x.json: stages[0].task.steps: expected an integer", 0), 0u);
+    EXPECT_EQ(errorOf([&] {
+                  storage::experimentFromJson(doc, "x.json");
+              }).rfind("x.json: stages[0].task.steps: expected an integer", 0),
+              0u);
 }
 
 TEST(HostileInput, AMillionLayersAreRefusedBeforeAnyIsRead)
@@ -65,16 +69,18 @@ TEST(HostileInput, NonFiniteNumbersAreRefusedAndNamedAsSuch)
     EXPECT_EQ(errorOf([] { storage::parseController(R"({"format": -1e400})", "c.json"); }),
               "c.json: not valid JSON: number overflow parsing '-1e400'");
     // The fuzzer's first finding: nlohmann reports this as out_of_range, which escaped every file reader.
-    EXPECT_EQ(errorOf([] { storage::parseLayer(R"({"synapses": [{"weight": 3e308e1}]})", "l.json"); }).rfind(
-                  "l.json: not valid JSON", 0),
+    EXPECT_EQ(errorOf([] {
+                  storage::parseLayer(R"({"synapses": [{"weight": 3e308e1}]})", "l.json");
+              }).rfind("l.json: not valid JSON", 0),
               0u);
     EXPECT_EQ(errorOf([] { storage::parseLayer(R"({"synapses": [{"weight": 1e309}]})", "l.json"); }),
               "l.json: not valid JSON: number overflow parsing '1e309'");
     const ExperimentConfig tiny = storage::parseExperiment(storage::presetJson("monolithic"), "monolithic");
     EXPECT_EQ(errorOf([&] { storage::parseCheckpoint(R"({"state": {"seed": 1e999}})", tiny, "ck.json"); }),
               "ck.json: not valid JSON: number overflow parsing '1e999'");
-    EXPECT_NE(errorOf([] { storage::parseExperiment(R"({"ga": {"mutationRate": NaN}, "stages": [{}]})", "x.json"); })
-                  .find("x.json: not valid JSON"),
+    EXPECT_NE(errorOf([] {
+                  storage::parseExperiment(R"({"ga": {"mutationRate": NaN}, "stages": [{}]})", "x.json");
+              }).find("x.json: not valid JSON"),
               std::string::npos);
     // As a --set value it is not JSON, so it is the string "1e999", which is not a number.
     json doc = presetDocument("layered");
@@ -105,16 +111,17 @@ TEST(HostileInput, DeepNestingIsRefusedBeforeParsing)
     EXPECT_EQ(errorOf([&] { storage::parseController(deep, "deep.json"); }),
               "deep.json: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
     json doc = presetDocument("layered");
-    EXPECT_EQ(errorOf([&] { storage::applySetting(doc, "description=" + deep); }),
-              "--set description: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
+    EXPECT_EQ(
+        errorOf([&] { storage::applySetting(doc, "description=" + deep); }),
+        "--set description: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
     // Brackets inside strings do not count; 64 levels do.
-    const std::string quoted = "{\"description\": \"" + std::string(1000, '[') + "\\\"\", \"stages\": [{\"name\": \"s\"}]}";
+    const std::string quoted =
+        "{\"description\": \"" + std::string(1000, '[') + "\\\"\", \"stages\": [{\"name\": \"s\"}]}";
     EXPECT_EQ(storage::parseExperiment(quoted, "q.json").description, std::string(1000, '[') + "\"");
     const std::string sixtyFour = std::string(64, '[') + std::string(64, ']');
     EXPECT_NO_THROW(storage::parseJsonText(sixtyFour, "ok.json"));
     EXPECT_THROW(storage::parseJsonText("[" + sixtyFour + "]", "deep.json"), common::Error);
 }
-
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kSanitized = true;  // the sanitizers reserve terabytes of address space: no RLIMIT_AS for them
@@ -138,7 +145,8 @@ TEST(HostileInput, ADocumentLargerThanTheMemoryLeftIsBadAllocNotAnAbort)
         std::ifstream statm("/proc/self/statm");
         unsigned long pages = 0;
         statm >> pages;
-        const rlim_t limit = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{64} << 20);
+        const rlim_t limit =
+            static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{64} << 20);
         const rlimit cap{limit, limit};
         if (setrlimit(RLIMIT_AS, &cap) != 0) _exit(10);
         try {
@@ -167,12 +175,12 @@ TEST(Fnv1a64, KnownValues)
 
 TEST(DumpReadable, KeepsScalarContainersOnOneLine)
 {
-    const json j = json::parse(R"({"a": [1, 2, 3], "b": {"c": {"d": true, "e": 0.1}}, "f": [[1, 0], [2, 1]], "g": []})");
+    const json j =
+        json::parse(R"({"a": [1, 2, 3], "b": {"c": {"d": true, "e": 0.1}}, "f": [[1, 0], [2, 1]], "g": []})");
     EXPECT_EQ(storage::dumpReadable(j),
               "{\n  \"a\": [1, 2, 3],\n  \"b\": {\n    \"c\": {\"d\": true, \"e\": 0.1}\n  },\n"
               "  \"f\": [\n    [1, 0],\n    [2, 1]\n  ],\n  \"g\": []\n}\n");
     EXPECT_EQ(json::parse(storage::dumpReadable(j)), j);
 }
 
-
-} // namespace
+}  // namespace

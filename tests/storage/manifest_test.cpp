@@ -28,7 +28,8 @@ storage::Manifest sampleManifest()
     m.threads = 2;
     m.ranks = 3;
     m.commandLine = {"evolve", "monolithic"};
-    m.resumes.push_back({{"time", "2026-12-13T05:00:00Z"}, {"threads", 1}, {"commandLine", {"evolve", "--resume", "x"}}});
+    m.resumes.push_back(
+        {{"time", "2026-12-13T05:00:00Z"}, {"threads", 1}, {"commandLine", {"evolve", "--resume", "x"}}});
     return m;
 }
 
@@ -57,14 +58,17 @@ TEST(Manifest, AnUnknownKeyIsRefusedNamingTheFileAndTheKey)
 {
     json j = storage::toJson(sampleManifest());
     j["thraeds"] = 2;
-    EXPECT_EQ(errorOf([&] { storage::manifestFromJson(j, "job/manifest.json"); })
-                  .rfind("job/manifest.json: thraeds: unknown key; expected one of format, formatVersion, ", 0),
+    EXPECT_EQ(errorOf([&] {
+                  storage::manifestFromJson(j, "job/manifest.json");
+              }).rfind("job/manifest.json: thraeds: unknown key; expected one of format, formatVersion, ", 0),
               0u);
     j = storage::toJson(sampleManifest());
     j["resumes"][0]["when"] = "now";
-    EXPECT_EQ(errorOf([&] { storage::manifestFromJson(j, "job/manifest.json"); })
-                  .rfind("job/manifest.json: resumes[0].when: unknown key; expected one of time, threads, ranks, commandLine", 0),
-              0u);
+    EXPECT_EQ(
+        errorOf([&] { storage::manifestFromJson(j, "job/manifest.json"); })
+            .rfind("job/manifest.json: resumes[0].when: unknown key; expected one of time, threads, ranks, commandLine",
+                   0),
+        0u);
 }
 
 TEST(Manifest, TypesAreCheckedNamingTheKeyPath)
@@ -77,13 +81,15 @@ TEST(Manifest, TypesAreCheckedNamingTheKeyPath)
     };
     EXPECT_EQ(errorWith("threads", 1e300), "m.json: threads: expected an integer in 1..1024, got 1e+300");
     EXPECT_EQ(errorWith("ranks", "two"), "m.json: ranks: expected an integer in 1..2147483647, got \"two\"");
-    EXPECT_EQ(errorWith("runSeeds", json::array({-1})), "m.json: runSeeds[0]: expected an unsigned 64-bit integer, got -1");
+    EXPECT_EQ(errorWith("runSeeds", json::array({-1})),
+              "m.json: runSeeds[0]: expected an unsigned 64-bit integer, got -1");
     EXPECT_EQ(errorWith("commandLine", json::array({"evolve", 3})), "m.json: commandLine[1]: expected a string, got 3");
     EXPECT_EQ(errorWith("endTime", 5), "m.json: endTime: expected a string or null, got 5");
     EXPECT_EQ(errorWith("experiment", json::array()), "m.json: experiment: expected an object, got a list");
     EXPECT_EQ(errorWith("format", "evolve-manifesto"),
               "m.json: format: expected \"evolve-manifest\", got \"evolve-manifesto\" (not a file of this kind)");
-    EXPECT_EQ(errorWith("formatVersion", 2), "m.json: formatVersion: unsupported version 2; this build reads version 1");
+    EXPECT_EQ(errorWith("formatVersion", 2),
+              "m.json: formatVersion: unsupported version 2; this build reads version 1");
     json j = good;
     j.erase("gitCommit");
     EXPECT_EQ(errorOf([&] { storage::manifestFromJson(j, "m.json"); }), "m.json: gitCommit: missing key");
@@ -112,13 +118,15 @@ TEST(Manifest, EveryCommittedManifestLoadsAndRewritesByteForByte)
         SCOPED_TRACE(path.string());
         const std::string text = storage::readFile(path.string());
         storage::Manifest manifest;
-        ASSERT_NO_THROW(manifest = storage::manifestFromJson(storage::parseJsonText(text, path.string()), path.string()));
+        ASSERT_NO_THROW(manifest =
+                            storage::manifestFromJson(storage::parseJsonText(text, path.string()), path.string()));
         EXPECT_NO_THROW(storage::recordedExperimentFromJson(manifest.experiment, path.string() + ": experiment"));
         // Written when every world section held "obstacleCount" (each stage's task.obstacles now): a user's
         // experiment may not, a recorded one is read without it.
         if (manifest.experiment.at("world").contains("obstacleCount")) {
-            EXPECT_NE(errorOf([&] { storage::experimentFromJson(manifest.experiment, "as a user's"); })
-                          .find("as a user's: world.obstacleCount: not a world key"),
+            EXPECT_NE(errorOf([&] {
+                          storage::experimentFromJson(manifest.experiment, "as a user's");
+                      }).find("as a user's: world.obstacleCount: not a world key"),
                       std::string::npos);
         }
         // Rewriting what was read gives back the same document (plus "ranks": 1 where an older one had none).
@@ -132,4 +140,4 @@ TEST(Manifest, EveryCommittedManifestLoadsAndRewritesByteForByte)
     }
 }
 
-} // namespace
+}  // namespace

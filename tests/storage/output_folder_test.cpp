@@ -3,8 +3,8 @@
 #include "storage/output_folder.h"
 
 #include <chrono>
-#include <iterator>
 #include <filesystem>
+#include <iterator>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -77,7 +77,8 @@ TEST(PrepareOutputFolder, AFolderAnotherHolderLocksIsRefusedAndLeftAlone)
         } catch (const common::Error& e) {
             // flock locks belong to the open file, so a second open in one process conflicts like another process.
             EXPECT_EQ(std::string(e.what()),
-                      "--out " + dir.string() + ": in use by another evolve job (pid " + std::to_string(getpid()) + ")");
+                      "--out " + dir.string() + ": in use by another evolve job (pid " + std::to_string(getpid()) +
+                          ")");
         }
         EXPECT_TRUE(fs::exists(dir / "manifest.json")) << "force " << force;
     }
@@ -91,9 +92,10 @@ TEST(PrepareOutputFolder, RefusesANonEmptyFolderWithoutForce)
         const FolderLock lock = prepareOutputFolder(dir.string(), false);
         FAIL() << "expected common::Error";
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), "--out " + dir.string() +
-                                             ": folder exists and is not empty; use --resume DIR to continue it or "
-                                             "--force to overwrite");
+        EXPECT_EQ(std::string(e.what()),
+                  "--out " + dir.string() +
+                      ": folder exists and is not empty; use --resume DIR to continue it or "
+                      "--force to overwrite");
     }
     EXPECT_TRUE(fs::exists(dir / "notes.txt"));
     EXPECT_FALSE(fs::exists(dir / ".lock"));  // refused before anything was written
@@ -102,13 +104,14 @@ TEST(PrepareOutputFolder, RefusesANonEmptyFolderWithoutForce)
 TEST(PrepareOutputFolder, ForceRemovesOnlyTheContractsFiles)
 {
     const fs::path dir = scratch("force");
-    for (const char* ours : {"manifest.json", "summary.json", "summary.csv", "run-000/checkpoint.json", "run-017/best.json",
-                             "figures/fitness.gp", "summary.csv.tmp.123"})
+    for (const char* ours : {"manifest.json", "summary.json", "summary.csv", "run-000/checkpoint.json",
+                             "run-017/best.json", "figures/fitness.gp", "summary.csv.tmp.123"})
         touch(dir / ours);
     for (const char* theirs : {"notes.txt", "runs/keep.json", "my-run-000.txt", "summary.txt", "data/x.tmp.5"})
         touch(dir / theirs);
     const FolderLock lock = prepareOutputFolder(dir.string(), true);
-    for (const char* ours : {"manifest.json", "summary.json", "summary.csv", "run-000", "run-017", "figures", "summary.csv.tmp.123"})
+    for (const char* ours :
+         {"manifest.json", "summary.json", "summary.csv", "run-000", "run-017", "figures", "summary.csv.tmp.123"})
         EXPECT_FALSE(fs::exists(dir / ours)) << ours;
     for (const char* theirs : {"notes.txt", "runs/keep.json", "my-run-000.txt", "summary.txt", "data/x.tmp.5"})
         EXPECT_TRUE(fs::exists(dir / theirs)) << theirs;
@@ -129,20 +132,22 @@ TEST(PrepareOutputFolder, AFileIsNotAFolder)
 TEST(RemoveStaleTemporaries, OnlyTemporariesInTheFolderRunsAndFigures)
 {
     const fs::path dir = scratch("stale");
-    for (const char* stale : {"manifest.json.tmp.42", "run-001/checkpoint.json.tmp.7", "figures/fitness-stage-0.dat.tmp.99"})
+    for (const char* stale :
+         {"manifest.json.tmp.42", "run-001/checkpoint.json.tmp.7", "figures/fitness-stage-0.dat.tmp.99"})
         touch(dir / stale);
-    for (const char* kept : {"manifest.json", "run-001/checkpoint.json", "x.tmp.", "x.tmp.12a", ".tmp.5", "other/a.tmp.3",
-                             "run-001/deeper/b.tmp.4"})
+    for (const char* kept : {"manifest.json", "run-001/checkpoint.json", "x.tmp.", "x.tmp.12a", ".tmp.5",
+                             "other/a.tmp.3", "run-001/deeper/b.tmp.4"})
         touch(dir / kept);
     fs::create_directories(dir / "dir.tmp.8");  // a folder with a temporary's name is not a file a writer left
     EXPECT_EQ(removeStaleTemporaries(dir.string()), 3);
-    for (const char* stale : {"manifest.json.tmp.42", "run-001/checkpoint.json.tmp.7", "figures/fitness-stage-0.dat.tmp.99"})
+    for (const char* stale :
+         {"manifest.json.tmp.42", "run-001/checkpoint.json.tmp.7", "figures/fitness-stage-0.dat.tmp.99"})
         EXPECT_FALSE(fs::exists(dir / stale)) << stale;
-    for (const char* kept : {"manifest.json", "run-001/checkpoint.json", "x.tmp.", "x.tmp.12a", ".tmp.5", "other/a.tmp.3",
-                             "run-001/deeper/b.tmp.4", "dir.tmp.8"})
+    for (const char* kept : {"manifest.json", "run-001/checkpoint.json", "x.tmp.", "x.tmp.12a", ".tmp.5",
+                             "other/a.tmp.3", "run-001/deeper/b.tmp.4", "dir.tmp.8"})
         EXPECT_TRUE(fs::exists(dir / kept)) << kept;
     EXPECT_EQ(removeStaleTemporaries(dir.string()), 0);
 }
 
-} // namespace
-} // namespace storage
+}  // namespace
+}  // namespace storage

@@ -81,7 +81,8 @@ TEST(Presets, EveryPresetParsesValidatesAndNamesItsExperiment)
                 EXPECT_EQ(stage.generations, 100) << stage.name;
             }
             EXPECT_EQ(stage.task.steps, stage.task.kind == evolution::TaskKind::Learning ? 400 : 200) << stage.name;
-            EXPECT_EQ(stage.task.obstacles, stage.name == "photo-free" || stage.name == "phototaxis" ? 0 : 10) << stage.name;
+            EXPECT_EQ(stage.task.obstacles, stage.name == "photo-free" || stage.name == "phototaxis" ? 0 : 10)
+                << stage.name;
         }
     }
 }
@@ -182,4 +183,4 @@ TEST(Presets, MergingExtendsLayered)
     EXPECT_EQ(evolution::planStage(preset("merging-connections"), 3).layout.connectionPairs.size(), 2u);
 }
 
-} // namespace
+}  // namespace

@@ -79,7 +79,8 @@ TEST(SummaryCsv, ByteForByteWithTheFiniteRunsSummarized)
               "0,photo,best_collisions,2,0,0,0,0,0,0,0,0,0,nan\n");
     // A name that needs it is quoted by the CSV rules; the rest of the row is unchanged.
     const std::string quoted = summaryCsv(oneStage("photo, free"), threeRuns());
-    EXPECT_NE(quoted.find("\n0,\"photo, free\",best_fitness,2,2,2,1,3,1.5,2.5,1,1,3,nan\n"), std::string::npos) << quoted;
+    EXPECT_NE(quoted.find("\n0,\"photo, free\",best_fitness,2,2,2,1,3,1.5,2.5,1,1,3,nan\n"), std::string::npos)
+        << quoted;
 }
 
 TEST(SummaryJson, SpreadPerMetricAndNullForMissingValues)
@@ -102,7 +103,8 @@ TEST(SummaryJson, SpreadPerMetricAndNullForMissingValues)
     std::vector<RunState> none(2);
     const nlohmann::json empty = summaryJson(oneStage("photo"), none)["stages"][0]["metrics"]["final_mean"];
     EXPECT_EQ(empty["n"], 0);
-    for (const char* key : {"mean", "median", "min", "max", "q1", "q3", "iqr"}) EXPECT_TRUE(empty[key].is_null()) << key;
+    for (const char* key : {"mean", "median", "min", "max", "q1", "q3", "iqr"})
+        EXPECT_TRUE(empty[key].is_null()) << key;
 }
 
 TEST(SummaryText, NamesTheStageAndItsFigures)
@@ -195,7 +197,8 @@ TEST(SummaryFile, DamageIsNamedInTheProjectsWords)
     EXPECT_EQ(errorOf(good), "");
     nlohmann::json j = good;
     j["stages"][0]["metrics"]["best_fitness"]["runs"].erase(0);
-    EXPECT_EQ(errorOf(j), "s/summary.json: stages[0].metrics.best_fitness.runs: expected 3 entries (the job's runs), got 2");
+    EXPECT_EQ(errorOf(j),
+              "s/summary.json: stages[0].metrics.best_fitness.runs: expected 3 entries (the job's runs), got 2");
     j = good;
     j["perRun"][1]["seed"] = "101";
     EXPECT_EQ(errorOf(j), "s/summary.json: perRun[1].seed: expected an unsigned 64-bit integer, got \"101\"");
@@ -235,5 +238,5 @@ TEST(SummaryFile, LoadSummaryNamesAMissingOrTruncatedFile)
     fs::remove_all(dir);
 }
 
-} // namespace
-} // namespace storage
+}  // namespace
+}  // namespace storage

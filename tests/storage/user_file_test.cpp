@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "file_test_support.h"
 #include "storage/controller_file.h"
 #include "storage/world_file.h"
-#include "file_test_support.h"
 
 namespace {
 
@@ -23,7 +23,7 @@ using storage_test::errorOf;
 /// Peak resident memory of this process so far, in KiB.
 long peakKiB()
 {
-    rusage usage {};
+    rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     return usage.ru_maxrss;
 }
@@ -41,7 +41,8 @@ TEST(UserFile, AnOversizedLayerFileIsRefusedBeforeItIsReadQuicklyAndInLittleMemo
 {
     // Before, a 91 MB layer file was read and parsed whole (716 MB of memory) before it was refused.
     const std::uintmax_t bytes = 100u << 20;
-    const std::string path = sparseFile("huge-layer.json", "{\"format\": \"layered-evolution-layer\", \"pad\": \"", bytes);
+    const std::string path =
+        sparseFile("huge-layer.json", "{\"format\": \"layered-evolution-layer\", \"pad\": \"", bytes);
     const long before = peakKiB();
     const auto start = std::chrono::steady_clock::now();
     EXPECT_EQ(errorOf([&] { storage::loadLayer(path); }),
@@ -75,4 +76,4 @@ TEST(UserFile, AFileAtTheLimitIsReadAndADeviceStopsThere)
     EXPECT_NE(message.find("/dev/zero: larger than 16777216 bytes"), std::string::npos) << message;
 }
 
-} // namespace
+}  // namespace

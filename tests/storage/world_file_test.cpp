@@ -38,7 +38,9 @@ TEST(WorldFile, MissingKeysTakeTheDefaults)
 
 TEST(WorldFile, UnknownKeysAndBadValuesNameTheFileAndTheKey)
 {
-    EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"irRnage": 4.5})", "w.json"); }).rfind("w.json: irRnage: unknown key; expected one of arenaWidth, ", 0),
+    EXPECT_EQ(errorOf([] {
+                  storage::parseWorld(R"({"irRnage": 4.5})", "w.json");
+              }).rfind("w.json: irRnage: unknown key; expected one of arenaWidth, ", 0),
               0u);
     EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"collisionMode": "bounce"})", "w.json"); }),
               "w.json: collisionMode: expected \"stop\" or \"slide\", got \"bounce\"");
@@ -47,8 +49,9 @@ TEST(WorldFile, UnknownKeysAndBadValuesNameTheFileAndTheKey)
     EXPECT_EQ(errorOf([] { storage::parseWorld("[]", "w.json"); }), "w.json: expected an object, got a list");
     EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"arenaWidth": -1})", "w.json"); }),
               "w.json: world.arenaWidth: expected a number in [0.1, 10000] cm, got -1");
-    EXPECT_EQ(errorOf([] { storage::parseWorld(R"({"irRange": )", "w.json"); })
-                  .rfind("w.json: not valid JSON (truncated or corrupted?) at byte ", 0),
+    EXPECT_EQ(errorOf([] {
+                  storage::parseWorld(R"({"irRange": )", "w.json");
+              }).rfind("w.json: not valid JSON (truncated or corrupted?) at byte ", 0),
               0u);
 }
 
@@ -71,7 +74,9 @@ TEST(WorldFile, AKeyGivenTwiceIsRefused)
 TEST(WorldFile, TheExperimentsWorldSectionFollowsTheSameRules)
 {
     json doc = json::parse(R"({"world": {"irRnage": 4.5}, "stages": [{"name": "s"}]})");
-    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }).rfind("x.json: world.irRnage: unknown key; expected one of arenaWidth, ", 0),
+    EXPECT_EQ(errorOf([&] {
+                  storage::experimentFromJson(doc, "x.json");
+              }).rfind("x.json: world.irRnage: unknown key; expected one of arenaWidth, ", 0),
               0u);
     doc["world"] = json::parse(R"({"collisionMode": "bounce"})");
     EXPECT_EQ(errorOf([&] { storage::experimentFromJson(doc, "x.json"); }),
@@ -98,4 +103,4 @@ TEST(WorldFile, LoadNamesTheFile)
     EXPECT_NE(errorOf([&] { storage::loadWorld(path); }).find(path), std::string::npos);
 }
 
-} // namespace
+}  // namespace

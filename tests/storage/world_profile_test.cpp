@@ -11,13 +11,13 @@
 #include <unistd.h>
 
 #include "common/error.h"
+#include "file_test_support.h"
 #include "storage/atomic_file.h"
 #include "storage/checkpoint_file.h"
 #include "storage/experiment_file.h"
 #include "storage/json_text.h"
-#include "storage/world_file.h"
 #include "storage/presets.h"
-#include "file_test_support.h"
+#include "storage/world_file.h"
 
 namespace {
 
@@ -30,8 +30,9 @@ class WorldProfileFile : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        m_dir = std::filesystem::temp_directory_path() / ("le-world-profile-" + std::to_string(::getpid()) + "-" +
-                                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        m_dir = std::filesystem::temp_directory_path() /
+            ("le-world-profile-" + std::to_string(::getpid()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
         std::filesystem::create_directories(m_dir);
     }
     void TearDown() override { std::filesystem::remove_all(m_dir); }
@@ -47,10 +48,11 @@ protected:
 /// A one-stage experiment document in the given world profile, with optional world overrides.
 json experimentDocument(const std::string& profile, const json& world = nullptr)
 {
-    json d = {{"name", "t"},
-              {"worldProfile", profile},
-              {"stages", json::array({{{"name", "s"}, {"controller", "L1"}, {"task", {{"kind", "phototaxis"}}},
-                                       {"generations", 1}}})}};
+    json d = {
+        {"name", "t"},
+        {"worldProfile", profile},
+        {"stages",
+         json::array({{{"name", "s"}, {"controller", "L1"}, {"task", {{"kind", "phototaxis"}}}, {"generations", 1}}})}};
     if (!world.is_null()) d["world"] = world;
     return d;
 }
@@ -110,7 +112,8 @@ TEST_F(WorldProfileFile, ABadValueIsRefusedNamingFileAndKey)
     const std::string range = write("range.json", R"({"irRange": -1})");
     message = errorOf([&] { storage::resolveWorld(range); });
     EXPECT_NE(message.find(range), std::string::npos) << message;
-    EXPECT_NE(message.find("world.irRange: expected a number in [0.1, 10000] cm, got -1"), std::string::npos) << message;
+    EXPECT_NE(message.find("world.irRange: expected a number in [0.1, 10000] cm, got -1"), std::string::npos)
+        << message;
 
     const std::string syntax = write("syntax.json", R"({"irRange": )");
     message = errorOf([&] { storage::resolveWorld(syntax); });
@@ -169,10 +172,13 @@ TEST_F(WorldProfileFile, TheManifestRecordsProfileAndWorldAndReadsBackWithoutThe
 TEST(WorldProfiles, AnExperimentMustNameAKnownProfile)
 {
     std::string message = errorOf([] { storage::experimentFromJson(experimentDocument("spec-v3"), "x.json"); });
-    EXPECT_NE(message.find("x.json: worldProfile: expected an embedded world profile (calibrated, spec-v2)"), std::string::npos)
+    EXPECT_NE(message.find("x.json: worldProfile: expected an embedded world profile (calibrated, spec-v2)"),
+              std::string::npos)
         << message;
     // A world from a file lists every key, so an experiment cannot lean on a file that is gone.
-    message = errorOf([] { storage::experimentFromJson(experimentDocument("file:w.json", {{"haltSteps", 1}}), "x.json"); });
+    message = errorOf([] {
+        storage::experimentFromJson(experimentDocument("file:w.json", {{"haltSteps", 1}}), "x.json");
+    });
     EXPECT_NE(message.find("x.json: world.arenaHeight: missing key"), std::string::npos) << message;
 }
 
@@ -198,25 +204,26 @@ TEST(WorldProfiles, TheCheckpointHashIgnoresTheLabel)
     before.erase("worldProfile");
     before["world"]["obstacleCount"] = 10;  // what every world section held before the count was the task's alone
     for (auto& stage : before["stages"]) stage.erase("initialGateBias");  // null: as before the key existed
-    EXPECT_EQ(storage::checkpointToJson(state, a).at("experimentHash"),
-              [&] {
-                  char text[17];
-                  std::snprintf(text, sizeof text, "%016llx",
-                                static_cast<unsigned long long>(storage::fnv1a64(before.dump())));
-                  return std::string(text);
-              }());
+    EXPECT_EQ(storage::checkpointToJson(state, a).at("experimentHash"), [&] {
+        char text[17];
+        std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(storage::fnv1a64(before.dump())));
+        return std::string(text);
+    }());
 }
 
 TEST(WorldProfiles, WorldSettingsNameAWorldKey)
 {
-    const sim::WorldConfig w = storage::applyWorldSettings(sim::WorldConfig{}, {"world.haltSteps=50", "world.collisionMode=slide"});
+    const sim::WorldConfig w =
+        storage::applyWorldSettings(sim::WorldConfig{}, {"world.haltSteps=50", "world.collisionMode=slide"});
     EXPECT_EQ(w.haltSteps, 50);
     EXPECT_EQ(w.collisionMode, sim::CollisionMode::Slide);
     EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"ga.trials=3"}); }).find("expected world.KEY=VALUE"),
               std::string::npos);
     EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"world.halt=3"}); }).find("--set world.halt: no such key"),
               std::string::npos);
-    EXPECT_NE(errorOf([] { storage::applyWorldSettings({}, {"world.haltSteps=-3"}); }).find("world.haltSteps: expected a whole number in [0, 1000000], got -3"),
+    EXPECT_NE(errorOf([] {
+                  storage::applyWorldSettings({}, {"world.haltSteps=-3"});
+              }).find("world.haltSteps: expected a whole number in [0, 1000000], got -3"),
               std::string::npos);
 }
 
@@ -224,10 +231,12 @@ TEST_F(WorldProfileFile, TheObstacleCountIsRefusedSayingItIsTheTasks)
 {
     const std::string path = write("count.json", R"({"haltSteps": 50, "obstacleCount": 10})");
     EXPECT_EQ(errorOf([&] { storage::resolveWorld(path); }),
-              "--world: " + path + ": obstacleCount: not a world key: the obstacle count is each stage's task.obstacles");
+              "--world: " + path +
+                  ": obstacleCount: not a world key: the obstacle count is each stage's task.obstacles");
     EXPECT_EQ(errorOf([] { storage::applyWorldSettings({}, {"world.obstacleCount=5"}); }),
               "--set world.obstacleCount: not a world key: the obstacle count is each stage's task.obstacles");
-    for (const storage::WorldProfile& p : storage::worldProfiles()) EXPECT_FALSE(json::parse(p.json).contains("obstacleCount")) << p.name;
+    for (const storage::WorldProfile& p : storage::worldProfiles())
+        EXPECT_FALSE(json::parse(p.json).contains("obstacleCount")) << p.name;
 }
 
 TEST(WorldProfiles, EveryPresetNamesItsWorld)
@@ -240,4 +249,4 @@ TEST(WorldProfiles, EveryPresetNamesItsWorld)
     }
 }
 
-} // namespace
+}  // namespace

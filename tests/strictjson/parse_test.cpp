@@ -27,7 +27,8 @@ TEST(StrictParse, AKeyGivenTwiceIsRefusedWithItsKeyPath)
               "f.json: ga.elites: key given twice; expected each key once");
     EXPECT_EQ(errorOf(R"({"stages": [{"name": "a"}, {"name": "b", "task": {}, "name": "c"}]})"),
               "f.json: stages[1].name: key given twice; expected each key once");
-    EXPECT_EQ(errorOf(R"([[1, 2], [3, {"x": [], "x": null}]])"), "f.json: [1][1].x: key given twice; expected each key once");
+    EXPECT_EQ(errorOf(R"([[1, 2], [3, {"x": [], "x": null}]])"),
+              "f.json: [1][1].x: key given twice; expected each key once");
     // The same key in two objects, and an object after a list in a list, are fine.
     EXPECT_EQ(errorOf(R"({"a": {"k": 1}, "b": {"k": 2}, "c": [[], {"k": 3}, {"k": 4}]})"), "");
     EXPECT_EQ(strictjson::parse(R"({"a": {"k": 1}, "b": [{"k": 2}]})", "f.json")["b"][0]["k"], 2);
@@ -40,9 +41,10 @@ TEST(StrictParse, SyntaxErrorsAndDepthAreNamedInTheProjectsWords)
     EXPECT_EQ(truncated.find("[json.exception"), std::string::npos) << truncated;
     EXPECT_EQ(errorOf("[1e999]"), "f.json: not valid JSON: number overflow parsing '1e999'");
     const std::string deep(strictjson::kMaxJsonDepth + 1, '[');
-    EXPECT_EQ(errorOf(deep), "f.json: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
+    EXPECT_EQ(errorOf(deep),
+              "f.json: nested deeper than 64 levels of lists and objects at byte 65 (no file of this project is)");
     // No source: no prefix (a document inside another, whose reader adds its own).
     EXPECT_EQ(errorOf(R"({"a": 1, "a": 1})", ""), "a: key given twice; expected each key once");
 }
 
-} // namespace
+}  // namespace

@@ -26,7 +26,8 @@ TEST(StrictReader, ErrorsNameTheSourceTheKeyPathAndWhatWasGot)
 {
     const strictjson::Reader r("f.json");
     const json j = json::parse(R"({"layers": [{"hidden": 1.5, "name": 3}], "extra": true})");
-    EXPECT_EQ(errorOf([&] { strictjson::Object(r, j, "", {"layers"}); }), "f.json: extra: unknown key; expected one of layers");
+    EXPECT_EQ(errorOf([&] { strictjson::Object(r, j, "", {"layers"}); }),
+              "f.json: extra: unknown key; expected one of layers");
     const strictjson::Object o(r, j, "", {"layers", "extra"});
     const json& layers = strictjson::asList(r, o.require("layers"), o.path("layers"), 10);
     const strictjson::Object layer(r, layers[0], strictjson::item(o.path("layers"), 0), {"hidden", "name"});
@@ -54,4 +55,4 @@ TEST(StrictReader, AFileOfAnotherKindIsNamedAsSuchWhenTheReaderKnowsTheKinds)
               "best.json: genome: unknown key; expected one of stages");
 }
 
-} // namespace
+}  // namespace

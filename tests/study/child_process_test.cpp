@@ -64,7 +64,8 @@ pid_t processGroup(pid_t pid)
 TEST(ChildProcess, ArgumentsReachTheProgramAsTheyAreWithoutAShell)
 {
     const fs::path dir = scratch("no-shell");
-    const ChildResult result = runChild("/bin/echo", {"`touch bq`", "$(touch dollar)", "a;touch semi", "'\"\\"}, dir.string());
+    const ChildResult result =
+        runChild("/bin/echo", {"`touch bq`", "$(touch dollar)", "a;touch semi", "'\"\\"}, dir.string());
     ASSERT_EQ(result.end, ChildResult::End::Exited) << result.error;
     EXPECT_EQ(result.code, 0);
     EXPECT_EQ(result.output, "`touch bq` $(touch dollar) a;touch semi '\"\\\n");
@@ -123,8 +124,8 @@ TEST(ChildProcess, AStopRequestKillsTheChildsWholeGroupAtOnce)
         stop = SIGINT;
     });
     const auto start = std::chrono::steady_clock::now();
-    const ChildResult result = runChild("/bin/sh", {"-c", "sleep 30 & echo $$ $! > pids.tmp; mv pids.tmp pids; wait"},
-                                        dir.string(), &stop);
+    const ChildResult result =
+        runChild("/bin/sh", {"-c", "sleep 30 & echo $$ $! > pids.tmp; mv pids.tmp pids; wait"}, dir.string(), &stop);
     signaller.join();
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
     ASSERT_EQ(result.end, ChildResult::End::Interrupted);
@@ -178,5 +179,5 @@ TEST(ChildProcess, TheChildHasItsOwnProcessGroupAndDiesWithAKilledParent)
     if (!gone(child, 0.0)) kill(child, SIGKILL);
 }
 
-} // namespace
-} // namespace study
+}  // namespace
+}  // namespace study

@@ -45,4 +45,4 @@ TEST(Comparisons, ComparisonsRunTheRightTest)
     EXPECT_THROW(study::comparePaired("a vs b", "", "", high, {1.0}, Expectation::Greater), common::Error);
 }
 
-} // namespace
+}  // namespace

@@ -42,9 +42,15 @@ public:
 // A finished two-run job of the layered schedule; returns its generations' statistics, both runs.
 std::vector<GenerationStats> tinyJob(const fs::path& dir)
 {
-    const ExperimentConfig experiment = testing_support::tinyLayered(
-        "tiny-plot", {.seed = 5, .runs = 2, .population = 6, .trials = 2, .generations = 3, .steps = 30, .learningSteps = 40,
-                      .retestTrials = 5});
+    const ExperimentConfig experiment = testing_support::tinyLayered("tiny-plot",
+                                                                     {.seed = 5,
+                                                                      .runs = 2,
+                                                                      .population = 6,
+                                                                      .trials = 2,
+                                                                      .generations = 3,
+                                                                      .steps = 30,
+                                                                      .learningSteps = 40,
+                                                                      .retestTrials = 5});
     std::vector<RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
     Rows rows;
     storage::JobOptions options;
@@ -60,19 +66,24 @@ std::string expectedDat(const std::vector<GenerationStats>& history, int stage)
     std::map<int, std::vector<const GenerationStats*>> byGeneration;
     for (const GenerationStats& stats : history)
         if (stats.stage == stage) byGeneration[stats.generation].push_back(&stats);
-    std::string text = "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
+    std::string text =
+        "# generation runs best_mean best_min best_max mean_mean mean_min mean_max best_q1 best_q3 mean_q1 mean_q3\n";
     for (const auto& [generation, rows] : byGeneration) {
         EXPECT_EQ(rows.size(), 2u);
         const auto spread = [&](double GenerationStats::*field) {
             // The plot averages the file's values, which are the history's rounded to "%.12g".
-            const double a = std::stod(storage::formatNumber(rows[0]->*field)), b = std::stod(storage::formatNumber(rows[1]->*field));
+            const double a = std::stod(storage::formatNumber(rows[0]->*field)),
+                         b = std::stod(storage::formatNumber(rows[1]->*field));
             const double lo = std::min(a, b), hi = std::max(a, b);
-            struct { double mean, min, max, q1, q3; } s{(lo + hi) / 2, lo, hi, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo)};
+            struct {
+                double mean, min, max, q1, q3;
+            } s{(lo + hi) / 2, lo, hi, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo)};
             return s;
         };
         const auto best = spread(&GenerationStats::best), mean = spread(&GenerationStats::mean);
         text += std::to_string(generation) + " 2";
-        for (double v : {best.mean, best.min, best.max, mean.mean, mean.min, mean.max, best.q1, best.q3, mean.q1, mean.q3})
+        for (double v :
+             {best.mean, best.min, best.max, mean.mean, mean.min, mean.max, best.q1, best.q3, mean.q1, mean.q3})
             text += " " + storage::formatNumber(v);
         text += "\n";
     }
@@ -102,13 +113,14 @@ TEST(PlotFitness, WithoutGnuplotTheDataAndScriptAreStillWritten)
         result = plotFitness(dir.string());
     }
     EXPECT_FALSE(result.plotted);
-    EXPECT_EQ(result.message, "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " +
-                                  (dir / "figures").string() + ")");
+    EXPECT_EQ(result.message,
+              "gnuplot not found on PATH: figures skipped (the .dat and .gp files are in " +
+                  (dir / "figures").string() + ")");
     const fs::path figures = dir / "figures";
-    EXPECT_EQ(result.files, (std::vector<std::string>{(figures / "fitness-stage-0.dat").string(),
-                                                      (figures / "fitness-stage-1.dat").string(),
-                                                      (figures / "fitness-stage-2.dat").string(),
-                                                      (figures / "fitness.gp").string()}));
+    EXPECT_EQ(result.files,
+              (std::vector<std::string>{
+                  (figures / "fitness-stage-0.dat").string(), (figures / "fitness-stage-1.dat").string(),
+                  (figures / "fitness-stage-2.dat").string(), (figures / "fitness.gp").string()}));
     for (int stage = 0; stage < 3; ++stage)
         EXPECT_EQ(storage::readFile((figures / ("fitness-stage-" + std::to_string(stage) + ".dat")).string()),
                   expectedDat(rows, stage))
@@ -129,7 +141,8 @@ TEST(PlotFitness, WithGnuplotTheFiguresAreWrittenAndTheDataIsTheSame)
     const PlotResult result = plotFitness(dir.string());
     const fs::path figures = dir / "figures";
     ASSERT_TRUE(result.plotted) << result.message;
-    EXPECT_EQ(result.message, "figures: " + (figures / "fitness.png").string() + " and " + (figures / "fitness.svg").string());
+    EXPECT_EQ(result.message,
+              "figures: " + (figures / "fitness.png").string() + " and " + (figures / "fitness.svg").string());
     EXPECT_EQ(result.files.size(), 6u);
     EXPECT_GT(fs::file_size(figures / "fitness.png"), 0u);
     EXPECT_NE(storage::readFile((figures / "fitness.svg").string()).find("<svg"), std::string::npos);
@@ -144,13 +157,16 @@ TEST(PlotFitness, NamesReachGnuplotAsSingleQuotedTextOfSafeCharactersOnly)
     // Everything that could end the string, run a command, expand a macro or escape is replaced.
     EXPECT_EQ(gnuplotText("`touch x`"), "'?touch x?'");
     EXPECT_EQ(gnuplotText("$(touch x);'\"\\@m"), "'?(touch x)?\?\?\?\?m'");
-    EXPECT_EQ(gnuplotText("a\nb\rc\td\x01" "e"), "'a?b?c?d?e'");
+    EXPECT_EQ(gnuplotText("a\nb\rc\td\x01"
+                          "e"),
+              "'a?b?c?d?e'");
     EXPECT_EQ(gnuplotText("<b>&amp;"), "'?b?\?amp?'");
     // Well-formed UTF-8 letters stay; a malformed or overlong sequence and C1 controls do not.
-    EXPECT_EQ(gnuplotText("Phototaxis \xc3\xbc \xe2\x80\x93 \xf0\x9f\x90\xa2"), "'Phototaxis \xc3\xbc \xe2\x80\x93 \xf0\x9f\x90\xa2'");
+    EXPECT_EQ(gnuplotText("Phototaxis \xc3\xbc \xe2\x80\x93 \xf0\x9f\x90\xa2"),
+              "'Phototaxis \xc3\xbc \xe2\x80\x93 \xf0\x9f\x90\xa2'");
     EXPECT_EQ(gnuplotText("\xc3"), "'?'");
-    EXPECT_EQ(gnuplotText("\xc0\xa7"), "'?\?'");     // an overlong '\''
-    EXPECT_EQ(gnuplotText("\xc2\x85"), "'?\?'");     // U+0085, a C1 newline
+    EXPECT_EQ(gnuplotText("\xc0\xa7"), "'?\?'");        // an overlong '\''
+    EXPECT_EQ(gnuplotText("\xc2\x85"), "'?\?'");        // U+0085, a C1 newline
     EXPECT_EQ(gnuplotText("\xed\xa0\x80"), "'?\?\?'");  // a surrogate
     EXPECT_EQ(gnuplotText(""), "''");
 }
@@ -199,9 +215,10 @@ TEST(PlotFitness, AFolderWithoutRunsOrWithABadCsvIsAnError)
         plotFitness(bad.string());
         FAIL() << "expected common::Error";
     } catch (const common::Error& e) {
-        EXPECT_EQ(std::string(e.what()), (bad / "run-000" / "generations.csv").string() + ":2 best: expected a number, got 'x'");
+        EXPECT_EQ(std::string(e.what()),
+                  (bad / "run-000" / "generations.csv").string() + ":2 best: expected a number, got 'x'");
     }
 }
 
-} // namespace
-} // namespace study
+}  // namespace
+}  // namespace study

@@ -23,9 +23,10 @@ study::StudyFolder folder(const std::string& dir, const std::string& stage, std:
 
 TEST(FolderComparison, TheLastStagesSharedMetricsWithTheRankTest)
 {
-    const study::StudyFolder a = folder("a", "learning", {{"best_fitness", {1, 2, 3}}, {"retest.learning.mean", {4, 5, 6}},
-                                                          {"only_a", {0, 0, 0}}});
-    const study::StudyFolder b = folder("b", "escape", {{"retest.learning.mean", {1, 2, 3}}, {"best_fitness", {1, 2, 3}}});
+    const study::StudyFolder a = folder(
+        "a", "learning", {{"best_fitness", {1, 2, 3}}, {"retest.learning.mean", {4, 5, 6}}, {"only_a", {0, 0, 0}}});
+    const study::StudyFolder b =
+        folder("b", "escape", {{"retest.learning.mean", {1, 2, 3}}, {"best_fitness", {1, 2, 3}}});
     const study::FolderComparison c = study::compareFolders(a, b);
     ASSERT_EQ(c.metrics.size(), 2U);  // in a's order, only what both have
     EXPECT_EQ(c.metrics[0].metric, "best_fitness");
@@ -54,4 +55,4 @@ TEST(FolderComparison, AMetricOneFolderLacksNamesTheFolder)
     }
 }
 
-} // namespace
+}  // namespace

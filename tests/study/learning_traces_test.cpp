@@ -28,4 +28,4 @@ TEST(LearningTraces, LearningTraceAnalysisSplitsThePhasesAtTouches)
     EXPECT_THROW(study::analyzeLearningTraces({trace}, {"t.csv"}, "missing_out0"), common::Error);
 }
 
-} // namespace
+}  // namespace

@@ -31,4 +31,4 @@ TEST(NeutralDrift, NeutralDriftOfTheRealOperatorApproachesFive)
     EXPECT_THROW(study::neutralConnectionDrift(e, 2, 1, 1), common::Error);  // stage 2 has no connection layers
 }
 
-} // namespace
+}  // namespace

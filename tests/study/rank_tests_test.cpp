@@ -74,5 +74,5 @@ TEST(Wilcoxon, SmallExactTail)
     EXPECT_NEAR(r.pValue, 4.0 / 32.0, 1e-12);
 }
 
-} // namespace
-} // namespace study
+}  // namespace
+}  // namespace study

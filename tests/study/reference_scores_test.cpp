@@ -18,4 +18,4 @@ TEST(ReferenceScores, ScoreReferenceDoesNotDependOnThreads)
     EXPECT_EQ(one.trials, 9);
 }
 
-} // namespace
+}  // namespace

@@ -52,7 +52,7 @@ TEST(ReproductionSteps, FiguresAndPValuesAsTheTablesShowThem)
 
 TEST(ReproductionSteps, TheRulesAndNames)
 {
-    EXPECT_TRUE(study::successful(0.5, 0.0, 1.0));    // exactly halfway
+    EXPECT_TRUE(study::successful(0.5, 0.0, 1.0));  // exactly halfway
     EXPECT_FALSE(study::successful(0.49, 0.0, 1.0));
     EXPECT_EQ(study::chanceKey("layered", 2), "layered/2");
     EXPECT_EQ(study::retestMetric("learning", "mean"), "retest.learning.mean");
@@ -113,7 +113,8 @@ TEST(ReproductionSteps, TheReferenceTableHasAColumnPerReferenceAndNaWhereNoneRan
     refs.byTask["photo-free"]["follower"] = s;
     nlohmann::json out;
     const std::string md = study::referenceTable(refs, out);
-    EXPECT_EQ(md.substr(0, md.find('\n')), "| task | stationary | follower | follower-avoid | learner | ideal-learner | oracle | ");
+    EXPECT_EQ(md.substr(0, md.find('\n')),
+              "| task | stationary | follower | follower-avoid | learner | ideal-learner | oracle | ");
     EXPECT_NE(md.find("| photo-free | n/a | 0.500 / 0.250 | n/a | "), std::string::npos) << md;
     EXPECT_EQ(out["photo-free"]["follower"]["mean"], 0.5);
     EXPECT_FALSE(out["photo-free"].contains("stationary"));
@@ -152,4 +153,4 @@ TEST(ReproductionSteps, AComparisonWithoutAClaimInThePlanIsRefused)
     }
 }
 
-} // namespace
+}  // namespace

@@ -28,9 +28,15 @@ fs::path tinyFolder(const std::string& name)
     const fs::path dir = fs::temp_directory_path() / ("le-stage-diag-test-" + std::to_string(getpid())) / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
-    const evolution::ExperimentConfig experiment = testing_support::tinyLayered(
-        "tiny-diag", {.seed = 3, .runs = 2, .population = 6, .trials = 2, .generations = 2, .steps = 40,
-                      .learningSteps = 60, .retestTrials = 5});
+    const evolution::ExperimentConfig experiment = testing_support::tinyLayered("tiny-diag",
+                                                                                {.seed = 3,
+                                                                                 .runs = 2,
+                                                                                 .population = 6,
+                                                                                 .trials = 2,
+                                                                                 .generations = 2,
+                                                                                 .steps = 40,
+                                                                                 .learningSteps = 60,
+                                                                                 .retestTrials = 5});
     std::vector<evolution::RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
     EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, storage::JobOptions{}));
     // What evolve writes around the job: the manifest (with its end time) and the summary.
@@ -100,5 +106,5 @@ TEST(StageDiagnostics, AMissingStageBestIsNamed)
     }
 }
 
-} // namespace
-} // namespace study
+}  // namespace
+}  // namespace study

@@ -61,9 +61,15 @@ fs::path finishedJob(const std::string& name)
     const fs::path dir = fs::temp_directory_path() / ("le-study-folder-test-" + std::to_string(getpid())) / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
-    const evolution::ExperimentConfig experiment = testing_support::tinyLayered(
-        "tiny-folder", {.seed = 5, .runs = 1, .population = 4, .trials = 1, .generations = 1, .steps = 10,
-                        .learningSteps = 10, .retestTrials = 1});
+    const evolution::ExperimentConfig experiment = testing_support::tinyLayered("tiny-folder",
+                                                                                {.seed = 5,
+                                                                                 .runs = 1,
+                                                                                 .population = 4,
+                                                                                 .trials = 1,
+                                                                                 .generations = 1,
+                                                                                 .steps = 10,
+                                                                                 .learningSteps = 10,
+                                                                                 .retestTrials = 1});
     std::vector<evolution::RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
     EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, {}));
     storage::writeSummary(dir.string(), experiment, states);
@@ -85,7 +91,8 @@ TEST(StudyFolder, AFolderIsCompleteWithItsReportAndFiguresAndSaysWhatItLacks)
     EXPECT_EQ(study::unfinishedJob(d), "");
     EXPECT_TRUE(study::studyFolderComplete(d));
     // Stopped after summary.json and the end time, before the figures and the report.
-    EXPECT_EQ(study::unfinishedFolder(d, true), d + ": no figures/ (the job stopped before its figures; plot " + d + " draws them)");
+    EXPECT_EQ(study::unfinishedFolder(d, true),
+              d + ": no figures/ (the job stopped before its figures; plot " + d + " draws them)");
     EXPECT_EQ(study::unfinishedFolder(d, false),
               d + ": no report.html (the job stopped before its report; evolve --resume " + d + " writes it)");
     fs::create_directories(dir / "figures");
@@ -128,4 +135,4 @@ TEST(StudyFolder, ADamagedSummaryIsNamedInTheProjectsWords)
     fs::remove_all(dir);
 }
 
-} // namespace
+}  // namespace

@@ -79,13 +79,16 @@ TEST(StudyPlan, RefusesABadClaim)
               "\"learning-biased\", got \"photo\"");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"stage\": 0", "\"stage\": -1")),
               "plan.json: claims.experiments[0].stage: expected an integer in 0..1000, got -1");
-    EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"E5.3 > E1\"}", "\"paper\": \"E5.3 > E1\"}, {\"id\": \"E5.3 vs E1\", \"paper\": \"\"}")),
+    EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"E5.3 > E1\"}",
+                               "\"paper\": \"E5.3 > E1\"}, {\"id\": \"E5.3 vs E1\", \"paper\": \"\"}")),
               "plan.json: claims.comparisons[1].id: expected a new, non-empty id, got 'E5.3 vs E1'");
-    EXPECT_EQ(errorOf(replaced(kPlan, "\"paper\": \"no learning\"", "\"paper\": \"no learning\", \"note\": 1")),
-              "plan.json: claims.experiments[0].note: unknown key; expected one of id, preset, stage, task, retest, paper");
-    EXPECT_EQ(errorOf(replaced(kPlan, "\"claims\"", "\"claim\"")),
-              "plan.json: claim: unknown key; expected one of name, description, world, main, sensitivity, traces, claims, "
-              "referenceSeed");
+    EXPECT_EQ(
+        errorOf(replaced(kPlan, "\"paper\": \"no learning\"", "\"paper\": \"no learning\", \"note\": 1")),
+        "plan.json: claims.experiments[0].note: unknown key; expected one of id, preset, stage, task, retest, paper");
+    EXPECT_EQ(
+        errorOf(replaced(kPlan, "\"claims\"", "\"claim\"")),
+        "plan.json: claim: unknown key; expected one of name, description, world, main, sensitivity, traces, claims, "
+        "referenceSeed");
 }
 
 TEST(StudyPlan, LinesListTheJobsInRunOrderForTheShell)
@@ -116,9 +119,10 @@ TEST(StudyPlan, AVariantMayRunOnSomePresetsOnly)
     const std::string lines = study::studyPlanLines(plan, "out", false, true);
     EXPECT_NE(lines.find("layered-y"), std::string::npos);
     EXPECT_EQ(lines.find("monolithic-y"), std::string::npos);
-    EXPECT_NE(errorOf(replaced(kPlan, "\"description\": \"Y\"", "\"description\": \"Y\", \"presets\": [\"modularised\"]"))
-                  .find("sensitivity.variants[1].presets: 'modularised' is not one of sensitivity.presets"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf(replaced(kPlan, "\"description\": \"Y\"", "\"description\": \"Y\", \"presets\": [\"modularised\"]"))
+            .find("sensitivity.variants[1].presets: 'modularised' is not one of sensitivity.presets"),
+        std::string::npos);
     EXPECT_NE(errorOf(replaced(kPlan, "\"description\": \"Y\"", "\"description\": \"Y\", \"presets\": []"))
                   .find("expected at least one preset"),
               std::string::npos);
@@ -129,8 +133,9 @@ TEST(StudyPlan, AnUnknownKeyIsAnErrorNamingTheFileAndKey)
     EXPECT_EQ(errorOf(replaced(kPlan, "\"referenceSeed\"", "\"referenceSeeds\": 1, \"referenceSeed\"")),
               "plan.json: referenceSeeds: unknown key; expected one of name, description, world, main, sensitivity, "
               "traces, claims, referenceSeed");
-    EXPECT_EQ(errorOf(replaced(kPlan, "\"description\": \"X\"", "\"description\": \"X\", \"flag\": []")),
-              "plan.json: sensitivity.variants[0].flag: unknown key; expected one of label, flags, description, presets");
+    EXPECT_EQ(
+        errorOf(replaced(kPlan, "\"description\": \"X\"", "\"description\": \"X\", \"flag\": []")),
+        "plan.json: sensitivity.variants[0].flag: unknown key; expected one of label, flags, description, presets");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"trials\": 3", "\"trails\": 3")),
               "plan.json: traces.trails: unknown key; expected one of seed, trials");
     EXPECT_EQ(errorOf(replaced(kPlan, "\"trials\": 3", "\"seed2\": 3")),
@@ -154,13 +159,14 @@ TEST(StudyPlan, BadValuesAreRefused)
 
 TEST(StudyPlan, TheRepositorysReproductionPlanParses)
 {
-    const study::StudyPlan plan = study::loadStudyPlan(std::string(LE_SOURCE_DIR) + "/assets/studies/reproduction.json");
+    const study::StudyPlan plan =
+        study::loadStudyPlan(std::string(LE_SOURCE_DIR) + "/assets/studies/reproduction.json");
     EXPECT_EQ(plan.main.size(), 9u);
     EXPECT_EQ(plan.variants.size(), 7u);
     EXPECT_EQ(plan.tinyVariants, 2);
     EXPECT_EQ(plan.referenceSeed, 2026u);
     EXPECT_EQ(plan.traceSeed, 2026u);
-    EXPECT_EQ(plan.world, "spec-v2");  // the committed reproduction stays in the world it was made in
+    EXPECT_EQ(plan.world, "spec-v2");              // the committed reproduction stays in the world it was made in
     EXPECT_EQ(plan.experimentClaims.size(), 13u);  // E1 to E6b, E2 and E5 by stage
     EXPECT_EQ(plan.comparisonClaims.size(), 23u);
     EXPECT_EQ(plan.comparisonClaim("E4 vs E1"), "E4 ≈ E1");
@@ -173,4 +179,4 @@ TEST(StudyPlan, TheRepositorysReproductionPlanParses)
     ASSERT_EQ(calibrated.comparisonClaims.size(), plan.comparisonClaims.size());
 }
 
-} // namespace
+}  // namespace

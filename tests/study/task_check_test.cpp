@@ -190,7 +190,8 @@ TEST(TaskCheckEvolved, EachControllerGoesWithItsOwnStageElseTheLastOfItsLayout)
     input.evolved.push_back(evolvedOf("L1", 0, "d.json"));
     EXPECT_EQ(evolvedStagesError(input), "--evolved d.json: stage 0 already has an evolved controller (b.json)");
     input.evolved = {evolvedOf("mono", 0, "e.json")};
-    EXPECT_EQ(evolvedStagesError(input), "--evolved e.json: its layout 'mono' is no stage's controller in experiment 'check'");
+    EXPECT_EQ(evolvedStagesError(input),
+              "--evolved e.json: its layout 'mono' is no stage's controller in experiment 'check'");
 }
 
 TEST(TaskCheckText, NamesTheStagesAndTheVerdict)
@@ -246,4 +247,4 @@ TEST(ReferenceLayerFiles, TheOldReferencesAreUnchanged)
     EXPECT_EQ(evolution::referenceController("follower-avoid").genome.layers[1], evolution::avoidanceReflexLayer());
 }
 
-} // namespace
+}  // namespace

@@ -51,7 +51,8 @@ inline std::filesystem::path freshFolder(const std::filesystem::path& root, cons
 inline ProcessResult runShell(const std::filesystem::path& cwd, const std::string& command)
 {
     const std::filesystem::path out = cwd / ".stdout", err = cwd / ".stderr";
-    const std::string line = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string line =
+        "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const auto start = std::chrono::steady_clock::now();
     const int raw = std::system(line.c_str());
     ProcessResult result;
@@ -66,8 +67,9 @@ inline ProcessResult runShell(const std::filesystem::path& cwd, const std::strin
 
 // Starts `program args...` in `cwd` without waiting: stdout to /dev/null, stderr to `errPath`. `inChild` runs in
 // the child just before the exec (e.g. setrlimit; it may _exit). Returns the pid, for waitpid.
-inline pid_t startProcess(const std::filesystem::path& cwd, const std::string& program, const std::vector<std::string>& args,
-                          const std::filesystem::path& errPath, const std::function<void()>& inChild = {})
+inline pid_t startProcess(const std::filesystem::path& cwd, const std::string& program,
+                          const std::vector<std::string>& args, const std::filesystem::path& errPath,
+                          const std::function<void()>& inChild = {})
 {
     const pid_t pid = fork();
     if (pid != 0) return pid;

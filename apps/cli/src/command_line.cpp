@@ -39,7 +39,8 @@ std::uint64_t parseSeed(const std::string& flag, const std::string& text)
 
 po::typed_value<std::string>* seedValue(const std::string& flag, std::uint64_t* target)
 {
-    return po::value<std::string>()->value_name("S")->notifier([flag, target](const std::string& text) { *target = parseSeed(flag, text); });
+    return po::value<std::string>()->value_name("S")->notifier(
+        [flag, target](const std::string& text) { *target = parseSeed(flag, text); });
 }
 
 int withStandardOutputChecked(const char* app, int status)
@@ -58,11 +59,12 @@ int withStandardOutputChecked(const char* app, int status)
 int outOfMemory(const char* app)
 {
     // fprintf of fixed text: no allocation, so the message is printed even with no memory left.
-    std::fprintf(stderr,
-                 "%s: out of memory (an allocation failed: the input asks for more than the memory this process may use; "
-                 "see the limits of a file's size and of each setting in docs/RELIABILITY.md)\n",
-                 app);
+    std::fprintf(
+        stderr,
+        "%s: out of memory (an allocation failed: the input asks for more than the memory this process may use; "
+        "see the limits of a file's size and of each setting in docs/RELIABILITY.md)\n",
+        app);
     return 2;
 }
 
-} // namespace cli
+}  // namespace cli

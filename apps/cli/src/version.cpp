@@ -15,4 +15,4 @@ std::string versionText(const std::string& program)
     return program + " " + programVersion() + " (commit " + gitCommit() + ")\n";
 }
 
-} // namespace cli
+}  // namespace cli

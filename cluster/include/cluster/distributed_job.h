@@ -54,7 +54,11 @@ private:
     Distribution m_requested;
     RankOptions m_options;
     Distribution m_distribution = Distribution::Auto;
-    enum class Phase { Start, Planned, Ended } m_phase = Phase::Start;
+    enum class Phase {
+        Start,
+        Planned,
+        Ended
+    } m_phase = Phase::Start;
     const evolution::ExperimentConfig* m_recorded = nullptr;
     std::string m_dir;
     std::vector<int> m_own;
@@ -67,4 +71,4 @@ private:
 /// ("evolve: rank K: ...") and aborts the job.
 int serveJob(const MpiSession& session, const RankOptions& options);
 
-} // namespace cluster
+}  // namespace cluster

@@ -61,4 +61,4 @@ void serveEvaluations(const MpiSession& session, int threads, int killAfterBatch
 /// the settings sent on top, for the end-of-job log.
 std::string trafficSummary(const std::vector<BatchTraffic>& traffic);
 
-} // namespace cluster
+}  // namespace cluster

@@ -21,8 +21,8 @@ public:
     MpiSession& operator=(const MpiSession&) = delete;
 
     int rank() const { return m_rank; }
-    int size() const { return m_size; }                ///< ranks in the job
-    int localSize() const { return m_localSize; }      ///< ranks on this node (shared-memory group)
+    int size() const { return m_size; }            ///< ranks in the job
+    int localSize() const { return m_localSize; }  ///< ranks on this node (shared-memory group)
     MPI_Comm comm() const { return m_comm; }
     /// Prints nothing; ends every rank of the job with `status` (MPI_Abort).
     [[noreturn]] void abort(int status) const;
@@ -51,4 +51,4 @@ void sayOnTermination(const std::string& message);
 void broadcast(const MpiSession& session, std::string& text);
 void broadcast(const MpiSession& session, long long& value);
 
-} // namespace cluster
+}  // namespace cluster

@@ -41,4 +41,4 @@ Block blockOf(int genomes, int trials, int ranks, int rank);
 /// Rank `rank`'s share of `pendingRuns` (run indices, in order): every ranks-th one, starting at `rank`.
 std::vector<int> runsOfRank(const std::vector<int>& pendingRuns, int ranks, int rank);
 
-} // namespace cluster
+}  // namespace cluster

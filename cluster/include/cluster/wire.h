@@ -34,11 +34,13 @@ private:
 class ByteReader {
 public:
     /// Reads `size` bytes at `data` (not owned); `what` names the message in errors ("genomes from rank 0").
-    ByteReader(const char* data, std::size_t size, std::string what) : m_data(data), m_size(size), m_what(std::move(what)) {}
+    ByteReader(const char* data, std::size_t size, std::string what)
+        : m_data(data), m_size(size), m_what(std::move(what))
+    {}
     /// The next sizeof(T) bytes as a T (instantiated for the fixed-width integers and double).
     template <typename T>
     T get();
-    bool atEnd() const { return m_offset == m_size; }       ///< everything has been read
+    bool atEnd() const { return m_offset == m_size; }            ///< everything has been read
     std::size_t remaining() const { return m_size - m_offset; }  ///< bytes not read yet
 
 private:
@@ -79,4 +81,4 @@ void ByteWriter::put(const T& value)
     putBytes(&value, sizeof(T));
 }
 
-} // namespace cluster
+}  // namespace cluster

@@ -23,4 +23,4 @@ public:
     throw Error(context + ": " + e.what());
 }
 
-} // namespace common
+}  // namespace common

@@ -60,4 +60,4 @@ inline std::string fixedOrWord(double value, int decimals)
     return std::isfinite(value) ? fixedNumber(value, decimals) : significantOrWord(value, 0);
 }
 
-} // namespace common
+}  // namespace common

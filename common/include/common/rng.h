@@ -76,4 +76,4 @@ private:
     std::mt19937_64 m_engine;
 };
 
-} // namespace common
+}  // namespace common

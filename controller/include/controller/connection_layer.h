@@ -35,9 +35,9 @@ struct ConnectionEndpoints {
 
 /// Mutation parameters of SPEC section 6.
 struct ConnectionMutation {
-    double probability = 0.05;   ///< p_m: delete each; perturb each survivor; add one with addFactor * p_m
-    double addFactor = 5.0;      ///< the paper's "five times the mutation rate"; addFactor * p_m <= 1
-    double weightSigma = 0.4;    ///< Gaussian step of a perturbed weight, then clamped to [-2, 2]
+    double probability = 0.05;  ///< p_m: delete each; perturb each survivor; add one with addFactor * p_m
+    double addFactor = 5.0;     ///< the paper's "five times the mutation rate"; addFactor * p_m <= 1
+    double weightSigma = 0.4;   ///< Gaussian step of a perturbed weight, then clamped to [-2, 2]
 
     /// Throws common::Error naming the field: probability in [0, 1], addFactor >= 0 with
     /// addFactor * probability <= 1, weightSigma >= 0 (all finite).
@@ -49,11 +49,11 @@ struct ConnectionMutation {
 /// Draw order: one bernoulli per connection (delete); one bernoulli per survivor, then a normal if it
 /// fires (perturb); one bernoulli (add), then source, target and weight if it fires. New connections go
 /// at the end. Validates `mutation`; adding needs both end-point ranges non-empty (else nothing is added).
-void mutateConnections(ConnectionLayer& layer, const ConnectionEndpoints& endpoints,
-                       const ConnectionMutation& mutation, common::Rng& rng);
+void mutateConnections(ConnectionLayer& layer, const ConnectionEndpoints& endpoints, const ConnectionMutation& mutation,
+                       common::Rng& rng);
 
 /// Neutral expectation of the size after k mutation events from `start`: the fixed point is addFactor.
 ///   E[n_k] = addFactor + (start - addFactor) * (1 - p)^k; from empty, addFactor * (1 - (1 - p)^k) (SPEC section 6)
 double neutralExpectedSize(double start, int events, const ConnectionMutation& mutation);
 
-} // namespace controller
+}  // namespace controller

@@ -16,7 +16,12 @@ enum class SynapseKind {
 };
 
 /// The four Floreano-Mondada rules (SPEC section 5 table).
-enum class PlasticRule : std::uint8_t { Hebb = 0, Postsynaptic = 1, Presynaptic = 2, Covariance = 3 };
+enum class PlasticRule : std::uint8_t {
+    Hebb = 0,
+    Postsynaptic = 1,
+    Presynaptic = 2,
+    Covariance = 3
+};
 
 /// Learning rates, indexed by the 2-bit rate gene.
 inline constexpr std::array<double, 4> kLearningRates{0.0, 0.3, 0.7, 1.0};
@@ -25,11 +30,11 @@ inline constexpr double kMaxWeight = 2.0;
 
 /// One synapse's genes: every field is always present, so a type switch loses nothing (SPEC section 3).
 struct SynapseGene {
-    bool plastic = false;                     ///< the type gene (pinned by Fixed / Plastic nets)
-    double weight = 0.0;                      ///< fixed weight, [-2, 2]
-    std::int8_t sign = 1;                     ///< plastic sign, -1 or +1
-    PlasticRule rule = PlasticRule::Hebb;     ///< plastic rule
-    std::uint8_t rateIndex = 0;               ///< index into kLearningRates, 0..3
+    bool plastic = false;                  ///< the type gene (pinned by Fixed / Plastic nets)
+    double weight = 0.0;                   ///< fixed weight, [-2, 2]
+    std::int8_t sign = 1;                  ///< plastic sign, -1 or +1
+    PlasticRule rule = PlasticRule::Hebb;  ///< plastic rule
+    std::uint8_t rateIndex = 0;            ///< index into kLearningRates, 0..3
 
     bool operator==(const SynapseGene&) const = default;
 };
@@ -39,11 +44,11 @@ inline constexpr int kMaxUnits = 64;
 
 /// A layer's shape. The bias (constant 1) is appended to the inputs and is not counted in `inputs`.
 struct LayerShape {
-    int inputs = 0;                       ///< external inputs, bias excluded
-    int hidden = 0;                       ///< 0: inputs connect straight to outputs
+    int inputs = 0;  ///< external inputs, bias excluded
+    int hidden = 0;  ///< 0: inputs connect straight to outputs
     int outputs = 0;
     SynapseKind kind = SynapseKind::Fixed;
-    bool bias = true;                     ///< append the constant-1 input (SPEC A2's `l2_bias`)
+    bool bias = true;  ///< append the constant-1 input (SPEC A2's `l2_bias`)
 
     bool operator==(const LayerShape&) const = default;
 };
@@ -78,4 +83,4 @@ const char* toString(SynapseKind kind);
 PlasticRule parsePlasticRule(const std::string& text);
 const char* toString(PlasticRule rule);
 
-} // namespace controller
+}  // namespace controller

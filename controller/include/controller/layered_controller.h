@@ -1,8 +1,8 @@
 // controller/layered_controller.h: one to K networks, wired as data, their outputs chosen by the subsumption switch.
 #pragma once
 
-#include <string>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -16,7 +16,10 @@ namespace controller {
 
 /// Where one input slot of a layer takes its value from.
 struct InputSource {
-    enum class Kind { External, LayerOutput };
+    enum class Kind {
+        External,
+        LayerOutput
+    };
     Kind kind = Kind::External;
     int index = 0;  ///< External: index into the external input vector; LayerOutput: output unit index
     int layer = 0;  ///< LayerOutput: the (higher) layer whose output feeds this slot
@@ -26,7 +29,7 @@ struct InputSource {
 
 /// One layer of the controller: its name, its shape and what feeds each of its inputs.
 struct LayerSpec {
-    std::string name;                 ///< e.g. "phototaxis", "avoidance", "learning"
+    std::string name;  ///< e.g. "phototaxis", "avoidance", "learning"
     LayerShape shape;
     std::vector<InputSource> inputs;  ///< one per shape.inputs, in order
 
@@ -36,7 +39,7 @@ struct LayerSpec {
 /// The whole wiring as data. Layers are indexed bottom-up (0 = lowest); they run top-down so a higher
 /// layer's output can feed a lower layer's input in the same step.
 struct ControllerLayout {
-    int externalInputs = 9;                 ///< size of the external input vector
+    int externalInputs = 9;  ///< size of the external input vector
     std::vector<LayerSpec> layers;
     int motorLayer = 0;                     ///< default wheel driver: its outputs 0 and 1
     std::vector<Subsumption> subsumptions;  ///< in priority order
@@ -67,7 +70,7 @@ ConnectionEndpoints connectionEndpoints(const ControllerLayout& layout, int from
 
 /// The result of one controller step.
 struct ControlOutput {
-    double left = 0.0;     ///< wheel command [-1, 1]
+    double left = 0.0;  ///< wheel command [-1, 1]
     double right = 0.0;
     int drivingLayer = 0;  ///< which layer's outputs drove the wheels
 };
@@ -114,4 +117,4 @@ void resetLife(const Controller& controller, ControllerState& state, common::Rng
 /// it runs, then the subsumption switch (subsumption_switch.h). `external` has layout().externalInputs entries.
 ControlOutput step(const Controller& controller, ControllerState& state, std::span<const double> external);
 
-} // namespace controller
+}  // namespace controller

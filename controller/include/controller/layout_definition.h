@@ -12,9 +12,8 @@
 namespace controller {
 
 /// The external signals a layer may read, by name, in ExternalInput order (index = the external input's).
-inline constexpr std::array<const char*, 9> kExternalSignals{"light.a",   "light.b",   "ir.left",  "ir.centre",
-                                                             "ir.right",  "contact.a", "contact.b", "feedback",
-                                                             "conditional"};
+inline constexpr std::array<const char*, 9> kExternalSignals{
+    "light.a", "light.b", "ir.left", "ir.centre", "ir.right", "contact.a", "contact.b", "feedback", "conditional"};
 /// The constant-1 input, the paper's "stable": last in a layer's inputs, it gives the layer its bias.
 inline constexpr const char* kBiasSignal = "stable";
 /// The two wheel outputs; a layer that has them lists them first, left then right.
@@ -25,7 +24,12 @@ inline constexpr const char* kLayoutFormat = "layered-evolution-layout";
 
 /// One output unit of a layer.
 struct OutputDefinition {
-    enum class Kind { WheelLeft, WheelRight, Gate, Signal };
+    enum class Kind {
+        WheelLeft,
+        WheelRight,
+        Gate,
+        Signal
+    };
     Kind kind = Kind::Signal;
     std::string signal;             ///< Signal: its name; lower layers read it as "LAYER.SIGNAL"
     std::vector<std::string> over;  ///< Gate: the lower layers with wheels it subsumes (all of them)
@@ -36,8 +40,9 @@ struct OutputDefinition {
 
 /// One layer of a stack.
 struct LayerDefinition {
-    std::string name;                 ///< what frozen lists, lesions, inherit and layer files name
-    std::vector<std::string> inputs;  ///< signal names: kExternalSignals, "LAYER.SIGNAL" of a higher layer, kBiasSignal last
+    std::string name;  ///< what frozen lists, lesions, inherit and layer files name
+    std::vector<std::string>
+        inputs;  ///< signal names: kExternalSignals, "LAYER.SIGNAL" of a higher layer, kBiasSignal last
     int hidden = 0;
     std::vector<OutputDefinition> outputs;
     SynapseKind synapses = SynapseKind::Fixed;
@@ -88,4 +93,4 @@ bool isEmbeddedLayout(const std::string& name);
 /// An embedded layout's definition; throws common::Error listing the names if there is none.
 const LayoutDefinition& embeddedLayout(const std::string& name);
 
-} // namespace controller
+}  // namespace controller

@@ -40,7 +40,7 @@ struct SynapseMatrix {
     std::vector<PlasticSynapse> plastic;
 };
 
-} // namespace detail
+}  // namespace detail
 
 struct NetworkState;
 
@@ -55,7 +55,7 @@ public:
 
     const LayerShape& shape() const { return m_shape; }
     const PlasticityConfig& plasticity() const { return m_plasticity; }
-    int inputSize() const;   ///< inputs + bias
+    int inputSize() const;  ///< inputs + bias
     bool hasHidden() const { return m_shape.hidden > 0; }
     bool anyPlastic() const { return m_first.anyPlastic || m_second.anyPlastic; }
     /// Bit i set: input i is signed (see decode).
@@ -80,22 +80,22 @@ private:
 /// A network's mutable state for one life: activations and plastic weight magnitudes. Allocated once
 /// by `makeState`; `step` never allocates.
 struct NetworkState {
-    Eigen::VectorXd input;    ///< inputs with the bias appended
-    Eigen::VectorXd hidden;   ///< hidden activations
-    Eigen::VectorXd output;   ///< output activations
-    Eigen::MatrixXd firstW;   ///< plastic magnitudes w in [0, 1] of the first synapse layer
-    Eigen::MatrixXd secondW;  ///< ... of the second
+    Eigen::VectorXd input;            ///< inputs with the bias appended
+    Eigen::VectorXd hidden;           ///< hidden activations
+    Eigen::VectorXd output;           ///< output activations
+    Eigen::MatrixXd firstW;           ///< plastic magnitudes w in [0, 1] of the first synapse layer
+    Eigen::MatrixXd secondW;          ///< ... of the second
     Eigen::VectorXd hiddenInjection;  ///< added to hidden net inputs this step (connection layers); zeroed after use
     Eigen::VectorXd outputInjection;  ///< added to output net inputs this step; zeroed after use
     /// Effective weights fixed + signScale * w of the first layer, kept in step with firstW by resetLife and
     /// step (one write per update is cheaper than a refresh pass). After editing firstW / secondW by hand,
     /// call refreshEffectiveWeights.
     Eigen::MatrixXd firstEff;
-    Eigen::MatrixXd secondEff;  ///< ... of the second layer
-    Eigen::VectorXd rulePre;    ///< scratch: the first layer's presynaptic activities as the rules read them
-    Eigen::VectorXd ruleMid;    ///< scratch: hidden activities as the rules read them
-    Eigen::VectorXd rulePost;   ///< scratch: output activities as the rules read them
-    Eigen::VectorXd covScratch; ///< scratch: covariance terms of one synapse layer
+    Eigen::MatrixXd secondEff;   ///< ... of the second layer
+    Eigen::VectorXd rulePre;     ///< scratch: the first layer's presynaptic activities as the rules read them
+    Eigen::VectorXd ruleMid;     ///< scratch: hidden activities as the rules read them
+    Eigen::VectorXd rulePost;    ///< scratch: output activities as the rules read them
+    Eigen::VectorXd covScratch;  ///< scratch: covariance terms of one synapse layer
 };
 
 /// The tanh every unit and the covariance term use: plain arithmetic (libm-independent, so results are
@@ -127,4 +127,4 @@ std::optional<double> meanPlasticWeight(const Network& net, const NetworkState& 
 /// secondEff (the report's live network diagrams).
 std::vector<int> plasticSynapseOffsets(const Network& net, int layer);
 
-} // namespace controller
+}  // namespace controller

@@ -26,8 +26,15 @@ inline constexpr const char* kLearningLayer = "learning";      ///< L3, learning
 
 /// The external input vector every paper layout reads, in this order (SPEC section 4).
 enum ExternalInput : int {
-    kLightA = 0, kLightB = 1, kIrLeft = 2, kIrCentre = 3, kIrRight = 4,
-    kContactA = 5, kContactB = 6, kFeedback = 7, kConditional = 8,
+    kLightA = 0,
+    kLightB = 1,
+    kIrLeft = 2,
+    kIrCentre = 3,
+    kIrRight = 4,
+    kContactA = 5,
+    kContactB = 6,
+    kFeedback = 7,
+    kConditional = 8,
     kExternalInputCount = 9,
 };
 
@@ -61,4 +68,4 @@ ControllerLayout paperLayout(const std::string& name, const PaperLayoutOptions& 
 /// kPaperLayoutNames as strings.
 std::vector<std::string> paperLayoutNames();
 
-} // namespace controller
+}  // namespace controller

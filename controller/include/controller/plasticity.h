@@ -35,4 +35,4 @@ double plasticUpdate(PlasticRule rule, double rate, double w, double pre, double
 ActivityConvention parseActivityConvention(const std::string& text);
 const char* toString(ActivityConvention convention);
 
-} // namespace controller
+}  // namespace controller

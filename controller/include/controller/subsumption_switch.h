@@ -31,4 +31,4 @@ int switchDrivingLayer(const std::vector<Subsumption>& subsumptions, int motorLa
 int selectDrivingLayer(const std::vector<Subsumption>& subsumptions, int motorLayer,
                        const std::vector<const double*>& outputs);
 
-} // namespace controller
+}  // namespace controller

@@ -24,7 +24,7 @@ struct EvaluationBatch {
     TrialContext context;
     std::vector<std::uint64_t> trialSeeds;
     Aggregation aggregation = Aggregation::Min;
-    std::vector<bool> lesioned;       ///< per layer, usually empty
+    std::vector<bool> lesioned;  ///< per layer, usually empty
 };
 
 /// Scores batches. Every implementation gives bit-identical results: a result depends only on
@@ -46,4 +46,4 @@ std::unique_ptr<Evaluator> makeSerialEvaluator();
 /// A pool of `threads` workers (>= 1) that split the (genome, trial) pairs of a batch.
 std::unique_ptr<Evaluator> makeThreadPoolEvaluator(int threads);
 
-} // namespace evolution
+}  // namespace evolution

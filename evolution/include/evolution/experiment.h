@@ -39,25 +39,25 @@ struct StopRule {
 
 /// A re-test of the stage's final best genome on fresh trials, possibly with layers lesioned.
 struct Retest {
-    std::string name;                  ///< e.g. "photo-free", "without-avoidance"
+    std::string name;  ///< e.g. "photo-free", "without-avoidance"
     TaskConfig task;
     int trials = 500;
-    std::vector<std::string> lesion;   ///< layer names disabled during the re-test
+    std::vector<std::string> lesion;  ///< layer names disabled during the re-test
 };
 
 /// One stage of an experiment.
 struct StageConfig {
-    std::string name;                       ///< e.g. "phototaxis"
+    std::string name;  ///< e.g. "phototaxis"
     /// An embedded layout's name (controller::embeddedLayoutNames(), built with the experiment's layoutOptions), or
     /// `layout`'s name when the stage gives its own.
     std::string controller = controller::kL1Layout;
     /// A layout the experiment file gives (inline or by file), taken as written: layoutOptions do not apply to it.
     std::optional<controller::LayoutDefinition> layout;
     TaskConfig task;
-    int generations = 100;                  ///< [P]
+    int generations = 100;  ///< [P]
     Inherit inherit = Inherit::None;
-    std::vector<std::string> frozen;        ///< layer names that do not mutate in this stage
-    bool connectionLayers = false;          ///< E6b: evolve the layout's connection layers (start empty)
+    std::vector<std::string> frozen;  ///< layer names that do not mutate in this stage
+    bool connectionLayers = false;    ///< E6b: evolve the layout's connection layers (start empty)
     std::optional<StopRule> stopRule;
     std::vector<Retest> retests;
     /// A labelled sensitivity choice, never a preset's: the bias weight each gate new in this stage (StagePlan::freshGates)
@@ -68,12 +68,12 @@ struct StageConfig {
 
 /// A whole experiment: every value a run uses, recorded in its manifest.
 struct ExperimentConfig {
-    std::string name;           ///< preset name, e.g. "layered"
-    std::string id;             ///< the SPEC's experiment ID, e.g. "E5"
-    std::string paperSection;   ///< e.g. "3.2.4"
-    std::string description;    ///< one line
-    std::uint64_t seed = 1;     ///< run r uses deriveSeed({seed, r})
-    int runs = 10;              ///< [P]
+    std::string name;          ///< preset name, e.g. "layered"
+    std::string id;            ///< the SPEC's experiment ID, e.g. "E5"
+    std::string paperSection;  ///< e.g. "3.2.4"
+    std::string description;   ///< one line
+    std::uint64_t seed = 1;    ///< run r uses deriveSeed({seed, r})
+    int runs = 10;             ///< [P]
     GaConfig ga;
     /// The world profile `world` was built on (storage/world_profile.h): an embedded profile's name, or
     /// "file:PATH". A label only: `world` holds every value. Files without the key are in "spec-v2".
@@ -103,4 +103,4 @@ std::uint64_t retestSeed(std::uint64_t runSeed, int stage, int retest, int trial
 /// place 1000 obstacles ...").
 void checkPlacements(const ExperimentConfig& experiment);
 
-} // namespace evolution
+}  // namespace evolution

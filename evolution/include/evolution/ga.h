@@ -15,8 +15,8 @@ std::vector<int> rankPopulation(const std::vector<double>& fitness);
 
 /// What breeding did, for tests and logs.
 struct BreedingRecord {
-    std::vector<int> parentOf;   ///< new index -> old index it was copied from
-    std::vector<bool> mutated;   ///< new index -> whether it was mutated
+    std::vector<int> parentOf;  ///< new index -> old index it was copied from
+    std::vector<bool> mutated;  ///< new index -> whether it was mutated
 };
 
 /// One generation's breeding: the population is re-ordered by rank; the worst half is replaced by
@@ -26,4 +26,4 @@ BreedingRecord breed(std::vector<controller::ControllerGenome>& population, cons
                      const controller::ControllerLayout& layout, const std::vector<bool>& mutableLayers,
                      bool mutateConnections, const GaConfig& ga, std::uint64_t breedSeed);
 
-} // namespace evolution
+}  // namespace evolution

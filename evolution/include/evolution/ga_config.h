@@ -13,13 +13,13 @@ enum class Aggregation {
 
 /// GA parameters with the SPEC's defaults.
 struct GaConfig {
-    int population = 30;            ///< [P] genomes
-    int elites = 5;                 ///< [P] the best `elites` are never mutated
-    int trials = 5;                 ///< [P] trials per genome per generation, shared by all genomes
+    int population = 30;  ///< [P] genomes
+    int elites = 5;       ///< [P] the best `elites` are never mutated
+    int trials = 5;       ///< [P] trials per genome per generation, shared by all genomes
     Aggregation aggregation = Aggregation::Min;
-    double mutationRate = 0.05;     ///< [C] per-field probability p_m (SPEC A11)
-    double weightSigma = 0.4;       ///< [C] Gaussian step of a mutated weight, then clamped to [-2, 2]
-    double connectionAddFactor = 5; ///< [P] add one connection with probability factor * p_m (SPEC section 6)
+    double mutationRate = 0.05;      ///< [C] per-field probability p_m (SPEC A11)
+    double weightSigma = 0.4;        ///< [C] Gaussian step of a mutated weight, then clamped to [-2, 2]
+    double connectionAddFactor = 5;  ///< [P] add one connection with probability factor * p_m (SPEC section 6)
 
     /// Throws common::Error naming the field ("ga.population = 1: expected 2..100000", ...). Requires an
     /// even population (the worst half is replaced by clones of the best half), elites <= population,
@@ -30,4 +30,4 @@ struct GaConfig {
 Aggregation parseAggregation(const std::string& text);  ///< "min" / "mean"
 const char* toString(Aggregation aggregation);
 
-} // namespace evolution
+}  // namespace evolution

@@ -25,7 +25,6 @@ int mutateLayer(controller::LayerGenome& layer, const GaConfig& ga, common::Rng&
 /// Mutates the layers with `mutableLayers[i]` true and, if `mutateConnections`, every connection layer
 /// (SPEC section 6). Frozen layers are not touched at all, so they stay byte-identical.
 void mutateGenome(controller::ControllerGenome& genome, const controller::ControllerLayout& layout,
-                  const std::vector<bool>& mutableLayers, bool mutateConnections, const GaConfig& ga,
-                  common::Rng& rng);
+                  const std::vector<bool>& mutableLayers, bool mutateConnections, const GaConfig& ga, common::Rng& rng);
 
-} // namespace evolution
+}  // namespace evolution

@@ -16,13 +16,13 @@ namespace evolution {
 
 /// One reference controller: a paper layout, a genome of it, and where its conditional input comes from.
 struct ReferenceController {
-    std::string name;                    ///< e.g. "follower-avoid"
-    std::string layoutName;              ///< the paper layout it uses (controller::kL1Layout, ...), or "custom"
+    std::string name;        ///< e.g. "follower-avoid"
+    std::string layoutName;  ///< the paper layout it uses (controller::kL1Layout, ...), or "custom"
     controller::ControllerLayout layout;
     controller::ControllerGenome genome;
     /// Task for most; LastTouch for the ideal learner; TrueTarget for the oracle (told the target, also in LEARN).
     ConditionalSource conditional = ConditionalSource::Task;
-    std::vector<bool> lesioned;          ///< empty, or one per layer: layers off (a stack without its new layer)
+    std::vector<bool> lesioned;  ///< empty, or one per layer: layers off (a stack without its new layer)
 };
 
 /// "stationary", "random", "follower", "follower-avoid", "learner" (the latch), "ideal-learner", "oracle", and the
@@ -59,4 +59,4 @@ TrialResult runReferenceTrial(const ReferenceController& reference, const contro
                               const TrialContext& context, std::uint64_t trialSeed,
                               const std::vector<bool>& lesioned = {}, StepObserver* observer = nullptr);
 
-} // namespace evolution
+}  // namespace evolution

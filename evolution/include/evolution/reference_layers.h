@@ -13,9 +13,9 @@ namespace evolution {
 
 /// The free weights of the searching follower: L1's gene layout of followerLayer() with new output weights.
 struct SearchingParams {
-    double gain = 2.0;     ///< left wheel weight on h1 + h2 (the target's signal), [-2, 2]
-    double offset = 1.8;   ///< left wheel weight on the constant unit h3, [-2, 2] (the follower: 1.6)
-    double right = 2.0;    ///< right wheel weight on h3, [-2, 2] (the follower: 2)
+    double gain = 2.0;    ///< left wheel weight on h1 + h2 (the target's signal), [-2, 2]
+    double offset = 1.8;  ///< left wheel weight on the constant unit h3, [-2, 2] (the follower: 1.6)
+    double right = 2.0;   ///< right wheel weight on h3, [-2, 2] (the follower: 2)
 };
 
 /// L1 (4/3/2, fixed): a light follower that, while its target's sensor is dark, drives on along a left circle
@@ -27,12 +27,12 @@ controller::LayerGenome searchingFollowerLayer(const SearchingParams& params = {
 
 /// The free weights of the skirting layer.
 struct SkirtingParams {
-    double side = 1.0;      ///< wheel weight on the left / right IR: the wheel on that side speeds up, the other
-                            ///< slows down, so the robot turns away from the nearer side
-    double centre = 2.0;    ///< centre IR: turns left (L1's search direction) when the obstacle is dead ahead
-    double forward = 0.3;   ///< both wheels' bias: keeps driving forward while turning
-    double gate = 2.0;      ///< subsume gate weight on each IR
-    double gateBias = -0.5; ///< subsume gate bias: with -0.5 the layer takes over once the IR sum exceeds ~0.52
+    double side = 1.0;       ///< wheel weight on the left / right IR: the wheel on that side speeds up, the other
+                             ///< slows down, so the robot turns away from the nearer side
+    double centre = 2.0;     ///< centre IR: turns left (L1's search direction) when the obstacle is dead ahead
+    double forward = 0.3;    ///< both wheels' bias: keeps driving forward while turning
+    double gate = 2.0;       ///< subsume gate weight on each IR
+    double gateBias = -0.5;  ///< subsume gate bias: with -0.5 the layer takes over once the IR sum exceeds ~0.52
 };
 
 /// L2 (4/0/3, fixed, the shape of avoidanceReflexLayer()): a gated Braitenberg layer. Takes the wheels when the
@@ -49,4 +49,4 @@ std::vector<SkirtingParams> skirtingCandidates();
 std::string describe(const SearchingParams& params);
 std::string describe(const SkirtingParams& params);
 
-} // namespace evolution
+}  // namespace evolution

@@ -24,14 +24,14 @@ struct GenerationStats {
     double mean = 0.0;
     double median = 0.0;
     double worst = 0.0;
-    double bestMeanDistance = 0.0;   ///< the best genome's raw figures, averaged over its trials
+    double bestMeanDistance = 0.0;  ///< the best genome's raw figures, averaged over its trials
     double bestRightTouches = 0.0;
     double bestWrongTouches = 0.0;
     double bestCollisions = 0.0;
-    int nonFinite = 0;               ///< genomes whose fitness was not finite (excluded from the stats)
+    int nonFinite = 0;                    ///< genomes whose fitness was not finite (excluded from the stats)
     std::vector<double> meanConnections;  ///< per connection layer, mean size over the population
-    std::int64_t evaluations = 0;    ///< trials run so far in this run (cumulative)
-    double seconds = 0.0;            ///< wall time of this generation
+    std::int64_t evaluations = 0;         ///< trials run so far in this run (cumulative)
+    double seconds = 0.0;                 ///< wall time of this generation
 };
 
 /// A re-test's outcome: its name and the best's score on the re-test's trials (only full groups of 5 count).
@@ -42,12 +42,12 @@ struct RetestResult : TrialScore {
 /// The result of a finished stage.
 struct StageResult {
     int stage = 0;
-    controller::ControllerGenome best;       ///< rank 1 of the last generation
+    controller::ControllerGenome best;  ///< rank 1 of the last generation
     double bestFitness = 0.0;
     double finalMean = 0.0;
-    std::vector<TrialResult> bestTrials;     ///< the best genome's trials in the last generation
+    std::vector<TrialResult> bestTrials;  ///< the best genome's trials in the last generation
     std::vector<std::uint64_t> bestTrialSeeds;
-    int generations = 0;                     ///< generations actually run (a stop rule may end it early)
+    int generations = 0;  ///< generations actually run (a stop rule may end it early)
     std::vector<RetestResult> retests;
 };
 
@@ -55,10 +55,10 @@ struct StageResult {
 /// generations run (population, the current stage's best, one result per finished stage).
 struct RunState {
     int run = 0;
-    std::uint64_t seed = 0;              ///< this run's seed
-    int stage = 0;                       ///< stage in progress (== stages.size() when finished)
-    int generation = 0;                  ///< next generation to evaluate in `stage`
-    int stopStreak = 0;                  ///< generations in a row meeting the stop rule
+    std::uint64_t seed = 0;  ///< this run's seed
+    int stage = 0;           ///< stage in progress (== stages.size() when finished)
+    int generation = 0;      ///< next generation to evaluate in `stage`
+    int stopStreak = 0;      ///< generations in a row meeting the stop rule
     std::int64_t evaluations = 0;
     std::vector<controller::ControllerGenome> population;  ///< to be evaluated next (empty: stage not started)
     std::optional<StageResult> current;  ///< best of the latest evaluated generation of the current stage
@@ -78,11 +78,20 @@ public:
     /// After evaluation, before breeding. `evaluations` are in population order.
     virtual void onEvaluated(const RunState& state, const std::vector<Evaluation>& evaluations)
     {
-        (void)state; (void)evaluations;
+        (void)state;
+        (void)evaluations;
     }
     /// After breeding: `state` is consistent and can be checkpointed; `stats` is the row just finished.
-    virtual void onGenerationEnd(const RunState& state, const GenerationStats& stats) { (void)state; (void)stats; }
-    virtual void onStageEnd(const RunState& state, const StageResult& result) { (void)state; (void)result; }
+    virtual void onGenerationEnd(const RunState& state, const GenerationStats& stats)
+    {
+        (void)state;
+        (void)stats;
+    }
+    virtual void onStageEnd(const RunState& state, const StageResult& result)
+    {
+        (void)state;
+        (void)result;
+    }
 };
 
 /// Fans out to several reporters in order.
@@ -129,4 +138,4 @@ RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan
                        const controller::ControllerGenome& genome, int retestIndex, std::uint64_t runSeed,
                        Evaluator& evaluator);
 
-} // namespace evolution
+}  // namespace evolution

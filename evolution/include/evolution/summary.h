@@ -9,8 +9,8 @@ namespace evolution {
 struct Summary {
     double mean = 0.0;
     double median = 0.0;
-    double q1 = 0.0;   ///< 25th percentile (linear interpolation between order statistics)
-    double q3 = 0.0;   ///< 75th percentile
+    double q1 = 0.0;  ///< 25th percentile (linear interpolation between order statistics)
+    double q3 = 0.0;  ///< 75th percentile
     double min = 0.0;
     double max = 0.0;
     int n = 0;
@@ -26,4 +26,4 @@ Summary summarizeFinite(const std::vector<double>& values);
 /// The interquartile range q3 - q1 (NaN for an empty sample).
 double iqr(const Summary& summary);
 
-} // namespace evolution
+}  // namespace evolution

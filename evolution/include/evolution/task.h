@@ -10,7 +10,9 @@
 #include "sim/types.h"
 #include "sim/world_config.h"
 
-namespace sim { class World; }
+namespace sim {
+class World;
+}  // namespace sim
 
 namespace evolution {
 
@@ -23,10 +25,10 @@ enum class TaskKind {
 /// One task: its kind, length, obstacles and how the target is drawn.
 struct TaskConfig {
     TaskKind kind = TaskKind::Phototaxis;
-    int steps = 200;                 ///< [P] 200 for PHOTO, 400 for LEARN
-    int obstacles = 10;              ///< the world's obstacle count (0: PHOTO-free); runTrial puts it into
-                                     ///< WorldConfig::obstacleCount, which no world file holds
-    double targetAProbability = 0.5; ///< [P] 0.5; 2/3 in E1b
+    int steps = 200;                  ///< [P] 200 for PHOTO, 400 for LEARN
+    int obstacles = 10;               ///< the world's obstacle count (0: PHOTO-free); runTrial puts it into
+                                      ///< WorldConfig::obstacleCount, which no world file holds
+    double targetAProbability = 0.5;  ///< [P] 0.5; 2/3 in E1b
 
     /// Throws common::Error naming the field.
     void validate() const;
@@ -49,11 +51,11 @@ struct TrialResult {
 
 /// What one step looked like, for traces (replay --trace) and diagnostics.
 struct StepView {
-    int step = 0;                               ///< 1-based control step just taken
-    const sim::World* world = nullptr;          ///< after the step
-    const double* external = nullptr;           ///< the controller's external inputs this step
+    int step = 0;                                        ///< 1-based control step just taken
+    const sim::World* world = nullptr;                   ///< after the step
+    const double* external = nullptr;                    ///< the controller's external inputs this step
     const controller::ControllerState* state = nullptr;  ///< every layer's activations and plastic weights
-    controller::ControlOutput output;           ///< wheel command and driving layer
+    controller::ControlOutput output;                    ///< wheel command and driving layer
     sim::StepEvents events;
 };
 
@@ -68,10 +70,10 @@ public:
 
 /// Where the controller's external conditional input (controller::kConditional) comes from.
 enum class ConditionalSource {
-    Task,       ///< the task's rule (externalInputs): PHOTO gives the target, LEARN gives 0
-    LastTouch,  ///< SPEC section 7's ideal learner: 0 (light A) until a touch, then the target that touch and
-                ///< its feedback imply (touched light if +1, the other if -1), held until the next touch
-    TrueTarget, ///< SPEC section 7's oracle: the trial's target (0 = A, 1 = B) on every step, also in LEARN
+    Task,        ///< the task's rule (externalInputs): PHOTO gives the target, LEARN gives 0
+    LastTouch,   ///< SPEC section 7's ideal learner: 0 (light A) until a touch, then the target that touch and
+                 ///< its feedback imply (touched light if +1, the other if -1), held until the next touch
+    TrueTarget,  ///< SPEC section 7's oracle: the trial's target (0 = A, 1 = B) on every step, also in LEARN
 };
 
 /// Everything a trial needs besides the controller and the seed.
@@ -99,4 +101,4 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
 /// has no room for them.
 void checkTrialPlacement(const sim::WorldConfig& world, const TaskConfig& task, std::uint64_t trialSeed);
 
-} // namespace evolution
+}  // namespace evolution

@@ -17,19 +17,19 @@ namespace evolution {
 
 /// One control step as recorded (after the step).
 struct TraceStep {
-    int step = 0;                      ///< 1-based
+    int step = 0;  ///< 1-based
     sim::Pose pose;
-    double left = 0.0;                 ///< wheel commands, [-1, 1]
+    double left = 0.0;  ///< wheel commands, [-1, 1]
     double right = 0.0;
     int drivingLayer = 0;
     std::array<double, controller::kExternalInputCount> external{};  ///< the inputs the controller read
-    std::vector<std::vector<double>> layerInputs;                     ///< per layer, its inputs (no bias) as it read them
-    std::vector<std::vector<double>> layerHidden;                     ///< per layer, its hidden activations (may be empty)
-    std::vector<std::vector<double>> layerOutputs;                    ///< per layer, its output activations
+    std::vector<std::vector<double>> layerInputs;   ///< per layer, its inputs (no bias) as it read them
+    std::vector<std::vector<double>> layerHidden;   ///< per layer, its hidden activations (may be empty)
+    std::vector<std::vector<double>> layerOutputs;  ///< per layer, its output activations
     /// Per layer, the effective weight (fixed part + sign * scale * w) of every plastic synapse after the step, in
     /// the order of controller::plasticSynapseOffsets(net, 0) then (net, 1).
     std::vector<std::vector<double>> plasticWeights;
-    std::vector<std::optional<double>> meanPlasticWeight;            ///< per layer; empty if it has no plastic synapse
+    std::vector<std::optional<double>> meanPlasticWeight;  ///< per layer; empty if it has no plastic synapse
     int rightTouches = 0;
     int wrongTouches = 0;
     int collisions = 0;
@@ -70,4 +70,4 @@ private:
 /// contact_a, contact_b, feedback, conditional ("?" out of range).
 const char* externalInputName(int index);
 
-} // namespace evolution
+}  // namespace evolution

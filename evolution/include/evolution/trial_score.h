@@ -18,7 +18,7 @@ double worstOf5Mean(const std::vector<TrialResult>& trials, bool fullGroupsOnly)
 
 /// Per-trial means of a trial set's raw figures, each summed in trial order and divided by the count (NaN for none).
 struct TrialMeans {
-    double distance = 0.0;       ///< cm
+    double distance = 0.0;  ///< cm
     double rightTouches = 0.0;
     double wrongTouches = 0.0;
     double collisions = 0.0;
@@ -39,4 +39,4 @@ struct TrialScore {
 /// as in worstOf5Mean). Every field is NaN (trials 0) when there is no trial.
 TrialScore scoreTrials(const std::vector<TrialResult>& trials, bool fullGroupsOnly);
 
-} // namespace evolution
+}  // namespace evolution

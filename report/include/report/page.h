@@ -14,18 +14,18 @@ namespace report {
 
 /// What goes into a page besides the folders.
 struct ReportOptions {
-    int trialsPerRun = 2;                 ///< replays per run: the final best on its first N recorded trials (0: none)
-    int referenceTrials = 20;             ///< fresh trials per reference for each stage's chance and ceiling lines
-                                          ///< (0: no lines)
-    std::uint64_t referenceSeed = 1;      ///< reference trial t has seed deriveSeed({referenceSeed, t})
-    int threads = 1;                      ///< threads for the reference scores (results do not depend on it)
-    std::vector<std::string> controllers; ///< further controller files to replay (their first trialsPerRun trials,
-                                          ///< at least one)
-    std::vector<std::string> references;  ///< reference controllers to replay (evolution/reference_controllers.h
-                                          ///< names) on fresh LEARN trials with 10 obstacles, seeded as
-                                          ///< deriveSeed({referenceSeed, t}), trialsPerRun of them (at least one)
-    std::string program = "report";       ///< the writer's name, shown on the page
-    std::string generated;                ///< UTC time of writing, shown on the page (empty: now)
+    int trialsPerRun = 2;                  ///< replays per run: the final best on its first N recorded trials (0: none)
+    int referenceTrials = 20;              ///< fresh trials per reference for each stage's chance and ceiling lines
+                                           ///< (0: no lines)
+    std::uint64_t referenceSeed = 1;       ///< reference trial t has seed deriveSeed({referenceSeed, t})
+    int threads = 1;                       ///< threads for the reference scores (results do not depend on it)
+    std::vector<std::string> controllers;  ///< further controller files to replay (their first trialsPerRun trials,
+                                           ///< at least one)
+    std::vector<std::string> references;   ///< reference controllers to replay (evolution/reference_controllers.h
+                                           ///< names) on fresh LEARN trials with 10 obstacles, seeded as
+                                           ///< deriveSeed({referenceSeed, t}), trialsPerRun of them (at least one)
+    std::string program = "report";        ///< the writer's name, shown on the page
+    std::string generated;                 ///< UTC time of writing, shown on the page (empty: now)
 
     /// Throws common::Error naming the field (trialsPerRun, referenceTrials and threads in range).
     void validate() const;
@@ -66,4 +66,4 @@ std::size_t writeReport(const std::vector<std::string>& dirs, const std::string&
                         storage::PathOrigin origin = storage::PathOrigin::JobFolder,
                         std::vector<std::string>* leftOut = nullptr);
 
-} // namespace report
+}  // namespace report

@@ -13,12 +13,12 @@ namespace report {
 
 /// What the page says about a replay besides the recording.
 struct ReplayInfo {
-    std::string label;           ///< the replay menu's line, e.g. "folder 1, run 3, trial 0 (fitness 2)"
-    int folder = -1;             ///< index of the folder it came from (-1: a loose controller file)
-    int run = -1;                ///< run index (-1: none)
-    int trial = 0;               ///< index into the controller's trial seeds
-    std::uint64_t seed = 0;      ///< the trial seed
-    double fitness = 0.0;        ///< the trial's fitness as re-run
+    std::string label;       ///< the replay menu's line, e.g. "folder 1, run 3, trial 0 (fitness 2)"
+    int folder = -1;         ///< index of the folder it came from (-1: a loose controller file)
+    int run = -1;            ///< run index (-1: none)
+    int trial = 0;           ///< index into the controller's trial seeds
+    std::uint64_t seed = 0;  ///< the trial seed
+    double fitness = 0.0;    ///< the trial's fitness as re-run
 };
 
 /// Quantisation of the replay arrays: activations, wheels, weights and headings as integers of 1/kValueScale,
@@ -33,4 +33,4 @@ constexpr int kPoseScale = 100;
 nlohmann::json replayJson(const evolution::TraceRecording& recording, const controller::Controller& ctrl,
                           const ReplayInfo& info);
 
-} // namespace report
+}  // namespace report

@@ -11,4 +11,4 @@ namespace sim {
 /// do not depend on it. Call once at the start of main, before threads start; a no-op without glibc.
 void configureAllocator();
 
-} // namespace sim
+}  // namespace sim

@@ -6,7 +6,10 @@
 namespace sim {
 
 /// The two light sources. A is "red", B is "green" in the paper.
-enum class LightId { A = 0, B = 1 };
+enum class LightId {
+    A = 0,
+    B = 1
+};
 
 /// A 2-D point or vector, in cm.
 struct Vec2 {
@@ -37,20 +40,20 @@ struct Readings {
 
 /// A rectangular obstacle, for rendering and tests.
 struct Obstacle {
-    Vec2 centre;           ///< cm
-    double halfWidth = 0;  ///< cm, along the rectangle's own x axis
-    double halfHeight = 0; ///< cm
-    double angle = 0;      ///< rad
+    Vec2 centre;            ///< cm
+    double halfWidth = 0;   ///< cm, along the rectangle's own x axis
+    double halfHeight = 0;  ///< cm
+    double angle = 0;       ///< rad
 };
 
 /// What happened during one control step.
 struct StepEvents {
-    bool touched = false;       ///< a light was in reach after this step (LEARN: counted, lights relocated;
-                                ///< PHOTO: reported on every step in reach, not counted)
+    bool touched = false;  ///< a light was in reach after this step (LEARN: counted, lights relocated;
+                           ///< PHOTO: reported on every step in reach, not counted)
     LightId touchedLight = LightId::A;
     bool correct = false;       ///< the touched light was the target
     bool collided = false;      ///< the robot was in contact with an obstacle or wall after the step
     bool newCollision = false;  ///< a contact began this step (the counter adds one per contact begun)
 };
 
-} // namespace sim
+}  // namespace sim

@@ -14,7 +14,7 @@ namespace sim {
 
 /// The set-up of one trial besides the seed.
 struct TrialSetup {
-    LightId target = LightId::A;           ///< the light the robot should reach or touch
+    LightId target = LightId::A;  ///< the light the robot should reach or touch
     LightMode lightMode = LightMode::Static;
     /// Hand-made scenes (tests, replays of drawn layouts): each given part replaces its random draw and is
     /// taken as given, not checked against the placement rule. Parts left empty are drawn as usual, in the
@@ -52,18 +52,18 @@ public:
     /// [-1, 1]; NaN is a programmer error. A relocation never fails (detail::relocateLights).
     StepEvents step(WheelCommand command);
 
-    Pose pose() const;                          ///< robot pose after the last step
-    double distanceToTarget() const;            ///< cm, robot centre to the target light
-    double distanceToLight(LightId id) const;   ///< cm, robot centre to a light
-    Vec2 light(LightId id) const;               ///< light position, cm
+    Pose pose() const;                         ///< robot pose after the last step
+    double distanceToTarget() const;           ///< cm, robot centre to the target light
+    double distanceToLight(LightId id) const;  ///< cm, robot centre to a light
+    Vec2 light(LightId id) const;              ///< light position, cm
     const std::vector<Obstacle>& obstacles() const;
     const TrialSetup& setup() const;
     const WorldConfig& config() const;
-    int stepCount() const;                      ///< control steps taken
-    int rightTouches() const;                   ///< LEARN: touches of the target
-    int wrongTouches() const;                   ///< LEARN: touches of the other light
-    int collisions() const;                     ///< contacts begun with obstacles or walls
-    int lightMoves() const;                     ///< LEARN: relocations so far
+    int stepCount() const;     ///< control steps taken
+    int rightTouches() const;  ///< LEARN: touches of the target
+    int wrongTouches() const;  ///< LEARN: touches of the other light
+    int collisions() const;    ///< contacts begun with obstacles or walls
+    int lightMoves() const;    ///< LEARN: relocations so far
     /// Placements that needed more than one try: layouts redrawn from a derived seed at construction, plus
     /// relocation retries with a relaxed robot distance (see sim/placement_stress.h). 0 in the usual case.
     int placementRetries() const;
@@ -78,4 +78,4 @@ private:
 /// constructor would: common::Error if the config is invalid or no layout places.
 void checkPlacement(const WorldConfig& config, std::uint64_t seed);
 
-} // namespace sim
+}  // namespace sim

@@ -38,4 +38,4 @@ private:
     std::size_t m_size = 0;
 };
 
-} // namespace storage
+}  // namespace storage

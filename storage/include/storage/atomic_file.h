@@ -44,6 +44,7 @@ inline constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;
 /// Reads a whole file; throws common::Error "cannot read PATH: reason", or "PATH: larger than N bytes"
 /// once more than `maxBytes` have been read (so endless devices and huge files end with a message). With
 /// PathOrigin::JobFolder the file is opened by openJobFile: a link or any non-regular file is refused by name.
-std::string readFile(const std::string& path, std::size_t maxBytes = kMaxReadBytes, PathOrigin origin = PathOrigin::UserNamed);
+std::string readFile(const std::string& path, std::size_t maxBytes = kMaxReadBytes,
+                     PathOrigin origin = PathOrigin::UserNamed);
 
-} // namespace storage
+}  // namespace storage

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "evolution/experiment.h"
-#include "storage/controller_file.h"
 #include "evolution/run.h"
+#include "storage/controller_file.h"
 
 namespace storage {
 
@@ -29,13 +29,15 @@ void checkBaseLayers(const evolution::ExperimentConfig& experiment, const std::v
 
 /// The recorded configuration: `experiment` with every base layer added to the first stage's `frozen`
 /// list (idempotent). Checks the layers first. This is what the manifest and --dry-run show.
-evolution::ExperimentConfig withBaseLayers(const evolution::ExperimentConfig& experiment, const std::vector<BaseLayer>& layers);
+evolution::ExperimentConfig withBaseLayers(const evolution::ExperimentConfig& experiment,
+                                           const std::vector<BaseLayer>& layers);
 
 /// A fresh run whose first population is initialPopulation's, with each base layer replacing the layer of
 /// its name in every genome; the run loop is then given `recorded` itself. Without base layers: startRun.
-evolution::RunState startRunWithBaseLayers(const evolution::ExperimentConfig& recorded, int run, const std::vector<BaseLayer>& layers);
+evolution::RunState startRunWithBaseLayers(const evolution::ExperimentConfig& recorded, int run,
+                                           const std::vector<BaseLayer>& layers);
 
 /// [{"source": FILE, "layer": toJson(LayerFile)}, ...] for the manifest (which reads it back: manifest.h).
 nlohmann::json toJson(const std::vector<BaseLayer>& layers);
 
-} // namespace storage
+}  // namespace storage

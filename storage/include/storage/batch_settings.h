@@ -29,4 +29,4 @@ nlohmann::json batchSettingsToJson(const evolution::EvaluationBatch& batch);
 /// Strict parse of batchSettingsToJson's output; errors name `source` and the key path.
 BatchSettings batchSettingsFromJson(const nlohmann::json& json, const std::string& source);
 
-} // namespace storage
+}  // namespace storage

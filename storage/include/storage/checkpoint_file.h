@@ -25,12 +25,15 @@ nlohmann::json checkpointToJson(const evolution::RunState& state, const evolutio
 /// the format version is unknown, or the checkpoint belongs to another experiment config.
 /// The state must also be one the run loop can continue: population empty or of ga.population genomes
 /// fitting the stage, one finished result per earlier stage, a current result of the current stage.
-evolution::RunState checkpointFromJson(const nlohmann::json& json, const evolution::ExperimentConfig& experiment, const std::string& source);
+evolution::RunState checkpointFromJson(const nlohmann::json& json, const evolution::ExperimentConfig& experiment,
+                                       const std::string& source);
 /// A checkpoint file's text (what loadCheckpoint reads); errors name SOURCE.
-evolution::RunState parseCheckpoint(const std::string& text, const evolution::ExperimentConfig& experiment, const std::string& source);
+evolution::RunState parseCheckpoint(const std::string& text, const evolution::ExperimentConfig& experiment,
+                                    const std::string& source);
 /// Writes checkpointToJson's compact dump atomically.
-void saveCheckpoint(const std::string& path, const evolution::RunState& state, const evolution::ExperimentConfig& experiment);
+void saveCheckpoint(const std::string& path, const evolution::RunState& state,
+                    const evolution::ExperimentConfig& experiment);
 /// Reads the file at `path`; errors name it.
 evolution::RunState loadCheckpoint(const std::string& path, const evolution::ExperimentConfig& experiment);
 
-} // namespace storage
+}  // namespace storage

@@ -21,4 +21,4 @@ private:
     std::string m_path;
 };
 
-} // namespace storage
+}  // namespace storage

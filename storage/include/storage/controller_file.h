@@ -20,16 +20,16 @@ inline constexpr int kControllerFormatVersion = 1;
 /// A saved controller: self-describing (SPEC section "Controller files" of the evolve issue).
 struct ControllerFile {
     controller::ControllerLayout layout;
-    std::string layoutName;                 ///< paper layout name it was built from, if any
+    std::string layoutName;  ///< paper layout name it was built from, if any
     controller::ControllerGenome genome;
-    std::vector<std::string> frozen;        ///< layers frozen in the stage that produced it
+    std::vector<std::string> frozen;  ///< layers frozen in the stage that produced it
     controller::PlasticityConfig plasticity;
-    nlohmann::json experiment;              ///< the experiment config it was evolved under (may be null)
-    int stage = 0;                          ///< stage index that produced it
-    evolution::TaskConfig task;                        ///< the task it was scored on
-    double fitness = 0.0;                   ///< the fitness it scored
-    std::vector<std::uint64_t> trialSeeds;  ///< the trial seeds it scored it on
-    std::vector<evolution::TrialResult> trials;        ///< per-trial results on those seeds
+    nlohmann::json experiment;                   ///< the experiment config it was evolved under (may be null)
+    int stage = 0;                               ///< stage index that produced it
+    evolution::TaskConfig task;                  ///< the task it was scored on
+    double fitness = 0.0;                        ///< the fitness it scored
+    std::vector<std::uint64_t> trialSeeds;       ///< the trial seeds it scored it on
+    std::vector<evolution::TrialResult> trials;  ///< per-trial results on those seeds
 };
 
 /// The controller file's document (format, version, layout, genome, ...).
@@ -45,9 +45,9 @@ void saveController(const std::string& path, const ControllerFile& file);
 
 /// A single layer, saved and loaded alone (the "repository of ready-evolved layers").
 struct LayerFile {
-    controller::LayerSpec spec;     ///< name, shape and input wiring
+    controller::LayerSpec spec;  ///< name, shape and input wiring
     controller::LayerGenome genome;
-    nlohmann::json provenance;      ///< where it came from (experiment, run, stage, fitness); may be null
+    nlohmann::json provenance;  ///< where it came from (experiment, run, stage, fitness); may be null
 };
 
 /// The layer file's document (format, version, name, shape, inputs, synapses, provenance).
@@ -70,4 +70,4 @@ nlohmann::json toJson(const controller::ControllerGenome& genome);
 /// Strict parse of a genome whose layers validate; errors name `path`.
 controller::ControllerGenome genomeFromJson(const nlohmann::json& json, const std::string& path);
 
-} // namespace storage
+}  // namespace storage

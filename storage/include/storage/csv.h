@@ -31,4 +31,4 @@ struct CsvRecord {
 /// empty lines are skipped. Errors name `source` and the line.
 std::vector<CsvRecord> readCsvRecords(const std::string& text, const std::string& source);
 
-} // namespace storage
+}  // namespace storage

@@ -34,4 +34,4 @@ private:
     AppendFile m_file;
 };
 
-} // namespace storage
+}  // namespace storage

@@ -34,4 +34,4 @@ evolution::ExperimentConfig parseExperiment(const std::string& text, const std::
 /// is refused, saying that the count is each stage's task.obstacles.
 void applySetting(nlohmann::json& document, const std::string& assignment);
 
-} // namespace storage
+}  // namespace storage

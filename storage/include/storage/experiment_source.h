@@ -22,4 +22,4 @@ struct ExperimentSource {
 /// Errors name the flag ("--experiment: ...", "--config FILE: ..."), the key path or the setting.
 evolution::ExperimentConfig resolveExperiment(const ExperimentSource& source);
 
-} // namespace storage
+}  // namespace storage

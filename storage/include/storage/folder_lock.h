@@ -41,4 +41,4 @@ private:
 /// DIR/.lock.
 std::string lockFilePath(const std::string& dir);
 
-} // namespace storage
+}  // namespace storage

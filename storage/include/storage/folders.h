@@ -23,4 +23,4 @@ bool createFolders(const std::string& path, std::error_code& error);
 /// not a folder: remove it"; other failures throw "cannot create PATH: reason".
 void createJobSubfolder(const std::string& path);
 
-} // namespace storage
+}  // namespace storage

@@ -21,7 +21,8 @@ std::string generationsCsvHeader();
 std::string generationsCsvRow(const evolution::ExperimentConfig& experiment, const evolution::GenerationStats& stats);
 
 /// A whole file: header, then one row per entry, each line ending in "\n" (what the appends of a run add up to).
-std::string generationsCsv(const evolution::ExperimentConfig& experiment, const std::vector<evolution::GenerationStats>& history);
+std::string generationsCsv(const evolution::ExperimentConfig& experiment,
+                           const std::vector<evolution::GenerationStats>& history);
 
 /// The length in bytes of the header line and the first `rows` rows of generations.csv `text` (each line
 /// ending in "\n"; a line break inside a quoted stage name does not end a row), so the file can be cut back
@@ -51,4 +52,4 @@ struct GenerationRow {
 /// the column.
 std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source);
 
-} // namespace storage
+}  // namespace storage

@@ -5,22 +5,23 @@
 #include <string>
 #include <vector>
 
-#include "storage/base_layers.h"
 #include "evolution/experiment.h"
 #include "evolution/run.h"
+#include "storage/base_layers.h"
 
 namespace storage {
 
 /// How a job is run. None of it changes results: every seed is derived (SPEC section 3, "RNG").
 struct JobOptions {
-    int threads = 1;               ///< worker threads, >= 1
+    int threads = 1;  ///< worker threads, >= 1
     /// Test hook (evolve --stop-after-generations): stop, as if killed, once this many generations have been
     /// run in this call, counted over all runs. 0: never.
     int stopAfterGenerations = 0;
     /// If set, the job stops once it holds a non-zero value (evolve's SIGINT/SIGTERM handler stores the signal):
     /// each run finishes the generation in progress and its files, so nothing is left half-written. Not owned.
     const std::atomic<int>* stopRequest = nullptr;
-    evolution::Reporter* progress = nullptr;  ///< shared by every run, called from worker threads (must be thread-safe); may be null
+    evolution::Reporter* progress =
+        nullptr;  ///< shared by every run, called from worker threads (must be thread-safe); may be null
     /// If set, every run goes one after another on the calling thread with this evaluator (e.g.
     /// cluster::MpiEvaluator, which must be called from the thread that initialised MPI); `threads` is then
     /// the evaluator's business. Not owned; may be null.
@@ -29,8 +30,8 @@ struct JobOptions {
 
 /// Each run's starting state: its checkpoint in DIR/run-<r>/checkpoint.json if there is one (validated
 /// against `recorded`), else a fresh start (with the base layers).
-std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConfig& recorded, const std::vector<BaseLayer>& baseLayers,
-                                      const std::string& dir);
+std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConfig& recorded,
+                                                 const std::vector<BaseLayer>& baseLayers, const std::string& dir);
 
 /// How many leading stages `source` and `target` share, run for run: 0 unless seed, runs, GA, world, plasticity
 /// and layout options are equal; then the count of leading stages whose configurations are equal.
@@ -60,7 +61,8 @@ void checkForkTarget(const std::string& sourceDir, const std::string& outDir);
 
 /// forkStates, then writeForkedRuns into DIR.
 std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& source, const std::string& sourceDir,
-                               const evolution::ExperimentConfig& target, int stages, const std::string& dir);
+                                          const evolution::ExperimentConfig& target, int stages,
+                                          const std::string& dir);
 
 /// Runs every unfinished run in `states` to the end, writing DIR/run-<r>/ (generations.csv, checkpoint.json,
 /// stage-<k>-best.json, best.json, layer-<name>.json) through reporters. At a run's first generation here its
@@ -69,7 +71,7 @@ std::vector<evolution::RunState> forkRuns(const evolution::ExperimentConfig& sou
 /// side, each with a serial evaluator; with fewer they go one after another on a thread-pool evaluator.
 /// Returns true if every run finished (false: stopped by stopAfterGenerations or stopRequest).
 /// An error in any run stops the others and is re-thrown.
-bool runJob(const evolution::ExperimentConfig& recorded, const std::string& dir, std::vector<evolution::RunState>& states,
-            const JobOptions& options);
+bool runJob(const evolution::ExperimentConfig& recorded, const std::string& dir,
+            std::vector<evolution::RunState>& states, const JobOptions& options);
 
-} // namespace storage
+}  // namespace storage

@@ -30,4 +30,4 @@ std::string dumpReadable(const nlohmann::json& document);
 /// `value` as a JSON number, or null if it is NaN or infinite (JSON has neither; readers take null as NaN).
 nlohmann::json finiteOrNull(double value);
 
-} // namespace storage
+}  // namespace storage

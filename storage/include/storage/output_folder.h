@@ -9,12 +9,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "storage/base_layers.h"
 #include "evolution/experiment.h"
+#include "evolution/run.h"
+#include "storage/base_layers.h"
 #include "storage/controller_file.h"
 #include "storage/folder_lock.h"
 #include "storage/manifest.h"
-#include "evolution/run.h"
 
 namespace storage {
 
@@ -68,4 +68,4 @@ private:
     std::string m_runDir;
 };
 
-} // namespace storage
+}  // namespace storage

@@ -17,4 +17,4 @@ const std::vector<Preset>& presets();
 /// The preset's JSON text; throws common::Error listing the known names if there is none.
 const std::string& presetJson(const std::string& name);
 
-} // namespace storage
+}  // namespace storage

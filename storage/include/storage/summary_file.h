@@ -24,12 +24,14 @@ std::vector<std::vector<SummaryMetric>> summaryMetrics(const evolution::Experime
                                                        const std::vector<evolution::RunState>& states);
 
 /// summary.json: per stage, per metric, the per-run values and their summarizeFinite (n, mean, median, min, max, q1, q3, iqr); plus each run's seed and stages.
-nlohmann::json summaryJson(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
+nlohmann::json summaryJson(const evolution::ExperimentConfig& experiment,
+                           const std::vector<evolution::RunState>& states);
 /// summary.csv: one row per stage and metric: stage, stage_name, metric, n, mean, median, min, max, q1, q3,
 /// iqr, run_000, run_001, ... (names quoted by the CSV rules if they need it).
 std::string summaryCsv(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
 /// Writes DIR/summary.json and DIR/summary.csv atomically.
-void writeSummary(const std::string& dir, const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
+void writeSummary(const std::string& dir, const evolution::ExperimentConfig& experiment,
+                  const std::vector<evolution::RunState>& states);
 /// One run's line of summary.json's "perRun": its seed, whether it finished, and the stages it finished (no genome
 /// and no trial seeds: summary.json holds neither).
 struct SummaryRun {
@@ -42,11 +44,11 @@ struct SummaryRun {
 /// summary.json as read back: what summaryJson wrote (the spreads are recomputed from the per-run values when
 /// needed, so only those are kept).
 struct SummaryFile {
-    std::string experiment;                          ///< the experiment's name
-    std::string id;                                  ///< the experiment's id
-    int runs = 0;                                    ///< runs the job has, each metric's and perRun's length
-    std::vector<std::string> stageNames;             ///< per stage
-    std::vector<std::vector<SummaryMetric>> metrics; ///< per stage, per metric (in the file's order), per run
+    std::string experiment;                           ///< the experiment's name
+    std::string id;                                   ///< the experiment's id
+    int runs = 0;                                     ///< runs the job has, each metric's and perRun's length
+    std::vector<std::string> stageNames;              ///< per stage
+    std::vector<std::vector<SummaryMetric>> metrics;  ///< per stage, per metric (in the file's order), per run
     std::vector<SummaryRun> perRun;
 };
 
@@ -60,4 +62,4 @@ SummaryFile loadSummary(const std::string& dir);
 /// A few human lines: per stage, the final best and mean fitness across runs.
 std::string summaryText(const evolution::ExperimentConfig& experiment, const std::vector<evolution::RunState>& states);
 
-} // namespace storage
+}  // namespace storage

@@ -33,4 +33,4 @@ std::size_t maxFileBytes(FileKind kind);
 /// FIFO, a device) is read up to that many bytes, then refused (readFile's message).
 std::string readUserFile(const std::string& path, FileKind kind);
 
-} // namespace storage
+}  // namespace storage

@@ -25,4 +25,4 @@ sim::WorldConfig parseWorld(const std::string& text, const std::string& source);
 /// Reads the file at `path`; errors name it.
 sim::WorldConfig loadWorld(const std::string& path);
 
-} // namespace storage
+}  // namespace storage

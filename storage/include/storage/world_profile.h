@@ -41,7 +41,7 @@ sim::WorldConfig loadWorldFile(const std::string& path);
 
 /// A world with the name it was chosen by.
 struct ResolvedWorld {
-    std::string profile;    ///< an embedded profile's name, or "file:PATH"
+    std::string profile;  ///< an embedded profile's name, or "file:PATH"
     sim::WorldConfig world;
 };
 
@@ -58,4 +58,4 @@ void applyWorld(nlohmann::json& experimentDocument, const ResolvedWorld& world);
 /// --set reads it. Validated.
 sim::WorldConfig applyWorldSettings(const sim::WorldConfig& world, const std::vector<std::string>& settings);
 
-} // namespace storage
+}  // namespace storage

@@ -46,8 +46,7 @@ public:
     /// `kind`: what the source should be, in kindOf's words ("an experiment file").
     Reader(std::string source, Writer writer, std::string kind, KindOf kindOfDocument)
         : m_source(std::move(source)), m_writer(writer), m_kind(std::move(kind)), m_kindOf(kindOfDocument)
-    {
-    }
+    {}
 
     /// Throws common::Error "SOURCE: path: what" (no path part when `path` is empty, no source part when the
     /// source is empty).
@@ -56,7 +55,7 @@ public:
     const std::string& source() const { return m_source; }
     Writer writer() const { return m_writer; }
     const std::string& kind() const { return m_kind; }  ///< empty: not checked
-    KindOf kindOf() const { return m_kindOf; }           ///< nullptr: not checked
+    KindOf kindOf() const { return m_kindOf; }          ///< nullptr: not checked
 
 private:
     std::string m_source;
@@ -123,4 +122,4 @@ void read(const Object& o, const char* key, bool& out);
 void read(const Object& o, const char* key, std::string& out);
 void read(const Object& o, const char* key, std::vector<std::string>& out);
 
-} // namespace strictjson
+}  // namespace strictjson

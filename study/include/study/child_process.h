@@ -46,4 +46,4 @@ std::string shellWord(const std::string& word);
 /// "could not be started: <why>", "was stopped by signal N (the stop request)".
 std::string describeEnd(const ChildResult& result);
 
-} // namespace study
+}  // namespace study

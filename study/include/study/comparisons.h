@@ -21,16 +21,16 @@ const char* toString(Expectation expectation);
 
 /// One of the paper's comparisons, measured.
 struct Comparison {
-    std::string id;          ///< e.g. "E5.3 vs E1"
-    std::string claim;       ///< the paper's claim, in words
-    std::string measure;     ///< what a and b are
-    std::string test;        ///< "Mann-Whitney U", "Wilcoxon signed-rank, paired", "Wilcoxon signed-rank vs 0"
+    std::string id;       ///< e.g. "E5.3 vs E1"
+    std::string claim;    ///< the paper's claim, in words
+    std::string measure;  ///< what a and b are
+    std::string test;     ///< "Mann-Whitney U", "Wilcoxon signed-rank, paired", "Wilcoxon signed-rank vs 0"
     Expectation expectation = Expectation::Greater;
     evolution::Summary a;
-    evolution::Summary b;    ///< n = 0 for a one-sample test
-    double mu = 0.0;         ///< the one-sample test's reference value
+    evolution::Summary b;  ///< n = 0 for a one-sample test
+    double mu = 0.0;       ///< the one-sample test's reference value
     TestResult result;
-    bool agrees = false;     ///< the measured outcome is what the paper claims, at alpha
+    bool agrees = false;  ///< the measured outcome is what the paper claims, at alpha
 };
 
 inline constexpr double kAlpha = 0.05;  ///< significance level of every comparison
@@ -49,4 +49,4 @@ Comparison comparePaired(std::string id, std::string claim, std::string measure,
 Comparison compareToValue(std::string id, std::string claim, std::string measure, const std::vector<double>& a,
                           double mu, Expectation expectation);
 
-} // namespace study
+}  // namespace study

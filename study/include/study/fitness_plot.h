@@ -9,7 +9,7 @@ namespace study {
 
 /// What plotFitness did.
 struct PlotResult {
-    bool plotted = false;            ///< false: skipped (no gnuplot) or failed; `message` says why
+    bool plotted = false;  ///< false: skipped (no gnuplot) or failed; `message` says why
     /// gnuplot could not start, failed or was killed, or wrote an incomplete figure (a full disk), or the pair
     /// could not be renamed into place: no figure was installed (any earlier pair stays; `message` says
     /// otherwise in the one case it cannot) and no temporary is left; `message` says why. An error for the
@@ -49,4 +49,4 @@ std::string gnuplotText(const std::string& text);
 /// and `message` says so); a failed one sets `failed`, an interrupted one `interrupted`.
 PlotResult plotFitness(const std::string& dir, const PlotOptions& options = {});
 
-} // namespace study
+}  // namespace study

@@ -18,12 +18,12 @@ struct OutputPhase {
 struct LearningTraceAnalysis {
     int trials = 0;
     int trialsWithWrongTouch = 0;
-    int switched = 0;                 ///< trials whose output was < 0.5 at the first wrong touch and > 0.5 within 10 steps
+    int switched = 0;  ///< trials whose output was < 0.5 at the first wrong touch and > 0.5 within 10 steps
     int rightTouches = 0;
     int wrongTouches = 0;
-    OutputPhase beforeFirstTouch;     ///< the default output (steps up to and including the first touch)
-    OutputPhase afterWrongTouch;      ///< steps after a wrong touch, up to the next touch
-    OutputPhase afterRightTouch;      ///< steps after a right touch, up to the next touch
+    OutputPhase beforeFirstTouch;  ///< the default output (steps up to and including the first touch)
+    OutputPhase afterWrongTouch;   ///< steps after a wrong touch, up to the next touch
+    OutputPhase afterRightTouch;   ///< steps after a right touch, up to the next touch
 };
 
 /// Analyses trace CSVs (replay's columns; `outputColumn` is the learning layer's output, e.g. "learning_out0").
@@ -31,4 +31,4 @@ struct LearningTraceAnalysis {
 LearningTraceAnalysis analyzeLearningTraces(const std::vector<std::string>& csvTexts,
                                             const std::vector<std::string>& sources, const std::string& outputColumn);
 
-} // namespace study
+}  // namespace study

@@ -17,4 +17,4 @@ namespace study {
 std::vector<double> neutralConnectionDrift(const evolution::ExperimentConfig& experiment, int stage, int replicates,
                                            std::uint64_t seed);
 
-} // namespace study
+}  // namespace study

@@ -23,4 +23,4 @@ TestResult mannWhitneyU(const std::vector<double>& a, const std::vector<double>&
 /// (Wilcoxon's convention). Exact when there are no tied magnitudes and n <= 30; otherwise normal.
 TestResult wilcoxonSignedRank(const std::vector<double>& x, double mu = 0.0);
 
-} // namespace study
+}  // namespace study

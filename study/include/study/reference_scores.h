@@ -20,4 +20,4 @@ evolution::TrialScore scoreReference(const evolution::ReferenceController& refer
 /// A random genome of `layout` (every layer drawn as a fresh stage's would be), seeded by `seed`.
 evolution::ReferenceController randomReference(const controller::ControllerLayout& layout, std::uint64_t seed);
 
-} // namespace study
+}  // namespace study

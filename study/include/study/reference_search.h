@@ -25,4 +25,4 @@ std::string referenceSearch(const evolution::ExperimentConfig& experiment, int o
 /// (L2), reference-latch.json (L3); each wired as its layer in the paper layouts, so `evolve --base-layers` takes it.
 std::vector<std::pair<std::string, storage::LayerFile>> referenceLayerFiles();
 
-} // namespace study
+}  // namespace study

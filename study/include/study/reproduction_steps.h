@@ -99,7 +99,7 @@ struct SensitivityRow {
     int runsE1 = 0;
     int runsE5 = 0;
     double e1Retest = kNan;
-    int e1BlocksZero = 0;     ///< generation blocks whose mean population fitness does not differ from 0
+    int e1BlocksZero = 0;  ///< generation blocks whose mean population fitness does not differ from 0
     int e1Blocks = 0;
     double e51 = kNan;
     double e52 = kNan;
@@ -146,4 +146,4 @@ std::string connectionDriftTable(const StudyFolder& e6b, const std::vector<doubl
 std::string sensitivityTable(const std::vector<SensitivityRow>& rows, nlohmann::json& out);
 std::string wallTimeTable(const ReproductionStudy& study, double scriptSeconds, nlohmann::json& out);
 
-} // namespace study
+}  // namespace study

@@ -53,4 +53,4 @@ std::string formatStageDiagnostics(const std::vector<StageDiagnostics>& stages);
 /// The same as JSON (non-finite values as null).
 nlohmann::json toJson(const std::vector<StageDiagnostics>& stages);
 
-} // namespace study
+}  // namespace study

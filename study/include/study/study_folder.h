@@ -15,11 +15,11 @@ namespace study {
 /// A finished evolve output folder.
 struct StudyFolder {
     std::string dir;
-    evolution::ExperimentConfig experiment;                       ///< the manifest's recorded configuration
+    evolution::ExperimentConfig experiment;  ///< the manifest's recorded configuration
     storage::Manifest manifest;
-    std::vector<std::vector<storage::SummaryMetric>> metrics;   ///< summary.json: per stage, per metric, per run
-    std::vector<std::vector<storage::GenerationRow>> runs;      ///< per run, its generations.csv rows in file order
-    double wallSeconds = 0.0;                          ///< manifest endTime - startTime (0 if unknown)
+    std::vector<std::vector<storage::SummaryMetric>> metrics;  ///< summary.json: per stage, per metric, per run
+    std::vector<std::vector<storage::GenerationRow>> runs;     ///< per run, its generations.csv rows in file order
+    double wallSeconds = 0.0;                                  ///< manifest endTime - startTime (0 if unknown)
 
     /// The per-run values of a summary metric ("best_fitness", "retest.learning.mean", ...) of `stage`.
     /// Throws common::Error naming the folder, stage and metric.
@@ -49,4 +49,4 @@ StudyFolder loadStudyFolder(const std::string& dir);
 /// Seconds between two ISO 8601 UTC stamps ("2026-12-13T04:15:00Z"); throws common::Error on a bad stamp.
 double secondsBetween(const std::string& startUtc, const std::string& endUtc);
 
-} // namespace study
+}  // namespace study

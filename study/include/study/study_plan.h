@@ -12,7 +12,7 @@ namespace study {
 struct MainJob {
     std::string folder;      ///< the folder under main/
     std::string experiment;  ///< the preset name
-    std::string forkFrom;    ///< a main/ folder whose first stages the job takes over (evolve --fork-from); may be empty
+    std::string forkFrom;  ///< a main/ folder whose first stages the job takes over (evolve --fork-from); may be empty
 };
 
 /// One sensitivity variant: every sensitivity preset run with `flags` into sensitivity/<preset>-<label>.
@@ -47,17 +47,17 @@ struct ComparisonClaim {
 struct StudyPlan {
     std::string name;
     std::string description;
-    std::string world;                             ///< the world profile every job runs in (evolve --world NAME|FILE)
-    std::vector<MainJob> main;                     ///< in run order
-    std::vector<std::string> sensitivityPresets;   ///< the presets each variant is run on
-    std::vector<SensitivityVariant> variants;      ///< in run order: most informative first
-    std::vector<std::string> tableOrder;           ///< the variants' labels in the report's order (each once)
-    int tinyVariants = 2;                          ///< variants the --tiny configuration runs (the first ones)
-    std::uint64_t traceSeed = 2026;                ///< replay --seed of the learning-layer traces
-    int traceTrials = 10;                          ///< traced LEARN trials (replay --trials, one trace per trial)
-    std::uint64_t referenceSeed = 2026;            ///< seed of the reference and diagnostic trials
-    std::vector<ExperimentClaim> experimentClaims; ///< the paper-versus-measured rows, in the table's order
-    std::vector<ComparisonClaim> comparisonClaims; ///< each comparison's claim, by id
+    std::string world;                              ///< the world profile every job runs in (evolve --world NAME|FILE)
+    std::vector<MainJob> main;                      ///< in run order
+    std::vector<std::string> sensitivityPresets;    ///< the presets each variant is run on
+    std::vector<SensitivityVariant> variants;       ///< in run order: most informative first
+    std::vector<std::string> tableOrder;            ///< the variants' labels in the report's order (each once)
+    int tinyVariants = 2;                           ///< variants the --tiny configuration runs (the first ones)
+    std::uint64_t traceSeed = 2026;                 ///< replay --seed of the learning-layer traces
+    int traceTrials = 10;                           ///< traced LEARN trials (replay --trials, one trace per trial)
+    std::uint64_t referenceSeed = 2026;             ///< seed of the reference and diagnostic trials
+    std::vector<ExperimentClaim> experimentClaims;  ///< the paper-versus-measured rows, in the table's order
+    std::vector<ComparisonClaim> comparisonClaims;  ///< each comparison's claim, by id
 
     /// The claim of comparison `id`; throws common::Error naming the key claims.comparisons if the plan has none.
     const std::string& comparisonClaim(const std::string& id) const;
@@ -85,4 +85,4 @@ StudyPlan loadStudyPlan(const std::string& path);
 /// Sensitivity lines are left out without `sensitivity`; with `tiny` only the first tinyVariants are listed.
 std::string studyPlanLines(const StudyPlan& plan, const std::string& out, bool tiny, bool sensitivity);
 
-} // namespace study
+}  // namespace study

@@ -36,4 +36,4 @@ int withStandardOutputChecked(const char* app, int status);
 /// line on stderr, "APP: out of memory (...)", without allocating, and 2 to return.
 int outOfMemory(const char* app);
 
-} // namespace cli
+}  // namespace cli

@@ -18,4 +18,4 @@ inline constexpr const char* kVersionHelp = "print the version and the git commi
 /// What `--version` prints: "<program> <programVersion()> (commit <gitCommit()>)\n".
 std::string versionText(const std::string& program);
 
-} // namespace cli
+}  // namespace cli
