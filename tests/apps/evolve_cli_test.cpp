@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 
 using testing_support::lines;
 using testing_support::slurp;
+using testing_support::temporariesIn;
 using testing_support::withoutSeconds;
 using Result = testing_support::ProcessResult;
 
@@ -312,15 +313,6 @@ std::string fullDiskGnuplot(const fs::path& dir)
                           "#!/bin/sh\ntrap '' XFSZ\nulimit -f 8\nexec '" + real + "' \"$@\"\n");
     fs::permissions(dir / "full-disk-bin" / "gnuplot", fs::perms::owner_all);
     return "PATH=" + (dir / "full-disk-bin").string() + ":$PATH ";
-}
-
-std::vector<std::string> temporariesIn(const fs::path& folder)
-{
-    std::vector<std::string> found;
-    for (const fs::directory_entry& e : fs::directory_iterator(folder))
-        if (e.path().filename().string().find(".tmp") != std::string::npos)
-            found.push_back(e.path().filename().string());
-    return found;
 }
 
 TEST(EvolveCli, FiguresOnAFullDiskFailWithAnErrorAndInstallNothing)

@@ -26,9 +26,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using testing_support::gone;
 using testing_support::lines;
+using testing_support::processGroup;
 using testing_support::slurp;
 using testing_support::spit;
+using testing_support::temporariesIn;
 
 fs::path scratch(const std::string& name)
 {
@@ -127,39 +130,6 @@ pid_t pidIn(const fs::path& file)
     pid_t pid = 0;
     std::istringstream(slurp(file)) >> pid;
     return pid;
-}
-
-// Field 5 of /proc/PID/stat: the process group.
-pid_t processGroup(pid_t pid)
-{
-    const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
-    std::istringstream in(stat.substr(stat.rfind(')') + 2));
-    std::string state;
-    pid_t parent = 0, group = 0;
-    in >> state >> parent >> group;
-    return group;
-}
-
-// Whether process `pid` is gone (or a zombie), waiting up to `seconds`.
-bool gone(pid_t pid, double seconds)
-{
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    do {
-        const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
-        const std::size_t close = stat.rfind(')');
-        if (stat.empty() || (close != std::string::npos && stat.compare(close + 2, 1, "Z") == 0)) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    } while (std::chrono::steady_clock::now() < until);
-    return false;
-}
-
-std::vector<std::string> temporariesIn(const fs::path& folder)
-{
-    std::vector<std::string> found;
-    for (const fs::directory_entry& e : fs::directory_iterator(folder))
-        if (e.path().filename().string().find(".tmp") != std::string::npos)
-            found.push_back(e.path().filename().string());
-    return found;
 }
 
 // Every file under `root` whose name starts with "MARK" (what an injected `touch MARK...` would make).

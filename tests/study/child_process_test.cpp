@@ -16,10 +16,14 @@
 
 #include <gtest/gtest.h>
 
+#include "support/process.h"
+
 namespace study {
 namespace {
 
 namespace fs = std::filesystem;
+using testing_support::gone;
+using testing_support::processGroup;
 
 fs::path scratch(const std::string& name)
 {
@@ -35,30 +39,6 @@ std::string slurp(const fs::path& path)
     std::ostringstream text;
     text << in.rdbuf();
     return text.str();
-}
-
-// Whether process `pid` is gone (or a zombie nobody has reaped yet), waiting up to `seconds` for it.
-bool gone(pid_t pid, double seconds)
-{
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    do {
-        const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
-        const std::size_t close = stat.rfind(')');
-        if (stat.empty() || (close != std::string::npos && stat.compare(close + 2, 1, "Z") == 0)) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    } while (std::chrono::steady_clock::now() < until);
-    return false;
-}
-
-// Field 5 of /proc/PID/stat: the process group.
-pid_t processGroup(pid_t pid)
-{
-    const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
-    std::istringstream in(stat.substr(stat.rfind(')') + 2));
-    std::string state;
-    pid_t parent = 0, group = 0;
-    in >> state >> parent >> group;
-    return group;
 }
 
 TEST(ChildProcess, ArgumentsReachTheProgramAsTheyAreWithoutAShell)

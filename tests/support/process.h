@@ -14,6 +14,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace testing_support {
@@ -103,6 +104,40 @@ inline std::string withoutSeconds(const std::filesystem::path& csv)
     std::string result;
     for (const std::string& line : lines(slurp(csv))) result += line.substr(0, line.rfind(',')) + "\n";
     return result;
+}
+
+// Field 5 of /proc/PID/stat: the process group.
+inline pid_t processGroup(pid_t pid)
+{
+    const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+    std::istringstream in(stat.substr(stat.rfind(')') + 2));
+    std::string state;
+    pid_t parent = 0, group = 0;
+    in >> state >> parent >> group;
+    return group;
+}
+
+// Whether process `pid` is gone (or a zombie nobody has reaped yet), waiting up to `seconds` for it.
+inline bool gone(pid_t pid, double seconds)
+{
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    do {
+        const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+        const std::size_t close = stat.rfind(')');
+        if (stat.empty() || (close != std::string::npos && stat.compare(close + 2, 1, "Z") == 0)) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } while (std::chrono::steady_clock::now() < until);
+    return false;
+}
+
+// The names in `folder` of the temporaries a writer leaves (`<file>.tmp.<pid>`).
+inline std::vector<std::string> temporariesIn(const std::filesystem::path& folder)
+{
+    std::vector<std::string> found;
+    for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(folder))
+        if (e.path().filename().string().find(".tmp") != std::string::npos)
+            found.push_back(e.path().filename().string());
+    return found;
 }
 
 }  // namespace testing_support
