@@ -22,6 +22,6 @@ add_library(study
 )
 add_library(study::study ALIAS study)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(study PUBLIC storage::storage evolution::evolution sim::sim controller::controller
+target_link_libraries(study PUBLIC storage::storage evolution::evolution sim::sim controller::controller strictjson::strictjson
   PRIVATE common::common nlohmann_json::nlohmann_json)
 le_set_warnings(study)
