@@ -27,8 +27,16 @@ void* operator new(std::size_t n)
     if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
     throw std::bad_alloc();
 }
+// The nothrow pair too: the strict JSON reader's memory probe (layouts are read through it) allocates with
+// `new (std::nothrow)` and frees with plain delete, which is ours, so its allocation must be ours as well.
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept
+{
+    gNewCalls.fetch_add(1, std::memory_order_relaxed);
+    return std::malloc(n == 0 ? 1 : n);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 #pragma GCC diagnostic pop
 
 namespace controller {
