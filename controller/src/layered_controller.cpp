@@ -30,6 +30,18 @@ double sourceActivation(const LayerShape& shape, const NetworkState& state, int 
 
 }  // namespace
 
+const char* toString(ConditionalReading reading)
+{
+    return reading == ConditionalReading::Binary ? "binary" : "raw";
+}
+
+ConditionalReading parseConditionalReading(const std::string& text)
+{
+    if (text == "binary") return ConditionalReading::Binary;
+    if (text == "raw") return ConditionalReading::Raw;
+    throw common::Error("expected \"binary\" or \"raw\", got \"" + text + "\"");
+}
+
 void ControllerLayout::validate() const
 {
     if (externalInputs < 0) throw common::Error("layout: externalInputs = " + std::to_string(externalInputs) + " < 0");
@@ -51,6 +63,9 @@ void ControllerLayout::validate() const
             const InputSource& src = spec.inputs[k];
             const std::string slot = name + " input " + std::to_string(k);
             if (src.kind == InputSource::Kind::External) {
+                if (src.threshold)
+                    throw common::Error(slot + ": a threshold on an external input; only a higher layer's output "
+                                               "is read through one");
                 if (src.index < 0 || src.index >= externalInputs) {
                     throw common::Error(slot + ": external index " + std::to_string(src.index) + " outside [0, " +
                                         std::to_string(externalInputs) + ")");
@@ -66,6 +81,9 @@ void ControllerLayout::validate() const
                     throw common::Error(slot + ": output index " + std::to_string(src.index) + " outside [0, " +
                                         std::to_string(outs) + ")");
                 }
+                if (src.threshold && !(*src.threshold > -1.0 && *src.threshold < 1.0))
+                    throw common::Error(slot + ": threshold " + std::to_string(*src.threshold) +
+                                        " outside (-1, 1), the range of a tanh unit");
             }
         }
     }
@@ -143,13 +161,14 @@ Controller Controller::build(const ControllerLayout& layout, const ControllerGen
         const LayerGenome& g = genome.layers[static_cast<std::size_t>(i)];
         const std::string name = "layer '" + spec.name + "'";
         if (!(g.shape == spec.shape)) throw common::Error(name + ": genome shape differs from the layout's shape");
-        // Which inputs the Mapped convention treats as signed: tanh outputs of higher layers, and the
-        // external inputs the layout lists as signed.
+        // Which inputs the Mapped convention treats as signed: tanh outputs of higher layers read raw, and the
+        // external inputs the layout lists as signed. A binary reading is 0 or 1, like the external conditional.
         std::uint64_t signedInputs = 0;
         for (std::size_t k = 0; k < spec.inputs.size(); ++k) {
             const InputSource& src = spec.inputs[k];
-            const bool isSigned = src.kind == InputSource::Kind::LayerOutput ||
-                std::find(layout.signedExternalInputs.begin(), layout.signedExternalInputs.end(), src.index) !=
+            const bool isSigned = src.kind == InputSource::Kind::LayerOutput
+                ? !src.threshold
+                : std::find(layout.signedExternalInputs.begin(), layout.signedExternalInputs.end(), src.index) !=
                     layout.signedExternalInputs.end();
             if (isSigned) signedInputs |= std::uint64_t{1} << k;
         }
@@ -254,7 +273,7 @@ ControlOutput step(const Controller& controller, ControllerState& state, std::sp
             const InputSource& src = sources[k];
             state.scratch[k] = src.kind == InputSource::Kind::External
                 ? external[src.index]
-                : state.layers[static_cast<std::size_t>(src.layer)].output[src.index];
+                : readLayerOutput(state.layers[static_cast<std::size_t>(src.layer)].output[src.index], src.threshold);
         }
         step(net, ns, std::span<const double>(state.scratch.data(), sources.size()));
     }

@@ -64,7 +64,7 @@ std::vector<std::string> signalsOf(const LayerDefinition& layer)
 
 }  // namespace
 
-ControllerLayout compileLayout(const LayoutDefinition& definition)
+ControllerLayout compileLayout(const LayoutDefinition& definition, ConditionalReading reading)
 {
     const auto& layers = definition.layers;
     const int count = static_cast<int>(layers.size());
@@ -139,7 +139,7 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
             }
             const int external = externalIndex(signal);
             if (external >= 0) {
-                spec.inputs.push_back(InputSource{InputSource::Kind::External, external, 0});
+                spec.inputs.push_back(InputSource{InputSource::Kind::External, external, 0, {}});
                 continue;
             }
             const std::size_t dot = signal.find('.');
@@ -162,7 +162,9 @@ ControllerLayout compileLayout(const LayoutDefinition& definition)
             if (output == signals.end())
                 throw common::Error(where + ": layer " + quoted(source->first) + " has no signal " + quoted(name) +
                                     " (signals: " + joined(signalsOf(layers[static_cast<std::size_t>(from)])) + ")");
-            spec.inputs.push_back(InputSource{InputSource::Kind::LayerOutput, output->second, from});
+            InputSource input{InputSource::Kind::LayerOutput, output->second, from, {}};
+            if (reading == ConditionalReading::Binary) input.threshold = kBinaryReadingThreshold;  // SPEC A5 v3
+            spec.inputs.push_back(input);
             read.insert({from, output->second});
         }
         spec.shape.inputs = static_cast<int>(spec.inputs.size());

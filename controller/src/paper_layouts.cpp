@@ -35,7 +35,7 @@ ControllerLayout embeddedLayoutWithOptions(const std::string& name, const PaperL
 {
     // A7: Mono-9 with the conditional input in the feedback slot is its own file.
     const std::string file = name == kMonoLayout && options.monoConditionalInFeedbackSlot ? "mono-conditional" : name;
-    return compileLayout(withOptions(embeddedLayout(file), options));
+    return compileLayout(withOptions(embeddedLayout(file), options), options.conditionalReading);
 }
 
 ControllerLayout monoLayout(const PaperLayoutOptions& options)

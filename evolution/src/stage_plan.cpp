@@ -11,7 +11,7 @@ controller::ControllerLayout stageLayout(const ExperimentConfig& experiment, int
 {
     const StageConfig& stage = experiment.stages[static_cast<std::size_t>(stageIndex)];
     controller::ControllerLayout layout = stage.layout
-        ? controller::compileLayout(*stage.layout)
+        ? controller::compileLayout(*stage.layout, experiment.layoutOptions.conditionalReading)
         : controller::embeddedLayoutWithOptions(stage.controller, experiment.layoutOptions);
     if (!stage.connectionLayers) layout.connectionPairs.clear();
     return layout;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <string>
 
 #include "common/error.h"
@@ -157,6 +158,100 @@ TEST(LayeredStep, LearningOutputReachesConditionalInputInTheSameStep)
     EXPECT_EQ(out.right, 0.0);
 }
 
+TEST(ConditionalReading, ThresholdIsStrictlyAboveOneHalf)
+{
+    const std::optional<double> binary = kBinaryReadingThreshold;
+    EXPECT_EQ(readLayerOutput(0.5, binary), 0.0);  // the gate's rule: above, not at
+    EXPECT_EQ(readLayerOutput(0.5000001, binary), 1.0);
+    EXPECT_EQ(readLayerOutput(-1.0, binary), 0.0);
+    EXPECT_EQ(readLayerOutput(1.0, binary), 1.0);
+    EXPECT_EQ(readLayerOutput(0.0, binary), 0.0);
+    // Raw: the value itself, bit for bit.
+    for (double v : {0.5, 0.5000001, -1.0, 1.0, -0.3141592653589793})
+        EXPECT_EQ(readLayerOutput(v, std::nullopt), v);
+    EXPECT_EQ(toString(ConditionalReading::Binary), std::string("binary"));
+    EXPECT_EQ(parseConditionalReading("raw"), ConditionalReading::Raw);
+    try {
+        parseConditionalReading("half");
+        ADD_FAILURE() << "no error";
+    } catch (const common::Error& e) {
+        EXPECT_STREQ(e.what(), "expected \"binary\" or \"raw\", got \"half\"");
+    }
+}
+
+TEST(ConditionalReading, BinaryLayoutThresholdsOnlyTheLayerOutputInput)
+{
+    PaperLayoutOptions binary;
+    binary.conditionalReading = ConditionalReading::Binary;
+    const ControllerLayout layout = l1l2l3Layout(binary);
+    ASSERT_EQ(layout.layers[0].inputs[2].kind, InputSource::Kind::LayerOutput);
+    EXPECT_EQ(layout.layers[0].inputs[2].threshold, std::optional<double>(0.5));
+    for (const LayerSpec& spec : layout.layers)
+        for (const InputSource& in : spec.inputs) {
+            if (in.kind == InputSource::Kind::External) {
+                EXPECT_FALSE(in.threshold);
+            }
+        }
+    // Raw (the options' default): no threshold anywhere, the layout as it was before the option.
+    for (const LayerSpec& spec : l1l2l3Layout().layers) {
+        for (const InputSource& in : spec.inputs) {
+            EXPECT_FALSE(in.threshold);
+        }
+    }
+    // Layouts without a layer-to-layer input are the same under both readings.
+    EXPECT_EQ(l1l2Layout(binary), l1l2Layout());
+}
+
+TEST(ConditionalReading, BinaryStepFeedsZeroOrOneToTheConditionalInput)
+{
+    PaperLayoutOptions binary;
+    binary.conditionalReading = ConditionalReading::Binary;
+    const ControllerLayout layout = l1l2l3Layout(binary);
+    ControllerGenome g = zeroGenome(layout);
+    setFirst(g, 2, 0, 1, 2.0);   // L3: contact A -> h0
+    setSecond(g, 2, 0, 0, 2.0);  // L3: h0 -> o
+    setFirst(g, 0, 0, 2, 2.0);   // L1: conditional -> h0
+    setSecond(g, 0, 0, 0, 2.0);  // L1: h0 -> o0
+    const Controller ctrl = Controller::build(layout, g);
+    ControllerState st = makeState(ctrl);
+    double in[kExternalInputCount] = {};
+    in[kContactA] = 1.0;  // L3 o = tanh(2 tanh(2)) = 0.95843 > 0.5: L1 reads 1
+    ControlOutput out = step(ctrl, st, in);
+    EXPECT_NEAR(st.layers[2].output[0], std::tanh(2.0 * std::tanh(2.0)), kTol);
+    EXPECT_EQ(st.layers[0].input[2], 1.0);
+    EXPECT_NEAR(out.left, std::tanh(2.0 * std::tanh(2.0)), kTol);  // tanh(2 tanh(2 * 1)) = 0.9584
+    in[kContactA] = -1.0;  // L3 o = -0.95843: L1 reads 0, not the negative value the raw reading passes
+    out = step(ctrl, st, in);
+    EXPECT_EQ(st.layers[0].input[2], 0.0);
+    EXPECT_EQ(out.left, 0.0);
+    in[kContactA] = 0.2;  // L3 o = tanh(2 tanh(0.4)) = 0.6401 > 0.5: 1
+    step(ctrl, st, in);
+    EXPECT_EQ(st.layers[0].input[2], 1.0);
+    in[kContactA] = 0.1;  // L3 o = tanh(2 tanh(0.2)) = 0.3738: 0
+    step(ctrl, st, in);
+    EXPECT_EQ(st.layers[0].input[2], 0.0);
+}
+
+TEST(ConditionalReading, ValidateRejectsAThresholdOnAnExternalInputOrOutsideTanhRange)
+{
+    auto err = [](const ControllerLayout& l) {
+        try {
+            l.validate();
+        } catch (const common::Error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    ControllerLayout l = l1l2l3Layout();
+    l.layers[0].inputs[0].threshold = 0.5;
+    EXPECT_NE(err(l).find("input 0: a threshold on an external input"), std::string::npos) << err(l);
+    l = l1l2l3Layout();
+    l.layers[0].inputs[2].threshold = 1.0;
+    EXPECT_NE(err(l).find("input 2: threshold 1.000000 outside (-1, 1)"), std::string::npos) << err(l);
+    l.layers[0].inputs[2].threshold = 0.25;
+    EXPECT_EQ(err(l), "");
+}
+
 TEST(LayeredStep, LesionedLearningLayerFeedsZero)
 {
     const ControllerLayout layout = l1l2l3Layout();
@@ -289,7 +384,7 @@ TEST(ControllerLayout, ValidateRejectsBadWiring)
     };
     EXPECT_EQ(err(l1l2l3Layout()), "");
     ControllerLayout l = l1l2l3Layout();
-    l.layers[2].inputs[0] = InputSource{InputSource::Kind::LayerOutput, 0, 0};  // from a lower layer
+    l.layers[2].inputs[0] = InputSource{InputSource::Kind::LayerOutput, 0, 0, {}};  // from a lower layer
     EXPECT_NE(err(l).find("not a higher layer"), std::string::npos) << err(l);
     l = l1l2l3Layout();
     l.layers[0].inputs[0].index = 9;
@@ -377,6 +472,23 @@ TEST(ControllerStep, DoesNotAllocate)
     const long beforeMake = gNewCalls.load();
     ControllerState st = makeState(ctrl);
     EXPECT_GT(gNewCalls.load(), beforeMake);  // the counter is live
+    resetLife(ctrl, st, gen);
+    double in[kExternalInputCount] = {0.5, 0.2, 0.1, 0.0, 0.3, 1.0, 0.0, -1.0, 0.0};
+    const long before = gNewCalls.load();
+    double sum = 0.0;
+    for (int t = 0; t < 100; ++t) sum += step(ctrl, st, in).left;
+    EXPECT_EQ(gNewCalls.load(), before);
+    EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(ControllerStep, BinaryReadingDoesNotAllocate)
+{
+    PaperLayoutOptions binary;
+    binary.conditionalReading = ConditionalReading::Binary;
+    const ControllerLayout layout = l1l2l3Layout(binary);
+    common::Rng gen(8);
+    const Controller ctrl = Controller::build(layout, randomGenome(layout, gen));
+    ControllerState st = makeState(ctrl);
     resetLife(ctrl, st, gen);
     double in[kExternalInputCount] = {0.5, 0.2, 0.1, 0.0, 0.3, 1.0, 0.0, -1.0, 0.0};
     const long before = gNewCalls.load();

@@ -19,7 +19,7 @@ using nlohmann::json;
 // the files must compile to exactly these, for every option, so every result stays bit for bit.
 namespace legacy {
 
-InputSource external(int index) { return InputSource{InputSource::Kind::External, index, 0}; }
+InputSource external(int index) { return InputSource{InputSource::Kind::External, index, 0, {}}; }
 
 LayerSpec phototaxisLayer()
 {
@@ -67,7 +67,7 @@ ControllerLayout l1l2Layout(const PaperLayoutOptions& options)
 ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options)
 {
     ControllerLayout layout = legacy::l1l2Layout(options);
-    layout.layers[0].inputs[2] = InputSource{InputSource::Kind::LayerOutput, 0, 2};
+    layout.layers[0].inputs[2] = InputSource{InputSource::Kind::LayerOutput, 0, 2, {}};
     layout.layers.push_back(LayerSpec{kLearningLayer,
                                       LayerShape{3, 2, 1, options.l3Kind, true},
                                       {external(kFeedback), external(kContactA), external(kContactB)}});
@@ -134,7 +134,7 @@ TEST(LayoutFiles, TheProjectsStacksAreWiredAsTheirFilesSay)
 {
     const ControllerLayout l1l3 = compileLayout(embeddedLayout("L1+L3"));
     ASSERT_EQ(l1l3.layers.size(), 2U);
-    EXPECT_EQ(l1l3.layers[0].inputs[2], (InputSource{InputSource::Kind::LayerOutput, 0, 1}));
+    EXPECT_EQ(l1l3.layers[0].inputs[2], (InputSource{InputSource::Kind::LayerOutput, 0, 1, {}}));
     EXPECT_TRUE(l1l3.subsumptions.empty());
     EXPECT_EQ(l1l3.motorLayer, 0);
 
@@ -144,7 +144,7 @@ TEST(LayoutFiles, TheProjectsStacksAreWiredAsTheirFilesSay)
     EXPECT_EQ(four.layers[3].shape, (LayerShape{3, 2, 3, SynapseKind::Hybrid, true}));
     // The highest gate first: escape subsumes avoidance, which subsumes phototaxis.
     EXPECT_EQ(four.subsumptions, (std::vector<Subsumption>{{3, 2, 0.5}, {1, 2, 0.5}}));
-    EXPECT_EQ(four.layers[0].inputs[2], (InputSource{InputSource::Kind::LayerOutput, 0, 2}));
+    EXPECT_EQ(four.layers[0].inputs[2], (InputSource{InputSource::Kind::LayerOutput, 0, 2, {}}));
 }
 
 /// A small valid stack to break one field at a time.

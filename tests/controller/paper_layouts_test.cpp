@@ -20,7 +20,7 @@ std::vector<int> geneCounts(const ControllerLayout& layout)
     return counts;
 }
 
-InputSource ext(int index) { return InputSource{InputSource::Kind::External, index, 0}; }
+InputSource ext(int index) { return InputSource{InputSource::Kind::External, index, 0, {}}; }
 
 TEST(PaperLayouts, GeneCounts)
 {
@@ -82,7 +82,7 @@ TEST(PaperLayouts, LayeredWiring)
     EXPECT_EQ(l123.layers[2].name, "learning");
     EXPECT_EQ(l123.layers[2].shape, (LayerShape{3, 2, 1, SynapseKind::Hybrid, true}));
     EXPECT_EQ(l123.layers[2].inputs, (std::vector<InputSource>{ext(kFeedback), ext(kContactA), ext(kContactB)}));
-    EXPECT_EQ(l123.layers[0].inputs[2], (InputSource{InputSource::Kind::LayerOutput, 0, 2}));
+    EXPECT_EQ(l123.layers[0].inputs[2], (InputSource{InputSource::Kind::LayerOutput, 0, 2, {}}));
     EXPECT_EQ(l123.connectionPairs, (std::vector<std::pair<int, int>>{{2, 1}, {1, 0}}));
     EXPECT_EQ(l123.signedExternalInputs, (std::vector<int>{kFeedback}));
 }

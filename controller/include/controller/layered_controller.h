@@ -1,6 +1,7 @@
 // controller/layered_controller.h: one to K networks, wired as data, their outputs chosen by the subsumption switch.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -14,6 +15,20 @@
 
 namespace controller {
 
+/// How a lower layer's input reads a higher layer's output (SPEC §8 A5): "binary" (v3, the experiment files'
+/// default) is 1 above kBinaryReadingThreshold and 0 otherwise, as the external conditional signal; "raw" (v2) is
+/// the tanh value itself, what every file written before the option means.
+enum class ConditionalReading {
+    Raw,
+    Binary
+};
+/// SPEC A5 v3: the 0.5 the subsumption gate reads its output at (A25).
+inline constexpr double kBinaryReadingThreshold = 0.5;
+/// "raw" or "binary".
+const char* toString(ConditionalReading reading);
+/// Throws common::Error "expected \"binary\" or \"raw\", got \"TEXT\"".
+ConditionalReading parseConditionalReading(const std::string& text);
+
 /// Where one input slot of a layer takes its value from.
 struct InputSource {
     enum class Kind {
@@ -23,9 +38,20 @@ struct InputSource {
     Kind kind = Kind::External;
     int index = 0;  ///< External: index into the external input vector; LayerOutput: output unit index
     int layer = 0;  ///< LayerOutput: the (higher) layer whose output feeds this slot
+    /// LayerOutput only: the slot reads 1 when the output is above it, else 0 (the binary reading); unset, the
+    /// output itself (the raw reading). In (-1, 1), the range of a tanh unit.
+    std::optional<double> threshold;
 
     bool operator==(const InputSource&) const = default;
 };
+
+/// What a slot fed by a higher layer's `output` reads: 1 if output > *threshold, else 0; `output` itself without a
+/// threshold. Pure: the controller step calls it for every such slot.
+inline double readLayerOutput(double output, const std::optional<double>& threshold)
+{
+    if (!threshold) return output;
+    return output > *threshold ? 1.0 : 0.0;
+}
 
 /// One layer of the controller: its name, its shape and what feeds each of its inputs.
 struct LayerSpec {
@@ -52,7 +78,7 @@ struct ControllerLayout {
     bool operator==(const ControllerLayout&) const = default;
 
     /// Throws common::Error naming the layer/slot if an index is out of range, a LayerOutput source is
-    /// not a higher layer, a motor/subsumption layer has fewer outputs than it needs, or a connection pair
+    /// not a higher layer, a threshold is on an external input or outside (-1, 1), a motor/subsumption layer has fewer outputs than it needs, or a connection pair
     /// does not go from a higher to a lower layer.
     void validate() const;
 };

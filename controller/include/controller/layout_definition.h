@@ -73,8 +73,11 @@ struct LayoutDefinition {
 /// ("layer 'phototaxis' input 2: 'learning.x': layer 'learning' has no signal 'x' (signals: target)") for unknown
 /// signals, a layer reading its own or a lower layer's output (the chain of command is one-way, so no cycle), signals
 /// no lower layer reads, wheels that can never drive, gates that do not subsume every lower wheel layer, connections
-/// that do not go down the stack, and shapes beyond kMaxUnits.
-ControllerLayout compileLayout(const LayoutDefinition& definition);
+/// that do not go down the stack, and shapes beyond kMaxUnits. `reading`: how every input that reads a higher layer's
+/// signal reads it (binary: through kBinaryReadingThreshold, InputSource::threshold), the experiment's
+/// layoutOptions.conditionalReading; a layout file does not say, so one file serves both readings.
+ControllerLayout compileLayout(const LayoutDefinition& definition,
+                               ConditionalReading reading = ConditionalReading::Raw);
 
 /// Strict parse of a layout file's JSON text (format, version, name, description, layers, connections) with the
 /// project's one strict reader (strictjson); errors name SOURCE and the key path ("FILE: layers[1].outputs[2].gate:

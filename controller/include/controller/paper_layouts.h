@@ -38,13 +38,17 @@ enum ExternalInput : int {
     kExternalInputCount = 9,
 };
 
-/// Options that change the paper layouts (SPEC A2, A3, A4, A7).
+/// Options that change the paper layouts (SPEC A2, A3, A4, A5, A7).
 struct PaperLayoutOptions {
     bool monoConditionalInFeedbackSlot = false;  ///< E1c/E1d/E2: slot 7 reads the conditional input (A7)
     bool l2Bias = true;                          ///< A2
     int l2Hidden = 0;                            ///< A3
     SynapseKind l3Kind = SynapseKind::Hybrid;    ///< A4
     SynapseKind monoKind = SynapseKind::Hybrid;  ///< E1
+    /// A5: how L1 reads L3's output (any input reading a higher layer's). Raw here, what code that builds a layout
+    /// without saying (reference controllers, the task check) and every file written before the option mean; an
+    /// experiment file without the key takes SPEC v3's binary (storage/experiment_file.h).
+    ConditionalReading conditionalReading = ConditionalReading::Raw;
 };
 
 /// Mono-9: 8 external inputs (light A, B, IR l/c/r, contact A, B, feedback or conditional) + bias = the
@@ -58,8 +62,9 @@ ControllerLayout l1l2Layout(const PaperLayoutOptions& options = {});
 ControllerLayout l1l2l3Layout(const PaperLayoutOptions& options = {});
 
 /// An embedded layout (controller/layout_definition.h) with `options` applied to its layers named avoidance (A2, A3),
-/// learning (A4) and mono (E1); "mono" with monoConditionalInFeedbackSlot is "mono-conditional" (A7). What every
-/// paper layout function returns; a layout from a user's file is taken as written, without options.
+/// learning (A4) and mono (E1), and the conditional reading (A5) to every input reading a higher layer's signal;
+/// "mono" with monoConditionalInFeedbackSlot is "mono-conditional" (A7). What every paper layout function returns;
+/// a layout from a user's file is taken as written, without options but the conditional reading (stage_plan.h).
 ControllerLayout embeddedLayoutWithOptions(const std::string& name, const PaperLayoutOptions& options = {});
 
 /// Looks a layout up by name (one of kPaperLayoutNames), for names that come from a user or a file; code that

@@ -51,7 +51,8 @@ struct StageConfig {
     /// An embedded layout's name (controller::embeddedLayoutNames(), built with the experiment's layoutOptions), or
     /// `layout`'s name when the stage gives its own.
     std::string controller = controller::kL1Layout;
-    /// A layout the experiment file gives (inline or by file), taken as written: layoutOptions do not apply to it.
+    /// A layout the experiment file gives (inline or by file), taken as written: layoutOptions do not apply to it,
+    /// but for conditionalReading (how a layer reads a higher layer's signal, not the layout's shape).
     std::optional<controller::LayoutDefinition> layout;
     TaskConfig task;
     int generations = 100;  ///< [P]

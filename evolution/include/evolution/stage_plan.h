@@ -21,8 +21,8 @@ struct RetestPlan {
 struct StagePlan {
     int index = 0;       ///< the stage's index in ExperimentConfig::stages
     StageConfig config;  ///< the stage as the experiment gives it
-    /// The layout the stage runs: its own `layout` compiled, or its embedded controller's built with the
-    /// experiment's layoutOptions; the connection pairs only if connectionLayers.
+    /// The layout the stage runs: its own `layout` compiled (with layoutOptions.conditionalReading alone), or its
+    /// embedded controller's built with the experiment's layoutOptions; the connection pairs only if connectionLayers.
     controller::ControllerLayout layout;
     std::vector<bool> mutableLayers;  ///< mutableLayers[i] = layer i is not frozen in this stage
     TrialContext context;             ///< the experiment's world with the stage's task
