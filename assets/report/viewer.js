@@ -128,6 +128,8 @@
     row('experiment', m.experiment + (m.id ? ' (' + m.id + ')' : '') + (m.paperSection ? ', paper section ' + m.paperSection : ''));
     if (m.description) row('what', m.description);
     row('runs', String(m.runSeeds.length) + ', job seed ' + m.jobSeed + ', run seeds ' + m.runSeeds.join(', '));
+    // SPEC A5: how a lower layer reads a higher layer's output (absent in data written before the key).
+    if (m.conditionalReading) row('conditional', m.conditionalReading === 'binary' ? 'binary (a higher layer\'s output read at 0.5, SPEC v3)' : 'raw (a higher layer\'s tanh value, SPEC v2)');
     row('program', 'version ' + m.version + ', commit ' + m.commit);
     row('command', m.command);
     row('started', m.startTime + (m.endTime ? ', finished ' + m.endTime : ', not finished'));

@@ -261,6 +261,7 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
                      {"paperSection", experiment.paperSection},
                      {"description", experiment.description},
                      {"jobSeed", std::to_string(experiment.seed)},
+                     {"conditionalReading", controller::toString(experiment.layoutOptions.conditionalReading)},
                      {"runSeeds", runSeeds},
                      {"commit", manifest.gitCommit},
                      {"version", manifest.version},

@@ -289,7 +289,7 @@ constexpr int kRecordedObstacleCount = 10;
 /// holds the whole world), and checkpoints written before profiles existed stay resumable. And with
 /// "world.obstacleCount": 10 put back: the world section no longer holds the count (it is each stage's
 /// task.obstacles), but every file written before held 10 there, so their checkpoints stay resumable. A null
-/// "initialGateBias" is left out for the same reason.
+/// "initialGateBias" and a "raw" layoutOptions.conditionalReading are left out for the same reason.
 std::string experimentHash(const ExperimentConfig& experiment)
 {
     json document = toJson(experiment);
@@ -298,6 +298,8 @@ std::string experimentHash(const ExperimentConfig& experiment)
     // Stages without an initial gate bias hash as before the key existed.
     for (json& stage : document["stages"])
         if (stage["initialGateBias"].is_null()) stage.erase("initialGateBias");
+    // The raw conditional reading too (layoutOptions.conditionalReading, SPEC A5): every job before the key meant it.
+    if (document["layoutOptions"]["conditionalReading"] == "raw") document["layoutOptions"].erase("conditionalReading");
     return hex64(fnv1a64(document.dump()));
 }
 

@@ -195,7 +195,12 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
     }
     e.world = world ? readWorld(r, *world, "world", base) : base;
     if (const json* p = o.find("plasticity")) e.plasticity = readPlasticity(r, *p, "plasticity");
-    if (const json* l = o.find("layoutOptions")) e.layoutOptions = readLayoutOptions(r, *l, "layoutOptions");
+    // SPEC A5 v3: a user's file without the key reads L3's output as binary. Every file this tool writes holds the key
+    // (toJson), so a recorded one without it was written before the key existed, under the raw reading (v2).
+    e.layoutOptions.conditionalReading =
+        r.writer() == Writer::Tool ? controller::ConditionalReading::Raw : controller::ConditionalReading::Binary;
+    if (const json* l = o.find("layoutOptions"))
+        e.layoutOptions = readLayoutOptions(r, *l, "layoutOptions", e.layoutOptions);
     const json& stages = o.require("stages");
     asList(r, stages, "stages", kMaxStages);
     if (stages.empty()) r.fail("stages", "expected at least one stage, got an empty list");

@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "common/error.h"
+#include "controller/layered_controller.h"
+#include "evolution/stage_plan.h"
 #include "storage/atomic_file.h"
 #include "storage/checkpoint_file.h"
 #include "storage/checkpoint_reporter.h"
@@ -129,15 +131,35 @@ std::vector<RunState> loadOrStartRuns(const ExperimentConfig& recorded, const st
     return states;
 }
 
+namespace {
+
+/// toJson without layoutOptions.conditionalReading (SPEC A5): the reading changes only the stages whose layout has an
+/// input that takes a higher layer's output, which sharedStages compares by their layouts instead, so a raw job's
+/// earlier stages can seed a binary one.
+nlohmann::json withoutReading(const ExperimentConfig& experiment)
+{
+    nlohmann::json document = toJson(experiment);
+    document["layoutOptions"].erase("conditionalReading");
+    return document;
+}
+
+bool sameLayout(const ExperimentConfig& source, const ExperimentConfig& target, int stage)
+{
+    return evolution::planStage(source, stage).layout == evolution::planStage(target, stage).layout;
+}
+
+}  // namespace
+
 int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target)
 {
-    const nlohmann::json a = toJson(source);
-    const nlohmann::json b = toJson(target);
+    const nlohmann::json a = withoutReading(source);
+    const nlohmann::json b = withoutReading(target);
     for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
         if (a.value(key, nlohmann::json()) != b.value(key, nlohmann::json())) return 0;
     int shared = 0;
     while (shared < static_cast<int>(a["stages"].size()) && shared < static_cast<int>(b["stages"].size()) &&
-           a["stages"][static_cast<std::size_t>(shared)] == b["stages"][static_cast<std::size_t>(shared)])
+           a["stages"][static_cast<std::size_t>(shared)] == b["stages"][static_cast<std::size_t>(shared)] &&
+           sameLayout(source, target, shared))
         ++shared;
     return shared;
 }
@@ -176,15 +198,20 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
     const int shared = sharedStages(source, target);
     const int limit = std::min(shared, static_cast<int>(target.stages.size()) - 1);
     if (shared == 0) {
-        const nlohmann::json a = toJson(source), b = toJson(target);
+        const nlohmann::json a = withoutReading(source), b = withoutReading(target);
         std::string difference;
         for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
             if (difference.empty())
                 difference = firstDifference(a.value(key, nlohmann::json()), b.value(key, nlohmann::json()), key);
         if (difference.empty()) difference = firstDifference(a["stages"][0], b["stages"][0], "stages.0");
+        if (difference.empty())
+            difference = std::string("layoutOptions.conditionalReading (\"") +
+                controller::toString(source.layoutOptions.conditionalReading) + "\" in the source, \"" +
+                controller::toString(target.layoutOptions.conditionalReading) + "\" here), which changes stage 0's layout";
         throw common::Error(what + "nothing to take over: the experiments differ at " + difference +
                             "; a fork takes over the leading stages of a job with the same seed, runs, ga, world, "
-                            "plasticity and layoutOptions, up to the first stage that differs");
+                            "plasticity and layoutOptions, up to the first stage that differs (the conditional reading "
+                            "only where it changes a stage's layout)");
     }
     if (limit == 0)
         throw common::Error(what + "nothing to take over: the new experiment has " +

@@ -211,18 +211,22 @@ json layoutOptionsJson(const controller::PaperLayoutOptions& l)
             {"l2Bias", l.l2Bias},
             {"l2Hidden", l.l2Hidden},
             {"l3Kind", toString(l.l3Kind)},
-            {"monoKind", toString(l.monoKind)}};
+            {"monoKind", toString(l.monoKind)},
+            {"conditionalReading", toString(l.conditionalReading)}};
 }
 
-controller::PaperLayoutOptions readLayoutOptions(const Reader& r, const json& j, const std::string& path)
+controller::PaperLayoutOptions readLayoutOptions(const Reader& r, const json& j, const std::string& path,
+                                                 const controller::PaperLayoutOptions& base)
 {
-    const Object o(r, j, path, {"monoConditionalInFeedbackSlot", "l2Bias", "l2Hidden", "l3Kind", "monoKind"});
-    controller::PaperLayoutOptions l;
+    const Object o(r, j, path,
+                   {"monoConditionalInFeedbackSlot", "l2Bias", "l2Hidden", "l3Kind", "monoKind", "conditionalReading"});
+    controller::PaperLayoutOptions l = base;
     read(o, "monoConditionalInFeedbackSlot", l.monoConditionalInFeedbackSlot);
     read(o, "l2Bias", l.l2Bias);
     read(o, "l2Hidden", l.l2Hidden);
     readEnum(o, "l3Kind", l.l3Kind, kSynapseKinds);
     readEnum(o, "monoKind", l.monoKind, kSynapseKinds);
+    readEnum(o, "conditionalReading", l.conditionalReading, kConditionalReadings);
     return l;
 }
 
@@ -281,7 +285,10 @@ json inputsJson(const std::vector<controller::InputSource>& inputs)
 {
     json out = json::array();
     for (const auto& in : inputs) {
-        out.push_back({{"kind", toString(in.kind)}, {"index", in.index}, {"layer", in.layer}});
+        json entry = {{"kind", toString(in.kind)}, {"index", in.index}, {"layer", in.layer}};
+        // Only when set (the binary reading): files of the raw reading keep the bytes they had before the key.
+        if (in.threshold) entry["threshold"] = *in.threshold;
+        out.push_back(std::move(entry));
     }
     return out;
 }
@@ -297,11 +304,20 @@ std::vector<controller::InputSource> readInputs(const Reader& r, const json& j, 
     }
     std::vector<controller::InputSource> out;
     for (std::size_t i = 0; i < list.size(); ++i) {
-        const Object o(r, list[i], item(path, i), {"kind", "index", "layer"});
+        const Object o(r, list[i], item(path, i), {"kind", "index", "layer", "threshold"});
         controller::InputSource in;
         readEnum(o, "kind", in.kind, kInputKinds);
         read(o, "index", in.index, 0);
         read(o, "layer", in.layer, 0);
+        // Absent: the raw reading, as in every file written before the key (SPEC A5 v2).
+        if (const json* t = o.find("threshold")) {
+            if (in.kind != controller::InputSource::Kind::LayerOutput)
+                r.fail(o.path("threshold"), "only an input of kind \"layer\" reads through a threshold");
+            const double threshold = asDouble(r, *t, o.path("threshold"));
+            if (!(threshold > -1.0 && threshold < 1.0))
+                r.fail(o.path("threshold"), "expected a number in (-1, 1), the range of a tanh unit, got " + describe(*t));
+            in.threshold = threshold;
+        }
         out.push_back(in);
     }
     return out;

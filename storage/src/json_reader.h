@@ -112,6 +112,8 @@ inline constexpr std::array kSynapseKinds{controller::SynapseKind::Fixed, contro
                                           controller::SynapseKind::Hybrid};
 inline constexpr std::array kRules{controller::PlasticRule::Hebb, controller::PlasticRule::Postsynaptic,
                                    controller::PlasticRule::Presynaptic, controller::PlasticRule::Covariance};
+inline constexpr std::array kConditionalReadings{controller::ConditionalReading::Binary,
+                                                 controller::ConditionalReading::Raw};
 inline constexpr std::array kInputKinds{controller::InputSource::Kind::External,
                                         controller::InputSource::Kind::LayerOutput};
 inline constexpr std::array kLights{sim::LightId::A, sim::LightId::B};
@@ -155,7 +157,9 @@ sim::WorldConfig readWorld(const Reader& r, const json& j, const std::string& pa
 json plasticityJson(const controller::PlasticityConfig& plasticity);
 controller::PlasticityConfig readPlasticity(const Reader& r, const json& j, const std::string& path);
 json layoutOptionsJson(const controller::PaperLayoutOptions& options);
-controller::PaperLayoutOptions readLayoutOptions(const Reader& r, const json& j, const std::string& path);
+/// Missing keys keep `base`'s values (readExperiment's: conditionalReading's default depends on who wrote the file).
+controller::PaperLayoutOptions readLayoutOptions(const Reader& r, const json& j, const std::string& path,
+                                                 const controller::PaperLayoutOptions& base);
 json taskJson(const evolution::TaskConfig& task);
 /// A missing "steps" takes the kind's default (200 PHOTO, 400 LEARN), the other keys the struct's.
 evolution::TaskConfig readTask(const Reader& r, const json& j, const std::string& path);

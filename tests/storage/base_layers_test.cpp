@@ -93,7 +93,7 @@ TEST(BaseLayers, EachMisfitIsNamed)
     EXPECT_THROW(startRunWithBaseLayers(withBaseLayers(f.experiment, {f.base}), 0, {rewired}), common::Error);
 
     BaseLayer fromAbove = f.base;
-    fromAbove.layer.spec.inputs[0] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 1};
+    fromAbove.layer.spec.inputs[0] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 1, {}};
     const std::string aboveError = errorOf(f.experiment, {fromAbove});
     EXPECT_NE(aboveError.find("input 0 is wired to output 0 of layer 1, but layer 0 of L1 takes external input 0"),
               std::string::npos)
@@ -101,11 +101,11 @@ TEST(BaseLayers, EachMisfitIsNamed)
 
     // The conditional slot fed by L3 (the layer as L1-L2-L3 wires it, SPEC A5) is the conditional L1 takes.
     BaseLayer fromL3 = f.base;
-    ASSERT_EQ(fromL3.layer.spec.inputs[2], (controller::InputSource{controller::InputSource::Kind::External, 8, 0}));
-    fromL3.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 2};
+    ASSERT_EQ(fromL3.layer.spec.inputs[2], (controller::InputSource{controller::InputSource::Kind::External, 8, 0, {}}));
+    fromL3.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 2, {}};
     EXPECT_EQ(errorOf(f.experiment, {fromL3}), "no error");
     BaseLayer feedback = f.base;
-    feedback.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::External, 7, 0};
+    feedback.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::External, 7, 0, {}};
     EXPECT_NE(errorOf(f.experiment, {feedback})
                   .find("input 2 is wired to external input 7, but layer 0 of L1 takes "
                         "external input 8 there"),

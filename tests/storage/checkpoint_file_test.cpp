@@ -318,4 +318,24 @@ TEST(CheckpointWrittenBefore, ObstacleCountWasRetiredStillResumesAndFinishesAsTh
     EXPECT_EQ(rewritten["state"]["completedGenerations"], 6);
 }
 
+/// The same job, written before layoutOptions.conditionalReading (SPEC A5 v3): its manifest means the raw reading,
+/// its checkpoint's experiment hash is still the one this build computes, and the binary reading is refused.
+TEST(CheckpointWrittenBefore, ConditionalReadingResumesRawAndRefusesBinary)
+{
+    const std::string dir = std::string(LE_SOURCE_DIR) + "/tests/data/job-before-task-obstacles";
+    const storage::Manifest manifest = storage::loadManifest(dir);
+    ASSERT_FALSE(manifest.experiment.at("layoutOptions").contains("conditionalReading"));
+    ExperimentConfig experiment =
+        storage::recordedExperimentFromJson(manifest.experiment, dir + "/manifest.json: experiment");
+    EXPECT_EQ(experiment.layoutOptions.conditionalReading, controller::ConditionalReading::Raw);
+    const std::string path = dir + "/run-000/checkpoint.json";
+    evolution::RunState state;
+    ASSERT_NO_THROW(state = storage::loadCheckpoint(path, experiment));
+    const json written = json::parse(storage::readFile(path));
+    EXPECT_EQ(storage::checkpointToJson(state, experiment)["experimentHash"], written["experimentHash"]);
+    experiment.layoutOptions.conditionalReading = controller::ConditionalReading::Binary;
+    const std::string error = errorOf([&] { storage::loadCheckpoint(path, experiment); });
+    EXPECT_EQ(error, path + ": written for a different experiment configuration");
+}
+
 }  // namespace

@@ -222,7 +222,37 @@ TEST(ControllerJson, EveryCommittedControllerFileLoadsWithItsRecordedExperiment)
         ASSERT_NO_THROW(experiment =
                             storage::recordedExperimentFromJson(file.experiment, path.string() + ": experiment"));
         EXPECT_FALSE(storage::toJson(experiment)["world"].contains("obstacleCount"));
+        // Written before layoutOptions.conditionalReading (SPEC A5 v3): the raw reading, no input thresholded.
+        EXPECT_EQ(experiment.layoutOptions.conditionalReading, controller::ConditionalReading::Raw);
+        for (const controller::LayerSpec& spec : file.layout.layers)
+            for (const controller::InputSource& in : spec.inputs) EXPECT_FALSE(in.threshold);
     }
+}
+
+TEST(ControllerJson, TheBinaryReadingIsAnInputsThresholdAndRawWritesNone)
+{
+    controller::PaperLayoutOptions binary;
+    binary.conditionalReading = controller::ConditionalReading::Binary;
+    common::Rng rng(7);
+    storage::ControllerFile file = randomControllerFile(rng);
+    file.layout = controller::l1l2l3Layout(binary);
+    const json written = storage::toJson(file);
+    EXPECT_EQ(written["layout"]["layers"][0]["inputs"][2]["threshold"], 0.5);
+    EXPECT_FALSE(written["layout"]["layers"][0]["inputs"][0].contains("threshold"));
+    expectSameControllerFile(file, storage::controllerFromJson(written, "c.json"));
+    // Raw: the inputs as every file before the key wrote them.
+    file.layout = controller::l1l2l3Layout();
+    EXPECT_FALSE(storage::toJson(file)["layout"]["layers"][0]["inputs"][2].contains("threshold"));
+
+    json bad = written;
+    bad["layout"]["layers"][0]["inputs"][0]["threshold"] = 0.5;
+    EXPECT_EQ(errorOf([&] { storage::controllerFromJson(bad, "c.json"); }),
+              "c.json: layout.layers[0].inputs[0].threshold: only an input of kind \"layer\" reads through a threshold");
+    bad = written;
+    bad["layout"]["layers"][0]["inputs"][2]["threshold"] = 1.5;
+    EXPECT_EQ(errorOf([&] { storage::controllerFromJson(bad, "c.json"); }),
+              "c.json: layout.layers[0].inputs[2].threshold: expected a number in (-1, 1), the range of a tanh unit, "
+              "got 1.5");
 }
 
 }  // namespace

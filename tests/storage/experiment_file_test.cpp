@@ -3,9 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
+#include "common/rng.h"
 #include "controller/layout_definition.h"
+#include "controller/paper_layouts.h"
 #include "evolution/experiment.h"
+#include "evolution/operators.h"
 #include "evolution/stage_plan.h"
+#include "evolution/task.h"
 #include "file_test_support.h"
 
 namespace {
@@ -133,7 +139,9 @@ TEST(ExperimentJson, AStagesLayoutInlineIsRecordedInlineAndRoundTrips)
     const ExperimentConfig e = storage::experimentFromJson(document, "own.json");
     ASSERT_TRUE(e.stages[0].layout.has_value());
     EXPECT_EQ(e.stages[0].controller, "my-stack");
-    controller::ControllerLayout expected = controller::compileLayout(controller::embeddedLayout("L1+L3"));
+    // A layout of one's own is read with the experiment's conditional reading too: binary, a user's file's default.
+    controller::ControllerLayout expected =
+        controller::compileLayout(controller::embeddedLayout("L1+L3"), controller::ConditionalReading::Binary);
     expected.connectionPairs.clear();  // the stage does not evolve connection layers
     EXPECT_EQ(evolution::planStage(e, 0).layout, expected);
     const json written = storage::toJson(e);
@@ -404,7 +412,9 @@ TEST(ExperimentJson, ARecordedWorldObstacleCountIsSkipped)
     // What this tool wrote before the count was the task's alone: every world section held "obstacleCount": 10,
     // a value every trial replaced with its stage's task.obstacles.
     json doc = presetDocument("layered");
+    doc["layoutOptions"]["conditionalReading"] = "raw";
     const ExperimentConfig today = storage::experimentFromJson(doc, "layered");
+    doc["layoutOptions"].erase("conditionalReading");  // nor the reading's key then: raw
     doc["world"] = {{"haltSteps", today.world.haltSteps}, {"obstacleCount", 10}};
     const ExperimentConfig recorded = storage::recordedExperimentFromJson(doc, "manifest.json: experiment");
     expectSameExperiment(recorded, today);
@@ -418,6 +428,79 @@ TEST(ExperimentJson, ARecordedWorldObstacleCountIsSkipped)
 }
 
 // ---- settings ------------------------------------------------------------------------------------
+
+// ---- layoutOptions.conditionalReading (SPEC A5 v3) ----------------------------------------------
+
+TEST(ConditionalReading, APresetAndAUsersFileWithoutTheKeyReadBinary)
+{
+    const ExperimentConfig layered = storage::parseExperiment(storage::presetJson("layered"), "layered");
+    EXPECT_EQ(layered.layoutOptions.conditionalReading, controller::ConditionalReading::Binary);
+    EXPECT_EQ(storage::toJson(layered)["layoutOptions"]["conditionalReading"], "binary");
+    // The learning stage's L1 reads L3's output through 0.5; the earlier stages have no such input.
+    const evolution::StagePlan learning = evolution::planStage(layered, 2);
+    EXPECT_EQ(learning.layout.layers[0].inputs[2].threshold, std::optional<double>(0.5));
+    EXPECT_EQ(evolution::planStage(layered, 1).layout.layers, controller::l1l2Layout().layers);
+    const ExperimentConfig minimal = storage::parseExperiment(R"({"stages": [{"name": "s"}]})", "min.json");
+    EXPECT_EQ(minimal.layoutOptions.conditionalReading, controller::ConditionalReading::Binary);
+}
+
+TEST(ConditionalReading, ARecordedExperimentWithoutTheKeyWasWrittenBeforeItAndReadsRaw)
+{
+    json recorded = storage::toJson(storage::parseExperiment(storage::presetJson("layered"), "layered"));
+    recorded["layoutOptions"].erase("conditionalReading");  // what every manifest before the key holds
+    const ExperimentConfig old = storage::recordedExperimentFromJson(recorded, "manifest.json: experiment");
+    EXPECT_EQ(old.layoutOptions.conditionalReading, controller::ConditionalReading::Raw);
+    EXPECT_FALSE(evolution::planStage(old, 2).layout.layers[0].inputs[2].threshold);
+    EXPECT_EQ(evolution::planStage(old, 2).layout.layers, controller::l1l2l3Layout().layers);
+    // Written again, it says so; and a recorded "binary" stays binary.
+    EXPECT_EQ(storage::toJson(old)["layoutOptions"]["conditionalReading"], "raw");
+    recorded["layoutOptions"]["conditionalReading"] = "binary";
+    EXPECT_EQ(storage::recordedExperimentFromJson(recorded, "m").layoutOptions.conditionalReading,
+              controller::ConditionalReading::Binary);
+    // The same document as a user's file takes the v3 default.
+    recorded["layoutOptions"].erase("conditionalReading");
+    EXPECT_EQ(storage::experimentFromJson(recorded, "mine.json").layoutOptions.conditionalReading,
+              controller::ConditionalReading::Binary);
+}
+
+TEST(ConditionalReading, SetRawIsTheLabelledVariantAndAnInvalidValueNamesTheKey)
+{
+    json doc = presetDocument("layered");
+    storage::applySetting(doc, R"(layoutOptions.conditionalReading="raw")");
+    const ExperimentConfig raw = storage::experimentFromJson(doc, "layered with the command line's settings");
+    EXPECT_EQ(raw.layoutOptions.conditionalReading, controller::ConditionalReading::Raw);
+    EXPECT_EQ(evolution::planStage(raw, 2).layout.layers, controller::l1l2l3Layout().layers);
+    json bad = presetDocument("layered");
+    storage::applySetting(bad, R"(layoutOptions.conditionalReading="half")");
+    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(bad, "--experiment layered with the command line's settings"); }),
+              "--experiment layered with the command line's settings: layoutOptions.conditionalReading: expected "
+              "\"binary\" or \"raw\", got \"half\"");
+}
+
+TEST(ConditionalReading, RawAndBinaryDifferOnALearningTrialOfTheFullStack)
+{
+    json doc = presetDocument("layered");
+    const ExperimentConfig binary = storage::experimentFromJson(doc, "binary");
+    storage::applySetting(doc, R"(layoutOptions.conditionalReading="raw")");
+    const ExperimentConfig raw = storage::experimentFromJson(doc, "raw");
+    const evolution::StagePlan b = evolution::planStage(binary, 2);
+    const evolution::StagePlan r = evolution::planStage(raw, 2);
+    common::Rng rng(5);
+    controller::ControllerGenome genome;
+    for (const controller::LayerSpec& spec : b.layout.layers) genome.layers.push_back(evolution::randomLayer(spec.shape, rng));
+    const controller::Controller binaryController = controller::Controller::build(b.layout, genome, binary.plasticity);
+    const controller::Controller rawController = controller::Controller::build(r.layout, genome, raw.plasticity);
+    int differ = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const evolution::TrialResult x = evolution::runTrial(binaryController, b.context, seed);
+        const evolution::TrialResult y = evolution::runTrial(rawController, r.context, seed);
+        EXPECT_EQ(x.target, y.target);  // the same trial
+        if (x.meanDistance != y.meanDistance) ++differ;
+    }
+    EXPECT_EQ(differ, 3);
+    // Stages without a layer-to-layer input run the same layout under both readings.
+    EXPECT_EQ(evolution::planStage(binary, 0).layout, evolution::planStage(raw, 0).layout);
+}
 
 TEST(ApplySetting, NestedAndArrayPaths)
 {

@@ -191,6 +191,7 @@ inline void expectSameExperiment(const ExperimentConfig& a, const ExperimentConf
     EXPECT_EQ(a.layoutOptions.l2Hidden, b.layoutOptions.l2Hidden);
     EXPECT_EQ(a.layoutOptions.l3Kind, b.layoutOptions.l3Kind);
     EXPECT_EQ(a.layoutOptions.monoKind, b.layoutOptions.monoKind);
+    EXPECT_EQ(a.layoutOptions.conditionalReading, b.layoutOptions.conditionalReading);
     ASSERT_EQ(a.stages.size(), b.stages.size());
     for (std::size_t s = 0; s < a.stages.size(); ++s) {
         const auto& x = a.stages[s];
@@ -263,7 +264,9 @@ inline ExperimentConfig unusualExperiment()
     w.sensorNoise = 0.01;
     w.motorNoise = 0.02;
     e.plasticity = {controller::ActivityConvention::Mapped, 2.0, 0.05};
-    e.layoutOptions = {true, false, 2, controller::SynapseKind::Plastic, controller::SynapseKind::Fixed};
+    // Raw: not what a user's file without the key reads (binary, SPEC A5 v3).
+    e.layoutOptions = {true, false, 2, controller::SynapseKind::Plastic, controller::SynapseKind::Fixed,
+                       controller::ConditionalReading::Raw};
     e.stages[0].task = {evolution::TaskKind::Phototaxis, 123, 0, 0.25};
     e.stages[0].generations = 7;
     e.stages[0].stopRule = evolution::StopRule{0.75, 4};

@@ -113,6 +113,33 @@ TEST(JobFork, ForkedRunsEndBitForBitWhereARunFromScratchEnds)
     }
 }
 
+// SPEC A5 v3: the binary reading changes only the learning stage (L1 reads L3's output); a raw job's first two stages
+// seed a binary job, which ends bit for bit where the binary job from scratch ends.
+TEST(JobFork, ARawJobsStagesBeforeTheConditionalSeedABinaryJob)
+{
+    const ExperimentConfig raw = tinyMerging(false);
+    ASSERT_EQ(raw.layoutOptions.conditionalReading, controller::ConditionalReading::Raw);
+    ExperimentConfig binary = raw;
+    binary.layoutOptions.conditionalReading = controller::ConditionalReading::Binary;
+    EXPECT_EQ(sharedStages(raw, binary), 2);  // phototaxis (L1), avoidance (L1+L2); learning reads L3's output
+    const fs::path a = scratch("reading-raw");
+    const std::vector<RunState> rawStates = runFresh(raw, a);
+    const std::vector<RunState> fromScratch = runFresh(binary, scratch("reading-binary"));
+    const fs::path forkedDir = scratch("reading-fork");
+    forkRuns(raw, a.string(), binary, 2, forkedDir.string());
+    std::vector<RunState> loaded = loadOrStartRuns(binary, {}, forkedDir.string());
+    ASSERT_TRUE(runJob(binary, forkedDir.string(), loaded, JobOptions{}));
+    for (std::size_t r = 0; r < loaded.size(); ++r) {
+        for (std::size_t s = 0; s < 4; ++s) {
+            EXPECT_EQ(loaded[r].finished[s].best, fromScratch[r].finished[s].best) << "stage " << s;
+            EXPECT_EQ(loaded[r].finished[s].bestFitness, fromScratch[r].finished[s].bestFitness) << "stage " << s;
+        }
+        EXPECT_EQ(loaded[r].population, fromScratch[r].population);
+        // The stages before the learning one are the same under both readings.
+        for (std::size_t s = 0; s < 2; ++s) EXPECT_EQ(rawStates[r].finished[s].best, fromScratch[r].finished[s].best);
+    }
+}
+
 TEST(JobFork, RefusesMoreStagesThanShared)
 {
     const ExperimentConfig e6a = tinyMerging(false);

@@ -34,7 +34,8 @@ std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConf
                                                  const std::vector<BaseLayer>& baseLayers, const std::string& dir);
 
 /// How many leading stages `source` and `target` share, run for run: 0 unless seed, runs, GA, world, plasticity
-/// and layout options are equal; then the count of leading stages whose configurations are equal.
+/// and layout options are equal; then the count of leading stages whose configurations are equal. The conditional
+/// reading (layoutOptions.conditionalReading) may differ: a stage is shared only if its layout is the same under both.
 int sharedStages(const evolution::ExperimentConfig& source, const evolution::ExperimentConfig& target);
 
 /// The runs of a new job forked from a finished one (evolve --fork-from), read and checked without writing
