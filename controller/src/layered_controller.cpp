@@ -30,10 +30,7 @@ double sourceActivation(const LayerShape& shape, const NetworkState& state, int 
 
 }  // namespace
 
-const char* toString(ConditionalReading reading)
-{
-    return reading == ConditionalReading::Binary ? "binary" : "raw";
-}
+const char* toString(ConditionalReading reading) { return reading == ConditionalReading::Binary ? "binary" : "raw"; }
 
 ConditionalReading parseConditionalReading(const std::string& text)
 {
@@ -64,8 +61,9 @@ void ControllerLayout::validate() const
             const std::string slot = name + " input " + std::to_string(k);
             if (src.kind == InputSource::Kind::External) {
                 if (src.threshold)
-                    throw common::Error(slot + ": a threshold on an external input; only a higher layer's output "
-                                               "is read through one");
+                    throw common::Error(slot +
+                                        ": a threshold on an external input; only a higher layer's output "
+                                        "is read through one");
                 if (src.index < 0 || src.index >= externalInputs) {
                     throw common::Error(slot + ": external index " + std::to_string(src.index) + " outside [0, " +
                                         std::to_string(externalInputs) + ")");

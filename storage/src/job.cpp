@@ -207,7 +207,8 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         if (difference.empty())
             difference = std::string("layoutOptions.conditionalReading (\"") +
                 controller::toString(source.layoutOptions.conditionalReading) + "\" in the source, \"" +
-                controller::toString(target.layoutOptions.conditionalReading) + "\" here), which changes stage 0's layout";
+                controller::toString(target.layoutOptions.conditionalReading) +
+                "\" here), which changes stage 0's layout";
         throw common::Error(what + "nothing to take over: the experiments differ at " + difference +
                             "; a fork takes over the leading stages of a job with the same seed, runs, ga, world, "
                             "plasticity and layoutOptions, up to the first stage that differs (the conditional reading "

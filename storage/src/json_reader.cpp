@@ -315,7 +315,8 @@ std::vector<controller::InputSource> readInputs(const Reader& r, const json& j, 
                 r.fail(o.path("threshold"), "only an input of kind \"layer\" reads through a threshold");
             const double threshold = asDouble(r, *t, o.path("threshold"));
             if (!(threshold > -1.0 && threshold < 1.0))
-                r.fail(o.path("threshold"), "expected a number in (-1, 1), the range of a tanh unit, got " + describe(*t));
+                r.fail(o.path("threshold"),
+                       "expected a number in (-1, 1), the range of a tanh unit, got " + describe(*t));
             in.threshold = threshold;
         }
         out.push_back(in);

@@ -167,8 +167,7 @@ TEST(ConditionalReading, ThresholdIsStrictlyAboveOneHalf)
     EXPECT_EQ(readLayerOutput(1.0, binary), 1.0);
     EXPECT_EQ(readLayerOutput(0.0, binary), 0.0);
     // Raw: the value itself, bit for bit.
-    for (double v : {0.5, 0.5000001, -1.0, 1.0, -0.3141592653589793})
-        EXPECT_EQ(readLayerOutput(v, std::nullopt), v);
+    for (double v : {0.5, 0.5000001, -1.0, 1.0, -0.3141592653589793}) EXPECT_EQ(readLayerOutput(v, std::nullopt), v);
     EXPECT_EQ(toString(ConditionalReading::Binary), std::string("binary"));
     EXPECT_EQ(parseConditionalReading("raw"), ConditionalReading::Raw);
     try {

@@ -101,7 +101,8 @@ TEST(BaseLayers, EachMisfitIsNamed)
 
     // The conditional slot fed by L3 (the layer as L1-L2-L3 wires it, SPEC A5) is the conditional L1 takes.
     BaseLayer fromL3 = f.base;
-    ASSERT_EQ(fromL3.layer.spec.inputs[2], (controller::InputSource{controller::InputSource::Kind::External, 8, 0, {}}));
+    ASSERT_EQ(fromL3.layer.spec.inputs[2],
+              (controller::InputSource{controller::InputSource::Kind::External, 8, 0, {}}));
     fromL3.layer.spec.inputs[2] = controller::InputSource{controller::InputSource::Kind::LayerOutput, 0, 2, {}};
     EXPECT_EQ(errorOf(f.experiment, {fromL3}), "no error");
     BaseLayer feedback = f.base;

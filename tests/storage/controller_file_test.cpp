@@ -246,8 +246,9 @@ TEST(ControllerJson, TheBinaryReadingIsAnInputsThresholdAndRawWritesNone)
 
     json bad = written;
     bad["layout"]["layers"][0]["inputs"][0]["threshold"] = 0.5;
-    EXPECT_EQ(errorOf([&] { storage::controllerFromJson(bad, "c.json"); }),
-              "c.json: layout.layers[0].inputs[0].threshold: only an input of kind \"layer\" reads through a threshold");
+    EXPECT_EQ(
+        errorOf([&] { storage::controllerFromJson(bad, "c.json"); }),
+        "c.json: layout.layers[0].inputs[0].threshold: only an input of kind \"layer\" reads through a threshold");
     bad = written;
     bad["layout"]["layers"][0]["inputs"][2]["threshold"] = 1.5;
     EXPECT_EQ(errorOf([&] { storage::controllerFromJson(bad, "c.json"); }),

@@ -472,9 +472,10 @@ TEST(ConditionalReading, SetRawIsTheLabelledVariantAndAnInvalidValueNamesTheKey)
     EXPECT_EQ(evolution::planStage(raw, 2).layout.layers, controller::l1l2l3Layout().layers);
     json bad = presetDocument("layered");
     storage::applySetting(bad, R"(layoutOptions.conditionalReading="half")");
-    EXPECT_EQ(errorOf([&] { storage::experimentFromJson(bad, "--experiment layered with the command line's settings"); }),
-              "--experiment layered with the command line's settings: layoutOptions.conditionalReading: expected "
-              "\"binary\" or \"raw\", got \"half\"");
+    EXPECT_EQ(
+        errorOf([&] { storage::experimentFromJson(bad, "--experiment layered with the command line's settings"); }),
+        "--experiment layered with the command line's settings: layoutOptions.conditionalReading: expected "
+        "\"binary\" or \"raw\", got \"half\"");
 }
 
 TEST(ConditionalReading, RawAndBinaryDifferOnALearningTrialOfTheFullStack)
@@ -487,7 +488,8 @@ TEST(ConditionalReading, RawAndBinaryDifferOnALearningTrialOfTheFullStack)
     const evolution::StagePlan r = evolution::planStage(raw, 2);
     common::Rng rng(5);
     controller::ControllerGenome genome;
-    for (const controller::LayerSpec& spec : b.layout.layers) genome.layers.push_back(evolution::randomLayer(spec.shape, rng));
+    for (const controller::LayerSpec& spec : b.layout.layers)
+        genome.layers.push_back(evolution::randomLayer(spec.shape, rng));
     const controller::Controller binaryController = controller::Controller::build(b.layout, genome, binary.plasticity);
     const controller::Controller rawController = controller::Controller::build(r.layout, genome, raw.plasticity);
     int differ = 0;

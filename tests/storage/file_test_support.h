@@ -265,7 +265,11 @@ inline ExperimentConfig unusualExperiment()
     w.motorNoise = 0.02;
     e.plasticity = {controller::ActivityConvention::Mapped, 2.0, 0.05};
     // Raw: not what a user's file without the key reads (binary, SPEC A5 v3).
-    e.layoutOptions = {true, false, 2, controller::SynapseKind::Plastic, controller::SynapseKind::Fixed,
+    e.layoutOptions = {true,
+                       false,
+                       2,
+                       controller::SynapseKind::Plastic,
+                       controller::SynapseKind::Fixed,
                        controller::ConditionalReading::Raw};
     e.stages[0].task = {evolution::TaskKind::Phototaxis, 123, 0, 0.25};
     e.stages[0].generations = 7;
