@@ -16,6 +16,7 @@ add_library(study
   src/task_check.cpp
   src/task_check_criteria.cpp
   src/task_check_report.cpp
+  src/task_check_evolved.cpp
   src/reference_search.cpp
   src/stage_diagnostics.cpp
   src/folder_comparison.cpp

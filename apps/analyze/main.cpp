@@ -43,7 +43,7 @@ const char* kUsage =
     "                                 is the task well-posed? (analyze task --help)\n"
     "       analyze reference-search --experiment NAME [--set K=V ...] [--trials N] [--seed S]\n"
     "                                 the search behind the searching and skirting references\n"
-    "       analyze stages DIR [--trials N] [--seed S] [--threads N] [--json]\n"
+    "       analyze stages DIR [--trials N] [--seed S] [--threads N] [--json] [--reliability N [--truth-trials N]]\n"
     "                                 per run: convergence, gate use and distance from the hand-built layer\n"
     "       analyze compare DIR DIR [--metric NAME]... [--json]\n"
     "                                 two finished jobs' last stages per metric: medians and the Mann-Whitney U test\n"
@@ -118,13 +118,19 @@ int stages(int argc, const char* const* argv)
     int trials = 100;
     std::uint64_t seed = 2026;
     int threads = 1;
+    int reliability = 0;
+    int truthTrials = 50;
     po::options_description flags("analyze stages");
     flags.add_options()("help,h", "this text")("dir", po::value<std::string>(&dir)->value_name("DIR")->required(),
                                                "a finished evolve output folder")(
         "trials", po::value<int>(&trials)->value_name("N"), "fresh trials per run and stage (default 100)")(
         "seed", cli::seedValue("--seed", &seed), "trial t of stage s from deriveSeed({S, s, t}) (default 2026)")(
         "threads", po::value<int>(&threads)->value_name("N"),
-        "worker threads, one run each (default 1)")("json", "print JSON instead of the tables");
+        "worker threads, one run each (default 1)")("json", "print JSON instead of the tables")(
+        "reliability", po::value<int>(&reliability)->value_name("N"),
+        "also the selection reliability at generation 0: N random new layers per run and stage (default 0: none)")(
+        "truth-trials", po::value<int>(&truthTrials)->value_name("N"),
+        "with --reliability: trials of the many-trial truth (default 50)");
     po::positional_options_description positional;
     positional.add("dir", 1);
     po::variables_map vm;
@@ -136,12 +142,25 @@ int stages(int argc, const char* const* argv)
         throw common::Error("--trials " + std::to_string(trials) + ": expected 5..1000000");
     if (threads < 1 || threads > 1024)
         throw common::Error("--threads " + std::to_string(threads) + ": expected 1..1024");
-    const std::vector<study::StageDiagnostics> result =
-        study::diagnoseStages(study::loadStudyFolder(dir), trials, seed, threads);
-    if (vm.count("json"))
-        std::printf("%s\n", storage::dumpReadable(study::toJson(result)).c_str());
-    else
+    if (reliability < 0 || reliability > 100000)
+        throw common::Error("--reliability " + std::to_string(reliability) + ": expected 0..100000");
+    if (reliability == 1) throw common::Error("--reliability 1: expected 0 or at least 2 (a rank correlation)");
+    if (truthTrials < 1 || truthTrials > 1000000)
+        throw common::Error("--truth-trials " + std::to_string(truthTrials) + ": expected 1..1000000");
+    const study::StudyFolder folder = study::loadStudyFolder(dir);
+    const std::vector<study::StageDiagnostics> result = study::diagnoseStages(folder, trials, seed, threads);
+    std::vector<study::StageReliability> reliable;
+    if (reliability > 0) reliable = study::selectionReliability(folder, reliability, truthTrials, seed, threads);
+    if (vm.count("json")) {
+        // With --reliability the document gains a level: {"stages": [...], "reliability": [...]}.
+        const nlohmann::json doc = reliability > 0
+            ? nlohmann::json{{"stages", study::toJson(result)}, {"reliability", study::toJson(reliable)}}
+            : study::toJson(result);
+        std::printf("%s\n", storage::dumpReadable(doc).c_str());
+    } else {
         std::printf("%s", study::formatStageDiagnostics(result).c_str());
+        if (reliability > 0) std::printf("%s", study::formatSelectionReliability(reliable).c_str());
+    }
     return 0;
 }
 

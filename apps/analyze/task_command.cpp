@@ -16,6 +16,7 @@
 #include "storage/experiment_source.h"
 #include "study/reference_search.h"
 #include "study/task_check.h"
+#include "study/task_check_evolved.h"
 
 namespace analyze {
 
@@ -28,8 +29,13 @@ const char* kTaskUsage =
     "FILE ...]\n"
     "                    [--json] [--write-json FILE]\n"
     "                    [--trials N] [--seed S] [--threads N] [further sizes below]\n"
+    "       analyze task --from-job DIR [--stage S ...] [--json] [--write-json FILE] [--write-markdown FILE]\n"
+    "                    [--trials N] [--seed S] [--threads N] [--random-genomes N] [--random-genome-trials N]\n"
     "Per stage: the chance level, the hand-built ceilings, the room the stage leaves its new layer, evolvability;\n"
     "then placement failures and the criteria (a)-(d) of SPEC 4.4, each PASS or FAIL.\n"
+    "With --from-job: SPEC 4.4 v3 over each run's own evolved lower layers (the job's stage bests): the room over\n"
+    "each evolved L1, the learners in front of each evolved L1+L2, pairwise selection, the learner criterion both\n"
+    "absolute and relative to the run's latch; Markdown on stdout.\n"
     "Exit status: 0 every applicable criterion passes, 1 some fail, 2 bad input.\n";
 
 }  // namespace
@@ -40,6 +46,9 @@ int taskCommand(int argc, const char* const* argv)
     study::TaskCheckOptions options;
     std::vector<std::string> evolved;
     std::string writeJson;
+    std::string fromJob;
+    std::string writeMarkdown;
+    std::vector<int> stages;
     po::options_description flags("analyze task");
     flags.add_options()("help,h", "this text")("experiment", po::value<std::string>(&source.preset)->value_name("NAME"),
                                                "a compiled-in preset (evolve --list)")(
@@ -73,7 +82,13 @@ int taskCommand(int argc, const char* const* argv)
         "photo-margin", po::value<double>(&options.photoMargin)->value_name("X"),
         "PHOTO: beats = better by more than this (default 0.005)")(
         "learn-margin", po::value<double>(&options.learnMargin)->value_name("X"),
-        "LEARN: beats = better by more than this (default 0.1)");
+        "LEARN: beats = better by more than this (default 0.1)")(
+        "from-job", po::value<std::string>(&fromJob)->value_name("DIR"),
+        "check over the evolved lower layers of the finished job DIR (instead of --experiment/--config)")(
+        "stage", po::value<std::vector<int>>(&stages)->value_name("S")->composing(),
+        "with --from-job: a stage index to check (repeatable; default every avoidance and learning stage)")(
+        "write-markdown", po::value<std::string>(&writeMarkdown)->value_name("FILE"),
+        "with --from-job: also write the Markdown report to FILE");
     po::variables_map vm;
     analyze::parseFlags(flags, argc, argv, vm, "task");
     if (vm.count("help")) {
@@ -87,6 +102,30 @@ int taskCommand(int argc, const char* const* argv)
                         .c_str());
         return 0;
     }
+    if (!fromJob.empty()) {
+        for (const char* other : {"experiment", "config", "world", "set", "evolved"})
+            if (vm.count(other))
+                throw common::Error("--from-job: the job's own experiment is checked; drop --" + std::string(other));
+        study::EvolvedCheckOptions evolvedOptions;
+        evolvedOptions.trials = options.trials;
+        evolvedOptions.seed = options.seed;
+        evolvedOptions.threads = options.threads;
+        evolvedOptions.randomGenomes = options.randomGenomes;
+        evolvedOptions.randomGenomeTrials = options.randomGenomeTrials;
+        evolvedOptions.stages = stages;
+        const study::EvolvedTaskCheck check = study::runEvolvedTaskCheck(fromJob, evolvedOptions);
+        const std::string markdown = study::formatEvolvedTaskCheck(check);
+        if (!writeJson.empty())
+            storage::writeFileAtomic(writeJson, study::toJson(check).dump(2) + "\n", storage::PathOrigin::UserNamed);
+        if (!writeMarkdown.empty()) storage::writeFileAtomic(writeMarkdown, markdown, storage::PathOrigin::UserNamed);
+        if (vm.count("json"))
+            std::printf("%s\n", study::toJson(check).dump(2).c_str());
+        else
+            std::printf("%s", markdown.c_str());
+        return study::criteriaPass(check.criteria) ? 0 : 1;
+    }
+    if (!stages.empty()) throw common::Error("--stage: only with --from-job");
+    if (!writeMarkdown.empty()) throw common::Error("--write-markdown: only with --from-job");
     options.validate();
     study::TaskCheckInput input;
     input.experiment = storage::resolveExperiment(source);

@@ -21,6 +21,7 @@
 #include "evolution/trial_score.h"
 #include "storage/world_file.h"
 #include "study/reference_scores.h"
+#include "study/task_check_steps.h"
 
 namespace study {
 
@@ -30,15 +31,7 @@ using evolution::TaskKind;
 using evolution::TrialContext;
 using evolution::TrialResult;
 
-namespace {
-
-// Seed-stream tags (beside trial t = deriveSeed({seed, t})), so adding one part never moves another's draws.
-constexpr std::uint64_t kRandomGenomeStream = 0x5241;  // chance level genomes
-constexpr std::uint64_t kNewLayerStream = 0x4e4c;      // evolvability: random new layers
-constexpr std::uint64_t kMutantStream = 0x4d55;        // evolvability: single mutations
-constexpr std::uint64_t kPlacementStream = 0x504c;     // criterion (d)
-
-}  // namespace
+using taskcheck::kPlacementStream;
 
 std::uint64_t taskCheckTrialBase(std::uint64_t seed)
 {
@@ -47,14 +40,9 @@ std::uint64_t taskCheckTrialBase(std::uint64_t seed)
     return common::deriveSeed({seed, 1});
 }
 
-namespace {
+namespace taskcheck {
 
-/// One trial with the figures an observer adds.
-struct TrialStats {
-    TrialResult result;
-    int blindCollisions = 0;  // collisions begun with all IR readings 0 on the step's inputs
-    int firstTouch = -1;      // LEARN: light of the first touch (0 = A, 1 = B), -1 if none
-};
+namespace {
 
 class StatsObserver : public evolution::StepObserver {
 public:
@@ -74,6 +62,8 @@ public:
 private:
     bool m_learn;
 };
+
+}  // namespace
 
 /// Runs jobs 0..n-1 over `threads` threads; job i writes only its own slot, so the split does not matter.
 void parallelFor(int n, int threads, const std::function<void(int)>& job)
@@ -118,7 +108,7 @@ std::vector<std::vector<TrialStats>> runAll(const std::vector<const ReferenceCon
     return out;
 }
 
-std::vector<TrialResult> resultsOf(const std::vector<TrialStats>& stats, int count = -1)
+std::vector<TrialResult> resultsOf(const std::vector<TrialStats>& stats, int count)
 {
     const std::size_t n = count < 0 ? stats.size() : std::min(stats.size(), static_cast<std::size_t>(count));
     std::vector<TrialResult> out;
@@ -126,6 +116,8 @@ std::vector<TrialResult> resultsOf(const std::vector<TrialStats>& stats, int cou
     for (std::size_t i = 0; i < n; ++i) out.push_back(stats[i].result);
     return out;
 }
+
+namespace {
 
 double sd(const std::vector<double>& values)
 {
@@ -137,6 +129,8 @@ double sd(const std::vector<double>& values)
     for (double v : values) sum += (v - mean) * (v - mean);
     return std::sqrt(sum / static_cast<double>(values.size() - 1));
 }
+
+}  // namespace
 
 ControllerScore scoreStats(const std::string& name, const std::string& role, const std::vector<TrialStats>& stats)
 {
@@ -207,6 +201,8 @@ ReferenceController composed(const std::string& name, const std::string& layoutN
     return reference;
 }
 
+namespace {
+
 std::string taskKey(const TaskConfig& task)
 {
     std::ostringstream key;
@@ -215,40 +211,28 @@ std::string taskKey(const TaskConfig& task)
     return key.str();
 }
 
-/// Runs and caches hand-built controllers per task, so a stage never repeats another's trials.
-class Bench {
-public:
-    Bench(const evolution::ExperimentConfig& experiment, const TaskCheckOptions& options)
-        : m_experiment(experiment), m_options(options)
-    {}
+}  // namespace
 
-    /// Scores of `controllers` on `task` (cached by controller name and task).
-    std::vector<ControllerScore> scores(const std::vector<std::pair<ReferenceController, std::string>>& controllers,
-                                        const TaskConfig& task)
-    {
-        std::vector<const ReferenceController*> missing;
-        for (const auto& [reference, role] : controllers)
-            if (!m_cache.count(reference.name + "|" + taskKey(task))) missing.push_back(&reference);
-        const std::vector<std::vector<TrialStats>> ran =
-            runAll(missing, m_experiment.plasticity, evolution::trialContext(m_experiment, task), m_options.trials,
-                   taskCheckTrialBase(m_options.seed), m_options.threads);
-        for (std::size_t i = 0; i < missing.size(); ++i) m_cache[missing[i]->name + "|" + taskKey(task)] = ran[i];
-        std::vector<ControllerScore> out;
-        for (const auto& [reference, role] : controllers)
-            out.push_back(scoreStats(reference.name, role, m_cache.at(reference.name + "|" + taskKey(task))));
-        return out;
-    }
+std::vector<ControllerScore> Bench::scores(
+    const std::vector<std::pair<ReferenceController, std::string>>& controllers, const TaskConfig& task)
+{
+    std::vector<const ReferenceController*> missing;
+    for (const auto& [reference, role] : controllers)
+        if (!m_cache.count(reference.name + "|" + taskKey(task))) missing.push_back(&reference);
+    const std::vector<std::vector<TrialStats>> ran =
+        runAll(missing, m_experiment.plasticity, evolution::trialContext(m_experiment, task), m_options.trials,
+               taskCheckTrialBase(m_options.seed), m_options.threads);
+    for (std::size_t i = 0; i < missing.size(); ++i) m_cache[missing[i]->name + "|" + taskKey(task)] = ran[i];
+    std::vector<ControllerScore> out;
+    for (const auto& [reference, role] : controllers)
+        out.push_back(scoreStats(reference.name, role, m_cache.at(reference.name + "|" + taskKey(task))));
+    return out;
+}
 
-    const std::vector<TrialStats>& stats(const std::string& name, const TaskConfig& task) const
-    {
-        return m_cache.at(name + "|" + taskKey(task));
-    }
-
-private:
-    const evolution::ExperimentConfig& m_experiment;
-    const TaskCheckOptions& m_options;
-    std::map<std::string, std::vector<TrialStats>> m_cache;
-};
+const std::vector<TrialStats>& Bench::stats(const std::string& name, const TaskConfig& task) const
+{
+    return m_cache.at(name + "|" + taskKey(task));
+}
 
 const ControllerScore& bestBy(const std::vector<const ControllerScore*>& scores, bool byWorst)
 {
@@ -271,7 +255,9 @@ std::vector<std::pair<ReferenceController, std::string>> l1l2References()
     return out;
 }
 
+namespace {
 ReferenceController referenceNamed(const std::string& name) { return evolution::referenceController(name); }
+}  // namespace
 
 LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<bool>& mutableLayers, std::string& layer)
 {
@@ -304,7 +290,7 @@ LayerRole roleOf(const controller::ControllerLayout& layout, const std::vector<b
     return LayerRole::Layer;
 }
 
-}  // namespace
+}  // namespace taskcheck
 
 Room roomOf(const std::vector<ControllerScore>& with, const std::vector<ControllerScore>& without)
 {
@@ -313,6 +299,7 @@ Room roomOf(const std::vector<ControllerScore>& with, const std::vector<Controll
         const double nan = std::numeric_limits<double>::quiet_NaN();
         return Room{nan, nan, "none", "none", "none", "none"};
     }
+    using taskcheck::bestBy;
     std::vector<const ControllerScore*> w, wo;
     for (const ControllerScore& s : with) w.push_back(&s);
     for (const ControllerScore& s : without) wo.push_back(&s);
@@ -330,7 +317,7 @@ Room roomOf(const std::vector<ControllerScore>& with, const std::vector<Controll
     return room;
 }
 
-namespace {
+namespace taskcheck {
 
 /// Chance: the stationary robot on the stage's trials and random genomes of the stage's layout.
 void measureChance(StageCheck& stage, Bench& bench, const evolution::ExperimentConfig& experiment,
@@ -380,15 +367,6 @@ void measureChance(StageCheck& stage, Bench& bench, const evolution::ExperimentC
         stage.random = sum;
     }
 }
-
-/// What a stage's new layer is measured against: the hand-built controllers with it and without it, the controller
-/// without it that random new layers sit on (and its layers), and the new layer's index in a stack of another kind.
-struct Ceilings {
-    std::vector<ControllerScore> with, without;
-    ReferenceController baseline;
-    std::vector<controller::LayerGenome> below;
-    int newIndex = -1;
-};
 
 /// Ceilings: the hand-built controllers of the stage's task, into stage.ceilings.
 Ceilings measureCeilings(StageCheck& stage, Bench& bench, const evolution::ExperimentConfig& experiment,
@@ -663,7 +641,7 @@ void measureMutants(Evolvability& ev, const EvolvedController& evolved, const ev
     ev.mutantWorseShare = static_cast<double>(worse) / options.mutants;
 }
 
-}  // namespace
+}  // namespace taskcheck
 
 TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& options)
 {
@@ -675,7 +653,7 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
     check.experiment = experiment.name;
     check.world = experiment.world;
     check.options = options;
-    Bench bench(experiment, options);
+    taskcheck::Bench bench(experiment, options);
 
     const std::map<int, std::size_t> evolvedOf = evolvedStages(input);
 
@@ -689,13 +667,13 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
         stage.layout = config.controller;
         stage.task = config.task;
         const evolution::StagePlan& plan = plans[s];
-        stage.role = roleOf(plan.layout, plan.mutableLayers, stage.newLayer);
-        measureChance(stage, bench, experiment, plan, options);
-        const Ceilings ceilings = measureCeilings(stage, bench, experiment, plan);
+        stage.role = taskcheck::roleOf(plan.layout, plan.mutableLayers, stage.newLayer);
+        taskcheck::measureChance(stage, bench, experiment, plan, options);
+        const taskcheck::Ceilings ceilings = taskcheck::measureCeilings(stage, bench, experiment, plan);
         stage.room = roomOf(ceilings.with, ceilings.without);
-        measureEvolvability(stage, bench, experiment, plan, options, ceilings);
+        taskcheck::measureEvolvability(stage, bench, experiment, plan, options, ceilings);
         if (evolvedOf.count(stageIndex))
-            measureMutants(stage.evolvability, input.evolved[evolvedOf.at(stageIndex)], experiment, plan, options);
+            taskcheck::measureMutants(stage.evolvability, input.evolved[evolvedOf.at(stageIndex)], experiment, plan, options);
         check.stages.push_back(stage);
     }
 

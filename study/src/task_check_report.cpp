@@ -14,7 +14,12 @@ using evolution::TaskKind;
 
 namespace {
 
-nlohmann::json scoreJson(const ControllerScore& s)
+// NaN and infinities have no JSON form; they become null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+nlohmann::json toJson(const ControllerScore& s)
 {
     return {{"name", s.name},
             {"role", s.role},
@@ -30,11 +35,6 @@ nlohmann::json scoreJson(const ControllerScore& s)
             {"noTouchShare", s.noTouchShare},
             {"flippedShare", s.flippedShare}};
 }
-
-// NaN and infinities have no JSON form; they become null.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-}  // namespace
 
 nlohmann::json toJson(const TaskCheck& check)
 {
@@ -68,11 +68,11 @@ nlohmann::json toJson(const TaskCheck& check)
                          {"targetAProbability", s.task.targetAProbability}};
         stage["role"] = toString(s.role);
         stage["newLayer"] = s.newLayer;
-        stage["stationary"] = scoreJson(s.stationary);
-        stage["random"] = scoreJson(s.random);
+        stage["stationary"] = toJson(s.stationary);
+        stage["random"] = toJson(s.random);
         stage["random"]["bestMean"] = number(s.randomBestMean);
         stage["ceilings"] = nlohmann::json::array();
-        for (const ControllerScore& c : s.ceilings) stage["ceilings"].push_back(scoreJson(c));
+        for (const ControllerScore& c : s.ceilings) stage["ceilings"].push_back(toJson(c));
         stage["room"] = {{"mean", number(s.room.mean)},
                          {"worstOf5", number(s.room.worstOf5)},
                          {"bestWithMean", s.room.bestWithMean},

@@ -106,5 +106,40 @@ TEST(StageDiagnostics, AMissingStageBestIsNamed)
     }
 }
 
+TEST(StageReliability, SpearmanUsesAverageRanksForTies)
+{
+    EXPECT_DOUBLE_EQ(spearman({1, 2, 3}, {10, 20, 35}), 1.0);
+    EXPECT_DOUBLE_EQ(spearman({1, 2, 3}, {3, 2, 1}), -1.0);
+    // Ranks {1, 2.5, 2.5, 4} against {1, 2, 3, 4}: 4.5 / sqrt(4.5 * 5).
+    EXPECT_NEAR(spearman({1, 2, 2, 3}, {1, 2, 3, 4}), 4.5 / std::sqrt(4.5 * 5.0), 1e-12);
+    EXPECT_TRUE(std::isnan(spearman({1, 1, 1}, {1, 2, 3})));
+    EXPECT_TRUE(std::isnan(spearman({1}, {1})));
+}
+
+TEST(StageReliability, RandomNewLayersOverEachRunsLowerLayersAtAnyThreadCount)
+{
+    const fs::path dir = tinyFolder("reliability");
+    const StudyFolder folder = loadStudyFolder(dir.string());
+    const std::vector<StageReliability> one = selectionReliability(folder, 6, 6, 11, 1);
+    const std::vector<StageReliability> two = selectionReliability(folder, 6, 6, 11, 2);
+    ASSERT_EQ(one.size(), 3u);
+    EXPECT_EQ(one[1].drawTrials, folder.experiment.ga.trials);
+    EXPECT_TRUE(std::isnan(one[0].runs[0].absentShare));  // L1 has nothing below it
+    for (std::size_t s = 0; s < one.size(); ++s)
+        for (std::size_t r = 0; r < one[s].runs.size(); ++r) {
+            const ReliabilityRun& a = one[s].runs[r];
+            const ReliabilityRun& b = two[s].runs[r];
+            for (const auto& [x, y] : {std::pair{a.drawVsDraw, b.drawVsDraw}, {a.drawVsTruthMean, b.drawVsTruthMean},
+                                       {a.absentShare, b.absentShare}, {a.touchNothingShare, b.touchNothingShare}})
+                EXPECT_TRUE((std::isnan(x) && std::isnan(y)) || x == y) << s << " " << r;
+        }
+    EXPECT_GE(one[1].runs[0].absentShare, 0.0);
+    EXPECT_LE(one[1].runs[0].absentShare, 1.0);
+    EXPECT_TRUE(std::isnan(one[1].runs[0].touchNothingShare));
+    EXPECT_GE(one[2].runs[1].touchNothingShare, 0.0);
+    EXPECT_NE(formatSelectionReliability(one).find("generation 0"), std::string::npos);
+    EXPECT_EQ(toJson(one)[2]["runs"].size(), 2u);
+}
+
 }  // namespace
 }  // namespace study

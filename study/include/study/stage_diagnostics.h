@@ -53,4 +53,45 @@ std::string formatStageDiagnostics(const std::vector<StageDiagnostics>& stages);
 /// The same as JSON (non-finite values as null).
 nlohmann::json toJson(const std::vector<StageDiagnostics>& stages);
 
+/// Spearman's rank correlation of x and y (average ranks for ties); NaN for fewer than 2 pairs, different sizes,
+/// or a constant side.
+double spearman(const std::vector<double>& x, const std::vector<double>& y);
+
+/// Selection reliability at generation 0 of one run's stage: `genomes` random new layers over the run's frozen lower
+/// layers (drawn as the stage's initial population draws them), scored on two independent draws of the job's
+/// ga.trials trials (as one generation's shared trials) and on `truthTrials` further trials.
+struct ReliabilityRun {
+    int run = 0;
+    double drawVsDraw = 0.0;              ///< Spearman, the job's aggregation on draw 1 vs on draw 2
+    double drawVsDrawMean = 0.0;          ///< the same for the draws' means
+    double drawVsTruthMean = 0.0;         ///< aggregation on draw 1 vs the truth's mean
+    double drawVsTruthAggregation = 0.0;  ///< aggregation on draw 1 vs the truth's aggregation (mean over its
+                                          ///< groups of ga.trials of the group's aggregate)
+    /// Share of the random layers equivalent to "absent" on draw 1: every trial's fitness equal to the lower layers
+    /// alone's (a closed gate); NaN without lower layers.
+    double absentShare = 0.0;
+    double touchNothingShare = 0.0;  ///< LEARN: share that touch nothing in all draw-1 trials (NaN otherwise)
+};
+
+struct StageReliability {
+    int stage = 0;
+    std::string name;
+    std::string aggregation;  ///< the job's ("min" or "mean")
+    int genomes = 0;
+    int drawTrials = 0;  ///< ga.trials
+    int truthTrials = 0;
+    std::vector<ReliabilityRun> runs;
+};
+
+/// Per stage diagnoseStages covers and per run. Random layer g of stage s is drawn from
+/// Rng(deriveSeed({seed, 0x524c, s, g})), the same for every run; draw d (1, 2; the truth is 3) runs trial t from
+/// deriveSeed({deriveSeed({seed, 0x5244, s, d}), t}). Results do not depend on `threads`. Throws common::Error
+/// naming a missing stage-best file.
+std::vector<StageReliability> selectionReliability(const StudyFolder& folder, int genomes, int truthTrials,
+                                                   std::uint64_t seed, int threads);
+
+/// A table per stage (runs, then medians) and the same as JSON.
+std::string formatSelectionReliability(const std::vector<StageReliability>& stages);
+nlohmann::json toJson(const std::vector<StageReliability>& stages);
+
 }  // namespace study

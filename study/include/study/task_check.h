@@ -169,6 +169,8 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
 /// The check as JSON (analyze task --json): {format, version, experiment, world, options, stages[], placement,
 /// criteria[], pass, seconds}.
 nlohmann::json toJson(const TaskCheck& check);
+/// One controller's score as JSON ({name, role, trials, mean, worstOf5, noiseWorstOf5, ...}).
+nlohmann::json toJson(const ControllerScore& score);
 /// The check as terminal tables, with the seeds and the criteria marked PASS / FAIL.
 std::string formatTaskCheck(const TaskCheck& check);
 /// True if every applicable criterion passes.
