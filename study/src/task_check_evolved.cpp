@@ -235,7 +235,8 @@ EvolvedLearningRun learningRun(const StudyFolder& folder, int run, const std::ve
     out.relativeLearner = out.evolved.mean >= out.relativeBar;
     out.jobRetest = kNan;
     for (const evolution::RetestPlan& retest : plan.retests)
-        if (retest.config.task.kind == evolution::TaskKind::Learning && retest.lesioned.empty()) {
+        if (retest.config.task.kind == evolution::TaskKind::Learning &&
+            std::find(retest.lesioned.begin(), retest.lesioned.end(), true) == retest.lesioned.end()) {
             try {
                 out.jobRetest = folder.metric(plan.index, "retest." + retest.config.name + ".mean")
                                     .at(static_cast<std::size_t>(run));
