@@ -16,6 +16,7 @@
 #include "evolution/trial_score.h"
 #include "storage/controller_file.h"
 #include "storage/output_folder.h"
+#include "study/reproduction_steps.h"
 #include "study/study_folder.h"
 #include "study/task_check_steps.h"
 
@@ -23,12 +24,6 @@ namespace study {
 
 using evolution::ReferenceController;
 using evolution::TrialResult;
-
-namespace {
-
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-}  // namespace
 
 void EvolvedCheckOptions::validate() const
 {
@@ -248,7 +243,9 @@ EvolvedLearningRun learningRun(const StudyFolder& folder, int run, const std::ve
     return out;
 }
 
-/// The learning stage's absolute bar from analyze task's own steps: its chance level and hand-built ceilings.
+/// The learning stage's absolute bar, the reproduction's success rule (reproduction_steps.h `successful`): chance =
+/// analyze task's random genomes of the stage's layout, ceiling = the reproduction's LEARN ceiling controller
+/// (`ceilingName("learning")`, the ideal learner in front of the paper-shaped hand-built L1+L2) on the check's trials.
 void absoluteBar(EvolvedStageCheck& stage, const evolution::ExperimentConfig& experiment,
                  const evolution::StagePlan& plan, const EvolvedCheckOptions& options)
 {
@@ -262,14 +259,12 @@ void absoluteBar(EvolvedStageCheck& stage, const evolution::ExperimentConfig& ex
     StageCheck check;
     check.role = LayerRole::Learning;
     taskcheck::measureChance(check, bench, experiment, plan, o);
-    const taskcheck::Ceilings ceilings = taskcheck::measureCeilings(check, bench, experiment, plan);
+    const std::string name = ceilingName("learning");
+    const ControllerScore ceiling =
+        bench.scores({{evolution::referenceController(name), "ideal-learner"}}, plan.config.task).front();
     stage.chance = check.random.mean;
-    stage.ceiling = -std::numeric_limits<double>::infinity();
-    for (const ControllerScore& c : ceilings.with)
-        if (c.mean > stage.ceiling) {
-            stage.ceiling = c.mean;
-            stage.ceilingName = c.name;
-        }
+    stage.ceiling = ceiling.mean;
+    stage.ceilingName = name;
     stage.absoluteBar = stage.chance + 0.5 * (stage.ceiling - stage.chance);
 }
 

@@ -120,6 +120,25 @@ TEST(AnalyzeTaskCli, BadInputGetsOneLineAndExitTwo)
     EXPECT_NE(run(dir, kAnalyze + " task --experiment layered --trials 3").err.find("--trials 3"), std::string::npos);
 }
 
+TEST(AnalyzeTaskCli, FromJobBadInputGetsOneLineAndExitTwo)
+{
+    const fs::path dir = scratch("task-from-job-bad");
+    // The committed calibrated merging job (E5's stages 0-2, then merging): errors come before any trial.
+    const std::string job = (fs::path(LE_ASSETS_DIR).parent_path() / "docs/reproduction/calibrated/data/main/merging").string();
+    const std::pair<std::string, std::string> cases[] = {
+        {" task --from-job " + dir.string(), "not a finished job"},
+        {" task --from-job " + job + " --stage 4", "--stage 4: expected 0..3"},
+        {" task --from-job " + job + " --stage 0", "evolves no avoidance or learning layer"},
+        {" task --from-job " + job + " --experiment layered", "drop --experiment"},
+        {" task --experiment layered --stage 1", "--stage: only with --from-job"}};
+    for (const auto& [args, message] : cases) {
+        const Result r = run(dir, kAnalyze + args);
+        EXPECT_EQ(r.status, 2) << args << ": " << r.out;
+        EXPECT_EQ(testing_support::lines(r.err).size(), 1u) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    }
+}
+
 TEST(EvolveCheckCli, CheckOnlyPrintsTheCheckAndWritesNothing)
 {
     const fs::path dir = scratch("evolve-check");

@@ -79,7 +79,8 @@ struct EvolvedStageCheck {
     std::vector<EvolvedAvoidanceRun> avoidance;
     std::vector<EvolvedLearningRun> learning;
     // The learning stage's absolute bar, as the reproduction's: chance + (ceiling - chance) / 2, chance = random
-    // genomes of the stage's layout, ceiling = the best hand-built learner's mean over the best hand-built L1+L2.
+    // genomes of the stage's layout (analyze task's), ceiling = the reproduction's LEARN ceiling controller's mean
+    // ("ideal-learner": the ideal learner in front of the hand-built follower-avoid).
     double chance = 0.0;
     double ceiling = 0.0;
     std::string ceilingName;
