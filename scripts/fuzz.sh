@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(experiment setting controller layer checkpoint manifest generations summary world layout study_plan); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(experiment setting controller layer checkpoint manifest generations summary world layout study_plan study); fi
 
 cmake --preset fuzz -DLE_WARNINGS_AS_ERRORS="${LE_WERROR:-OFF}" >/dev/null
 cmake --build --preset fuzz -j"${LE_JOBS:-2}"

@@ -8,6 +8,8 @@ add_library(study
   src/neutral_drift.cpp
   src/learning_traces.cpp
   src/study_plan.cpp
+  src/study_plan_conditions.cpp
+  src/study_runner.cpp
   src/reproduction_report.cpp
   src/reproduction_study.cpp
   src/reproduction_tables.cpp

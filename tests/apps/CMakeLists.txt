@@ -88,7 +88,7 @@ target_compile_definitions(analyze_task_cli_tests PRIVATE
 # What every app's command line shares (apps/cli): strict seeds, and on the built apps --version, no prefix
 # guessing and no negative seed.
 le_add_test_suite(apps_command_line_tests LABEL fast SOURCES command_line_test.cpp LIBS cli::cli common::common)
-add_dependencies(apps_command_line_tests evolve replay report_app analyze plot bench)
+add_dependencies(apps_command_line_tests evolve replay report_app analyze plot bench study_app)
 target_compile_definitions(apps_command_line_tests PRIVATE
   EVOLVE_BIN="$<TARGET_FILE:evolve>"
   REPLAY_BIN="$<TARGET_FILE:replay>"
@@ -96,6 +96,7 @@ target_compile_definitions(apps_command_line_tests PRIVATE
   ANALYZE_BIN="$<TARGET_FILE:analyze>"
   PLOT_BIN="$<TARGET_FILE:plot>"
   BENCH_BIN="$<TARGET_FILE:bench>"
+  STUDY_BIN="$<TARGET_FILE:study_app>"
   LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LE_PROJECT_VERSION="${PROJECT_VERSION}"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
@@ -120,3 +121,13 @@ set_tests_properties(StacksTiny.PipelineRunsEndToEnd PROPERTIES LABELS slow TIME
 add_test(NAME InstallDeps.InstallsOnlyWhatIsMissingAndNeverUpgrades
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/install_deps_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch/install-deps)
 set_tests_properties(InstallDeps.InstallsOnlyWhatIsMissingAndNeverUpgrades PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "install-deps: ok")
+
+# `study run` (apps/study) as processes on a tiny 2-condition × 3-run plan: jobs as evolve writes them, SIGKILL and
+# Ctrl-C mid-study resumed like an uninterrupted study, --dry-run, refused plans; about 20 s.
+le_add_test_suite(study_cli_tests LABEL fast SOURCES study_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(study_cli_tests study_app evolve)
+target_compile_definitions(study_cli_tests PRIVATE
+  STUDY_BIN="$<TARGET_FILE:study_app>"
+  EVOLVE_BIN="$<TARGET_FILE:evolve>"
+  TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+)

@@ -153,7 +153,8 @@ TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
     if (commit.empty()) GTEST_SKIP() << LE_SOURCE_DIR << " is not a git checkout";
     const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN},
                                                       {"report", REPORT_BIN},   {"plot", PLOT_BIN},
-                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN},
+                                                      {"study", STUDY_BIN}};
     const Result r = testing_support::runShell(dir, binaries.at(app) + " --version");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.rfind(app + " " + LE_PROJECT_VERSION + " (commit " + commit, 0), 0u) << r.out;
@@ -162,7 +163,7 @@ TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryApp, Version,
-                         ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
+                         ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench", "study"));
 
 class FullStandardOutput : public ::testing::TestWithParam<const char*> {};
 
@@ -174,7 +175,8 @@ TEST_P(FullStandardOutput, IsAnErrorWithOneLineNotASuccess)
     const fs::path dir = scratch("full-" + app);
     const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN},
                                                       {"report", REPORT_BIN},   {"plot", PLOT_BIN},
-                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN}};
+                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN},
+                                                      {"study", STUDY_BIN}};
     for (const char* flags : {"--version", "--help"}) {
         const Result r = testing_support::runShell(dir, "(" + binaries.at(app) + " " + flags + " > /dev/full)");
         EXPECT_EQ(r.status, 2) << flags << ": " << r.err;
@@ -185,7 +187,7 @@ TEST_P(FullStandardOutput, IsAnErrorWithOneLineNotASuccess)
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryApp, FullStandardOutput,
-                         ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench"));
+                         ::testing::Values("evolve", "replay", "report", "plot", "analyze", "bench", "study"));
 
 // Every help text a user can ask for: each app's, and each analyze subcommand's.
 std::vector<std::pair<std::string, std::string>> helpCommands()
@@ -197,6 +199,9 @@ std::vector<std::pair<std::string, std::string>> helpCommands()
     // `complete` and `best-learner` take only a folder (analyze --help describes them).
     for (const char* sub : {"study-plan", "report", "task", "stages", "compare", "world", "reference-search"})
         commands.emplace_back(std::string("analyze ") + sub, std::string(ANALYZE_BIN) + " " + sub + " --help");
+    commands.emplace_back("study", std::string(STUDY_BIN) + " --help");
+    for (const char* sub : {"run", "status"})
+        commands.emplace_back(std::string("study ") + sub, std::string(STUDY_BIN) + " " + sub + " --help");
     return commands;
 }
 

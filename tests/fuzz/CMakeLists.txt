@@ -23,6 +23,7 @@ le_add_fuzz_target(fuzz_summary fuzz_summary.cpp)
 le_add_fuzz_target(fuzz_world fuzz_world.cpp)
 le_add_fuzz_target(fuzz_layout fuzz_layout.cpp)
 le_add_fuzz_target(fuzz_study_plan fuzz_study_plan.cpp study::study)
+le_add_fuzz_target(fuzz_study fuzz_study.cpp study::study)
 add_custom_target(fuzz_targets
   DEPENDS fuzz_experiment fuzz_setting fuzz_controller fuzz_layer fuzz_checkpoint fuzz_manifest fuzz_generations
-          fuzz_summary fuzz_world fuzz_layout fuzz_study_plan)
+          fuzz_summary fuzz_world fuzz_layout fuzz_study_plan fuzz_study)

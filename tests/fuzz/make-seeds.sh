@@ -9,7 +9,7 @@ corpus=tests/fuzz/corpus
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 rm -rf "$corpus"
-mkdir -p "$corpus"/{experiment,setting,controller,layer,checkpoint,manifest,generations,summary,world,layout,study_plan}
+mkdir -p "$corpus"/{experiment,setting,controller,layer,checkpoint,manifest,generations,summary,world,layout,study_plan,study}
 
 # experiment: every preset, plus a small file with every optional key.
 cp assets/experiments/*.json "$corpus/experiment/"
@@ -57,6 +57,20 @@ PY
 cp assets/worlds/*.json "$corpus/world/"
 cp assets/layouts/*.json "$corpus/layout/"
 cp assets/studies/*.json "$corpus/study_plan/"
+# study: plans of conditions (the README's, a grid with every optional key, a fork) and a study.json.
+cp tests/data/run-a-study/plan.json "$corpus/study/readme-plan.json"
+cat > "$corpus/study/grid.json" <<'JSON'
+{"format": "layered-evolution-study", "version": 1, "name": "evolvability", "description": "d", "world": "calibrated",
+ "runs": 10, "seed": 1, "control": "E1",
+ "conditions": [{"label": "E5", "experiment": "layered", "set": ["ga.trials=5"]}, {"label": "E1", "experiment": "monolithic"},
+                {"label": "F", "experiment": "x/file.json", "folder": "files/f", "runs": 2},
+                {"label": "G", "experiment": "monolithic", "forkFrom": "E1"}],
+ "grid": {"layoutOptions.conditionalReading": ["\"raw\"", "\"binary\""]}}
+JSON
+cat > "$corpus/study/fork.json" <<'JSON'
+{"format": "layered-evolution-study", "version": 1, "name": "f",
+ "conditions": [{"label": "a", "experiment": "merging"}, {"label": "b", "experiment": "merging-connections", "forkFrom": "a", "folder": "x/b"}]}
+JSON
 # manifest: also one with base layers and a resume record.
 "$evolve" --experiment layered "${tiny[@]}" --base-layers "$work/layered/run-000/layer-phototaxis.json" \
   --set stages.0.task.steps=10 --set stages.0.retests.0.trials=1 --out "$work/based" --stop-after-generations 1 \
