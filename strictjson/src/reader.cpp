@@ -71,7 +71,9 @@ std::int64_t asInt64(const Reader& r, const json& j, const std::string& path, st
     const std::string expected = "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
     if (j.is_number_unsigned()) {
         const auto value = j.get<std::uint64_t>();
-        if (hi < 0 || value > static_cast<std::uint64_t>(hi)) r.fail(path, expected + ", got " + describe(j));
+        // JSON's 0 and up arrive unsigned: below a positive `lo` is out of range too.
+        if (hi < 0 || value > static_cast<std::uint64_t>(hi) || (lo > 0 && value < static_cast<std::uint64_t>(lo)))
+            r.fail(path, expected + ", got " + describe(j));
         return static_cast<std::int64_t>(value);
     }
     if (j.is_number_integer()) {
