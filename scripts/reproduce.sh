@@ -6,7 +6,7 @@
 #                        [--no-sensitivity] [--analysis-only] [--bin DIR] [--no-build] [--plan FILE]
 #                        [--world NAME|FILE]
 #
-# The shell only orchestrates: evolution is `evolve`, figures are `plot`, traces are `replay --trace`, and every
+# The shell only orchestrates: evolution is `study run` (each job an `evolve` folder), figures are `plot`, traces are `replay --trace`, and every
 # number of the tables comes from `analyze` (apps/analyze over study/). The jobs, the sensitivity variants and the
 # seeds are the study plan's (--plan, default assets/studies/reproduction.json), listed by `analyze study-plan`
 # and read by `analyze report`: the shell has no list of its own.
@@ -63,13 +63,11 @@ if [ "$tiny" = 1 ]; then
   docs="${docs:-$out/docs}"
   # Few generations, 2 runs, a small population and short re-tests: the same pipeline in seconds.
   scale=(--runs 2 --generations 2 --population 10 --retest-trials 10)
-  sens_scale=(--runs 2 --generations 2 --population 10 --retest-trials 10)
   analyze_scale=(--trials 10 --random-genomes 2 --diagnostic-trials 10)
 else
   out="${out:-results/reproduction}"
   docs="${docs:-docs/reproduction}"
   scale=()
-  sens_scale=(--runs "$sens_runs")
   analyze_scale=(--trials 500 --random-genomes 20 --diagnostic-trials 500)
 fi
 
@@ -77,14 +75,15 @@ if [ -z "$bin" ]; then
   bin=build/release/apps
   if [ "$build" = 1 ]; then
     cmake --preset release >/dev/null
-    cmake --build --preset release -j"${LE_JOBS:-2}" --target evolve replay plot analyze
+    cmake --build --preset release -j"${LE_JOBS:-2}" --target evolve replay plot analyze study_app
   fi
 fi
 evolve="$bin/evolve/evolve"
 replay="$bin/replay/replay"
 plot="$bin/plot/plot"
 analyze="$bin/analyze/analyze"
-for tool in "$evolve" "$replay" "$plot" "$analyze"; do
+study="$bin/study/study"
+for tool in "$evolve" "$replay" "$plot" "$analyze" "$study"; do
   [ -x "$tool" ] || { echo "reproduce.sh: $tool: not found or not executable (build first, or give --bin)" >&2; exit 2; }
 done
 [ -f "$plan" ] || { echo "reproduce.sh: --plan $plan: no such file" >&2; exit 2; }
@@ -98,31 +97,6 @@ if [ "$sensitivity" = 0 ]; then plan_flags+=(--no-sensitivity); fi
 plan_text="$("$analyze" study-plan "$plan" "${plan_flags[@]}")"
 mapfile -t plan_lines <<< "$plan_text"
 
-# evolve_one DIR ARGS...: run one job into DIR, keep it if complete, resume it if unfinished.
-evolve_one() {
-  local dir="$1"; shift
-  # complete --no-plot: no figures/ needed, since the jobs run with --no-plot and step 3 draws every folder's.
-  if [ -f "$dir/summary.json" ] && "$analyze" complete --no-plot "$dir" >/dev/null 2>&1; then
-    echo "== $dir: complete, kept"
-    return
-  fi
-  if [ "$evolve_jobs" = 0 ]; then
-    echo "== $dir: not complete, skipped (--analysis-only)"
-    return
-  fi
-  local t0; t0=$(date +%s)
-  local log="$out/logs/$(echo "${dir#"$out"/}" | tr / _).log"
-  mkdir -p "$out/logs"
-  if [ -f "$dir/manifest.json" ]; then
-    echo "== $dir: resuming (log $log)"
-    "$evolve" --resume "$dir" --threads "$threads" --quiet --no-plot >> "$log"
-  else
-    echo "== $dir: evolve ${world[*]} $* (log $log)"
-    "$evolve" "${world[@]}" "$@" --out "$dir" --threads "$threads" --quiet --no-plot --force > "$log"
-  fi
-  echo "   $dir: $(( $(date +%s) - t0 )) s"
-}
-
 # 1. The main study: every experiment of SPEC section 2 with its preset (SPEC defaults, seed 1, 10 runs).
 #    E5 (preset layered) is not run on its own: the merging presets run the same three stages from the same seeds
 #    before their merging stage, so E5 is read from main/merging's stages 0-2, and E6b's job takes those three
@@ -130,17 +104,24 @@ evolve_one() {
 #    240 million robot steps.
 # 2. Sensitivity studies on E1 and E5, one choice at a time (labelled; SPEC section 3 and 7), most informative
 #    first: with too little time, the last ones are the ones missing.
+# Both are one `study run` of the plan (apps/study): every job an evolve job folder, --threads one-thread jobs side
+# by side, a complete folder kept, an unfinished one resumed (so an interrupted regeneration continues).
+if [ "$evolve_jobs" = 1 ]; then
+  study_flags=(--out "$out" --jobs "$threads" --threads-per-job 1 --no-plot --quiet)
+  if [ "$tiny" = 1 ]; then study_flags+=(--tiny-variants "${scale[@]}"); else study_flags+=(--sensitivity-runs "$sens_runs"); fi
+  if [ "$sensitivity" = 0 ]; then study_flags+=(--no-sensitivity); fi
+  if [ "${#world[@]}" -gt 0 ]; then study_flags+=("${world[@]}"); fi
+  "$study" run "$plan" "${study_flags[@]}" --evolve "$evolve"
+fi
 trace_seed=""
 trace_trials=""
 for line in "${plan_lines[@]}"; do
   IFS=$'\t' read -r -a fields <<< "$line"
   case "${fields[0]}" in
-    main)
-      args=(--experiment "${fields[2]}")
-      if [ "${#fields[@]}" -gt 3 ]; then args+=(--fork-from "${fields[3]}"); fi
-      evolve_one "${fields[1]}" "${args[@]}" "${scale[@]}" ;;
-    sensitivity)
-      evolve_one "${fields[1]}" --experiment "${fields[2]}" "${sens_scale[@]}" "${fields[@]:3}" ;;
+    main|sensitivity)
+      if [ "$evolve_jobs" = 0 ] && ! "$analyze" complete --no-plot "${fields[1]}" >/dev/null 2>&1; then
+        echo "== ${fields[1]}: not complete, skipped (--analysis-only)"
+      fi ;;
     world) [ "${#world[@]}" -gt 0 ] || world=(--world "${fields[1]}"); echo "== world: ${world[1]}" ;;
     trace) trace_seed="${fields[1]}"; trace_trials="${fields[2]}" ;;
     *) echo "reproduce.sh: analyze study-plan: unexpected line '$line'" >&2; exit 2 ;;

@@ -5,7 +5,7 @@
 #
 #   scripts/stacks.sh --bin DIR [--out DIR] [--docs DIR] [--threads N] [--tiny]   (DIR: build/release/apps or the binaries)
 #
-# The shell only orchestrates: evolution is `evolve`, the task checks `analyze task`, the comparisons
+# The shell only orchestrates: evolution is `study run` (each job an `evolve` folder), the task checks `analyze task`, the comparisons
 # `analyze compare`. A complete output folder is kept, an unfinished one resumed. --tiny: 2 runs of 2 generations and
 # small task checks, to test the pipeline in seconds.
 set -euo pipefail
@@ -33,9 +33,9 @@ done
 [ -n "$bin" ] || { echo "stacks.sh: --bin DIR (build/release/apps, or the folder with evolve and analyze) is required" >&2; exit 2; }
 case "$threads" in ''|*[!0-9]*|0) echo "stacks.sh: --threads $threads: expected a positive integer" >&2; exit 2 ;; esac
 # A build's apps folder (build/release/apps: evolve/evolve, ...) or a folder of the binaries themselves.
-if [ -d "$bin/evolve" ]; then evolve=$bin/evolve/evolve; analyze=$bin/analyze/analyze
-else evolve=$bin/evolve; analyze=$bin/analyze; fi
-for tool in "$evolve" "$analyze"; do
+if [ -d "$bin/evolve" ]; then evolve=$bin/evolve/evolve; analyze=$bin/analyze/analyze; study=$bin/study/study
+else evolve=$bin/evolve; analyze=$bin/analyze; study=$bin/study; fi
+for tool in "$evolve" "$analyze" "$study"; do
   [ -x "$tool" ] || { echo "stacks.sh: $tool: not an executable (--bin names the folder with evolve and analyze)" >&2; exit 2; }
 done
 
@@ -49,20 +49,10 @@ fi
 mkdir -p "$out" "$docs/task-check"
 
 pairs=("stack-l1l3-layered stack-l1l3-all-at-once" "stack-escape-layered stack-escape-all-at-once")
-for pair in "${pairs[@]}"; do
-  for experiment in $pair; do
-    folder=$out/$experiment
-    if "$analyze" complete "$folder" 2>/dev/null; then
-      echo "stacks.sh: $experiment: complete, kept"
-    elif [ -f "$folder/manifest.json" ]; then
-      echo "stacks.sh: $experiment: resuming"
-      "$evolve" --resume "$folder" --threads "$threads"
-    else
-      echo "stacks.sh: $experiment: evolving"
-      "$evolve" --experiment "$experiment" --out "$folder" --threads "$threads" "${small[@]}"
-    fi
-  done
-done
+# The four jobs: one `study run` of assets/studies/stacks.json (apps/study), --threads one-thread jobs side by side;
+# a complete job folder is kept, an unfinished one resumed.
+"$study" run assets/studies/stacks.json --out "$out" --jobs "$threads" --threads-per-job 1 --quiet --evolve "$evolve" \
+  "${small[@]}"
 
 # The task checks of both schedules (seed 2026), with run 0's last evolved controller for the mutants of its new layer;
 # one already written is kept.

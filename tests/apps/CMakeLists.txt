@@ -53,6 +53,12 @@ if(LE_WITH_MPI)
     MPIEXEC_BIN="${MPIEXEC_EXECUTABLE}"
     TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
   )
+  # mpirun -np 2 study run: a tiny study's jobs over the ranks, the files of the one-process study (seconds).
+  add_test(NAME StudyMpi.RanksShareTheJobsAndWriteTheOneProcessFiles
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_mpi_check.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:study_app>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/study-mpi)
+  set_tests_properties(StudyMpi.RanksShareTheJobsAndWriteTheOneProcessFiles PROPERTIES LABELS mpi TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "gives the one-process study's files")
 endif()
 
 # The reproduction pipeline (scripts/reproduce.sh) end to end on its tiny configuration: every experiment and
@@ -131,3 +137,11 @@ target_compile_definitions(study_cli_tests PRIVATE
   EVOLVE_BIN="$<TARGET_FILE:evolve>"
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
+
+# The README's "Run a study" section (tests/data/run-a-study/README.md) run verbatim: a five-line plan, dry run, run,
+# status (and report, once it takes a study folder); about a minute (label slow: the release suite only).
+add_test(NAME RunAStudy.TheReadmeSectionRunsVerbatim
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/run_a_study_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/apps
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/run-a-study)
+set_tests_properties(RunAStudy.TheReadmeSectionRunsVerbatim PROPERTIES LABELS slow TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "the README's study runs verbatim")

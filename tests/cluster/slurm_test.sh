@@ -3,7 +3,8 @@
 # Starts munged, slurmctld and slurmd of its own (a private slurm.conf, munge key and ports; no cgroups),
 # then checks that (a) scripts/evolve.sbatch, the script docs/MPI.md shows, under sbatch, (b) srun -n 2 --mpi=pmix
 # evolve, and (c) a job scancel-led after its first checkpoints and resumed with the same script give the files
-# of `evolve --threads 1`, bit for bit (generations.csv without its seconds column). Stops every daemon on exit.
+# of `evolve --threads 1`, bit for bit (generations.csv without its seconds column), and (d) that the script's --study
+# runs a tiny study's jobs over the tasks with the files of a one-process `study run`. Stops every daemon on exit.
 # Exit 77 (ctest: skipped) with "SKIPPED: slurm cannot start here: REASON" where Slurm cannot start, unless
 # LE_REQUIRE_SLURM=1 (CI), which makes that a failure.
 #   tests/cluster/slurm_test.sh --check-docs   only checks that docs/MPI.md shows scripts/evolve.sbatch verbatim
@@ -239,4 +240,20 @@ wait "$ref_long" || fail "evolve --threads 1 (long): $(cat ref-long.log)"
 same_results ref-long cut
 grep -q '"resumes"' cut/manifest.json || fail "cut/manifest.json records no resume"
 
-say "passed: sbatch scripts/evolve.sbatch, srun -n 2 --mpi=pmix and scancel + --resume give the --threads 1 files"
+# (d) A tiny study through the same script (--study): 2 conditions x 2 runs, its jobs over this node's 2 tasks, against
+# the same study run in one process.
+study="$(dirname "$evolve")/../study/study"
+cat > plan.json <<'JSON'
+{"format": "layered-evolution-study", "version": 1, "name": "slurm", "runs": 2,
+ "conditions": [{"label": "E1", "experiment": "monolithic", "set": ["ga.population=6", "ga.trials=2"]},
+                {"label": "E5", "experiment": "layered", "set": ["ga.population=6", "ga.trials=2"]}]}
+JSON
+scale=(--generations 2 --retest-trials 5 --no-plot --no-report)
+"$study" run plan.json --out study-ref --jobs 2 --quiet "${scale[@]}" >study-ref.log 2>&1 || fail "study run: $(cat study-ref.log)"
+sbatch_run study --study plan.json --out study-slurm "${scale[@]}"
+grep -q "rank 1" study.out || fail "sbatch --study: no task 1 ran jobs: $(cat study.out)"
+cmp -s study-ref/study.json study-slurm/study.json || fail "study-slurm/study.json differs from study-ref's"
+same_results study-ref/E1 study-slurm/E1
+same_results study-ref/E5 study-slurm/E5
+
+say "passed: sbatch scripts/evolve.sbatch, srun -n 2 --mpi=pmix and scancel + --resume give the --threads 1 files; --study runs a study"
