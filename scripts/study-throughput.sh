@@ -36,6 +36,8 @@ rm -rf "$out"; mkdir -p "$out"
 flags=(--generations "$generations" --retest-trials 50 --threads-per-job 1 --no-plot --no-report --quiet)
 seconds() { local t0=$1; echo "$(( $(date +%s%N) - t0 ))" | awk '{printf "%.2f", $1 / 1e9}'; }
 
+load() { cut -d' ' -f1 /proc/loadavg; }
+load_before=$(load)
 t0=$(date +%s%N)
 "$study" run "$out/plan.json" --out "$out/side-by-side" --jobs "$jobs" "${flags[@]}" 2> "$out/side-by-side.log"
 parallel=$(seconds "$t0")
@@ -47,5 +49,6 @@ for job in "$out"/one-after-another/seed-*; do
   cmp -s "$job/summary.json" "$out/side-by-side/${job##*/}/summary.json" ||
     { echo "study-throughput.sh: ${job##*/}: the two ways differ" >&2; exit 1; }
 done
-awk -v p="$parallel" -v s="$serial" -v j="$jobs" -v c="$(nproc)" 'BEGIN {
-  printf "study-throughput: 8 one-thread jobs: %d side by side %.2f s, one after another %.2f s: ratio %.3f (target <= 0.55; %d cores)\n", j, p, s, p / s, c }'
+# The load average says whether the cores were the study's: other work on them hides what side by side buys.
+awk -v p="$parallel" -v s="$serial" -v j="$jobs" -v c="$(nproc)" -v l0="$load_before" -v l1="$(load)" 'BEGIN {
+  printf "study-throughput: 8 one-thread jobs: %d side by side %.2f s, one after another %.2f s: ratio %.3f (target <= 0.55; %d cores, load average %s before, %s after)\n", j, p, s, p / s, c, l0, l1 }'

@@ -95,8 +95,8 @@ std::string findEvolve(const std::string& given)
     std::error_code ec;
     const fs::path self = fs::read_symlink("/proc/self/exe", ec);
     if (!ec) {
-        for (const fs::path& candidate : {self.parent_path().parent_path() / "evolve" / "evolve",
-                                          self.parent_path() / "evolve"})
+        for (const fs::path& candidate :
+             {self.parent_path().parent_path() / "evolve" / "evolve", self.parent_path() / "evolve"})
             if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
     }
     if (const std::optional<std::string> onPath = study::findOnPath("evolve")) return *onPath;
@@ -141,7 +141,7 @@ int run(int argc, const char* const* argv)
     std::vector<std::string> sets;
     po::options_description flags("study run");
     flags.add_options()("help,h", "this text")("plan", po::value<std::string>(&plan)->value_name("PLAN"),
-                                                "the study plan file")(
+                                               "the study plan file")(
         "out", po::value<std::string>(&out)->value_name("DIR"), "the study folder (made if missing)")(
         "resume", po::value<std::string>(&resume)->value_name("DIR"), "continue the study in DIR (its study.json)")(
         "jobs", po::value<int>(&jobs)->value_name("N"), "jobs side by side (default: cores / --threads-per-job)")(
@@ -151,8 +151,8 @@ int run(int argc, const char* const* argv)
         "no-plot", "evolve --no-plot for every job")("no-report", "evolve --no-report for every job")(
         "world", po::value<std::string>(&world)->value_name("NAME|FILE"), "every job's world, above the plan's")(
         "set", po::value<std::vector<std::string>>(&sets)->value_name("KEY=VALUE"),
-        "evolve --set for every job, after the plan's (repeatable)")(
-        "runs", po::value<int>(&runs)->value_name("N"), "evolve --runs for every job")(
+        "evolve --set for every job, after the plan's (repeatable)")("runs", po::value<int>(&runs)->value_name("N"),
+                                                                     "evolve --runs for every job")(
         "generations", po::value<int>(&generations)->value_name("N"), "evolve --generations for every job")(
         "population", po::value<int>(&population)->value_name("N"), "evolve --population for every job")(
         "retest-trials", po::value<int>(&retestTrials)->value_name("N"), "evolve --retest-trials for every job")(
@@ -177,7 +177,7 @@ int run(int argc, const char* const* argv)
     if (!plan.empty() && out.empty()) throw common::Error("--out DIR: required with a PLAN");
     if (!resume.empty() && !out.empty()) throw common::Error("--out: not with --resume (the study is in its folder)");
     const bool configuring = !world.empty() || !sets.empty() || runs || generations || population || retestTrials ||
-                             vm.count("no-sensitivity") || vm.count("tiny-variants") || sensitivityRuns;
+        vm.count("no-sensitivity") || vm.count("tiny-variants") || sensitivityRuns;
     if (!resume.empty() && configuring)
         throw common::Error("--resume: the study's flags are in its study.json; give none of --world, --set, --runs, "
                             "--generations, --population, --retest-trials or the reproduction flags");
@@ -186,12 +186,16 @@ int run(int argc, const char* const* argv)
     const auto [rank, ranks] = launcherRank();
     study::forgetLauncherEnvironment();  // a job's evolve is one process, not one rank of this launch
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    if (vm.count("jobs") && (jobs < 1 || jobs > 4096)) throw common::Error("--jobs " + std::to_string(jobs) + ": expected 1..4096");
+    if (vm.count("jobs") && (jobs < 1 || jobs > 4096))
+        throw common::Error("--jobs " + std::to_string(jobs) + ": expected 1..4096");
     if (!vm.count("jobs")) jobs = std::max(1, cores / std::max(1, ranks > 1 ? localTasks() : 1) / threadsPerJob);
-    for (const auto& [flag, value] : {std::pair{"--runs", runs}, {"--generations", generations},
-                                      {"--population", population}, {"--retest-trials", retestTrials},
+    for (const auto& [flag, value] : {std::pair{"--runs", runs},
+                                      {"--generations", generations},
+                                      {"--population", population},
+                                      {"--retest-trials", retestTrials},
                                       {"--sensitivity-runs", sensitivityRuns}})
-        if (vm.count(flag + 2) && value < 1) throw common::Error(std::string(flag) + " " + std::to_string(value) + ": expected >= 1");
+        if (vm.count(flag + 2) && value < 1)
+            throw common::Error(std::string(flag) + " " + std::to_string(value) + ": expected >= 1");
 
     std::string dir = resume.empty() ? out : resume;
     study::Study s;
@@ -218,8 +222,8 @@ int run(int argc, const char* const* argv)
             s.runs = runs;
             for (study::StudyCondition& c : s.conditions) c.runs.reset();
         }
-        for (const auto& [flag, value] : {std::pair{"--generations", generations},
-                                          {"--population", population}, {"--retest-trials", retestTrials}})
+        for (const auto& [flag, value] :
+             {std::pair{"--generations", generations}, {"--population", population}, {"--retest-trials", retestTrials}})
             if (value) s.extraFlags.insert(s.extraFlags.end(), {flag, std::to_string(value)});
         for (const std::string& setting : sets) s.extraFlags.insert(s.extraFlags.end(), {"--set", setting});
         study::expandJobs(s);
@@ -232,9 +236,10 @@ int run(int argc, const char* const* argv)
     // Every job resolved by evolve itself before anything is written: a bad preset, file, --set key or value.
     const std::vector<study::ResolvedJob> resolved = study::resolveJobs(s, evolve, source);
     if (vm.count("dry-run")) {
-        std::printf("%s", study::dryRunText(s, resolved, dir, std::min<int>(jobs, static_cast<int>(resolved.size())),
-                                            threadsPerJob)
-                              .c_str());
+        std::printf(
+            "%s",
+            study::dryRunText(s, resolved, dir, std::min<int>(jobs, static_cast<int>(resolved.size())), threadsPerJob)
+                .c_str());
         return 0;
     }
 
@@ -266,9 +271,9 @@ int run(int argc, const char* const* argv)
     options.runFlags = s.runFlags;
     options.rank = rank;
     options.ranks = ranks;
-    options.progress = vm.count("quiet")         ? study::StudyProgress::Quiet
-                       : isatty(STDERR_FILENO) != 0 ? study::StudyProgress::Terminal
-                                                    : study::StudyProgress::Lines;
+    options.progress = vm.count("quiet") ? study::StudyProgress::Quiet
+        : isatty(STDERR_FILENO) != 0     ? study::StudyProgress::Terminal
+                                         : study::StudyProgress::Lines;
     options.stopRequest = &g_stopSignal;
     return study::runStudy(resolved, options);
 }
@@ -287,7 +292,8 @@ int mainBody(int argc, char** argv)
         }
         if (command == "run") return run(argc - 1, argv + 1);
         if (command == "status") return status(argc - 1, argv + 1);
-        std::fprintf(stderr, "study: %s\n%s", command.empty() ? "a command is required" : ("unknown command '" + command + "'").c_str(), kUsage);
+        std::fprintf(stderr, "study: %s\n%s",
+                     command.empty() ? "a command is required" : ("unknown command '" + command + "'").c_str(), kUsage);
         return 2;
     } catch (const std::bad_alloc&) {
         return cli::outOfMemory("study");

@@ -76,8 +76,10 @@ void checkLabels(const strictjson::Reader& reader, const Study& study)
         const StudyJob& job = study.jobs[i];
         if (!labels.insert(job.label).second) reader.fail("conditions", "two jobs labelled \"" + job.label + "\"");
         if (!folders.insert(job.folder).second)
-            reader.fail("conditions", "two jobs in the folder \"" + job.folder + "\" (labels differ only in characters "
-                                      "a folder name cannot hold): give each condition a distinct label");
+            reader.fail("conditions",
+                        "two jobs in the folder \"" + job.folder +
+                            "\" (labels differ only in characters "
+                            "a folder name cannot hold): give each condition a distinct label");
     }
     // One folder inside another would put a job inside another job's folder.
     for (const std::string& a : folders)
@@ -94,7 +96,7 @@ std::string fileSafe(const std::string& label)
     bool gap = false;
     for (const char c : label) {
         const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
-                          c == '-' || c == '_';
+            c == '-' || c == '_';
         if (keep) {
             if (gap && !out.empty()) out += '_';
             out += c;
@@ -138,8 +140,8 @@ void expandJobs(Study& study)
                 job.label += " " + shortKey(key) + "=" + labelValue(value);
             }
             job.folder = c.folder.empty() ? fileSafe(job.label)
-                         : study.grid.empty() ? c.folder
-                                              : c.folder + "/" + fileSafe(job.label.substr(c.label.size() + 1));
+                : study.grid.empty()      ? c.folder
+                                          : c.folder + "/" + fileSafe(job.label.substr(c.label.size() + 1));
             if (!c.forkFrom.empty()) job.forkFrom = firstJobOf.at(c.forkFrom);
             if (!study.world.empty()) job.flags.insert(job.flags.end(), {"--world", study.world});
             job.flags.insert(job.flags.end(), {c.experimentIsFile ? "--config" : "--experiment", c.experiment});
@@ -161,9 +163,9 @@ Study parseStudy(const std::string& text, const std::string& source, const std::
     // The reproduction's plans (assets/studies/*.json) have no "format": their own shape, converted.
     if (root.is_object() && !root.contains("format") && root.contains("main"))
         return studyFromReproductionPlan(text, source, {});
-    const strictjson::Object top(reader, root, "",
-                                 {"format", "version", "name", "description", "world", "runs", "seed", "control",
-                                  "conditions", "grid"});
+    const strictjson::Object top(
+        reader, root, "",
+        {"format", "version", "name", "description", "world", "runs", "seed", "control", "conditions", "grid"});
     if (strictjson::asString(reader, top.require("format"), "format") != kStudyFormat)
         reader.fail("format", std::string("expected \"") + kStudyFormat + "\"");
     strictjson::asInt(reader, top.require("version"), "version", 1, 1);
@@ -191,16 +193,21 @@ Study parseStudy(const std::string& text, const std::string& source, const std::
         if (!labels.insert(c.label).second) reader.fail(o.path("label"), "\"" + c.label + "\" twice");
         const std::string experiment = strictjson::asString(reader, o.require("experiment"), o.path("experiment"));
         const bool looksLikeFile = experiment.find('/') != std::string::npos ||
-                                   (experiment.size() > 5 && experiment.substr(experiment.size() - 5) == ".json");
+            (experiment.size() > 5 && experiment.substr(experiment.size() - 5) == ".json");
         if (looksLikeFile) {
             c.experimentIsFile = true;
             const std::filesystem::path file(experiment);
-            c.experiment = file.is_absolute() ? experiment : (std::filesystem::path(planFolder) / file).string();
+            // Absolute, so the study's jobs do not depend on where `study run` is started.
+            c.experiment = file.is_absolute()
+                ? experiment
+                : std::filesystem::absolute(std::filesystem::path(planFolder) / file).lexically_normal().string();
         } else if (isPreset(experiment)) {
             c.experiment = experiment;
         } else {
-            reader.fail(o.path("experiment"), "expected a preset name (evolve --list) or an experiment file (a path "
-                                              "with a '/' or ending in .json), got \"" + experiment + "\"");
+            reader.fail(o.path("experiment"),
+                        "expected a preset name (evolve --list) or an experiment file (a path "
+                        "with a '/' or ending in .json), got \"" +
+                            experiment + "\"");
         }
         if (const json* sets = o.find("set")) {
             c.sets = strictjson::asStringList(reader, *sets, o.path("set"));
@@ -223,7 +230,8 @@ Study parseStudy(const std::string& text, const std::string& source, const std::
         reader.fail("control", "expected one of the conditions' labels, got \"" + study.control + "\"");
 
     if (const json* grid = top.find("grid")) {
-        if (!grid->is_object()) reader.fail("grid", "expected an object of key: [values], got " + strictjson::describe(*grid));
+        if (!grid->is_object())
+            reader.fail("grid", "expected an object of key: [values], got " + strictjson::describe(*grid));
         for (auto it = grid->begin(); it != grid->end(); ++it) {
             const std::string path = child("grid", it.key());
             checkSetting(reader, path, it.key() + "=x");
@@ -329,8 +337,8 @@ Study studyFromJson(const std::string& text, const std::string& source)
 {
     const json root = storage::parseJsonText(text, source);
     const strictjson::Reader reader(source, strictjson::Writer::Tool);
-    const strictjson::Object top(reader, root, "",
-                                 {"format", "version", "name", "description", "control", "extraFlags", "runFlags", "jobs"});
+    const strictjson::Object top(
+        reader, root, "", {"format", "version", "name", "description", "control", "extraFlags", "runFlags", "jobs"});
     if (strictjson::asString(reader, top.require("format"), "format") != kStudyFolderFormat)
         reader.fail("format", std::string("expected \"") + kStudyFolderFormat + "\"");
     strictjson::asInt(reader, top.require("version"), "version", 1, 1);
@@ -347,13 +355,14 @@ Study studyFromJson(const std::string& text, const std::string& source)
     if (jobs.empty()) reader.fail("jobs", "expected at least one job");
     std::set<std::string> labels;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-        const strictjson::Object o(reader, jobs[i], item("jobs", i),
-                                   {"label", "folder", "condition", "experiment", "experimentIsFile", "sets", "grid",
-                                    "flags", "forkFrom"});
+        const strictjson::Object o(
+            reader, jobs[i], item("jobs", i),
+            {"label", "folder", "condition", "experiment", "experimentIsFile", "sets", "grid", "flags", "forkFrom"});
         StudyJob job;
         job.label = strictjson::asString(reader, o.require("label"), o.path("label"));
         job.folder = strictjson::asString(reader, o.require("folder"), o.path("folder"));
-        if (!plainRelativeFolder(job.folder)) reader.fail(o.path("folder"), "expected a relative folder of plain names");
+        if (!plainRelativeFolder(job.folder))
+            reader.fail(o.path("folder"), "expected a relative folder of plain names");
         job.condition = strictjson::asString(reader, o.require("condition"), o.path("condition"));
         job.experiment = strictjson::asString(reader, o.require("experiment"), o.path("experiment"));
         job.experimentIsFile = strictjson::asBool(reader, o.require("experimentIsFile"), o.path("experimentIsFile"));

@@ -39,11 +39,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Robot steps per second of one thread in an evolving job: `study run --dry-run` before anything of the study has
-// run. bench's evolution profile on the 2-core development machine (a stage of 30 genomes × 5 trials of 200
-// steps); a measured rate from the study's own folders replaces it as soon as one generation is written.
-constexpr double kBenchStepsPerSecond = 400000.0;
-constexpr const char* kBenchOrigin = "bench figure: 400000 steps/s per thread (bench, 2-core development machine)";
+// Robot steps per second of one thread in an evolving job, for `study run --dry-run` before anything of the study has
+// run: measured on the 2-core development machine (CPU time of `study run` on the README's layered plan, 7.8 million
+// steps in 21 s, and of scripts/study-throughput.sh's monolithic jobs, 40 million in 109 s). A rate measured on the
+// study's own folders replaces it as soon as they hold generations.
+constexpr double kBenchStepsPerSecond = 370000.0;
+constexpr const char* kBenchOrigin =
+    "bench figure: 370000 steps/s per thread, measured on the 2-core development machine; none measured here yet";
 
 // A child: `evolve ARGS`, its own process group, SIGKILL when this thread dies (a SIGKILLed study takes its jobs
 // with it, each left resumable), stdout and stderr to `output`. Only async-signal-safe calls after the fork.
@@ -151,10 +153,14 @@ std::string duration(double seconds)
     if (!(seconds >= 0.0) || seconds > 1e9) return "?";
     const long s = static_cast<long>(seconds + 0.5);
     char text[64];
-    if (s >= 86400) std::snprintf(text, sizeof text, "%ldd %ldh", s / 86400, s % 86400 / 3600);
-    else if (s >= 3600) std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, s % 3600 / 60);
-    else if (s >= 60) std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
-    else std::snprintf(text, sizeof text, "%lds", s);
+    if (s >= 86400)
+        std::snprintf(text, sizeof text, "%ldd %ldh", s / 86400, s % 86400 / 3600);
+    else if (s >= 3600)
+        std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, s % 3600 / 60);
+    else if (s >= 60)
+        std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
+    else
+        std::snprintf(text, sizeof text, "%lds", s);
     return text;
 }
 
@@ -306,7 +312,10 @@ std::string statusText(const Study& study, const std::string& dir)
     for (const StudyJob& job : study.jobs) {
         const std::string folder = jobDir(dir, job);
         const JobState state = jobState(folder);
-        out << "  " << (state == JobState::Complete ? "done     " : state == JobState::Started ? "started  " : "not yet  ")
+        out << "  "
+            << (state == JobState::Complete      ? "done     "
+                    : state == JobState::Started ? "started  "
+                                                 : "not yet  ")
             << job.label << "  (" << job.folder << ")";
         if (state == JobState::Started) {
             try {
@@ -479,8 +488,8 @@ int runStudy(const std::vector<ResolvedJob>& jobs, const StudyRunOptions& option
         // The progress view: jobs done / running / left, and the ETA from this session's pace.
         const Clock::time_point now = Clock::now();
         const bool lineDue = options.progress == StudyProgress::Terminal
-                                 ? now - lastLine >= std::chrono::milliseconds(500)
-                                 : options.progress == StudyProgress::Lines && now - lastLine >= std::chrono::seconds(60);
+            ? now - lastLine >= std::chrono::milliseconds(500)
+            : options.progress == StudyProgress::Lines && now - lastLine >= std::chrono::seconds(60);
         if (lineDue && !running.empty()) {
             lastLine = now;
             double partial = 0.0;  // steps of the running jobs' generations written in this session
@@ -488,7 +497,8 @@ int runStudy(const std::vector<ResolvedJob>& jobs, const StudyRunOptions& option
             for (const Running& r : running) {
                 const ResolvedJob& j = jobs[r.job];
                 if (j.cost.generations == 0) continue;
-                const double perGeneration = static_cast<double>(j.cost.steps) / static_cast<double>(j.cost.generations);
+                const double perGeneration =
+                    static_cast<double>(j.cost.steps) / static_cast<double>(j.cost.generations);
                 const std::int64_t done = generationsDone(jobDir(options.dir, j.job), j.cost.runs);
                 partial += perGeneration * static_cast<double>(done - baseGenerations[r.job]);
                 partialBefore += perGeneration * static_cast<double>(baseGenerations[r.job]);

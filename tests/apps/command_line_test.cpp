@@ -151,10 +151,9 @@ TEST_P(Version, PrintsTheProjectVersionAndTheCommitOfTheBuild)
     const fs::path dir = scratch("version-" + app);  // one each: ctest runs the cases side by side
     const std::string commit = sourceCommit(dir);
     if (commit.empty()) GTEST_SKIP() << LE_SOURCE_DIR << " is not a git checkout";
-    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN},
-                                                      {"report", REPORT_BIN},   {"plot", PLOT_BIN},
-                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN},
-                                                      {"study", STUDY_BIN}};
+    const std::map<std::string, std::string> binaries{
+        {"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN}, {"report", REPORT_BIN}, {"plot", PLOT_BIN},
+        {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN},   {"study", STUDY_BIN}};
     const Result r = testing_support::runShell(dir, binaries.at(app) + " --version");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.rfind(app + " " + LE_PROJECT_VERSION + " (commit " + commit, 0), 0u) << r.out;
@@ -173,10 +172,9 @@ TEST_P(FullStandardOutput, IsAnErrorWithOneLineNotASuccess)
     const std::string app = GetParam();
     if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
     const fs::path dir = scratch("full-" + app);
-    const std::map<std::string, std::string> binaries{{"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN},
-                                                      {"report", REPORT_BIN},   {"plot", PLOT_BIN},
-                                                      {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN},
-                                                      {"study", STUDY_BIN}};
+    const std::map<std::string, std::string> binaries{
+        {"evolve", EVOLVE_BIN},   {"replay", REPLAY_BIN}, {"report", REPORT_BIN}, {"plot", PLOT_BIN},
+        {"analyze", ANALYZE_BIN}, {"bench", BENCH_BIN},   {"study", STUDY_BIN}};
     for (const char* flags : {"--version", "--help"}) {
         const Result r = testing_support::runShell(dir, "(" + binaries.at(app) + " " + flags + " > /dev/full)");
         EXPECT_EQ(r.status, 2) << flags << ": " << r.err;

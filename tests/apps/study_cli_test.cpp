@@ -80,8 +80,8 @@ TEST(StudyCli, RunsEveryJobIntoAStudyFolderAsEvolveWould)
     // The same flags to evolve itself: the same job folder, file for file (times masked).
     std::string flags;
     for (const nlohmann::json& flag : recorded["jobs"][1]["flags"]) flags += " '" + flag.get<std::string>() + "'";
-    const auto evolve = runShell(dir, std::string("'") + EVOLVE_BIN + "'" + flags +
-                                          " --out alone --threads 1 --quiet --no-plot --no-report");
+    const auto evolve = runShell(
+        dir, std::string("'") + EVOLVE_BIN + "'" + flags + " --out alone --threads 1 --quiet --no-plot --no-report");
     ASSERT_EQ(evolve.status, 0) << evolve.err;
     testing_support::expectSameFiles(dir / "alone", dir / "out" / "E5_mean");
 
@@ -108,8 +108,9 @@ TEST(StudyCli, KilledMidStudyAndResumedEndsLikeAnUninterruptedStudy)
     const auto reference = runShell(dir, study("run plan.json --out reference --jobs 2 --quiet" + kScale));
     ASSERT_EQ(reference.status, 0) << reference.err;
 
-    std::vector<std::string> args{"run", "plan.json", "--out", "killed", "--jobs", "2", "--quiet",
-                                  "--generations", "4", "--retest-trials", "5", "--no-plot", "--no-report"};
+    std::vector<std::string> args{"run", "plan.json", "--out",         "killed", "--jobs",
+                                  "2",   "--quiet",   "--generations", "4",      "--retest-trials",
+                                  "5",   "--no-plot", "--no-report"};
     const pid_t pid = testing_support::startProcess(dir, STUDY_BIN, args, dir / "killed.err");
     // SIGKILL once the layered job has written a generation but not all (12 of its 36).
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -140,8 +141,9 @@ TEST(StudyCli, KilledMidStudyAndResumedEndsLikeAnUninterruptedStudy)
 TEST(StudyCli, InterruptedByCtrlCStopsEveryJobResumably)
 {
     const fs::path dir = scratch("interrupt");
-    std::vector<std::string> args{"run", "plan.json", "--out", "out", "--jobs", "2", "--quiet",
-                                  "--generations", "30", "--retest-trials", "5", "--no-plot", "--no-report"};
+    std::vector<std::string> args{"run", "plan.json", "--out",         "out", "--jobs",
+                                  "2",   "--quiet",   "--generations", "30",  "--retest-trials",
+                                  "5",   "--no-plot", "--no-report"};
     const pid_t pid = testing_support::startProcess(dir, STUDY_BIN, args, dir / "err");
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < until && rowsIn(dir / "out" / "E5_mean") < 2)
@@ -184,12 +186,14 @@ TEST(StudyCli, RefusesABadPlanBeforeAnythingIsWritten)
         return result.err;
     };
     const std::string head = R"({"format": "layered-evolution-study", "version": 1, "name": "b", )";
-    EXPECT_NE(refused(head + R"("conditions": [{"label": "A", "experiment": "monolithic", "set": ["ga.mutationRat=0.1"]}]})")
-                  .find("study: bad.json: job \"A\": --set ga.mutationRat: no such key"),
-              std::string::npos);
-    EXPECT_NE(refused(head + R"("conditions": [{"label": "A", "experiment": "monolithic", "set": ["ga.population=-4"]}]})")
-                  .find("bad.json: job \"A\": "),
-              std::string::npos);
+    EXPECT_NE(
+        refused(head + R"("conditions": [{"label": "A", "experiment": "monolithic", "set": ["ga.mutationRat=0.1"]}]})")
+            .find("study: bad.json: job \"A\": --set ga.mutationRat: no such key"),
+        std::string::npos);
+    EXPECT_NE(
+        refused(head + R"("conditions": [{"label": "A", "experiment": "monolithic", "set": ["ga.population=-4"]}]})")
+            .find("bad.json: job \"A\": "),
+        std::string::npos);
     EXPECT_NE(refused(head + R"("conditions": [{"label": "A", "experiment": "monolithc"}]})")
                   .find("bad.json: conditions[0].experiment: expected a preset name"),
               std::string::npos);
@@ -200,9 +204,10 @@ TEST(StudyCli, RefusesABadPlanBeforeAnythingIsWritten)
                                                {"label": "A", "experiment": "layered"}]})")
                   .find("bad.json: conditions[1].label: \"A\" twice"),
               std::string::npos);
-    EXPECT_NE(refused(head + R"("conditions": [{"label": "A", "experiment": "monolithic"}], "grid": {"ga.trials": []}})")
-                  .find("bad.json: grid.ga.trials: expected at least one value"),
-              std::string::npos);
+    EXPECT_NE(
+        refused(head + R"("conditions": [{"label": "A", "experiment": "monolithic"}], "grid": {"ga.trials": []}})")
+            .find("bad.json: grid.ga.trials: expected at least one value"),
+        std::string::npos);
 }
 
 }  // namespace

@@ -51,18 +51,18 @@ TEST(StudyConditions, TheContractsExampleCrossesEveryConditionWithEveryCombinati
     EXPECT_EQ(s.jobs[2].folder, "E5_trials_10_conditionalReading_raw");
     EXPECT_EQ(s.jobs[2].condition, "E5");
     // The condition's sets first, then the grid's: the grid's ga.trials wins.
-    EXPECT_EQ(s.jobs[2].sets, (std::vector<std::string>{"ga.trials=5", "ga.trials=10",
-                                                         "layoutOptions.conditionalReading=\"raw\""}));
-    EXPECT_EQ(s.jobs[4].flags,
-              (std::vector<std::string>{"--world", "calibrated", "--experiment", "monolithic", "--runs", "10", "--seed",
-                                        "1", "--set", "ga.trials=5", "--set",
-                                        "layoutOptions.conditionalReading=\"raw\""}));
+    EXPECT_EQ(s.jobs[2].sets,
+              (std::vector<std::string>{"ga.trials=5", "ga.trials=10", "layoutOptions.conditionalReading=\"raw\""}));
+    EXPECT_EQ(
+        s.jobs[4].flags,
+        (std::vector<std::string>{"--world", "calibrated", "--experiment", "monolithic", "--runs", "10", "--seed", "1",
+                                  "--set", "ga.trials=5", "--set", "layoutOptions.conditionalReading=\"raw\""}));
 }
 
 TEST(StudyConditions, AFileExperimentIsFoundNextToThePlan)
 {
-    const study::Study s =
-        study::parseStudy(kHead + R"("conditions": [{"label": "mine", "experiment": "exp/mine.json"}]})", "p", "/plans");
+    const study::Study s = study::parseStudy(
+        kHead + R"("conditions": [{"label": "mine", "experiment": "exp/mine.json"}]})", "p", "/plans");
     ASSERT_EQ(s.jobs.size(), 1u);
     EXPECT_TRUE(s.jobs[0].experimentIsFile);
     EXPECT_EQ(s.jobs[0].flags, (std::vector<std::string>{"--config", "/plans/exp/mine.json"}));
@@ -76,8 +76,11 @@ TEST(StudyConditions, RefusesWithOneLineNamingTheFileAndTheKeyPath)
               "plan.json: format: expected \"layered-evolution-study\"");
     EXPECT_NE(errorOf(kHead + one + R"(, "colour": 1})").find("plan.json: colour"), std::string::npos);
     EXPECT_EQ(errorOf(kHead + R"("conditions": []})"), "plan.json: conditions: expected at least one condition");
-    EXPECT_EQ(errorOf(kHead + R"("conditions": [{"label": "A", "experiment": "monolithic"}, {"label": "A", "experiment": "layered"}]})"),
-              "plan.json: conditions[1].label: \"A\" twice");
+    EXPECT_EQ(
+        errorOf(
+            kHead +
+            R"("conditions": [{"label": "A", "experiment": "monolithic"}, {"label": "A", "experiment": "layered"}]})"),
+        "plan.json: conditions[1].label: \"A\" twice");
     EXPECT_NE(errorOf(kHead + R"("conditions": [{"label": "A", "experiment": "monolithc"}]})")
                   .find("plan.json: conditions[0].experiment: expected a preset name (evolve --list)"),
               std::string::npos);
@@ -87,14 +90,18 @@ TEST(StudyConditions, RefusesWithOneLineNamingTheFileAndTheKeyPath)
               "plan.json: grid.ga.trials: expected at least one value (the text --set takes after '=')");
     EXPECT_EQ(errorOf(kHead + one + R"(, "grid": {}})"),
               "plan.json: grid: expected at least one key (leave \"grid\" out for none)");
-    EXPECT_EQ(errorOf(kHead + one + R"(, "grid": {"ga.trials": ["5", "5"]}})"), "plan.json: grid.ga.trials[1]: \"5\" twice");
+    EXPECT_EQ(errorOf(kHead + one + R"(, "grid": {"ga.trials": ["5", "5"]}})"),
+              "plan.json: grid.ga.trials[1]: \"5\" twice");
     EXPECT_EQ(errorOf(kHead + one + R"(, "control": "B"})"),
               "plan.json: control: expected one of the conditions' labels, got \"B\"");
     EXPECT_NE(errorOf(kHead + one + R"(, "runs": 0})").find("plan.json: runs: "), std::string::npos);
     // Labels that differ only in what a folder name cannot hold, and two crossed labels alike.
-    EXPECT_NE(errorOf(kHead + R"("conditions": [{"label": "a b", "experiment": "monolithic"}, {"label": "a/b", "experiment": "monolithic"}]})")
-                  .find("two jobs in the folder \"a_b\""),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf(
+            kHead +
+            R"("conditions": [{"label": "a b", "experiment": "monolithic"}, {"label": "a/b", "experiment": "monolithic"}]})")
+            .find("two jobs in the folder \"a_b\""),
+        std::string::npos);
     EXPECT_EQ(errorOf(kHead + one + R"(, "grid": {"ga.trials": ["5"], "stages.0.trials": ["5"]}})"), "");
     EXPECT_NE(errorOf(kHead + R"("conditions": [{"label": "A", "experiment": "monolithic", "folder": "../x"}]})")
                   .find("plan.json: conditions[0].folder: expected a relative folder"),

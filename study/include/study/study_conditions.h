@@ -34,8 +34,8 @@ struct StudyJob {
     std::string condition;  ///< its condition's label
     std::string experiment;
     bool experimentIsFile = false;
-    std::vector<std::string> sets;                            ///< the condition's, then the grid's, then the command line's
-    std::vector<std::pair<std::string, std::string>> grid;    ///< the grid values it was given (full key, value)
+    std::vector<std::string> sets;  ///< the condition's, then the grid's, then the command line's
+    std::vector<std::pair<std::string, std::string>> grid;  ///< the grid values it was given (full key, value)
     std::vector<std::string> flags;  ///< evolve's flags for a new job, less --out, --threads and --fork-from
     std::string forkFrom;            ///< the label of the job it forks, or empty
 };
@@ -70,7 +70,7 @@ Study loadStudy(const std::string& path);
 /// What of the reproduction's plan to run (scripts/reproduce.sh's --tiny and --no-sensitivity).
 struct ReproductionSelection {
     bool sensitivity = true;
-    bool tiny = false;  ///< only the plan's first tinyVariants variants
+    bool tiny = false;                   ///< only the plan's first tinyVariants variants
     std::optional<int> sensitivityRuns;  ///< the sensitivity jobs' runs (reproduce.sh --sensitivity-runs)
 };
 

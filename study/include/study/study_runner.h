@@ -31,7 +31,11 @@ struct ResolvedJob {
 std::vector<ResolvedJob> resolveJobs(const Study& study, const std::string& evolve, const std::string& source);
 
 /// Where a job's folder stands.
-enum class JobState { NotStarted, Started, Complete };
+enum class JobState {
+    NotStarted,
+    Started,
+    Complete
+};
 JobState jobState(const std::string& folder);
 /// Generations written so far in the job folder (rows of its runs' generations.csv).
 std::int64_t generationsDone(const std::string& folder, int runs);
@@ -52,15 +56,19 @@ std::string dryRunText(const Study& study, const std::vector<ResolvedJob>& jobs,
 /// `study status DIR`: each job's state and progress, and the totals.
 std::string statusText(const Study& study, const std::string& dir);
 
-enum class StudyProgress { Terminal, Lines, Quiet };
+enum class StudyProgress {
+    Terminal,
+    Lines,
+    Quiet
+};
 
 struct StudyRunOptions {
-    std::string dir;      ///< the study folder
-    std::string evolve;   ///< the evolve binary
-    int parallel = 1;     ///< jobs side by side
+    std::string dir;     ///< the study folder
+    std::string evolve;  ///< the evolve binary
+    int parallel = 1;    ///< jobs side by side
     int threadsPerJob = 1;
     std::vector<std::string> runFlags;  ///< evolve --no-plot, --no-report for every job (Study::runFlags)
-    int rank = 0;  ///< under mpirun/srun: this task's share of the jobs (its rank of `ranks`)
+    int rank = 0;                       ///< under mpirun/srun: this task's share of the jobs (its rank of `ranks`)
     int ranks = 1;
     StudyProgress progress = StudyProgress::Lines;
     std::FILE* out = stderr;
