@@ -1,5 +1,5 @@
 // apps/report/main.cpp: `report DIR [DIR...] [-o FILE]` writes one self-contained HTML page (report/page.h):
-// a folder's manifest, fitness curves, tables and animated replays; several folders compared.
+// a folder's manifest, fitness curves, tables and animated replays; several folders, or a study, compared.
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "cli/command_line.h"
 #include "cli/version.h"
 #include "common/error.h"
+#include "report/inputs.h"
 #include "report/page.h"
 
 namespace {
@@ -20,17 +21,22 @@ namespace {
 namespace po = boost::program_options;
 
 const char* kUsage =
-    "usage: report DIR [DIR...] [-o FILE] [--trials N] [--controller FILE]... [--reference NAME]...\n"
-    "              [--reference-trials N] [--threads N]\n"
+    "usage: report DIR [DIR...] [-o FILE] [--label TEXT]... [--control LABEL] [--trials N]\n"
+    "              [--controller FILE]... [--reference NAME]... [--reference-trials N] [--threads N]\n"
+    "       report STUDY_DIR [-o FILE] [--control LABEL] ...\n"
     "       report --version\n"
     "  writes one self-contained HTML file (no network access when opened) for evolve output folders:\n"
     "  manifest, fitness curves per stage with chance and ceiling lines, summary and re-tests, animated replays\n"
-    "  of every run's final best; with several folders, their curves overlaid and rank tests against the first.\n"
-    "  Default FILE: DIR/report.html for one folder, report.html for several.\n";
+    "  of every run's final best. Several folders (or a study folder's jobs, labelled by its study.json): stages\n"
+    "  matched by name and task, what each differs in, every run's re-test values, curves overlaid, and rank tests\n"
+    "  against the control (--control LABEL; default the study's, else the first folder) with Holm's correction.\n"
+    "  Default FILE: DIR/report.html for one folder or a study folder, report.html for several.\n";
 
 int run(int argc, const char* const* argv)
 {
     std::vector<std::string> dirs;
+    std::vector<std::string> labels;
+    std::string control;
     std::string out;
     report::ReportOptions options;
     options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -47,6 +53,10 @@ int run(int argc, const char* const* argv)
         "trials per reference for the chance and ceiling lines (default 20; 0: none)")(
         "threads", po::value<int>(&options.threads)->value_name("N"),
         "threads for the reference scores (default: all cores)")(
+        "label", po::value<std::vector<std::string>>(&labels)->value_name("TEXT"),
+        "the next folder's label on the page (repeatable: one per folder, in their order)")(
+        "control", po::value<std::string>(&control)->value_name("LABEL"),
+        "the label of the folder the others are rank-tested against (default: the study's, else the first)")(
         "dir", po::value<std::vector<std::string>>(&dirs)->value_name("DIR"), "output folders");
     po::positional_options_description positional;
     positional.add("dir", -1);
@@ -72,15 +82,17 @@ int run(int argc, const char* const* argv)
         throw common::Error("--reference-trials " + std::to_string(options.referenceTrials) + ": expected 0 to 100000");
     if (options.threads < 1 || options.threads > 1024)
         throw common::Error("--threads " + std::to_string(options.threads) + ": expected 1 to 1024");
-    for (const std::string& dir : dirs)
-        if (!std::filesystem::is_directory(dir))
-            throw common::Error(dir + ": not a folder (expected an evolve output folder)");
+    const report::ReportInputs inputs = report::resolveInputs(dirs, labels, control);
+    options.labels = inputs.labels;
+    options.control = inputs.control;
+    options.study = inputs.study;
     // A path the user typed is followed like the shell's `>`; the default, inside an output folder, never is.
+    const bool single = !inputs.studyDir.empty() || inputs.dirs.size() == 1;
     const storage::PathOrigin origin =
-        out.empty() && dirs.size() == 1 ? storage::PathOrigin::JobFolder : storage::PathOrigin::UserNamed;
-    if (out.empty()) out = dirs.size() == 1 ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
+        out.empty() && single ? storage::PathOrigin::JobFolder : storage::PathOrigin::UserNamed;
+    if (out.empty()) out = single ? (std::filesystem::path(dirs[0]) / "report.html").string() : "report.html";
     std::vector<std::string> leftOut;
-    const std::size_t bytes = report::writeReport(dirs, out, options, origin, &leftOut);
+    const std::size_t bytes = report::writeReport(inputs.dirs, out, options, origin, &leftOut);
     for (const std::string& why : leftOut) std::fprintf(stderr, "report: %s\n", why.c_str());
     std::printf("report: %s (%.2f MB)\n", out.c_str(), static_cast<double>(bytes) / 1e6);
     return 0;

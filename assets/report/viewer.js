@@ -51,12 +51,6 @@
   }
   function fmtP(p) { return p < 0.001 ? p.toExponential(1) : p.toFixed(3); }
   function layerColour(k) { return LAYER_COLOURS[k % LAYER_COLOURS.length]; }
-  /// "2: results/x" — folders of one experiment differ by their folder, not their label.
-  function folderName(i) {
-    const dir = data.folders[i].dir.replace(/\/+$/, '');
-    return (i + 1) + ': ' + dir.slice(dir.lastIndexOf('/') + 1);
-  }
-
   // ---- Charts ------------------------------------------------------------------------------------
   /// A line chart: series [{label, colour, values, lo, hi, dash}], hlines [{label, value, colour}].
   function lineChart(parent, opt) {
@@ -134,13 +128,13 @@
     row('resumed', m.resumes.length ? m.resumes.map(function (r) { return r.time + ' (' + r.command + ')'; }).join('; ') : 'never');
   }
 
-  function stageCharts(parent, folder) {
+  function stageCharts(parent, folder, prefix) {
     const box = html('div', { class: 'charts' }, null, parent);
     folder.stages.forEach(function (st, k) {
       const c = st.curves;
       lineChart(box, {
         width: 420,
-        title: 'stage ' + k + ' ' + st.name + ' (' + st.task + ')',
+        title: prefix + 'stage ' + k + ' ' + st.name + ' (' + st.task + ')',
         series: [
           { label: 'best (mean of runs; band min–max)', colour: '#2659d9', values: c.best.mean, lo: c.best.min, hi: c.best.max, x: c.x },
           { label: 'population mean', colour: '#d95f02', values: c.mean.mean, lo: c.mean.min, hi: c.mean.max, dash: '4 2', x: c.x }],
@@ -193,50 +187,6 @@
         a.addEventListener('click', function () { viewer.open(id, 0); document.getElementById('replay').scrollIntoView(); });
       });
     });
-  }
-
-  // ---- Several folders ---------------------------------------------------------------------------
-  function comparisonSection(parent) {
-    const cmp = data.comparison;
-    html('h2', { id: 'comparison' }, 'Comparison of ' + data.folders.length + ' folders', parent);
-    const ul = html('ul', {}, null, parent);
-    data.folders.forEach(function (f, i) {
-      const li = html('li', {}, null, ul);
-      html('span', { style: 'color:' + FOLDER_COLOURS[i % FOLDER_COLOURS.length] + ';font-weight:600' }, '■ ', li);
-      li.appendChild(document.createTextNode(folderName(i) + ' — ' + f.label + ', ' + f.dir));
-    });
-    html('h3', {}, 'Best fitness per stage (mean over runs, band min–max)', parent);
-    const box = html('div', { class: 'charts' }, null, parent);
-    const stages = Math.max.apply(null, data.folders.map(function (f) { return f.stages.length; }));
-    for (let k = 0; k < stages; ++k) {
-      const series = [];
-      data.folders.forEach(function (f, i) {
-        const st = f.stages[k];
-        if (!st) return;
-        series.push({ label: folderName(i) + ' ' + st.name, colour: FOLDER_COLOURS[i % FOLDER_COLOURS.length],
-          values: st.curves.best.mean, lo: st.curves.best.min, hi: st.curves.best.max, x: st.curves.x });
-      });
-      lineChart(box, { title: 'stage ' + k, series: series, width: 420 });
-    }
-    html('h3', {}, 'Re-test statistics and rank tests (two-sided; Mann-Whitney U against the first folder)', parent);
-    const t = html('table', {}, null, parent);
-    const hr = html('tr', {}, null, t);
-    ['stage', 'metric', 'folder', 'n', 'mean', 'median', 'min', 'max', 'U', 'p', 'Wilcoxon vs chance: p'].forEach(function (s, i) {
-      html('th', i < 3 ? { class: 'l' } : {}, s, hr);
-    });
-    cmp.rows.forEach(function (row) {
-      row.folders.forEach(function (f, i) {
-        const r = html('tr', {}, null, t);
-        html('td', { class: 'l' }, i === 0 ? row.stage + ' ' + row.stageName : '', r);
-        html('td', { class: 'l' }, i === 0 ? row.metric : '', r);
-        html('td', { class: 'l' }, folderName(f.folder), r);
-        [f.n, fmt(f.mean), fmt(f.median), fmt(f.min), fmt(f.max)].forEach(function (v) { html('td', {}, v, r); });
-        html('td', {}, f.u === undefined ? '' : fmt(f.u, 1), r);
-        html('td', f.p !== undefined && f.p < 0.05 ? { class: 'sig' } : {}, f.p === undefined ? '' : fmtP(f.p), r);
-        html('td', {}, f.wilcoxonP === undefined ? '' : fmtP(f.wilcoxonP), r);
-      });
-    });
-    html('p', { class: 'muted' }, cmp.note, parent);
   }
 
   // ---- The replay viewer -------------------------------------------------------------------------
@@ -659,13 +609,17 @@
     if (data.folders.length > 1) link('#comparison', 'comparison');
     data.folders.forEach(function (f, i) { link('#folder-' + i, f.label + ' (' + f.dir + ')'); });
     if (data.replays.length) link('#replay', 'replay');
-    if (data.folders.length > 1) comparisonSection(main);
+    // assets/report/compare.js, inlined before this script.
+    if (data.folders.length > 1) {
+      window.leCompare({ svg: svg, html: html, svgText: svgText, fmt: fmt, fmtP: fmtP, lineChart: lineChart,
+        colours: FOLDER_COLOURS }, main, data);
+    }
     data.folders.forEach(function (folder, i) {
-      html('h2', { id: 'folder-' + i }, (data.folders.length > 1 ? 'Folder ' + (i + 1) + ': ' : '') + folder.label, main);
+      html('h2', { id: 'folder-' + i }, folder.label, main);
       html('p', { class: 'muted' }, folder.dir, main);
       manifestSection(main, folder);
       html('h3', {}, 'Fitness per generation', main);
-      stageCharts(main, folder);
+      stageCharts(main, folder, data.folders.length > 1 ? folder.label + ': ' : '');
       if (folder.stages.some(function (st) { return st.curves.x; }))
         html('p', { class: 'muted' }, 'A stage of more than ' + 500 + ' generations is drawn through 500 of them: the first, ' +
           'the last, the best and evenly spaced ones between.', main);
@@ -703,6 +657,12 @@
         result.netEdges = document.querySelectorAll('svg.net line').length;
       }
       result.charts = document.querySelectorAll('svg.chart path').length;
+      // The comparison (compare.js): every run's dot, the medians, the differences and the corrected tests.
+      result.stripDots = document.querySelectorAll('svg.strip circle.dot').length;
+      result.medians = document.querySelectorAll('svg.strip line.median').length;
+      result.differences = document.querySelectorAll('#le-differs li').length;
+      result.holmValues = Array.prototype.filter.call(document.querySelectorAll('#le-tests td.holm'),
+        function (td) { return td.textContent !== ''; }).length;
       result.resources = performance.getEntriesByType('resource').length;
       const pre = html('pre', { id: 'le-selftest' }, JSON.stringify(result), document.body);
       pre.setAttribute('data-done', '1');

@@ -17,6 +17,8 @@
 #include "evolution/summary.h"
 #include "evolution/task.h"
 #include "evolution/trace.h"
+#include "page_parts.h"
+#include "report/comparison.h"
 #include "report/replay_data.h"
 #include "report_assets.h"
 #include "storage/atomic_file.h"
@@ -31,12 +33,46 @@
 
 namespace report {
 
+namespace detail {
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+const storage::SummaryMetric* findMetric(const study::StudyFolder& folder, int stage, const std::string& name)
+{
+    if (stage < 0 || static_cast<std::size_t>(stage) >= folder.metrics.size()) return nullptr;
+    for (const storage::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(stage)])
+        if (m.name == name) return &m;
+    return nullptr;
+}
+
+nlohmann::json summaryRow(const std::string& name, const std::vector<double>& values)
+{
+    std::vector<double> finite;
+    for (double v : values)
+        if (std::isfinite(v)) finite.push_back(v);
+    const evolution::Summary s = evolution::summarize(finite);
+    return {{"metric", name},           {"n", s.n},
+            {"mean", number(s.mean)},   {"median", number(s.median)},
+            {"q1", number(s.q1)},       {"q3", number(s.q3)},
+            {"min", number(s.min)},     {"max", number(s.max)},
+            {"iqr", number(s.q3 - s.q1)}};
+}
+
+}  // namespace detail
+
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+using detail::findMetric;
+using detail::LoadedFolder;
+using detail::number;
+using detail::summaryRow;
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+bool endsWith(const std::string& text, const std::string& suffix)
+{
+    return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
 
 std::string taskText(const evolution::TaskConfig& task)
 {
@@ -123,34 +159,6 @@ double referenceScore(const std::string& name, const evolution::ExperimentConfig
     return experiment.ga.aggregation == evolution::Aggregation::Min ? score.worstOf5Mean : score.mean;
 }
 
-const storage::SummaryMetric* findMetric(const study::StudyFolder& folder, int stage, const std::string& name)
-{
-    if (stage < 0 || static_cast<std::size_t>(stage) >= folder.metrics.size()) return nullptr;
-    for (const storage::SummaryMetric& m : folder.metrics[static_cast<std::size_t>(stage)])
-        if (m.name == name) return &m;
-    return nullptr;
-}
-
-bool endsWith(const std::string& text, const std::string& suffix)
-{
-    return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-json summaryRow(const std::string& name, const std::vector<double>& values)
-{
-    std::vector<double> finite;
-    for (double v : values)
-        if (std::isfinite(v)) finite.push_back(v);
-    const evolution::Summary s = evolution::summarize(finite);
-    return {{"metric", name},
-            {"n", s.n},
-            {"mean", number(s.mean)},
-            {"median", number(s.median)},
-            {"min", number(s.min)},
-            {"max", number(s.max)},
-            {"iqr", number(s.q3 - s.q1)}};
-}
-
 /// The controller file a run's replays use: best.json, or the last stage's best if best.json is missing.
 std::string finalBestFile(const std::string& runDir, int stages)
 {
@@ -232,11 +240,6 @@ void addReferenceReplays(const std::string& name, int count, std::uint64_t seed,
     }
 }
 
-struct LoadedFolder {
-    study::StudyFolder study;
-    std::vector<double> chance;  ///< per stage; NaN without reference lines
-};
-
 json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& options, json& replays)
 {
     json leftOut = json::array();
@@ -245,7 +248,7 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
     const storage::Manifest& manifest = folder.manifest;
     json f;
     f["dir"] = folder.dir;
-    f["label"] = experiment.name + (experiment.id.empty() ? "" : " (" + experiment.id + ")");
+    f["label"] = loaded.label;
     json runSeeds = json::array();
     for (std::uint64_t seed : manifest.runSeeds) runSeeds.push_back(std::to_string(seed));
     json resumes = json::array();
@@ -327,8 +330,7 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
             leftOut.push_back(why);
         }
         if (!file.empty() && options.trialsPerRun > 0) {
-            const std::string prefix = "folder " + std::to_string(index + 1) + " " + experiment.name + ", run " +
-                std::to_string(r) + ", final best, ";
+            const std::string prefix = loaded.label + ", run " + std::to_string(r) + ", final best, ";
             addReplays(file, index, static_cast<int>(r), prefix, options.trialsPerRun, replays, &ids);
         }
         run["replays"] = std::move(ids);
@@ -337,60 +339,6 @@ json folderJson(const LoadedFolder& loaded, int index, const ReportOptions& opti
     f["runs"] = std::move(runs);
     if (!leftOut.empty()) f["leftOut"] = std::move(leftOut);
     return f;
-}
-
-/// Per stage (present in every folder) and metric (best fitness, final mean, every re-test mean present in
-/// every folder): each folder's summary, Mann-Whitney U against the first folder, Wilcoxon against chance.
-json comparisonJson(const std::vector<LoadedFolder>& folders)
-{
-    json rows = json::array();
-    std::size_t stages = std::numeric_limits<std::size_t>::max();
-    for (const LoadedFolder& f : folders) stages = std::min(stages, f.study.metrics.size());
-    for (std::size_t k = 0; k < stages; ++k) {
-        std::vector<std::string> names;
-        for (const storage::SummaryMetric& m : folders[0].study.metrics[k]) {
-            const bool wanted = m.name == "best_fitness" || m.name == "final_mean" ||
-                (m.name.rfind("retest.", 0) == 0 && endsWith(m.name, ".mean"));
-            if (!wanted) continue;
-            bool everywhere = true;
-            for (const LoadedFolder& f : folders)
-                everywhere = everywhere && findMetric(f.study, static_cast<int>(k), m.name);
-            if (everywhere) names.push_back(m.name);
-        }
-        for (const std::string& name : names) {
-            json row;
-            row["stage"] = k;
-            row["stageName"] = folders[0].study.experiment.stages[k].name;
-            row["metric"] = name;
-            json cells = json::array();
-            std::vector<double> first;
-            for (std::size_t i = 0; i < folders.size(); ++i) {
-                std::vector<double> values;
-                for (double v : findMetric(folders[i].study, static_cast<int>(k), name)->perRun)
-                    if (std::isfinite(v)) values.push_back(v);
-                if (i == 0) first = values;
-                json cell = summaryRow(name, values);
-                cell["folder"] = i;
-                if (i > 0 && !values.empty() && !first.empty()) {
-                    const study::TestResult test = study::mannWhitneyU(values, first);
-                    cell["u"] = test.statistic;
-                    cell["p"] = number(test.pValue);
-                }
-                const double chance = k < folders[i].chance.size() ? folders[i].chance[k] : std::nan("");
-                if (std::isfinite(chance) && !values.empty())
-                    cell["wilcoxonP"] = number(study::wilcoxonSignedRank(values, chance).pValue);
-                cells.push_back(std::move(cell));
-            }
-            row["folders"] = std::move(cells);
-            rows.push_back(std::move(row));
-        }
-    }
-    return {{"rows", rows},
-            {"note",
-             "Mann-Whitney U (two-sided) compares each folder's runs with the first folder's; U counts the "
-             "pairs in which this folder's run is higher. The Wilcoxon signed-rank test (two-sided) compares "
-             "a folder's runs with its stage's chance level (the stationary robot), when the page has one. "
-             "p < 0.05 in bold; no correction for multiple tests."}};
 }
 
 std::string htmlEscape(const std::string& text)
@@ -440,14 +388,42 @@ json reportData(const std::vector<std::string>& dirs, const ReportOptions& optio
 {
     options.validate();
     if (dirs.empty()) throw common::Error("no output folder given");
+    if (!options.labels.empty() && options.labels.size() != dirs.size())
+        throw common::Error("--label given " + std::to_string(options.labels.size()) + " times for " +
+                            std::to_string(dirs.size()) + " folders: expected one per folder, in their order");
     std::vector<LoadedFolder> folders;
     for (const std::string& dir : dirs) {
-        LoadedFolder loaded{study::loadStudyFolder(dir), {}};
+        LoadedFolder loaded{study::loadStudyFolder(dir), {}, {}};
         for (const evolution::StageConfig& stage : loaded.study.experiment.stages)
             loaded.chance.push_back(options.referenceTrials > 0
                                         ? referenceScore("stationary", loaded.study.experiment, stage, options)
                                         : std::nan(""));
         folders.push_back(std::move(loaded));
+    }
+    // Every folder by its condition's label, everywhere on the page: given (a study's, --label), else derived.
+    std::vector<std::string> labels = options.labels;
+    if (labels.empty()) {
+        std::vector<json> experiments;
+        for (const LoadedFolder& f : folders) experiments.push_back(f.study.manifest.experiment);
+        labels = derivedLabels(experiments, dirs);
+    }
+    for (std::size_t i = 0; i < folders.size(); ++i) {
+        if (labels[i].empty()) throw common::Error("--label for " + dirs[i] + ": expected a non-empty label");
+        for (std::size_t j = 0; j < i; ++j)
+            if (labels[j] == labels[i])
+                throw common::Error("--label \"" + labels[i] + "\" names both " + dirs[j] + " and " + dirs[i] +
+                                    ": expected a label per folder, each different");
+        folders[i].label = labels[i];
+    }
+    std::size_t control = 0;
+    if (!options.control.empty()) {
+        const auto found = std::find(labels.begin(), labels.end(), options.control);
+        std::string known;
+        for (const std::string& l : labels) known += (known.empty() ? "" : ", ") + ("\"" + l + "\"");
+        if (found == labels.end())
+            throw common::Error("--control \"" + options.control + "\": no folder has that label (labels: " + known +
+                                ")");
+        control = static_cast<std::size_t>(found - labels.begin());
     }
     json data;
     data["format"] = "layered-evolution-report";
@@ -456,16 +432,18 @@ json reportData(const std::vector<std::string>& dirs, const ReportOptions& optio
     data["generated"] =
         options.generated.empty() ? storage::utcTimestamp(std::chrono::system_clock::now()) : options.generated;
     std::string title;
-    for (const LoadedFolder& f : folders)
-        title += (title.empty() ? "" : " vs ") + f.study.experiment.name +
-            (f.study.experiment.id.empty() ? "" : " (" + f.study.experiment.id + ")");
-    data["title"] = (folders.size() > 1 ? "Comparison: " : "Report: ") + title;
+    for (const LoadedFolder& f : folders) title += (title.empty() ? "" : " vs ") + f.label;
+    if (!options.study.empty())
+        data["title"] = "Study: " + options.study + " (" + std::to_string(folders.size()) + " conditions)";
+    else
+        data["title"] = (folders.size() > 1 ? "Comparison: " : "Report: ") + title;
+    if (!options.study.empty()) data["study"] = options.study;
     json replays = json::array();
     json list = json::array();
     for (std::size_t i = 0; i < folders.size(); ++i)
         list.push_back(folderJson(folders[i], static_cast<int>(i), options, replays));
     data["folders"] = std::move(list);
-    data["comparison"] = folders.size() > 1 ? comparisonJson(folders) : json(nullptr);
+    data["comparison"] = folders.size() > 1 ? detail::comparisonJson(folders, control) : json(nullptr);
     for (const std::string& path : options.controllers)
         addReplays(path, -1, -1, fs::path(path).filename().string() + ", ", std::max(1, options.trialsPerRun), replays,
                    nullptr);
@@ -498,6 +476,7 @@ std::string reportHtml(const json& data)
     html += "<noscript><p>This report draws its charts and replays with JavaScript; the data are in the "
             "&lt;script id=\"le-data\"&gt; element of this file.</p></noscript>\n";
     html += "<script type=\"application/json\" id=\"le-data\">" + escaped + "</script>\n";
+    html += "<script>\n" + std::string(detail::compareJs()) + "</script>\n";
     html += "<script>\n" + std::string(detail::viewerJs()) + "</script>\n</body>\n</html>\n";
     return html;
 }

@@ -4,6 +4,7 @@
 namespace report::detail {
 
 const char* viewerJs();   ///< assets/report/viewer.js
+const char* compareJs();  ///< assets/report/compare.js (the comparison section, called by viewer.js)
 const char* viewerCss();  ///< assets/report/viewer.css
 
 }  // namespace report::detail

@@ -1,6 +1,6 @@
 # tests/report: the report page's data and HTML (fast), and the page in headless Chromium (label "browser").
 le_add_test_suite(report_tests LABEL fast
-  SOURCES page_test.cpp
+  SOURCES page_test.cpp comparison_test.cpp
   LIBS report::report
 )
 add_dependencies(report_tests report_app)

@@ -200,6 +200,43 @@ TEST(ReportBrowser, AComparisonOfTwoFoldersWorks)
     expectWorkingPage(dir, dir / "compare.html", 3 * 2 * 2 + 3);
 }
 
+TEST(ReportBrowser, AStudyPageShowsLabelsDifferencesStripPlotsAndCorrectedTests)
+{
+    // A study folder as CONTRACT's study command writes it: study.json and one evolve job per condition (tiny runs).
+    const fs::path dir = scratch("study");
+    const std::string tiny = " --runs 3 --generations 3 --threads 2 --quiet --no-plot --no-report";
+    const std::string layered = " --experiment layered --set stages.0.retests.0.trials=5 --set stages.1.retests.0.trials=5"
+                                " --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5";
+    ASSERT_EQ(run(dir, kEvolve + layered + tiny + " --out study/E5").status, 0);
+    ASSERT_EQ(run(dir, kEvolve + layered + tiny + " --set ga.mutationRate=0.1 --out study/E5-fast").status, 0);
+    ASSERT_EQ(run(dir, kEvolve + " --experiment monolithic --set stages.0.retests.0.trials=5" + tiny + " --out study/E1")
+                  .status,
+              0);
+    spit(dir / "study" / "study.json",
+         R"({"format": "layered-evolution-study", "version": 1, "name": "browser", "control": "E5",
+             "jobs": [{"label": "E5", "folder": "E5"}, {"label": "E5 mutationRate=0.1", "folder": "E5-fast"},
+                      {"label": "E1", "folder": "E1"}]})");
+    const Result r = run(dir, kReport + " study --trials 1 --reference-trials 0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const fs::path html = dir / "study" / "report.html";
+    // Per folder its stage charts (3 + 3 + 1 stages, two series each), and the overlay per matched stage (3).
+    expectWorkingPage(dir, html, 2 * 7 + 3);
+    const Page page = open(dir, html, "#selftest");
+    const nlohmann::json verdict = selfTest(page.dom);
+    ASSERT_FALSE(verdict.is_null());
+    // Every run a dot: 4 re-tests of 3 runs for each E5 condition, the learning re-test of E1's 3 runs.
+    EXPECT_EQ(verdict["stripDots"], 2 * 4 * 3 + 3) << verdict.dump();
+    EXPECT_EQ(verdict["medians"], 2 * 4 + 1);
+    EXPECT_GE(verdict["differences"].get<int>(), 2);
+    // Against E5: best fitness, final mean and re-tests of E5-fast's 3 stages (1 + 2 + 1 re-tests), and E1's
+    // learning stage (3 metrics).
+    EXPECT_EQ(verdict["holmValues"], 3 * 2 + 4 + 3) << verdict.dump();
+    for (const std::string& text :
+         {"Study browser: 3 conditions", "E5 mutationRate=0.1", "ga.mutationRate", "0.05 → 0.1", "p (Holm)",
+          "Holm-corrected over all 13 tests", "Stages, matched by name and task", "not in E1"})
+        EXPECT_NE(page.dom.find(text), std::string::npos) << text;
+}
+
 TEST(ReportBrowser, ATenRunJobsPageStaysUnderItsStatedSize)
 {
     const fs::path dir = scratch("ten");

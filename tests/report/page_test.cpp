@@ -12,6 +12,7 @@
 #include "controller/layered_controller.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/trace.h"
+#include "report/inputs.h"
 #include "report/page.h"
 #include "report/replay_data.h"
 #include "support/process.h"
@@ -28,6 +29,7 @@ std::size_t count(const std::string& text, const std::string& what)
 }
 
 const fs::path kStudy = fs::path(ASSETS_DIR) / ".." / "docs" / "reproduction" / "data" / "main";
+const fs::path kCalibrated = fs::path(ASSETS_DIR) / ".." / "docs" / "reproduction" / "calibrated" / "data" / "main";
 
 TEST(ReportHtml, IsSelfContainedWithAPolicyThatForbidsTheNetwork)
 {
@@ -48,7 +50,7 @@ TEST(ReportHtml, TheDataCannotCloseItsScript)
     const std::string html = report::reportHtml({{"title", "</script><script>alert(1)</script>"},
                                                  {"folders", nlohmann::json::array()},
                                                  {"replays", nlohmann::json::array()}});
-    EXPECT_EQ(count(html, "</script>"), 2u);  // the data's and the viewer's own
+    EXPECT_EQ(count(html, "</script>"), 3u);  // the data's, compare.js's and the viewer's own
     EXPECT_NE(html.find("\\u003c/script>"), std::string::npos);
     EXPECT_NE(html.find("<title>&lt;/script&gt;"), std::string::npos);
 }
@@ -125,6 +127,75 @@ TEST(ReportData, ComparesFoldersWithRankTests)
     }
     EXPECT_TRUE(sawBest);
     EXPECT_EQ(data["folders"][0]["stages"][0]["lines"].size(), 2u);  // chance and ceiling
+}
+
+TEST(ReportData, MonolithicAgainstMergingComparesLearningWithLearningOnly)
+{
+    // E1's one stage (learning) is its stage 0; E6a's learning stage is its stage 2, after phototaxis and
+    // avoidance, and its merging stage also runs the learning task under another name.
+    report::ReportOptions options;
+    options.trialsPerRun = 0;
+    options.referenceTrials = 0;
+    const nlohmann::json data =
+        report::reportData({(kCalibrated / "monolithic").string(), (kCalibrated / "merging").string()}, options);
+    const nlohmann::json& cmp = data["comparison"];
+    ASSERT_TRUE(cmp.is_object());
+    EXPECT_EQ(data["folders"][0]["label"], "monolithic (E1)");
+    EXPECT_EQ(data["folders"][1]["label"], "merging (E6a)");
+    EXPECT_EQ(data["title"], "Comparison: monolithic (E1) vs merging (E6a)");
+    ASSERT_EQ(cmp["stages"].size(), 4u);
+    EXPECT_EQ(cmp["stages"][0]["name"], "learning");
+    EXPECT_EQ(cmp["stages"][0]["stageOf"], nlohmann::json::array({0, 2}));
+    for (std::size_t m = 1; m < 4; ++m) EXPECT_EQ(cmp["stages"][m]["present"], 1) << cmp["stages"][m]["name"];
+    int tested = 0;
+    for (const nlohmann::json& row : cmp["rows"]) {
+        for (const nlohmann::json& cell : row["folders"]) {
+            if (!cell.contains("p")) continue;
+            ++tested;
+            // Every rank test is learning against learning: the control's stage 0 with E6a's stage 2.
+            EXPECT_EQ(row["stageName"], "learning") << row.dump();
+            EXPECT_EQ(row["task"], "learning");
+            EXPECT_EQ(row["stage"], 0);
+            EXPECT_EQ(cell["folder"], 1);
+            EXPECT_TRUE(cell.contains("pHolm"));
+            EXPECT_GE(cell["pHolm"].get<double>(), cell["p"].get<double>());
+        }
+        if (row["stage"] != 0) {
+            EXPECT_EQ(row["folders"].size(), 1u) << "shown alone: " << row.dump();
+        }
+    }
+    EXPECT_EQ(tested, 3);  // best fitness, final mean, the learning re-test
+    EXPECT_EQ(cmp["tests"], 3);
+    // The values behind the test: E6a's learning stage's best fitness, run by run.
+    for (const nlohmann::json& row : cmp["rows"])
+        if (row["stage"] == 0 && row["metric"] == "best_fitness") {
+            EXPECT_EQ(row["folders"][1]["values"].size(), 10u);
+        }
+    // What differs: the stages by name, the layouts.
+    bool sawStage = false;
+    for (const nlohmann::json& d : cmp["differs"][1]) sawStage = sawStage || d["key"] == "stages[phototaxis].name";
+    EXPECT_TRUE(sawStage) << cmp["differs"][1].dump();
+    EXPECT_TRUE(cmp["differs"][0].empty());  // the control
+}
+
+TEST(ReportData, TheControlIsChosenByLabel)
+{
+    report::ReportOptions options;
+    options.trialsPerRun = 0;
+    options.referenceTrials = 0;
+    options.labels = {"mono", "merge"};
+    options.control = "merge";
+    const nlohmann::json data =
+        report::reportData({(kCalibrated / "monolithic").string(), (kCalibrated / "merging").string()}, options);
+    EXPECT_EQ(data["folders"][0]["label"], "mono");
+    EXPECT_EQ(data["comparison"]["control"], 1);
+    for (const nlohmann::json& row : data["comparison"]["rows"])
+        for (const nlohmann::json& cell : row["folders"]) EXPECT_EQ(cell.contains("p"), cell["folder"] == 0);
+    EXPECT_NE(data["comparison"]["note"].get<std::string>().find("Holm"), std::string::npos);
+    options.control = "nobody";
+    EXPECT_THROW(report::reportData({(kCalibrated / "monolithic").string(), (kCalibrated / "merging").string()},
+                                    options),
+                 common::Error);
 }
 
 // A copy of a committed folder, to damage or stretch.
@@ -271,6 +342,96 @@ TEST(ReportApp, WritesTheFileItNames)
     EXPECT_TRUE(fs::exists(dir / "page.html"));
     for (const fs::directory_entry& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(ReportApp, TheSameFolderTwiceIsRefused)
+{
+    const fs::path dir = testing_support::freshFolder(TEST_SCRATCH, "twice");
+    const fs::path job = kCalibrated / "monolithic";
+    fs::create_directory_symlink(job, dir / "link");
+    const std::string a = "'" + job.string() + "'";
+    const std::string flags = " --trials 0 --reference-trials 0 -o '" + (dir / "x.html").string() + "'";
+    expectBadInput(report(a + " " + a + flags), "the same folder");
+    expectBadInput(report(a + " '" + job.string() + "/./'" + flags), "the same folder");
+    expectBadInput(report(a + " '" + (dir / "link").string() + "'" + flags), "the same folder");
+    EXPECT_FALSE(fs::exists(dir / "x.html"));
+    fs::remove_all(dir);
+}
+
+TEST(ReportApp, LabelsAndControlFlagsAreChecked)
+{
+    const std::string two = "'" + (kCalibrated / "monolithic").string() + "' '" + (kCalibrated / "merging").string() +
+        "' --trials 0 --reference-trials 0";
+    expectBadInput(report(two + " --label one"), "--label given 1 times for 2 folders");
+    expectBadInput(report(two + " --label x --label x"), "--label \"x\" names both");
+    expectBadInput(report(two + " --control nobody"), "--control \"nobody\"");
+    const testing_support::ProcessResult r = report(two + " --label E1 --label E6a --control E6a -o p.html");
+    EXPECT_EQ(r.status, 0) << r.err;
+}
+
+/// A study folder as the study command writes it (docs/REFERENCE.md, `report`): study.json and a job folder per
+/// condition; here links to two committed jobs.
+fs::path studyFolder(const std::string& name, const std::string& plan)
+{
+    const fs::path dir = testing_support::freshFolder(TEST_SCRATCH, name);
+    fs::create_directory_symlink(kCalibrated / "monolithic", dir / "E1");
+    fs::create_directory_symlink(kCalibrated / "merging", dir / "E6a-merging");
+    testing_support::spit(dir / "study.json", plan);
+    return dir;
+}
+
+const std::string kPlan = R"({"format": "layered-evolution-study", "version": 1, "name": "layers", "control": "E6a",
+  "conditions": [], "jobs": [{"label": "E1", "folder": "E1", "experiment": "monolithic", "sets": []},
+                             {"label": "E6a", "folder": "E6a-merging", "experiment": "merging", "sets": []}]})";
+
+TEST(ReportInputs, AStudyFolderGivesItsLabelsFoldersAndControl)
+{
+    const fs::path dir = studyFolder("study", kPlan);
+    const report::ReportInputs inputs = report::resolveInputs({dir.string()}, {}, "");
+    EXPECT_EQ(inputs.labels, (std::vector<std::string>{"E1", "E6a"}));
+    EXPECT_EQ(inputs.dirs, (std::vector<std::string>{(dir / "E1").string(), (dir / "E6a-merging").string()}));
+    EXPECT_EQ(inputs.control, "E6a");
+    EXPECT_EQ(inputs.study, "layers");
+    EXPECT_EQ(report::resolveInputs({dir.string()}, {}, "E1").control, "E1");  // --control wins
+    // The app: the page in the study folder, labelled and rank-tested against E6a.
+    const testing_support::ProcessResult r = testing_support::runShell(
+        dir, std::string(REPORT_BIN) + " '" + dir.string() + "' --trials 0 --reference-trials 0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string html = testing_support::slurp(dir / "report.html");
+    EXPECT_NE(html.find("<title>Study: layers (2 conditions)</title>"), std::string::npos);
+    EXPECT_NE(html.find("\"label\":\"E6a\""), std::string::npos);
+    EXPECT_NE(html.find("\"control\":1"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST(ReportInputs, ABadStudyJsonGetsOneLineNamingTheKey)
+{
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {R"([])", "study.json: expected an object"},
+        {R"({"name": "s"})", "study.json: jobs: expected a non-empty list"},
+        {R"({"jobs": [{"label": "a"}]})", "study.json: jobs[0].folder: expected a non-empty string"},
+        {R"({"jobs": [{"label": "a", "folder": "E1"}, {"label": "a", "folder": "E6a-merging"}]})",
+         "jobs[1].label: \"a\" given twice"},
+        {R"({"jobs": [{"label": "a", "folder": "../E1"}]})", "jobs[0].folder: \"../E1\": expected a relative path"},
+        {R"({"jobs": [{"label": "a", "folder": "E1"}, {"label": "b", "folder": "./E1"}]})",
+         "jobs[1].folder: \"./E1\" given twice"},
+        {R"({"control": "c", "jobs": [{"label": "a", "folder": "E1"}]})",
+         "study.json: control: \"c\": expected one of the jobs' labels"},
+        {R"({"jobs": [{"label": "a", "folder": "E1"}, {"label": "b", "folder": "missing"}]})", "missing"},
+        {R"({"jobs": )", "study.json"},
+    };
+    for (const auto& [plan, named] : cases) {
+        const fs::path dir = studyFolder("bad-study", plan);
+        expectBadInput(report("'" + dir.string() + "' --trials 0 --reference-trials 0"), named);
+        EXPECT_FALSE(fs::exists(dir / "report.html")) << plan;
+    }
+    const fs::path dir = studyFolder("bad-study", kPlan);
+    expectBadInput(report("'" + dir.string() + "' --label x"), "--label: ");
+    expectBadInput(report("'" + dir.string() + "' '" + (kCalibrated / "monolithic").string() + "'"),
+                   "a study folder (study.json); give it alone");
+    expectBadInput(report("'" + dir.string() + "' --control nobody --trials 0 --reference-trials 0"),
+                   "--control \"nobody\"");
+    fs::remove_all(dir);
 }
 
 }  // namespace

@@ -24,6 +24,10 @@ struct ReportOptions {
     std::vector<std::string> references;   ///< reference controllers to replay (evolution/reference_controllers.h
                                            ///< names) on fresh LEARN trials with 10 obstacles, seeded as
                                            ///< deriveSeed({referenceSeed, t}), trialsPerRun of them (at least one)
+    std::vector<std::string> labels;       ///< per folder, its condition's label (empty: derivedLabels, report/comparison.h)
+    std::string control;                   ///< the label of the folder the others are rank-tested against (empty: the
+                                           ///< first)
+    std::string study;                     ///< the study's name when the folders are a study's jobs (empty: none)
     std::string program = "report";        ///< the writer's name, shown on the page
     std::string generated;                 ///< UTC time of writing, shown on the page (empty: now)
 
@@ -34,10 +38,13 @@ struct ReportOptions {
 /// The page's data (format "layered-evolution-report", version 1): per folder its manifest, per stage the fitness
 /// curves over runs (best and population mean: mean, min, max per generation), chance and ceiling lines (the
 /// `stationary` and `oracle` references on the stage's task, scored like the stage's fitness), the summary
-/// metrics, every run's final best and re-tests; with several folders a comparison (per stage and metric,
-/// Mann-Whitney U of each folder against the first, Wilcoxon signed-rank against the chance level); and the
-/// replays, exact re-runs of each run's final best (run-NNN/best.json) recorded step by step.
-/// Throws common::Error naming the folder or file (not a finished evolve folder, a malformed file).
+/// metrics, every run's final best and re-tests; with several folders a comparison (stages matched by name and
+/// task kind; per matched stage and metric every condition's per-run values and summary, Mann-Whitney U of each
+/// against the control with Holm's correction over the block, Wilcoxon signed-rank against the chance level; what
+/// each condition's experiment differs in from the control's); and the replays, exact re-runs of each run's final
+/// best (run-NNN/best.json) recorded step by step. Every folder is named by its label (options.labels, else
+/// derived). Throws common::Error naming the folder or file (not a finished evolve folder, a malformed file), a
+/// label given twice or an unknown control.
 nlohmann::json reportData(const std::vector<std::string>& dirs, const ReportOptions& options);
 
 /// The whole HTML file: a Content-Security-Policy that forbids every network fetch, the style, the data as
