@@ -231,7 +231,7 @@ TEST(ReportBrowser, AStudyPageShowsLabelsDifferencesStripPlotsAndCorrectedTests)
     // Against E5: best fitness, final mean and re-tests of E5-fast's 3 stages (1 + 2 + 1 re-tests), and E1's
     // learning stage (3 metrics).
     EXPECT_EQ(verdict["holmValues"], 3 * 2 + 4 + 3) << verdict.dump();
-    for (const std::string& text :
+    for (const char* text :
          {"Study browser: 3 conditions", "E5 mutationRate=0.1", "ga.mutationRate", "0.05 → 0.1", "p (Holm)",
           "Holm-corrected over all 13 tests", "Stages, matched by name and task", "not in E1"})
         EXPECT_NE(page.dom.find(text), std::string::npos) << text;
