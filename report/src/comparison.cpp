@@ -27,18 +27,24 @@ bool namedElements(const json& array)
     return true;
 }
 
+const char* kAbsent = "(none)";
+const char* kPresent = "(present)";
+
 void flatten(const json& value, const std::string& path, std::vector<std::pair<std::string, std::string>>& out)
 {
     if (value.is_object() && !value.empty()) {
         for (const auto& [key, child] : value.items()) flatten(child, path.empty() ? key : path + "." + key, out);
     } else if (namedElements(value)) {
-        for (const json& e : value) flatten(e, path + "[" + e.at("name").get<std::string>() + "]", out);
+        // The element itself is a leaf too, so one only one side has is a single difference (differsIn).
+        for (const json& e : value) {
+            const std::string named = path + "[" + e.at("name").get<std::string>() + "]";
+            out.emplace_back(named, kPresent);
+            flatten(e, named, out);
+        }
     } else {
         out.emplace_back(path, value.dump());
     }
 }
-
-const char* kAbsent = "(none)";
 
 std::string shortKey(const std::string& key)
 {
@@ -109,9 +115,19 @@ std::vector<Difference> differsIn(const json& control, const json& other)
         auto [at, added] = both.try_emplace(key, kAbsent, text);
         if (!added) at->second.second = text;
     }
+    // A stage (or re-test) only one side has is one line, not one per key inside it.
+    std::vector<std::string> whole;
+    for (const auto& [key, values] : both)
+        if ((values.first == kPresent) != (values.second == kPresent)) whole.push_back(key);
+    const auto inside = [&](const std::string& key) {
+        for (const std::string& w : whole)
+            if (key.size() > w.size() && key.compare(0, w.size(), w) == 0 && (key[w.size()] == '.' || key[w.size()] == '['))
+                return true;
+        return false;
+    };
     std::vector<Difference> out;
     for (const auto& [key, values] : both)
-        if (values.first != values.second) out.push_back({key, values.first, values.second});
+        if (values.first != values.second && !inside(key)) out.push_back({key, values.first, values.second});
     return out;
 }
 

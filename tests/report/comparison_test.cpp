@@ -118,15 +118,18 @@ TEST(DiffersIn, StagesAreNamedSoAnInsertedStageShiftsNothing)
     other["stages"].insert(other["stages"].begin(), json{{"name", "avoidance"}, {"generations", 50}, {"frozen", json::array()}});
     other["stages"][2]["frozen"] = json::array({0, 1});
     const std::vector<report::Difference> d = report::differsIn(kControl, other);
-    ASSERT_EQ(d.size(), 4u);
-    EXPECT_EQ(d[0].key, "stages[avoidance].frozen");
+    ASSERT_EQ(d.size(), 2u);
+    EXPECT_EQ(d[0].key, "stages[avoidance]");  // one line for the whole stage
     EXPECT_EQ(d[0].from, "(none)");
-    EXPECT_EQ(d[0].to, "[]");
-    EXPECT_EQ(d[1].key, "stages[avoidance].generations");
-    EXPECT_EQ(d[2].key, "stages[avoidance].name");
-    EXPECT_EQ(d[3].key, "stages[learning].frozen");  // a list of numbers is one value
-    EXPECT_EQ(d[3].from, "[0]");
-    EXPECT_EQ(d[3].to, "[0,1]");
+    EXPECT_EQ(d[0].to, "(present)");
+    EXPECT_EQ(d[1].key, "stages[learning].frozen");  // a list of numbers is one value
+    EXPECT_EQ(d[1].from, "[0]");
+    EXPECT_EQ(d[1].to, "[0,1]");
+    // And the other way round.
+    const std::vector<report::Difference> back = report::differsIn(other, kControl);
+    ASSERT_EQ(back.size(), 2u);
+    EXPECT_EQ(back[0].from, "(present)");
+    EXPECT_EQ(back[0].to, "(none)");
 }
 
 TEST(DerivedLabels, NameAndIdWhenUniqueElseWhatDiffers)

@@ -171,9 +171,10 @@ TEST(ReportData, MonolithicAgainstMergingComparesLearningWithLearningOnly)
         if (row["stage"] == 0 && row["metric"] == "best_fitness") {
             EXPECT_EQ(row["folders"][1]["values"].size(), 10u);
         }
-    // What differs: the stages by name, the layouts.
+    // What differs: a stage only E6a has is one line.
     bool sawStage = false;
-    for (const nlohmann::json& d : cmp["differs"][1]) sawStage = sawStage || d["key"] == "stages[phototaxis].name";
+    for (const nlohmann::json& d : cmp["differs"][1])
+        sawStage = sawStage || (d["key"] == "stages[phototaxis]" && d["to"] == "(present)");
     EXPECT_TRUE(sawStage) << cmp["differs"][1].dump();
     EXPECT_TRUE(cmp["differs"][0].empty());  // the control
 }

@@ -45,10 +45,12 @@ struct Difference {
 };
 
 /// Every leaf of two resolved experiment documents (manifest.json's "experiment": its ga, world, stages, ...) that
-/// differs, in key order; "description" (prose, not configuration) is left out.
+/// differs, in key order; "description" (prose, not configuration) is left out. A named element only one side has
+/// is one difference, "(none)" against "(present)" ("stages[avoidance]"), not one per key inside it.
 std::vector<Difference> differsIn(const nlohmann::json& control, const nlohmann::json& other);
 
-/// The leaves differsIn compares: key path to JSON text.
+/// The leaves differsIn compares: key path to JSON text; a named list element is also a leaf of its own,
+/// "(present)".
 std::vector<std::pair<std::string, std::string>> flattenExperiment(const nlohmann::json& experiment);
 
 /// Labels for folders given without one: "name (id)" when that is unique among them; folders that share it add
