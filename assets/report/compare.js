@@ -84,7 +84,7 @@ window.leCompare = function (lib, parent, data) {
   function stripPlot(box, row) {
     const cells = row.folders;
     const L = 46, R = 10, T = 22, colW = 86, B = 24 + 13 * cells.length;
-    const W = Math.max(300, L + R + colW * cells.length), H = 200 + B;
+    const W = Math.max(400, L + R + colW * cells.length), H = 200 + B;
     const root = svg('svg', { width: W, height: H, class: 'chart strip', viewBox: '0 0 ' + W + ' ' + H }, box);
     let lo = Infinity, hi = -Infinity;
     cells.forEach(function (c) { c.values.forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); }); });
@@ -98,7 +98,8 @@ window.leCompare = function (lib, parent, data) {
     for (let k = 0; k <= 4; ++k) {
       const v = lo + (hi - lo) * k / 4;
       svg('line', { x1: L - 3, x2: W - R, y1: Y(v), y2: Y(v), stroke: '#eee' }, root);
-      svgText(root, L - 5, Y(v) + 4, v.toFixed(Math.abs(hi - lo) < 3 ? 2 : 1), { 'text-anchor': 'end', 'font-size': 10 });
+      const digits = hi - lo < 0.1 ? 3 : hi - lo < 3 ? 2 : 1;
+      svgText(root, L - 5, Y(v) + 4, v.toFixed(digits), { 'text-anchor': 'end', 'font-size': 10 });
     }
     const step = (W - L - R) / cells.length;
     cells.forEach(function (c, j) {
