@@ -84,7 +84,7 @@ window.leCompare = function (lib, parent, data) {
   function stripPlot(box, row) {
     const cells = row.folders;
     const L = 46, R = 10, T = 22, colW = 86, B = 24 + 13 * cells.length;
-    const W = Math.max(400, L + R + colW * cells.length), H = 200 + B;
+    const W = Math.max(460, L + R + colW * cells.length), H = 200 + B;
     const root = svg('svg', { width: W, height: H, class: 'chart strip', viewBox: '0 0 ' + W + ' ' + H }, box);
     let lo = Infinity, hi = -Infinity;
     cells.forEach(function (c) { c.values.forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); }); });

@@ -49,8 +49,8 @@ json comparisonJson(const std::vector<LoadedFolder>& folders, std::size_t contro
 
     json stages = json::array();
     json rows = json::array();
-    std::vector<double> pValues;          // every Mann-Whitney p of the block, in row order: Holm's family
-    std::vector<json::json_pointer> at;   // where each one's corrected value goes
+    std::vector<double> pValues;         // every Mann-Whitney p of the block, in row order: Holm's family
+    std::vector<json::json_pointer> at;  // where each one's corrected value goes
     for (std::size_t m = 0; m < matched.size(); ++m) {
         const MatchedStage& stage = matched[m];
         json s = {{"name", stage.name}, {"task", stage.task}, {"present", stage.present()}};
@@ -75,9 +75,8 @@ json comparisonJson(const std::vector<LoadedFolder>& folders, std::size_t contro
         }
         const int controlStage = stage.stageOf[control];
         for (const std::string& name : names) {
-            const storage::SummaryMetric* base = controlStage >= 0
-                ? findMetric(folders[control].study, controlStage, name)
-                : nullptr;
+            const storage::SummaryMetric* base =
+                controlStage >= 0 ? findMetric(folders[control].study, controlStage, name) : nullptr;
             const std::vector<double> baseValues = base ? finite(base->perRun) : std::vector<double>{};
             json row = {{"stage", m}, {"stageName", stage.name}, {"task", stage.task}, {"metric", name}};
             json cells = json::array();
@@ -99,9 +98,9 @@ json comparisonJson(const std::vector<LoadedFolder>& folders, std::size_t contro
                     at.push_back(json::json_pointer("/" + std::to_string(rows.size()) + "/folders/" +
                                                     std::to_string(cells.size()) + "/pHolm"));
                 }
-                const double chance =
-                    static_cast<std::size_t>(k) < folders[f].chance.size() ? folders[f].chance[static_cast<std::size_t>(k)]
-                                                                           : std::nan("");
+                const double chance = static_cast<std::size_t>(k) < folders[f].chance.size()
+                    ? folders[f].chance[static_cast<std::size_t>(k)]
+                    : std::nan("");
                 if (std::isfinite(chance) && !values.empty())
                     cell["wilcoxonP"] = number(study::wilcoxonSignedRank(values, chance).pValue);
                 cells.push_back(std::move(cell));
@@ -134,7 +133,8 @@ json comparisonJson(const std::vector<LoadedFolder>& folders, std::size_t contro
              "Stages are matched by name and task, never by position; a stage only some conditions have is "
              "compared among those, and one only a single condition has is shown alone. Mann-Whitney U (two-sided) "
              "compares each condition's runs with the control's (" +
-                 controlLabel + "); U counts the pairs in which this condition's run is higher. The p-values are "
+                 controlLabel +
+                 "); U counts the pairs in which this condition's run is higher. The p-values are "
                  "corrected for multiple tests with Holm's step-down method over all " +
                  std::to_string(tests) +
                  " tests of this table (column \"p (Holm)\"; bold: below 0.05); the raw p is shown beside it. The "

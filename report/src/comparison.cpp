@@ -121,7 +121,8 @@ std::vector<Difference> differsIn(const json& control, const json& other)
         if ((values.first == kPresent) != (values.second == kPresent)) whole.push_back(key);
     const auto inside = [&](const std::string& key) {
         for (const std::string& w : whole)
-            if (key.size() > w.size() && key.compare(0, w.size(), w) == 0 && (key[w.size()] == '.' || key[w.size()] == '['))
+            if (key.size() > w.size() && key.compare(0, w.size(), w) == 0 &&
+                (key[w.size()] == '.' || key[w.size()] == '['))
                 return true;
         return false;
     };

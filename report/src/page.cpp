@@ -51,10 +51,14 @@ nlohmann::json summaryRow(const std::string& name, const std::vector<double>& va
     for (double v : values)
         if (std::isfinite(v)) finite.push_back(v);
     const evolution::Summary s = evolution::summarize(finite);
-    return {{"metric", name},           {"n", s.n},
-            {"mean", number(s.mean)},   {"median", number(s.median)},
-            {"q1", number(s.q1)},       {"q3", number(s.q3)},
-            {"min", number(s.min)},     {"max", number(s.max)},
+    return {{"metric", name},
+            {"n", s.n},
+            {"mean", number(s.mean)},
+            {"median", number(s.median)},
+            {"q1", number(s.q1)},
+            {"q3", number(s.q3)},
+            {"min", number(s.min)},
+            {"max", number(s.max)},
             {"iqr", number(s.q3 - s.q1)}};
 }
 

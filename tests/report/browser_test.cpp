@@ -205,13 +205,15 @@ TEST(ReportBrowser, AStudyPageShowsLabelsDifferencesStripPlotsAndCorrectedTests)
     // A study folder as CONTRACT's study command writes it: study.json and one evolve job per condition (tiny runs).
     const fs::path dir = scratch("study");
     const std::string tiny = " --runs 3 --generations 3 --threads 2 --quiet --no-plot --no-report";
-    const std::string layered = " --experiment layered --set stages.0.retests.0.trials=5 --set stages.1.retests.0.trials=5"
-                                " --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5";
+    const std::string layered =
+        " --experiment layered --set stages.0.retests.0.trials=5 --set stages.1.retests.0.trials=5"
+        " --set stages.1.retests.1.trials=5 --set stages.2.retests.0.trials=5";
     ASSERT_EQ(run(dir, kEvolve + layered + tiny + " --out study/E5").status, 0);
     ASSERT_EQ(run(dir, kEvolve + layered + tiny + " --set ga.mutationRate=0.1 --out study/E5-fast").status, 0);
-    ASSERT_EQ(run(dir, kEvolve + " --experiment monolithic --set stages.0.retests.0.trials=5" + tiny + " --out study/E1")
-                  .status,
-              0);
+    ASSERT_EQ(
+        run(dir, kEvolve + " --experiment monolithic --set stages.0.retests.0.trials=5" + tiny + " --out study/E1")
+            .status,
+        0);
     spit(dir / "study" / "study.json",
          R"({"format": "layered-evolution-study", "version": 1, "name": "browser", "control": "E5",
              "jobs": [{"label": "E5", "folder": "E5"}, {"label": "E5 mutationRate=0.1", "folder": "E5-fast"},

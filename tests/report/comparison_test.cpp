@@ -115,7 +115,8 @@ TEST(DiffersIn, ListsEveryLeafThatDiffersByItsSetKey)
 TEST(DiffersIn, StagesAreNamedSoAnInsertedStageShiftsNothing)
 {
     json other = kControl;
-    other["stages"].insert(other["stages"].begin(), json{{"name", "avoidance"}, {"generations", 50}, {"frozen", json::array()}});
+    other["stages"].insert(other["stages"].begin(),
+                           json{{"name", "avoidance"}, {"generations", 50}, {"frozen", json::array()}});
     other["stages"][2]["frozen"] = json::array({0, 1});
     const std::vector<report::Difference> d = report::differsIn(kControl, other);
     ASSERT_EQ(d.size(), 2u);

@@ -194,9 +194,9 @@ TEST(ReportData, TheControlIsChosenByLabel)
         for (const nlohmann::json& cell : row["folders"]) EXPECT_EQ(cell.contains("p"), cell["folder"] == 0);
     EXPECT_NE(data["comparison"]["note"].get<std::string>().find("Holm"), std::string::npos);
     options.control = "nobody";
-    EXPECT_THROW(report::reportData({(kCalibrated / "monolithic").string(), (kCalibrated / "merging").string()},
-                                    options),
-                 common::Error);
+    EXPECT_THROW(
+        report::reportData({(kCalibrated / "monolithic").string(), (kCalibrated / "merging").string()}, options),
+        common::Error);
 }
 
 // A copy of a committed folder, to damage or stretch.

@@ -24,7 +24,7 @@ struct ReportOptions {
     std::vector<std::string> references;   ///< reference controllers to replay (evolution/reference_controllers.h
                                            ///< names) on fresh LEARN trials with 10 obstacles, seeded as
                                            ///< deriveSeed({referenceSeed, t}), trialsPerRun of them (at least one)
-    std::vector<std::string> labels;       ///< per folder, its condition's label (empty: derivedLabels, report/comparison.h)
+    std::vector<std::string> labels;       ///< per folder, its label (empty: report::derivedLabels)
     std::string control;                   ///< the label of the folder the others are rank-tested against (empty: the
                                            ///< first)
     std::string study;                     ///< the study's name when the folders are a study's jobs (empty: none)
