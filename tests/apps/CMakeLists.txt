@@ -138,8 +138,8 @@ target_compile_definitions(study_cli_tests PRIVATE
   TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
 )
 
-# The README's "Run a study" section (tests/data/run-a-study/README.md) run verbatim: a five-line plan, dry run, run,
-# status (and report, once it takes a study folder); about a minute (label slow: the release suite only).
+# The README's "Run a study" section run verbatim: a five-line plan, dry run, run, status and the study's page;
+# about a minute (label slow: the release suite only).
 add_test(NAME RunAStudy.TheReadmeSectionRunsVerbatim
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/run_a_study_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/apps
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/run-a-study)

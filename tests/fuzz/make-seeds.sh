@@ -58,7 +58,8 @@ cp assets/worlds/*.json "$corpus/world/"
 cp assets/layouts/*.json "$corpus/layout/"
 cp assets/studies/*.json "$corpus/study_plan/"
 # study: plans of conditions (the README's, a grid with every optional key, a fork) and a study.json.
-cp tests/data/run-a-study/plan.json "$corpus/study/readme-plan.json"
+awk '/^## / {s = ($0 == "## Run a study")} s && $0 == "```json" {m = 1; next} m && /^```/ {exit} m {print}' README.md \
+  > "$corpus/study/readme-plan.json"
 cat > "$corpus/study/grid.json" <<'JSON'
 {"format": "layered-evolution-study", "version": 1, "name": "evolvability", "description": "d", "world": "calibrated",
  "runs": 10, "seed": 1, "control": "E1",
