@@ -71,6 +71,7 @@ add_library(storage
   src/csv.cpp
   src/generations_csv.cpp
   src/csv_reporter.cpp
+  src/retests_csv.cpp
   src/checkpoint_reporter.cpp
   src/job.cpp
 )

@@ -130,6 +130,7 @@ void putTrialResult(ByteWriter& out, const evolution::TrialResult& result)
     out.put(static_cast<std::int32_t>(result.wrongTouches));
     out.put(static_cast<std::int32_t>(result.collisions));
     out.put(static_cast<std::uint8_t>(result.target));
+    out.put(static_cast<std::int32_t>(result.countedDriverSteps));
 }
 
 evolution::TrialResult getTrialResult(ByteReader& in)
@@ -141,6 +142,7 @@ evolution::TrialResult getTrialResult(ByteReader& in)
     result.wrongTouches = in.get<std::int32_t>();
     result.collisions = in.get<std::int32_t>();
     result.target = static_cast<sim::LightId>(in.get<std::uint8_t>());
+    result.countedDriverSteps = in.get<std::int32_t>();
     return result;
 }
 

@@ -195,6 +195,20 @@ void ExperimentConfig::validate() const
                                 stages[static_cast<std::size_t>(s - 1)].controller + "), got " + stage.controller);
         previous = std::move(layout);
     }
+    // retestAt: generation indices (0-based, as generations.csv numbers them) that every stage reaches.
+    for (std::size_t i = 0; i < retestAt.size(); ++i) {
+        const std::string key = "retestAt[" + std::to_string(i) + "] = " + std::to_string(retestAt[i]);
+        if (retestAt[i] < 0) throw common::Error(key + ": expected a generation index >= 0");
+        if (i > 0 && retestAt[i] <= retestAt[i - 1])
+            throw common::Error(key + ": expected increasing generations, after " + std::to_string(retestAt[i - 1]));
+        for (int s = 0; s < static_cast<int>(stages.size()); ++s) {
+            const int generations = stages[static_cast<std::size_t>(s)].generations;
+            if (retestAt[i] >= generations)
+                throw common::Error(key + ": expected 0.." + std::to_string(generations - 1) + " (" +
+                                    stageLabel(*this, s) + " has " + std::to_string(generations) +
+                                    " generations, numbered from 0)");
+        }
+    }
 }
 
 std::uint64_t runSeed(std::uint64_t experimentSeed, int run)

@@ -2,6 +2,7 @@
 #include "evolution/run.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -174,7 +175,78 @@ void skipStage(const ExperimentConfig& experiment, const StagePlan& plan, RunSta
     endStage(experiment, plan, state, evaluator, reporter);
 }
 
+bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+// The census of a generation (GenerationStats' absentEquivalent, newLayerDriveShare, touchNothing). The baseline is
+// genome 0 with its new layers lesioned, scored on the generation's own trial seeds by the same evaluator: no GA
+// stream is drawn from and no fitness changes; its trials are not counted in the run's evaluations.
+void takeCensus(const StagePlan& plan, const EvaluationBatch& batch, const std::optional<LayerCensus>& census,
+                const std::vector<Evaluation>& evaluations, Evaluator& evaluator, GenerationStats& stats)
+{
+    if (plan.context.task.kind == TaskKind::Learning) {
+        stats.touchNothing = 0;
+        for (const Evaluation& e : evaluations)
+            stats.touchNothing += std::all_of(e.trials.begin(), e.trials.end(), [](const TrialResult& t) {
+                return t.rightTouches == 0 && t.wrongTouches == 0;
+            });
+    }
+    if (!census) return;
+    std::vector<ControllerGenome> lowerAlone{batch.genomes->front()};
+    EvaluationBatch baselineBatch = batch;
+    baselineBatch.genomes = &lowerAlone;
+    baselineBatch.lesioned = census->lesioned;
+    std::vector<Evaluation> baseline;
+    evaluator.evaluate(baselineBatch, baseline);
+    const std::vector<TrialResult>& lower = baseline.front().trials;
+    stats.absentEquivalent = 0;
+    std::int64_t driven = 0;
+    for (const Evaluation& e : evaluations) {
+        bool same = e.trials.size() == lower.size();
+        for (std::size_t t = 0; same && t < lower.size(); ++t) same = sameAsBaseline(e.trials[t], lower[t]);
+        stats.absentEquivalent += same;
+        for (const TrialResult& t : e.trials) driven += t.countedDriverSteps;
+    }
+    if (census->drivers != 0 && !evaluations.empty()) {
+        const double steps = static_cast<double>(evaluations.size()) * static_cast<double>(batch.trialSeeds.size()) *
+            static_cast<double>(plan.context.task.steps);
+        stats.newLayerDriveShare = static_cast<double>(driven) / steps;
+    }
+}
+
 }  // namespace
+
+bool sameAsBaseline(const TrialResult& trial, const TrialResult& baseline)
+{
+    return trial.countedDriverSteps == 0 && sameBits(trial.fitness, baseline.fitness) &&
+        sameBits(trial.meanDistance, baseline.meanDistance) && trial.rightTouches == baseline.rightTouches &&
+        trial.wrongTouches == baseline.wrongTouches && trial.collisions == baseline.collisions &&
+        trial.target == baseline.target;
+}
+
+std::optional<LayerCensus> layerCensus(const StagePlan& plan, const std::vector<ControllerGenome>& population)
+{
+    const std::vector<bool>& isNew = plan.mutableLayers;
+    const bool anyNew = std::find(isNew.begin(), isNew.end(), true) != isNew.end();
+    const bool anyFrozen = std::find(isNew.begin(), isNew.end(), false) != isNew.end();
+    if (!anyNew || !anyFrozen || population.empty()) return std::nullopt;
+    // The baseline is one genome's frozen part: every genome must share it (inherited, or given as base layers).
+    const ControllerGenome& first = population.front();
+    for (const ControllerGenome& genome : population) {
+        if (genome.connectionLayers != first.connectionLayers || genome.layers.size() != isNew.size()) return std::nullopt;
+        for (std::size_t k = 0; k < isNew.size(); ++k)
+            if (!isNew[k] && !(genome.layers[k] == first.layers[k])) return std::nullopt;
+    }
+    LayerCensus census;
+    census.lesioned = isNew;
+    const controller::ControllerLayout& layout = plan.layout;
+    const auto markDriver = [&](int layer) {
+        if (layer >= 0 && layer < 64 && isNew[static_cast<std::size_t>(layer)])
+            census.drivers |= std::uint64_t{1} << layer;
+    };
+    markDriver(layout.motorLayer);
+    for (const controller::Subsumption& s : layout.subsumptions) markDriver(s.layer);
+    return census;
+}
 
 void ReporterList::onGenerationStart(const RunState& state)
 {
@@ -194,6 +266,11 @@ void ReporterList::onGenerationEnd(const RunState& state, const GenerationStats&
 void ReporterList::onStageEnd(const RunState& state, const StageResult& result)
 {
     for (Reporter* r : m_reporters) r->onStageEnd(state, result);
+}
+
+bool ReporterList::wantsLayerCensus() const
+{
+    return std::any_of(m_reporters.begin(), m_reporters.end(), [](const Reporter* r) { return r->wantsLayerCensus(); });
 }
 
 RunState startRun(const ExperimentConfig& experiment, int run)
@@ -236,6 +313,10 @@ bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& p
     batch.aggregation = experiment.ga.aggregation;
     for (int t = 0; t < experiment.ga.trials; ++t)
         batch.trialSeeds.push_back(trialSeed(state.seed, state.stage, state.generation, t));
+    // Only asked for (a generations.csv of the version with the census): otherwise nothing extra runs.
+    const std::optional<LayerCensus> census =
+        reporter.wantsLayerCensus() ? layerCensus(plan, state.population) : std::nullopt;
+    if (census) batch.context.countedDrivers = census->drivers;
     std::vector<Evaluation> evaluations;
     evaluator.evaluate(batch, evaluations);
     state.evaluations += static_cast<std::int64_t>(evaluations.size() * batch.trialSeeds.size());
@@ -246,6 +327,7 @@ bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& p
     const int bestIndex = rankPopulation(fitness).front();
     GenerationStats stats = computeStats(state, evaluations, state.population, bestIndex);
     stats.evaluations = state.evaluations;
+    if (reporter.wantsLayerCensus()) takeCensus(plan, batch, census, evaluations, evaluator, stats);
 
     StageResult current;
     current.stage = state.stage;
@@ -256,6 +338,11 @@ bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& p
     current.bestTrialSeeds = batch.trialSeeds;
     current.generations = state.generation + 1;
     state.current = current;
+    // retestAt: this generation's rank 1 on the stage's re-tests, with the final re-test's seeds (no GA stream).
+    if (std::binary_search(experiment.retestAt.begin(), experiment.retestAt.end(), state.generation)) {
+        for (int r = 0; r < static_cast<int>(plan.retests.size()); ++r)
+            stats.retests.push_back(runGenerationRetest(experiment, plan, current.best, r, state.seed, evaluator));
+    }
 
     if (stage.stopRule && stats.best >= stage.stopRule->threshold)
         ++state.stopStreak;
@@ -283,6 +370,13 @@ void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& e
 RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan, const ControllerGenome& genome,
                        int retestIndex, std::uint64_t seed, Evaluator& evaluator)
 {
+    return runGenerationRetest(experiment, plan, genome, retestIndex, seed, evaluator).result;
+}
+
+GenerationRetest runGenerationRetest(const ExperimentConfig& experiment, const StagePlan& plan,
+                                     const ControllerGenome& genome, int retestIndex, std::uint64_t seed,
+                                     Evaluator& evaluator)
+{
     const RetestPlan& retest = plan.retests[static_cast<std::size_t>(retestIndex)];
     std::vector<ControllerGenome> genomes{genome};
     EvaluationBatch batch;
@@ -296,11 +390,14 @@ RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan
         batch.trialSeeds.push_back(retestSeed(seed, plan.index, retestIndex, t));
     std::vector<Evaluation> evaluations;
     evaluator.evaluate(batch, evaluations);
-    RetestResult result;
+    GenerationRetest out;
+    RetestResult& result = out.result;
+    const std::vector<TrialResult>& trials = evaluations.front().trials;
     // scoreTrials' mean is the Mean aggregation the evaluator applied, so it equals evaluations.front().fitness.
-    static_cast<TrialScore&>(result) = scoreTrials(evaluations.front().trials, /*fullGroupsOnly=*/true);
+    static_cast<TrialScore&>(result) = scoreTrials(trials, /*fullGroupsOnly=*/true);
     result.name = retest.config.name;
-    return result;
+    out.worstTrial = aggregate(trials, Aggregation::Min);  // NaN for no trial or a non-finite one
+    return out;
 }
 
 }  // namespace evolution

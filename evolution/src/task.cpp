@@ -120,6 +120,9 @@ TrialResult runTrial(const controller::Controller& ctrl, const TrialContext& con
             external[controller::kConditional] = result.target == sim::LightId::B ? 1.0 : 0.0;
         }
         const controller::ControlOutput output = controller::step(ctrl, state, external);
+        // Branch-free: one shift and add a step, the same whether or not anything is counted.
+        if (output.drivingLayer < 64)
+            result.countedDriverSteps += static_cast<int>((context.countedDrivers >> output.drivingLayer) & 1U);
         const sim::StepEvents events = world.step({output.left, output.right});
         distanceSum += world.distanceToTarget();
         if (observer) {

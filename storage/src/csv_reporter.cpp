@@ -12,22 +12,23 @@ namespace storage {
 
 using namespace evolution;
 
-CsvReporter::CsvReporter(const ExperimentConfig& experiment, std::string path)
-    : m_experiment(experiment), m_path(std::move(path))
+CsvReporter::CsvReporter(const ExperimentConfig& experiment, std::string path, int freshVersion)
+    : m_experiment(experiment), m_path(std::move(path)), m_freshVersion(freshVersion)
 {}
 
 void CsvReporter::open(const RunState& state)
 {
     if (state.completedGenerations == 0) {
-        const std::string header = generationsCsvHeader() + "\n";
+        const std::string header = generationsCsvHeader(m_freshVersion) + "\n";
         writeFileAtomic(m_path, header);
         m_file = AppendFile(m_path, header.size());
+        m_version = m_freshVersion;
         return;
     }
     // Read once per resume, as far as the rows go: the only time the file's length in rows is needed.
     std::size_t keep = 0;
     try {
-        keep = generationsCsvFilePrefix(m_path, state.completedGenerations);
+        keep = generationsCsvFilePrefix(m_path, state.completedGenerations, &m_version);
     } catch (const common::Error& e) {
         if (std::string(e.what()).rfind("cannot read ", 0) == 0) throw;
         throw common::Error(std::string(e.what()) +
@@ -45,7 +46,7 @@ void CsvReporter::onGenerationEnd(const RunState& state, const GenerationStats& 
 {
     (void)state;
     assert(m_file.isOpen() && "onGenerationStart opens the file");
-    m_file.append(generationsCsvRow(m_experiment, stats) + "\n");
+    m_file.append(generationsCsvRow(m_experiment, stats, m_version) + "\n");
 }
 
 }  // namespace storage

@@ -163,7 +163,7 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
 {
     const Object o(r, j, "",
                    {"name", "id", "paperSection", "description", "seed", "runs", "ga", "worldProfile", "world",
-                    "plasticity", "layoutOptions", "stages"});
+                    "plasticity", "layoutOptions", "stages", "retestAt"});
     ExperimentConfig e;
     read(o, "name", e.name);
     read(o, "id", e.id);
@@ -200,6 +200,10 @@ ExperimentConfig readExperiment(const Reader& r, const json& j)
     asList(r, stages, "stages", kMaxStages);
     if (stages.empty()) r.fail("stages", "expected at least one stage, got an empty list");
     for (std::size_t i = 0; i < stages.size(); ++i) e.stages.push_back(readStage(r, stages[i], item("stages", i)));
+    if (const json* at = o.find("retestAt")) {
+        const json& list = asList(r, *at, "retestAt", kMaxListEntries);
+        for (std::size_t i = 0; i < list.size(); ++i) e.retestAt.push_back(asInt(r, list[i], item("retestAt", i)));
+    }
     return e;
 }
 
@@ -209,7 +213,7 @@ json toJson(const ExperimentConfig& experiment)
 {
     json stages = json::array();
     for (const auto& s : experiment.stages) stages.push_back(stageJson(s));
-    return {{"name", experiment.name},
+    json document = {{"name", experiment.name},
             {"id", experiment.id},
             {"paperSection", experiment.paperSection},
             {"description", experiment.description},
@@ -221,6 +225,9 @@ json toJson(const ExperimentConfig& experiment)
             {"plasticity", plasticityJson(experiment.plasticity)},
             {"layoutOptions", layoutOptionsJson(experiment.layoutOptions)},
             {"stages", stages}};
+    // Only when set: a job without it records (and hashes into its checkpoints) what it recorded before the key.
+    if (!experiment.retestAt.empty()) document["retestAt"] = experiment.retestAt;
+    return document;
 }
 
 namespace {

@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "storage/atomic_file.h"
 #include "storage/csv.h"
+#include "storage/output_folder.h"
 
 namespace storage {
 
@@ -26,6 +27,7 @@ namespace {
 constexpr int kMaxRunIndex = 99999;
 constexpr int kMaxStageIndex = 999;
 constexpr int kMaxGenerationIndex = 999999;
+constexpr int kMaxCount = 100000;  // a census count: at most a population (ga.population <= 100000)
 
 // An index 0..max: checked before the cast (a double out of int's range converts to undefined behaviour).
 int parseIndex(const std::string& text, const std::string& where, int max)
@@ -53,13 +55,22 @@ std::vector<std::string> splitOnSemicolons(const std::string& text)
 
 }  // namespace
 
-std::string generationsCsvHeader()
+std::string generationsCsvHeader(int version)
 {
-    return "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
-           "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds";
+    const std::string first = "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,"
+                              "best_right_touches,best_wrong_touches,best_collisions,non_finite,mean_connections,"
+                              "evaluations,seconds";
+    return version == 1 ? first : first + ",absent_equivalent,new_layer_drive_share,touch_nothing";
 }
 
-std::string generationsCsvRow(const ExperimentConfig& experiment, const GenerationStats& stats)
+int generationsCsvHeaderVersion(const std::string& line)
+{
+    for (int version = 1; version <= kGenerationsCsvVersion; ++version)
+        if (line == generationsCsvHeader(version)) return version;
+    return 0;
+}
+
+std::string generationsCsvRow(const ExperimentConfig& experiment, const GenerationStats& stats, int version)
 {
     std::string connections;
     for (double c : stats.meanConnections) {
@@ -86,13 +97,21 @@ std::string generationsCsvRow(const ExperimentConfig& experiment, const Generati
     field(connections);
     field(std::to_string(stats.evaluations));
     field(formatNumber(stats.seconds));
+    if (version >= 2) {
+        // Empty, not a number, when not measured: a stage with no frozen layers, or no layer that drives.
+        const auto count = [](int n) { return n < 0 ? std::string() : std::to_string(n); };
+        field(count(stats.absentEquivalent));
+        field(std::isnan(stats.newLayerDriveShare) ? std::string() : formatNumber(stats.newLayerDriveShare));
+        field(count(stats.touchNothing));
+    }
     return row;
 }
 
-std::string generationsCsv(const ExperimentConfig& experiment, const std::vector<GenerationStats>& history)
+std::string generationsCsv(const ExperimentConfig& experiment, const std::vector<GenerationStats>& history,
+                           int version)
 {
-    std::string text = generationsCsvHeader() + "\n";
-    for (const GenerationStats& stats : history) text += generationsCsvRow(experiment, stats) + "\n";
+    std::string text = generationsCsvHeader(version) + "\n";
+    for (const GenerationStats& stats : history) text += generationsCsvRow(experiment, stats, version) + "\n";
     return text;
 }
 
@@ -107,15 +126,19 @@ public:
     /// Takes the next `size` bytes (the first piece starts with the header); true once the rows are complete.
     bool feed(const char* data, std::size_t size, const std::string& source)
     {
-        const std::string& h = header();
         std::size_t i = 0;
-        if (m_offset < h.size()) {
-            // The header, possibly over several pieces, compared as it comes.
-            const std::size_t take = std::min(size, h.size() - m_offset);
-            m_first.append(data, take);
-            if (h.compare(m_offset, take, data, take) != 0) failHeader(source);
-            i = take;
-            m_end = m_offset + take;
+        if (m_version == 0) {
+            // The header line, possibly over several pieces, recognised once its line break arrives.
+            for (; i < size && data[i] != '\n'; ++i) m_first += data[i];
+            if (m_first.size() > kLongestHeader) failHeader(source);
+            if (i == size) {
+                m_offset += size;
+                return false;
+            }
+            m_version = generationsCsvHeaderVersion(m_first);
+            if (m_version == 0) failHeader(source);
+            ++i;
+            m_end = m_offset + i;
         }
         for (; i < size && m_complete < m_wanted; ++i) {
             if (data[i] == '"')
@@ -129,12 +152,12 @@ public:
         return done();
     }
 
-    bool done() const { return m_offset >= header().size() && m_complete >= m_wanted; }
+    bool done() const { return m_version != 0 && m_complete >= m_wanted; }
 
     /// After the last piece: the prefix's length, or common::Error naming `source`.
     std::size_t end(const std::string& source) const
     {
-        if (m_offset < header().size()) failHeader(source);
+        if (m_version == 0) failHeader(source);
         if (m_complete < m_wanted) {
             throw common::Error(source + ": holds " + std::to_string(m_complete) +
                                 " complete rows, expected at least " + std::to_string(m_wanted));
@@ -142,16 +165,14 @@ public:
         return m_end;
     }
 
+    int version() const { return m_version; }
+
 private:
-    static const std::string& header()
-    {
-        static const std::string text = generationsCsvHeader() + "\n";
-        return text;
-    }
+    static constexpr std::size_t kLongestHeader = 512;  // every known header is shorter
 
     [[noreturn]] void failHeader(const std::string& source) const
     {
-        const std::string line = m_first.substr(0, std::min(m_first.find('\n'), std::size_t{200}));
+        const std::string line = m_first.substr(0, std::min(m_first.size(), std::size_t{200}));
         throw common::Error(source + ": the first line is not this version's generations.csv header, got '" + line +
                             "' (rows could not be appended to it)");
     }
@@ -159,21 +180,24 @@ private:
     std::int64_t m_wanted;
     std::int64_t m_complete = 0;
     bool m_quoted = false;
+    int m_version = 0;         ///< the header's, once its line is complete
     std::size_t m_offset = 0;  ///< bytes taken before the current piece
     std::size_t m_end = 0;     ///< just after the last complete row (or the header) seen
-    std::string m_first;       ///< the first header-length bytes, for the message
+    std::string m_first;       ///< the header line so far
 };
 
 }  // namespace
 
-std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source)
+std::size_t generationsCsvPrefix(const std::string& text, std::int64_t rows, const std::string& source, int* version)
 {
     RowEnds ends(rows);
     ends.feed(text.data(), text.size(), source);
-    return ends.end(source);
+    const std::size_t size = ends.end(source);
+    if (version) *version = ends.version();
+    return size;
 }
 
-std::size_t generationsCsvFilePrefix(const std::string& path, std::int64_t rows)
+std::size_t generationsCsvFilePrefix(const std::string& path, std::int64_t rows, int* version)
 {
     // A run's own file: never read through a link (openJobFile refuses it by name).
     const int fd = openJobFile(path, O_RDONLY, "read");
@@ -197,7 +221,34 @@ std::size_t generationsCsvFilePrefix(const std::string& path, std::int64_t rows)
     const int error = std::ferror(file) != 0 ? errno : 0;
     std::fclose(file);
     if (error != 0) throw common::Error("cannot read " + path + ": " + std::strerror(error));
-    return ends.end(path);
+    const std::size_t size = ends.end(path);
+    if (version) *version = ends.version();
+    return size;
+}
+
+int generationsCsvJobVersion(const std::string& dir, int runs)
+{
+    const std::string first = generationsCsvHeader(1) + "\n";
+    for (int r = 0; r < runs; ++r) {
+        const std::string path = generationsCsvPath(runFolderPath(dir, r));
+        if (::access(path.c_str(), F_OK) != 0) continue;  // a run not started yet
+        int fd = -1;
+        try {
+            fd = openJobFile(path, O_RDONLY, "read");  // no link followed, no FIFO waited on
+        } catch (const common::Error&) {
+            continue;  // its run says what is wrong with it
+        }
+        std::string head(first.size(), '\0');
+        std::size_t got = 0;
+        while (got < head.size()) {
+            const ssize_t n = ::read(fd, head.data() + got, head.size() - got);
+            if (n <= 0) break;
+            got += static_cast<std::size_t>(n);
+        }
+        ::close(fd);
+        if (got == head.size() && head == first) return 1;
+    }
+    return kGenerationsCsvVersion;
 }
 
 std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const std::string& source)
@@ -227,6 +278,17 @@ std::vector<GenerationRow> parseGenerationsCsv(const std::string& text, const st
         row.worst = parseNumber(cells[column["worst"]], where + " worst");
         for (const std::string& c : splitOnSemicolons(cells[column["mean_connections"]]))
             row.meanConnections.push_back(parseNumber(c, where + " mean_connections"));
+        // Version 2's census: an empty cell is "not measured".
+        const auto cell = [&](const char* name) -> const std::string* {
+            const auto it = column.find(name);
+            return it == column.end() || cells[it->second].empty() ? nullptr : &cells[it->second];
+        };
+        if (const std::string* c = cell("absent_equivalent"))
+            row.absentEquivalent = parseIndex(*c, where + " absent_equivalent", kMaxCount);
+        if (const std::string* c = cell("new_layer_drive_share"))
+            row.newLayerDriveShare = parseNumber(*c, where + " new_layer_drive_share");
+        if (const std::string* c = cell("touch_nothing"))
+            row.touchNothing = parseIndex(*c, where + " touch_nothing", kMaxCount);
         rows.push_back(std::move(row));
     }
     return rows;

@@ -18,6 +18,7 @@
 #include "storage/folders.h"
 #include "storage/generations_csv.h"
 #include "storage/output_folder.h"
+#include "storage/retests_csv.h"
 
 namespace storage {
 
@@ -70,15 +71,17 @@ private:
 
 // One run to its end (or until the job stops), with its own file reporters.
 void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator,
-            const JobOptions& options, JobControl& control)
+            const JobOptions& options, JobControl& control, int csvVersion)
 {
     const std::string runDir = runFolderPath(dir, state.run);
     createJobSubfolder(runDir);
-    CsvReporter csv(recorded, generationsCsvPath(runDir));
+    CsvReporter csv(recorded, generationsCsvPath(runDir), csvVersion);
+    RetestsCsvReporter retests(recorded, retestsByGenerationPath(runDir));
     RunFolderReporter files(recorded, runDir);
     CheckpointReporter checkpoint(recorded, checkpointPath(runDir));
     ReporterList reporters;
     reporters.add(&csv);
+    reporters.add(&retests);
     reporters.add(&files);
     reporters.add(&checkpoint);  // last of the files: a checkpoint never runs ahead of what it describes
     if (options.progress) reporters.add(options.progress);
@@ -88,6 +91,7 @@ void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& 
     // its generations.csv (a header alone) or its checkpoint: written here, it is a finished run like any other.
     if (state.done(recorded) && state.completedGenerations == 0) {
         csv.open(state);
+        retests.open(state);
         saveCheckpoint(checkpointPath(runDir), state, recorded);
     }
 }
@@ -133,7 +137,8 @@ int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target)
 {
     const nlohmann::json a = toJson(source);
     const nlohmann::json b = toJson(target);
-    for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+    // retestAt too: the taken-over stages' retests-by-generation.csv rows are the source's.
+    for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions", "retestAt"})
         if (a.value(key, nlohmann::json()) != b.value(key, nlohmann::json())) return 0;
     int shared = 0;
     while (shared < static_cast<int>(a["stages"].size()) && shared < static_cast<int>(b["stages"].size()) &&
@@ -178,13 +183,13 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
     if (shared == 0) {
         const nlohmann::json a = toJson(source), b = toJson(target);
         std::string difference;
-        for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+        for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions", "retestAt"})
             if (difference.empty())
                 difference = firstDifference(a.value(key, nlohmann::json()), b.value(key, nlohmann::json()), key);
         if (difference.empty()) difference = firstDifference(a["stages"][0], b["stages"][0], "stages.0");
         throw common::Error(what + "nothing to take over: the experiments differ at " + difference +
                             "; a fork takes over the leading stages of a job with the same seed, runs, ga, world, "
-                            "plasticity and layoutOptions, up to the first stage that differs");
+                            "plasticity, layoutOptions and retestAt, up to the first stage that differs");
     }
     if (limit == 0)
         throw common::Error(what + "nothing to take over: the new experiment has " +
@@ -215,6 +220,11 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, r));
         generationsCsvPrefix(readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder), state.completedGenerations,
                              sourceCsv);
+        if (!target.retestAt.empty()) {
+            const std::string sourceRetests = retestsByGenerationPath(runFolderPath(sourceDir, r));
+            retestsCsvPrefix(readFile(sourceRetests, kMaxReadBytes, PathOrigin::JobFolder),
+                             retestsCsvRowCount(target, state), sourceRetests);
+        }
         states.push_back(std::move(state));
     }
     return states;
@@ -234,6 +244,13 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
         const std::string rows = readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder);
         writeFileAtomic(generationsCsvPath(runDir),
                         rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
+        if (!target.retestAt.empty()) {
+            const std::string sourceRetests = retestsByGenerationPath(runFolderPath(sourceDir, state.run));
+            const std::string retests = readFile(sourceRetests, kMaxReadBytes, PathOrigin::JobFolder);
+            writeFileAtomic(retestsByGenerationPath(runDir),
+                            retests.substr(0, retestsCsvPrefix(retests, retestsCsvRowCount(target, state),
+                                                               sourceRetests)));
+        }
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
     }
 }
@@ -272,12 +289,14 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
         if (!state.done(recorded)) pending.push_back(&state);
     const int threads = std::max(1, options.threads);
     JobControl control(options.stopAfterGenerations, options.stopRequest);
+    // A job begun with version 1 of generations.csv keeps it in the runs it starts now, so its runs stay alike.
+    const int csvVersion = generationsCsvJobVersion(dir, recorded.runs);
 
     if (options.evaluator) {
         for (RunState* state : pending) {
             if (control.stopped()) break;
             try {
-                runOne(recorded, dir, *state, *options.evaluator, options, control);
+                runOne(recorded, dir, *state, *options.evaluator, options, control, csvVersion);
             } catch (...) {
                 control.fail(std::current_exception());
             }
@@ -291,7 +310,7 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
                 const std::unique_ptr<Evaluator> evaluator = makeSerialEvaluator();
                 for (std::size_t i = next++; i < pending.size() && !control.stopped(); i = next++) {
                     try {
-                        runOne(recorded, dir, *pending[i], *evaluator, options, control);
+                        runOne(recorded, dir, *pending[i], *evaluator, options, control, csvVersion);
                     } catch (...) {
                         control.fail(std::current_exception());
                     }
@@ -305,7 +324,7 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
         for (RunState* state : pending) {
             if (control.stopped()) break;
             try {
-                runOne(recorded, dir, *state, *evaluator, options, control);
+                runOne(recorded, dir, *state, *evaluator, options, control, csvVersion);
             } catch (...) {
                 control.fail(std::current_exception());
             }

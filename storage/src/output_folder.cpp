@@ -95,7 +95,9 @@ bool isTopFile(const std::string& name)
 // The files of a run folder (RunFolderReporter, CsvReporter, CheckpointReporter).
 bool isRunFile(const std::string& name)
 {
-    if (name == "generations.csv" || name == "checkpoint.json" || name == "best.json") return true;
+    if (name == "generations.csv" || name == "retests-by-generation.csv" || name == "checkpoint.json" ||
+        name == "best.json")
+        return true;
     if (startsWith(name, "stage-") && endsWith(name, "-best.json")) {
         const std::string k = name.substr(6, name.size() - 6 - 10);
         return digitsFrom(k, 0);

@@ -122,6 +122,7 @@ TEST(WireTrialResults, RoundTripBitForBitIncludingNaN)
     a.wrongTouches = -2;
     a.collisions = 1234567;
     a.target = sim::LightId::B;
+    a.countedDriverSteps = 321;
     evolution::TrialResult b;
     b.fitness = std::numeric_limits<double>::quiet_NaN();
     cluster::ByteWriter out;
@@ -137,6 +138,7 @@ TEST(WireTrialResults, RoundTripBitForBitIncludingNaN)
     EXPECT_EQ(a2.wrongTouches, -2);
     EXPECT_EQ(a2.collisions, 1234567);
     EXPECT_EQ(a2.target, sim::LightId::B);
+    EXPECT_EQ(a2.countedDriverSteps, 321);
     EXPECT_TRUE(std::isnan(b2.fitness));
     EXPECT_TRUE(in.atEnd());
 }

@@ -49,12 +49,76 @@ TEST(GenerationsCsvWriter, RowsAreByteForByteTheFormat)
 {
     GenerationStats merged = stats(1, 7, 1.0 / 3.0);
     merged.meanConnections = {0.25, 12};
-    const std::string text = generationsCsv(twoStages("merging"), {stats(0, 0, 4), merged});
+    // Version 1, what every job before the census wrote (and what it still writes when resumed).
+    const std::string text = generationsCsv(twoStages("merging"), {stats(0, 0, 4), merged}, 1);
     EXPECT_EQ(text,
               "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
               "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds\n"
               "4,0,phototaxis,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5\n"
               "4,1,merging,7,0.333333333333,1.5,1.25,-2,30.125,4,1,3,2,0.25;12,150,0.5\n");
+}
+
+TEST(GenerationsCsvWriter, VersionTwoAddsTheCensusEmptyWhereNotMeasured)
+{
+    GenerationStats avoidance = stats(1, 7, 0.5);
+    avoidance.absentEquivalent = 12;
+    avoidance.newLayerDriveShare = 0.125;
+    GenerationStats learning = stats(1, 8, 0.5);
+    learning.absentEquivalent = 30;
+    learning.touchNothing = 0;
+    const std::string text = generationsCsv(twoStages("new"), {stats(0, 0, 4), avoidance, learning});
+    EXPECT_EQ(text,
+              "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
+              "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds,"
+              "absent_equivalent,new_layer_drive_share,touch_nothing\n"
+              "4,0,phototaxis,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,,,\n"
+              "4,1,new,7,0.5,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,12,0.125,\n"
+              "4,1,new,8,0.5,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,30,,0\n");
+    EXPECT_EQ(generationsCsvHeader(), generationsCsvHeader(kGenerationsCsvVersion));
+    EXPECT_EQ(generationsCsvHeaderVersion(generationsCsvHeader(1)), 1);
+    EXPECT_EQ(generationsCsvHeaderVersion(generationsCsvHeader(2)), 2);
+    EXPECT_EQ(generationsCsvHeaderVersion("run,stage"), 0);
+    // Read back: the census where measured, -1 / NaN where not.
+    const std::vector<GenerationRow> rows = parseGenerationsCsv(text, "g.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0].absentEquivalent, -1);
+    EXPECT_TRUE(std::isnan(rows[0].newLayerDriveShare));
+    EXPECT_EQ(rows[0].touchNothing, -1);
+    EXPECT_EQ(rows[1].absentEquivalent, 12);
+    EXPECT_EQ(rows[1].newLayerDriveShare, 0.125);
+    EXPECT_EQ(rows[2].touchNothing, 0);
+    // A version 1 file reads as before, with no census.
+    const std::vector<GenerationRow> old = parseGenerationsCsv(generationsCsv(twoStages("new"), {avoidance}, 1), "o.csv");
+    ASSERT_EQ(old.size(), 1u);
+    EXPECT_EQ(old[0].best, 0.5);
+    EXPECT_EQ(old[0].absentEquivalent, -1);
+    EXPECT_THROW(parseGenerationsCsv(generationsCsvHeader() + "\n" +
+                                         "4,0,p,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,-3,,\n",
+                                     "g.csv"),
+                 common::Error);
+}
+
+TEST(GenerationsCsvPrefix, EitherVersionsHeaderIsContinuedInItsVersion)
+{
+    const ExperimentConfig experiment = twoStages("avoidance");
+    for (const int version : {1, 2}) {
+        const std::string header = generationsCsvHeader(version) + "\n";
+        const std::string row = generationsCsvRow(experiment, stats(0, 0, 1), version) + "\n";
+        int seen = 0;
+        EXPECT_EQ(generationsCsvPrefix(header + row + row, 1, "g.csv", &seen), header.size() + row.size());
+        EXPECT_EQ(seen, version);
+        const std::string path = (std::filesystem::temp_directory_path() /
+                                  ("le-generations-csv-v" + std::to_string(version) + "-" + std::to_string(getpid())))
+                                     .string();
+        writeFileAtomic(path, header + row);
+        seen = 0;
+        EXPECT_EQ(generationsCsvFilePrefix(path, 1, &seen), header.size() + row.size());
+        EXPECT_EQ(seen, version);
+        std::filesystem::remove(path);
+    }
+    // The first version's header with a column more or less is no version's.
+    EXPECT_THROW(generationsCsvPrefix(generationsCsvHeader(1) + ",x\n", 0, "g.csv"), common::Error);
+    EXPECT_THROW(generationsCsvPrefix(generationsCsvHeader(2) + ",\n", 0, "g.csv"), common::Error);
 }
 
 TEST(GenerationsCsvPrefix, EndsAfterTheHeaderAndTheGivenRowsCountingOnlyCompleteOnes)

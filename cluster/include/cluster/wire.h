@@ -53,8 +53,9 @@ private:
 /// Bytes per synapse on the wire: its weight as a double plus the plastic flag, sign, rule and rate index
 /// as one byte each (lossless for any value the fields can hold).
 inline constexpr std::size_t kSynapseBytes = sizeof(double) + 4;
-/// Bytes per trial result: fitness and mean distance (doubles), three touch/collision counts (int32), target.
-inline constexpr std::size_t kTrialResultBytes = 2 * sizeof(double) + 3 * sizeof(std::int32_t) + 1;
+/// Bytes per trial result: fitness and mean distance (doubles), three touch/collision counts and the counted
+/// driving steps (int32), target.
+inline constexpr std::size_t kTrialResultBytes = 2 * sizeof(double) + 4 * sizeof(std::int32_t) + 1;
 
 /// Appends genomes [begin, end) of `genomes`. Layer shapes are not sent: they are the layout's (the receiver
 /// knows it), and a genome whose shapes differ from `layout`'s throws (Controller::build would refuse it too).

@@ -82,6 +82,10 @@ struct ExperimentConfig {
     controller::PlasticityConfig plasticity;
     controller::PaperLayoutOptions layoutOptions;
     std::vector<StageConfig> stages;
+    /// Generations (0-based, increasing, below every stage's `generations`) at whose end each stage's rank-1 genome
+    /// is re-tested on the stage's re-tests, with the final re-test's seeds (run-<r>/retests-by-generation.csv).
+    /// Empty: none (files as before the key existed).
+    std::vector<int> retestAt;
 
     /// Throws common::Error naming the stage and field ("stages[1] 'avoidance'.frozen: no layer named
     /// 'x' in L1+L2"), and the nested configs' errors.

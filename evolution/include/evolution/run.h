@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,17 @@
 #include "evolution/trial_score.h"
 
 namespace evolution {
+
+/// A re-test's outcome: its name and the best's score on the re-test's trials (only full groups of 5 count).
+struct RetestResult : TrialScore {
+    std::string name;
+};
+
+/// A re-test of a generation's rank-1 genome (ExperimentConfig::retestAt): the final re-test's score and trials.
+struct GenerationRetest {
+    RetestResult result;
+    double worstTrial = 0.0;  ///< the lowest trial fitness (NaN if a trial is not finite or there is none)
+};
 
 /// Statistics of one evaluated generation (a row of generations.csv). The run state does not keep them: each
 /// is handed to the reporters once (Reporter::onGenerationEnd), so a generation costs the same at any age.
@@ -30,13 +42,15 @@ struct GenerationStats {
     double bestCollisions = 0.0;
     int nonFinite = 0;                    ///< genomes whose fitness was not finite (excluded from the stats)
     std::vector<double> meanConnections;  ///< per connection layer, mean size over the population
-    std::int64_t evaluations = 0;         ///< trials run so far in this run (cumulative)
+    std::int64_t evaluations = 0;         ///< trials run so far in this run (cumulative; census trials not counted)
     double seconds = 0.0;                 ///< wall time of this generation
-};
-
-/// A re-test's outcome: its name and the best's score on the re-test's trials (only full groups of 5 count).
-struct RetestResult : TrialScore {
-    std::string name;
+    /// The census of a stage that evolves layers over frozen ones (see LayerCensus), when a reporter asks for it
+    /// (Reporter::wantsLayerCensus); -1 / NaN: not measured (no reporter asked, or the stage is not such a stage).
+    int absentEquivalent = -1;  ///< genomes whose every trial equals the frozen layers alone (new layers lesioned)
+    double newLayerDriveShare = std::numeric_limits<double>::quiet_NaN();  ///< share of steps a new layer drives
+    int touchNothing = -1;  ///< learning stages: genomes with no touch (right or wrong) in any of their trials
+    /// The rank-1 genome's re-tests at this generation (ExperimentConfig::retestAt lists it), in the stage's order.
+    std::vector<GenerationRetest> retests;
 };
 
 /// The result of a finished stage.
@@ -92,6 +106,9 @@ public:
         (void)state;
         (void)result;
     }
+    /// Asked after onGenerationStart: true if this reporter uses GenerationStats' census fields, which cost one
+    /// extra evaluation of one genome a generation (the frozen layers alone); false (the default) skips it.
+    virtual bool wantsLayerCensus() const { return false; }
 };
 
 /// Fans out to several reporters in order.
@@ -102,6 +119,7 @@ public:
     void onEvaluated(const RunState& state, const std::vector<Evaluation>& evaluations) override;
     void onGenerationEnd(const RunState& state, const GenerationStats& stats) override;
     void onStageEnd(const RunState& state, const StageResult& result) override;
+    bool wantsLayerCensus() const override;
 
 private:
     std::vector<Reporter*> m_reporters;
@@ -137,5 +155,23 @@ void finishRun(const ExperimentConfig& experiment, RunState& state, Evaluator& e
 RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan,
                        const controller::ControllerGenome& genome, int retestIndex, std::uint64_t runSeed,
                        Evaluator& evaluator);
+/// The same with the lowest trial fitness (retestAt's rows): the same trials, so the same RetestResult.
+GenerationRetest runGenerationRetest(const ExperimentConfig& experiment, const StagePlan& plan,
+                                     const controller::ControllerGenome& genome, int retestIndex,
+                                     std::uint64_t runSeed, Evaluator& evaluator);
+
+/// What a generation's census compares (GenerationStats' absentEquivalent, newLayerDriveShare): a stage with at least
+/// one frozen and one unfrozen layer whose population shares its frozen layers and connection layers, genome for
+/// genome. `lesioned` = the unfrozen ("new") layers, which the baseline runs without; `drivers` = the bits of the new
+/// layers that can drive the wheels (the motor layer or a subsumption's layer), 0 if none can.
+struct LayerCensus {
+    std::vector<bool> lesioned;
+    std::uint64_t drivers = 0;
+};
+/// The census of `population` in stage `plan`, or nothing if the stage or population is not of that kind.
+std::optional<LayerCensus> layerCensus(const StagePlan& plan, const std::vector<controller::ControllerGenome>& population);
+/// True if `trial` is the baseline's trial behaviourally: every figure bit for bit equal (fitness, mean distance,
+/// touches, collisions, target) and no new layer drove a step.
+bool sameAsBaseline(const TrialResult& trial, const TrialResult& baseline);
 
 }  // namespace evolution

@@ -47,6 +47,9 @@ struct TrialResult {
     int wrongTouches = 0;
     int collisions = 0;
     sim::LightId target = sim::LightId::A;
+    /// Control steps in which a layer of TrialContext::countedDrivers drove the wheels (0 when none is counted): a
+    /// diagnostic only, never part of the fitness, the files of a trial or its equality with another.
+    int countedDriverSteps = 0;
 };
 
 /// What one step looked like, for traces (replay --trace) and diagnostics.
@@ -81,6 +84,9 @@ struct TrialContext {
     sim::WorldConfig world;
     TaskConfig task;
     ConditionalSource conditional = ConditionalSource::Task;  ///< others only for reference controllers
+    /// Bit i set: the steps layer i drives are counted in TrialResult::countedDriverSteps (layers 0..63; the run loop's
+    /// per-generation census of a stage's new layers). 0: nothing counted. Never changes a trial's other results.
+    std::uint64_t countedDrivers = 0;
 };
 
 /// The last-touch rule of ConditionalSource::LastTouch, one step: given this step's external inputs (contact

@@ -33,8 +33,8 @@ struct JobOptions {
 std::vector<evolution::RunState> loadOrStartRuns(const evolution::ExperimentConfig& recorded,
                                                  const std::vector<BaseLayer>& baseLayers, const std::string& dir);
 
-/// How many leading stages `source` and `target` share, run for run: 0 unless seed, runs, GA, world, plasticity
-/// and layout options are equal; then the count of leading stages whose configurations are equal.
+/// How many leading stages `source` and `target` share, run for run: 0 unless seed, runs, GA, world, plasticity,
+/// layout options and retestAt are equal; then the count of leading stages whose configurations are equal.
 int sharedStages(const evolution::ExperimentConfig& source, const evolution::ExperimentConfig& target);
 
 /// The runs of a new job forked from a finished one (evolve --fork-from), read and checked without writing
