@@ -336,6 +336,8 @@ void applySetting(json& document, const std::string& assignment)
     } catch (const common::Error& e) {
         throw common::Error(where + ": cannot apply to an invalid document: " + e.what());
     }
+    // A key toJson leaves out at its default (so older jobs record what they did) is still one --set can give.
+    if (!full.contains("retestAt")) full["retestAt"] = json::array();
 
     std::vector<std::string> segments;
     for (std::size_t start = 0;;) {

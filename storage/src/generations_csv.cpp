@@ -57,10 +57,11 @@ std::vector<std::string> splitOnSemicolons(const std::string& text)
 
 std::string generationsCsvHeader(int version)
 {
-    const std::string first = "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,"
-                              "best_right_touches,best_wrong_touches,best_collisions,non_finite,mean_connections,"
-                              "evaluations,seconds";
-    return version == 1 ? first : first + ",absent_equivalent,new_layer_drive_share,touch_nothing";
+    // The census goes before seconds, so the one timing column stays the last (what comparisons of two jobs mask).
+    const std::string head = "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,"
+                             "best_right_touches,best_wrong_touches,best_collisions,non_finite,mean_connections,"
+                             "evaluations,";
+    return head + (version == 1 ? "seconds" : "absent_equivalent,new_layer_drive_share,touch_nothing,seconds");
 }
 
 int generationsCsvHeaderVersion(const std::string& line)
@@ -96,7 +97,6 @@ std::string generationsCsvRow(const ExperimentConfig& experiment, const Generati
     field(std::to_string(stats.nonFinite));
     field(connections);
     field(std::to_string(stats.evaluations));
-    field(formatNumber(stats.seconds));
     if (version >= 2) {
         // Empty, not a number, when not measured: a stage with no frozen layers, or no layer that drives.
         const auto count = [](int n) { return n < 0 ? std::string() : std::to_string(n); };
@@ -104,6 +104,7 @@ std::string generationsCsvRow(const ExperimentConfig& experiment, const Generati
         field(std::isnan(stats.newLayerDriveShare) ? std::string() : formatNumber(stats.newLayerDriveShare));
         field(count(stats.touchNothing));
     }
+    field(formatNumber(stats.seconds));
     return row;
 }
 

@@ -108,6 +108,9 @@ TEST(Census, ALearningLayerEqualToItsLesionIsCountedAndHasNoDriveShare)
     EXPECT_EQ(stats.absentEquivalent, 1);
     EXPECT_TRUE(std::isnan(stats.newLayerDriveShare));  // L3 has no wheel outputs
     EXPECT_GE(stats.touchNothing, 0);
+    // Which one: two silent L3s both count, two loud ones neither.
+    EXPECT_EQ(oneGeneration(experiment, {{{l1, l2, silent}, {}}, {{l1, l2, silent}, {}}}).absentEquivalent, 2);
+    EXPECT_EQ(oneGeneration(experiment, {{{l1, l2, loud}, {}}, {{l1, l2, loud}, {}}}).absentEquivalent, 0);
 }
 
 TEST(Census, TouchNothingCountsAStationaryController)
@@ -211,8 +214,10 @@ TEST(Census, ChangesNoFitnessAndIsTheSameAtOneAndTwoThreads)
         EXPECT_EQ(census[i].absentEquivalent >= 0, stage > 0) << i;
         EXPECT_EQ(!std::isnan(census[i].newLayerDriveShare), stage == 1) << i;  // L3 drives no wheel
         EXPECT_EQ(census[i].touchNothing >= 0, stage == 2) << i;
-        if (stage == 1) EXPECT_GE(census[i].newLayerDriveShare, 0.0);
-        if (stage == 1) EXPECT_LE(census[i].newLayerDriveShare, 1.0);
+        if (stage == 1) {
+            EXPECT_GE(census[i].newLayerDriveShare, 0.0);
+            EXPECT_LE(census[i].newLayerDriveShare, 1.0);
+        }
     }
     EXPECT_EQ(plainState.population, censusState.population);
     EXPECT_EQ(plainState.population, pooledState.population);

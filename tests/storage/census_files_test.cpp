@@ -67,7 +67,7 @@ std::string withoutField(const fs::path& csv, std::size_t drop)
     }
     return result;
 }
-constexpr std::size_t kSecondsField = 15;
+constexpr std::size_t kSecondsField = 18;  // version 2's last
 
 bool runAll(const ExperimentConfig& experiment, const fs::path& dir, JobOptions options = {})
 {
@@ -91,15 +91,17 @@ TEST(RetestsByGeneration, AnInterruptedJobResumedWritesWhatAnUninterruptedOneDoe
     EXPECT_EQ(readFile(csv.string()).substr(0, generationsCsvHeader().size()), generationsCsvHeader());
 
     const fs::path interrupted = scratch("interrupted");
-    for (const int stopAfter : {3, 5, 9}) {  // inside stage 0, stage 1, at a stage's last generation
+    // Run 0 (12 generations) stopped in stage 0, in stage 1, then finished and run 1 stopped in its stage 0.
+    for (const int stopAfter : {3, 5, 7}) {
         JobOptions stop;
         stop.stopAfterGenerations = stopAfter;
         ASSERT_FALSE(runAll(experiment, interrupted, stop));
     }
     // As if killed after the rows of the next generation were written but before its checkpoint.
-    const fs::path cut = interrupted / "run-000" / "retests-by-generation.csv";
+    const fs::path cut = interrupted / "run-001" / "retests-by-generation.csv";
     const std::string partial = readFile(cut.string());
-    writeFileAtomic(cut.string(), partial + "2,learning,3,learn");
+    ASSERT_EQ(partial, retestsCsvHeader() + "\n");  // stage 0 has no re-test
+    writeFileAtomic(cut.string(), partial + "1,avoidance,0,photo-obstacles,5,0.5\n1,avoid");
     ASSERT_TRUE(runAll(experiment, interrupted));
 
     JobOptions two;
@@ -186,6 +188,26 @@ TEST(RetestsByGeneration, AForkTakesOverTheSourcesRowsOfTheSharedStages)
     EXPECT_EQ(sharedStages(experiment, tinyJob({0})), 0);
 }
 
+TEST(RetestAtKey, IsSetByDashDashSetReadBackAndValidatedNamingTheKey)
+{
+    nlohmann::json doc = toJson(tinyJob({}));
+    applySetting(doc, "retestAt=[0,3]");
+    EXPECT_EQ(experimentFromJson(doc, "e.json").retestAt, (std::vector<int>{0, 3}));
+    const auto error = [&](const std::string& setting) {
+        nlohmann::json d = toJson(tinyJob({}));
+        return storage_test::errorOf([&] {
+            applySetting(d, setting);
+            experimentFromJson(d, "e.json");
+        });
+    };
+    EXPECT_NE(error("retestAt=[3,1]").find("retestAt[1] = 1: expected increasing generations, after 3"),
+              std::string::npos);
+    EXPECT_NE(error("retestAt=[4]").find("retestAt[0] = 4: expected 0..3"), std::string::npos);
+    EXPECT_NE(error("retestAt=[0.5]").find("retestAt[0]"), std::string::npos);
+    EXPECT_NE(error("retestAt=5").find("retestAt"), std::string::npos);
+    EXPECT_NE(error("retestAt.0=5").find("--set retestAt.0"), std::string::npos);
+}
+
 TEST(GenerationsCsvVersions, AJobBegunWithVersionOneKeepsItInEveryRunAndSkipsTheCensus)
 {
     const ExperimentConfig experiment = tinyJob({});
@@ -203,7 +225,7 @@ TEST(GenerationsCsvVersions, AJobBegunWithVersionOneKeepsItInEveryRunAndSkipsThe
     while (std::getline(in, line)) {
         std::vector<std::string> fields = splitCsvLine(line, "row");
         ASSERT_EQ(fields.size(), 19u);
-        fields.resize(16);
+        fields.erase(fields.begin() + 15, fields.begin() + 18);  // version 2's census, before seconds
         for (std::size_t i = 0; i < fields.size(); ++i) old += (i ? "," : "") + csvField(fields[i]);
         old += "\n";
     }
@@ -214,7 +236,8 @@ TEST(GenerationsCsvVersions, AJobBegunWithVersionOneKeepsItInEveryRunAndSkipsThe
         const std::string text = readFile((dir / run / "generations.csv").string());
         EXPECT_EQ(text.substr(0, text.find('\n')), generationsCsvHeader(1)) << run;
         EXPECT_EQ(parseGenerationsCsv(text, run).size(), 12u) << run;
-        EXPECT_EQ(text.find(",,,\n"), std::string::npos) << run;
+        for (const std::string& row : std::vector<std::string>{text.substr(text.find('\n') + 1)})
+            EXPECT_EQ(std::count(row.begin(), row.end(), ','), 15 * 12) << run;
     }
     // The same rows as a job run in version 2 throughout, less the census.
     const fs::path fresh = scratch("version-2");

@@ -69,11 +69,11 @@ TEST(GenerationsCsvWriter, VersionTwoAddsTheCensusEmptyWhereNotMeasured)
     const std::string text = generationsCsv(twoStages("new"), {stats(0, 0, 4), avoidance, learning});
     EXPECT_EQ(text,
               "run,stage,stage_name,generation,best,mean,median,worst,best_mean_distance,best_right_touches,"
-              "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,seconds,"
-              "absent_equivalent,new_layer_drive_share,touch_nothing\n"
-              "4,0,phototaxis,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,,,\n"
-              "4,1,new,7,0.5,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,12,0.125,\n"
-              "4,1,new,8,0.5,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,30,,0\n");
+              "best_wrong_touches,best_collisions,non_finite,mean_connections,evaluations,"
+              "absent_equivalent,new_layer_drive_share,touch_nothing,seconds\n"
+              "4,0,phototaxis,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,,,,0.5\n"
+              "4,1,new,7,0.5,1.5,1.25,-2,30.125,4,1,3,2,,150,12,0.125,,0.5\n"
+              "4,1,new,8,0.5,1.5,1.25,-2,30.125,4,1,3,2,,150,30,,0,0.5\n");
     EXPECT_EQ(generationsCsvHeader(), generationsCsvHeader(kGenerationsCsvVersion));
     EXPECT_EQ(generationsCsvHeaderVersion(generationsCsvHeader(1)), 1);
     EXPECT_EQ(generationsCsvHeaderVersion(generationsCsvHeader(2)), 2);
@@ -93,7 +93,7 @@ TEST(GenerationsCsvWriter, VersionTwoAddsTheCensusEmptyWhereNotMeasured)
     EXPECT_EQ(old[0].best, 0.5);
     EXPECT_EQ(old[0].absentEquivalent, -1);
     EXPECT_THROW(parseGenerationsCsv(generationsCsvHeader() + "\n" +
-                                         "4,0,p,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5,-3,,\n",
+                                         "4,0,p,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,-3,,,0.5\n",
                                      "g.csv"),
                  common::Error);
 }
@@ -163,7 +163,7 @@ TEST(GenerationsCsvPrefix, AFileIsReadInPiecesWithTheSameResult)
 
 TEST(GenerationsCsvWriter, AStageNameIsQuotedOnlyWhenItNeedsIt)
 {
-    EXPECT_EQ(generationsCsvRow(twoStages("a, \"b\""), stats(1, 0, 1)),
+    EXPECT_EQ(generationsCsvRow(twoStages("a, \"b\""), stats(1, 0, 1), 1),
               "4,1,\"a, \"\"b\"\"\",0,1,1.5,1.25,-2,30.125,4,1,3,2,,150,0.5");
     EXPECT_EQ(generationsCsvRow(twoStages("x"), stats(5, 0, 1)).substr(0, 6), "4,5,,0");  // unknown stage: no name
 }

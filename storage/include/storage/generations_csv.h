@@ -13,8 +13,8 @@
 namespace storage {
 
 /// The versions of generations.csv: 1, the 16 columns of every job before the census; 2 (what a new job writes),
-/// those and absent_equivalent, new_layer_drive_share, touch_nothing. A run's file keeps the version it started
-/// with, so an older job resumes with the columns it has.
+/// absent_equivalent, new_layer_drive_share, touch_nothing added before seconds (still the last column). A run's
+/// file keeps the version it started with, so an older job resumes with the columns it has.
 inline constexpr int kGenerationsCsvVersion = 2;
 
 /// The header line of generations.csv of `version` (1 or 2; no newline). mean_connections is one column,
@@ -22,9 +22,9 @@ inline constexpr int kGenerationsCsvVersion = 2;
 std::string generationsCsvHeader(int version = kGenerationsCsvVersion);
 
 /// One row (no newline): run, stage, stage_name, generation, best, mean, median, worst, best_mean_distance,
-/// best_right_touches, best_wrong_touches, best_collisions, non_finite, mean_connections, evaluations, seconds;
-/// version 2 adds absent_equivalent, new_layer_drive_share, touch_nothing, each empty when not measured (-1 / NaN
-/// in GenerationStats). The stage name is quoted by the CSV rules if it holds a comma, quote or line break.
+/// best_right_touches, best_wrong_touches, best_collisions, non_finite, mean_connections, evaluations, [version 2:
+/// absent_equivalent, new_layer_drive_share, touch_nothing, each empty when not measured (-1 / NaN in
+/// GenerationStats),] seconds. The stage name is quoted by the CSV rules if it holds a comma, quote or line break.
 std::string generationsCsvRow(const evolution::ExperimentConfig& experiment, const evolution::GenerationStats& stats,
                               int version = kGenerationsCsvVersion);
 
