@@ -117,12 +117,15 @@ GenerationStats computeStats(const RunState& state, const std::vector<Evaluation
     return stats;
 }
 
+// `done`: the last generation's retestAt re-tests of the same genome, if it had them (the same trials: reused).
 void endStage(const ExperimentConfig& experiment, const StagePlan& plan, RunState& state, Evaluator& evaluator,
-              Reporter& reporter)
+              Reporter& reporter, const std::vector<GenerationRetest>& done = {})
 {
     StageResult result = *state.current;
     for (int r = 0; r < static_cast<int>(plan.retests.size()); ++r)
-        result.retests.push_back(runRetest(experiment, plan, result.best, r, state.seed, evaluator));
+        result.retests.push_back(r < static_cast<int>(done.size())
+                                     ? done[static_cast<std::size_t>(r)].result
+                                     : runRetest(experiment, plan, result.best, r, state.seed, evaluator));
     state.finished.push_back(result);
     state.current.reset();
     reporter.onStageEnd(state, result);
@@ -356,7 +359,7 @@ bool stepRun(const ExperimentConfig& experiment, const std::vector<StagePlan>& p
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++state.completedGenerations;
     ++state.generation;
-    if (lastGeneration) endStage(experiment, plan, state, evaluator, reporter);
+    if (lastGeneration) endStage(experiment, plan, state, evaluator, reporter, stats.retests);
     reporter.onGenerationEnd(state, stats);
     return true;
 }
