@@ -20,6 +20,7 @@
 #include "storage/folders.h"
 #include "storage/generations_csv.h"
 #include "storage/output_folder.h"
+#include "storage/retests_csv.h"
 
 namespace storage {
 
@@ -72,15 +73,17 @@ private:
 
 // One run to its end (or until the job stops), with its own file reporters.
 void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& state, Evaluator& evaluator,
-            const JobOptions& options, JobControl& control)
+            const JobOptions& options, JobControl& control, int csvVersion)
 {
     const std::string runDir = runFolderPath(dir, state.run);
     createJobSubfolder(runDir);
-    CsvReporter csv(recorded, generationsCsvPath(runDir));
+    CsvReporter csv(recorded, generationsCsvPath(runDir), csvVersion);
+    RetestsCsvReporter retests(recorded, retestsByGenerationPath(runDir));
     RunFolderReporter files(recorded, runDir);
     CheckpointReporter checkpoint(recorded, checkpointPath(runDir));
     ReporterList reporters;
     reporters.add(&csv);
+    reporters.add(&retests);
     reporters.add(&files);
     reporters.add(&checkpoint);  // last of the files: a checkpoint never runs ahead of what it describes
     if (options.progress) reporters.add(options.progress);
@@ -90,6 +93,7 @@ void runOne(const ExperimentConfig& recorded, const std::string& dir, RunState& 
     // its generations.csv (a header alone) or its checkpoint: written here, it is a finished run like any other.
     if (state.done(recorded) && state.completedGenerations == 0) {
         csv.open(state);
+        retests.open(state);
         saveCheckpoint(checkpointPath(runDir), state, recorded);
     }
 }
@@ -154,7 +158,8 @@ int sharedStages(const ExperimentConfig& source, const ExperimentConfig& target)
 {
     const nlohmann::json a = withoutReading(source);
     const nlohmann::json b = withoutReading(target);
-    for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+    // retestAt too: the taken-over stages' retests-by-generation.csv rows are the source's.
+    for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions", "retestAt"})
         if (a.value(key, nlohmann::json()) != b.value(key, nlohmann::json())) return 0;
     int shared = 0;
     while (shared < static_cast<int>(a["stages"].size()) && shared < static_cast<int>(b["stages"].size()) &&
@@ -200,7 +205,7 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
     if (shared == 0) {
         const nlohmann::json a = withoutReading(source), b = withoutReading(target);
         std::string difference;
-        for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions"})
+        for (const char* key : {"seed", "runs", "ga", "world", "plasticity", "layoutOptions", "retestAt"})
             if (difference.empty())
                 difference = firstDifference(a.value(key, nlohmann::json()), b.value(key, nlohmann::json()), key);
         if (difference.empty()) difference = firstDifference(a["stages"][0], b["stages"][0], "stages.0");
@@ -211,8 +216,8 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
                 "\" here), which changes stage 0's layout";
         throw common::Error(what + "nothing to take over: the experiments differ at " + difference +
                             "; a fork takes over the leading stages of a job with the same seed, runs, ga, world, "
-                            "plasticity and layoutOptions, up to the first stage that differs (the conditional reading "
-                            "only where it changes a stage's layout)");
+                            "plasticity, layoutOptions and retestAt, up to the first stage that differs (the "
+                            "conditional reading only where it changes a stage's layout)");
     }
     if (limit == 0)
         throw common::Error(what + "nothing to take over: the new experiment has " +
@@ -243,6 +248,11 @@ std::vector<RunState> forkStates(const ExperimentConfig& source, const std::stri
         const std::string sourceCsv = generationsCsvPath(runFolderPath(sourceDir, r));
         generationsCsvPrefix(readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder), state.completedGenerations,
                              sourceCsv);
+        if (!target.retestAt.empty()) {
+            const std::string sourceRetests = retestsByGenerationPath(runFolderPath(sourceDir, r));
+            retestsCsvPrefix(readFile(sourceRetests, kMaxReadBytes, PathOrigin::JobFolder),
+                             retestsCsvRowCount(target, state), sourceRetests);
+        }
         states.push_back(std::move(state));
     }
     return states;
@@ -262,6 +272,13 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
         const std::string rows = readFile(sourceCsv, kMaxReadBytes, PathOrigin::JobFolder);
         writeFileAtomic(generationsCsvPath(runDir),
                         rows.substr(0, generationsCsvPrefix(rows, state.completedGenerations, sourceCsv)));
+        if (!target.retestAt.empty()) {
+            const std::string sourceRetests = retestsByGenerationPath(runFolderPath(sourceDir, state.run));
+            const std::string retests = readFile(sourceRetests, kMaxReadBytes, PathOrigin::JobFolder);
+            writeFileAtomic(retestsByGenerationPath(runDir),
+                            retests.substr(0, retestsCsvPrefix(retests, retestsCsvRowCount(target, state),
+                                                               sourceRetests)));
+        }
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
     }
 }
@@ -300,12 +317,14 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
         if (!state.done(recorded)) pending.push_back(&state);
     const int threads = std::max(1, options.threads);
     JobControl control(options.stopAfterGenerations, options.stopRequest);
+    // A job begun with version 1 of generations.csv keeps it in the runs it starts now, so its runs stay alike.
+    const int csvVersion = generationsCsvJobVersion(dir, recorded.runs);
 
     if (options.evaluator) {
         for (RunState* state : pending) {
             if (control.stopped()) break;
             try {
-                runOne(recorded, dir, *state, *options.evaluator, options, control);
+                runOne(recorded, dir, *state, *options.evaluator, options, control, csvVersion);
             } catch (...) {
                 control.fail(std::current_exception());
             }
@@ -319,7 +338,7 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
                 const std::unique_ptr<Evaluator> evaluator = makeSerialEvaluator();
                 for (std::size_t i = next++; i < pending.size() && !control.stopped(); i = next++) {
                     try {
-                        runOne(recorded, dir, *pending[i], *evaluator, options, control);
+                        runOne(recorded, dir, *pending[i], *evaluator, options, control, csvVersion);
                     } catch (...) {
                         control.fail(std::current_exception());
                     }
@@ -333,7 +352,7 @@ bool runJob(const ExperimentConfig& recorded, const std::string& dir, std::vecto
         for (RunState* state : pending) {
             if (control.stopped()) break;
             try {
-                runOne(recorded, dir, *state, *evaluator, options, control);
+                runOne(recorded, dir, *state, *evaluator, options, control, csvVersion);
             } catch (...) {
                 control.fail(std::current_exception());
             }

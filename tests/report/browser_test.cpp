@@ -202,7 +202,7 @@ TEST(ReportBrowser, AComparisonOfTwoFoldersWorks)
 
 TEST(ReportBrowser, AStudyPageShowsLabelsDifferencesStripPlotsAndCorrectedTests)
 {
-    // A study folder as CONTRACT's study command writes it: study.json and one evolve job per condition (tiny runs).
+    // A study folder as the study command writes it: study.json and one evolve job per condition (tiny runs).
     const fs::path dir = scratch("study");
     const std::string tiny = " --runs 3 --generations 3 --threads 2 --quiet --no-plot --no-report";
     const std::string layered =
