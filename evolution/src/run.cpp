@@ -235,7 +235,8 @@ std::optional<LayerCensus> layerCensus(const StagePlan& plan, const std::vector<
     // The baseline is one genome's frozen part: every genome must share it (inherited, or given as base layers).
     const ControllerGenome& first = population.front();
     for (const ControllerGenome& genome : population) {
-        if (genome.connectionLayers != first.connectionLayers || genome.layers.size() != isNew.size()) return std::nullopt;
+        if (genome.connectionLayers != first.connectionLayers || genome.layers.size() != isNew.size())
+            return std::nullopt;
         for (std::size_t k = 0; k < isNew.size(); ++k)
             if (!isNew[k] && !(genome.layers[k] == first.layers[k])) return std::nullopt;
     }

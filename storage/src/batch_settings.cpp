@@ -35,8 +35,8 @@ nlohmann::json batchSettingsToJson(const EvaluationBatch& batch)
 BatchSettings batchSettingsFromJson(const nlohmann::json& document, const std::string& source)
 {
     const Reader r = fileReader(source, Writer::Tool, kBatchKind);
-    const Object o(r, document, "", {"format", "layout", "plasticity", "world", "task", "aggregation", "lesioned",
-                                         "countedDrivers"});
+    const Object o(r, document, "",
+                   {"format", "layout", "plasticity", "world", "task", "aggregation", "lesioned", "countedDrivers"});
     if (asString(r, o.require("format"), "format") != kBatchFormat)
         r.fail("format", std::string("expected \"") + kBatchFormat + "\"");
     BatchSettings settings;

@@ -219,17 +219,17 @@ json toJson(const ExperimentConfig& experiment)
     json stages = json::array();
     for (const auto& s : experiment.stages) stages.push_back(stageJson(s));
     json document = {{"name", experiment.name},
-            {"id", experiment.id},
-            {"paperSection", experiment.paperSection},
-            {"description", experiment.description},
-            {"seed", experiment.seed},
-            {"runs", experiment.runs},
-            {"ga", gaJson(experiment.ga)},
-            {"worldProfile", experiment.worldProfile},
-            {"world", worldJson(experiment.world)},
-            {"plasticity", plasticityJson(experiment.plasticity)},
-            {"layoutOptions", layoutOptionsJson(experiment.layoutOptions)},
-            {"stages", stages}};
+                     {"id", experiment.id},
+                     {"paperSection", experiment.paperSection},
+                     {"description", experiment.description},
+                     {"seed", experiment.seed},
+                     {"runs", experiment.runs},
+                     {"ga", gaJson(experiment.ga)},
+                     {"worldProfile", experiment.worldProfile},
+                     {"world", worldJson(experiment.world)},
+                     {"plasticity", plasticityJson(experiment.plasticity)},
+                     {"layoutOptions", layoutOptionsJson(experiment.layoutOptions)},
+                     {"stages", stages}};
     // Only when set: a job without it records (and hashes into its checkpoints) what it recorded before the key.
     if (!experiment.retestAt.empty()) document["retestAt"] = experiment.retestAt;
     return document;

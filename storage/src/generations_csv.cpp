@@ -108,8 +108,7 @@ std::string generationsCsvRow(const ExperimentConfig& experiment, const Generati
     return row;
 }
 
-std::string generationsCsv(const ExperimentConfig& experiment, const std::vector<GenerationStats>& history,
-                           int version)
+std::string generationsCsv(const ExperimentConfig& experiment, const std::vector<GenerationStats>& history, int version)
 {
     std::string text = generationsCsvHeader(version) + "\n";
     for (const GenerationStats& stats : history) text += generationsCsvRow(experiment, stats, version) + "\n";

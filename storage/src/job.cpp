@@ -275,9 +275,9 @@ void writeForkedRuns(const ExperimentConfig& target, const std::vector<RunState>
         if (!target.retestAt.empty()) {
             const std::string sourceRetests = retestsByGenerationPath(runFolderPath(sourceDir, state.run));
             const std::string retests = readFile(sourceRetests, kMaxReadBytes, PathOrigin::JobFolder);
-            writeFileAtomic(retestsByGenerationPath(runDir),
-                            retests.substr(0, retestsCsvPrefix(retests, retestsCsvRowCount(target, state),
-                                                               sourceRetests)));
+            writeFileAtomic(
+                retestsByGenerationPath(runDir),
+                retests.substr(0, retestsCsvPrefix(retests, retestsCsvRowCount(target, state), sourceRetests)));
         }
         saveCheckpoint(checkpointPath(runDir), state, target);  // so the job starts (and resumes) from here
     }

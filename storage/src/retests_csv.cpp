@@ -37,8 +37,8 @@ std::string retestsCsvRows(const ExperimentConfig& experiment, const GenerationS
         field(std::to_string(stats.generation));
         field(csvField(r.name));
         field(std::to_string(r.trials));
-        for (double v : {r.mean, retest.worstTrial, r.worstOf5Mean, r.meanDistance, r.meanRightTouches,
-                         r.meanWrongTouches})
+        for (double v :
+             {r.mean, retest.worstTrial, r.worstOf5Mean, r.meanDistance, r.meanRightTouches, r.meanWrongTouches})
             field(formatNumber(v));
         text += row + "\n";
     }

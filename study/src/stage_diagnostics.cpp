@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "common/rng.h"
 #include "controller/layered_controller.h"
+#include "evolution/operators.h"
 #include "evolution/reference_controllers.h"
 #include "evolution/reference_layers.h"
 #include "evolution/stage_plan.h"
@@ -20,7 +21,6 @@
 #include "storage/controller_file.h"
 #include "storage/json_text.h"
 #include "storage/output_folder.h"
-#include "evolution/operators.h"
 #include "study/task_check_steps.h"
 
 namespace study {
@@ -28,7 +28,7 @@ namespace study {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-constexpr std::uint64_t kShadowLifeStream = 0x5348;  // the hand-built controller's plastic weights, per trial
+constexpr std::uint64_t kShadowLifeStream = 0x5348;        // the hand-built controller's plastic weights, per trial
 constexpr std::uint64_t kReliabilityLayerStream = 0x524c;  // selection reliability: random new layer g
 constexpr std::uint64_t kReliabilityDrawStream = 0x5244;   // selection reliability: draws 1, 2 and the truth (3)
 
@@ -273,16 +273,17 @@ double groupedAggregate(const std::vector<evolution::TrialResult>& trials, int s
     int groups = 0;
     for (std::size_t begin = 0; begin < trials.size(); begin += static_cast<std::size_t>(size)) {
         const std::size_t end = std::min(trials.size(), begin + static_cast<std::size_t>(size));
-        sum += evolution::aggregate(std::vector<evolution::TrialResult>(trials.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                                        trials.begin() + static_cast<std::ptrdiff_t>(end)),
-                                    rule);
+        sum += evolution::aggregate(
+            std::vector<evolution::TrialResult>(trials.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                trials.begin() + static_cast<std::ptrdiff_t>(end)),
+            rule);
         ++groups;
     }
     return groups ? sum / groups : kNan;
 }
 
-ReliabilityRun reliabilityRun(const StudyFolder& folder, const std::vector<evolution::StagePlan>& plans,
-                              std::size_t s, int run, int genomes, int truthTrials, std::uint64_t seed, int threads)
+ReliabilityRun reliabilityRun(const StudyFolder& folder, const std::vector<evolution::StagePlan>& plans, std::size_t s,
+                              int run, int genomes, int truthTrials, std::uint64_t seed, int threads)
 {
     using evolution::ReferenceController;
     const evolution::StagePlan& plan = plans[s];
@@ -329,7 +330,8 @@ ReliabilityRun reliabilityRun(const StudyFolder& folder, const std::vector<evolu
     const evolution::Aggregation rule = folder.experiment.ga.aggregation;
     std::vector<double> a1, a2, m1, m2, tMean, tAgg;
     for (std::size_t g = 0; g < layers.size(); ++g) {
-        const auto r1 = taskcheck::resultsOf(one[g]), r2 = taskcheck::resultsOf(two[g]), rt = taskcheck::resultsOf(truth[g]);
+        const auto r1 = taskcheck::resultsOf(one[g]), r2 = taskcheck::resultsOf(two[g]),
+                   rt = taskcheck::resultsOf(truth[g]);
         a1.push_back(evolution::aggregate(r1, rule));
         a2.push_back(evolution::aggregate(r2, rule));
         m1.push_back(evolution::aggregate(r1, evolution::Aggregation::Mean));
@@ -405,7 +407,7 @@ std::string formatSelectionReliability(const std::vector<StageReliability>& stag
         out << line;
         std::vector<double> cols[6];
         for (const ReliabilityRun& r : s.runs) {
-            const double v[6] = {r.drawVsDraw,    r.drawVsDrawMean, r.drawVsTruthMean, r.drawVsTruthAggregation,
+            const double v[6] = {r.drawVsDraw,  r.drawVsDrawMean,   r.drawVsTruthMean, r.drawVsTruthAggregation,
                                  r.absentShare, r.touchNothingShare};
             std::snprintf(line, sizeof line, "  %4d %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n", r.run, v[0], v[1], v[2],
                           v[3], v[4], v[5]);

@@ -213,8 +213,8 @@ std::string taskKey(const TaskConfig& task)
 
 }  // namespace
 
-std::vector<ControllerScore> Bench::scores(
-    const std::vector<std::pair<ReferenceController, std::string>>& controllers, const TaskConfig& task)
+std::vector<ControllerScore> Bench::scores(const std::vector<std::pair<ReferenceController, std::string>>& controllers,
+                                           const TaskConfig& task)
 {
     std::vector<const ReferenceController*> missing;
     for (const auto& [reference, role] : controllers)
@@ -673,7 +673,8 @@ TaskCheck runTaskCheck(const TaskCheckInput& input, const TaskCheckOptions& opti
         stage.room = roomOf(ceilings.with, ceilings.without);
         taskcheck::measureEvolvability(stage, bench, experiment, plan, options, ceilings);
         if (evolvedOf.count(stageIndex))
-            taskcheck::measureMutants(stage.evolvability, input.evolved[evolvedOf.at(stageIndex)], experiment, plan, options);
+            taskcheck::measureMutants(stage.evolvability, input.evolved[evolvedOf.at(stageIndex)], experiment, plan,
+                                      options);
         check.stages.push_back(stage);
     }
 

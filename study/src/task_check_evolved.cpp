@@ -45,9 +45,10 @@ PairwiseSelection pairwiseSelection(const std::string& layer, const std::vector<
     const std::size_t n = std::min(with.size(), without.size());
     for (std::size_t begin = 0; begin + 5 <= n; begin += 5) {
         const auto group = [&](const std::vector<TrialResult>& trials) {
-            return evolution::aggregate(std::vector<TrialResult>(trials.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                                 trials.begin() + static_cast<std::ptrdiff_t>(begin + 5)),
-                                        aggregation);
+            return evolution::aggregate(
+                std::vector<TrialResult>(trials.begin() + static_cast<std::ptrdiff_t>(begin),
+                                         trials.begin() + static_cast<std::ptrdiff_t>(begin + 5)),
+                aggregation);
         };
         const double a = group(with);
         const double b = group(without);
@@ -303,7 +304,8 @@ std::vector<Criterion> evaluateEvolvedCriteria(const std::vector<EvolvedStageChe
     const double a1 = medianOf(roomMean), a2 = medianOf(roomWorst);
     const double b1 = medianOf(latchWorst), b2 = medianOf(idealWorst);
     std::vector<Criterion> out{
-        criterion("v3a1", "room for avoidance over the evolved L1s, median of mean gains >= 0.04", a1, 0.04, a1 >= 0.04),
+        criterion("v3a1", "room for avoidance over the evolved L1s, median of mean gains >= 0.04", a1, 0.04,
+                  a1 >= 0.04),
         criterion("v3a2", "room for avoidance over the evolved L1s, median of worst-of-5 gains >= 0.10", a2, 0.10,
                   a2 >= 0.10),
         criterion("v3b1", "latch in front of evolved L1 + best hand-built L2, median worst-of-5 >= 2.5", b1, 2.5,
@@ -341,8 +343,8 @@ EvolvedTaskCheck runEvolvedTaskCheck(const std::string& dir, const EvolvedCheckO
         const LayerRole role = roleOfStage(s, layer);
         if (role != LayerRole::Avoidance && role != LayerRole::Learning)
             throw common::Error("--stage " + std::to_string(s) + ": " + stageLabel(plans[static_cast<std::size_t>(s)]) +
-                                " evolves no avoidance or learning layer over lower ones (its role: " +
-                                toString(role) + ")");
+                                " evolves no avoidance or learning layer over lower ones (its role: " + toString(role) +
+                                ")");
     }
     if (chosen.empty())
         for (int s = 0; s < stageCount; ++s) {
@@ -448,9 +450,13 @@ nlohmann::json toJson(const EvolvedTaskCheck& check)
                 {"roomMean", number(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.room.mean; }))},
                 {"roomWorstOf5", number(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.room.worstOf5; }))},
                 {"roomSelected", number(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.roomSelected; }))},
-                {"pairwiseWinShare", number(medianOver(v, [](const EvolvedAvoidanceRun& r) {
-                     return r.pairwise.groups ? static_cast<double>(r.pairwise.wins) / r.pairwise.groups : kNan;
-                 }))},
+                {"pairwiseWinShare",
+                 number(medianOver(v,
+                                   [](const EvolvedAvoidanceRun& r) {
+                                       return r.pairwise.groups
+                                           ? static_cast<double>(r.pairwise.wins) / r.pairwise.groups
+                                           : kNan;
+                                   }))},
                 {"pairwiseLossShare", number(medianOver(v, [](const EvolvedAvoidanceRun& r) {
                      return r.pairwise.groups ? static_cast<double>(r.pairwise.losses) / r.pairwise.groups : kNan;
                  }))}};
@@ -491,13 +497,14 @@ nlohmann::json toJson(const EvolvedTaskCheck& check)
                 {"oracleHandBuiltL2WorstOf5", med([](const EvolvedLearningRun& r) { return r.oracleHandL2.worstOf5; })},
                 {"evolvedMean", med([](const EvolvedLearningRun& r) { return r.evolved.mean; })},
                 {"relativeBar", med([](const EvolvedLearningRun& r) { return r.relativeBar; })}};
-            j["learnerCriterion"] = {{"chance", number(s.chance)},
-                                     {"ceiling", number(s.ceiling)},
-                                     {"ceilingController", s.ceilingName},
-                                     {"absoluteBar", number(s.absoluteBar)},
-                                     {"absoluteLearners", absolute},
-                                     {"relativeLearners", relative},
-                                     {"relativeRule", "evolved mean >= 1/2 the latch's mean on the run's evolved L1+L2"}};
+            j["learnerCriterion"] = {
+                {"chance", number(s.chance)},
+                {"ceiling", number(s.ceiling)},
+                {"ceilingController", s.ceilingName},
+                {"absoluteBar", number(s.absoluteBar)},
+                {"absoluteLearners", absolute},
+                {"relativeLearners", relative},
+                {"relativeRule", "evolved mean >= 1/2 the latch's mean on the run's evolved L1+L2"}};
         }
         out["stages"].push_back(j);
     }
@@ -545,8 +552,8 @@ std::string formatEvolvedTaskCheck(const EvolvedTaskCheck& check)
     std::ostringstream o;
     o << "# Task check over evolved layers: " << check.job << " (" << check.experiment << ", " << check.runs
       << " runs)\n\n"
-      << check.options.trials << " trials per controller and run, the same trials for all (seed "
-      << check.options.seed << "); mean / worst-of-5 (mean over groups of 5 of the group's worst).\n";
+      << check.options.trials << " trials per controller and run, the same trials for all (seed " << check.options.seed
+      << "); mean / worst-of-5 (mean over groups of 5 of the group's worst).\n";
     for (const EvolvedStageCheck& s : check.stages) {
         o << "\n## Stage " << s.index << " '" << s.name << "' (" << toString(s.role) << ", aggregation "
           << s.aggregation << ")\n\n";
@@ -567,12 +574,11 @@ std::string formatEvolvedTaskCheck(const EvolvedTaskCheck& check)
                   << layerOf(r.pairwise.layer) << ") |\n";
             }
             const auto& v = s.avoidance;
-            o << "| median | " << f3(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.alone.mean; }))
-              << " / " << f3(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.alone.worstOf5; })) << " | ";
+            o << "| median | " << f3(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.alone.mean; })) << " / "
+              << f3(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.alone.worstOf5; })) << " | ";
             if (!v.empty())
                 for (std::size_t i = 0; i < v.front().handBuilt.size(); ++i)
-                    o << f3(medianOver(v, [i](const EvolvedAvoidanceRun& r) { return r.handBuilt[i].mean; }))
-                      << " / "
+                    o << f3(medianOver(v, [i](const EvolvedAvoidanceRun& r) { return r.handBuilt[i].mean; })) << " / "
                       << f3(medianOver(v, [i](const EvolvedAvoidanceRun& r) { return r.handBuilt[i].worstOf5; }))
                       << " | ";
             o << f3(medianOver(v, [](const EvolvedAvoidanceRun& r) { return r.evolved.mean; })) << " / "
@@ -616,18 +622,22 @@ std::string formatEvolvedTaskCheck(const EvolvedTaskCheck& check)
               << med([](const EvolvedLearningRun& r) { return r.jobRetest; }) << " | | " << absolute << " / "
               << relative << " of " << v.size() << " |\n\n";
             o << "Learner criterion, absolute: mean >= chance + (ceiling - chance) / 2 = " << f3(s.chance) << " + ("
-              << f3(s.ceiling) << " - " << f3(s.chance) << ") / 2 = **" << f3(s.absoluteBar) << "** (ceiling: "
-              << s.ceilingName << "): " << absolute << " of " << v.size()
-              << " runs. Relative: mean >= 1/2 the latch's mean on the run's own evolved L1+L2: " << relative
-              << " of " << v.size() << " runs (the evolved L3's mean on these trials).\n";
+              << f3(s.ceiling) << " - " << f3(s.chance) << ") / 2 = **" << f3(s.absoluteBar)
+              << "** (ceiling: " << s.ceilingName << "): " << absolute << " of " << v.size()
+              << " runs. Relative: mean >= 1/2 the latch's mean on the run's own evolved L1+L2: " << relative << " of "
+              << v.size() << " runs (the evolved L3's mean on these trials).\n";
         }
     }
     o << "\n## Criteria (SPEC 4.4 v3, medians over runs)\n\n| id | criterion | measured | threshold | result |\n"
          "|---|---|---|---|---|\n";
     for (const Criterion& c : check.criteria)
         o << "| " << c.id << " | " << c.text << " | " << f3(c.measured) << " | " << f3(c.threshold) << " | "
-          << (!c.applicable ? "n/a" : c.pass ? "PASS" : "**FAIL**") << " |\n";
-    o << "\n" << (criteriaPass(check.criteria) ? "All applicable criteria pass." : "Some criteria fail.") << " ("
+          << (!c.applicable ? "n/a"
+                  : c.pass  ? "PASS"
+                            : "**FAIL**")
+          << " |\n";
+    o << "\n"
+      << (criteriaPass(check.criteria) ? "All applicable criteria pass." : "Some criteria fail.") << " ("
       << f3(check.seconds) << " s)\n";
     return o.str();
 }

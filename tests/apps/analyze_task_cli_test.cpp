@@ -124,7 +124,8 @@ TEST(AnalyzeTaskCli, FromJobBadInputGetsOneLineAndExitTwo)
 {
     const fs::path dir = scratch("task-from-job-bad");
     // The committed calibrated merging job (E5's stages 0-2, then merging): errors come before any trial.
-    const std::string job = (fs::path(LE_ASSETS_DIR).parent_path() / "docs/reproduction/calibrated/data/main/merging").string();
+    const std::string job =
+        (fs::path(LE_ASSETS_DIR).parent_path() / "docs/reproduction/calibrated/data/main/merging").string();
     const std::pair<std::string, std::string> cases[] = {
         {" task --from-job " + dir.string(), "not a finished job"},
         {" task --from-job " + job + " --stage 4", "--stage 4: expected 0..3"},

@@ -122,8 +122,9 @@ TEST(Census, TouchNothingCountsAStationaryController)
     // L1 and L2 at 0: the wheels get tanh(0) = 0 every step, whatever L3 does, so the robot never touches a light.
     const LayerGenome l1 = withWeights(randomLayer(layout.layers[0].shape, rng), 0.0);
     const LayerGenome l2 = withWeights(randomLayer(layout.layers[1].shape, rng), 0.0);
-    const GenerationStats stats = oneGeneration(experiment, {{{l1, l2, randomLayer(layout.layers[2].shape, rng)}, {}},
-                                                             {{l1, l2, randomLayer(layout.layers[2].shape, rng)}, {}}});
+    const GenerationStats stats = oneGeneration(experiment,
+                                                {{{l1, l2, randomLayer(layout.layers[2].shape, rng)}, {}},
+                                                 {{l1, l2, randomLayer(layout.layers[2].shape, rng)}, {}}});
     EXPECT_EQ(stats.touchNothing, 2);
     EXPECT_EQ(stats.absentEquivalent, 2);  // nothing L3 does reaches the wheels
     EXPECT_EQ(stats.best, 0.0);
@@ -158,14 +159,15 @@ TEST(Census, NotMeasuredWithoutFrozenLayersOrWhenNoReporterAsks)
 
 ExperimentConfig tinyLayered()
 {
-    ExperimentConfig experiment = testing_support::tinyLayered("tiny-census", {.seed = 3,
-                                                                               .runs = 1,
-                                                                               .population = 8,
-                                                                               .trials = 3,
-                                                                               .generations = 3,
-                                                                               .steps = 40,
-                                                                               .learningSteps = 60,
-                                                                               .retestTrials = 10});
+    ExperimentConfig experiment = testing_support::tinyLayered("tiny-census",
+                                                               {.seed = 3,
+                                                                .runs = 1,
+                                                                .population = 8,
+                                                                .trials = 3,
+                                                                .generations = 3,
+                                                                .steps = 40,
+                                                                .learningSteps = 60,
+                                                                .retestTrials = 10});
     Retest avoidance;
     avoidance.name = "photo-obstacles";
     avoidance.task = experiment.stages[1].task;

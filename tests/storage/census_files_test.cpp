@@ -36,14 +36,15 @@ fs::path scratch(const std::string& name)
 // The tiny three-stage layered job, 2 runs, re-tests in stages 1 and 2.
 ExperimentConfig tinyJob(std::vector<int> retestAt)
 {
-    ExperimentConfig experiment = testing_support::tinyLayered("tiny-census-job", {.seed = 5,
-                                                                                   .runs = 2,
-                                                                                   .population = 6,
-                                                                                   .trials = 2,
-                                                                                   .generations = 4,
-                                                                                   .steps = 30,
-                                                                                   .learningSteps = 40,
-                                                                                   .retestTrials = 6});
+    ExperimentConfig experiment = testing_support::tinyLayered("tiny-census-job",
+                                                               {.seed = 5,
+                                                                .runs = 2,
+                                                                .population = 6,
+                                                                .trials = 2,
+                                                                .generations = 4,
+                                                                .steps = 30,
+                                                                .learningSteps = 40,
+                                                                .retestTrials = 6});
     Retest avoidance;
     avoidance.name = "photo-obstacles";
     avoidance.task = experiment.stages[1].task;
@@ -244,7 +245,8 @@ TEST(GenerationsCsvVersions, AJobBegunWithVersionOneKeepsItInEveryRunAndSkipsThe
     ASSERT_TRUE(runAll(experiment, fresh));
     EXPECT_EQ(generationsCsvJobVersion(fresh.string(), 2), 2);
     for (const char* run : {"run-000", "run-001"}) {
-        const std::vector<GenerationRow> a = parseGenerationsCsv(readFile((dir / run / "generations.csv").string()), "a");
+        const std::vector<GenerationRow> a =
+            parseGenerationsCsv(readFile((dir / run / "generations.csv").string()), "a");
         const std::vector<GenerationRow> b =
             parseGenerationsCsv(readFile((fresh / run / "generations.csv").string()), "b");
         ASSERT_EQ(a.size(), b.size());

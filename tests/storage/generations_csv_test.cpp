@@ -88,13 +88,13 @@ TEST(GenerationsCsvWriter, VersionTwoAddsTheCensusEmptyWhereNotMeasured)
     EXPECT_EQ(rows[1].newLayerDriveShare, 0.125);
     EXPECT_EQ(rows[2].touchNothing, 0);
     // A version 1 file reads as before, with no census.
-    const std::vector<GenerationRow> old = parseGenerationsCsv(generationsCsv(twoStages("new"), {avoidance}, 1), "o.csv");
+    const std::vector<GenerationRow> old =
+        parseGenerationsCsv(generationsCsv(twoStages("new"), {avoidance}, 1), "o.csv");
     ASSERT_EQ(old.size(), 1u);
     EXPECT_EQ(old[0].best, 0.5);
     EXPECT_EQ(old[0].absentEquivalent, -1);
-    EXPECT_THROW(parseGenerationsCsv(generationsCsvHeader() + "\n" +
-                                         "4,0,p,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,-3,,,0.5\n",
-                                     "g.csv"),
+    EXPECT_THROW(parseGenerationsCsv(
+                     generationsCsvHeader() + "\n" + "4,0,p,0,4,1.5,1.25,-2,30.125,4,1,3,2,,150,-3,,,0.5\n", "g.csv"),
                  common::Error);
 }
 

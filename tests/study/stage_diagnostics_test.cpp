@@ -129,8 +129,10 @@ TEST(StageReliability, RandomNewLayersOverEachRunsLowerLayersAtAnyThreadCount)
         for (std::size_t r = 0; r < one[s].runs.size(); ++r) {
             const ReliabilityRun& a = one[s].runs[r];
             const ReliabilityRun& b = two[s].runs[r];
-            for (const auto& [x, y] : {std::pair{a.drawVsDraw, b.drawVsDraw}, {a.drawVsTruthMean, b.drawVsTruthMean},
-                                       {a.absentShare, b.absentShare}, {a.touchNothingShare, b.touchNothingShare}})
+            for (const auto& [x, y] : {std::pair{a.drawVsDraw, b.drawVsDraw},
+                                       {a.drawVsTruthMean, b.drawVsTruthMean},
+                                       {a.absentShare, b.absentShare},
+                                       {a.touchNothingShare, b.touchNothingShare}})
                 EXPECT_TRUE((std::isnan(x) && std::isnan(y)) || x == y) << s << " " << r;
         }
     EXPECT_GE(one[1].runs[0].absentShare, 0.0);

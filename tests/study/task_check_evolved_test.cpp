@@ -113,10 +113,15 @@ fs::path tinyJob(const std::string& name)
     const fs::path dir = fs::temp_directory_path() / ("le-task-evolved-test-" + std::to_string(getpid())) / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
-    const evolution::ExperimentConfig experiment = testing_support::tinyLayered(
-        "tiny-evolved",
-        {.seed = 5, .runs = 2, .population = 6, .trials = 2, .generations = 2, .steps = 40, .learningSteps = 60,
-         .retestTrials = 5});
+    const evolution::ExperimentConfig experiment = testing_support::tinyLayered("tiny-evolved",
+                                                                                {.seed = 5,
+                                                                                 .runs = 2,
+                                                                                 .population = 6,
+                                                                                 .trials = 2,
+                                                                                 .generations = 2,
+                                                                                 .steps = 40,
+                                                                                 .learningSteps = 60,
+                                                                                 .retestTrials = 5});
     std::vector<evolution::RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
     EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, storage::JobOptions{}));
     storage::Manifest manifest;
@@ -201,8 +206,9 @@ TEST(EvolvedTaskCheck, MeasuresEachRunOverItsOwnEvolvedLayers)
     latch.layout = full.layout;
     latch.genome.layers = {full.genome.layers[0], full.genome.layers[1], evolution::latchLayer()};
     const EvolvedLearningRun& l = check.stages[1].learning[0];
-    EXPECT_EQ(l.latch.mean, evolution::aggregate(direct(latch, full.plasticity, plans[2].context, 10, 2026),
-                                                 evolution::Aggregation::Mean));
+    EXPECT_EQ(
+        l.latch.mean,
+        evolution::aggregate(direct(latch, full.plasticity, plans[2].context, 10, 2026), evolution::Aggregation::Mean));
     EXPECT_EQ(l.relativeBar, 0.5 * l.latch.mean);
     EXPECT_EQ(l.relativeLearner, l.evolved.mean >= l.relativeBar);
     EXPECT_EQ(l.absoluteLearner, l.evolved.mean >= check.stages[1].absoluteBar);

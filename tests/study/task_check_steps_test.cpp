@@ -45,7 +45,10 @@ std::vector<TrialResult> direct(const ReferenceController& reference, const evol
     return out;
 }
 
-double meanOf(const std::vector<TrialResult>& trials) { return evolution::aggregate(trials, evolution::Aggregation::Mean); }
+double meanOf(const std::vector<TrialResult>& trials)
+{
+    return evolution::aggregate(trials, evolution::Aggregation::Mean);
+}
 
 struct Fixture {
     evolution::ExperimentConfig experiment = testing_support::tinyLayered("steps", {});
@@ -58,8 +61,8 @@ TEST(TaskCheckSteps, RunAllAndScoreStatsMatchDirectTrials)
     Fixture f;
     const evolution::StagePlan& plan = f.plans[1];
     const ReferenceController skirt = evolution::referenceController("follower-skirt");
-    const auto ran = tc::runAll({&skirt}, f.experiment.plasticity, plan.context, 10,
-                                study::taskCheckTrialBase(f.options.seed), 2);
+    const auto ran =
+        tc::runAll({&skirt}, f.experiment.plasticity, plan.context, 10, study::taskCheckTrialBase(f.options.seed), 2);
     const std::vector<TrialResult> expected = direct(skirt, f.experiment, plan.context, 10, f.options.seed);
     ASSERT_EQ(ran.size(), 1u);
     ASSERT_EQ(ran[0].size(), 10u);
@@ -111,13 +114,14 @@ TEST(TaskCheckSteps, MeasureChanceIsTheStationaryRobotAndTheSeededRandomGenomes)
     const evolution::StagePlan& plan = f.plans[1];
     study::StageCheck stage;
     tc::measureChance(stage, bench, f.experiment, plan, f.options);
-    EXPECT_EQ(stage.stationary.mean, meanOf(direct(evolution::referenceController("stationary"), f.experiment,
-                                                   evolution::trialContext(f.experiment, plan.config.task), 10,
-                                                   f.options.seed)));
+    EXPECT_EQ(stage.stationary.mean,
+              meanOf(direct(evolution::referenceController("stationary"), f.experiment,
+                            evolution::trialContext(f.experiment, plan.config.task), 10, f.options.seed)));
     double sum = 0.0, best = -1e300;
     for (int g = 0; g < f.options.randomGenomes; ++g) {
         const ReferenceController r = study::randomReference(
-            plan.layout, common::deriveSeed({f.options.seed, tc::kRandomGenomeStream, 1, static_cast<std::uint64_t>(g)}));
+            plan.layout,
+            common::deriveSeed({f.options.seed, tc::kRandomGenomeStream, 1, static_cast<std::uint64_t>(g)}));
         const double m = meanOf(direct(r, f.experiment, plan.context, f.options.randomGenomeTrials, f.options.seed));
         sum += m;
         best = std::max(best, m);
@@ -141,9 +145,9 @@ TEST(TaskCheckSteps, MeasureCeilingsOfTheAvoidanceStageAreTheHandBuiltL1sAndL1L2
     const ReferenceController searcherSkirt = evolution::referenceController("searcher-skirt");
     for (const study::ControllerScore& c : stage.ceilings) {
         if (c.name != "searcher-skirt") continue;
-        EXPECT_EQ(c.mean, meanOf(direct(searcherSkirt, f.experiment,
-                                            evolution::trialContext(f.experiment, f.plans[1].config.task), 10,
-                                            f.options.seed)));
+        EXPECT_EQ(c.mean,
+                  meanOf(direct(searcherSkirt, f.experiment,
+                                evolution::trialContext(f.experiment, f.plans[1].config.task), 10, f.options.seed)));
     }
     // The random new layers sit on the best hand-built L1 under the experiment's rule (worst of the trials).
     const study::ControllerScore& bestL1 =
@@ -169,10 +173,10 @@ TEST(TaskCheckSteps, MeasureEvolvabilityCountsRandomLayersThatBeatTheBaseline)
     EXPECT_EQ(ev.baseline, ceilings.baseline.name);
     EXPECT_EQ(ev.randomGenomes, 3);
     // Recomputed: random L2s over the baseline's L1, drawn from the new-layer stream, on the same first trials.
-    const double base = evolution::worstOf5Mean(
-        direct(ceilings.baseline, f.experiment, evolution::trialContext(f.experiment, plan.config.task), 5,
-               f.options.seed),
-        false);
+    const double base =
+        evolution::worstOf5Mean(direct(ceilings.baseline, f.experiment,
+                                       evolution::trialContext(f.experiment, plan.config.task), 5, f.options.seed),
+                                false);
     int beat = 0;
     double bestGain = -1e300;
     for (int g = 0; g < 3; ++g) {
@@ -183,8 +187,8 @@ TEST(TaskCheckSteps, MeasureEvolvabilityCountsRandomLayersThatBeatTheBaseline)
         r.genome.layers.resize(2);
         common::Rng rng(common::deriveSeed({f.options.seed, tc::kNewLayerStream, 1, static_cast<std::uint64_t>(g)}));
         r.genome.layers[1] = evolution::randomLayer(r.layout.layers[1].shape, rng);
-        const double gain = evolution::worstOf5Mean(direct(r, f.experiment, plan.context, 5, f.options.seed), false) -
-            base;
+        const double gain =
+            evolution::worstOf5Mean(direct(r, f.experiment, plan.context, 5, f.options.seed), false) - base;
         beat += gain > ev.margin ? 1 : 0;
         bestGain = std::max(bestGain, gain);
     }

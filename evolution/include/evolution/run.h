@@ -157,8 +157,8 @@ RetestResult runRetest(const ExperimentConfig& experiment, const StagePlan& plan
                        Evaluator& evaluator);
 /// The same with the lowest trial fitness (retestAt's rows): the same trials, so the same RetestResult.
 GenerationRetest runGenerationRetest(const ExperimentConfig& experiment, const StagePlan& plan,
-                                     const controller::ControllerGenome& genome, int retestIndex,
-                                     std::uint64_t runSeed, Evaluator& evaluator);
+                                     const controller::ControllerGenome& genome, int retestIndex, std::uint64_t runSeed,
+                                     Evaluator& evaluator);
 
 /// What a generation's census compares (GenerationStats' absentEquivalent, newLayerDriveShare): a stage with at least
 /// one frozen and one unfrozen layer whose population shares its frozen layers and connection layers, genome for
@@ -169,7 +169,8 @@ struct LayerCensus {
     std::uint64_t drivers = 0;
 };
 /// The census of `population` in stage `plan`, or nothing if the stage or population is not of that kind.
-std::optional<LayerCensus> layerCensus(const StagePlan& plan, const std::vector<controller::ControllerGenome>& population);
+std::optional<LayerCensus> layerCensus(const StagePlan& plan,
+                                       const std::vector<controller::ControllerGenome>& population);
 /// True if `trial` is the baseline's trial behaviourally: every figure bit for bit equal (fitness, mean distance,
 /// touches, collisions, target) and no new layer drove a step.
 bool sameAsBaseline(const TrialResult& trial, const TrialResult& baseline);

@@ -63,11 +63,11 @@ struct EvolvedLearningRun {
     std::string handBuiltL2;                      ///< the best hand-built L2 over the evolved L1 by PHOTO mean
     ControllerScore latchHandL2, idealHandL2, oracleHandL2;  ///< in front of evolved L1 + that L2 (SPEC 4.4 v3)
     ControllerScore evolved;                                 ///< the run's own evolved L3 on the same trials
-    double jobRetest = 0.0;       ///< the job's recorded re-test mean of that L3 (NaN if the job has none)
-    PairwiseSelection pairwise;   ///< the latch against the evolved L1+L2 alone
-    double relativeBar = 0.0;     ///< half the latch's mean on this run's evolved L1+L2
-    bool absoluteLearner = false; ///< evolved.mean >= the stage's absoluteBar
-    bool relativeLearner = false; ///< evolved.mean >= relativeBar
+    double jobRetest = 0.0;        ///< the job's recorded re-test mean of that L3 (NaN if the job has none)
+    PairwiseSelection pairwise;    ///< the latch against the evolved L1+L2 alone
+    double relativeBar = 0.0;      ///< half the latch's mean on this run's evolved L1+L2
+    bool absoluteLearner = false;  ///< evolved.mean >= the stage's absoluteBar
+    bool relativeLearner = false;  ///< evolved.mean >= relativeBar
 };
 
 /// One checked stage.

@@ -77,9 +77,9 @@ public:
     {}
 
     /// Scores of `controllers` (with their roles) on `task`, cached by controller name and task.
-    std::vector<ControllerScore> scores(
-        const std::vector<std::pair<evolution::ReferenceController, std::string>>& controllers,
-        const evolution::TaskConfig& task);
+    std::vector<ControllerScore>
+    scores(const std::vector<std::pair<evolution::ReferenceController, std::string>>& controllers,
+           const evolution::TaskConfig& task);
 
     /// The trials of a controller scored before on `task`; throws std::out_of_range otherwise.
     const std::vector<TrialStats>& stats(const std::string& name, const evolution::TaskConfig& task) const;
