@@ -16,7 +16,7 @@
 #include "storage/manifest.h"
 #include "storage/output_folder.h"
 #include "storage/summary_file.h"
-#include "support/tiny_layered.h"
+#include "support/finished_job.h"
 
 namespace study {
 namespace {
@@ -25,31 +25,7 @@ namespace fs = std::filesystem;
 
 fs::path tinyFolder(const std::string& name)
 {
-    const fs::path dir = fs::temp_directory_path() / ("le-stage-diag-test-" + std::to_string(getpid())) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    const evolution::ExperimentConfig experiment = testing_support::tinyLayered("tiny-diag",
-                                                                                {.seed = 3,
-                                                                                 .runs = 2,
-                                                                                 .population = 6,
-                                                                                 .trials = 2,
-                                                                                 .generations = 2,
-                                                                                 .steps = 40,
-                                                                                 .learningSteps = 60,
-                                                                                 .retestTrials = 5});
-    std::vector<evolution::RunState> states = storage::loadOrStartRuns(experiment, {}, dir.string());
-    EXPECT_TRUE(storage::runJob(experiment, dir.string(), states, storage::JobOptions{}));
-    // What evolve writes around the job: the manifest (with its end time) and the summary.
-    storage::Manifest manifest;
-    manifest.experiment = storage::toJson(experiment);
-    for (const evolution::RunState& state : states) manifest.runSeeds.push_back(state.seed);
-    manifest.version = "test";
-    manifest.gitCommit = "test";
-    manifest.startTime = "2026-12-18T00:00:00Z";
-    manifest.endTime = "2026-12-18T00:00:01Z";
-    storage::saveManifest(dir.string(), manifest);
-    storage::writeSummary(dir.string(), experiment, states);
-    return dir;
+    return testing_support::finishedTinyLayeredJob("le-stage-diag-test", name, "tiny-diag", 3);
 }
 
 TEST(StageDiagnostics, FindsTheLayeredStagesAndReadsTheirLastGeneration)
